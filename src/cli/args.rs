@@ -1,0 +1,153 @@
+//! Arguments shared by several subcommands, and their parsing.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use crate::error::{Error, Result};
+use crate::experiment::config::{load_environment, ExperimentConfig};
+use crate::experiment::RunDir;
+use crate::ga::Chromosome;
+use crate::sim::{Environment, Pose};
+
+/// `--threads N`.
+#[derive(Debug, Clone, Args)]
+pub struct ThreadArgs {
+    /// Worker threads for evaluation (default: RAYON_NUM_THREADS, else all cores).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+impl ThreadArgs {
+    /// Runs `f` on a local rayon pool of the asked size.
+    pub fn install<T: Send>(&self, f: impl FnOnce() -> T + Send) -> Result<T> {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = self.threads {
+            if n == 0 || n > 1024 {
+                return Err(Error::input(format!("--threads {n}: expected 1..=1024")));
+            }
+            b = b.num_threads(n);
+        }
+        let pool = b
+            .build()
+            .map_err(|e| Error::input(format!("cannot start {:?} threads: {e}", self.threads)))?;
+        Ok(pool.install(f))
+    }
+}
+
+/// Parses `X,Y,THETA`.
+pub fn parse_pose(flag: &str, text: &str) -> Result<Pose> {
+    let v: Vec<&str> = text.split(',').map(str::trim).collect();
+    let bad = || {
+        Error::input(format!(
+            "{flag} {text:?}: expected X,Y,THETA (three numbers)"
+        ))
+    };
+    if v.len() != 3 {
+        return Err(bad());
+    }
+    let mut n = [0.0; 3];
+    for (i, s) in v.iter().enumerate() {
+        n[i] = s.parse::<f64>().map_err(|_| bad())?;
+        if !n[i].is_finite() {
+            return Err(bad());
+        }
+    }
+    Ok(Pose::new(n[0], n[1], n[2]))
+}
+
+/// Parses a chromosome argument, naming the flag in the message.
+pub fn parse_chromosome(flag: &str, text: &str) -> Result<Chromosome> {
+    Chromosome::parse(text).map_err(|e| Error::input(format!("{flag}: {e}")))
+}
+
+/// Loads `--config FILE` (or the shipped one).
+pub fn load_config(path: Option<&Path>) -> Result<ExperimentConfig> {
+    ExperimentConfig::load(path)
+}
+
+/// `(--chromosome BITS | --run DIR) [--env NAME|FILE] [--config FILE]`.
+#[derive(Debug, Clone, Args)]
+pub struct DesignArgs {
+    /// The design as 212 characters of 0/1.
+    #[arg(
+        long,
+        value_name = "BITS",
+        required_unless_present = "run",
+        conflicts_with = "run"
+    )]
+    pub chromosome: Option<String>,
+    /// A run folder: its final best design, config and environment.
+    #[arg(long, value_name = "DIR")]
+    pub run: Option<PathBuf>,
+    /// Environment: a shipped name or a .toml file (default with --run: the run's).
+    #[arg(long, value_name = "NAME|FILE")]
+    pub env: Option<String>,
+    /// Experiment config file merged over the shipped one (default with --run: the run's).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+}
+
+/// A design with the config and environment it is used in.
+pub struct ResolvedDesign {
+    /// The chromosome.
+    pub chromosome: Chromosome,
+    /// The configuration.
+    pub config: ExperimentConfig,
+    /// The environment.
+    pub env: Environment,
+}
+
+impl DesignArgs {
+    /// Resolves the design, config and environment.
+    pub fn resolve(&self) -> Result<ResolvedDesign> {
+        let (chromosome, run_inputs) = match (&self.chromosome, &self.run) {
+            (Some(bits), _) => (parse_chromosome("--chromosome", bits)?, None),
+            (None, Some(dir)) => {
+                let rd = RunDir::open(dir)?;
+                let best = match rd.best() {
+                    Ok(b) => b,
+                    Err(_) => rd
+                        .checkpoint()?
+                        .map(|c| {
+                            let g = c.generation();
+                            let f: Vec<f64> = g.evaluations.iter().map(|e| e.fitness).collect();
+                            g.population[crate::ga::evolution::best_index(&f)]
+                        })
+                        .ok_or_else(|| {
+                            Error::input(format!(
+                                "{}: the run has no best design yet",
+                                dir.display()
+                            ))
+                        })?,
+                };
+                (best, Some(rd.inputs()?))
+            }
+            (None, None) => return Err(Error::input("give --chromosome BITS or --run DIR")),
+        };
+        let config = match (&self.config, &run_inputs) {
+            (Some(p), _) => load_config(Some(p))?,
+            (None, Some(r)) => r.config.clone(),
+            (None, None) => load_config(None)?,
+        };
+        let env = match (&self.env, &run_inputs) {
+            (Some(e), _) => load_environment(e, &config)?,
+            (None, Some(r)) => r.env.clone(),
+            (None, None) => {
+                return Err(Error::input(
+                    "--env NAME|FILE is required with --chromosome",
+                ))
+            }
+        };
+        Ok(ResolvedDesign {
+            chromosome,
+            config,
+            env,
+        })
+    }
+}
+
+/// Prints JSON to stdout.
+pub fn print_json<T: serde::Serialize>(v: &T) {
+    println!("{}", serde_json::to_string(v).expect("JSON serialises"));
+}

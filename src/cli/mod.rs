@@ -1,0 +1,81 @@
+//! The `hexevo` command line: thin clap subcommands over the library.
+
+mod args;
+mod evolve;
+mod paper;
+mod sim_cmds;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use crate::error::{Error, Result};
+pub use args::*;
+
+/// hexevo: co-evolve a hexapod's sensor morphology and reactive controller (Parker & Nathan,
+/// CEC 2010), headless or in a GPU studio.
+#[derive(Debug, Parser)]
+#[command(name = "hexevo", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Evolve designs in an environment into a run folder (resumable).
+    Evolve(evolve::EvolveArgs),
+    /// Show a chromosome's morphology and rules in words.
+    Decode(sim_cmds::DecodeArgs),
+    /// Run one trial of a design and print its trajectory.
+    Simulate(sim_cmds::SimulateArgs),
+    /// What each sensor reads at a pose, and the rule that fires.
+    Sense(sim_cmds::SenseArgs),
+    /// Success rate, steps to goal and fitness of a design over fresh trials.
+    Evaluate(sim_cmds::EvaluateArgs),
+    /// List, show or generate environments.
+    Envs(sim_cmds::EnvsArgs),
+    /// Run the paper's experiments and compare with its claims.
+    Paper(paper::PaperArgs),
+}
+
+/// Runs the CLI on the process arguments and returns the exit code.
+pub fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() {
+                crate::error::EXIT_BAD_INPUT
+            } else {
+                0
+            };
+            let _ = e.print();
+            return ExitCode::from(code as u8);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        None => Err(Error::input(
+            "no command given: try `hexevo evolve --env central-mountain`, `hexevo paper --quick` or `hexevo --help`",
+        )),
+        Some(Command::Evolve(a)) => evolve::run(a),
+        Some(Command::Decode(a)) => sim_cmds::decode(a),
+        Some(Command::Simulate(a)) => sim_cmds::simulate(a),
+        Some(Command::Sense(a)) => sim_cmds::sense(a),
+        Some(Command::Evaluate(a)) => sim_cmds::evaluate(a),
+        Some(Command::Envs(a)) => sim_cmds::envs(a),
+        Some(Command::Paper(a)) => paper::run(a),
+    }
+}

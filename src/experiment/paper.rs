@@ -1,0 +1,568 @@
+//! The paper's experiments: Section IV (7 environments x 5 runs x 512 generations), a
+//! Section V stand-in (the `reality-gap` profile) and the specialisation matrix, with a
+//! table that sets each claim of the paper beside what hexevo measured.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use super::config::{load_environment, ExperimentConfig};
+use super::fsutil::{check_out_dir, write_atomic};
+use super::run::{run_evolution, CurveRow, Quiet, RunDir};
+use crate::error::{Error, Result};
+use crate::ga::{evaluate_fresh, Chromosome, FreshEvaluation};
+use crate::sim::{Environment, SensorKind, TrialOptions};
+
+/// What the experiment runs.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// Environments, in report order.
+    pub environments: Vec<String>,
+    /// Seeds of the runs.
+    pub seeds: Vec<u64>,
+    /// Generations per run.
+    pub generations: u32,
+    /// Population per run.
+    pub population: usize,
+    /// Fresh trials per evaluation.
+    pub trials: u32,
+}
+
+impl Plan {
+    /// The full plan or the `--quick` one.
+    pub fn from_config(cfg: &ExperimentConfig, quick: bool) -> Self {
+        let p = &cfg.paper_experiment;
+        if quick {
+            Self {
+                environments: p.quick.environments.clone(),
+                seeds: p.quick.seeds.clone(),
+                generations: p.quick.generations,
+                population: p.quick.population,
+                trials: p.quick.trials,
+            }
+        } else {
+            Self {
+                environments: p.environments.clone(),
+                seeds: p.seeds.clone(),
+                generations: cfg.ga.generations,
+                population: cfg.ga.population,
+                trials: cfg.evaluation.trials,
+            }
+        }
+    }
+}
+
+/// One evolutionary run of the experiment.
+#[derive(Clone, Debug)]
+pub struct RunOutcome {
+    /// Seed.
+    pub seed: u64,
+    /// Its run folder.
+    pub dir: PathBuf,
+    /// Final best design.
+    pub best: Chromosome,
+    /// Its training fitness in the last generation.
+    pub final_fitness: f64,
+    /// First generation with an individual that reached the goal.
+    pub first_success: Option<u32>,
+    /// The best design over fresh trials.
+    pub fresh: FreshEvaluation,
+    /// The per-generation curve.
+    pub curve: Vec<CurveRow>,
+}
+
+/// Per-environment results.
+#[derive(Clone, Debug)]
+pub struct EnvOutcome {
+    /// Environment.
+    pub env: Environment,
+    /// Its runs.
+    pub runs: Vec<RunOutcome>,
+    /// Index into `runs` of the environment's best design (highest fresh success rate).
+    pub best_run: usize,
+    /// That design in the transfer profile.
+    pub transfer: FreshEvaluation,
+    /// That design in every environment of the plan (same order).
+    pub specialisation: Vec<FreshEvaluation>,
+}
+
+impl EnvOutcome {
+    /// The environment's best design.
+    pub fn best(&self) -> &RunOutcome {
+        &self.runs[self.best_run]
+    }
+    /// Runs whose best succeeds in at least `rate` of fresh trials.
+    pub fn converged(&self, rate: f64) -> usize {
+        self.runs
+            .iter()
+            .filter(|r| r.fresh.success_rate >= rate)
+            .count()
+    }
+    /// Mean and standard deviation of the final best fitness over runs.
+    pub fn final_fitness_stats(&self) -> (f64, f64) {
+        let v: Vec<f64> = self.runs.iter().map(|r| r.final_fitness).collect();
+        mean_sd(&v)
+    }
+    /// Per-generation (mean, best) averaged over the runs.
+    pub fn averaged_curve(&self) -> Vec<(f64, f64)> {
+        let n = self.runs.iter().map(|r| r.curve.len()).min().unwrap_or(0);
+        (0..n)
+            .map(|g| {
+                let k = self.runs.len() as f64;
+                let m = self.runs.iter().map(|r| r.curve[g].mean).sum::<f64>() / k;
+                let b = self.runs.iter().map(|r| r.curve[g].best).sum::<f64>() / k;
+                (m, b)
+            })
+            .collect()
+    }
+    /// Whether the averaged mean curve rises quickly (half its total gain within the first
+    /// tenth of the run) and keeps improving (the last tenth above the middle tenth).
+    pub fn curve_rises_and_improves(&self) -> bool {
+        let c = self.averaged_curve();
+        let n = c.len();
+        if n < 10 {
+            return false;
+        }
+        let avg = |a: usize, b: usize| c[a..b].iter().map(|x| x.0).sum::<f64>() / (b - a) as f64;
+        let (start, end) = (c[0].0, avg(n - n / 10, n));
+        let early = c[n / 10].0;
+        let middle = avg(n * 4 / 10, n * 5 / 10);
+        end > start && early - start >= 0.5 * (end - start) && end > middle
+    }
+}
+
+fn mean_sd(v: &[f64]) -> (f64, f64) {
+    let n = v.len().max(1) as f64;
+    let m = v.iter().sum::<f64>() / n;
+    let var = v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / n;
+    (m, var.sqrt())
+}
+
+/// The whole experiment's results.
+#[derive(Clone, Debug)]
+pub struct PaperResults {
+    /// The plan run.
+    pub plan: Plan,
+    /// Per environment, in plan order.
+    pub envs: Vec<EnvOutcome>,
+    /// Wall time, seconds.
+    pub wall_s: f64,
+}
+
+/// Runs the experiment into `out` (absent or empty), writing run folders and reports.
+pub fn run_paper(
+    cfg: &ExperimentConfig,
+    plan: &Plan,
+    out: &Path,
+    log: &mut dyn FnMut(&str),
+) -> Result<PaperResults> {
+    check_out_dir(out)?;
+    let envs: Vec<Environment> = plan
+        .environments
+        .iter()
+        .map(|n| load_environment(n, cfg))
+        .collect::<Result<_>>()?;
+    let transfer_profile = cfg
+        .noise_profile(&cfg.paper_experiment.transfer_profile)?
+        .clone();
+    let paper_profile = cfg.noise_profile(&cfg.profile)?.clone();
+    let world = cfg.world();
+    let t0 = Instant::now();
+    let total = envs.len() * plan.seeds.len();
+    let mut outcomes = Vec::new();
+    let fresh = |design: &Chromosome, env: &Environment, profile| {
+        let opts = TrialOptions {
+            profile,
+            jitter: true,
+            start: None,
+            steps: None,
+        };
+        evaluate_fresh(
+            &world,
+            env,
+            &design.decode(),
+            &cfg.fitness,
+            &opts,
+            cfg.evaluation.seed,
+            plan.trials,
+        )
+    };
+    for env in &envs {
+        let mut runs = Vec::new();
+        for &seed in &plan.seeds {
+            let mut run_cfg = cfg.clone();
+            run_cfg.seed = seed;
+            run_cfg.ga.generations = plan.generations;
+            run_cfg.ga.population = plan.population;
+            let dir_path = out
+                .join("runs")
+                .join(&env.name)
+                .join(format!("seed-{seed}"));
+            let dir = RunDir::create(&dir_path, &run_cfg, env)?;
+            let result = run_evolution(&dir, &mut Quiet)?;
+            let last = result
+                .last
+                .ok_or_else(|| Error::Io("a run evaluated no generation".into()))?;
+            let curve = dir.curves()?;
+            let first_success = curve.iter().find(|r| r.successes > 0).map(|r| r.generation);
+            let fresh_eval = fresh(&last.best_chromosome, env, &paper_profile);
+            log(&format!(
+                "[{}/{}] {} seed {}: final best {:.1}, fresh success {:.0}%",
+                outcomes.len() * plan.seeds.len() + runs.len() + 1,
+                total,
+                env.name,
+                seed,
+                last.best,
+                100.0 * fresh_eval.success_rate
+            ));
+            runs.push(RunOutcome {
+                seed,
+                dir: dir_path,
+                best: last.best_chromosome,
+                final_fitness: last.best,
+                first_success,
+                fresh: fresh_eval,
+                curve,
+            });
+        }
+        let mut best_run = 0;
+        for (i, r) in runs.iter().enumerate() {
+            let b = &runs[best_run].fresh;
+            if (r.fresh.success_rate, r.fresh.mean_fitness) > (b.success_rate, b.mean_fitness) {
+                best_run = i;
+            }
+        }
+        let best = runs[best_run].best;
+        outcomes.push(EnvOutcome {
+            transfer: fresh(&best, env, &transfer_profile),
+            specialisation: envs
+                .iter()
+                .map(|other| fresh(&best, other, &paper_profile))
+                .collect(),
+            env: env.clone(),
+            runs,
+            best_run,
+        });
+    }
+    let results = PaperResults {
+        plan: plan.clone(),
+        envs: outcomes,
+        wall_s: t0.elapsed().as_secs_f64(),
+    };
+    write_reports(cfg, &results, out)?;
+    Ok(results)
+}
+
+fn kinds_used(c: &Chromosome) -> [u32; 3] {
+    let d = c.decode();
+    let mut k = [0; 3];
+    for (slot, s) in d.sensors.iter().enumerate() {
+        if s.enabled {
+            k[SensorKind::of_slot(slot) as usize] += 1;
+        }
+    }
+    k
+}
+
+/// One claim of the paper beside the measurement.
+#[derive(Clone, Debug)]
+pub struct Claim {
+    /// What the paper reports.
+    pub paper: String,
+    /// What hexevo measured.
+    pub measured: String,
+    /// Whether they agree.
+    pub agrees: bool,
+}
+
+/// The claims of SPEC section 12, each set beside what was measured.
+pub fn claims(cfg: &ExperimentConfig, r: &PaperResults) -> Vec<Claim> {
+    let conv = cfg.evaluation.converged_success_rate;
+    let works = cfg.evaluation.transfer_success_rate;
+    let named = |pred: &dyn Fn(&EnvOutcome) -> bool| -> Vec<String> {
+        r.envs
+            .iter()
+            .filter(|e| pred(e))
+            .map(|e| e.env.name.clone())
+            .collect()
+    };
+    let list = |v: &[String]| {
+        if v.is_empty() {
+            "none".to_string()
+        } else {
+            v.join(", ")
+        }
+    };
+    let n = r.envs.len();
+    let mut out = Vec::new();
+
+    let rising = named(&|e| e.curve_rises_and_improves());
+    out.push(Claim {
+        paper: "Learning curves rise quickly and keep improving over 512 generations in 6 of 7 environments".into(),
+        measured: format!("{} of {n} rise quickly and keep improving: {}", rising.len(), list(&rising)),
+        agrees: rising.len() + 1 == n && !rising.iter().any(|e| e == "random-two"),
+    });
+
+    let unconverged = named(&|e| e.converged(conv) == 0);
+    out.push(Claim {
+        paper: "Random Two did not converge (the only one)".into(),
+        measured: format!(
+            "environments with no converged run (best succeeds in >= {:.0}% of fresh trials): {}",
+            100.0 * conv,
+            list(&unconverged)
+        ),
+        agrees: unconverged == ["random-two".to_string()],
+    });
+
+    let bests: Vec<&RunOutcome> = r.envs.iter().map(|e| e.best()).collect();
+    let on: Vec<f64> = bests.iter().map(|b| b.best.sensors_on() as f64).collect();
+    let ir: u32 = bests.iter().map(|b| kinds_used(&b.best)[1]).sum();
+    let (mean_on, _) = mean_sd(&on);
+    out.push(Claim {
+        paper: "Evolved solutions use few sensors and none uses the IR light".into(),
+        measured: format!("best designs use {mean_on:.1} sensors on average; {ir} IR sensors are on across the {n} best designs"),
+        agrees: ir == 0 && mean_on <= 4.0,
+    });
+
+    let max_on = on.iter().copied().fold(0.0, f64::max);
+    let most = named(&|e| e.best().best.sensors_on() as f64 == max_on);
+    let slr = r.envs.iter().find(|e| e.env.name == "single-left-ridge");
+    out.push(Claim {
+        paper: "Single Left Ridge needed the most: 4 sensors and 5 rules".into(),
+        measured: match slr {
+            Some(e) => format!(
+                "single-left-ridge: {} sensors, {} rules; most sensors ({max_on}): {}",
+                e.best().best.sensors_on(),
+                e.best().best.sensors_on() + 1,
+                list(&most)
+            ),
+            None => "single-left-ridge not in this plan".into(),
+        },
+        agrees: most.iter().any(|e| e == "single-left-ridge"),
+    });
+
+    let tested: Vec<&EnvOutcome> = r
+        .envs
+        .iter()
+        .filter(|e| e.env.name != "random-two")
+        .collect();
+    let ok: Vec<String> = tested
+        .iter()
+        .filter(|e| e.transfer.success_rate >= works)
+        .map(|e| e.env.name.clone())
+        .collect();
+    let failed: Vec<String> = tested
+        .iter()
+        .filter(|e| e.transfer.success_rate < works)
+        .map(|e| e.env.name.clone())
+        .collect();
+    out.push(Claim {
+        paper: "On the real robot (200 steps, more noise) designs succeeded in 5 environments and failed in Single Left Ridge".into(),
+        measured: format!(
+            "{} profile, success >= {:.0}%: works in {}; fails in {}",
+            cfg.paper_experiment.transfer_profile,
+            100.0 * works,
+            list(&ok),
+            list(&failed)
+        ),
+        agrees: failed == ["single-left-ridge".to_string()],
+    });
+
+    let specialised = named(&|e| {
+        let home = r
+            .envs
+            .iter()
+            .position(|o| o.env.name == e.env.name)
+            .unwrap_or(0);
+        e.specialisation
+            .iter()
+            .enumerate()
+            .all(|(j, s)| j == home || s.success_rate < works)
+    });
+    out.push(Claim {
+        paper: "A design evolved for one environment fails in the others (specialisation)".into(),
+        measured: format!(
+            "{} of {n} best designs fail (< {:.0}%) in every other environment: {}",
+            specialised.len(),
+            100.0 * works,
+            list(&specialised)
+        ),
+        agrees: specialised.len() == n,
+    });
+    out
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), |v| format!("{v:.1}"))
+}
+
+/// Writes `curves.csv`, `table.csv`, `transfer.csv`, `specialisation.csv`, `claims.csv` and
+/// `report.md`.
+pub fn write_reports(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Result<()> {
+    let conv = cfg.evaluation.converged_success_rate;
+    let mut curves = String::from("environment,generation,mean,best\n");
+    for e in &r.envs {
+        for (g, (m, b)) in e.averaged_curve().iter().enumerate() {
+            let _ = writeln!(curves, "{},{g},{m},{b}", e.env.name);
+        }
+    }
+    write_atomic(&out.join("curves.csv"), curves.as_bytes())?;
+
+    let mut table = String::from(
+        "environment,runs,final_best_mean,final_best_sd,converged,sensors_on_mean,tactile_on,ir_on,uv_on,rules_used_mean,first_success_mean,best_seed,best_success_rate,best_chromosome\n",
+    );
+    let mut md_rows = String::new();
+    for e in &r.envs {
+        let (m, sd) = e.final_fitness_stats();
+        let k = e.runs.len() as f64;
+        let on = e
+            .runs
+            .iter()
+            .map(|x| x.best.sensors_on() as f64)
+            .sum::<f64>()
+            / k;
+        let mut kinds = [0; 3];
+        for x in &e.runs {
+            let u = kinds_used(&x.best);
+            for i in 0..3 {
+                kinds[i] += u[i];
+            }
+        }
+        let firsts: Vec<f64> = e
+            .runs
+            .iter()
+            .filter_map(|x| x.first_success.map(f64::from))
+            .collect();
+        let first = (!firsts.is_empty()).then(|| firsts.iter().sum::<f64>() / firsts.len() as f64);
+        let b = e.best();
+        let _ = writeln!(
+            table,
+            "{},{},{m},{sd},{},{on},{},{},{},{},{},{},{},{}",
+            e.env.name,
+            e.runs.len(),
+            e.converged(conv),
+            kinds[0],
+            kinds[1],
+            kinds[2],
+            on + 1.0,
+            opt(first),
+            b.seed,
+            b.fresh.success_rate,
+            b.best
+        );
+        let _ = writeln!(
+            md_rows,
+            "| {} | {m:.0} ± {sd:.0} | {}/{} | {on:.1} | {}/{}/{} | {:.1} | {} | {:.0}% | {:.0}% |",
+            e.env.name,
+            e.converged(conv),
+            e.runs.len(),
+            kinds[0],
+            kinds[1],
+            kinds[2],
+            on + 1.0,
+            first.map_or("never".into(), |f| format!("{f:.1}")),
+            100.0 * b.fresh.success_rate,
+            100.0 * e.transfer.success_rate
+        );
+    }
+    write_atomic(&out.join("table.csv"), table.as_bytes())?;
+
+    let mut transfer = String::from(
+        "environment,profile,trials,successes,success_rate,mean_steps_to_goal,mean_fitness\n",
+    );
+    for e in &r.envs {
+        let t = &e.transfer;
+        let _ = writeln!(
+            transfer,
+            "{},{},{},{},{},{},{}",
+            e.env.name,
+            cfg.paper_experiment.transfer_profile,
+            t.trials,
+            t.successes,
+            t.success_rate,
+            opt(t.mean_steps_to_goal),
+            t.mean_fitness
+        );
+    }
+    write_atomic(&out.join("transfer.csv"), transfer.as_bytes())?;
+
+    let names: Vec<&str> = r.envs.iter().map(|e| e.env.name.as_str()).collect();
+    let mut spec = format!("design_from,{}\n", names.join(","));
+    let mut spec_md = format!(
+        "| design from \\ tested in | {} |\n|---|{}\n",
+        names.join(" | "),
+        "---|".repeat(names.len())
+    );
+    for e in &r.envs {
+        let rates: Vec<String> = e
+            .specialisation
+            .iter()
+            .map(|s| s.success_rate.to_string())
+            .collect();
+        let _ = writeln!(spec, "{},{}", e.env.name, rates.join(","));
+        let pct: Vec<String> = e
+            .specialisation
+            .iter()
+            .map(|s| format!("{:.0}%", 100.0 * s.success_rate))
+            .collect();
+        let _ = writeln!(spec_md, "| {} | {} |", e.env.name, pct.join(" | "));
+    }
+    write_atomic(&out.join("specialisation.csv"), spec.as_bytes())?;
+
+    let cl = claims(cfg, r);
+    let mut claims_csv = String::from("claim,paper,measured,agrees\n");
+    let mut claims_md =
+        String::from("| # | the paper reports | hexevo measured | agrees |\n|---|---|---|---|\n");
+    for (i, c) in cl.iter().enumerate() {
+        let _ = writeln!(
+            claims_csv,
+            "{},{},{},{}",
+            i + 1,
+            csv_field(&c.paper),
+            csv_field(&c.measured),
+            c.agrees
+        );
+        let _ = writeln!(
+            claims_md,
+            "| {} | {} | {} | {} |",
+            i + 1,
+            c.paper,
+            c.measured,
+            if c.agrees { "yes" } else { "no" }
+        );
+    }
+    write_atomic(&out.join("claims.csv"), claims_csv.as_bytes())?;
+
+    let p = &r.plan;
+    let md = format!(
+        "# hexevo: the paper's experiments\n\n\
+         Plan: {} environments x {} seeds x {} generations, population {}, {} fresh trials per evaluation \
+         (evaluation seed {}). Wall time {:.1} s.\n\n\
+         ## Claims (SPEC section 12) beside the measurements\n\n{claims_md}\n\
+         ## Section IV: per environment\n\n\
+         Converged = the run's final best succeeds in >= {:.0}% of fresh trials. Sensors t/i/u = tactile/IR/UV sensors on, summed over the runs' best designs. \
+         Best = the environment's best design (highest fresh success rate) in its own world; transfer = the same design in the `{}` profile.\n\n\
+         | environment | final best (mean ± sd) | converged | sensors on | sensors t/i/u | rules used | first success (gen) | best | transfer |\n\
+         |---|---|---|---|---|---|---|---|---|\n{md_rows}\n\
+         ## Specialisation: success rate of each environment's best design in every environment\n\n{spec_md}\n\
+         Data: `curves.csv`, `table.csv`, `transfer.csv`, `specialisation.csv`, `claims.csv`; run folders under `runs/`.\n",
+        p.environments.len(),
+        p.seeds.len(),
+        p.generations,
+        p.population,
+        p.trials,
+        cfg.evaluation.seed,
+        r.wall_s,
+        100.0 * conv,
+        cfg.paper_experiment.transfer_profile,
+    );
+    write_atomic(&out.join("report.md"), md.as_bytes())
+}

@@ -1,0 +1,106 @@
+//! Designs in words and JSON (`decode`, `best.json`).
+
+use serde::Serialize;
+
+use super::config::ExperimentConfig;
+use crate::ga::Chromosome;
+use crate::sim::sensor::{mount_name, SensorKind, SLOT_COUNT};
+
+/// One sensor of a decoded design.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SensorReport {
+    /// Slot 0..11.
+    pub slot: usize,
+    /// `tactile`, `ir` or `uv`.
+    pub kind: SensorKind,
+    /// Whether it is on.
+    pub enabled: bool,
+    /// Mount angle relative to the heading.
+    pub angle_deg: u16,
+    /// Range in units (tactile: the feeler length).
+    pub range: f64,
+    /// Gait of its rule (0..15).
+    pub gait: u8,
+}
+
+/// A decoded design (the `decode --json` shape; `best.json` adds `fitness`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DesignReport {
+    /// The 12 sensors.
+    pub sensors: Vec<SensorReport>,
+    /// Gait of the default rule.
+    pub default_gait: u8,
+    /// Enabled sensors.
+    pub sensors_on: u32,
+    /// Enabled sensors + 1.
+    pub rules_used: u32,
+    /// The chromosome's text form.
+    pub chromosome: String,
+    /// Training fitness, where known.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fitness: Option<f64>,
+}
+
+impl DesignReport {
+    /// Decodes `c` with the configuration's sensor hardware.
+    pub fn new(c: &Chromosome, cfg: &ExperimentConfig) -> Self {
+        let d = c.decode();
+        Self {
+            sensors: (0..SLOT_COUNT)
+                .map(|slot| SensorReport {
+                    slot,
+                    kind: SensorKind::of_slot(slot),
+                    enabled: d.sensors[slot].enabled,
+                    angle_deg: d.sensors[slot].angle_deg,
+                    range: d.range(slot, &cfg.sensors),
+                    gait: d.sensors[slot].gait,
+                })
+                .collect(),
+            default_gait: d.default_gait,
+            sensors_on: d.sensors_on(),
+            rules_used: d.rules_used(),
+            chromosome: c.to_string(),
+            fitness: None,
+        }
+    }
+
+    /// The design in words, one sensor a line.
+    pub fn text(&self, cfg: &ExperimentConfig) -> String {
+        let gait = |g: u8| cfg.gaits[g as usize].name.clone();
+        let mut s = String::new();
+        s.push_str("slot  kind     mount               on   angle  range  gait\n");
+        for r in &self.sensors {
+            s.push_str(&format!(
+                "{:>4}  {:<7}  {:<18}  {:<3}  {:>5}  {:>5}  {}\n",
+                r.slot,
+                r.kind.name(),
+                mount_name(r.slot),
+                if r.enabled { "yes" } else { "no" },
+                r.angle_deg,
+                r.range,
+                gait(r.gait)
+            ));
+        }
+        s.push_str(&format!("default gait: {}\n", gait(self.default_gait)));
+        let on: Vec<String> = self
+            .sensors
+            .iter()
+            .filter(|r| r.enabled)
+            .map(|r| format!("{}#{}", r.kind.name(), r.slot))
+            .collect();
+        s.push_str(&format!(
+            "sensors on: {} ({})\nrules used: {}\n",
+            self.sensors_on,
+            if on.is_empty() {
+                "none".to_string()
+            } else {
+                on.join(", ")
+            },
+            self.rules_used
+        ));
+        if let Some(f) = self.fitness {
+            s.push_str(&format!("fitness: {f}\n"));
+        }
+        s
+    }
+}

@@ -1,0 +1,290 @@
+//! The generational loop (SPEC section 9): evaluate, report, keep the elite, breed.
+
+use rayon::prelude::*;
+
+use super::chromosome::Chromosome;
+use super::fitness::trial_fitness;
+use super::operators::{crossover, mutate, Roulette};
+use super::params::{FitnessParams, GaParams};
+use crate::sim::rng::{Purpose, Stream};
+use crate::sim::{
+    run_trial, trial::NoObserver, Design, Environment, NoiseProfile, TrialKey, TrialOptions, World,
+};
+
+/// Everything that defines a run's evaluations, fixed for the whole run.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// The world.
+    pub world: World,
+    /// The environment trained in.
+    pub env: Environment,
+    /// Noise profile of training.
+    pub profile: NoiseProfile,
+    /// Fitness weights.
+    pub fitness: FitnessParams,
+    /// GA settings.
+    pub ga: GaParams,
+    /// Trials per individual.
+    pub trials: u32,
+    /// Run seed.
+    pub seed: u64,
+}
+
+/// What evaluating one individual gave.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Evaluation {
+    /// Mean trial fitness.
+    pub fitness: f64,
+    /// Trials that reached the goal.
+    pub successes: u32,
+    /// Robot-steps simulated.
+    pub robot_steps: u64,
+}
+
+/// One evaluated generation: the population and what each individual earned.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Generation {
+    /// Generation number (0 = the random population).
+    pub index: u32,
+    /// The individuals; index 0 is the previous generation's elite.
+    pub population: Vec<Chromosome>,
+    /// One evaluation per individual.
+    pub evaluations: Vec<Evaluation>,
+}
+
+/// A generation's report line (one row of `generations.csv`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// Generation number.
+    pub generation: u32,
+    /// Best fitness.
+    pub best: f64,
+    /// Mean fitness.
+    pub mean: f64,
+    /// Lowest fitness.
+    pub min: f64,
+    /// Individuals with at least one successful trial.
+    pub successes: u32,
+    /// Non-gait mutation rate this generation sets for breeding the next.
+    pub mutation_rate_next: f64,
+    /// Index of the best individual (lowest on a tie).
+    pub best_index: usize,
+    /// The best individual.
+    pub best_chromosome: Chromosome,
+    /// Its enabled sensors.
+    pub sensors_on: u32,
+    /// Its rules used (sensors on + 1).
+    pub rules_used: u32,
+    /// Robot-steps simulated this generation.
+    pub robot_steps: u64,
+}
+
+impl Problem {
+    /// The random initial population.
+    pub fn initial_population(&self) -> Vec<Chromosome> {
+        let root = Stream::new(self.seed, Purpose::InitialPopulation);
+        (0..self.ga.population)
+            .map(|i| {
+                let s = root.child(i as u64);
+                Chromosome::from_words([s.bits(0), s.bits(1), s.bits(2), s.bits(3)])
+            })
+            .collect()
+    }
+
+    /// The trial options of training.
+    pub fn trial_options(&self) -> TrialOptions<'_> {
+        TrialOptions {
+            profile: &self.profile,
+            jitter: true,
+            start: None,
+            steps: None,
+        }
+    }
+
+    /// Evaluates individual `individual` of generation `generation` on its own trials.
+    pub fn evaluate_one(
+        &self,
+        generation: u32,
+        individual: usize,
+        c: &Chromosome,
+        scratch: &mut Vec<crate::sim::Block>,
+    ) -> Evaluation {
+        let design = c.decode();
+        let off = design.sensors_off();
+        let opts = self.trial_options();
+        let (mut sum, mut successes, mut steps) = (0.0, 0, 0u64);
+        for trial in 0..self.trials {
+            let key = TrialKey {
+                seed: self.seed,
+                generation: generation as u64,
+                individual: individual as u64,
+                trial: trial as u64,
+            };
+            let out = run_trial(
+                &self.world,
+                &self.env,
+                &design,
+                &key,
+                &opts,
+                scratch,
+                &mut NoObserver,
+            );
+            sum += trial_fitness(&self.fitness, off, &out);
+            successes += out.reached_at.is_some() as u32;
+            steps += out.steps as u64;
+        }
+        Evaluation {
+            fitness: sum / self.trials as f64,
+            successes,
+            robot_steps: steps,
+        }
+    }
+
+    /// Evaluates a population in parallel on the current rayon pool. The result does not
+    /// depend on the number of threads: each individual's trials are keyed by its index.
+    pub fn evaluate(&self, generation: u32, population: Vec<Chromosome>) -> Generation {
+        let evaluations = population
+            .par_iter()
+            .enumerate()
+            .map_init(Vec::new, |scratch, (i, c)| {
+                self.evaluate_one(generation, i, c, scratch)
+            })
+            .collect();
+        Generation {
+            index: generation,
+            population,
+            evaluations,
+        }
+    }
+
+    /// Generation 0, evaluated.
+    pub fn first_generation(&self) -> Generation {
+        self.evaluate(0, self.initial_population())
+    }
+
+    /// Breeds and evaluates the generation after `prev`.
+    pub fn next_generation(&self, prev: &Generation) -> Generation {
+        let index = prev.index + 1;
+        self.evaluate(index, self.breed(prev, index))
+    }
+
+    /// The non-gait mutation rate `g` sets for the next generation.
+    pub fn mutation_rate_after(&self, g: &Generation) -> f64 {
+        if g.evaluations.iter().any(|e| e.successes > 0) {
+            self.ga.mutation_after_success
+        } else {
+            self.ga.mutation_no_success
+        }
+    }
+
+    /// The population of generation `index` bred from `prev`: the elite at 0, then children
+    /// of roulette-selected parents by per-field crossover and mutation.
+    pub fn breed(&self, prev: &Generation, index: u32) -> Vec<Chromosome> {
+        let fitness: Vec<f64> = prev.evaluations.iter().map(|e| e.fitness).collect();
+        let wheel = Roulette::new(&fitness);
+        let elite = best_index(&fitness);
+        let other_rate = self.mutation_rate_after(prev);
+        let g = index as u64;
+        let sel = Stream::new(self.seed, Purpose::Selection).child(g);
+        let cross = Stream::new(self.seed, Purpose::Crossover).child(g);
+        let mutation = Stream::new(self.seed, Purpose::Mutation).child(g);
+        let n = self.ga.population;
+        let mut next = Vec::with_capacity(n);
+        next.push(prev.population[elite]);
+        next.par_extend((1..n).into_par_iter().map(|child| {
+            let s = sel.child(child as u64);
+            let a = &prev.population[wheel.pick(s.unit(0))];
+            let b = &prev.population[wheel.pick(s.unit(1))];
+            let mut c = crossover(a, b, cross.child(child as u64));
+            mutate(
+                &mut c,
+                self.ga.gait_mutation,
+                other_rate,
+                mutation.child(child as u64),
+            );
+            c
+        }));
+        next
+    }
+
+    /// The report line of an evaluated generation.
+    pub fn summarize(&self, g: &Generation) -> Summary {
+        let fitness: Vec<f64> = g.evaluations.iter().map(|e| e.fitness).collect();
+        let best_index = best_index(&fitness);
+        let best_chromosome = g.population[best_index];
+        let sensors_on = best_chromosome.sensors_on();
+        Summary {
+            generation: g.index,
+            best: fitness[best_index],
+            mean: fitness.iter().sum::<f64>() / fitness.len() as f64,
+            min: fitness.iter().copied().fold(f64::INFINITY, f64::min),
+            successes: g.evaluations.iter().filter(|e| e.successes > 0).count() as u32,
+            mutation_rate_next: self.mutation_rate_after(g),
+            best_index,
+            best_chromosome,
+            sensors_on,
+            rules_used: sensors_on + 1,
+            robot_steps: g.evaluations.iter().map(|e| e.robot_steps).sum(),
+        }
+    }
+}
+
+/// Index of the highest fitness, lowest index on a tie.
+pub fn best_index(fitness: &[f64]) -> usize {
+    let mut best = 0;
+    for (i, &f) in fitness.iter().enumerate() {
+        if f > fitness[best] {
+            best = i;
+        }
+    }
+    best
+}
+
+/// What fresh trials of one design gave (`evaluate`, reports).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct FreshEvaluation {
+    /// Trials run.
+    pub trials: u32,
+    /// Trials that reached the goal.
+    pub successes: u32,
+    /// `successes / trials`.
+    pub success_rate: f64,
+    /// Mean step of arrival over successful trials.
+    pub mean_steps_to_goal: Option<f64>,
+    /// Mean trial fitness.
+    pub mean_fitness: f64,
+}
+
+/// Runs `trials` fresh trials of `design` keyed by `seed` (in parallel, thread-independent).
+pub fn evaluate_fresh(
+    world: &World,
+    env: &Environment,
+    design: &Design,
+    fitness: &FitnessParams,
+    opts: &TrialOptions,
+    seed: u64,
+    trials: u32,
+) -> FreshEvaluation {
+    let off = design.sensors_off();
+    let outcomes: Vec<_> = (0..trials)
+        .into_par_iter()
+        .map_init(Vec::new, |scratch, k| {
+            let key = TrialKey::fresh(seed, k as u64);
+            run_trial(world, env, design, &key, opts, scratch, &mut NoObserver)
+        })
+        .collect();
+    let successes: Vec<u32> = outcomes.iter().filter_map(|o| o.reached_at).collect();
+    let mean_fitness = outcomes
+        .iter()
+        .map(|o| trial_fitness(fitness, off, o))
+        .sum::<f64>()
+        / trials.max(1) as f64;
+    FreshEvaluation {
+        trials,
+        successes: successes.len() as u32,
+        success_rate: successes.len() as f64 / trials.max(1) as f64,
+        mean_steps_to_goal: (!successes.is_empty())
+            .then(|| successes.iter().map(|&t| t as f64).sum::<f64>() / successes.len() as f64),
+        mean_fitness,
+    }
+}

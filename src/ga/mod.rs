@@ -1,0 +1,13 @@
+//! The genetic algorithm: chromosome, operators, fitness and the generational loop.
+//!
+//! Pure Rust (glam, rand, rayon, serde): no GPU or UI crate.
+
+pub mod chromosome;
+pub mod evolution;
+pub mod fitness;
+pub mod operators;
+pub mod params;
+
+pub use chromosome::{Chromosome, ParseError, BITS};
+pub use evolution::{evaluate_fresh, FreshEvaluation, Generation, Problem, Summary};
+pub use params::{FitnessParams, GaParams};

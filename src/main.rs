@@ -1,0 +1,5 @@
+//! The `hexevo` binary.
+
+fn main() -> std::process::ExitCode {
+    hexevo::cli::main()
+}

@@ -1,0 +1,174 @@
+//! Obstacle environments (SPEC section 3).
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+use super::geom::{rect_rect_dist_sq, Block};
+use super::params::{ColonyParams, RobotParams};
+use super::rng::Stream;
+
+/// Most blocks an environment may hold.
+pub const MAX_BLOCKS: usize = 64;
+
+/// An environment: a name and the nominal block centres.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Environment {
+    /// Short name (`central-mountain`, ...).
+    pub name: String,
+    /// Nominal block centres.
+    pub blocks: Vec<[f64; 2]>,
+}
+
+/// Why an environment is not usable.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum EnvError {
+    /// More than [`MAX_BLOCKS`] blocks.
+    #[error("blocks: {0} blocks, expected at most {MAX_BLOCKS}")]
+    TooMany(usize),
+    /// A centre that is not a finite number.
+    #[error("blocks[{0}]: centre is not a finite number")]
+    NotFinite(usize),
+    /// A block reaching outside the colony.
+    #[error("blocks[{index}] at ({x}, {y}): the block must lie inside the {size} x {size} colony")]
+    Outside {
+        /// Block index.
+        index: usize,
+        /// Centre x.
+        x: f64,
+        /// Centre y.
+        y: f64,
+        /// Colony size.
+        size: f64,
+    },
+    /// A block that can overlap the footprint at some start position.
+    #[error("blocks[{index}] at ({x}, {y}): jittered, it can overlap the robot at a start position; keep it clear of the start area")]
+    BlocksStart {
+        /// Block index.
+        index: usize,
+        /// Centre x.
+        x: f64,
+        /// Centre y.
+        y: f64,
+    },
+    /// A block that can overlap the footprint centred on the goal.
+    #[error("blocks[{index}] at ({x}, {y}): jittered, it can overlap the robot at the goal; keep it clear of the goal")]
+    BlocksGoal {
+        /// Block index.
+        index: usize,
+        /// Centre x.
+        x: f64,
+        /// Centre y.
+        y: f64,
+    },
+}
+
+impl Environment {
+    /// Checks SPEC section 3's rules: inside the colony, start area and goal always clear.
+    pub fn validate(&self, colony: &ColonyParams, robot: &RobotParams) -> Result<(), EnvError> {
+        if self.blocks.len() > MAX_BLOCKS {
+            return Err(EnvError::TooMany(self.blocks.len()));
+        }
+        let h = colony.block_size * 0.5;
+        let r_sq = robot.footprint_radius_sq;
+        let start = DVec2::from(robot.start);
+        let spread = DVec2::splat(robot.start_spread);
+        let goal = DVec2::from(colony.goal);
+        for (index, &[x, y]) in self.blocks.iter().enumerate() {
+            if !(x.is_finite() && y.is_finite()) {
+                return Err(EnvError::NotFinite(index));
+            }
+            if x - h < 0.0 || y - h < 0.0 || x + h > colony.size || y + h > colony.size {
+                return Err(EnvError::Outside {
+                    index,
+                    x,
+                    y,
+                    size: colony.size,
+                });
+            }
+            // Every square the jittered, clamped block can cover lies in this box.
+            let (lo, hi) = jitter_bounds(DVec2::new(x, y), colony);
+            let (bmin, bmax) = (lo - DVec2::splat(h), hi + DVec2::splat(h));
+            if rect_rect_dist_sq(start - spread, start + spread, bmin, bmax) < r_sq {
+                return Err(EnvError::BlocksStart { index, x, y });
+            }
+            if rect_rect_dist_sq(goal, goal, bmin, bmax) < r_sq {
+                return Err(EnvError::BlocksGoal { index, x, y });
+            }
+        }
+        Ok(())
+    }
+
+    /// The blocks at their nominal centres.
+    pub fn nominal_blocks(&self, colony: &ColonyParams) -> Vec<Block> {
+        self.blocks
+            .iter()
+            .map(|&c| Block::new(DVec2::from(c), colony.block_size))
+            .collect()
+    }
+
+    /// The blocks as placed in one trial: each centre jittered by `U[-j, j]` in x and y
+    /// (draws `2i` and `2i + 1` of `jitter`), then clamped inside the colony.
+    pub fn place_blocks(&self, colony: &ColonyParams, jitter: Stream, out: &mut Vec<Block>) {
+        out.clear();
+        let j = colony.block_jitter;
+        let h = colony.block_size * 0.5;
+        for (i, &[x, y]) in self.blocks.iter().enumerate() {
+            let i = i as u64;
+            let c = DVec2::new(
+                (x + jitter.uniform(2 * i, -j, j)).clamp(h, colony.size - h),
+                (y + jitter.uniform(2 * i + 1, -j, j)).clamp(h, colony.size - h),
+            );
+            out.push(Block::new(c, colony.block_size));
+        }
+    }
+
+    /// Generates `count` non-overlapping blocks that pass [`Environment::validate`].
+    pub fn generate(
+        name: &str,
+        count: usize,
+        colony: &ColonyParams,
+        robot: &RobotParams,
+        stream: Stream,
+    ) -> Result<Self, String> {
+        let h = colony.block_size * 0.5;
+        let mut rng = stream.rng();
+        let mut env = Environment {
+            name: name.to_string(),
+            blocks: Vec::with_capacity(count),
+        };
+        let mut tries = 0u32;
+        while env.blocks.len() < count {
+            tries += 1;
+            if tries > 1_000_000 {
+                return Err(format!(
+                    "could not place {count} blocks that keep the start and goal clear"
+                ));
+            }
+            // Whole units keep the committed files readable.
+            let c = [
+                rng.uniform(h, colony.size - h).round(),
+                rng.uniform(h, colony.size - h).round(),
+            ];
+            let overlaps = env.blocks.iter().any(|b| {
+                (b[0] - c[0]).abs() < colony.block_size && (b[1] - c[1]).abs() < colony.block_size
+            });
+            if overlaps {
+                continue;
+            }
+            env.blocks.push(c);
+            if env.validate(colony, robot).is_err() {
+                env.blocks.pop();
+            }
+        }
+        Ok(env)
+    }
+}
+
+/// The box of centres a block at `c` can take once jittered and clamped.
+fn jitter_bounds(c: DVec2, colony: &ColonyParams) -> (DVec2, DVec2) {
+    let h = colony.block_size * 0.5;
+    let j = DVec2::splat(colony.block_jitter);
+    let (lo, hi) = (DVec2::splat(h), DVec2::splat(colony.size - h));
+    ((c - j).clamp(lo, hi), (c + j).clamp(lo, hi))
+}

@@ -1,0 +1,314 @@
+//! The twelve sensor slots, their geometry and the reactive controller (SPEC sections 5-6).
+
+use glam::DVec2;
+use serde::{Deserialize, Serialize};
+
+use super::geom::Block;
+use super::params::{NoiseProfile, SensorParams};
+use super::rng::Stream;
+use super::world::World;
+
+/// Number of sensor slots (and of sensor rules).
+pub const SLOT_COUNT: usize = 12;
+/// Index of the default rule, which fires when no enabled sensor detects.
+pub const DEFAULT_RULE: u8 = 12;
+
+/// What a sensor senses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SensorKind {
+    /// A 25-unit feeler: blocks and walls.
+    Tactile,
+    /// A cone that sees the IR light.
+    Ir,
+    /// A cone that sees the UV light (the goal).
+    Uv,
+}
+
+impl SensorKind {
+    /// The kind mounted in `slot`: 0..3 tactile, 4..7 IR, 8..11 UV.
+    pub fn of_slot(slot: usize) -> Self {
+        match slot {
+            0..=3 => Self::Tactile,
+            4..=7 => Self::Ir,
+            _ => Self::Uv,
+        }
+    }
+
+    /// Lower-case name used in text and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Tactile => "tactile",
+            Self::Ir => "ir",
+            Self::Uv => "uv",
+        }
+    }
+}
+
+/// Name of a slot's mount on the base.
+pub fn mount_name(slot: usize) -> &'static str {
+    const NAMES: [&str; 8] = [
+        "front-left corner",
+        "front-right corner",
+        "back-right corner",
+        "back-left corner",
+        "front side",
+        "right side",
+        "back side",
+        "left side",
+    ];
+    NAMES[if slot < 4 { slot } else { 4 + (slot - 4) % 4 }]
+}
+
+/// A slot's mount point in the robot frame (+x forward, +y right) for a base of side `base`.
+pub fn mount(slot: usize, base: f64) -> DVec2 {
+    let h = base * 0.5;
+    const CORNERS: [[f64; 2]; 4] = [[1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0]];
+    const SIDES: [[f64; 2]; 4] = [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
+    let m = if slot < 4 {
+        CORNERS[slot]
+    } else {
+        SIDES[(slot - 4) % 4]
+    };
+    DVec2::from(m) * h
+}
+
+/// One sensor's genes, decoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SensorGene {
+    /// Whether the sensor is on (a disabled sensor reads false).
+    pub enabled: bool,
+    /// Mount angle relative to the heading, degrees, 0..359.
+    pub angle_deg: u16,
+    /// Range gene v (0..31) of a light sensor; 0 for tactile slots.
+    pub range_code: u8,
+    /// Gait (0..15) of this sensor's rule.
+    pub gait: u8,
+}
+
+/// A robot design: the morphology and the 13 rules, as decoded from a chromosome.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Design {
+    /// Slots 0..11.
+    pub sensors: [SensorGene; SLOT_COUNT],
+    /// Gait of rule 12, the default.
+    pub default_gait: u8,
+}
+
+impl Design {
+    /// Number of enabled sensors.
+    pub fn sensors_on(&self) -> u32 {
+        self.sensors.iter().filter(|s| s.enabled).count() as u32
+    }
+
+    /// `12 - sensors_on`, the fitness's reward for simplicity.
+    pub fn sensors_off(&self) -> u32 {
+        SLOT_COUNT as u32 - self.sensors_on()
+    }
+
+    /// The paper's controller complexity: enabled sensors + the default rule.
+    pub fn rules_used(&self) -> u32 {
+        self.sensors_on() + 1
+    }
+
+    /// Nominal range of `slot` in units: the feeler length, or `range_step * v`.
+    pub fn range(&self, slot: usize, params: &SensorParams) -> f64 {
+        match SensorKind::of_slot(slot) {
+            SensorKind::Tactile => params.tactile_length,
+            _ => params.range_step * self.sensors[slot].range_code as f64,
+        }
+    }
+}
+
+/// A sensor ready for the hot loop of one trial: trig and squares precomputed.
+#[derive(Clone, Copy, Debug, Default)]
+struct Active {
+    slot: u8,
+    /// 0 tactile, 1 light.
+    light: bool,
+    mount: DVec2,
+    /// `(cos alpha, sin alpha)`: composed with the heading by a rotation, no trig per step.
+    dir: DVec2,
+    /// Feeler length, or the light's position.
+    length: f64,
+    light_pos: DVec2,
+    range_sq: f64,
+    cos_half_sq: f64,
+    gait: u8,
+}
+
+/// A design's enabled, able-to-detect sensors in slot order, calibrated for one trial.
+#[derive(Clone, Debug)]
+pub struct Rig {
+    active: [Active; SLOT_COUNT],
+    count: usize,
+    default_gait: u8,
+    noisy: bool,
+    light_miss: f64,
+    tactile_hit: f64,
+    tactile_false: f64,
+    /// Per-slot effective range and full spread, for figures and reports.
+    pub effective: [(f64, f64); SLOT_COUNT],
+}
+
+/// Rotates robot-frame vector `v` by the heading given as `(cos, sin)`.
+#[inline]
+pub fn rotate(h: DVec2, v: DVec2) -> DVec2 {
+    DVec2::new(h.x * v.x - h.y * v.y, h.y * v.x + h.x * v.y)
+}
+
+impl Rig {
+    /// Prepares `design` for a trial in `profile`; `calibration` draws the per-trial range
+    /// factor (draw `2 * slot`) and spread (draw `2 * slot + 1`) of noisy light sensors.
+    pub fn new(
+        design: &Design,
+        world: &World,
+        profile: &NoiseProfile,
+        calibration: Stream,
+    ) -> Self {
+        let p = &world.sensors;
+        let calibrate = profile.has_calibration_noise();
+        let mut rig = Rig {
+            active: [Active::default(); SLOT_COUNT],
+            count: 0,
+            default_gait: design.default_gait,
+            noisy: profile.has_sensor_noise(),
+            light_miss: profile.light_miss,
+            tactile_hit: profile.tactile_hit,
+            tactile_false: profile.tactile_false,
+            effective: [(0.0, 0.0); SLOT_COUNT],
+        };
+        for (slot, gene) in design.sensors.iter().enumerate() {
+            let kind = SensorKind::of_slot(slot);
+            let (mut range, mut spread) = (design.range(slot, p), 0.0);
+            if kind != SensorKind::Tactile {
+                spread = p.light_spread_deg;
+                if calibrate {
+                    let s = slot as u64;
+                    let [flo, fhi] = profile.light_range_factor;
+                    let [slo, shi] = profile.light_spread_deg;
+                    range *= calibration.uniform(2 * s, flo, fhi);
+                    spread = calibration.uniform(2 * s + 1, slo, shi);
+                }
+            }
+            rig.effective[slot] = (range, spread);
+            if !gene.enabled || (kind != SensorKind::Tactile && gene.range_code == 0) {
+                continue;
+            }
+            let a = (gene.angle_deg as f64).to_radians();
+            let half = (spread * 0.5).to_radians().cos();
+            rig.active[rig.count] = Active {
+                slot: slot as u8,
+                light: kind != SensorKind::Tactile,
+                mount: mount(slot, world.robot.base_size),
+                dir: DVec2::new(a.cos(), a.sin()),
+                length: p.tactile_length,
+                light_pos: match kind {
+                    SensorKind::Ir => world.ir_light,
+                    _ => world.goal,
+                },
+                range_sq: range * range,
+                cos_half_sq: half * half,
+                gait: gene.gait,
+            };
+            rig.count += 1;
+        }
+        rig
+    }
+
+    /// Whether the exact geometry of sensor `s` detects at `pos` with heading `(cos, sin)`.
+    #[inline]
+    fn geometric(&self, s: &Active, pos: DVec2, h: DVec2, world: &World, blocks: &[Block]) -> bool {
+        let a = pos + rotate(h, s.mount);
+        let w = rotate(h, s.dir);
+        if s.light {
+            let v = s.light_pos - a;
+            let dsq = v.length_squared();
+            if dsq > s.range_sq {
+                return false;
+            }
+            let dot = v.dot(w);
+            dot >= 0.0 && dot * dot >= dsq * s.cos_half_sq
+        } else {
+            let d = w * s.length;
+            let b = a + d;
+            let size = world.colony.size;
+            if a.x.min(b.x) <= 0.0
+                || a.y.min(b.y) <= 0.0
+                || a.x.max(b.x) >= size
+                || a.y.max(b.y) >= size
+            {
+                return true;
+            }
+            // A cheap centre-distance check first: the feeler cannot reach a farther block.
+            blocks.iter().any(|blk| {
+                (blk.center - a).length_squared() <= world.feeler_reach_sq
+                    && blk.touches_segment(a, d)
+            })
+        }
+    }
+
+    /// What the controller does at `pos`: the rule that fires (0..11, or 12) and its gait.
+    /// Stops at the first detection, since the lowest slot wins. `noise` is this step's
+    /// sensor-noise stream; draw `slot` decides that slot's reading.
+    #[inline]
+    pub fn decide(
+        &self,
+        pos: DVec2,
+        h: DVec2,
+        world: &World,
+        blocks: &[Block],
+        noise: Stream,
+    ) -> (u8, u8) {
+        for s in &self.active[..self.count] {
+            if self.read(s, pos, h, world, blocks, noise) {
+                return (s.slot, s.gait);
+            }
+        }
+        (DEFAULT_RULE, self.default_gait)
+    }
+
+    /// Every slot's reading at `pos` (disabled slots read false), and the decision.
+    pub fn sense_all(
+        &self,
+        pos: DVec2,
+        h: DVec2,
+        world: &World,
+        blocks: &[Block],
+        noise: Stream,
+    ) -> ([bool; SLOT_COUNT], u8, u8) {
+        let mut out = [false; SLOT_COUNT];
+        let mut decision = (DEFAULT_RULE, self.default_gait);
+        for s in &self.active[..self.count] {
+            let r = self.read(s, pos, h, world, blocks, noise);
+            out[s.slot as usize] = r;
+            if r && decision.0 == DEFAULT_RULE {
+                decision = (s.slot, s.gait);
+            }
+        }
+        (out, decision.0, decision.1)
+    }
+
+    #[inline]
+    fn read(
+        &self,
+        s: &Active,
+        pos: DVec2,
+        h: DVec2,
+        world: &World,
+        blocks: &[Block],
+        noise: Stream,
+    ) -> bool {
+        let g = self.geometric(s, pos, h, world, blocks);
+        if !self.noisy {
+            return g;
+        }
+        let u = noise.unit(s.slot as u64);
+        match (s.light, g) {
+            (true, true) => u >= self.light_miss,
+            (true, false) => false,
+            (false, true) => u < self.tactile_hit,
+            (false, false) => u < self.tactile_false,
+        }
+    }
+}
