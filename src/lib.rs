@@ -7,6 +7,7 @@
 //! and [`cli`].
 #![warn(missing_docs)]
 
+pub mod app;
 pub mod cli;
 pub mod error;
 pub mod experiment;

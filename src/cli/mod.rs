@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 pub use args::*;
 
 /// hexevo: co-evolve a hexapod's sensor morphology and reactive controller (Parker & Nathan,
@@ -39,6 +39,8 @@ pub enum Command {
     Envs(sim_cmds::EnvsArgs),
     /// Run the paper's experiments and compare with its claims.
     Paper(paper::PaperArgs),
+    /// Open the desktop evolution studio (the default with no subcommand; needs a display).
+    Studio(crate::app::StudioArgs),
 }
 
 /// Runs the CLI on the process arguments and returns the exit code.
@@ -67,9 +69,8 @@ pub fn main() -> ExitCode {
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        None => Err(Error::input(
-            "no command given: try `hexevo evolve --env central-mountain`, `hexevo paper --quick` or `hexevo --help`",
-        )),
+        None => crate::app::run(crate::app::StudioArgs::default()),
+        Some(Command::Studio(a)) => crate::app::run(a),
         Some(Command::Evolve(a)) => evolve::run(a),
         Some(Command::Decode(a)) => sim_cmds::decode(a),
         Some(Command::Simulate(a)) => sim_cmds::simulate(a),

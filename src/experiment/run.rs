@@ -203,6 +203,9 @@ impl RunDir {
                 }
             }
         }
+        if out == text {
+            return Ok(());
+        }
         write_atomic(&self.file("generations.csv"), out.as_bytes())
     }
 
@@ -288,70 +291,155 @@ pub fn problem(inputs: &RunInputs) -> Result<Problem> {
     })
 }
 
-/// Runs (or resumes) the run in `dir` up to its configured generation count.
-pub fn run_evolution(dir: &RunDir, progress: &mut dyn Progress) -> Result<RunResult> {
-    let inputs = dir.inputs()?;
-    let p = problem(&inputs)?;
-    let total = p.ga.generations;
-    let ck = dir.checkpoint()?;
-    if let Some(c) = &ck {
-        if c.population.len() != p.ga.population {
-            return Err(Error::input(format!(
-                "{}: checkpoint has {} individuals, config.toml says {}",
-                dir.file(CHECKPOINT).display(),
-                c.population.len(),
-                p.ga.population
-            )));
+/// A run being evolved one generation at a time, writing its folder as it goes. The CLI
+/// drives it to the end; the studio's worker steps, pauses and stops it.
+pub struct Runner {
+    dir: RunDir,
+    inputs: RunInputs,
+    problem: Problem,
+    csv: std::fs::File,
+    current: Option<Generation>,
+    robot_steps: u64,
+    last: Option<Summary>,
+}
+
+impl Runner {
+    /// Opens (or resumes) the run in `dir` from its checkpoint, dropping any CSV rows
+    /// written after it.
+    pub fn open(dir: &RunDir) -> Result<Self> {
+        let inputs = dir.inputs()?;
+        let p = problem(&inputs)?;
+        let ck = dir.checkpoint()?;
+        if let Some(c) = &ck {
+            if c.population.len() != p.ga.population {
+                return Err(Error::input(format!(
+                    "{}: checkpoint has {} individuals, config.toml says {}",
+                    dir.file(CHECKPOINT).display(),
+                    c.population.len(),
+                    p.ga.population
+                )));
+            }
         }
+        dir.truncate_csv(ck.as_ref().map(|c| c.generation))?;
+        let (current, robot_steps) = match ck {
+            Some(c) => (Some(c.generation()), c.total_robot_steps),
+            None => (None, 0),
+        };
+        let csv_path = dir.file("generations.csv");
+        let csv = std::fs::OpenOptions::new()
+            .append(true)
+            .open(&csv_path)
+            .map_err(|e| Error::io(&csv_path, e))?;
+        let last = current.as_ref().map(|g| p.summarize(g));
+        Ok(Self {
+            dir: dir.clone(),
+            inputs,
+            problem: p,
+            csv,
+            current,
+            robot_steps,
+            last,
+        })
     }
-    dir.truncate_csv(ck.as_ref().map(|c| c.generation))?;
-    let (mut current, mut steps) = match ck {
-        Some(c) => (Some(c.generation()), c.total_robot_steps),
-        None => (None, 0),
-    };
-    let csv_path = dir.file("generations.csv");
-    let mut csv = std::fs::OpenOptions::new()
-        .append(true)
-        .open(&csv_path)
-        .map_err(|e| Error::io(&csv_path, e))?;
-    let mut last = current.as_ref().map(|g| p.summarize(g));
-    let mut interrupted = false;
-    loop {
-        let next_index = current.as_ref().map_or(0, |g| g.index + 1);
-        if next_index >= total {
-            break;
+
+    /// The run's problem (world, environment, GA settings).
+    pub fn problem(&self) -> &Problem {
+        &self.problem
+    }
+
+    /// The run's configuration and environment.
+    pub fn inputs(&self) -> &RunInputs {
+        &self.inputs
+    }
+
+    /// The last evaluated generation.
+    pub fn current(&self) -> Option<&Generation> {
+        self.current.as_ref()
+    }
+
+    /// The last generation's summary.
+    pub fn last(&self) -> Option<&Summary> {
+        self.last.as_ref()
+    }
+
+    /// Generations evaluated so far.
+    pub fn generations_done(&self) -> u32 {
+        self.current.as_ref().map_or(0, |g| g.index + 1)
+    }
+
+    /// Robot-steps simulated in the whole run.
+    pub fn robot_steps(&self) -> u64 {
+        self.robot_steps
+    }
+
+    /// Whether every configured generation has been evaluated.
+    pub fn finished(&self) -> bool {
+        self.generations_done() >= self.problem.ga.generations
+    }
+
+    /// Evaluates the next generation (on the current rayon pool), appends its CSV row and
+    /// writes the checkpoint; after the last one, `best.txt` and `best.json`. `None` when
+    /// the run is finished.
+    pub fn step(&mut self) -> Result<Option<&Summary>> {
+        if self.finished() {
+            return Ok(None);
         }
-        if progress.should_stop() {
-            interrupted = true;
-            break;
-        }
-        let g = match &current {
+        let p = &self.problem;
+        let g = match &self.current {
             None => p.first_generation(),
             Some(prev) => p.next_generation(prev),
         };
         let s = p.summarize(&g);
-        steps += s.robot_steps;
-        writeln!(csv, "{}", csv_row(&s)).map_err(|e| Error::io(&csv_path, e))?;
-        csv.flush().map_err(|e| Error::io(&csv_path, e))?;
-        let is_last = g.index + 1 == total;
-        if is_last || g.index % p.ga.checkpoint_every == 0 || progress.should_stop() {
-            let json =
-                serde_json::to_string(&Checkpoint::of(&g, steps)).expect("checkpoint serialises");
-            write_atomic(&dir.file(CHECKPOINT), json.as_bytes())?;
+        self.robot_steps += s.robot_steps;
+        let csv_path = self.dir.file("generations.csv");
+        writeln!(self.csv, "{}", csv_row(&s)).map_err(|e| Error::io(&csv_path, e))?;
+        self.csv.flush().map_err(|e| Error::io(&csv_path, e))?;
+        let is_last = g.index + 1 >= p.ga.generations;
+        if is_last || g.index % p.ga.checkpoint_every == 0 {
+            self.write_checkpoint(&g)?;
         }
-        progress.generation(&s, total);
-        last = Some(s);
-        current = Some(g);
+        if is_last {
+            write_best(&self.dir, &self.inputs, &s)?;
+        }
+        self.current = Some(g);
+        self.last = Some(s);
+        Ok(self.last.as_ref())
     }
-    if let Some(s) = &last {
-        if !interrupted {
-            write_best(dir, &inputs, s)?;
+
+    /// Writes the checkpoint of the current generation now (before stopping early).
+    pub fn checkpoint_now(&self) -> Result<()> {
+        match &self.current {
+            Some(g) => self.write_checkpoint(g),
+            None => Ok(()),
+        }
+    }
+
+    fn write_checkpoint(&self, g: &Generation) -> Result<()> {
+        let json = serde_json::to_string(&Checkpoint::of(g, self.robot_steps))
+            .expect("checkpoint serialises");
+        write_atomic(&self.dir.file(CHECKPOINT), json.as_bytes())
+    }
+}
+
+/// Runs (or resumes) the run in `dir` up to its configured generation count.
+pub fn run_evolution(dir: &RunDir, progress: &mut dyn Progress) -> Result<RunResult> {
+    let mut runner = Runner::open(dir)?;
+    let total = runner.problem().ga.generations;
+    let mut interrupted = false;
+    while !runner.finished() {
+        if progress.should_stop() {
+            runner.checkpoint_now()?;
+            interrupted = true;
+            break;
+        }
+        if let Some(s) = runner.step()? {
+            progress.generation(s, total);
         }
     }
     Ok(RunResult {
-        generations: current.map_or(0, |g| g.index + 1),
-        robot_steps: steps,
-        last,
+        generations: runner.generations_done(),
+        robot_steps: runner.robot_steps(),
+        last: runner.last().cloned(),
         interrupted,
     })
 }

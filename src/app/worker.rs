@@ -1,0 +1,465 @@
+//! The studio's evolution worker: a background thread that drives
+//! [`crate::experiment::run::Runner`] on its own rayon pool, so a run evolved in the studio is
+//! exactly the run `hexevo evolve` makes with the same seed and configuration (same
+//! `generations.csv`, same run-folder format).
+//!
+//! The UI sends [`Command`]s and drains [`Event`]s each frame; it never blocks on the worker
+//! and never locks anything the worker owns: everything it receives is immutable and shared
+//! through an [`Arc`].
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender, TryRecvError};
+use std::sync::Arc;
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+use rayon::prelude::*;
+
+use crate::experiment::run::{RunDir, Runner};
+use crate::experiment::ExperimentConfig;
+use crate::ga::{Chromosome, Problem, Summary};
+use crate::sim::{record_trial, Design, Environment, Trajectory, TrialKey};
+
+/// What a new run is made of.
+#[derive(Clone, Debug)]
+pub struct RunSpec {
+    /// The resolved configuration (seed, GA settings, profile, ...).
+    pub config: ExperimentConfig,
+    /// The environment trained in.
+    pub env: Environment,
+    /// The run folder to create (absent or empty), or an existing run folder to continue.
+    pub out: PathBuf,
+    /// Pause automatically once this many generations have been evaluated.
+    pub pause_at: Option<u32>,
+}
+
+/// A command from the UI to the worker.
+#[derive(Clone, Debug)]
+pub enum Command {
+    /// Evolve continuously (creating the run folder first if needed).
+    Start,
+    /// Stop after the generation being evaluated; the checkpoint is written.
+    Pause,
+    /// Continue after a pause.
+    Resume,
+    /// Evaluate exactly one more generation, then pause.
+    Step,
+    /// Stop the run for good (checkpoint written); a new run needs [`Command::Reset`].
+    Stop,
+    /// Drop the current run and prepare a new one from this spec (nothing is evaluated
+    /// until [`Command::Start`] or [`Command::Step`]).
+    Reset(Box<RunSpec>),
+    /// Whether to record every individual's path after each generation (the population
+    /// cloud). Turning it on also records the last evaluated generation at once.
+    WantPopulation(bool),
+    /// End the worker thread.
+    Shutdown,
+}
+
+/// The worker's state, as the UI shows it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RunState {
+    /// A run is prepared but nothing was evaluated since it was set up or paused.
+    Idle,
+    /// Evolving continuously.
+    Running,
+    /// Paused (by the user, after a single step or at the `pause_at` limit).
+    Paused,
+    /// Every configured generation was evaluated.
+    Finished,
+    /// Stopped by the user.
+    Stopped,
+}
+
+impl RunState {
+    /// A short word for the status bar.
+    pub fn label(self) -> &'static str {
+        match self {
+            RunState::Idle => "ready",
+            RunState::Running => "running",
+            RunState::Paused => "paused",
+            RunState::Finished => "finished",
+            RunState::Stopped => "stopped",
+        }
+    }
+}
+
+/// The best design of one generation with its training trials, recorded.
+#[derive(Clone, Debug)]
+pub struct BestDesign {
+    /// Generation index.
+    pub generation: u32,
+    /// Index of the individual in its population.
+    pub individual: usize,
+    /// Its chromosome.
+    pub chromosome: Chromosome,
+    /// Decoded.
+    pub design: Design,
+    /// Its fitness.
+    pub fitness: f64,
+    /// Its training trials, exactly as the GA evaluated them.
+    pub trials: Vec<Trajectory>,
+}
+
+/// Every individual's path in its first training trial of one generation.
+#[derive(Clone, Debug)]
+pub struct PopulationPaths {
+    /// Generation index.
+    pub generation: u32,
+    /// One path per individual (robot centres, colony units).
+    pub paths: Vec<Vec<[f32; 2]>>,
+}
+
+/// An event from the worker to the UI.
+#[derive(Clone, Debug)]
+pub enum Event {
+    /// A run was prepared (folder created or opened); its problem is fixed from now on.
+    Prepared {
+        /// The run folder.
+        dir: PathBuf,
+        /// Its problem (world, environment, GA settings).
+        problem: Arc<Problem>,
+        /// Summaries of generations already in the folder (a continued run).
+        done: Vec<Summary>,
+    },
+    /// One generation was evaluated and written to the run folder.
+    Generation(Summary),
+    /// The generation's best design and its recorded trials.
+    Best(Arc<BestDesign>),
+    /// The population's paths (only while [`Command::WantPopulation`] is on).
+    Population(Arc<PopulationPaths>),
+    /// The worker's state changed.
+    State(RunState),
+    /// Something failed (one line); the run is stopped.
+    Error(String),
+}
+
+/// Records the training trials of individual `individual` of generation `generation`:
+/// the trials the GA evaluated for it, reproduced exactly.
+pub fn record_training_trials(
+    problem: &Problem,
+    generation: u32,
+    individual: usize,
+    design: &Design,
+) -> Vec<Trajectory> {
+    let opts = problem.trial_options();
+    (0..problem.trials)
+        .map(|trial| {
+            let key = TrialKey {
+                seed: problem.seed,
+                generation: generation as u64,
+                individual: individual as u64,
+                trial: trial as u64,
+            };
+            record_trial(&problem.world, &problem.env, design, &key, &opts)
+        })
+        .collect()
+}
+
+/// The handle the UI keeps: a command sender, an event receiver and the thread.
+pub struct WorkerHandle {
+    commands: Sender<Command>,
+    events: Receiver<Event>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl WorkerHandle {
+    /// Spawns the worker with a rayon pool of `threads` threads (0 = one per core).
+    /// `wake` is called after every batch of events (the UI passes `ctx.request_repaint`).
+    pub fn spawn(
+        spec: RunSpec,
+        threads: usize,
+        wake: impl Fn() + Send + 'static,
+    ) -> std::io::Result<Self> {
+        let (ctx, crx) = channel();
+        let (etx, erx) = channel();
+        let thread = std::thread::Builder::new()
+            .name("hexevo-evolution".into())
+            .spawn(move || {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .thread_name(|i| format!("hexevo-ga-{i}"))
+                    .build();
+                let mut w = Worker {
+                    spec,
+                    runner: None,
+                    state: RunState::Idle,
+                    want_population: false,
+                    events: etx,
+                    wake: Box::new(wake),
+                };
+                match pool {
+                    Ok(pool) => pool.install(|| w.main_loop(&crx)),
+                    Err(e) => w.send(Event::Error(format!("cannot start the GA threads: {e}"))),
+                }
+            })?;
+        Ok(Self {
+            commands: ctx,
+            events: erx,
+            thread: Some(thread),
+        })
+    }
+
+    /// Sends a command (ignored if the worker has ended).
+    pub fn send(&self, c: Command) {
+        let _ = self.commands.send(c);
+    }
+
+    /// Every event received since the last call, without waiting.
+    pub fn drain(&self) -> Vec<Event> {
+        let mut out = Vec::new();
+        while let Ok(e) = self.events.try_recv() {
+            out.push(e);
+        }
+        out
+    }
+
+    /// Waits up to `timeout` for the next event (for tests and headless drivers; the UI
+    /// uses [`WorkerHandle::drain`]).
+    pub fn recv_timeout(&self, timeout: Duration) -> Option<Event> {
+        self.events.recv_timeout(timeout).ok()
+    }
+}
+
+impl Drop for WorkerHandle {
+    fn drop(&mut self) {
+        let _ = self.commands.send(Command::Shutdown);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+struct Worker {
+    spec: RunSpec,
+    runner: Option<Runner>,
+    state: RunState,
+    want_population: bool,
+    events: Sender<Event>,
+    wake: Box<dyn Fn() + Send>,
+}
+
+/// Opens `path` if it is a run folder, otherwise creates one there.
+fn open_or_create(spec: &RunSpec) -> crate::error::Result<Runner> {
+    let path: &Path = &spec.out;
+    let dir = if path.join("config.toml").is_file() {
+        RunDir::open(path)?
+    } else {
+        RunDir::create(path, &spec.config, &spec.env)?
+    };
+    Runner::open(&dir)
+}
+
+impl Worker {
+    fn send(&self, e: Event) {
+        let _ = self.events.send(e);
+        (self.wake)();
+    }
+
+    fn set_state(&mut self, s: RunState) {
+        if self.state != s {
+            self.state = s;
+            self.send(Event::State(s));
+        }
+    }
+
+    fn main_loop(&mut self, commands: &Receiver<Command>) {
+        loop {
+            // Block while idle; poll between generations while running.
+            let cmd = if self.state == RunState::Running {
+                match commands.try_recv() {
+                    Ok(c) => Some(c),
+                    Err(TryRecvError::Empty) => None,
+                    Err(TryRecvError::Disconnected) => return,
+                }
+            } else {
+                match commands.recv_timeout(Duration::from_millis(500)) {
+                    Ok(c) => Some(c),
+                    Err(RecvTimeoutError::Timeout) => continue,
+                    Err(RecvTimeoutError::Disconnected) => return,
+                }
+            };
+            let mut step_once = false;
+            if let Some(cmd) = cmd {
+                match cmd {
+                    Command::Shutdown => {
+                        self.checkpoint();
+                        return;
+                    }
+                    Command::Start | Command::Resume => {
+                        if self.ensure_runner() && !self.at_end() {
+                            self.set_state(RunState::Running);
+                        }
+                    }
+                    Command::Step => {
+                        if self.ensure_runner() && !self.at_end() {
+                            step_once = true;
+                        }
+                    }
+                    Command::Pause => {
+                        if self.state == RunState::Running {
+                            self.checkpoint();
+                            self.set_state(RunState::Paused);
+                        }
+                    }
+                    Command::Stop => {
+                        if self.runner.is_some() && self.state != RunState::Finished {
+                            self.checkpoint();
+                            self.set_state(RunState::Stopped);
+                        }
+                    }
+                    Command::Reset(spec) => {
+                        self.checkpoint();
+                        self.runner = None;
+                        self.spec = *spec;
+                        self.state = RunState::Stopped;
+                        self.set_state(RunState::Idle);
+                    }
+                    Command::WantPopulation(on) => {
+                        self.want_population = on;
+                        if on {
+                            self.send_population();
+                        }
+                    }
+                }
+            }
+            if self.state == RunState::Running || step_once {
+                self.step();
+                if step_once && self.state != RunState::Finished {
+                    self.set_state(RunState::Paused);
+                }
+            }
+        }
+    }
+
+    fn checkpoint(&self) {
+        if let Some(r) = &self.runner {
+            if let Err(e) = r.checkpoint_now() {
+                self.send(Event::Error(e.to_string()));
+            }
+        }
+    }
+
+    /// Whether the run is finished or at its pause limit (sending the state if so).
+    fn at_end(&mut self) -> bool {
+        let Some(r) = &self.runner else { return true };
+        if r.finished() {
+            self.set_state(RunState::Finished);
+            return true;
+        }
+        if self.state == RunState::Stopped {
+            return true;
+        }
+        if matches!(self.spec.pause_at, Some(n) if r.generations_done() >= n) {
+            self.set_state(RunState::Paused);
+            return true;
+        }
+        false
+    }
+
+    fn ensure_runner(&mut self) -> bool {
+        if self.runner.is_some() {
+            return true;
+        }
+        match open_or_create(&self.spec) {
+            Ok(r) => {
+                let done = r.last().cloned().into_iter().collect();
+                self.send(Event::Prepared {
+                    dir: self.spec.out.clone(),
+                    problem: Arc::new(r.problem().clone()),
+                    done,
+                });
+                self.runner = Some(r);
+                if let Some(r) = &self.runner {
+                    if let Some(s) = r.last() {
+                        let best = self.best_of(r, s);
+                        self.send(Event::Best(best));
+                    }
+                }
+                true
+            }
+            Err(e) => {
+                self.send(Event::Error(e.to_string()));
+                self.set_state(RunState::Stopped);
+                false
+            }
+        }
+    }
+
+    fn best_of(&self, r: &Runner, s: &Summary) -> Arc<BestDesign> {
+        let design = s.best_chromosome.decode();
+        Arc::new(BestDesign {
+            generation: s.generation,
+            individual: s.best_index,
+            chromosome: s.best_chromosome,
+            design,
+            fitness: s.best,
+            trials: record_training_trials(r.problem(), s.generation, s.best_index, &design),
+        })
+    }
+
+    fn step(&mut self) {
+        let Some(r) = self.runner.as_mut() else {
+            return;
+        };
+        let summary = match r.step() {
+            Ok(Some(s)) => s.clone(),
+            Ok(None) => {
+                self.set_state(RunState::Finished);
+                return;
+            }
+            Err(e) => {
+                self.send(Event::Error(e.to_string()));
+                self.set_state(RunState::Stopped);
+                return;
+            }
+        };
+        let limit_reached = matches!(self.spec.pause_at, Some(n) if r.generations_done() >= n);
+        let finished = r.finished();
+        if limit_reached && !finished {
+            if let Err(e) = r.checkpoint_now() {
+                self.send(Event::Error(e.to_string()));
+            }
+        }
+        let best = match &self.runner {
+            Some(r) => self.best_of(r, &summary),
+            None => return,
+        };
+        self.send(Event::Generation(summary));
+        self.send(Event::Best(best));
+        if self.want_population {
+            self.send_population();
+        }
+        if finished {
+            self.set_state(RunState::Finished);
+        } else if limit_reached {
+            self.set_state(RunState::Paused);
+        }
+    }
+
+    fn send_population(&self) {
+        let Some(r) = &self.runner else { return };
+        let Some(g) = r.current() else { return };
+        let p = r.problem();
+        let opts = p.trial_options();
+        let paths = g
+            .population
+            .par_iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let key = TrialKey {
+                    seed: p.seed,
+                    generation: g.index as u64,
+                    individual: i as u64,
+                    trial: 0,
+                };
+                let t = record_trial(&p.world, &p.env, &c.decode(), &key, &opts);
+                t.path().map(|v| [v.x as f32, v.y as f32]).collect()
+            })
+            .collect();
+        self.send(Event::Population(Arc::new(PopulationPaths {
+            generation: g.index,
+            paths,
+        })));
+    }
+}
