@@ -19,13 +19,21 @@ pub struct ThreadArgs {
 }
 
 impl ThreadArgs {
+    /// Checks the value before anything is written.
+    pub fn check(&self) -> Result<()> {
+        match self.threads {
+            Some(n) if n == 0 || n > 1024 => {
+                Err(Error::input(format!("--threads {n}: expected 1..=1024")))
+            }
+            _ => Ok(()),
+        }
+    }
+
     /// Runs `f` on a local rayon pool of the asked size.
     pub fn install<T: Send>(&self, f: impl FnOnce() -> T + Send) -> Result<T> {
+        self.check()?;
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = self.threads {
-            if n == 0 || n > 1024 {
-                return Err(Error::input(format!("--threads {n}: expected 1..=1024")));
-            }
             b = b.num_threads(n);
         }
         let pool = b

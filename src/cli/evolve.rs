@@ -81,6 +81,7 @@ impl Progress for CliProgress {
 }
 
 pub fn run(a: EvolveArgs) -> Result<()> {
+    a.threads.check()?;
     let dir = match &a.resume {
         Some(path) => {
             let dir = RunDir::open(path)?;

@@ -28,6 +28,7 @@ pub struct PaperArgs {
 
 /// Runs `hexevo paper`.
 pub fn run(a: PaperArgs) -> Result<()> {
+    a.threads.check()?;
     let cfg = ExperimentConfig::load(a.config.as_deref())?;
     let plan = Plan::from_config(&cfg, a.quick);
     let results = a
