@@ -68,7 +68,18 @@ pub fn rect_rect_dist_sq(amin: DVec2, amax: DVec2, bmin: DVec2, bmax: DVec2) -> 
 /// Wraps a heading into `[0, 360)` (SPEC section 1: `rem_euclid` can return 360).
 #[inline]
 pub fn wrap_deg(h: f64) -> f64 {
-    let h = h.rem_euclid(360.0);
+    // Fast paths for the common one-step cases, bit-identical to `rem_euclid` there:
+    // h - 360 is exact on [360, 720) (Sterbenz), and rem_euclid itself adds 360 on [-360, 0).
+    if (0.0..360.0).contains(&h) {
+        return h;
+    }
+    let h = if (360.0..720.0).contains(&h) {
+        h - 360.0
+    } else if (-360.0..0.0).contains(&h) {
+        h + 360.0
+    } else {
+        h.rem_euclid(360.0)
+    };
     if h >= 360.0 {
         0.0
     } else {
@@ -76,9 +87,87 @@ pub fn wrap_deg(h: f64) -> f64 {
     }
 }
 
+/// `(sin, cos)` of an angle in degrees, in pure Rust so results are the same on every
+/// platform (libm's may differ between C libraries), exact at multiples of 90 degrees, and
+/// about 3x cheaper than `f64::sin_cos`.
+///
+/// The angle is wrapped into `[0, 360)` and reduced exactly to `r` in `[-45, 45]` around the
+/// nearest quadrant (each subtraction is exact by Sterbenz's lemma); fdlibm's kernels then
+/// evaluate sin and cos of `r` in radians (error below 1 ulp on `|x| <= pi/4`).
+#[inline]
+pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
+    let h = wrap_deg(deg);
+    let q = (h * (1.0 / 90.0)).round();
+    let x = (h - 90.0 * q) * (std::f64::consts::PI / 180.0);
+    let z = x * x;
+    const S: [f64; 6] = [
+        -1.666_666_666_666_663_2e-1,
+        8.333_333_333_322_49e-3,
+        -1.984_126_982_985_795e-4,
+        2.755_731_370_707_006_8e-6,
+        -2.505_076_025_340_686_3e-8,
+        1.589_690_995_211_55e-10,
+    ];
+    const C: [f64; 6] = [
+        4.166_666_666_666_660_2e-2,
+        -1.388_888_888_887_411e-3,
+        2.480_158_728_947_673e-5,
+        -2.755_731_435_139_066_3e-7,
+        2.087_572_321_298_175e-9,
+        -1.135_964_755_778_819_5e-11,
+    ];
+    let ps = S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5]))));
+    let pc = C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5]))));
+    let sin = x + x * z * ps;
+    // fdlibm's cos kernel: 1 - (hz - (z^2 pc)) keeps the error below 1 ulp.
+    let hz = 0.5 * z;
+    let w = 1.0 - hz;
+    let cos = w + (((1.0 - w) - hz) + z * z * pc);
+    match q as i32 & 3 {
+        0 => (sin, cos),
+        1 => (cos, -sin),
+        2 => (-sin, -cos),
+        _ => (-cos, sin),
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn sin_cos_deg_is_accurate_and_exact_at_quadrants() {
+        assert_eq!(super::sin_cos_deg(0.0), (0.0, 1.0));
+        assert_eq!(super::sin_cos_deg(90.0), (1.0, 0.0));
+        assert_eq!(super::sin_cos_deg(180.0), (0.0, -1.0));
+        assert_eq!(super::sin_cos_deg(270.0), (-1.0, 0.0));
+        assert_eq!(super::sin_cos_deg(-90.0), (-1.0, 0.0));
+        let s = crate::sim::rng::Stream::new(5, crate::sim::rng::Purpose::Evaluation);
+        for i in 0..100_000 {
+            let d = s.uniform(i, -400.0, 800.0);
+            let (sn, cs) = super::sin_cos_deg(d);
+            // libm's own degrees-to-radians rounding on [0, 2 pi) is up to 4.4e-16.
+            let (sr, cr) = super::wrap_deg(d).to_radians().sin_cos();
+            assert!((sn - sr).abs() < 1e-15 && (cs - cr).abs() < 1e-15, "{d}: {sn} {sr} {cs} {cr}");
+        }
+    }
+
     use super::*;
+
+    #[test]
+    fn fast_wrap_equals_rem_euclid() {
+        let s = crate::sim::rng::Stream::new(3, crate::sim::rng::Purpose::Evaluation);
+        for i in 0..200_000 {
+            let h = s.uniform(i, -800.0, 800.0) * if i % 7 == 0 { 1e-13 } else { 1.0 };
+            let slow = {
+                let r = h.rem_euclid(360.0);
+                if r >= 360.0 {
+                    0.0
+                } else {
+                    r
+                }
+            };
+            assert_eq!(wrap_deg(h).to_bits(), slow.to_bits(), "{h}");
+        }
+    }
 
     #[test]
     fn wrap_keeps_headings_in_range() {

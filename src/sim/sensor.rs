@@ -195,13 +195,13 @@ impl Rig {
             if !gene.enabled || (kind != SensorKind::Tactile && gene.range_code == 0) {
                 continue;
             }
-            let a = (gene.angle_deg as f64).to_radians();
-            let half = (spread * 0.5).to_radians().cos();
+            let (sin_a, cos_a) = super::geom::sin_cos_deg(gene.angle_deg as f64);
+            let half = super::geom::sin_cos_deg(spread * 0.5).1;
             rig.active[rig.count] = Active {
                 slot: slot as u8,
                 light: kind != SensorKind::Tactile,
                 mount: mount(slot, world.robot.base_size),
-                dir: DVec2::new(a.cos(), a.sin()),
+                dir: DVec2::new(cos_a, sin_a),
                 length: p.tactile_length,
                 light_pos: match kind {
                     SensorKind::Ir => world.ir_light,
@@ -216,8 +216,14 @@ impl Rig {
         rig
     }
 
-    /// Whether the exact geometry of sensor `s` detects at `pos` with heading `(cos, sin)`.
+    /// Whether any reading is noisy (so each step needs its own noise stream).
     #[inline]
+    pub fn noisy(&self) -> bool {
+        self.noisy
+    }
+
+    /// Whether the exact geometry of sensor `s` detects at `pos` with heading `(cos, sin)`.
+    #[inline(always)]
     fn geometric(&self, s: &Active, pos: DVec2, h: DVec2, world: &World, blocks: &[Block]) -> bool {
         let a = pos + rotate(h, s.mount);
         let w = rotate(h, s.dir);
@@ -289,7 +295,7 @@ impl Rig {
         (out, decision.0, decision.1)
     }
 
-    #[inline]
+    #[inline(always)]
     fn read(
         &self,
         s: &Active,

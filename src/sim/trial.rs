@@ -165,7 +165,8 @@ pub fn run_trial<O: Observer>(
     let mut t = 0;
     while t < limit {
         t += 1;
-        let noise = sensor_noise.child(t as u64);
+        // Only noisy profiles draw sensor noise; the ideal world skips the key derivation.
+        let noise = if rig.noisy() { sensor_noise.child(t as u64) } else { sensor_noise };
         let h = pose.forward();
         let (rule, gait, detections) = if O::DETECTIONS {
             let (d, rule, gait) = rig.sense_all(pose.pos, h, world, blocks, noise);

@@ -3,7 +3,7 @@
 use glam::DVec2;
 
 use super::gait::GaitTable;
-use super::geom::{wrap_deg, Block};
+use super::geom::{sin_cos_deg, wrap_deg, Block};
 use super::params::{ColonyParams, RobotParams, SensorParams};
 
 /// A robot pose: position in colony units, heading in degrees in `[0, 360)`.
@@ -27,7 +27,7 @@ impl Pose {
     /// `(cos, sin)` of the heading: the forward vector.
     #[inline]
     pub fn forward(&self) -> DVec2 {
-        let (s, c) = self.heading.to_radians().sin_cos();
+        let (s, c) = sin_cos_deg(self.heading);
         DVec2::new(c, s)
     }
 
@@ -99,7 +99,7 @@ impl World {
     /// resolving collisions by full step, slides, then turning in place (SPEC section 4).
     #[inline]
     pub fn step(&self, pose: Pose, s: f64, dtheta: f64, blocks: &[Block]) -> Pose {
-        let (sin, cos) = (pose.heading + dtheta * 0.5).to_radians().sin_cos();
+        let (sin, cos) = sin_cos_deg(pose.heading + dtheta * 0.5);
         let (dx, dy) = (s * cos, s * sin);
         let heading = wrap_deg(pose.heading + dtheta);
         let p = pose.pos;
