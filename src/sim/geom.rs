@@ -97,8 +97,10 @@ pub fn wrap_deg(h: f64) -> f64 {
 #[inline]
 pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
     let h = wrap_deg(deg);
-    let q = (h * (1.0 / 90.0)).round();
-    let x = (h - 90.0 * q) * (std::f64::consts::PI / 180.0);
+    // h >= 0, so truncation rounds to the nearest quadrant (and compiles to one instruction,
+    // where `f64::round` is a libm call on baseline x86-64).
+    let q = (h * (1.0 / 90.0) + 0.5) as i32;
+    let x = (h - 90.0 * q as f64) * (std::f64::consts::PI / 180.0);
     let z = x * x;
     const S: [f64; 6] = [
         -1.666_666_666_666_663_2e-1,
@@ -123,7 +125,7 @@ pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     let cos = w + (((1.0 - w) - hz) + z * z * pc);
-    match q as i32 & 3 {
+    match q & 3 {
         0 => (sin, cos),
         1 => (cos, -sin),
         2 => (-sin, -cos),

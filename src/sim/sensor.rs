@@ -129,12 +129,24 @@ struct Active {
     mount: DVec2,
     /// `(cos alpha, sin alpha)`: composed with the heading by a rotation, no trig per step.
     dir: DVec2,
-    /// Feeler length, or the light's position.
+    /// Feeler length.
     length: f64,
-    light_pos: DVec2,
+    /// Which light a light sensor sees: false IR, true UV.
+    uv: bool,
     range_sq: f64,
     cos_half_sq: f64,
     gait: u8,
+}
+
+/// The pose of one step as every sensor needs it.
+struct StepFrame {
+    pos: DVec2,
+    /// `(cos, sin)` of the heading.
+    h: DVec2,
+    /// The IR light in the robot frame.
+    ir: DVec2,
+    /// The UV light in the robot frame.
+    uv: DVec2,
 }
 
 /// A design's enabled, able-to-detect sensors in slot order, calibrated for one trial.
@@ -143,6 +155,7 @@ pub struct Rig {
     active: [Active; SLOT_COUNT],
     count: usize,
     default_gait: u8,
+    has_light: bool,
     noisy: bool,
     light_miss: f64,
     tactile_hit: f64,
@@ -172,6 +185,7 @@ impl Rig {
             active: [Active::default(); SLOT_COUNT],
             count: 0,
             default_gait: design.default_gait,
+            has_light: false,
             noisy: profile.has_sensor_noise(),
             light_miss: profile.light_miss,
             tactile_hit: profile.tactile_hit,
@@ -203,17 +217,30 @@ impl Rig {
                 mount: mount(slot, world.robot.base_size),
                 dir: DVec2::new(cos_a, sin_a),
                 length: p.tactile_length,
-                light_pos: match kind {
-                    SensorKind::Ir => world.ir_light,
-                    _ => world.goal,
-                },
+                uv: kind == SensorKind::Uv,
                 range_sq: range * range,
                 cos_half_sq: half * half,
                 gait: gene.gait,
             };
+            rig.has_light |= kind != SensorKind::Tactile;
             rig.count += 1;
         }
         rig
+    }
+
+    /// What every sensor of one step shares: the heading and the lights in the robot frame.
+    #[inline(always)]
+    fn frame(&self, pos: DVec2, h: DVec2, world: &World) -> StepFrame {
+        let to_robot = |p: DVec2| {
+            let d = p - pos;
+            DVec2::new(h.x * d.x + h.y * d.y, h.x * d.y - h.y * d.x)
+        };
+        let (ir, uv) = if self.has_light {
+            (to_robot(world.ir_light), to_robot(world.goal))
+        } else {
+            (DVec2::ZERO, DVec2::ZERO)
+        };
+        StepFrame { pos, h, ir, uv }
     }
 
     /// Whether any reading is noisy (so each step needs its own noise stream).
@@ -222,21 +249,21 @@ impl Rig {
         self.noisy
     }
 
-    /// Whether the exact geometry of sensor `s` detects at `pos` with heading `(cos, sin)`.
+    /// Whether the exact geometry of sensor `s` detects in this step's frame.
     #[inline(always)]
-    fn geometric(&self, s: &Active, pos: DVec2, h: DVec2, world: &World, blocks: &[Block]) -> bool {
-        let a = pos + rotate(h, s.mount);
-        let w = rotate(h, s.dir);
+    fn geometric(&self, s: &Active, f: &StepFrame, world: &World, blocks: &[Block]) -> bool {
         if s.light {
-            let v = s.light_pos - a;
+            // In the robot frame the mount and axis are constants of the trial.
+            let v = if s.uv { f.uv } else { f.ir } - s.mount;
             let dsq = v.length_squared();
             if dsq > s.range_sq {
                 return false;
             }
-            let dot = v.dot(w);
+            let dot = v.dot(s.dir);
             dot >= 0.0 && dot * dot >= dsq * s.cos_half_sq
         } else {
-            let d = w * s.length;
+            let a = f.pos + rotate(f.h, s.mount);
+            let d = rotate(f.h, s.dir) * s.length;
             let b = a + d;
             let size = world.colony.size;
             if a.x.min(b.x) <= 0.0
@@ -266,8 +293,9 @@ impl Rig {
         blocks: &[Block],
         noise: Stream,
     ) -> (u8, u8) {
+        let f = self.frame(pos, h, world);
         for s in &self.active[..self.count] {
-            if self.read(s, pos, h, world, blocks, noise) {
+            if self.read(s, &f, world, blocks, noise) {
                 return (s.slot, s.gait);
             }
         }
@@ -285,8 +313,9 @@ impl Rig {
     ) -> ([bool; SLOT_COUNT], u8, u8) {
         let mut out = [false; SLOT_COUNT];
         let mut decision = (DEFAULT_RULE, self.default_gait);
+        let f = self.frame(pos, h, world);
         for s in &self.active[..self.count] {
-            let r = self.read(s, pos, h, world, blocks, noise);
+            let r = self.read(s, &f, world, blocks, noise);
             out[s.slot as usize] = r;
             if r && decision.0 == DEFAULT_RULE {
                 decision = (s.slot, s.gait);
@@ -296,16 +325,8 @@ impl Rig {
     }
 
     #[inline(always)]
-    fn read(
-        &self,
-        s: &Active,
-        pos: DVec2,
-        h: DVec2,
-        world: &World,
-        blocks: &[Block],
-        noise: Stream,
-    ) -> bool {
-        let g = self.geometric(s, pos, h, world, blocks);
+    fn read(&self, s: &Active, f: &StepFrame, world: &World, blocks: &[Block], noise: Stream) -> bool {
+        let g = self.geometric(s, f, world, blocks);
         if !self.noisy {
             return g;
         }

@@ -161,13 +161,20 @@ pub fn run_trial<O: Observer>(
     let sensor_noise = key.stream(Purpose::SensorNoise);
     let (ns, nd) = (profile.gait_noise_s, profile.gait_noise_deg);
     let limit = opts.step_limit();
+    let near_sq = world.near_radius_sq(ns);
+    // Blocks within reach of this step's feelers and footprint: usually none or a couple of
+    // the eight, so sensing and collision tests skip most of them (the results are the same).
+    let mut near = Vec::with_capacity(blocks.len());
+    let mut h = pose.forward();
     let mut reached_at = None;
     let mut t = 0;
     while t < limit {
         t += 1;
+        near.clear();
+        near.extend(blocks.iter().filter(|b| (b.center - pose.pos).length_squared() <= near_sq));
+        let blocks = near.as_slice();
         // Only noisy profiles draw sensor noise; the ideal world skips the key derivation.
         let noise = if rig.noisy() { sensor_noise.child(t as u64) } else { sensor_noise };
-        let h = pose.forward();
         let (rule, gait, detections) = if O::DETECTIONS {
             let (d, rule, gait) = rig.sense_all(pose.pos, h, world, blocks, noise);
             (rule, gait, d)
@@ -179,7 +186,7 @@ pub fn run_trial<O: Observer>(
         let n = 2 * t as u64;
         let s = s + gait_noise.uniform(n, -ns, ns);
         let dtheta = dtheta + gait_noise.uniform(n + 1, -nd, nd);
-        pose = world.step(pose, s, dtheta, blocks);
+        (pose, h) = world.step_from(pose, h, s, dtheta, blocks);
         observer.step(t, pose, gait, rule, &detections);
         if world.at_goal(pose.pos) {
             reached_at = Some(t);

@@ -58,6 +58,8 @@ pub struct World {
     pub goal_radius_sq: f64,
     /// Farthest a block centre can be from a feeler's mount and still be touched.
     pub feeler_reach_sq: f64,
+    /// Largest `|s|` of any gait.
+    pub max_gait_step: f64,
 }
 
 impl World {
@@ -75,11 +77,23 @@ impl World {
             footprint_r: robot.footprint_radius_sq.sqrt(),
             goal_radius_sq: colony.goal_radius * colony.goal_radius,
             feeler_reach_sq: reach * reach * (1.0 + 1e-9),
+            max_gait_step: gaits.gaits.iter().map(|g| g.s.abs()).fold(0.0, f64::max),
             colony,
             robot,
             sensors,
             gaits,
         }
+    }
+
+    /// The squared distance from the robot's centre beyond which a block can neither touch a
+    /// feeler nor collide with this step's footprint (gait displacement noise up to
+    /// `noise_s`), with a safety margin.
+    pub fn near_radius_sq(&self, noise_s: f64) -> f64 {
+        let half_diag = self.colony.block_size * std::f64::consts::FRAC_1_SQRT_2;
+        let feeler = self.robot.base_size * std::f64::consts::FRAC_1_SQRT_2 + self.sensors.tactile_length;
+        let footprint = self.footprint_r + self.max_gait_step + noise_s;
+        let r = feeler.max(footprint) + half_diag + 1e-6;
+        r * r * (1.0 + 1e-9)
     }
 
     /// Whether the footprint centred on `p` overlaps a block (positive area) or reaches
@@ -97,11 +111,27 @@ impl World {
 
     /// One step from `pose` with displacement `s` and turn `dtheta` (noise already added),
     /// resolving collisions by full step, slides, then turning in place (SPEC section 4).
-    #[inline]
     pub fn step(&self, pose: Pose, s: f64, dtheta: f64, blocks: &[Block]) -> Pose {
-        let (sin, cos) = sin_cos_deg(pose.heading + dtheta * 0.5);
-        let (dx, dy) = (s * cos, s * sin);
+        self.step_from(pose, pose.forward(), s, dtheta, blocks).0
+    }
+
+    /// [`World::step`] given the current forward vector; also returns the new one.
+    ///
+    /// The mid-step direction `(cos, sin)(theta + dtheta/2)` is the normalised sum of the old
+    /// and new forward vectors (the bisector, as |dtheta| < 180), which saves one sin/cos
+    /// per step; it agrees with the direct formula to rounding.
+    #[inline]
+    pub fn step_from(&self, pose: Pose, forward: DVec2, s: f64, dtheta: f64, blocks: &[Block]) -> (Pose, DVec2) {
         let heading = wrap_deg(pose.heading + dtheta);
+        let (sin, cos) = sin_cos_deg(heading);
+        let new_forward = DVec2::new(cos, sin);
+        let mid = if dtheta.abs() < 90.0 {
+            (forward + new_forward).normalize()
+        } else {
+            let (sm, cm) = sin_cos_deg(pose.heading + dtheta * 0.5);
+            DVec2::new(cm, sm)
+        };
+        let (dx, dy) = (s * mid.x, s * mid.y);
         let p = pose.pos;
         let full = DVec2::new(p.x + dx, p.y + dy);
         let pos = if !self.collides(full, blocks) {
@@ -120,7 +150,7 @@ impl World {
                 p
             }
         };
-        Pose { pos, heading }
+        (Pose { pos, heading }, new_forward)
     }
 
     /// Whether a position is within the goal radius (`<=`).
