@@ -3,6 +3,8 @@
 mod args;
 mod evolve;
 mod paper;
+mod render;
+pub use render::{gpu, paper_figures};
 mod sim_cmds;
 
 use std::process::ExitCode;
@@ -39,6 +41,10 @@ pub enum Command {
     Envs(sim_cmds::EnvsArgs),
     /// Run the paper's experiments and compare with its claims.
     Paper(paper::PaperArgs),
+    /// Render a design's paths, or the paper's Fig. 6 / Fig. 7, to PNG (headless GPU).
+    Render(render::RenderArgs),
+    /// Plot learning curves (mean and best per generation) to PNG (CPU).
+    Plot(render::PlotArgs),
     /// Open the desktop evolution studio (the default with no subcommand; needs a display).
     Studio(crate::app::StudioArgs),
 }
@@ -71,6 +77,8 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         None => crate::app::run(crate::app::StudioArgs::default()),
         Some(Command::Studio(a)) => crate::app::run(a),
+        Some(Command::Render(a)) => render::render(a),
+        Some(Command::Plot(a)) => render::plot(a),
         Some(Command::Evolve(a)) => evolve::run(a),
         Some(Command::Decode(a)) => sim_cmds::decode(a),
         Some(Command::Simulate(a)) => sim_cmds::simulate(a),

@@ -34,6 +34,8 @@ pub fn run(a: PaperArgs) -> Result<()> {
     let results = a
         .threads
         .install(|| run_paper(&cfg, &plan, &a.out, &mut |m| eprintln!("{m}")))??;
+    let figures = super::render::paper_figures(&a.out, &cfg)?;
+    crate::experiment::paper::append_figures(&a.out, &figures)?;
     for c in claims(&cfg, &results) {
         println!(
             "[{}] paper: {}\n      measured: {}",

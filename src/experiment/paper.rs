@@ -566,3 +566,25 @@ pub fn write_reports(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Re
     );
     write_atomic(&out.join("report.md"), md.as_bytes())
 }
+
+/// Appends a Figures section that embeds `names` (PNG files in `out`) to `out/report.md`.
+pub fn append_figures(out: &Path, names: &[String]) -> Result<()> {
+    let p = out.join("report.md");
+    let mut md = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
+    md.push_str("\n## Figures\n\n");
+    for n in names {
+        let caption = match n.as_str() {
+            "curves.png" => "Learning curves: mean and best fitness per generation, averaged over the runs",
+            "fig6.png" => "Each environment's best design: its sensors and paths over fresh trials (cf. Fig. 6)",
+            "fig7.png" => "The first environment's best design in the training world and in the reality-gap world (cf. Fig. 7)",
+            _ => n.as_str(),
+        };
+        md.push_str(&format!("![{caption}]({n})\n\n"));
+    }
+    if !names.iter().any(|n| n == "fig6.png") {
+        md.push_str(
+            "Fig. 6 and Fig. 7 were skipped: no GPU adapter (see the warning on stderr).\n",
+        );
+    }
+    write_atomic(&p, md.as_bytes())
+}

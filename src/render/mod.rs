@@ -10,8 +10,10 @@
 //! * [`figure`]: grids of panels with titles and a legend.
 //! * [`gpu`]: [`GpuContext::headless`], preferring a real GPU, falling back to lavapipe.
 
+pub mod build;
 pub mod demo;
 pub mod figure;
+pub mod figures;
 pub mod geometry;
 pub mod gpu;
 pub mod offscreen;

@@ -1,0 +1,410 @@
+//! `hexevo render` and `hexevo plot`: figures as PNG, headless.
+
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+
+use super::args::*;
+use crate::error::{Error, Result};
+use crate::experiment::config::load_environment;
+use crate::experiment::{ExperimentConfig, RunDir};
+use crate::ga::Chromosome;
+use crate::render::figures::{
+    curve_points, design_figure, design_panel, figure6, figure7, plot_curves, record_trials,
+    DesignView,
+};
+use crate::render::{save_png_atomic, GpuContext, Offscreen, RenderError};
+
+/// `hexevo render`.
+#[derive(Debug, Args)]
+pub struct RenderArgs {
+    /// `6`: a grid of every environment's best design from `--paper DIR`; `7`: the design in
+    /// the training world beside the `reality-gap` world. Default: one design (Fig. 6 style).
+    #[arg(long, value_parser = ["6", "7"])]
+    pub figure: Option<String>,
+    /// A `hexevo paper` output folder (for `--figure 6`).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["run", "chromosome"])]
+    pub paper: Option<PathBuf>,
+    /// A run folder: its final best design (or generation N's with --generation).
+    #[arg(long, value_name = "DIR", conflicts_with = "chromosome")]
+    pub run: Option<PathBuf>,
+    /// Show the best design of this generation of the run.
+    #[arg(long, value_name = "N", requires = "run")]
+    pub generation: Option<u32>,
+    /// The design as 212 characters of 0/1.
+    #[arg(long, value_name = "BITS")]
+    pub chromosome: Option<String>,
+    /// Environment: a shipped name or a .toml file (default with --run: the run's).
+    #[arg(long, value_name = "NAME|FILE")]
+    pub env: Option<String>,
+    /// Experiment config file merged over the shipped one.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Fresh trials drawn per panel (default 3; 1 for --figure 7).
+    #[arg(long, value_name = "K")]
+    pub trials: Option<u32>,
+    /// Seed of the fresh trials (default: the config's evaluation seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 1024)]
+    pub width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 1024)]
+    pub height: u32,
+    /// The PNG to write (atomically).
+    #[arg(long, value_name = "FILE.png")]
+    pub out: PathBuf,
+}
+
+/// `hexevo plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// A run folder: its generations.csv.
+    #[arg(
+        long,
+        value_name = "DIR",
+        required_unless_present = "paper",
+        conflicts_with = "paper"
+    )]
+    pub run: Option<PathBuf>,
+    /// A `hexevo paper` folder: curves averaged over its runs, one panel per environment.
+    #[arg(long, value_name = "DIR")]
+    pub paper: Option<PathBuf>,
+    /// Image width in pixels.
+    #[arg(long, default_value_t = 1200)]
+    pub width: u32,
+    /// Image height in pixels.
+    #[arg(long, default_value_t = 800)]
+    pub height: u32,
+    /// The PNG to write (atomically).
+    #[arg(long, value_name = "FILE.png")]
+    pub out: PathBuf,
+}
+
+fn check_png(out: &Path, width: u32, height: u32) -> Result<()> {
+    let ok = out
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !ok {
+        return Err(Error::input(format!(
+            "--out {}: expected a .png file name",
+            out.display()
+        )));
+    }
+    for (flag, v) in [("--width", width), ("--height", height)] {
+        if !(16..=8192).contains(&v) {
+            return Err(Error::input(format!(
+                "{flag} {v}: expected 16..=8192 pixels"
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn render_err(e: RenderError) -> Error {
+    match e {
+        RenderError::BadSize { .. } => Error::input(e.to_string()),
+        e => Error::Render(e.to_string()),
+    }
+}
+
+/// A headless GPU context, or the one-line error that says what to install.
+pub fn gpu() -> Result<GpuContext> {
+    GpuContext::headless().map_err(render_err)
+}
+
+struct Design {
+    config: ExperimentConfig,
+    env: crate::sim::Environment,
+    chromosome: Chromosome,
+    caption: String,
+}
+
+fn resolve(a: &RenderArgs) -> Result<Design> {
+    if let Some(dir) = &a.run {
+        let rd = RunDir::open(dir)?;
+        let inputs = rd.inputs()?;
+        let config = match &a.config {
+            Some(p) => load_config(Some(p))?,
+            None => inputs.config.clone(),
+        };
+        let env = match &a.env {
+            Some(e) => load_environment(e, &config)?,
+            None => inputs.env.clone(),
+        };
+        let rows = rd.curves()?;
+        let row = match a.generation {
+            Some(g) => rows.iter().find(|r| r.generation == g).ok_or_else(|| {
+                Error::input(format!(
+                    "--generation {g}: the run has generations 0..{}",
+                    rows.len()
+                ))
+            })?,
+            None => rows.last().ok_or_else(|| {
+                Error::input(format!("{}: the run has no generation yet", dir.display()))
+            })?,
+        };
+        Ok(Design {
+            caption: format!(
+                "generation {}, training fitness {:.1}",
+                row.generation, row.best
+            ),
+            chromosome: row.chromosome,
+            config,
+            env,
+        })
+    } else {
+        let bits = a
+            .chromosome
+            .as_deref()
+            .ok_or_else(|| Error::input("give --run DIR, --chromosome BITS or --paper DIR"))?;
+        let chromosome = parse_chromosome("--chromosome", bits)?;
+        let config = load_config(a.config.as_deref())?;
+        let env_arg = a
+            .env
+            .as_deref()
+            .ok_or_else(|| Error::input("--env NAME|FILE is required with --chromosome"))?;
+        let env = load_environment(env_arg, &config)?;
+        Ok(Design {
+            config,
+            env,
+            chromosome,
+            caption: String::new(),
+        })
+    }
+}
+
+pub fn render(a: RenderArgs) -> Result<()> {
+    check_png(&a.out, a.width, a.height)?;
+    if let Some(k) = a.trials {
+        if k == 0 || k > 1000 {
+            return Err(Error::input(format!("--trials {k}: expected 1..=1000")));
+        }
+    }
+    let figure = match (a.figure.as_deref(), &a.paper) {
+        (Some("6"), Some(dir)) => {
+            let cfg = load_config(a.config.as_deref())?;
+            paper_figure6(
+                dir,
+                &cfg,
+                a.seed.unwrap_or(cfg.evaluation.seed),
+                a.trials.unwrap_or(3),
+            )?
+        }
+        (Some("6") | None, None) => {
+            let d = resolve(&a)?;
+            let v = DesignView {
+                config: &d.config,
+                env: &d.env,
+                chromosome: d.chromosome,
+                caption: d.caption.clone(),
+            };
+            let profile = d.config.noise_profile(&d.config.profile)?;
+            let seed = a.seed.unwrap_or(d.config.evaluation.seed);
+            let trials = record_trials(&v, profile, seed, a.trials.unwrap_or(3), true);
+            design_figure(&v, &trials)
+        }
+        (Some("7"), None) => {
+            let d = resolve(&a)?;
+            let v = DesignView {
+                config: &d.config,
+                env: &d.env,
+                chromosome: d.chromosome,
+                caption: d.caption.clone(),
+            };
+            fig7(
+                &v,
+                a.seed.unwrap_or(d.config.evaluation.seed),
+                a.trials.unwrap_or(1),
+            )?
+        }
+        (_, Some(_)) => return Err(Error::input("--paper DIR goes with --figure 6")),
+        (Some(f), None) => return Err(Error::input(format!("--figure {f}: expected 6 or 7"))),
+    };
+    let ctx = gpu()?;
+    let img = Offscreen::new(&ctx)
+        .render_figure(&figure, a.width, a.height)
+        .map_err(render_err)?;
+    save_png_atomic(&img, &a.out).map_err(render_err)?;
+    eprintln!(
+        "wrote {} ({}x{}, {})",
+        a.out.display(),
+        a.width,
+        a.height,
+        ctx.info
+    );
+    Ok(())
+}
+
+fn fig7(v: &DesignView<'_>, seed: u64, trials: u32) -> Result<crate::render::Figure> {
+    let train = record_trials(
+        v,
+        v.config.noise_profile(&v.config.profile)?,
+        seed,
+        trials,
+        true,
+    );
+    let gap = record_trials(
+        v,
+        v.config
+            .noise_profile(&v.config.paper_experiment.transfer_profile)?,
+        seed,
+        trials,
+        true,
+    );
+    Ok(figure7(v, &train, &gap, 10))
+}
+
+/// Fig. 6 from a `hexevo paper` folder: each environment's best design (the `best_seed`
+/// column of `table.csv`).
+pub fn paper_figure6(
+    dir: &Path,
+    cfg: &ExperimentConfig,
+    seed: u64,
+    trials: u32,
+) -> Result<crate::render::Figure> {
+    let mut panels = Vec::new();
+    for (env, run) in paper_best_runs(dir)? {
+        let rd = RunDir::open(&run)?;
+        let inputs = rd.inputs()?;
+        let best = rd.best()?;
+        let v = DesignView {
+            config: &inputs.config,
+            env: &inputs.env,
+            chromosome: best,
+            caption: String::new(),
+        };
+        let t = record_trials(&v, cfg.noise_profile(&cfg.profile)?, seed, trials, true);
+        let _ = env;
+        panels.push(design_panel(&v, &t, None));
+    }
+    if panels.is_empty() {
+        return Err(Error::input(format!(
+            "{}: table.csv lists no environment",
+            dir.display()
+        )));
+    }
+    Ok(figure6(panels))
+}
+
+/// `(environment, best run folder)` from a paper folder's `table.csv`.
+pub fn paper_best_runs(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
+    let p = dir.join("table.csv");
+    let text = std::fs::read_to_string(&p).map_err(|e| {
+        Error::input(format!(
+            "{}: {e} (not a `hexevo paper` folder?)",
+            p.display()
+        ))
+    })?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "best_seed")
+        .ok_or_else(|| Error::input(format!("{}: no best_seed column", p.display())))?;
+    lines
+        .enumerate()
+        .map(|(i, l)| {
+            let f: Vec<&str> = l.split(',').collect();
+            let seed = f
+                .get(col)
+                .ok_or_else(|| Error::input(format!("{}:{}: malformed row", p.display(), i + 2)))?;
+            Ok((
+                f[0].to_string(),
+                dir.join("runs").join(f[0]).join(format!("seed-{seed}")),
+            ))
+        })
+        .collect()
+}
+
+/// Curves of a paper folder: per environment, `(generation, mean, best)` from `curves.csv`.
+pub fn paper_curves(dir: &Path) -> Result<Vec<(String, Vec<(u32, f64, f64)>)>> {
+    let p = dir.join("curves.csv");
+    let text = std::fs::read_to_string(&p).map_err(|e| {
+        Error::input(format!(
+            "{}: {e} (not a `hexevo paper` folder?)",
+            p.display()
+        ))
+    })?;
+    let mut out: Vec<(String, Vec<(u32, f64, f64)>)> = Vec::new();
+    for (i, l) in text.lines().enumerate().skip(1) {
+        let f: Vec<&str> = l.split(',').collect();
+        let bad = || Error::input(format!("{}:{}: malformed row", p.display(), i + 1));
+        if f.len() != 4 {
+            return Err(bad());
+        }
+        let row = (
+            f[1].parse().map_err(|_| bad())?,
+            f[2].parse().map_err(|_| bad())?,
+            f[3].parse().map_err(|_| bad())?,
+        );
+        match out.last_mut() {
+            Some((env, rows)) if env == f[0] => rows.push(row),
+            _ => out.push((f[0].to_string(), vec![row])),
+        }
+    }
+    Ok(out)
+}
+
+pub fn plot(a: PlotArgs) -> Result<()> {
+    check_png(&a.out, a.width, a.height)?;
+    let panels = match (&a.run, &a.paper) {
+        (Some(dir), _) => {
+            let rd = RunDir::open(dir)?;
+            let env = rd.inputs()?.env.name;
+            vec![(
+                format!("{env}: mean and best fitness"),
+                curve_points(&rd.curves()?),
+            )]
+        }
+        (None, Some(dir)) => paper_curves(dir)?
+            .into_iter()
+            .map(|(env, rows)| (format!("{env} (mean of runs)"), rows))
+            .collect(),
+        (None, None) => return Err(Error::input("give --run DIR or --paper DIR")),
+    };
+    plot_curves(&panels, a.width, a.height, &a.out).map_err(render_err)?;
+    eprintln!("wrote {}", a.out.display());
+    Ok(())
+}
+
+/// Writes the paper folder's figures (`curves.png`; with a GPU adapter `fig6.png` and
+/// `fig7.png`) and returns their names; with no adapter, one warning and no GPU figures.
+pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> {
+    let mut written = Vec::new();
+    let curves = paper_curves(dir)?
+        .into_iter()
+        .map(|(env, rows)| (format!("{env} (mean of runs)"), rows))
+        .collect::<Vec<_>>();
+    plot_curves(&curves, 1500, 1000, &dir.join("curves.png")).map_err(render_err)?;
+    written.push("curves.png".to_string());
+    let ctx = match GpuContext::headless() {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("warning: figures skipped: {e}");
+            return Ok(written);
+        }
+    };
+    let mut off = Offscreen::new(&ctx);
+    let f6 = paper_figure6(dir, cfg, cfg.evaluation.seed, 3)?;
+    let img = off.render_figure(&f6, 1500, 1100).map_err(render_err)?;
+    save_png_atomic(&img, dir.join("fig6.png")).map_err(render_err)?;
+    written.push("fig6.png".into());
+    if let Some((_, run)) = paper_best_runs(dir)?.into_iter().next() {
+        let rd = RunDir::open(&run)?;
+        let inputs = rd.inputs()?;
+        let v = DesignView {
+            config: &inputs.config,
+            env: &inputs.env,
+            chromosome: rd.best()?,
+            caption: String::new(),
+        };
+        let f7 = fig7(&v, cfg.evaluation.seed, 1)?;
+        let img = off.render_figure(&f7, 1400, 760).map_err(render_err)?;
+        save_png_atomic(&img, dir.join("fig7.png")).map_err(render_err)?;
+        written.push("fig7.png".into());
+    }
+    Ok(written)
+}

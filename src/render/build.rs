@@ -1,0 +1,259 @@
+//! Builds a render [`Scene`] from simulation data: the colony, the blocks as placed in a
+//! trial, the lights, the best design's paths and the robot with its sensor cones and
+//! feelers at one replay frame.
+//!
+//! One builder for the studio's colony view, `hexevo render` and the paper's figures.
+
+use glam::Vec2;
+
+use super::scene::{self as rs, Color, Floor, Light, Path, Robot, Scene, Sensor, Shape, Width};
+use crate::sim::sensor::{mount, SensorKind};
+use crate::sim::trial::Frame;
+use crate::sim::{Design, Trajectory, World, SLOT_COUNT};
+
+/// What to draw in the colony view.
+#[derive(Clone, Copy, Debug)]
+pub struct SceneInput<'a> {
+    /// The world (colony size, lights, sensor geometry).
+    pub world: &'a World,
+    /// Nominal block centres (drawn when there is no trajectory).
+    pub nominal_blocks: &'a [[f64; 2]],
+    /// The design's recorded trials (may be empty).
+    pub trials: &'a [Trajectory],
+    /// The trial shown in detail (its blocks, its robot).
+    pub trial: usize,
+    /// The replay frame of that trial (clamped).
+    pub frame: usize,
+    /// The design whose sensors are drawn on the robot.
+    pub design: Option<&'a Design>,
+    /// A sensor slot to emphasise (selected in the genome inspector).
+    pub highlight_slot: Option<usize>,
+    /// Faint paths of the whole population, if shown.
+    pub population: Option<&'a [Vec<[f32; 2]>]>,
+    /// Dark colours.
+    pub dark: bool,
+}
+
+/// The floor, wall and block colours of a theme.
+pub fn floor_for(dark: bool, grid: f32) -> Floor {
+    if dark {
+        Floor {
+            color: Color::hex(0x23262b),
+            grid_spacing: grid,
+            grid_color: Color::hex(0x2e3238),
+            grid_width: Width::Px(1.0),
+            wall_thickness: 4.0,
+            wall_color: Color::hex(0x8c939d),
+        }
+    } else {
+        Floor {
+            grid_spacing: grid,
+            ..Floor::default()
+        }
+    }
+}
+
+fn v2(p: glam::DVec2) -> Vec2 {
+    Vec2::new(p.x as f32, p.y as f32)
+}
+
+/// The render pose of a simulation pose.
+pub fn pose_of(p: &crate::sim::Pose) -> rs::Pose {
+    rs::Pose::new(p.pos.x as f32, p.pos.y as f32, p.heading as f32)
+}
+
+/// The sensors of `design` as drawn on the robot at `frame` of `trial`: enabled slots
+/// only, with the trial's effective ranges and spreads, detecting ones flagged.
+pub fn sensors_of(
+    world: &World,
+    design: &Design,
+    geometry: &[(f64, f64); SLOT_COUNT],
+    frame: Option<&Frame>,
+) -> Vec<(usize, Sensor)> {
+    let base = world.robot.base_size;
+    let mut out = Vec::new();
+    for (slot, gene) in design.sensors.iter().enumerate() {
+        if !gene.enabled {
+            continue;
+        }
+        let m = v2(mount(slot, base));
+        let angle = gene.angle_deg as f32;
+        let detecting = frame.is_some_and(|f| f.detections[slot]);
+        let (range, spread) = geometry[slot];
+        let s = match SensorKind::of_slot(slot) {
+            SensorKind::Tactile => {
+                Sensor::feeler(m, angle, world.sensors.tactile_length as f32, detecting)
+            }
+            kind => {
+                if range <= 0.0 {
+                    continue;
+                }
+                let k = if kind == SensorKind::Ir {
+                    rs::SensorKind::Ir
+                } else {
+                    rs::SensorKind::Uv
+                };
+                Sensor::cone(k, m, angle, range as f32, spread as f32, detecting)
+            }
+        };
+        out.push((slot, s));
+    }
+    out
+}
+
+/// Nominal sensor geometry (range, spread) of `design`, for a design shown without a
+/// recorded trial.
+pub fn nominal_geometry(world: &World, design: &Design) -> [(f64, f64); SLOT_COUNT] {
+    let mut g = [(0.0, 0.0); SLOT_COUNT];
+    for (slot, e) in g.iter_mut().enumerate() {
+        *e = (
+            design.range(slot, &world.sensors),
+            world.sensors.light_spread_deg,
+        );
+    }
+    g
+}
+
+/// Builds the scene.
+pub fn build_scene(input: &SceneInput<'_>) -> Scene {
+    let w = input.world;
+    let mut s = Scene::colony();
+    let size = w.colony.size as f32;
+    s.colony = rs::Rect::new(0.0, 0.0, size, size);
+    let floor = floor_for(input.dark, w.colony.grid as f32);
+    s.camera = rs::Camera::fit(s.colony.expand(floor.wall_thickness + 2.0));
+    s.background = None;
+    s.floor = Some(floor);
+    let [sx, sy] = w.robot.start;
+    let sp = w.robot.start_spread as f32;
+    s.start_area = Some(rs::Rect::new(
+        sx as f32 - sp,
+        sy as f32 - sp,
+        sx as f32 + sp,
+        sy as f32 + sp,
+    ));
+    if input.dark {
+        s.style.block_fill = Color::hex(0x6b7280);
+        s.style.block_stroke = Color::hex(0xa3aab5);
+        s.style.start_fill = Color::hex(0x2f5a3a).with_alpha(0.8);
+        s.style.robot_fill = Color::hex(0x3b4a5c);
+        s.style.robot_stroke = Color::hex(0xd8e1ea);
+    }
+    let trial = input
+        .trials
+        .get(input.trial.min(input.trials.len().saturating_sub(1)));
+    match trial {
+        Some(t) => s.blocks.extend(t.blocks.iter().map(|b| rs::Block {
+            center: v2(b.center),
+            side: (b.max.x - b.min.x) as f32,
+        })),
+        None => s
+            .blocks
+            .extend(input.nominal_blocks.iter().map(|&[x, y]| rs::Block {
+                center: Vec2::new(x as f32, y as f32),
+                side: w.colony.block_size as f32,
+            })),
+    }
+    s.lights
+        .push(Light::ir(w.ir_light.x as f32, w.ir_light.y as f32));
+    let mut goal = Light::uv_goal(w.goal.x as f32, w.goal.y as f32);
+    goal.goal_radius = Some(w.colony.goal_radius as f32);
+    s.lights.push(goal);
+
+    if let Some(pop) = input.population {
+        let c = if input.dark {
+            Color::hex(0x9fb3c8).with_alpha(0.16)
+        } else {
+            Color::hex(0x40566b).with_alpha(0.14)
+        };
+        for p in pop {
+            if p.len() >= 2 {
+                let pts = p.iter().map(|&[x, y]| Vec2::new(x, y)).collect();
+                s.paths.push(Path::new(pts, c, Width::Px(1.0)));
+            }
+        }
+    }
+    // The other trials faint, the selected one coloured by time.
+    for (i, t) in input.trials.iter().enumerate() {
+        if Some(i) == Some(input.trial) {
+            continue;
+        }
+        let c = rs::category_color(i + 2).with_alpha(0.45);
+        s.paths
+            .push(Path::new(t.path().map(v2).collect(), c, Width::Px(1.5)));
+    }
+    if let (Some(t), Some(design)) = (trial, input.design) {
+        s.paths.push(Path::colored_by_time(
+            t.path().map(v2).collect(),
+            Width::Px(2.5),
+        ));
+        let k = input.frame.min(t.frames.len().saturating_sub(1));
+        if let Some(f) = t.frames.get(k) {
+            let sensors = sensors_of(w, design, &t.sensor_geometry, Some(f));
+            let mut robot = Robot::new(pose_of(&f.pose));
+            robot.size = w.robot.base_size as f32;
+            robot.sensors = sensors.iter().map(|(_, s)| *s).collect();
+            if let Some(slot) = input.highlight_slot {
+                if let Some((_, hs)) = sensors.iter().find(|(i, _)| *i == slot) {
+                    s.shapes
+                        .extend(highlight_shapes(&robot.pose, hs, input.dark));
+                }
+                let m = robot.pose.to_world(v2(mount(slot, w.robot.base_size)));
+                s.shapes.push(Shape::Circle {
+                    center: m,
+                    radius: 3.0,
+                    fill: Color::hex(0xffd166),
+                    stroke: Color::hex(0x7a5900),
+                    stroke_width: Width::Px(1.0),
+                });
+            }
+            s.robots.push(robot);
+        }
+    }
+    s
+}
+
+/// Outline shapes drawn over a selected sensor (in colony coordinates).
+fn highlight_shapes(pose: &rs::Pose, s: &Sensor, dark: bool) -> Vec<Shape> {
+    let color = if dark {
+        Color::hex(0xffd166)
+    } else {
+        Color::hex(0xd18f00)
+    };
+    let width = Width::Px(2.5);
+    match s.shape {
+        rs::SensorShape::Feeler { start, end } => vec![Shape::Line {
+            a: pose.to_world(start),
+            b: pose.to_world(end),
+            color,
+            width,
+        }],
+        rs::SensorShape::Cone {
+            mount,
+            angle_deg,
+            range,
+            spread_deg,
+        } => {
+            let apex = pose.to_world(mount);
+            let edge = |da: f32| {
+                let a = (angle_deg + da).to_radians();
+                pose.to_world(mount + Vec2::new(a.cos(), a.sin()) * range)
+            };
+            let half = spread_deg * 0.5;
+            vec![
+                Shape::Line {
+                    a: apex,
+                    b: edge(-half),
+                    color,
+                    width,
+                },
+                Shape::Line {
+                    a: apex,
+                    b: edge(half),
+                    color,
+                    width,
+                },
+            ]
+        }
+    }
+}

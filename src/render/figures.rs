@@ -1,0 +1,299 @@
+//! The paper-style figures: Fig. 6 (a design's sensors and paths; one panel per environment
+//! from a `hexevo paper` folder), Fig. 7 (training world beside the `reality-gap` world,
+//! with time-lapse outlines) and learning curves (plotters, on the CPU).
+
+use std::path::Path;
+
+use image::RgbaImage;
+use plotters::prelude::*;
+
+use super::build::{build_scene, pose_of, SceneInput};
+use super::figure::{Figure, LegendEntry, Panel};
+use super::scene::{Robot, RobotStyle};
+use super::RenderError;
+use crate::experiment::run::CurveRow;
+use crate::experiment::ExperimentConfig;
+use crate::ga::Chromosome;
+use crate::sim::{record_trial, Environment, NoiseProfile, Trajectory, TrialKey, TrialOptions};
+
+/// A design shown in an environment: what every figure panel is made of.
+#[derive(Clone, Debug)]
+pub struct DesignView<'a> {
+    /// Configuration (world, profiles, gait names).
+    pub config: &'a ExperimentConfig,
+    /// Environment.
+    pub env: &'a Environment,
+    /// The design.
+    pub chromosome: Chromosome,
+    /// A line under the panel title (generation, fitness, ...).
+    pub caption: String,
+}
+
+/// Fresh trials of a design, recorded (keyed like `evaluate`'s, so trial k here is trial k
+/// of `hexevo evaluate --seed SEED`).
+pub fn record_trials(
+    v: &DesignView<'_>,
+    profile: &NoiseProfile,
+    seed: u64,
+    trials: u32,
+    jitter: bool,
+) -> Vec<Trajectory> {
+    let world = v.config.world();
+    let design = v.chromosome.decode();
+    let opts = TrialOptions {
+        profile,
+        jitter,
+        start: None,
+        steps: None,
+    };
+    (0..trials)
+        .map(|k| {
+            record_trial(
+                &world,
+                v.env,
+                &design,
+                &TrialKey::fresh(seed, k as u64),
+                &opts,
+            )
+        })
+        .collect()
+}
+
+/// The sensors a design has on, in words (`tactile#0, uv#8`).
+pub fn sensors_text(c: &Chromosome) -> String {
+    let d = c.decode();
+    let on: Vec<String> = d
+        .sensors
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.enabled)
+        .map(|(i, _)| format!("{}#{i}", crate::sim::SensorKind::of_slot(i).name()))
+        .collect();
+    if on.is_empty() {
+        "no sensors".into()
+    } else {
+        on.join(", ")
+    }
+}
+
+/// One Fig. 6 panel: the blocks of the first trial, every trial's path, the robot with its
+/// sensors at the first trial's start.
+pub fn design_panel(
+    v: &DesignView<'_>,
+    trials: &[Trajectory],
+    ghosts_every: Option<usize>,
+) -> Panel {
+    let world = v.config.world();
+    let design = v.chromosome.decode();
+    let mut scene = build_scene(&SceneInput {
+        world: &world,
+        nominal_blocks: &v.env.blocks,
+        trials,
+        trial: 0,
+        frame: 0,
+        design: Some(&design),
+        highlight_slot: None,
+        population: None,
+        dark: false,
+    });
+    if let (Some(every), Some(t)) = (ghosts_every, trials.first()) {
+        for f in t.frames.iter().step_by(every.max(1)).skip(1) {
+            let mut r = Robot::ghost(pose_of(&f.pose), 0.45);
+            r.style = RobotStyle::Outline;
+            r.size = world.robot.base_size as f32;
+            scene.robots.insert(0, r);
+        }
+    }
+    let ok = trials
+        .iter()
+        .filter(|t| t.outcome.reached_at.is_some())
+        .count();
+    let on = design.sensors_on();
+    let title = format!(
+        "{}: {on} sensor{}, {ok}/{} reached",
+        v.env.name,
+        if on == 1 { "" } else { "s" },
+        trials.len()
+    );
+    let title = if v.caption.is_empty() {
+        title
+    } else {
+        format!("{title} ({})", v.caption)
+    };
+    Panel::new(title, scene)
+}
+
+fn legend(style: &super::scene::Style) -> Vec<LegendEntry> {
+    Figure::default_legend(style)
+}
+
+/// A single-design figure (`hexevo render --run DIR`).
+pub fn design_figure(v: &DesignView<'_>, trials: &[Trajectory]) -> Figure {
+    let panel = design_panel(v, trials, None);
+    let style = panel.scene.style.clone();
+    let title = format!(
+        "{} (sensors on: {})",
+        v.env.name,
+        sensors_text(&v.chromosome)
+    );
+    Figure::new(Some(title), vec![panel], 1).with_legend(legend(&style))
+}
+
+/// Fig. 6: one panel per environment.
+pub fn figure6(panels: Vec<Panel>) -> Figure {
+    let style = panels
+        .first()
+        .map(|p| p.scene.style.clone())
+        .unwrap_or_default();
+    let cols = if panels.len() > 4 {
+        3
+    } else {
+        panels.len().max(1)
+    };
+    Figure::new(
+        Some("Evolved sensors and paths after evolution (cf. the paper's Fig. 6)".into()),
+        panels,
+        cols,
+    )
+    .with_legend(legend(&style))
+}
+
+/// Fig. 7: the same design in the training world and in the `reality-gap` world, with
+/// outlines of the robot every `every` steps.
+pub fn figure7(
+    v: &DesignView<'_>,
+    train: &[Trajectory],
+    gap: &[Trajectory],
+    every: usize,
+) -> Figure {
+    let reached = |t: &[Trajectory]| t.iter().filter(|t| t.outcome.reached_at.is_some()).count();
+    let mut left = design_panel(v, train, Some(every));
+    left.title = format!(
+        "training world `{}`: {}/{} reached",
+        v.config.profile,
+        reached(train),
+        train.len()
+    );
+    let mut right = design_panel(v, gap, Some(every));
+    right.title = format!(
+        "`{}` world: {}/{} reached",
+        v.config.paper_experiment.transfer_profile,
+        reached(gap),
+        gap.len()
+    );
+    let style = left.scene.style.clone();
+    let title = format!(
+        "{} ({}): outlines every {every} steps (cf. the paper's Fig. 7)",
+        v.env.name,
+        sensors_text(&v.chromosome)
+    );
+    let mut f = Figure::side_by_side(title, left, right);
+    f.legend = legend(&style);
+    f
+}
+
+/// Learning curves of one run or of several environments (mean and best per generation),
+/// drawn with plotters on the CPU (no GPU needed).
+pub fn plot_curves(
+    panels: &[(String, Vec<(u32, f64, f64)>)],
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), RenderError> {
+    static FONT: std::sync::Once = std::sync::Once::new();
+    FONT.call_once(|| {
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            super::text::FONT_BYTES,
+        );
+    });
+    let mut buf = vec![255u8; width as usize * height as usize * 3];
+    let err = |e: String| RenderError::Png {
+        path: path.display().to_string(),
+        message: e,
+    };
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        let n = panels.len().max(1);
+        let cols = if n > 4 {
+            3
+        } else if n > 1 {
+            2
+        } else {
+            1
+        };
+        let rows = n.div_ceil(cols);
+        let areas = root.split_evenly((rows, cols));
+        let fs = (height as f64 / rows as f64 / 18.0).clamp(11.0, 28.0);
+        for ((title, rows), area) in panels.iter().zip(areas) {
+            let gmax = rows.iter().map(|r| r.0).max().unwrap_or(1).max(1);
+            let ymax = rows.iter().map(|r| r.2).fold(0.0, f64::max).max(1.0) * 1.05;
+            let ymin = rows
+                .iter()
+                .map(|r| r.1)
+                .fold(f64::INFINITY, f64::min)
+                .min(0.0);
+            let mut chart = ChartBuilder::on(&area)
+                .caption(title, ("sans-serif", fs * 1.2))
+                .margin(fs * 0.6)
+                .x_label_area_size(fs * 2.4)
+                .y_label_area_size(fs * 4.0)
+                .build_cartesian_2d(0u32..gmax, ymin..ymax)
+                .map_err(|e| err(e.to_string()))?;
+            chart
+                .configure_mesh()
+                .x_desc("generation")
+                .y_desc("fitness")
+                .y_label_formatter(&|v| format!("{v:.0}"))
+                .label_style(("sans-serif", fs * 0.8))
+                .axis_desc_style(("sans-serif", fs * 0.9))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()
+                .map_err(|e| err(e.to_string()))?;
+            let best = RGBColor(200, 40, 40);
+            let mean = RGBColor(40, 90, 200);
+            chart
+                .draw_series(LineSeries::new(
+                    rows.iter().map(|r| (r.0, r.2)),
+                    best.stroke_width(2),
+                ))
+                .map_err(|e| err(e.to_string()))?
+                .label("best")
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], best.stroke_width(2))
+                });
+            chart
+                .draw_series(LineSeries::new(
+                    rows.iter().map(|r| (r.0, r.1)),
+                    mean.stroke_width(2),
+                ))
+                .map_err(|e| err(e.to_string()))?
+                .label("mean")
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], mean.stroke_width(2))
+                });
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .label_font(("sans-serif", fs * 0.8))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.3))
+                .draw()
+                .map_err(|e| err(e.to_string()))?;
+        }
+        root.present().map_err(|e| err(e.to_string()))?;
+    }
+    let rgb =
+        image::RgbImage::from_raw(width, height, buf).ok_or_else(|| err("buffer size".into()))?;
+    let rgba: RgbaImage = image::DynamicImage::ImageRgb8(rgb).to_rgba8();
+    super::save_png_atomic(&rgba, path)
+}
+
+/// `(generation, mean, best)` of a run's curve.
+pub fn curve_points(rows: &[CurveRow]) -> Vec<(u32, f64, f64)> {
+    rows.iter()
+        .map(|r| (r.generation, r.mean, r.best))
+        .collect()
+}
