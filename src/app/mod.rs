@@ -1,10 +1,31 @@
-//! The egui evolution studio (stub: being built).
+//! The egui evolution studio: `hexevo studio` (and `hexevo` with no subcommand).
+//!
+//! * [`worker`]: the GA on a background thread with its own rayon pool, driving the same
+//!   [`crate::experiment::run::Runner`] as `hexevo evolve`, talking to the UI over channels.
+//! * [`studio`]: the UI state and panels (experiment, fitness plot, genome inspector,
+//!   replay, run browser, export).
+//! * [`view`]: the colony view, drawn by the wgpu renderer through an egui-wgpu paint
+//!   callback.
+//! Scenes are built from simulation data by [`crate::render::build`], the same builder
+//! `hexevo render` uses.
+
+pub mod studio;
+pub mod view;
+pub mod worker;
 
 use std::path::PathBuf;
 
 use clap::Args;
 
 use crate::error::{Error, Result};
+use crate::experiment::ExperimentConfig;
+pub use studio::{Automation, Settings, Studio};
+
+/// The message for a machine without a display.
+pub const NO_DISPLAY: &str = "no display found (DISPLAY/WAYLAND_DISPLAY unset): the studio needs one; run it under `xvfb-run -a`, or use the headless commands `hexevo evolve`, `hexevo paper --quick`, `hexevo render`";
+
+/// Default environment of the studio.
+pub const DEFAULT_ENV: &str = "central-mountain";
 
 /// `hexevo studio` (also `hexevo` with no subcommand).
 #[derive(Debug, Clone, Default, Args)]
@@ -35,7 +56,141 @@ pub struct StudioArgs {
     pub stats: bool,
 }
 
-/// Opens the studio.
-pub fn run(_args: StudioArgs) -> Result<()> {
-    Err(Error::input("the studio is not built yet"))
+/// Whether a display server is named in the environment.
+pub fn has_display() -> bool {
+    let set = |k: &str| std::env::var_os(k).is_some_and(|v| !v.is_empty());
+    set("DISPLAY") || set("WAYLAND_DISPLAY")
+}
+
+/// Builds the studio's state from the command line (no window, no worker yet).
+pub fn studio_from_args(args: &StudioArgs) -> Result<Studio> {
+    let base = ExperimentConfig::load(None)?;
+    let env = args.env.clone().unwrap_or_else(|| DEFAULT_ENV.to_string());
+    let mut settings = Settings::of(&base, &env);
+    if let Some(s) = args.seed {
+        settings.seed = s;
+    }
+    let out = match &args.out {
+        Some(o) => o.clone(),
+        None => {
+            let (_, e) = settings.resolve(&base)?;
+            studio::default_out(&e.name, settings.seed)
+        }
+    };
+    let mut studio = Studio::new(base, settings, out)?;
+    studio.set_automation(Automation {
+        exit_after: args.exit_after_generations,
+        screenshot: args.screenshot.clone(),
+    });
+    if let Some(run) = &args.run {
+        studio.open_run(run)?;
+    }
+    Ok(studio)
+}
+
+struct StudioApp {
+    studio: Studio,
+    gpu: Option<egui_wgpu::RenderState>,
+}
+
+impl eframe::App for StudioApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        if let Some(t) = frame.info().cpu_usage {
+            self.studio.record_frame_time(t);
+        }
+        self.studio.ui(ui, self.gpu.as_ref());
+    }
+}
+
+/// Opens the studio window and runs it until it is closed.
+pub fn run(args: StudioArgs) -> Result<()> {
+    if !has_display() {
+        return Err(Error::input(NO_DISPLAY));
+    }
+    if let Some(n) = args.exit_after_generations {
+        if n == 0 {
+            return Err(Error::input(
+                "--exit-after-generations: expected at least 1",
+            ));
+        }
+    }
+    let mut studio = studio_from_args(&args)?;
+    let stats = args.stats;
+    let autostart = args.autostart && args.run.is_none();
+    let result = std::rc::Rc::new(std::cell::RefCell::new(None::<String>));
+    let result2 = result.clone();
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_title("hexevo studio")
+            .with_inner_size([1280.0, 800.0])
+            .with_min_inner_size([800.0, 560.0])
+            .with_resizable(true),
+        renderer: eframe::Renderer::Wgpu,
+        multisampling: 0,
+        wgpu_options: wgpu_options(),
+        ..Default::default()
+    };
+    let run = eframe::run_native(
+        "hexevo studio",
+        options,
+        Box::new(move |cc| {
+            let gpu = cc.wgpu_render_state.clone();
+            if let Some(rs) = &gpu {
+                view::ColonyGpu::install(rs);
+            }
+            let ctx = cc.egui_ctx.clone();
+            studio.connect(move || ctx.request_repaint())?;
+            if autostart {
+                studio.command(worker::Command::Start);
+            }
+            Ok(Box::new(StatsOnDrop {
+                app: StudioApp { studio, gpu },
+                stats,
+                out: result2,
+            }))
+        }),
+    );
+    if let Some(line) = result.borrow_mut().take() {
+        eprintln!("{line}");
+    }
+    run.map_err(|e| {
+        Error::Render(format!(
+            "the studio window failed: {}",
+            one_line(&e.to_string())
+        ))
+    })
+}
+
+/// eframe's wgpu settings; `HEXEVO_PRESENT_MODE=novsync` turns vsync off.
+fn wgpu_options() -> egui_wgpu::WgpuConfiguration {
+    let mut o = egui_wgpu::WgpuConfiguration::default();
+    if std::env::var("HEXEVO_PRESENT_MODE").is_ok_and(|v| v == "novsync") {
+        o.surface.present_mode = wgpu::PresentMode::AutoNoVsync;
+    }
+    o
+}
+
+fn one_line(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Prints the frame statistics when the app is dropped (eframe drops it on exit).
+struct StatsOnDrop {
+    app: StudioApp,
+    stats: bool,
+    out: std::rc::Rc<std::cell::RefCell<Option<String>>>,
+}
+
+impl eframe::App for StatsOnDrop {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.app.ui(ui, frame);
+    }
+}
+
+impl Drop for StatsOnDrop {
+    fn drop(&mut self) {
+        if self.stats {
+            *self.out.borrow_mut() = Some(self.app.studio.frame_stats_line());
+        }
+    }
 }

@@ -187,9 +187,13 @@ impl WorkerHandle {
                     want_population: false,
                     events: etx,
                     wake: Box::new(wake),
+                    pool: None,
                 };
                 match pool {
-                    Ok(pool) => pool.install(|| w.main_loop(&crx)),
+                    Ok(pool) => {
+                        w.pool = Some(pool);
+                        w.main_loop(&crx);
+                    }
                     Err(e) => w.send(Event::Error(format!("cannot start the GA threads: {e}"))),
                 }
             })?;
@@ -237,6 +241,7 @@ struct Worker {
     want_population: bool,
     events: Sender<Event>,
     wake: Box<dyn Fn() + Send>,
+    pool: Option<rayon::ThreadPool>,
 }
 
 /// Opens `path` if it is a run folder, otherwise creates one there.
@@ -402,8 +407,12 @@ impl Worker {
         let Some(r) = self.runner.as_mut() else {
             return;
         };
-        let summary = match r.step() {
-            Ok(Some(s)) => s.clone(),
+        let stepped = match &self.pool {
+            Some(pool) => pool.install(|| r.step().map(|s| s.cloned())),
+            None => r.step().map(|s| s.cloned()),
+        };
+        let summary = match stepped {
+            Ok(Some(s)) => s,
             Ok(None) => {
                 self.set_state(RunState::Finished);
                 return;
@@ -442,21 +451,26 @@ impl Worker {
         let Some(g) = r.current() else { return };
         let p = r.problem();
         let opts = p.trial_options();
-        let paths = g
-            .population
-            .par_iter()
-            .enumerate()
-            .map(|(i, c)| {
-                let key = TrialKey {
-                    seed: p.seed,
-                    generation: g.index as u64,
-                    individual: i as u64,
-                    trial: 0,
-                };
-                let t = record_trial(&p.world, &p.env, &c.decode(), &key, &opts);
-                t.path().map(|v| [v.x as f32, v.y as f32]).collect()
-            })
-            .collect();
+        let record = || -> Vec<Vec<[f32; 2]>> {
+            g.population
+                .par_iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    let key = TrialKey {
+                        seed: p.seed,
+                        generation: g.index as u64,
+                        individual: i as u64,
+                        trial: 0,
+                    };
+                    let t = record_trial(&p.world, &p.env, &c.decode(), &key, &opts);
+                    t.path().map(|v| [v.x as f32, v.y as f32]).collect()
+                })
+                .collect()
+        };
+        let paths = match &self.pool {
+            Some(pool) => pool.install(record),
+            None => record(),
+        };
         self.send(Event::Population(Arc::new(PopulationPaths {
             generation: g.index,
             paths,

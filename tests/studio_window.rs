@@ -1,0 +1,216 @@
+//! The studio in a real window under Xvfb: it evolves 5 generations into its run folder
+//! (the same `generations.csv` as `hexevo evolve`), screenshots its own window and exits 0.
+//!
+//! Needs `xvfb-run` (Debian: `apt-get install xvfb xauth`) and a Vulkan driver (Mesa's
+//! lavapipe: `mesa-vulkan-drivers libvulkan1`). A missing `xvfb-run` fails the test.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// Central-mountain's block centres (assets/environments/central-mountain.toml).
+const BLOCKS: [[f32; 2]; 8] = [
+    [150.0, 105.0],
+    [120.0, 135.0],
+    [150.0, 135.0],
+    [180.0, 135.0],
+    [120.0, 165.0],
+    [150.0, 165.0],
+    [180.0, 165.0],
+    [150.0, 195.0],
+];
+
+fn find_in_path(name: &str) -> Option<PathBuf> {
+    std::env::var_os("PATH").and_then(|paths| {
+        std::env::split_paths(&paths)
+            .map(|d| d.join(name))
+            .find(|p| p.is_file())
+    })
+}
+
+fn run_with_timeout(mut cmd: Command, timeout: Duration) -> (Option<i32>, String) {
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("spawn");
+    let t0 = Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().expect("wait") {
+            let out = child.wait_with_output().expect("output");
+            let text = format!(
+                "{}{}",
+                String::from_utf8_lossy(&out.stdout),
+                String::from_utf8_lossy(&out.stderr)
+            );
+            return (status.code(), text);
+        }
+        if t0.elapsed() > timeout {
+            let _ = child.kill();
+            let out = child.wait_with_output().expect("output");
+            panic!(
+                "the studio did not exit within {timeout:?}; output:\n{}{}",
+                String::from_utf8_lossy(&out.stdout),
+                String::from_utf8_lossy(&out.stderr)
+            );
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+fn luminance(img: &image::RgbaImage, x: f32, y: f32) -> f32 {
+    // Mean of a 5 x 5 patch.
+    let mut sum = 0.0;
+    let mut n = 0.0;
+    for dy in -2..=2 {
+        for dx in -2..=2 {
+            let px = (x.round() as i64 + dx).clamp(0, img.width() as i64 - 1) as u32;
+            let py = (y.round() as i64 + dy).clamp(0, img.height() as i64 - 1) as u32;
+            let p = img.get_pixel(px, py).0;
+            sum += 0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32;
+            n += 1.0;
+        }
+    }
+    sum / n
+}
+
+fn median(mut v: Vec<f32>) -> f32 {
+    v.sort_by(f32::total_cmp);
+    v[v.len() / 2]
+}
+
+fn check_screenshot(png: &Path) {
+    let img = image::open(png).expect("screenshot is a PNG").to_rgba8();
+    assert!(
+        img.width() >= 800 && img.height() >= 500,
+        "{}x{}",
+        img.width(),
+        img.height()
+    );
+    let side: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(png.with_extension("json")).expect("screenshot sidecar json"),
+    )
+    .expect("sidecar is JSON");
+    let r: Vec<f32> = side["colony_px"]
+        .as_array()
+        .expect("colony_px")
+        .iter()
+        .map(|v| v.as_f64().expect("number") as f32)
+        .collect();
+    let (x0, y0, x1, y1) = (r[0], r[1], r[2], r[3]);
+    assert!(
+        x1 - x0 > 200.0 && y1 - y0 > 200.0,
+        "colony too small: {r:?}"
+    );
+    assert!(x0 >= 0.0 && y0 >= 0.0 && x1 <= img.width() as f32 && y1 <= img.height() as f32);
+    let at = |cx: f32, cy: f32| {
+        luminance(
+            &img,
+            x0 + cx / 300.0 * (x1 - x0),
+            y0 + cy / 300.0 * (y1 - y0),
+        )
+    };
+    let blocks: Vec<f32> = BLOCKS.iter().map(|&[x, y]| at(x, y)).collect();
+    // Floor points far from the blocks, the lights and the start area.
+    let floor: Vec<f32> = [
+        [60.0, 40.0],
+        [60.0, 260.0],
+        [240.0, 40.0],
+        [240.0, 260.0],
+        [100.0, 285.0],
+        [200.0, 285.0],
+        [20.0, 80.0],
+        [20.0, 220.0],
+        [110.0, 60.0],
+    ]
+    .iter()
+    .map(|&[x, y]| at(x, y))
+    .collect();
+    let (mb, mf) = (median(blocks.clone()), median(floor.clone()));
+    assert!(
+        (mb - mf).abs() > 25.0,
+        "blocks (median luminance {mb:.0}: {blocks:?}) do not stand out from the floor ({mf:.0}: {floor:?})"
+    );
+    // The blocks look alike (most of them: a path may cross one).
+    let alike = blocks.iter().filter(|b| (*b - mb).abs() < 20.0).count();
+    assert!(alike >= 6, "block pixels differ: {blocks:?}");
+    // Not a blank window: plenty of distinct colours.
+    let mut colours = std::collections::HashSet::new();
+    for p in img.pixels().step_by(97) {
+        colours.insert(p.0);
+    }
+    assert!(
+        colours.len() > 50,
+        "screenshot looks blank ({} colours)",
+        colours.len()
+    );
+}
+
+#[test]
+fn studio_window_evolves_screenshots_and_exits() {
+    let Some(xvfb) = find_in_path("xvfb-run") else {
+        panic!(
+            "xvfb-run not found: install Xvfb to run the studio window test \
+             (Debian/Ubuntu: apt-get install -y xvfb xauth mesa-vulkan-drivers libvulkan1)"
+        );
+    };
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let run = tmp.path().join("studio-run");
+    let cli = tmp.path().join("cli-run");
+    let png = tmp.path().join("studio.png");
+    let xdg = tmp.path().join("xdg");
+    std::fs::create_dir_all(&xdg).expect("xdg dir");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&xdg, std::fs::Permissions::from_mode(0o700)).expect("chmod");
+    }
+    let bin = env!("CARGO_BIN_EXE_hexevo");
+
+    let mut cmd = Command::new(xvfb);
+    cmd.args(["-a", "-s", "-screen 0 1280x800x24", bin, "studio"])
+        .args(["--env", "central-mountain", "--seed", "1", "--autostart"])
+        .args(["--exit-after-generations", "5", "--stats", "--out"])
+        .arg(&run)
+        .arg("--screenshot")
+        .arg(&png)
+        .env("XDG_RUNTIME_DIR", &xdg);
+    let (code, output) = run_with_timeout(cmd, Duration::from_secs(180));
+    assert_eq!(code, Some(0), "the studio failed:\n{output}");
+    assert!(
+        output.contains("frames: "),
+        "--stats printed nothing:\n{output}"
+    );
+
+    let out = Command::new(bin)
+        .args([
+            "evolve",
+            "--env",
+            "central-mountain",
+            "--seed",
+            "1",
+            "--generations",
+            "5",
+        ])
+        .arg("--out")
+        .arg(&cli)
+        .output()
+        .expect("run hexevo evolve");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+
+    let studio_csv = std::fs::read(run.join("generations.csv")).expect("studio csv");
+    let cli_csv = std::fs::read(cli.join("generations.csv")).expect("cli csv");
+    let rows = String::from_utf8_lossy(&studio_csv).lines().count();
+    assert_eq!(rows, 6, "header + 5 generations");
+    assert!(
+        studio_csv == cli_csv,
+        "the studio's generations.csv differs from the CLI's"
+    );
+    assert!(run.join("checkpoint.json").is_file());
+
+    check_screenshot(&png);
+}

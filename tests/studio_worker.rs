@@ -1,0 +1,223 @@
+//! The studio's worker/UI protocol without a window: commands in, typed events out, and
+//! the run folder it writes equals `hexevo evolve`'s.
+
+use std::path::Path;
+use std::process::Command as Proc;
+use std::time::{Duration, Instant};
+
+use hexevo::app::worker::{Command, Event, RunSpec, RunState, WorkerHandle};
+use hexevo::experiment::{load_environment, ExperimentConfig};
+use hexevo::ga::fitness::trial_fitness;
+
+fn spec(out: &Path, seed: u64, pause_at: Option<u32>) -> RunSpec {
+    let mut config = ExperimentConfig::load(None).expect("shipped config");
+    config.seed = seed;
+    let env = load_environment("central-mountain", &config).expect("shipped environment");
+    RunSpec {
+        config,
+        env,
+        out: out.to_path_buf(),
+        pause_at,
+    }
+}
+
+/// Collects events until `done` says so (or panics after `timeout`).
+fn wait_for(
+    w: &WorkerHandle,
+    seen: &mut Vec<Event>,
+    timeout: Duration,
+    done: impl Fn(&[Event]) -> bool,
+) {
+    let t0 = Instant::now();
+    while !done(seen) {
+        assert!(
+            t0.elapsed() < timeout,
+            "timed out waiting for the worker; events so far: {}",
+            seen.len()
+        );
+        if let Some(e) = w.recv_timeout(Duration::from_millis(200)) {
+            if let Event::Error(m) = &e {
+                panic!("worker error: {m}");
+            }
+            seen.push(e);
+        }
+    }
+}
+
+fn last_state(seen: &[Event]) -> Option<RunState> {
+    seen.iter().rev().find_map(|e| match e {
+        Event::State(s) => Some(*s),
+        _ => None,
+    })
+}
+
+fn generations(seen: &[Event]) -> usize {
+    seen.iter()
+        .filter(|e| matches!(e, Event::Generation(_)))
+        .count()
+}
+
+fn cli_csv(dir: &Path, generations: u32) -> String {
+    let out = dir.join("cli");
+    let status = Proc::new(env!("CARGO_BIN_EXE_hexevo"))
+        .args(["evolve", "--env", "central-mountain", "--seed", "1"])
+        .args(["--generations", &generations.to_string(), "--out"])
+        .arg(&out)
+        .output()
+        .expect("run hexevo evolve");
+    assert!(
+        status.status.success(),
+        "hexevo evolve failed: {}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    std::fs::read_to_string(out.join("generations.csv")).expect("CLI csv")
+}
+
+#[test]
+fn studio_worker_step_start_pause_matches_cli() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let run = tmp.path().join("studio");
+    let w = WorkerHandle::spawn(spec(&run, 1, Some(3)), 0, || {}).expect("spawn worker");
+    let mut seen = Vec::new();
+
+    // Step: exactly one generation, then paused.
+    w.send(Command::Step);
+    wait_for(&w, &mut seen, Duration::from_secs(60), |s| {
+        generations(s) == 1 && last_state(s) == Some(RunState::Paused)
+    });
+    assert!(matches!(seen.first(), Some(Event::Prepared { .. })));
+
+    // Start: runs on to the pause limit (3 generations) and pauses there.
+    w.send(Command::Start);
+    wait_for(&w, &mut seen, Duration::from_secs(120), |s| {
+        generations(s) == 3 && last_state(s) == Some(RunState::Paused)
+    });
+    // Nothing more once paused at the limit.
+    w.send(Command::Resume);
+    std::thread::sleep(Duration::from_millis(300));
+    seen.extend(w.drain());
+    assert_eq!(generations(&seen), 3);
+
+    // The best design's recorded trials are exactly the ones the GA evaluated.
+    let problem = seen
+        .iter()
+        .find_map(|e| match e {
+            Event::Prepared { problem, .. } => Some(problem.clone()),
+            _ => None,
+        })
+        .expect("prepared");
+    let summaries: Vec<_> = seen
+        .iter()
+        .filter_map(|e| match e {
+            Event::Generation(s) => Some(s.clone()),
+            _ => None,
+        })
+        .collect();
+    let bests: Vec<_> = seen
+        .iter()
+        .filter_map(|e| match e {
+            Event::Best(b) => Some(b.clone()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(bests.len(), 3);
+    for (s, b) in summaries.iter().zip(&bests) {
+        assert_eq!(s.generation, b.generation);
+        assert_eq!(s.best_chromosome, b.chromosome);
+        assert_eq!(b.trials.len(), problem.trials as usize);
+        let off = b.design.sensors_off();
+        let mean = b
+            .trials
+            .iter()
+            .map(|t| trial_fitness(&problem.fitness, off, &t.outcome))
+            .sum::<f64>()
+            / b.trials.len() as f64;
+        assert_eq!(
+            mean.to_bits(),
+            s.best.to_bits(),
+            "generation {}",
+            s.generation
+        );
+        for t in &b.trials {
+            assert!(t.frames.len() >= 2);
+        }
+    }
+
+    // Population paths on demand.
+    w.send(Command::WantPopulation(true));
+    wait_for(&w, &mut seen, Duration::from_secs(60), |s| {
+        s.iter().any(|e| matches!(e, Event::Population(_)))
+    });
+    let pop = seen
+        .iter()
+        .find_map(|e| match e {
+            Event::Population(p) => Some(p.clone()),
+            _ => None,
+        })
+        .expect("population");
+    assert_eq!(pop.generation, 2);
+    assert_eq!(pop.paths.len(), problem.ga.population);
+
+    // Stop, then the run folder: the same CSV as the CLI's, byte for byte.
+    w.send(Command::Stop);
+    wait_for(&w, &mut seen, Duration::from_secs(30), |s| {
+        last_state(s) == Some(RunState::Stopped)
+    });
+    drop(w);
+    let studio_csv = std::fs::read_to_string(run.join("generations.csv")).expect("studio csv");
+    assert_eq!(studio_csv.lines().count(), 4, "header + 3 rows");
+    assert_eq!(studio_csv, cli_csv(tmp.path(), 3));
+    assert!(run.join("checkpoint.json").is_file());
+    assert!(run.join("config.toml").is_file());
+    assert!(run.join("environment.toml").is_file());
+}
+
+#[test]
+fn studio_worker_reset_starts_a_new_run_in_a_new_folder() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let a = tmp.path().join("a");
+    let b = tmp.path().join("b");
+    let w = WorkerHandle::spawn(spec(&a, 7, Some(1)), 2, || {}).expect("spawn worker");
+    let mut seen = Vec::new();
+    w.send(Command::Start);
+    wait_for(&w, &mut seen, Duration::from_secs(60), |s| {
+        generations(s) == 1 && last_state(s) == Some(RunState::Paused)
+    });
+    w.send(Command::Reset(Box::new(spec(&b, 7, Some(1)))));
+    wait_for(&w, &mut seen, Duration::from_secs(10), |s| {
+        last_state(s) == Some(RunState::Idle)
+    });
+    w.send(Command::Step);
+    wait_for(&w, &mut seen, Duration::from_secs(60), |s| {
+        generations(s) == 2
+    });
+    drop(w);
+    let ca = std::fs::read_to_string(a.join("generations.csv")).expect("a");
+    let cb = std::fs::read_to_string(b.join("generations.csv")).expect("b");
+    assert_eq!(ca.lines().count(), 2);
+    // Same seed and settings: the same first generation.
+    assert_eq!(ca, cb);
+}
+
+#[test]
+fn studio_without_display_fails_in_one_line() {
+    let out = Proc::new(env!("CARGO_BIN_EXE_hexevo"))
+        .arg("studio")
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("run hexevo studio");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("no display found"), "{err}");
+    assert!(err.contains("hexevo evolve"), "{err}");
+    // No subcommand: the studio too.
+    let out = Proc::new(env!("CARGO_BIN_EXE_hexevo"))
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("run hexevo");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no display found"));
+}
