@@ -5,6 +5,23 @@
 //! Layers, each depending only on those before it: [`sim`] and [`ga`] (pure Rust),
 //! [`experiment`] (configs, run folders, reports), `render` (wgpu), `app` (the egui studio)
 //! and [`cli`].
+//!
+//! ```
+//! use hexevo::experiment::{load_environment, ExperimentConfig};
+//! use hexevo::ga::Chromosome;
+//! use hexevo::sim::{run_trial, trial::NoObserver, TrialKey, TrialOptions};
+//!
+//! let cfg = ExperimentConfig::shipped();
+//! let world = cfg.world();
+//! let env = load_environment("central-mountain", &cfg).unwrap();
+//! let design = Chromosome::parse(&"0".repeat(212)).unwrap().decode();
+//! assert_eq!(design.sensors_on(), 0);
+//! let profile = cfg.noise_profile("paper").unwrap();
+//! let opts = TrialOptions { profile, jitter: true, start: None, steps: None };
+//! let out = run_trial(&world, &env, &design, &TrialKey::fresh(1, 0), &opts, &mut Vec::new(), &mut NoObserver);
+//! // With no sensors the robot walks its default gait (straight) into the colony.
+//! assert!(out.reached_at.is_none() && out.steps == 300);
+//! ```
 #![warn(missing_docs)]
 
 pub mod app;
