@@ -56,7 +56,8 @@ fn tactile_feelers_touch_blocks_at_their_tip() {
     // (slot, heading, feeler angle, block centre, detects). Robot at (100, 100).
     // Slot 0 (front-left corner (15,-15)) at heading 0 sits at (115, 85); a feeler at angle 0
     // reaches (140, 85), so a block whose left edge is at x = 140 is just touched.
-    let table: &[(usize, f64, u16, (f64, f64), bool)] = &[
+    type Row = (usize, f64, u16, (f64, f64), bool);
+    let table: &[Row] = &[
         (0, 0.0, 0, (155.0, 85.0), true),
         (0, 0.0, 0, (155.01, 85.0), false),
         (0, 0.0, 0, (155.0, 85.0 - 15.0), true), // touches the block's bottom-left corner

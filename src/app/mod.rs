@@ -6,6 +6,7 @@
 //!   replay, run browser, export).
 //! * [`view`]: the colony view, drawn by the wgpu renderer through an egui-wgpu paint
 //!   callback.
+//!
 //! Scenes are built from simulation data by [`crate::render::build`], the same builder
 //! `hexevo render` uses.
 

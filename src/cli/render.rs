@@ -9,6 +9,7 @@ use crate::error::{Error, Result};
 use crate::experiment::config::load_environment;
 use crate::experiment::{ExperimentConfig, RunDir};
 use crate::ga::Chromosome;
+use crate::render::figures::CurvePanel;
 use crate::render::figures::{
     curve_points, design_figure, design_panel, figure6, figure7, plot_curves, record_trials,
     DesignView,
@@ -320,7 +321,7 @@ pub fn paper_best_runs(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
 }
 
 /// Curves of a paper folder: per environment, `(generation, mean, best)` from `curves.csv`.
-pub fn paper_curves(dir: &Path) -> Result<Vec<(String, Vec<(u32, f64, f64)>)>> {
+pub fn paper_curves(dir: &Path) -> Result<Vec<CurvePanel>> {
     let p = dir.join("curves.csv");
     let text = std::fs::read_to_string(&p).map_err(|e| {
         Error::input(format!(
@@ -328,7 +329,7 @@ pub fn paper_curves(dir: &Path) -> Result<Vec<(String, Vec<(u32, f64, f64)>)>> {
             p.display()
         ))
     })?;
-    let mut out: Vec<(String, Vec<(u32, f64, f64)>)> = Vec::new();
+    let mut out: Vec<CurvePanel> = Vec::new();
     for (i, l) in text.lines().enumerate().skip(1) {
         let f: Vec<&str> = l.split(',').collect();
         let bad = || Error::input(format!("{}:{}: malformed row", p.display(), i + 1));

@@ -192,10 +192,13 @@ pub fn figure7(
     f
 }
 
+/// One panel of learning curves: a title and `(generation, mean, best)` rows.
+pub type CurvePanel = (String, Vec<(u32, f64, f64)>);
+
 /// Learning curves of one run or of several environments (mean and best per generation),
 /// drawn with plotters on the CPU (no GPU needed).
 pub fn plot_curves(
-    panels: &[(String, Vec<(u32, f64, f64)>)],
+    panels: &[CurvePanel],
     width: u32,
     height: u32,
     path: &Path,

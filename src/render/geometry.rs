@@ -250,6 +250,7 @@ impl FrameBuilder {
     // ---- primitives in pixel space ----
 
     /// Rotated rounded rectangle. `rot` = (cos, sin).
+    #[allow(clippy::too_many_arguments)]
     pub fn rect(
         &mut self,
         center: Vec2,
@@ -312,6 +313,7 @@ impl FrameBuilder {
     }
 
     /// Circular sector, apex `apex`, axis direction `axis` (unit), `range` px, half angle rad.
+    #[allow(clippy::too_many_arguments)]
     pub fn cone(
         &mut self,
         apex: Vec2,

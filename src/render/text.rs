@@ -46,8 +46,11 @@ pub struct TextLayer {
     renderer: TextRenderer,
     buffers: HashMap<(String, u32), CachedBuffer>,
     /// (buffer key, left, top, colour, clip) for the frame being drawn.
-    placed: Vec<((String, u32), f32, f32, glyphon::Color, [i32; 4])>,
+    placed: Vec<Placed>,
 }
+
+/// A text buffer placed for the frame: (buffer key, left, top, colour, clip).
+type Placed = ((String, u32), f32, f32, glyphon::Color, [i32; 4]);
 
 fn key(text: &str, size: f32) -> (String, u32) {
     (text.to_string(), size.max(1.0).to_bits())

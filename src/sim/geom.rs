@@ -111,7 +111,7 @@ pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
         1.589_690_995_211_55e-10,
     ];
     const C: [f64; 6] = [
-        4.166_666_666_666_660_2e-2,
+        4.166_666_666_666_66e-2,
         -1.388_888_888_887_411e-3,
         2.480_158_728_947_673e-5,
         -2.755_731_435_139_066_3e-7,
@@ -148,7 +148,10 @@ mod tests {
             let (sn, cs) = super::sin_cos_deg(d);
             // libm's own degrees-to-radians rounding on [0, 2 pi) is up to 4.4e-16.
             let (sr, cr) = super::wrap_deg(d).to_radians().sin_cos();
-            assert!((sn - sr).abs() < 1e-15 && (cs - cr).abs() < 1e-15, "{d}: {sn} {sr} {cs} {cr}");
+            assert!(
+                (sn - sr).abs() < 1e-15 && (cs - cr).abs() < 1e-15,
+                "{d}: {sn} {sr} {cs} {cr}"
+            );
         }
     }
 

@@ -325,7 +325,14 @@ impl Rig {
     }
 
     #[inline(always)]
-    fn read(&self, s: &Active, f: &StepFrame, world: &World, blocks: &[Block], noise: Stream) -> bool {
+    fn read(
+        &self,
+        s: &Active,
+        f: &StepFrame,
+        world: &World,
+        blocks: &[Block],
+        noise: Stream,
+    ) -> bool {
         let g = self.geometric(s, f, world, blocks);
         if !self.noisy {
             return g;

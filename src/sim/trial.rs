@@ -171,10 +171,18 @@ pub fn run_trial<O: Observer>(
     while t < limit {
         t += 1;
         near.clear();
-        near.extend(blocks.iter().filter(|b| (b.center - pose.pos).length_squared() <= near_sq));
+        near.extend(
+            blocks
+                .iter()
+                .filter(|b| (b.center - pose.pos).length_squared() <= near_sq),
+        );
         let blocks = near.as_slice();
         // Only noisy profiles draw sensor noise; the ideal world skips the key derivation.
-        let noise = if rig.noisy() { sensor_noise.child(t as u64) } else { sensor_noise };
+        let noise = if rig.noisy() {
+            sensor_noise.child(t as u64)
+        } else {
+            sensor_noise
+        };
         let (rule, gait, detections) = if O::DETECTIONS {
             let (d, rule, gait) = rig.sense_all(pose.pos, h, world, blocks, noise);
             (rule, gait, d)

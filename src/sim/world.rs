@@ -90,7 +90,8 @@ impl World {
     /// `noise_s`), with a safety margin.
     pub fn near_radius_sq(&self, noise_s: f64) -> f64 {
         let half_diag = self.colony.block_size * std::f64::consts::FRAC_1_SQRT_2;
-        let feeler = self.robot.base_size * std::f64::consts::FRAC_1_SQRT_2 + self.sensors.tactile_length;
+        let feeler =
+            self.robot.base_size * std::f64::consts::FRAC_1_SQRT_2 + self.sensors.tactile_length;
         let footprint = self.footprint_r + self.max_gait_step + noise_s;
         let r = feeler.max(footprint) + half_diag + 1e-6;
         r * r * (1.0 + 1e-9)
@@ -121,7 +122,14 @@ impl World {
     /// and new forward vectors (the bisector, as |dtheta| < 180), which saves one sin/cos
     /// per step; it agrees with the direct formula to rounding.
     #[inline]
-    pub fn step_from(&self, pose: Pose, forward: DVec2, s: f64, dtheta: f64, blocks: &[Block]) -> (Pose, DVec2) {
+    pub fn step_from(
+        &self,
+        pose: Pose,
+        forward: DVec2,
+        s: f64,
+        dtheta: f64,
+        blocks: &[Block],
+    ) -> (Pose, DVec2) {
         let heading = wrap_deg(pose.heading + dtheta);
         let (sin, cos) = sin_cos_deg(heading);
         let new_forward = DVec2::new(cos, sin);
