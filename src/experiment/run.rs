@@ -18,6 +18,9 @@ use crate::sim::Environment;
 pub const CSV_HEADER: &str =
     "generation,best,mean,min,successes,mutation_rate_next,sensors_on,rules_used,chromosome";
 
+/// Version of the checkpoint's layout.
+pub const CHECKPOINT_FORMAT: u32 = 2;
+
 /// Checkpoint file name.
 pub const CHECKPOINT: &str = "checkpoint.json";
 
@@ -28,7 +31,9 @@ pub struct Checkpoint {
     pub format: u32,
     /// The last evaluated generation.
     pub generation: u32,
-    /// Its population.
+    /// Its population, as the chromosomes' 64-bit words (compact and fast to write, since
+    /// the checkpoint is rewritten every generation).
+    #[serde(with = "as_words")]
     pub population: Vec<Chromosome>,
     /// Fitness of each individual as IEEE-754 bits (exact round trip).
     pub fitness_bits: Vec<u64>,
@@ -44,7 +49,7 @@ impl Checkpoint {
     /// Captures an evaluated generation.
     pub fn of(g: &Generation, total_robot_steps: u64) -> Self {
         Self {
-            format: 1,
+            format: CHECKPOINT_FORMAT,
             generation: g.index,
             population: g.population.clone(),
             fitness_bits: g.evaluations.iter().map(|e| e.fitness.to_bits()).collect(),
@@ -67,6 +72,22 @@ impl Checkpoint {
                 })
                 .collect(),
         }
+    }
+}
+
+mod as_words {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use crate::ga::Chromosome;
+
+    pub fn serialize<S: Serializer>(pop: &[Chromosome], s: S) -> Result<S::Ok, S::Error> {
+        let words: Vec<[u64; 4]> = pop.iter().map(|c| c.words()).collect();
+        words.serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Chromosome>, D::Error> {
+        let words = Vec::<[u64; 4]>::deserialize(d)?;
+        Ok(words.into_iter().map(Chromosome::from_words).collect())
     }
 }
 
@@ -171,6 +192,13 @@ impl RunDir {
         let text = self.read(CHECKPOINT)?;
         let c: Checkpoint = serde_json::from_str(&text)
             .map_err(|e| Error::input(format!("{}: {e}", p.display())))?;
+        if c.format != CHECKPOINT_FORMAT {
+            return Err(Error::input(format!(
+                "{}: checkpoint format {}, this hexevo reads format {CHECKPOINT_FORMAT}",
+                p.display(),
+                c.format
+            )));
+        }
         let n = c.population.len();
         if c.fitness_bits.len() != n || c.successes.len() != n || c.robot_steps.len() != n || n == 0
         {

@@ -242,10 +242,11 @@ impl Chromosome {
 
 impl fmt::Display for Chromosome {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let s: String = (0..BITS)
-            .map(|p| if self.bit(p) { '1' } else { '0' })
-            .collect();
-        f.write_str(&s)
+        let mut buf = [b'0'; BITS];
+        for (p, b) in buf.iter_mut().enumerate() {
+            *b += self.bit(p) as u8;
+        }
+        f.write_str(std::str::from_utf8(&buf).expect("ASCII"))
     }
 }
 

@@ -118,13 +118,16 @@ pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
         2.087_572_321_298_175e-9,
         -1.135_964_755_778_819_5e-11,
     ];
-    let ps = S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * (S[4] + z * S[5]))));
-    let pc = C[0] + z * (C[1] + z * (C[2] + z * (C[3] + z * (C[4] + z * C[5]))));
+    // Estrin's scheme: a shallower dependency chain than Horner's for the same polynomial.
+    let z2 = z * z;
+    let z4 = z2 * z2;
+    let ps = (S[0] + z * S[1]) + z2 * (S[2] + z * S[3]) + z4 * (S[4] + z * S[5]);
+    let pc = (C[0] + z * C[1]) + z2 * (C[2] + z * C[3]) + z4 * (C[4] + z * C[5]);
     let sin = x + x * z * ps;
     // fdlibm's cos kernel: 1 - (hz - (z^2 pc)) keeps the error below 1 ulp.
     let hz = 0.5 * z;
     let w = 1.0 - hz;
-    let cos = w + (((1.0 - w) - hz) + z * z * pc);
+    let cos = w + (((1.0 - w) - hz) + z2 * pc);
     match q & 3 {
         0 => (sin, cos),
         1 => (cos, -sin),

@@ -249,18 +249,24 @@ impl Rig {
         self.noisy
     }
 
+    /// Whether light sensor `s` sees its light: within range and within half the spread of
+    /// its axis. In the robot frame the mount and axis are constants of the trial.
+    #[inline(always)]
+    fn light_detects(&self, s: &Active, f: &StepFrame) -> bool {
+        let v = if s.uv { f.uv } else { f.ir } - s.mount;
+        let dsq = v.length_squared();
+        if dsq > s.range_sq {
+            return false;
+        }
+        let dot = v.dot(s.dir);
+        dot >= 0.0 && dot * dot >= dsq * s.cos_half_sq
+    }
+
     /// Whether the exact geometry of sensor `s` detects in this step's frame.
     #[inline(always)]
     fn geometric(&self, s: &Active, f: &StepFrame, world: &World, blocks: &[Block]) -> bool {
         if s.light {
-            // In the robot frame the mount and axis are constants of the trial.
-            let v = if s.uv { f.uv } else { f.ir } - s.mount;
-            let dsq = v.length_squared();
-            if dsq > s.range_sq {
-                return false;
-            }
-            let dot = v.dot(s.dir);
-            dot >= 0.0 && dot * dot >= dsq * s.cos_half_sq
+            self.light_detects(s, f)
         } else {
             let a = f.pos + rotate(f.h, s.mount);
             let d = rotate(f.h, s.dir) * s.length;

@@ -194,7 +194,7 @@ pub fn run_trial<O: Observer>(
         let n = 2 * t as u64;
         let s = s + gait_noise.uniform(n, -ns, ns);
         let dtheta = dtheta + gait_noise.uniform(n + 1, -nd, nd);
-        (pose, h) = world.step_from(pose, h, s, dtheta, blocks);
+        (pose, h) = world.step_from(pose, s, dtheta, blocks);
         observer.step(t, pose, gait, rule, &detections);
         if world.at_goal(pose.pos) {
             reached_at = Some(t);

@@ -113,32 +113,22 @@ impl World {
     /// One step from `pose` with displacement `s` and turn `dtheta` (noise already added),
     /// resolving collisions by full step, slides, then turning in place (SPEC section 4).
     pub fn step(&self, pose: Pose, s: f64, dtheta: f64, blocks: &[Block]) -> Pose {
-        self.step_from(pose, pose.forward(), s, dtheta, blocks).0
+        self.step_from(pose, s, dtheta, blocks).0
     }
 
-    /// [`World::step`] given the current forward vector; also returns the new one.
+    /// [`World::step`], also returning the new forward vector (the next step's sensing
+    /// needs it).
     ///
-    /// The mid-step direction `(cos, sin)(theta + dtheta/2)` is the normalised sum of the old
-    /// and new forward vectors (the bisector, as |dtheta| < 180), which saves one sin/cos
-    /// per step; it agrees with the direct formula to rounding.
+    /// The new forward vector and the mid-step direction are two independent sin/cos
+    /// evaluations, so the CPU overlaps them: the step's dependency chain (sense, decide,
+    /// move, sense again) is what limits speed, not the instruction count.
     #[inline]
-    pub fn step_from(
-        &self,
-        pose: Pose,
-        forward: DVec2,
-        s: f64,
-        dtheta: f64,
-        blocks: &[Block],
-    ) -> (Pose, DVec2) {
+    pub fn step_from(&self, pose: Pose, s: f64, dtheta: f64, blocks: &[Block]) -> (Pose, DVec2) {
         let heading = wrap_deg(pose.heading + dtheta);
         let (sin, cos) = sin_cos_deg(heading);
         let new_forward = DVec2::new(cos, sin);
-        let mid = if dtheta.abs() < 90.0 {
-            (forward + new_forward).normalize()
-        } else {
-            let (sm, cm) = sin_cos_deg(pose.heading + dtheta * 0.5);
-            DVec2::new(cm, sm)
-        };
+        let (sm, cm) = sin_cos_deg(pose.heading + dtheta * 0.5);
+        let mid = DVec2::new(cm, sm);
         let (dx, dy) = (s * mid.x, s * mid.y);
         let p = pose.pos;
         let full = DVec2::new(p.x + dx, p.y + dy);
