@@ -135,3 +135,24 @@ fn studio_panels_open_a_cli_run_read_only() {
     h.state_mut().show_generation(0);
     assert_eq!(h.state().shown.as_ref().and_then(|s| s.generation), Some(0));
 }
+
+/// The Save PNG path (the same offscreen renderer as `hexevo render`) on the headless
+/// adapter: the studio's current view, after a step, as a 1024 x 1024 PNG.
+#[test]
+fn studio_export_writes_the_view_as_png() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"));
+    h.get_by_label("Step").click();
+    step_until(&mut h, "one generation", |s| !s.summaries.is_empty());
+    let ctx = hexevo::render::GpuContext::headless()
+        .expect("a GPU adapter (lavapipe: mesa-vulkan-drivers)");
+    let png = tmp.path().join("view.png");
+    hexevo::app::studio::export_scene_png(&ctx, &h.state().scene(), &png, 1024).expect("export");
+    let img = image::open(&png).expect("png").to_rgba8();
+    assert_eq!(img.dimensions(), (1024, 1024));
+    let first = *img.get_pixel(0, 0);
+    assert!(
+        img.pixels().filter(|p| **p != first).count() > 10_000,
+        "the export is blank"
+    );
+}

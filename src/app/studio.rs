@@ -1543,7 +1543,18 @@ pub fn export_png(
             driver: info.driver_info.clone(),
         },
     };
-    let mut off = crate::render::Offscreen::new(&ctx);
+    export_scene_png(&ctx, scene, path, size)
+}
+
+/// Renders `scene` offscreen on `ctx` at `size` x `size` on white and saves a PNG
+/// atomically: the Save PNG button's path, testable without a window.
+pub fn export_scene_png(
+    ctx: &crate::render::GpuContext,
+    scene: &Scene,
+    path: &Path,
+    size: u32,
+) -> Result<()> {
+    let mut off = crate::render::Offscreen::new(ctx);
     off.clear = Color::WHITE;
     let mut s = scene.clone();
     if s.background.is_none() {
