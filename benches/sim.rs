@@ -15,7 +15,10 @@ fn problem(seed: u64) -> Problem {
     Problem {
         world: cfg.world(),
         env,
-        profile: cfg.noise_profile(&cfg.profile).expect("paper profile").clone(),
+        profile: cfg
+            .noise_profile(&cfg.profile)
+            .expect("paper profile")
+            .clone(),
         fitness: cfg.fitness.clone(),
         ga: cfg.ga.clone(),
         trials: cfg.trial.trials,
@@ -39,7 +42,10 @@ fn steps_of(g: &hexevo::ga::Generation) -> u64 {
 
 fn bench(c: &mut Criterion) {
     let p = problem(1);
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool");
     let all = rayon::ThreadPoolBuilder::new().build().expect("pool");
     let g = one.install(|| evolved_population(&p));
     let steps = steps_of(&p.evaluate(65, g.population.clone()));
@@ -50,9 +56,13 @@ fn bench(c: &mut Criterion) {
     group.bench_function("1-thread (elements = robot-steps)", |b| {
         b.iter(|| one.install(|| p.evaluate(65, g.population.clone())))
     });
-    group.bench_function(format!("{}-threads (elements = robot-steps)", all.current_num_threads()), |b| {
-        b.iter(|| all.install(|| p.evaluate(65, g.population.clone())))
-    });
+    group.bench_function(
+        format!(
+            "{}-threads (elements = robot-steps)",
+            all.current_num_threads()
+        ),
+        |b| b.iter(|| all.install(|| p.evaluate(65, g.population.clone()))),
+    );
     group.finish();
 
     let mut group = c.benchmark_group("full-run");
