@@ -376,12 +376,7 @@ fn elitism_keeps_the_best_at_index_zero_and_the_mutation_rate_follows_success() 
     assert_eq!(p.mutation_rate_after(&g0), if any { 0.01 } else { 0.06 });
     // The elite is re-evaluated on fresh trials (its key is generation 1, index 0).
     let g1 = p.evaluate(1, next);
-    let again = p.evaluate_one(
-        0,
-        s0.best_index,
-        &g0.population[s0.best_index],
-        &mut Vec::new(),
-    );
+    let again = p.evaluate_one(0, s0.best_index, &g0.population[s0.best_index]);
     assert_eq!(
         again, g0.evaluations[s0.best_index],
         "evaluation is a pure function of its key"
@@ -417,4 +412,53 @@ fn evaluation_is_identical_on_one_and_two_threads() {
         })
     };
     assert_eq!(run(1), run(2));
+}
+
+#[test]
+fn lockstep_trials_equal_trials_run_one_by_one() {
+    let cfg = ExperimentConfig::shipped();
+    let w = cfg.world();
+    let env = load_environment("double-ridge", &cfg).unwrap();
+    for profile in ["paper", "reality-gap"] {
+        let profile = cfg.noise_profile(profile).unwrap().clone();
+        let opts = TrialOptions {
+            profile: &profile,
+            jitter: true,
+            start: None,
+            steps: None,
+        };
+        for i in 0..40u64 {
+            let s = Stream::new(i, Purpose::InitialPopulation);
+            let design =
+                Chromosome::from_words([s.bits(0), s.bits(1), s.bits(2), s.bits(3)]).decode();
+            let keys: Vec<TrialKey> = (0..3)
+                .map(|t| TrialKey {
+                    seed: 9,
+                    generation: i,
+                    individual: 2,
+                    trial: t,
+                })
+                .collect();
+            let lockstep = hexevo::sim::trial::run_trials(&w, &env, &design, &keys, &opts);
+            let single: Vec<TrialOutcome> = keys
+                .iter()
+                .map(|k| {
+                    run_trial(
+                        &w,
+                        &env,
+                        &design,
+                        k,
+                        &opts,
+                        &mut Vec::new(),
+                        &mut hexevo::sim::trial::NoObserver,
+                    )
+                })
+                .collect();
+            assert_eq!(lockstep, single);
+            // The recorded trial ends the same way as well.
+            let rec = hexevo::sim::record_trial(&w, &env, &design, &keys[0], &opts);
+            assert_eq!(rec.outcome, single[0]);
+            assert_eq!(rec.frames.len() as u32, single[0].steps + 1);
+        }
+    }
 }

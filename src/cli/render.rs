@@ -267,7 +267,7 @@ pub fn paper_figure6(
     trials: u32,
 ) -> Result<crate::render::Figure> {
     let mut panels = Vec::new();
-    for (env, run) in paper_best_runs(dir)? {
+    for (_, run) in paper_best_runs(dir)? {
         let rd = RunDir::open(&run)?;
         let inputs = rd.inputs()?;
         let best = rd.best()?;
@@ -278,7 +278,6 @@ pub fn paper_figure6(
             caption: String::new(),
         };
         let t = record_trials(&v, cfg.noise_profile(&cfg.profile)?, seed, trials, true);
-        let _ = env;
         panels.push(design_panel(&v, &t, None));
     }
     if panels.is_empty() {
@@ -290,15 +289,21 @@ pub fn paper_figure6(
     Ok(figure6(panels))
 }
 
-/// `(environment, best run folder)` from a paper folder's `table.csv`.
-pub fn paper_best_runs(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
-    let p = dir.join("table.csv");
+/// A file of a `hexevo paper` folder, with its path for messages.
+fn read_paper_file(dir: &Path, name: &str) -> Result<(PathBuf, String)> {
+    let p = dir.join(name);
     let text = std::fs::read_to_string(&p).map_err(|e| {
         Error::input(format!(
             "{}: {e} (not a `hexevo paper` folder?)",
             p.display()
         ))
     })?;
+    Ok((p, text))
+}
+
+/// `(environment, best run folder)` from a paper folder's `table.csv`.
+pub fn paper_best_runs(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
+    let (p, text) = read_paper_file(dir, "table.csv")?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
     let col = header
@@ -320,15 +325,9 @@ pub fn paper_best_runs(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
         .collect()
 }
 
-/// Curves of a paper folder: per environment, `(generation, mean, best)` from `curves.csv`.
+/// Curves of a paper folder, one titled panel per environment of `curves.csv`.
 pub fn paper_curves(dir: &Path) -> Result<Vec<CurvePanel>> {
-    let p = dir.join("curves.csv");
-    let text = std::fs::read_to_string(&p).map_err(|e| {
-        Error::input(format!(
-            "{}: {e} (not a `hexevo paper` folder?)",
-            p.display()
-        ))
-    })?;
+    let (p, text) = read_paper_file(dir, "curves.csv")?;
     let mut out: Vec<CurvePanel> = Vec::new();
     for (i, l) in text.lines().enumerate().skip(1) {
         let f: Vec<&str> = l.split(',').collect();
@@ -346,6 +345,9 @@ pub fn paper_curves(dir: &Path) -> Result<Vec<CurvePanel>> {
             _ => out.push((f[0].to_string(), vec![row])),
         }
     }
+    for (env, _) in &mut out {
+        *env = format!("{env} (mean of runs)");
+    }
     Ok(out)
 }
 
@@ -360,10 +362,7 @@ pub fn plot(a: PlotArgs) -> Result<()> {
                 curve_points(&rd.curves()?),
             )]
         }
-        (None, Some(dir)) => paper_curves(dir)?
-            .into_iter()
-            .map(|(env, rows)| (format!("{env} (mean of runs)"), rows))
-            .collect(),
+        (None, Some(dir)) => paper_curves(dir)?,
         (None, None) => return Err(Error::input("give --run DIR or --paper DIR")),
     };
     plot_curves(&panels, a.width, a.height, &a.out).map_err(render_err)?;
@@ -375,11 +374,7 @@ pub fn plot(a: PlotArgs) -> Result<()> {
 /// `fig7.png`) and returns their names; with no adapter, one warning and no GPU figures.
 pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> {
     let mut written = Vec::new();
-    let curves = paper_curves(dir)?
-        .into_iter()
-        .map(|(env, rows)| (format!("{env} (mean of runs)"), rows))
-        .collect::<Vec<_>>();
-    plot_curves(&curves, 1500, 1000, &dir.join("curves.png")).map_err(render_err)?;
+    plot_curves(&paper_curves(dir)?, 1500, 1000, &dir.join("curves.png")).map_err(render_err)?;
     written.push("curves.png".to_string());
     let ctx = match GpuContext::headless() {
         Ok(c) => c,

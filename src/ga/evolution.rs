@@ -7,6 +7,7 @@ use super::fitness::trial_fitness;
 use super::operators::{crossover, mutate, Roulette};
 use super::params::{FitnessParams, GaParams};
 use crate::sim::rng::{Purpose, Stream};
+use crate::sim::trial::run_trials;
 use crate::sim::{
     run_trial, trial::NoObserver, Design, Environment, NoiseProfile, TrialKey, TrialOptions, World,
 };
@@ -102,33 +103,20 @@ impl Problem {
     }
 
     /// Evaluates individual `individual` of generation `generation` on its own trials.
-    pub fn evaluate_one(
-        &self,
-        generation: u32,
-        individual: usize,
-        c: &Chromosome,
-        scratch: &mut Vec<crate::sim::Block>,
-    ) -> Evaluation {
+    pub fn evaluate_one(&self, generation: u32, individual: usize, c: &Chromosome) -> Evaluation {
         let design = c.decode();
         let off = design.sensors_off();
         let opts = self.trial_options();
-        let (mut sum, mut successes, mut steps) = (0.0, 0, 0u64);
-        for trial in 0..self.trials {
-            let key = TrialKey {
+        let keys: Vec<TrialKey> = (0..self.trials)
+            .map(|trial| TrialKey {
                 seed: self.seed,
                 generation: generation as u64,
                 individual: individual as u64,
                 trial: trial as u64,
-            };
-            let out = run_trial(
-                &self.world,
-                &self.env,
-                &design,
-                &key,
-                &opts,
-                scratch,
-                &mut NoObserver,
-            );
+            })
+            .collect();
+        let (mut sum, mut successes, mut steps) = (0.0, 0, 0u64);
+        for out in run_trials(&self.world, &self.env, &design, &keys, &opts) {
             sum += trial_fitness(&self.fitness, off, &out);
             successes += out.reached_at.is_some() as u32;
             steps += out.steps as u64;
@@ -146,9 +134,7 @@ impl Problem {
         let evaluations = population
             .par_iter()
             .enumerate()
-            .map_init(Vec::new, |scratch, (i, c)| {
-                self.evaluate_one(generation, i, c, scratch)
-            })
+            .map(|(i, c)| self.evaluate_one(generation, i, c))
             .collect();
         Generation {
             index: generation,

@@ -79,6 +79,15 @@ impl Stream {
         (self.bits(n) >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
+    /// Draw `n` as two uniform `f64`s in `[0, 1)` from its high and low 32 bits: half the
+    /// cost of two draws where 32 bits of resolution are plenty (per-step gait noise).
+    #[inline]
+    pub fn unit_pair(self, n: u64) -> (f64, f64) {
+        let b = self.bits(n);
+        const SCALE: f64 = 1.0 / (1u64 << 32) as f64;
+        ((b >> 32) as f64 * SCALE, (b & 0xFFFF_FFFF) as f64 * SCALE)
+    }
+
     /// Draw `n` as a uniform `f64` in `[lo, hi)`; `lo` when `lo == hi`.
     #[inline]
     pub fn uniform(self, n: u64, lo: f64, hi: f64) -> f64 {

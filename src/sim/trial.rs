@@ -135,6 +135,130 @@ pub fn place_blocks(
     }
 }
 
+/// A trial in progress: its placed blocks, calibrated sensors, pose and random streams.
+/// [`run_trial`] steps one to the end; [`run_trials`] steps several in lockstep.
+pub struct TrialRun<'w> {
+    world: &'w World,
+    rig: Rig,
+    blocks: Vec<Block>,
+    /// Blocks within reach of this step's feelers and footprint: usually none or a couple of
+    /// the eight, so sensing and collision tests skip most of them (results are the same).
+    near: Vec<Block>,
+    pose: Pose,
+    forward: DVec2,
+    gait_noise: Stream,
+    sensor_noise: Stream,
+    noise_s: f64,
+    noise_deg: f64,
+    near_sq: f64,
+    limit: u32,
+    t: u32,
+    reached_at: Option<u32>,
+}
+
+impl<'w> TrialRun<'w> {
+    /// Places the blocks, calibrates the sensors and draws the start pose. `blocks` is
+    /// scratch space (its allocation is reused).
+    pub fn start(
+        world: &'w World,
+        env: &Environment,
+        design: &Design,
+        key: &TrialKey,
+        opts: &TrialOptions,
+        mut blocks: Vec<Block>,
+    ) -> Self {
+        place_blocks(world, env, key, opts.jitter, &mut blocks);
+        let profile = opts.profile;
+        let rig = Rig::new(
+            design,
+            world,
+            profile,
+            key.stream(Purpose::SensorCalibration),
+        );
+        let pose = opts
+            .start
+            .unwrap_or_else(|| random_start(world, key.stream(Purpose::StartPose)));
+        Self {
+            world,
+            rig,
+            near: Vec::with_capacity(blocks.len()),
+            blocks,
+            forward: pose.forward(),
+            pose,
+            gait_noise: key.stream(Purpose::GaitNoise),
+            sensor_noise: key.stream(Purpose::SensorNoise),
+            noise_s: profile.gait_noise_s,
+            noise_deg: profile.gait_noise_deg,
+            near_sq: world.near_radius_sq(profile.gait_noise_s),
+            limit: opts.step_limit(),
+            t: 0,
+            reached_at: None,
+        }
+    }
+
+    /// Whether the trial has reached the goal or its step limit.
+    #[inline]
+    pub fn finished(&self) -> bool {
+        self.reached_at.is_some() || self.t >= self.limit
+    }
+
+    /// One step: sense, pick the gait, move, test the goal. Call only while not finished.
+    #[inline(always)]
+    pub fn step<O: Observer>(&mut self, observer: &mut O) {
+        let world = self.world;
+        self.t += 1;
+        let t = self.t;
+        let pos = self.pose.pos;
+        let near_sq = self.near_sq;
+        self.near.clear();
+        self.near.extend(
+            self.blocks
+                .iter()
+                .filter(|b| (b.center - pos).length_squared() <= near_sq),
+        );
+        let blocks = self.near.as_slice();
+        // Only noisy profiles draw sensor noise; the ideal world skips the key derivation.
+        let noise = if self.rig.noisy() {
+            self.sensor_noise.child(t as u64)
+        } else {
+            self.sensor_noise
+        };
+        let (rule, gait, detections) = if O::DETECTIONS {
+            let (d, rule, gait) = self.rig.sense_all(pos, self.forward, world, blocks, noise);
+            (rule, gait, d)
+        } else {
+            let (rule, gait) = self.rig.decide(pos, self.forward, world, blocks, noise);
+            (rule, gait, [false; SLOT_COUNT])
+        };
+        let (s, dtheta) = world.gaits.step(gait);
+        // Draw t gives both noises: its high and low 32 bits (resolution 2^-32 of the range).
+        let (u1, u2) = self.gait_noise.unit_pair(t as u64);
+        let s = s + self.noise_s * (2.0 * u1 - 1.0);
+        let dtheta = dtheta + self.noise_deg * (2.0 * u2 - 1.0);
+        (self.pose, self.forward) = world.step_from(self.pose, s, dtheta, blocks);
+        observer.step(t, self.pose, gait, rule, &detections);
+        if world.at_goal(self.pose.pos) {
+            self.reached_at = Some(t);
+        }
+    }
+
+    /// How it ended (or stands).
+    pub fn outcome(&self) -> TrialOutcome {
+        TrialOutcome {
+            reached_at: self.reached_at,
+            steps: self.t,
+            limit: self.limit,
+            end: self.pose,
+            final_distance: (self.pose.pos - self.world.goal).length(),
+        }
+    }
+
+    /// Gives the block buffer back for reuse.
+    pub fn into_blocks(self) -> Vec<Block> {
+        self.blocks
+    }
+}
+
 /// Runs one trial of `design`. `blocks` is scratch space (reused across trials).
 pub fn run_trial<O: Observer>(
     world: &World,
@@ -145,69 +269,53 @@ pub fn run_trial<O: Observer>(
     blocks: &mut Vec<Block>,
     observer: &mut O,
 ) -> TrialOutcome {
-    place_blocks(world, env, key, opts.jitter, blocks);
-    let profile = opts.profile;
-    let rig = Rig::new(
-        design,
-        world,
-        profile,
-        key.stream(Purpose::SensorCalibration),
-    );
-    let mut pose = opts
-        .start
-        .unwrap_or_else(|| random_start(world, key.stream(Purpose::StartPose)));
-    observer.start(pose, blocks, &rig);
-    let gait_noise = key.stream(Purpose::GaitNoise);
-    let sensor_noise = key.stream(Purpose::SensorNoise);
-    let (ns, nd) = (profile.gait_noise_s, profile.gait_noise_deg);
-    let limit = opts.step_limit();
-    let near_sq = world.near_radius_sq(ns);
-    // Blocks within reach of this step's feelers and footprint: usually none or a couple of
-    // the eight, so sensing and collision tests skip most of them (the results are the same).
-    let mut near = Vec::with_capacity(blocks.len());
-    let mut h = pose.forward();
-    let mut reached_at = None;
-    let mut t = 0;
-    while t < limit {
-        t += 1;
-        near.clear();
-        near.extend(
-            blocks
-                .iter()
-                .filter(|b| (b.center - pose.pos).length_squared() <= near_sq),
-        );
-        let blocks = near.as_slice();
-        // Only noisy profiles draw sensor noise; the ideal world skips the key derivation.
-        let noise = if rig.noisy() {
-            sensor_noise.child(t as u64)
-        } else {
-            sensor_noise
-        };
-        let (rule, gait, detections) = if O::DETECTIONS {
-            let (d, rule, gait) = rig.sense_all(pose.pos, h, world, blocks, noise);
-            (rule, gait, d)
-        } else {
-            let (rule, gait) = rig.decide(pose.pos, h, world, blocks, noise);
-            (rule, gait, [false; SLOT_COUNT])
-        };
-        let (s, dtheta) = world.gaits.step(gait);
-        let n = 2 * t as u64;
-        let s = s + gait_noise.uniform(n, -ns, ns);
-        let dtheta = dtheta + gait_noise.uniform(n + 1, -nd, nd);
-        (pose, h) = world.step_from(pose, s, dtheta, blocks);
-        observer.step(t, pose, gait, rule, &detections);
-        if world.at_goal(pose.pos) {
-            reached_at = Some(t);
+    let mut run = TrialRun::start(world, env, design, key, opts, std::mem::take(blocks));
+    observer.start(run.pose, &run.blocks, &run.rig);
+    while !run.finished() {
+        run.step(observer);
+    }
+    let out = run.outcome();
+    *blocks = run.into_blocks();
+    out
+}
+
+/// Runs several trials of one design in lockstep and returns their outcomes, equal to
+/// running each with [`run_trial`]. Each step of a trial depends on the one before (sense,
+/// decide, move), so a lone trial leaves the CPU waiting on that chain; interleaving
+/// independent trials lets it overlap them.
+pub fn run_trials(
+    world: &World,
+    env: &Environment,
+    design: &Design,
+    keys: &[TrialKey],
+    opts: &TrialOptions,
+) -> Vec<TrialOutcome> {
+    let mut runs: Vec<TrialRun> = keys
+        .iter()
+        .map(|k| {
+            TrialRun::start(
+                world,
+                env,
+                design,
+                k,
+                opts,
+                Vec::with_capacity(env.blocks.len()),
+            )
+        })
+        .collect();
+    loop {
+        let mut active = false;
+        for r in runs.iter_mut() {
+            if !r.finished() {
+                r.step(&mut NoObserver);
+                active = true;
+            }
+        }
+        if !active {
             break;
         }
     }
-    TrialOutcome {
-        reached_at,
-        steps: t,
-        limit,
-        end: pose,
-        final_distance: (pose.pos - world.goal).length(),
-    }
+    runs.iter().map(TrialRun::outcome).collect()
 }
 
 /// One recorded step of a trial (entry 0 is the start, with no gait or rule).
