@@ -678,6 +678,20 @@ fn evolve_writes_the_run_folder_contract() {
 }
 
 #[test]
+fn evolve_trains_in_the_reality_gap_profile_when_asked() {
+    let tmp = tempfile::tempdir().unwrap();
+    let paper = tmp.path().join("paper");
+    let gap = tmp.path().join("gap");
+    evolve(&paper, &["--generations", "2"]);
+    evolve(&gap, &["--generations", "2", "--profile", "reality-gap"]);
+    assert!(read(&gap.join("config.toml")).contains("profile = \"reality-gap\""));
+    assert_ne!(
+        read(&paper.join("generations.csv")),
+        read(&gap.join("generations.csv"))
+    );
+}
+
+#[test]
 fn generations_csv_is_identical_on_one_and_two_threads() {
     let tmp = tempfile::tempdir().unwrap();
     evolve(&tmp.path().join("a"), &["--threads", "1"]);

@@ -65,6 +65,7 @@ fn scene_from_a_trial_has_its_blocks_cones_and_path() {
         highlight_slot: None,
         population: None,
         dark: false,
+        coloring: Default::default(),
     });
     // The blocks as placed in that trial (jittered), not the nominal ones.
     assert_eq!(scene.blocks.len(), 8);
@@ -188,6 +189,24 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
         .assert()
         .success();
     assert_eq!(png_size(&g), (200, 200));
+    let gait = tmp.path().join("gait.png");
+    hexevo()
+        .args(["render", "--run"])
+        .arg(&run)
+        .args([
+            "--color-by",
+            "gait",
+            "--width",
+            "240",
+            "--height",
+            "200",
+            "--out",
+        ])
+        .arg(&gait)
+        .assert()
+        .success();
+    assert_eq!(png_size(&gait), (240, 200));
+    assert_ne!(std::fs::read(&gait).unwrap(), std::fs::read(&g).unwrap());
     let plot = tmp.path().join("plot.png");
     hexevo()
         .args(["plot", "--run"])

@@ -584,6 +584,7 @@ impl Studio {
             highlight_slot: self.selected_slot,
             population: pop,
             dark: self.dark,
+            coloring: Default::default(),
         });
         scene.camera = self.camera.apply(scene.camera);
         scene

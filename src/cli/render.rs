@@ -9,6 +9,7 @@ use crate::error::{Error, Result};
 use crate::experiment::config::load_environment;
 use crate::experiment::{ExperimentConfig, RunDir};
 use crate::ga::Chromosome;
+use crate::render::build::PathColoring;
 use crate::render::figures::CurvePanel;
 use crate::render::figures::{
     curve_points, design_figure, design_panel, figure6, figure7, plot_curves, record_trials,
@@ -47,6 +48,9 @@ pub struct RenderArgs {
     /// Seed of the fresh trials (default: the config's evaluation seed).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Colour the paths by time (start blue, end red) or by the gait in use.
+    #[arg(long, value_name = "time|gait", default_value = "time", value_parser = ["time", "gait"])]
+    pub color_by: String,
     /// Image width in pixels.
     #[arg(long, default_value_t = 1024)]
     pub width: u32,
@@ -184,6 +188,10 @@ pub fn render(a: RenderArgs) -> Result<()> {
             return Err(Error::input(format!("--trials {k}: expected 1..=1000")));
         }
     }
+    let coloring = match a.color_by.as_str() {
+        "gait" => PathColoring::Gait,
+        _ => PathColoring::Time,
+    };
     let figure = match (a.figure.as_deref(), &a.paper) {
         (Some("6"), Some(dir)) => {
             let cfg = load_config(a.config.as_deref())?;
@@ -192,6 +200,7 @@ pub fn render(a: RenderArgs) -> Result<()> {
                 &cfg,
                 a.seed.unwrap_or(cfg.evaluation.seed),
                 a.trials.unwrap_or(3),
+                coloring,
             )?
         }
         (Some("6") | None, None) => {
@@ -201,6 +210,7 @@ pub fn render(a: RenderArgs) -> Result<()> {
                 env: &d.env,
                 chromosome: d.chromosome,
                 caption: d.caption.clone(),
+                coloring,
             };
             let profile = d.config.noise_profile(&d.config.profile)?;
             let seed = a.seed.unwrap_or(d.config.evaluation.seed);
@@ -214,6 +224,7 @@ pub fn render(a: RenderArgs) -> Result<()> {
                 env: &d.env,
                 chromosome: d.chromosome,
                 caption: d.caption.clone(),
+                coloring,
             };
             fig7(
                 &v,
@@ -265,6 +276,7 @@ pub fn paper_figure6(
     cfg: &ExperimentConfig,
     seed: u64,
     trials: u32,
+    coloring: PathColoring,
 ) -> Result<crate::render::Figure> {
     let mut panels = Vec::new();
     for (_, run) in paper_best_runs(dir)? {
@@ -276,6 +288,7 @@ pub fn paper_figure6(
             env: &inputs.env,
             chromosome: best,
             caption: String::new(),
+            coloring,
         };
         let t = record_trials(&v, cfg.noise_profile(&cfg.profile)?, seed, trials, true);
         panels.push(design_panel(&v, &t, None));
@@ -286,7 +299,7 @@ pub fn paper_figure6(
             dir.display()
         )));
     }
-    Ok(figure6(panels))
+    Ok(figure6(panels, coloring))
 }
 
 /// A file of a `hexevo paper` folder, with its path for messages.
@@ -384,7 +397,7 @@ pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> 
         }
     };
     let mut off = Offscreen::new(&ctx);
-    let f6 = paper_figure6(dir, cfg, cfg.evaluation.seed, 3)?;
+    let f6 = paper_figure6(dir, cfg, cfg.evaluation.seed, 3, PathColoring::Time)?;
     let img = off.render_figure(&f6, 1500, 1100).map_err(render_err)?;
     save_png_atomic(&img, dir.join("fig6.png")).map_err(render_err)?;
     written.push("fig6.png".into());
@@ -396,6 +409,7 @@ pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> 
             env: &inputs.env,
             chromosome: rd.best()?,
             caption: String::new(),
+            coloring: PathColoring::Time,
         };
         let f7 = fig7(&v, cfg.evaluation.seed, 1)?;
         let img = off.render_figure(&f7, 1400, 760).map_err(render_err)?;

@@ -11,6 +11,39 @@ use crate::sim::sensor::{mount, SensorKind};
 use crate::sim::trial::Frame;
 use crate::sim::{Design, Trajectory, World, SLOT_COUNT};
 
+/// How the shown trial's path is coloured.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PathColoring {
+    /// Blue at the start to red at the end.
+    #[default]
+    Time,
+    /// By the gait in use: straight, left turns, right turns, reverse.
+    Gait,
+}
+
+/// The colour of gait `g` (0 straight, 1..7 left-k, 8..14 right-k, 15 reverse): sharper
+/// turns are darker.
+pub fn gait_color(g: u8) -> Color {
+    let k = |g: u8| (g as f32 - 1.0) / 6.0;
+    match g {
+        0 => Color::hex(0x2a9d55),
+        1..=7 => Color::hex(0x7fb2f0).lerp(Color::hex(0x1d3f8f), k(g)),
+        8..=14 => Color::hex(0xf5b06b).lerp(Color::hex(0xa8430c), k(g - 7)),
+        _ => Color::hex(0xc2185b),
+    }
+}
+
+/// The gait colours as legend entries.
+pub fn gait_legend() -> Vec<super::figure::LegendEntry> {
+    use super::figure::{LegendEntry, Swatch};
+    vec![
+        LegendEntry::new(Swatch::Line(gait_color(0)), "straight"),
+        LegendEntry::new(Swatch::Ramp(gait_color(1), gait_color(7)), "left-1..7"),
+        LegendEntry::new(Swatch::Ramp(gait_color(8), gait_color(14)), "right-1..7"),
+        LegendEntry::new(Swatch::Line(gait_color(15)), "reverse"),
+    ]
+}
+
 /// What to draw in the colony view.
 #[derive(Clone, Copy, Debug)]
 pub struct SceneInput<'a> {
@@ -32,6 +65,8 @@ pub struct SceneInput<'a> {
     pub population: Option<&'a [Vec<[f32; 2]>]>,
     /// Dark colours.
     pub dark: bool,
+    /// How the shown trial's path is coloured.
+    pub coloring: PathColoring,
 }
 
 /// The floor, wall and block colours of a theme.
@@ -183,10 +218,20 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
             .push(Path::new(t.path().map(v2).collect(), c, Width::Px(1.5)));
     }
     if let (Some(t), Some(design)) = (trial, input.design) {
-        s.paths.push(Path::colored_by_time(
-            t.path().map(v2).collect(),
-            Width::Px(2.5),
-        ));
+        let points: Vec<Vec2> = t.path().map(v2).collect();
+        s.paths.push(match input.coloring {
+            PathColoring::Time => Path::colored_by_time(points, Width::Px(2.5)),
+            PathColoring::Gait => {
+                // Point k ends step k, walked with frame k's gait (the start takes step 1's).
+                let gait = |k: usize| t.frames.get(k.max(1)).and_then(|f| f.gait).unwrap_or(0);
+                let colors = (0..points.len()).map(|k| gait_color(gait(k))).collect();
+                Path {
+                    points,
+                    colors,
+                    width: Width::Px(2.5),
+                }
+            }
+        });
         let k = input.frame.min(t.frames.len().saturating_sub(1));
         if let Some(f) = t.frames.get(k) {
             let sensors = sensors_of(w, design, &t.sensor_geometry, Some(f));

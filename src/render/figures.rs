@@ -7,7 +7,7 @@ use std::path::Path;
 use image::RgbaImage;
 use plotters::prelude::*;
 
-use super::build::{build_scene, pose_of, SceneInput};
+use super::build::{build_scene, gait_legend, pose_of, PathColoring, SceneInput};
 use super::figure::{Figure, LegendEntry, Panel};
 use super::scene::{Robot, RobotStyle};
 use super::RenderError;
@@ -27,6 +27,8 @@ pub struct DesignView<'a> {
     pub chromosome: Chromosome,
     /// A line under the panel title (generation, fitness, ...).
     pub caption: String,
+    /// How paths are coloured.
+    pub coloring: PathColoring,
 }
 
 /// Fresh trials of a design, recorded (keyed like `evaluate`'s, so trial k here is trial k
@@ -95,6 +97,7 @@ pub fn design_panel(
         highlight_slot: None,
         population: None,
         dark: false,
+        coloring: v.coloring,
     });
     if let (Some(every), Some(t)) = (ghosts_every, trials.first()) {
         for f in t.frames.iter().step_by(every.max(1)).skip(1) {
@@ -123,8 +126,13 @@ pub fn design_panel(
     Panel::new(title, scene)
 }
 
-fn legend(style: &super::scene::Style) -> Vec<LegendEntry> {
-    Figure::default_legend(style)
+fn legend(style: &super::scene::Style, coloring: PathColoring) -> Vec<LegendEntry> {
+    let mut l = Figure::default_legend(style);
+    if coloring == PathColoring::Gait {
+        l.pop();
+        l.extend(gait_legend());
+    }
+    l
 }
 
 /// A single-design figure (`hexevo render --run DIR`).
@@ -136,11 +144,11 @@ pub fn design_figure(v: &DesignView<'_>, trials: &[Trajectory]) -> Figure {
         v.env.name,
         sensors_text(&v.chromosome)
     );
-    Figure::new(Some(title), vec![panel], 1).with_legend(legend(&style))
+    Figure::new(Some(title), vec![panel], 1).with_legend(legend(&style, v.coloring))
 }
 
 /// Fig. 6: one panel per environment.
-pub fn figure6(panels: Vec<Panel>) -> Figure {
+pub fn figure6(panels: Vec<Panel>, coloring: PathColoring) -> Figure {
     let style = panels
         .first()
         .map(|p| p.scene.style.clone())
@@ -155,7 +163,7 @@ pub fn figure6(panels: Vec<Panel>) -> Figure {
         panels,
         cols,
     )
-    .with_legend(legend(&style))
+    .with_legend(legend(&style, coloring))
 }
 
 /// Fig. 7: the same design in the training world and in the `reality-gap` world, with
@@ -188,7 +196,7 @@ pub fn figure7(
         sensors_text(&v.chromosome)
     );
     let mut f = Figure::side_by_side(title, left, right);
-    f.legend = legend(&style);
+    f.legend = legend(&style, v.coloring);
     f
 }
 
