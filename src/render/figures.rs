@@ -99,6 +99,7 @@ pub fn design_panel(
         dark: false,
         coloring: v.coloring,
     });
+    add_axes(&mut scene, world.colony.size as f32);
     if let (Some(every), Some(t)) = (ghosts_every, trials.first()) {
         for f in t.frames.iter().step_by(every.max(1)).skip(1) {
             let mut r = Robot::ghost(pose_of(&f.pose), 0.45);
@@ -126,6 +127,65 @@ pub fn design_panel(
     Panel::new(title, scene)
 }
 
+/// Tick labels every 100 units along the top (x) and left (y) edges of the colony, in cm,
+/// with room made for them around the colony.
+fn add_axes(scene: &mut super::scene::Scene, size: f32) {
+    use super::scene::{Anchor, Camera, Label, Space};
+    let margin = size * 0.075;
+    scene.camera = Camera::fit(scene.colony.expand(margin));
+    let color = super::scene::Color::hex(0x555555);
+    let mut v = 0.0;
+    while v <= size + 0.5 {
+        let text = format!("{v:.0}");
+        scene.labels.push(
+            Label::new(
+                text.clone(),
+                glam::Vec2::new(v, -margin * 0.35),
+                Space::Colony,
+                10.0,
+            )
+            .anchored(Anchor::BottomCenter)
+            .colored(color),
+        );
+        scene.labels.push(
+            Label::new(text, glam::Vec2::new(-margin * 0.3, v), Space::Colony, 10.0)
+                .anchored(Anchor::CenterRight)
+                .colored(color),
+        );
+        v += 100.0;
+    }
+    scene.labels.push(
+        Label::new(
+            "cm",
+            glam::Vec2::new(-margin * 0.3, -margin * 0.35),
+            Space::Colony,
+            10.0,
+        )
+        .anchored(Anchor::BottomRight)
+        .colored(color),
+    );
+    // Sensor cones reach past the walls; cover what lies outside so the margin holds only
+    // the tick labels (drawn as shapes, above the robots and below the text).
+    let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
+    let inner = scene.colony.expand(wall);
+    let outer = scene.colony.expand(size);
+    let bg = scene.background.unwrap_or(super::scene::Color::WHITE);
+    let r = super::scene::Rect::new;
+    for rect in [
+        r(outer.min.x, outer.min.y, outer.max.x, inner.min.y),
+        r(outer.min.x, inner.max.y, outer.max.x, outer.max.y),
+        r(outer.min.x, inner.min.y, inner.min.x, inner.max.y),
+        r(inner.max.x, inner.min.y, outer.max.x, inner.max.y),
+    ] {
+        scene.shapes.push(super::scene::Shape::Rect {
+            rect,
+            fill: bg,
+            stroke: super::scene::Color::TRANSPARENT,
+            stroke_width: super::scene::Width::Px(0.0),
+        });
+    }
+}
+
 fn legend(style: &super::scene::Style, coloring: PathColoring) -> Vec<LegendEntry> {
     let mut l = Figure::default_legend(style);
     if coloring == PathColoring::Gait {
@@ -148,7 +208,13 @@ pub fn design_figure(v: &DesignView<'_>, trials: &[Trajectory]) -> Figure {
 }
 
 /// Fig. 6: one panel per environment.
-pub fn figure6(panels: Vec<Panel>, coloring: PathColoring) -> Figure {
+pub fn figure6(mut panels: Vec<Panel>, coloring: PathColoring) -> Figure {
+    // Grid panels are too small for tick labels: drop them and the margin they need.
+    for p in &mut panels {
+        let wall = p.scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
+        p.scene.labels.clear();
+        p.scene.camera = super::scene::Camera::fit(p.scene.colony.expand(wall + 2.0));
+    }
     let style = panels
         .first()
         .map(|p| p.scene.style.clone())
