@@ -203,7 +203,7 @@ pub fn render(a: RenderArgs) -> Result<()> {
                 coloring,
             )?
         }
-        (Some("6") | None, None) => {
+        (f @ (Some("6" | "7") | None), None) => {
             let d = resolve(&a)?;
             let v = DesignView {
                 config: &d.config,
@@ -212,25 +212,16 @@ pub fn render(a: RenderArgs) -> Result<()> {
                 caption: d.caption.clone(),
                 coloring,
             };
-            let profile = d.config.noise_profile(&d.config.profile)?;
             let seed = a.seed.unwrap_or(d.config.evaluation.seed);
-            let trials = record_trials(&v, profile, seed, a.trials.unwrap_or(3), true);
-            design_figure(&v, &trials)
-        }
-        (Some("7"), None) => {
-            let d = resolve(&a)?;
-            let v = DesignView {
-                config: &d.config,
-                env: &d.env,
-                chromosome: d.chromosome,
-                caption: d.caption.clone(),
-                coloring,
-            };
-            fig7(
-                &v,
-                a.seed.unwrap_or(d.config.evaluation.seed),
-                a.trials.unwrap_or(1),
-            )?
+            if f == Some("7") {
+                fig7(&v, seed, a.trials.unwrap_or(1))?
+            } else {
+                let profile = d.config.noise_profile(&d.config.profile)?;
+                design_figure(
+                    &v,
+                    &record_trials(&v, profile, seed, a.trials.unwrap_or(3), true),
+                )
+            }
         }
         (_, Some(_)) => return Err(Error::input("--paper DIR goes with --figure 6")),
         (Some(f), None) => return Err(Error::input(format!("--figure {f}: expected 6 or 7"))),
