@@ -289,40 +289,31 @@ fn disabled_sensors_read_false_and_the_lowest_slot_wins() {
         gait: 4,
     };
     let profile = cfg.noise_profile("paper").unwrap().clone();
+    let sense = |rig: &Rig, pose: Pose| {
+        rig.sense_all(
+            pose.pos,
+            pose.forward(),
+            &w,
+            &[],
+            Stream::new(0, Purpose::SensorNoise),
+        )
+    };
     let rig = Rig::new(&d, &w, &profile, Stream::new(0, Purpose::SensorCalibration));
     // Facing the goal from 100 to its left: slot 8 sees it; slot 9 (right side) points at
     // heading + 270, straight up, and does not.
     let pose = Pose::new(goal.x - 100.0, goal.y, 0.0);
-    let (det, rule, gait) = rig.sense_all(
-        pose.pos,
-        pose.forward(),
-        &w,
-        &[],
-        Stream::new(0, Purpose::SensorNoise),
-    );
+    let (det, rule, gait) = sense(&rig, pose);
     assert!(det[8]);
     assert!(!det[10], "disabled");
     assert_eq!((rule, gait), (8, 7));
     // 100 below the goal at heading 0, slot 9's cone points up at the goal.
     let pose = Pose::new(goal.x, goal.y + 100.0, 0.0);
-    let (det, rule, gait) = rig.sense_all(
-        pose.pos,
-        pose.forward(),
-        &w,
-        &[],
-        Stream::new(0, Purpose::SensorNoise),
-    );
+    let (det, rule, gait) = sense(&rig, pose);
     assert!(!det[8] && det[9]);
     assert_eq!((rule, gait), (9, 9));
     // Nobody detects: the default rule.
     let pose = Pose::new(goal.x, goal.y + 100.0, 90.0);
-    let (det, rule, _) = rig.sense_all(
-        pose.pos,
-        pose.forward(),
-        &w,
-        &[],
-        Stream::new(0, Purpose::SensorNoise),
-    );
+    let (det, rule, _) = sense(&rig, pose);
     assert!(det.iter().all(|b| !b));
     assert_eq!(rule, 12);
     // Both on: the lower slot wins even when both detect.
@@ -340,13 +331,7 @@ fn disabled_sensors_read_false_and_the_lowest_slot_wins() {
         Stream::new(0, Purpose::SensorCalibration),
     );
     let pose = Pose::new(goal.x - 100.0, goal.y, 0.0);
-    let (det, rule, _) = rig.sense_all(
-        pose.pos,
-        pose.forward(),
-        &w,
-        &[],
-        Stream::new(0, Purpose::SensorNoise),
-    );
+    let (det, rule, _) = sense(&rig, pose);
     assert!(det[8] && det[11]);
     assert_eq!(rule, 8);
     // decide() agrees with sense_all().

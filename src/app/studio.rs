@@ -21,7 +21,8 @@ use crate::ga::{Chromosome, Problem, Summary, BITS};
 use crate::render::build::{build_scene, SceneInput};
 use crate::render::scene::{Color, Scene};
 use crate::sim::sensor::{mount_name, SensorKind, DEFAULT_RULE};
-use crate::sim::{record_trial, Design, Environment, Trajectory, TrialKey, World, SLOT_COUNT};
+use crate::sim::trial::record_fresh;
+use crate::sim::{Design, Environment, Trajectory, World, SLOT_COUNT};
 
 /// The Experiment panel's editable settings; applying them starts a new run.
 #[derive(Clone, Debug, PartialEq)]
@@ -512,12 +513,14 @@ impl Studio {
         let p = &b.problem;
         let design = c.decode();
         let opts = p.trial_options();
-        let trials = (0..p.trials.max(1))
-            .map(|t| {
-                let key = TrialKey::fresh(b.eval_seed, t as u64);
-                record_trial(&p.world, &p.env, &design, &key, &opts)
-            })
-            .collect();
+        let trials = record_fresh(
+            &p.world,
+            &p.env,
+            &design,
+            &opts,
+            b.eval_seed,
+            p.trials.max(1),
+        );
         self.shown = Some(Shown {
             label: format!("{label} (fresh trials)"),
             generation: g,

@@ -18,7 +18,7 @@ use rayon::prelude::*;
 use crate::experiment::run::{RunDir, Runner};
 use crate::experiment::ExperimentConfig;
 use crate::ga::{Chromosome, Problem, Summary};
-use crate::sim::{record_trial, Design, Environment, Trajectory, TrialKey};
+use crate::sim::{record_trial, Design, Environment, Trajectory};
 
 /// What a new run is made of.
 #[derive(Clone, Debug)]
@@ -145,12 +145,7 @@ pub fn record_training_trials(
     let opts = problem.trial_options();
     (0..problem.trials)
         .map(|trial| {
-            let key = TrialKey {
-                seed: problem.seed,
-                generation: generation as u64,
-                individual: individual as u64,
-                trial: trial as u64,
-            };
+            let key = problem.trial_key(generation, individual, trial);
             record_trial(&problem.world, &problem.env, design, &key, &opts)
         })
         .collect()
@@ -456,12 +451,7 @@ impl Worker {
                 .par_iter()
                 .enumerate()
                 .map(|(i, c)| {
-                    let key = TrialKey {
-                        seed: p.seed,
-                        generation: g.index as u64,
-                        individual: i as u64,
-                        trial: 0,
-                    };
+                    let key = p.trial_key(g.index, i, 0);
                     let t = record_trial(&p.world, &p.env, &c.decode(), &key, &opts);
                     t.path().map(|v| [v.x as f32, v.y as f32]).collect()
                 })

@@ -104,55 +104,77 @@ pub struct ResolvedDesign {
     pub config: ExperimentConfig,
     /// The environment.
     pub env: Environment,
+    /// Where it came from, for figure captions (empty for `--chromosome`).
+    pub caption: String,
 }
 
 impl DesignArgs {
-    /// Resolves the design, config and environment.
+    /// Resolves the design (a run's final best), config and environment.
     pub fn resolve(&self) -> Result<ResolvedDesign> {
-        let (chromosome, run_inputs) = match (&self.chromosome, &self.run) {
-            (Some(bits), _) => (parse_chromosome("--chromosome", bits)?, None),
-            (None, Some(dir)) => {
-                let rd = RunDir::open(dir)?;
-                let best = match rd.best() {
-                    Ok(b) => b,
-                    Err(_) => rd
-                        .checkpoint()?
-                        .map(|c| {
-                            let g = c.generation();
-                            let f: Vec<f64> = g.evaluations.iter().map(|e| e.fitness).collect();
-                            g.population[crate::ga::evolution::best_index(&f)]
-                        })
-                        .ok_or_else(|| {
-                            Error::input(format!(
-                                "{}: the run has no best design yet",
-                                dir.display()
-                            ))
-                        })?,
-                };
-                (best, Some(rd.inputs()?))
-            }
-            (None, None) => return Err(Error::input("give --chromosome BITS or --run DIR")),
-        };
-        let config = match (&self.config, &run_inputs) {
-            (Some(p), _) => load_config(Some(p))?,
-            (None, Some(r)) => r.config.clone(),
-            (None, None) => load_config(None)?,
-        };
-        let env = match (&self.env, &run_inputs) {
-            (Some(e), _) => load_environment(e, &config)?,
-            (None, Some(r)) => r.env.clone(),
-            (None, None) => {
-                return Err(Error::input(
-                    "--env NAME|FILE is required with --chromosome",
-                ))
-            }
-        };
-        Ok(ResolvedDesign {
-            chromosome,
-            config,
-            env,
-        })
+        resolve_design(
+            self.chromosome.as_deref(),
+            self.run.as_deref(),
+            None,
+            self.env.as_deref(),
+            self.config.as_deref(),
+        )
     }
+}
+
+/// Resolves `--chromosome BITS` or `--run DIR` (the best of `generation`, or of the last
+/// generation evaluated: the final best once the run is finished), with `--env` and
+/// `--config` overriding the run's own.
+pub fn resolve_design(
+    chromosome: Option<&str>,
+    run: Option<&Path>,
+    generation: Option<u32>,
+    env: Option<&str>,
+    config: Option<&Path>,
+) -> Result<ResolvedDesign> {
+    let (chromosome, caption, run_inputs) = match (chromosome, run) {
+        (Some(bits), _) => (parse_chromosome("--chromosome", bits)?, String::new(), None),
+        (None, Some(dir)) => {
+            let rd = RunDir::open(dir)?;
+            let rows = rd.curves()?;
+            let row = match generation {
+                Some(g) => rows.iter().find(|r| r.generation == g).ok_or_else(|| {
+                    Error::input(format!(
+                        "--generation {g}: the run has generations 0..{}",
+                        rows.len()
+                    ))
+                })?,
+                None => rows.last().ok_or_else(|| {
+                    Error::input(format!("{}: the run has no best design yet", dir.display()))
+                })?,
+            };
+            let caption = format!(
+                "generation {}, training fitness {:.1}",
+                row.generation, row.best
+            );
+            (row.chromosome, caption, Some(rd.inputs()?))
+        }
+        (None, None) => return Err(Error::input("give --chromosome BITS or --run DIR")),
+    };
+    let config = match (config, &run_inputs) {
+        (Some(p), _) => load_config(Some(p))?,
+        (None, Some(r)) => r.config.clone(),
+        (None, None) => load_config(None)?,
+    };
+    let env = match (env, &run_inputs) {
+        (Some(e), _) => load_environment(e, &config)?,
+        (None, Some(r)) => r.env.clone(),
+        (None, None) => {
+            return Err(Error::input(
+                "--env NAME|FILE is required with --chromosome",
+            ))
+        }
+    };
+    Ok(ResolvedDesign {
+        chromosome,
+        config,
+        env,
+        caption,
+    })
 }
 
 /// Prints JSON to stdout.

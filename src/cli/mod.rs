@@ -4,7 +4,6 @@ mod args;
 mod evolve;
 mod paper;
 mod render;
-pub use render::{gpu, paper_figures};
 mod sim_cmds;
 
 use std::process::ExitCode;

@@ -6,9 +6,7 @@ use clap::Args;
 
 use super::args::*;
 use crate::error::{Error, Result};
-use crate::experiment::config::load_environment;
 use crate::experiment::{ExperimentConfig, RunDir};
-use crate::ga::Chromosome;
 use crate::render::build::PathColoring;
 use crate::render::figures::CurvePanel;
 use crate::render::figures::{
@@ -116,69 +114,18 @@ fn render_err(e: RenderError) -> Error {
 }
 
 /// A headless GPU context, or the one-line error that says what to install.
-pub fn gpu() -> Result<GpuContext> {
+fn gpu() -> Result<GpuContext> {
     GpuContext::headless().map_err(render_err)
 }
 
-struct Design {
-    config: ExperimentConfig,
-    env: crate::sim::Environment,
-    chromosome: Chromosome,
-    caption: String,
-}
-
-fn resolve(a: &RenderArgs) -> Result<Design> {
-    if let Some(dir) = &a.run {
-        let rd = RunDir::open(dir)?;
-        let inputs = rd.inputs()?;
-        let config = match &a.config {
-            Some(p) => load_config(Some(p))?,
-            None => inputs.config.clone(),
-        };
-        let env = match &a.env {
-            Some(e) => load_environment(e, &config)?,
-            None => inputs.env.clone(),
-        };
-        let rows = rd.curves()?;
-        let row = match a.generation {
-            Some(g) => rows.iter().find(|r| r.generation == g).ok_or_else(|| {
-                Error::input(format!(
-                    "--generation {g}: the run has generations 0..{}",
-                    rows.len()
-                ))
-            })?,
-            None => rows.last().ok_or_else(|| {
-                Error::input(format!("{}: the run has no generation yet", dir.display()))
-            })?,
-        };
-        Ok(Design {
-            caption: format!(
-                "generation {}, training fitness {:.1}",
-                row.generation, row.best
-            ),
-            chromosome: row.chromosome,
-            config,
-            env,
-        })
-    } else {
-        let bits = a
-            .chromosome
-            .as_deref()
-            .ok_or_else(|| Error::input("give --run DIR, --chromosome BITS or --paper DIR"))?;
-        let chromosome = parse_chromosome("--chromosome", bits)?;
-        let config = load_config(a.config.as_deref())?;
-        let env_arg = a
-            .env
-            .as_deref()
-            .ok_or_else(|| Error::input("--env NAME|FILE is required with --chromosome"))?;
-        let env = load_environment(env_arg, &config)?;
-        Ok(Design {
-            config,
-            env,
-            chromosome,
-            caption: String::new(),
-        })
-    }
+fn resolve(a: &RenderArgs) -> Result<ResolvedDesign> {
+    resolve_design(
+        a.chromosome.as_deref(),
+        a.run.as_deref(),
+        a.generation,
+        a.env.as_deref(),
+        a.config.as_deref(),
+    )
 }
 
 pub fn render(a: RenderArgs) -> Result<()> {

@@ -205,7 +205,7 @@ pub fn sense(a: SenseArgs) -> Result<()> {
     let blocks = env.nominal_blocks(&cfg.colony);
     check_pose("--pose", pose, &world, &blocks)?;
     let profile = cfg
-        .noise_profile("paper")?
+        .noise_profile(&cfg.profile)?
         .noiseless(cfg.sensors.light_spread_deg);
     let design = c.decode();
     let rig = Rig::new(

@@ -4,7 +4,7 @@ use serde::Serialize;
 
 use super::config::ExperimentConfig;
 use crate::ga::Chromosome;
-use crate::sim::sensor::{mount_name, SensorKind, SLOT_COUNT};
+use crate::sim::sensor::{mount_name, sensor_label, SensorKind, SLOT_COUNT};
 
 /// One sensor of a decoded design.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -86,7 +86,7 @@ impl DesignReport {
             .sensors
             .iter()
             .filter(|r| r.enabled)
-            .map(|r| format!("{}#{}", r.kind.name(), r.slot))
+            .map(|r| sensor_label(r.slot))
             .collect();
         s.push_str(&format!(
             "sensors on: {} ({})\nrules used: {}\n",

@@ -92,6 +92,17 @@ impl Problem {
             .collect()
     }
 
+    /// The key of training trial `trial` of individual `individual` in `generation`: what
+    /// the GA evaluated, so recording with it reproduces that trial exactly.
+    pub fn trial_key(&self, generation: u32, individual: usize, trial: u32) -> TrialKey {
+        TrialKey {
+            seed: self.seed,
+            generation: generation as u64,
+            individual: individual as u64,
+            trial: trial as u64,
+        }
+    }
+
     /// The trial options of training.
     pub fn trial_options(&self) -> TrialOptions<'_> {
         TrialOptions {
@@ -108,12 +119,7 @@ impl Problem {
         let off = design.sensors_off();
         let opts = self.trial_options();
         let keys: Vec<TrialKey> = (0..self.trials)
-            .map(|trial| TrialKey {
-                seed: self.seed,
-                generation: generation as u64,
-                individual: individual as u64,
-                trial: trial as u64,
-            })
+            .map(|trial| self.trial_key(generation, individual, trial))
             .collect();
         let (mut sum, mut successes, mut steps) = (0.0, 0, 0u64);
         for out in run_trials(&self.world, &self.env, &design, &keys, &opts) {

@@ -14,7 +14,8 @@ use super::RenderError;
 use crate::experiment::run::CurveRow;
 use crate::experiment::ExperimentConfig;
 use crate::ga::Chromosome;
-use crate::sim::{record_trial, Environment, NoiseProfile, Trajectory, TrialKey, TrialOptions};
+use crate::sim::trial::record_fresh;
+use crate::sim::{Environment, NoiseProfile, Trajectory, TrialOptions};
 
 /// A design shown in an environment: what every figure panel is made of.
 #[derive(Clone, Debug)]
@@ -40,37 +41,25 @@ pub fn record_trials(
     trials: u32,
     jitter: bool,
 ) -> Vec<Trajectory> {
-    let world = v.config.world();
-    let design = v.chromosome.decode();
     let opts = TrialOptions {
         profile,
         jitter,
         start: None,
         steps: None,
     };
-    (0..trials)
-        .map(|k| {
-            record_trial(
-                &world,
-                v.env,
-                &design,
-                &TrialKey::fresh(seed, k as u64),
-                &opts,
-            )
-        })
-        .collect()
+    record_fresh(
+        &v.config.world(),
+        v.env,
+        &v.chromosome.decode(),
+        &opts,
+        seed,
+        trials,
+    )
 }
 
 /// The sensors a design has on, in words (`tactile#0, uv#8`).
 pub fn sensors_text(c: &Chromosome) -> String {
-    let d = c.decode();
-    let on: Vec<String> = d
-        .sensors
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.enabled)
-        .map(|(i, _)| format!("{}#{i}", crate::sim::SensorKind::of_slot(i).name()))
-        .collect();
+    let on = c.decode().sensors_on_names();
     if on.is_empty() {
         "no sensors".into()
     } else {

@@ -45,6 +45,11 @@ impl SensorKind {
     }
 }
 
+/// A slot's short label, `kind#slot` (`tactile#0`, `uv#8`).
+pub fn sensor_label(slot: usize) -> String {
+    format!("{}#{slot}", SensorKind::of_slot(slot).name())
+}
+
 /// Name of a slot's mount on the base.
 pub fn mount_name(slot: usize) -> &'static str {
     const NAMES: [&str; 8] = [
@@ -99,6 +104,14 @@ impl Design {
     /// Number of enabled sensors.
     pub fn sensors_on(&self) -> u32 {
         self.sensors.iter().filter(|s| s.enabled).count() as u32
+    }
+
+    /// The enabled sensors as `kind#slot` (`tactile#0`, `uv#8`), in slot order.
+    pub fn sensors_on_names(&self) -> Vec<String> {
+        (0..SLOT_COUNT)
+            .filter(|&slot| self.sensors[slot].enabled)
+            .map(sensor_label)
+            .collect()
     }
 
     /// `12 - sensors_on`, the fitness's reward for simplicity.

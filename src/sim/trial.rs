@@ -383,6 +383,21 @@ impl Observer for Recorder {
     }
 }
 
+/// Records `trials` fresh trials of `design` keyed by `seed`: trial k is trial k of
+/// `evaluate --seed SEED` ([`TrialKey::fresh`]).
+pub fn record_fresh(
+    world: &World,
+    env: &Environment,
+    design: &Design,
+    opts: &TrialOptions,
+    seed: u64,
+    trials: u32,
+) -> Vec<Trajectory> {
+    (0..trials)
+        .map(|k| record_trial(world, env, design, &TrialKey::fresh(seed, k as u64), opts))
+        .collect()
+}
+
 /// Runs and records one trial; the outcome is the same as [`run_trial`]'s.
 pub fn record_trial(
     world: &World,
