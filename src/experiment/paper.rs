@@ -546,7 +546,8 @@ pub fn write_reports(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Re
         "# hexevo: the paper's experiments\n\n\
          Plan: {} environments x {} seeds x {} generations, population {}, {} fresh trials per evaluation \
          (evaluation seed {}). Wall time {:.1} s.\n\n\
-         ## Claims (SPEC section 12) beside the measurements\n\n{claims_md}\n\
+         ## The paper's claims beside the measurements\n\n\
+         How each claim is judged, and every rule and number of the model: `docs/model.md` in the hexevo repository.\n\n{claims_md}\n\
          ## Section IV: per environment\n\n\
          Converged = the run's final best succeeds in >= {:.0}% of fresh trials. Sensors t/i/u = tactile/IR/UV sensors on, summed over the runs' best designs. \
          Best = the environment's best design (highest fresh success rate) in its own world; transfer = the same design in the `{}` profile.\n\n\
