@@ -392,7 +392,7 @@ fn comment_tags(text: &str) -> BTreeMap<String, String> {
             section = l.trim_matches(|c| c == '[' || c == ']').to_string();
         } else if let (Some((key, _)), Some((_, comment))) = (l.split_once('='), l.split_once('#'))
         {
-            let tag = comment.trim().split_whitespace().next().unwrap_or("");
+            let tag = comment.split_whitespace().next().unwrap_or("");
             if ["[paper]", "[derived]", "[chosen]"].contains(&tag) {
                 let key = key.trim();
                 let full = if section.is_empty() {
