@@ -179,5 +179,5 @@ pub fn resolve_design(
 
 /// Prints JSON to stdout.
 pub fn print_json<T: serde::Serialize>(v: &T) {
-    println!("{}", serde_json::to_string(v).expect("JSON serialises"));
+    outln!("{}", serde_json::to_string(v).expect("JSON serialises"));
 }

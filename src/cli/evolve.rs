@@ -63,7 +63,7 @@ impl Progress for CliProgress {
             }
             None => {
                 if s.generation % self.every == 0 || s.generation + 1 == total {
-                    eprintln!(
+                    errln!(
                         "generation {}/{}: best {:.1} mean {:.1} successes {}",
                         s.generation + 1,
                         total,
@@ -159,7 +159,7 @@ pub fn run(a: EvolveArgs) -> Result<()> {
             "best_fitness": best,
         }));
     } else {
-        println!(
+        outln!(
             "{} generations in {:.2} s: {} robot-steps ({:.3e}/s); final best fitness {}; run folder {}",
             result.generations,
             wall,

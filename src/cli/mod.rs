@@ -1,7 +1,23 @@
 //! The `hexevo` command line: thin clap subcommands over the library.
 
+/// Prints to stdout like `print!`; a closed pipe (`hexevo ... | head`) ends the process
+/// quietly (see [`out::stdout`]).
+macro_rules! out {
+    ($($t:tt)*) => { $crate::cli::out::stdout(format_args!($($t)*)) };
+}
+/// Prints a line to stdout like `println!`; a closed pipe ends the process quietly.
+macro_rules! outln {
+    ($($t:tt)*) => { $crate::cli::out::stdout(format_args!("{}\n", format_args!($($t)*))) };
+}
+/// Prints a line to stderr like `eprintln!`, but never panics when stderr is closed.
+macro_rules! errln {
+    ($($t:tt)*) => { $crate::cli::out::stderr(format_args!("{}\n", format_args!($($t)*))) };
+}
+
 mod args;
+mod encode;
 mod evolve;
+pub mod out;
 mod paper;
 mod render;
 mod sim_cmds;
@@ -50,22 +66,29 @@ pub enum Command {
 
 /// Runs the CLI on the process arguments and returns the exit code.
 pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let args: Vec<String> = std::env::args().collect();
+    let cli = match Cli::try_parse_from(&args) {
         Ok(c) => c,
+        Err(e) if e.use_stderr() => {
+            let path = out::command_path(&<Cli as clap::CommandFactory>::command(), &args);
+            errln!("{}", out::usage_error_line(&e, &path));
+            return ExitCode::from(crate::error::EXIT_BAD_INPUT as u8);
+        }
         Err(e) => {
-            let code = if e.use_stderr() {
-                crate::error::EXIT_BAD_INPUT
-            } else {
-                0
-            };
-            let _ = e.print();
-            return ExitCode::from(code as u8);
+            // --help and --version: clap's own text, on stdout.
+            out!("{}", e.render());
+            return ExitCode::SUCCESS;
         }
     };
+    if !matches!(cli.command, None | Some(Command::Studio(_))) {
+        // Headless commands only: before any thread starts (setting the environment is
+        // only sound while the process has one thread).
+        crate::render::gpu::quiet_headless_probe();
+    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             ExitCode::from(e.exit_code() as u8)
         }
     }

@@ -33,17 +33,17 @@ pub fn run(a: PaperArgs) -> Result<()> {
     let plan = Plan::from_config(&cfg, a.quick);
     let results = a
         .threads
-        .install(|| run_paper(&cfg, &plan, &a.out, &mut |m| eprintln!("{m}")))??;
+        .install(|| run_paper(&cfg, &plan, &a.out, &mut |m| errln!("{m}")))??;
     let figures = super::render::paper_figures(&a.out, &cfg)?;
     crate::experiment::paper::append_figures(&a.out, &figures)?;
     for c in claims(&cfg, &results) {
-        println!(
+        outln!(
             "[{}] paper: {}\n      measured: {}",
             if c.agrees { "agrees" } else { "differs" },
             c.paper,
             c.measured
         );
     }
-    println!("report: {}", a.out.join("report.md").display());
+    outln!("report: {}", a.out.join("report.md").display());
     Ok(())
 }

@@ -178,7 +178,7 @@ pub fn render(a: RenderArgs) -> Result<()> {
         .render_figure(&figure, a.width, a.height)
         .map_err(render_err)?;
     save_png_atomic(&img, &a.out).map_err(render_err)?;
-    eprintln!(
+    errln!(
         "wrote {} ({}x{}, {})",
         a.out.display(),
         a.width,
@@ -317,7 +317,7 @@ pub fn plot(a: PlotArgs) -> Result<()> {
         (None, None) => return Err(Error::input("give --run DIR or --paper DIR")),
     };
     plot_curves(&panels, a.width, a.height, &a.out).map_err(render_err)?;
-    eprintln!("wrote {}", a.out.display());
+    errln!("wrote {}", a.out.display());
     Ok(())
 }
 
@@ -330,7 +330,7 @@ pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> 
     let ctx = match GpuContext::headless() {
         Ok(c) => c,
         Err(e) => {
-            eprintln!("warning: figures skipped: {e}");
+            errln!("warning: figures skipped: {e}");
             return Ok(written);
         }
     };

@@ -39,7 +39,7 @@ pub fn decode(a: DecodeArgs) -> Result<()> {
     if a.json {
         print_json(&r);
     } else {
-        print!("{}", r.text(&cfg));
+        out!("{}", r.text(&cfg));
     }
     Ok(())
 }
@@ -157,20 +157,25 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
         }));
     } else {
         let s = tr.frames[0].pose;
-        println!(
+        outln!(
             "start ({:.2}, {:.2}) heading {:.1}",
-            s.pos.x, s.pos.y, s.heading
+            s.pos.x,
+            s.pos.y,
+            s.heading
         );
         match o.reached_at {
-            Some(t) => println!("reached the goal at step {t}"),
-            None => println!(
+            Some(t) => outln!("reached the goal at step {t}"),
+            None => outln!(
                 "did not reach the goal in {} steps ({:.1} units away)",
-                o.limit, o.final_distance
+                o.limit,
+                o.final_distance
             ),
         }
-        println!(
+        outln!(
             "final ({:.2}, {:.2}) heading {:.1}; fitness {fitness}",
-            o.end.pos.x, o.end.pos.y, o.end.heading
+            o.end.pos.x,
+            o.end.pos.y,
+            o.end.heading
         );
     }
     Ok(())
@@ -227,7 +232,7 @@ pub fn sense(a: SenseArgs) -> Result<()> {
         for (slot, d) in det.iter().enumerate() {
             let k = crate::sim::SensorKind::of_slot(slot).name();
             let on = design.sensors[slot].enabled;
-            println!(
+            outln!(
                 "sensor {slot:>2} {k:<7} {}",
                 if !on {
                     "off"
@@ -238,7 +243,7 @@ pub fn sense(a: SenseArgs) -> Result<()> {
                 }
             );
         }
-        println!("rule {rule} fires: gait {}", cfg.gaits[gait as usize].name);
+        outln!("rule {rule} fires: gait {}", cfg.gaits[gait as usize].name);
     }
     Ok(())
 }
@@ -292,7 +297,7 @@ pub fn evaluate(a: EvaluateArgs) -> Result<()> {
     if a.json {
         print_json(&r);
     } else {
-        println!(
+        outln!(
             "{} of {} trials reached the goal ({:.1}%); mean steps to goal {}; mean fitness {:.1}",
             r.successes,
             r.trials,
@@ -365,7 +370,7 @@ pub fn envs(a: EnvsArgs) -> Result<()> {
                 print_json(&v);
             } else {
                 for e in envs {
-                    println!("{:<20} {} blocks", e.name, e.blocks.len());
+                    outln!("{:<20} {} blocks", e.name, e.blocks.len());
                 }
             }
         }
@@ -375,7 +380,7 @@ pub fn envs(a: EnvsArgs) -> Result<()> {
             if json {
                 print_json(&e);
             } else {
-                print!("{}", environment_toml(&e));
+                out!("{}", environment_toml(&e));
             }
         }
         EnvsCommand::Generate {
@@ -405,7 +410,7 @@ pub fn envs(a: EnvsArgs) -> Result<()> {
             );
             match out {
                 Some(p) => write_atomic(&p, text.as_bytes())?,
-                None => print!("{text}"),
+                None => out!("{text}"),
             }
         }
     }

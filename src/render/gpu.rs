@@ -141,3 +141,21 @@ impl GpuContext {
         self.device.limits().max_texture_dimension_2d
     }
 }
+
+/// Keeps Mesa's Vulkan device-select layer from probing for a Wayland display when a
+/// headless context is made. The layer (an implicit layer every Mesa install enables) sees
+/// that wgpu enables `VK_KHR_wayland_surface` on its instance and calls
+/// `wl_display_connect`, which prints "error: XDG_RUNTIME_DIR is invalid or not set in the
+/// environment." twice where that variable is unset (CI, ssh, containers), although
+/// nothing is wrong. The layer only reorders the adapters, and [`GpuContext::headless`]
+/// ranks them itself, so it is switched off with its documented `NODEVICE_SELECT=1`
+/// (unless the user set the variable). The studio, which opens a window on the user's
+/// display, must not call this.
+///
+/// Call it before any thread starts: changing the environment is only sound while the
+/// process has a single thread.
+pub fn quiet_headless_probe() {
+    if std::env::var_os("NODEVICE_SELECT").is_none() {
+        std::env::set_var("NODEVICE_SELECT", "1");
+    }
+}
