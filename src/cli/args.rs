@@ -138,10 +138,13 @@ pub fn resolve_design(
             let rows = rd.curves()?;
             let row = match generation {
                 Some(g) => rows.iter().find(|r| r.generation == g).ok_or_else(|| {
-                    Error::input(format!(
-                        "--generation {g}: the run has generations 0..{}",
-                        rows.len()
-                    ))
+                    Error::input(match rows.len() {
+                        0 => format!("--generation {g}: the run has no generation done yet"),
+                        n => format!(
+                            "--generation {g}: the run has generations 0 to {} ({n} done)",
+                            n - 1
+                        ),
+                    })
                 })?,
                 None => rows.last().ok_or_else(|| {
                     Error::input(format!("{}: the run has no best design yet", dir.display()))

@@ -51,7 +51,25 @@ static STOP: AtomicBool = AtomicBool::new(false);
 struct CliProgress {
     bar: Option<indicatif::ProgressBar>,
     every: u32,
+    population: usize,
 }
+
+/// The plain progress line of generation `s` of `total`. Generations are numbered
+/// 0..total-1 (row k of `generations.csv` is generation k), so after generation k,
+/// k + 1 of them are done.
+pub fn progress_line(s: &Summary, total: u32, population: usize) -> String {
+    format!(
+        "generation {}: best {:.1} mean {:.1}, {} of {population} individuals reached the goal; {} of {total} generations done",
+        s.generation,
+        s.best,
+        s.mean,
+        s.successes,
+        s.generation + 1,
+    )
+}
+
+/// The progress bar's layout: `{pos} of {len}` counts generations done.
+pub const BAR_TEMPLATE: &str = "{bar:40} {pos} of {len} generations done, {msg}, eta {eta}";
 
 impl Progress for CliProgress {
     fn generation(&mut self, s: &Summary, total: u32) {
@@ -59,24 +77,99 @@ impl Progress for CliProgress {
             Some(bar) => {
                 bar.set_length(total as u64);
                 bar.set_position(s.generation as u64 + 1);
-                bar.set_message(format!("best {:.1}", s.best));
+                bar.set_message(format!("generation {} best {:.1}", s.generation, s.best));
             }
             None => {
                 if s.generation % self.every == 0 || s.generation + 1 == total {
-                    errln!(
-                        "generation {}/{}: best {:.1} mean {:.1} successes {}",
-                        s.generation + 1,
-                        total,
-                        s.best,
-                        s.mean,
-                        s.successes
-                    );
+                    errln!("{}", progress_line(s, total, self.population));
                 }
             }
         }
     }
     fn should_stop(&self) -> bool {
         STOP.load(Ordering::Relaxed)
+    }
+}
+
+/// What this invocation of `evolve` did, for its summary line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SessionSummary {
+    /// Generations the run had before (0 for a new run).
+    pub before: u32,
+    /// Generations it has now.
+    pub after: u32,
+    /// Generations configured.
+    pub total: u32,
+    /// Robot-steps simulated by this invocation.
+    pub robot_steps: u64,
+    /// Wall time of this invocation, seconds.
+    pub wall_s: f64,
+    /// Final best fitness (NaN when none).
+    pub best: f64,
+    /// The run folder.
+    pub run_dir: String,
+}
+
+impl SessionSummary {
+    /// Generations evaluated by this invocation.
+    pub fn generations(&self) -> u32 {
+        self.after - self.before
+    }
+
+    /// Robot-steps per second of this invocation; `None` when it did nothing.
+    pub fn rate(&self) -> Option<f64> {
+        (self.generations() > 0).then(|| self.robot_steps as f64 / self.wall_s.max(1e-9))
+    }
+
+    /// The summary line: only this invocation's work is counted, so resuming a finished
+    /// run says there was nothing left to do.
+    pub fn text(&self) -> String {
+        match self.rate() {
+            None => format!(
+                "nothing left to do: the run already has all {} of {} generations (0..{}); final best fitness {}; run folder {}",
+                self.after,
+                self.total,
+                self.after.saturating_sub(1),
+                self.best,
+                self.run_dir
+            ),
+            Some(rate) => {
+                let range = if self.before == 0 {
+                    String::new()
+                } else {
+                    format!(
+                        " (generations {}..{}; the run now has {} of {})",
+                        self.before,
+                        self.after - 1,
+                        self.after,
+                        self.total
+                    )
+                };
+                format!(
+                    "{} generation{}{range} in {:.2} s: {} robot-steps ({:.3e}/s); final best fitness {}; run folder {}",
+                    self.generations(),
+                    if self.generations() == 1 { "" } else { "s" },
+                    self.wall_s,
+                    self.robot_steps,
+                    rate,
+                    self.best,
+                    self.run_dir
+                )
+            }
+        }
+    }
+
+    /// The `--json` summary: `generations`, `robot_steps`, `wall_s` and
+    /// `robot_steps_per_s` count this invocation (the rate is null when it did nothing);
+    /// `generations_before` and `generations_total` place it in the run.
+    pub fn json(&self) -> serde_json::Value {
+        json!({
+            "run_dir": self.run_dir, "generations": self.generations(),
+            "generations_before": self.before, "generations_total": self.after,
+            "nothing_to_do": self.generations() == 0,
+            "wall_s": self.wall_s, "robot_steps": self.robot_steps,
+            "robot_steps_per_s": self.rate(), "best_fitness": self.best,
+        })
     }
 }
 
@@ -128,15 +221,22 @@ pub fn run(a: EvolveArgs) -> Result<()> {
         }
     };
     let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::Relaxed));
+    let (before, steps_before) = dir
+        .checkpoint()?
+        .map_or((0, 0), |c| (c.generation + 1, c.total_robot_steps));
+    let inputs = dir.inputs()?;
     let bar = std::io::stderr().is_terminal().then(|| {
         let bar = indicatif::ProgressBar::new(0);
         bar.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} gen {pos}/{len} {msg} eta {eta}")
-                .expect("progress template"),
+            indicatif::ProgressStyle::with_template(BAR_TEMPLATE).expect("progress template"),
         );
         bar
     });
-    let mut progress = CliProgress { bar, every: 16 };
+    let mut progress = CliProgress {
+        bar,
+        every: 16,
+        population: inputs.config.ga.population,
+    };
     let t0 = Instant::now();
     let result = a.threads.install(|| run_evolution(&dir, &mut progress))??;
     let wall = t0.elapsed().as_secs_f64();
@@ -145,29 +245,26 @@ pub fn run(a: EvolveArgs) -> Result<()> {
     }
     if result.interrupted {
         return Err(Error::Interrupted(format!(
-            "interrupted after {} generations; continue with `hexevo evolve --resume {}`",
+            "interrupted with {} of {} generations done (this session: {}); continue with `hexevo evolve --resume {}`",
             result.generations,
+            inputs.config.ga.generations,
+            result.generations - before,
             dir.path.display()
         )));
     }
-    let best = result.last.as_ref().map_or(f64::NAN, |s| s.best);
-    let rate = result.robot_steps as f64 / wall.max(1e-9);
+    let summary = SessionSummary {
+        before,
+        after: result.generations,
+        total: inputs.config.ga.generations,
+        robot_steps: result.robot_steps - steps_before,
+        wall_s: wall,
+        best: result.last.as_ref().map_or(f64::NAN, |s| s.best),
+        run_dir: dir.path.display().to_string(),
+    };
     if a.json {
-        print_json(&json!({
-            "run_dir": dir.path.display().to_string(), "generations": result.generations,
-            "wall_s": wall, "robot_steps": result.robot_steps, "robot_steps_per_s": rate,
-            "best_fitness": best,
-        }));
+        print_json(&summary.json());
     } else {
-        outln!(
-            "{} generations in {:.2} s: {} robot-steps ({:.3e}/s); final best fitness {}; run folder {}",
-            result.generations,
-            wall,
-            result.robot_steps,
-            rate,
-            best,
-            dir.path.display()
-        );
+        outln!("{}", summary.text());
     }
     Ok(())
 }

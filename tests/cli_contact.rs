@@ -1,0 +1,340 @@
+//! What a new user meets first on the command line (issue 7, items 7 and 11-18; issue 13,
+//! item 7): one generation convention, quiet ends on closed pipes, no false "error" lines,
+//! summaries of this session's work, clear errors for environment files, readable
+//! `simulate`/`decode`/`sense` output, `encode` as the inverse of `decode`, one-line usage
+//! errors, and figures whose titles fit.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Command as StdCommand, Stdio};
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+const SMALL: &str = "tests/fixtures/small.toml";
+
+fn bin() -> PathBuf {
+    assert_cmd::cargo::cargo_bin("hexevo")
+}
+
+fn hexevo() -> Command {
+    let mut c = Command::cargo_bin("hexevo").unwrap();
+    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
+    c
+}
+
+fn json(out: &[u8]) -> Value {
+    serde_json::from_slice(out)
+        .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(out)))
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// A design that walks towards the UV light (front UV sensor, straight; default right-7).
+fn seeker() -> String {
+    let mut bits = vec!['0'; 212];
+    bits[8] = '1';
+    for b in &mut bits[140..145] {
+        *b = '1';
+    }
+    bits[208..212].copy_from_slice(&['1', '1', '1', '0']);
+    bits.into_iter().collect()
+}
+
+/// A 6-generation run of the small config in `dir`, returning its JSON summary.
+fn small_run(dir: &Path, generations: &str) -> Value {
+    let out = hexevo()
+        .args(["evolve", "--env", "central-mountain", "--config", SMALL])
+        .args(["--generations", generations, "--json", "--out"])
+        .arg(dir)
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    json(&out.stdout)
+}
+
+/// A bad-input failure: exit 2, one line on stderr containing every needle, no panic.
+fn one_line_error(cmd: &mut Command, needles: &[&str]) -> String {
+    let out = cmd.assert().code(2).get_output().clone();
+    let err = text(&out.stderr);
+    for n in needles {
+        assert!(err.contains(n), "stderr {err:?} does not mention {n:?}");
+    }
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "one line expected: {err:?}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        out.stdout.is_empty(),
+        "nothing on stdout: {:?}",
+        text(&out.stdout)
+    );
+    err
+}
+
+// ---- issue 7 item 13: a closed stdout pipe ends every command quietly ----
+
+/// Runs `args` with its stdout a pipe whose reading end is already closed (as after
+/// `| head -c 0`), and returns (exit status, stderr).
+fn with_closed_stdout(args: &[&str]) -> (std::process::ExitStatus, String) {
+    let mut child = StdCommand::new(bin())
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    (child.wait().unwrap(), err)
+}
+
+#[test]
+fn every_command_ends_quietly_when_its_stdout_pipe_closes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    small_run(&run, "2");
+    let run_s = run.to_str().unwrap();
+    let bits = seeker();
+    let cases: Vec<Vec<&str>> = vec![
+        vec!["simulate", "--run", run_s, "--json"],
+        vec!["simulate", "--run", run_s],
+        vec!["decode", &bits],
+        vec!["decode", &bits, "--json"],
+        vec!["envs", "list"],
+        vec!["envs", "show", "double-ridge"],
+        vec!["evaluate", "--run", run_s, "--trials", "2", "--json"],
+        vec![
+            "sense",
+            "--chromosome",
+            &bits,
+            "--env",
+            "central-mountain",
+            "--pose",
+            "40,150,0",
+        ],
+        vec!["evolve", "--resume", run_s, "--generations", "3", "--json"],
+        vec!["--help"],
+    ];
+    for args in &cases {
+        let (status, err) = with_closed_stdout(args);
+        assert!(
+            status.success(),
+            "{args:?}: exit {status:?} with a closed stdout; stderr {err:?}"
+        );
+        assert!(
+            !err.contains("panicked") && !err.contains("Broken pipe") && !err.contains("error"),
+            "{args:?}: {err:?}"
+        );
+    }
+}
+
+#[test]
+fn a_closed_stderr_does_not_stop_a_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    let mut child = StdCommand::new(bin())
+        .args([
+            "evolve",
+            "--env",
+            "central-mountain",
+            "--config",
+            SMALL,
+            "--json",
+        ])
+        .arg("--out")
+        .arg(&run)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stderr.take());
+    let mut out = String::new();
+    child
+        .stdout
+        .take()
+        .unwrap()
+        .read_to_string(&mut out)
+        .unwrap();
+    assert!(child.wait().unwrap().success());
+    assert_eq!(json(out.as_bytes())["generations"], 6);
+}
+
+// ---- issue 13 item 7: usage errors are one line, exit 2 ----
+
+#[test]
+fn usage_errors_are_one_line_with_exit_2() {
+    let e = one_line_error(hexevo().args(["evolve", "--foo"]), &["--foo"]);
+    assert_eq!(
+        e.trim_end(),
+        "hexevo: error: unexpected argument '--foo' found; see 'hexevo evolve --help'"
+    );
+    one_line_error(
+        hexevo().arg("evolve"),
+        &["--env", "see 'hexevo evolve --help'"],
+    );
+    one_line_error(
+        hexevo().args(["envs", "show"]),
+        &["<NAME>", "hexevo envs show --help"],
+    );
+    one_line_error(
+        hexevo().arg("envs"),
+        &["needs a subcommand", "hexevo envs --help"],
+    );
+    one_line_error(
+        hexevo().args(["evolve", "--env", "x", "--seed", "abc"]),
+        &["'abc'", "--seed"],
+    );
+    one_line_error(
+        hexevo().args(["render", "--figure", "8", "--out", "a.png"]),
+        &["possible values: 6, 7", "hexevo render --help"],
+    );
+    one_line_error(hexevo().arg("bogus"), &["'bogus'", "see 'hexevo --help'"]);
+    // Help is not an error.
+    hexevo().args(["evolve", "--help"]).assert().success();
+}
+
+// ---- issue 7 item 7: one generation convention ----
+
+#[test]
+fn progress_counts_generations_from_zero_and_says_k_of_n_done() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    let out = hexevo()
+        .args([
+            "evolve",
+            "--env",
+            "central-mountain",
+            "--config",
+            SMALL,
+            "--out",
+        ])
+        .arg(&run)
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let err = text(&out.stderr);
+    // Plain progress (stderr is not a terminal): every 16th generation and the last.
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 2, "{err}");
+    assert!(
+        lines[0].starts_with("generation 0: best ")
+            && lines[0].ends_with("; 1 of 6 generations done"),
+        "{}",
+        lines[0]
+    );
+    assert!(
+        lines[1].starts_with("generation 5: ") && lines[1].ends_with("; 6 of 6 generations done"),
+        "{}",
+        lines[1]
+    );
+    assert!(
+        lines[0].contains("of 16 individuals reached the goal"),
+        "{}",
+        lines[0]
+    );
+    assert!(!err.contains("/6"), "{err}");
+    // Row k of generations.csv is generation k.
+    let csv = std::fs::read_to_string(run.join("generations.csv")).unwrap();
+    for (k, row) in csv.lines().skip(1).enumerate() {
+        assert!(row.starts_with(&format!("{k},")), "row {k}: {row}");
+    }
+    // Asking for a generation past the end names the real range.
+    one_line_error(
+        hexevo()
+            .args(["render", "--run"])
+            .arg(&run)
+            .args(["--generation", "6", "--out"])
+            .arg(tmp.path().join("a.png")),
+        &["--generation 6: the run has generations 0 to 5 (6 done)"],
+    );
+}
+
+// ---- issue 7 item 15: summaries count this session's work ----
+
+#[test]
+fn summaries_count_this_sessions_work() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    let first = small_run(&run, "4");
+    assert_eq!(first["generations"], 4);
+    assert_eq!(first["generations_before"], 0);
+    let steps4 = first["robot_steps"].as_u64().unwrap();
+    assert!(steps4 > 0);
+    let resume = |extra: &[&str]| {
+        hexevo()
+            .args(["evolve", "--resume"])
+            .arg(&run)
+            .args(extra)
+            .assert()
+            .success()
+            .get_output()
+            .clone()
+    };
+    // Resuming a finished run: nothing left to do, no made-up rate.
+    let v = json(&resume(&["--json"]).stdout);
+    assert_eq!(v["generations"], 0, "{v}");
+    assert_eq!(v["robot_steps"], 0, "{v}");
+    assert_eq!(v["nothing_to_do"], true, "{v}");
+    assert!(v["robot_steps_per_s"].is_null(), "{v}");
+    assert_eq!(v["generations_total"], 4, "{v}");
+    let t = text(&resume(&[]).stdout);
+    assert!(
+        t.starts_with("nothing left to do: the run already has all 4 of 4 generations (0..3)"),
+        "{t}"
+    );
+    assert!(!t.contains("/s"), "{t}");
+    // Extending 4 -> 6 reports the 2 new generations and their robot-steps.
+    let v = json(&resume(&["--generations", "6", "--json"]).stdout);
+    assert_eq!(v["generations"], 2, "{v}");
+    assert_eq!(v["generations_before"], 4, "{v}");
+    assert_eq!(v["generations_total"], 6, "{v}");
+    let ext = v["robot_steps"].as_u64().unwrap();
+    // The same 6 generations in one go simulate exactly the steps of both sessions.
+    let full = small_run(&tmp.path().join("full"), "6");
+    assert_eq!(full["robot_steps"].as_u64().unwrap(), steps4 + ext);
+    // In words.
+    hexevo()
+        .args(["evolve", "--resume"])
+        .arg(&run)
+        .args(["--generations", "7"])
+        .assert()
+        .success()
+        .stdout(predicates::str::starts_with(
+            "1 generation (generations 6..6; the run now has 7 of 7) in ",
+        ));
+}
+
+// ---- issue 7 item 14: nothing says "error" on success ----
+
+#[test]
+fn render_with_no_xdg_runtime_dir_prints_no_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("arena.png");
+    let o = hexevo()
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .args(["render", "--chromosome", &seeker(), "--env", "double-ridge"])
+        .args(["--width", "200", "--height", "200", "--out"])
+        .arg(&out)
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let err = text(&o.stderr);
+    assert!(!err.to_lowercase().contains("error"), "{err}");
+    assert!(err.starts_with("wrote "), "{err}");
+    assert_eq!(image::open(&out).unwrap().width(), 200);
+}
