@@ -338,3 +338,76 @@ fn render_with_no_xdg_runtime_dir_prints_no_error() {
     assert!(err.starts_with("wrote "), "{err}");
     assert_eq!(image::open(&out).unwrap().width(), 200);
 }
+
+// ---- issue 7 item 16: environment files ----
+
+#[test]
+fn environment_blocks_take_exactly_two_numbers() {
+    let tmp = tempfile::tempdir().unwrap();
+    let write = |name: &str, body: &str| {
+        let p = tmp.path().join(name);
+        std::fs::write(&p, body).unwrap();
+        p
+    };
+    let three = write(
+        "three.toml",
+        "name = \"x\"\nblocks = [\n  [100.0, 250.0],\n  [150.0, 150.0, 3.0],\n]\n",
+    );
+    let e = one_line_error(
+        hexevo().args(["envs", "show"]).arg(&three),
+        &["three.toml:", "blocks[1]", "3 numbers, expected exactly 2"],
+    );
+    assert!(e.starts_with("error: "), "{e}");
+    let one = write("one.toml", "name = \"x\"\nblocks = [[150.0]]\n");
+    one_line_error(
+        hexevo().args(["envs", "show"]).arg(&one),
+        &["one.toml:2:", "blocks[0]", "1 number, expected exactly 2"],
+    );
+    // Evolving in it is refused before anything is written.
+    let out = tmp.path().join("run");
+    one_line_error(
+        hexevo()
+            .args(["evolve", "--config", SMALL, "--env"])
+            .arg(&three)
+            .arg("--out")
+            .arg(&out),
+        &["blocks[1]"],
+    );
+    assert!(!out.exists());
+    // Two numbers are fine.
+    let two = write("two.toml", "name = \"x\"\nblocks = [[150.0, 150.0]]\n");
+    hexevo().args(["envs", "show"]).arg(&two).assert().success();
+}
+
+#[test]
+fn toml_syntax_errors_say_what_is_wrong_at_which_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "name = \"x\"\nblocks = [\n  [150.0 150.0],\n]\n",
+            "bad.toml:3:4: missing comma between `150.0` and `150.0`",
+        ),
+        (
+            "name = \"x\"\nblocks = [[1.0, 2.0] [3.0, 4.0]]\n",
+            "bad.toml:2:22: missing comma between array elements",
+        ),
+        (
+            "name = \"x\"\nblocks = [[1.0, 2.0],\n",
+            "bad.toml:2:22: unclosed array",
+        ),
+        (
+            "name = \"x\"\nblocks = []\nsize = 3\n",
+            "bad.toml:3:1: unknown field `size`, expected `name` or `blocks`",
+        ),
+        (
+            "name = x\nblocks = []\n",
+            "bad.toml:1:8: string values must be quoted, expected literal string (at `x`)",
+        ),
+    ];
+    for (body, want) in cases {
+        let p = tmp.path().join("bad.toml");
+        std::fs::write(&p, body).unwrap();
+        let e = one_line_error(hexevo().args(["envs", "show"]).arg(&p), &[want]);
+        assert!(!e.contains("TOML parse error"), "{e}");
+    }
+}

@@ -141,15 +141,42 @@ fn parse_table(text: &str, origin: &str) -> Result<toml::Table> {
 }
 
 /// A one-line message for a TOML error: `FILE:LINE: what`.
+///
+/// The toml crate's own rendering spans five lines (a header, the line with a caret, the
+/// message); this keeps its message and adds the column and the text it points at, so the
+/// one line still says what is wrong where. Two numbers with no comma between them (which
+/// the crate reports as "string values must be quoted") get that said plainly.
 pub fn toml_message(origin: &str, text: &str, e: &toml::de::Error) -> String {
-    let msg = e.message().replace('\n', " ");
-    match e.span() {
-        Some(span) => {
-            let line = text[..span.start.min(text.len())].matches('\n').count() + 1;
-            format!("{origin}:{line}: {msg}")
-        }
-        None => format!("{origin}: {msg}"),
-    }
+    let msg = e.message().trim().replace('\n', " ");
+    let Some(span) = e.span() else {
+        return format!("{origin}: {msg}");
+    };
+    let start = span.start.min(text.len());
+    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[..start].matches('\n').count() + 1;
+    let col = text[line_start..start].chars().count() + 1;
+    let at = text
+        .get(start..span.end.min(text.len()))
+        .unwrap_or_default()
+        .trim();
+    let words: Vec<&str> = at.split_whitespace().collect();
+    let numbers = words.len() > 1
+        && words.iter().all(|w| {
+            w.trim_matches(|c| c == '[' || c == ']')
+                .parse::<f64>()
+                .is_ok()
+        });
+    let msg = if numbers {
+        format!(
+            "missing comma between `{}` and `{}` ({msg})",
+            words[0], words[1]
+        )
+    } else if at.is_empty() || at.contains('\n') || at.chars().count() > 40 {
+        msg
+    } else {
+        format!("{msg} (at `{at}`)")
+    };
+    format!("{origin}:{line}:{col}: {msg}")
 }
 
 fn kind(v: &toml::Value) -> &'static str {

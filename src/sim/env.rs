@@ -17,7 +17,42 @@ pub struct Environment {
     /// Short name (`central-mountain`, ...).
     pub name: String,
     /// Nominal block centres.
+    #[serde(deserialize_with = "centres")]
     pub blocks: Vec<[f64; 2]>,
+}
+
+/// Block centres, each exactly two numbers: a third number (a size, a typo) is an error
+/// naming the block's index, not silently dropped (serde's fixed-size arrays accept longer
+/// sequences from some formats, TOML among them).
+fn centres<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<[f64; 2]>, D::Error> {
+    struct Centres;
+    impl<'de> serde::de::Visitor<'de> for Centres {
+        type Value = Vec<[f64; 2]>;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("an array of block centres [x, y]")
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(
+            self,
+            mut seq: A,
+        ) -> Result<Self::Value, A::Error> {
+            let mut out = Vec::new();
+            while let Some(v) = seq.next_element::<Vec<f64>>()? {
+                match v[..] {
+                    [x, y] => out.push([x, y]),
+                    _ => {
+                        return Err(serde::de::Error::custom(format!(
+                            "blocks[{}]: {} number{}, expected exactly 2 (the block centre's x, y)",
+                            out.len(),
+                            v.len(),
+                            if v.len() == 1 { "" } else { "s" }
+                        )))
+                    }
+                }
+            }
+            Ok(out)
+        }
+    }
+    d.deserialize_seq(Centres)
 }
 
 /// Why an environment is not usable.
