@@ -411,3 +411,100 @@ fn toml_syntax_errors_say_what_is_wrong_at_which_line() {
         assert!(!e.contains("TOML parse error"), "{e}");
     }
 }
+
+// ---- issue 7 item 12: render says what a figure needs; an arena needs no design ----
+
+/// `render` with the XDG runtime folder of the render tests, so a window-system probe could
+/// not hide behind its absence.
+fn render_cmd() -> Command {
+    let mut c = hexevo();
+    let xdg = std::env::temp_dir().join("hexevo-xdg-contact");
+    let _ = std::fs::create_dir_all(&xdg);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let _ = std::fs::set_permissions(&xdg, std::fs::Permissions::from_mode(0o700));
+    }
+    c.env("XDG_RUNTIME_DIR", xdg).arg("render");
+    c
+}
+
+#[test]
+fn render_says_what_each_figure_needs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("f.png");
+    one_line_error(
+        render_cmd().args(["--figure", "6", "--out"]).arg(&out),
+        &[
+            "--figure 6",
+            "--paper DIR",
+            "hexevo paper --quick --out DIR",
+        ],
+    );
+    // A design is not what Fig. 6 is made of.
+    one_line_error(
+        render_cmd()
+            .args([
+                "--figure",
+                "6",
+                "--chromosome",
+                &seeker(),
+                "--env",
+                "double-ridge",
+                "--out",
+            ])
+            .arg(&out),
+        &["--paper DIR"],
+    );
+    one_line_error(
+        render_cmd()
+            .args(["--figure", "7", "--env", "double-ridge", "--out"])
+            .arg(&out),
+        &["--figure 7", "--run DIR", "--chromosome BITS"],
+    );
+    one_line_error(
+        render_cmd().arg("--out").arg(&out),
+        &["--env NAME alone to draw the empty arena"],
+    );
+    assert!(!out.exists());
+}
+
+/// Pixels within 12 of `rgb` on every channel.
+fn count_near(img: &image::RgbaImage, rgb: [u8; 3]) -> usize {
+    img.pixels()
+        .filter(|p| (0..3).all(|i| p.0[i].abs_diff(rgb[i]) <= 12))
+        .count()
+}
+
+#[test]
+fn render_env_alone_draws_the_empty_arena() {
+    let tmp = tempfile::tempdir().unwrap();
+    let draw = |env: &Path, name: &str| {
+        let out = tmp.path().join(name);
+        render_cmd()
+            .arg("--env")
+            .arg(env)
+            .args(["--width", "400", "--height", "400", "--out"])
+            .arg(&out)
+            .assert()
+            .success();
+        image::open(&out).unwrap().to_rgba8()
+    };
+    let empty_env = tmp.path().join("empty.toml");
+    std::fs::write(&empty_env, "name = \"empty\"\nblocks = []\n").unwrap();
+    let ridge = draw(Path::new("double-ridge"), "ridge.png");
+    let empty = draw(&empty_env, "empty.png");
+    assert_eq!(ridge.dimensions(), (400, 400));
+    // Eight blocks of 30 cm at about 1.1 px/cm: thousands of block-grey pixels; the empty
+    // arena has only its legend swatch and grey it shares with the walls.
+    let (b_ridge, b_empty) = (count_near(&ridge, [0x9a; 3]), count_near(&empty, [0x9a; 3]));
+    assert!(
+        b_ridge > 4000 && b_empty < 400,
+        "block pixels {b_ridge} vs {b_empty}"
+    );
+    // The goal and the start area are drawn in both.
+    for img in [&ridge, &empty] {
+        assert!(count_near(img, [0x7b, 0x2c, 0xbf]) > 20, "UV goal");
+        assert!(count_near(img, [0xd5, 0xe9, 0xd8]) > 200, "start area");
+    }
+}

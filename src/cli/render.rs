@@ -6,20 +6,30 @@ use clap::Args;
 
 use super::args::*;
 use crate::error::{Error, Result};
+use crate::experiment::config::load_environment;
 use crate::experiment::{ExperimentConfig, RunDir};
 use crate::render::build::PathColoring;
 use crate::render::figures::CurvePanel;
 use crate::render::figures::{
-    curve_points, design_figure, design_panel, figure6, figure7, plot_curves, record_trials,
-    DesignView,
+    arena_figure, curve_points, design_figure, design_panel, figure6, figure7, plot_curves,
+    record_trials, DesignView,
 };
 use crate::render::{save_png_atomic, GpuContext, Offscreen, RenderError};
+
+/// What `render --figure 6` needs, when it is missing.
+pub const FIGURE6_NEEDS: &str = "--figure 6 draws the best design of every environment from a `hexevo paper` output folder: give --paper DIR (make one with `hexevo paper --quick --out DIR`, under a minute); for one design in the same style, leave out --figure and give --run DIR or --chromosome BITS --env NAME";
+/// What `render --figure 7` needs, when it is missing.
+pub const FIGURE7_NEEDS: &str = "--figure 7 draws one design in the training world and in the `reality-gap` world: give --run DIR (a run folder of `hexevo evolve`) or --chromosome BITS --env NAME";
+/// What a plain `render` needs, when nothing is given.
+pub const DESIGN_NEEDS: &str = "give --run DIR or --chromosome BITS --env NAME to draw a design, --env NAME alone to draw the empty arena, or --figure 6 --paper DIR";
 
 /// `hexevo render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// `6`: a grid of every environment's best design from `--paper DIR`; `7`: the design in
-    /// the training world beside the `reality-gap` world. Default: one design (Fig. 6 style).
+    /// `6`: a grid of every environment's best design from `--paper DIR` (a `hexevo paper`
+    /// output folder); `7`: one design (--run or --chromosome) in the training world beside
+    /// the `reality-gap` world. Default: one design in the Fig. 6 style, or with only
+    /// `--env NAME` the empty arena.
     #[arg(long, value_parser = ["6", "7"])]
     pub figure: Option<String>,
     /// A `hexevo paper` output folder (for `--figure 6`).
@@ -34,7 +44,8 @@ pub struct RenderArgs {
     /// The design as 212 characters of 0/1.
     #[arg(long, value_name = "BITS")]
     pub chromosome: Option<String>,
-    /// Environment: a shipped name or a .toml file (default with --run: the run's).
+    /// Environment: a shipped name or a .toml file (default with --run: the run's). Alone,
+    /// with no design: draw the empty arena (blocks, IR light, UV goal, start area).
     #[arg(long, value_name = "NAME|FILE")]
     pub env: Option<String>,
     /// Experiment config file merged over the shipped one.
@@ -139,6 +150,7 @@ pub fn render(a: RenderArgs) -> Result<()> {
         "gait" => PathColoring::Gait,
         _ => PathColoring::Time,
     };
+    let no_design = a.chromosome.is_none() && a.run.is_none();
     let figure = match (a.figure.as_deref(), &a.paper) {
         (Some("6"), Some(dir)) => {
             let cfg = load_config(a.config.as_deref())?;
@@ -150,7 +162,16 @@ pub fn render(a: RenderArgs) -> Result<()> {
                 coloring,
             )?
         }
-        (f @ (Some("6" | "7") | None), None) => {
+        (Some("6"), None) => return Err(Error::input(FIGURE6_NEEDS)),
+        (Some("7"), None) if no_design => return Err(Error::input(FIGURE7_NEEDS)),
+        (None, None) if no_design => match &a.env {
+            Some(env) => {
+                let cfg = load_config(a.config.as_deref())?;
+                arena_figure(&cfg, &load_environment(env, &cfg)?)
+            }
+            None => return Err(Error::input(DESIGN_NEEDS)),
+        },
+        (f @ (Some("7") | None), None) => {
             let d = resolve(&a)?;
             let v = DesignView {
                 config: &d.config,

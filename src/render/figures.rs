@@ -8,7 +8,7 @@ use image::RgbaImage;
 use plotters::prelude::*;
 
 use super::build::{build_scene, gait_legend, pose_of, PathColoring, SceneInput};
-use super::figure::{Figure, LegendEntry, Panel};
+use super::figure::{Figure, LegendEntry, Panel, Swatch};
 use super::scene::{Robot, RobotStyle};
 use super::RenderError;
 use crate::experiment::run::CurveRow;
@@ -194,6 +194,41 @@ pub fn design_figure(v: &DesignView<'_>, trials: &[Trajectory]) -> Figure {
         sensors_text(&v.chromosome)
     );
     Figure::new(Some(title), vec![panel], 1).with_legend(legend(&style, v.coloring))
+}
+
+/// An environment with no design (`hexevo render --env NAME`): the walls, the blocks at
+/// their nominal centres, the IR light, the UV goal and the start area, with cm ticks.
+pub fn arena_figure(config: &ExperimentConfig, env: &Environment) -> Figure {
+    let world = config.world();
+    let mut scene = build_scene(&SceneInput {
+        world: &world,
+        nominal_blocks: &env.blocks,
+        trials: &[],
+        trial: 0,
+        frame: 0,
+        design: None,
+        highlight_slot: None,
+        population: None,
+        dark: false,
+        coloring: PathColoring::Time,
+    });
+    add_axes(&mut scene, world.colony.size as f32);
+    let style = scene.style.clone();
+    let n = env.blocks.len();
+    let panel = Panel::new(
+        format!(
+            "{n} block{} at their nominal centres (each trial jitters them)",
+            if n == 1 { "" } else { "s" }
+        ),
+        scene,
+    );
+    let legend = vec![
+        LegendEntry::new(Swatch::Fill(style.block_fill), "block"),
+        LegendEntry::new(Swatch::Dot(style.ir_light), "IR light"),
+        LegendEntry::new(Swatch::Dot(style.uv_light), "UV goal"),
+        LegendEntry::new(Swatch::Fill(style.start_fill), "start area"),
+    ];
+    Figure::new(Some(format!("{}: the arena", env.name)), vec![panel], 1).with_legend(legend)
 }
 
 /// Fig. 6: one panel per environment.
