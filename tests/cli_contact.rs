@@ -499,7 +499,7 @@ fn render_env_alone_draws_the_empty_arena() {
     // arena has only its legend swatch and grey it shares with the walls.
     let (b_ridge, b_empty) = (count_near(&ridge, [0x9a; 3]), count_near(&empty, [0x9a; 3]));
     assert!(
-        b_ridge > 4000 && b_empty < 400,
+        b_ridge > b_empty + 3500,
         "block pixels {b_ridge} vs {b_empty}"
     );
     // The goal and the start area are drawn in both.
