@@ -508,3 +508,135 @@ fn render_env_alone_draws_the_empty_arena() {
         assert!(count_near(img, [0xd5, 0xe9, 0xd8]) > 200, "start area");
     }
 }
+
+// ---- issue 7 item 17: simulate prints its trajectory; decode and sense explain themselves ----
+
+#[test]
+fn simulate_prints_the_trajectory_table_its_help_promises() {
+    let args = [
+        "simulate",
+        "--chromosome",
+        &seeker(),
+        "--env",
+        "central-mountain",
+        "--no-noise",
+        "--no-jitter",
+        "--start",
+        "40,150,0",
+    ];
+    let plain = text(&hexevo().args(args).assert().success().get_output().stdout);
+    let v = json(
+        &hexevo()
+            .args(args)
+            .arg("--json")
+            .assert()
+            .success()
+            .get_output()
+            .stdout,
+    );
+    let traj = v["trajectory"].as_array().unwrap();
+    let lines: Vec<&str> = plain.lines().collect();
+    let head = lines
+        .iter()
+        .position(|l| {
+            l.split_whitespace().collect::<Vec<_>>()
+                == ["t", "x", "y", "theta", "gait", "rule", "detections"]
+        })
+        .unwrap_or_else(|| panic!("no table header in {plain}"));
+    assert!(
+        lines[head - 1].starts_with("trajectory (x, y in cm; theta in degrees"),
+        "{plain}"
+    );
+    let rows = &lines[head + 1..];
+    assert_eq!(rows.len(), traj.len(), "one row per frame");
+    for (row, f) in rows.iter().zip(traj) {
+        let c: Vec<&str> = row.split_whitespace().collect();
+        assert_eq!(c[0], f["t"].to_string(), "{row}");
+        let x: f64 = c[1].parse().unwrap();
+        let y: f64 = c[2].parse().unwrap();
+        assert!(
+            (x - f["x"].as_f64().unwrap()).abs() <= 0.005,
+            "{row} vs {f}"
+        );
+        assert!(
+            (y - f["y"].as_f64().unwrap()).abs() <= 0.005,
+            "{row} vs {f}"
+        );
+        match f["rule"].as_u64() {
+            Some(r) => assert_eq!(c[5], r.to_string(), "{row}"),
+            None => assert_eq!(c[5], "-", "{row}"),
+        }
+        let detecting = f["detections"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|d| d == &&Value::Bool(true))
+            .count();
+        if detecting == 0 {
+            assert_eq!(c[6..], ["-"], "{row}");
+        } else {
+            assert_eq!(c.len() - 6, detecting, "{row}");
+        }
+    }
+    // The seeker sees the goal: some row names uv#8 and walks straight by its rule 8.
+    assert!(
+        rows.iter()
+            .any(|r| r.contains("straight") && r.ends_with("uv#8")),
+        "{plain}"
+    );
+}
+
+#[test]
+fn decode_gives_angles_in_degrees_in_the_robot_frame_and_ranges_in_cm() {
+    let out = text(
+        &hexevo()
+            .args(["decode", &seeker()])
+            .assert()
+            .success()
+            .get_output()
+            .stdout,
+    );
+    let row8 = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("8  uv"))
+        .unwrap();
+    assert!(
+        row8.contains("   0 deg") && row8.contains("434 cm") && row8.ends_with("straight"),
+        "{row8}"
+    );
+    let row0 = out
+        .lines()
+        .find(|l| l.trim_start().starts_with("0  tactile"))
+        .unwrap();
+    assert!(row0.contains("25 cm"), "{row0}");
+    assert!(out.contains("robot frame: degrees clockwise from the robot's forward direction (0 = forward, 90 = right, 180 = back, 270 = left)"), "{out}");
+    assert!(out.contains("range: in cm"), "{out}");
+}
+
+#[test]
+fn sense_has_a_key_for_its_marks() {
+    let out = text(
+        &hexevo()
+            .args([
+                "sense",
+                "--chromosome",
+                &seeker(),
+                "--env",
+                "central-mountain",
+                "--pose",
+                "240,150,0",
+            ])
+            .assert()
+            .success()
+            .get_output()
+            .stdout,
+    );
+    assert!(
+        out.starts_with("key: DETECTS = on and detecting; - = on, not detecting; off = disabled"),
+        "{out}"
+    );
+    assert!(
+        out.contains("sensor  8 uv      DETECTS") && out.contains("sensor  0 tactile off"),
+        "{out}"
+    );
+}

@@ -177,8 +177,50 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
             o.end.pos.y,
             o.end.heading
         );
+        out!("{}", trajectory_table(&tr.frames, &d.config));
     }
     Ok(())
+}
+
+/// The trajectory as a table, one row per frame: step, pose after it (cm, heading in
+/// degrees clockwise from +x), the gait walked, the rule that chose it and the sensors that
+/// detected.
+pub fn trajectory_table(frames: &[crate::sim::trial::Frame], cfg: &ExperimentConfig) -> String {
+    use std::fmt::Write;
+    let mut s = String::from(
+        "trajectory (x, y in cm; theta in degrees, 0 = +x, growing clockwise as y points down; rule 12 = the default rule; detections: sensors that detected, - for none):\n",
+    );
+    let _ = writeln!(
+        s,
+        "{:>5}  {:>7}  {:>7}  {:>6}  {:<12}  {:>4}  detections",
+        "t", "x", "y", "theta", "gait", "rule"
+    );
+    for f in frames {
+        let gait = f
+            .gait
+            .map_or("-".to_string(), |g| cfg.gaits[g as usize].name.clone());
+        let rule = f.rule.map_or("-".to_string(), |r| r.to_string());
+        let det: Vec<String> = (0..f.detections.len())
+            .filter(|&i| f.detections[i])
+            .map(crate::sim::sensor::sensor_label)
+            .collect();
+        let _ = writeln!(
+            s,
+            "{:>5}  {:>7.2}  {:>7.2}  {:>6.1}  {:<12}  {:>4}  {}",
+            f.t,
+            f.pose.pos.x,
+            f.pose.pos.y,
+            f.pose.heading,
+            gait,
+            rule,
+            if det.is_empty() {
+                "-".to_string()
+            } else {
+                det.join(" ")
+            }
+        );
+    }
+    s
 }
 
 /// `hexevo sense`.
@@ -229,6 +271,7 @@ pub fn sense(a: SenseArgs) -> Result<()> {
     if a.json {
         print_json(&json!({"detections": det, "rule": rule, "gait": gait}));
     } else {
+        outln!("key: DETECTS = on and detecting; - = on, not detecting; off = disabled by the design (reads nothing)");
         for (slot, d) in det.iter().enumerate() {
             let k = crate::sim::SensorKind::of_slot(slot).name();
             let on = design.sensors[slot].enabled;

@@ -68,10 +68,10 @@ impl DesignReport {
     pub fn text(&self, cfg: &ExperimentConfig) -> String {
         let gait = |g: u8| cfg.gaits[g as usize].name.clone();
         let mut s = String::new();
-        s.push_str("slot  kind     mount               on   angle  range  gait\n");
+        s.push_str("slot  kind     mount               on     angle     range  gait\n");
         for r in &self.sensors {
             s.push_str(&format!(
-                "{:>4}  {:<7}  {:<18}  {:<3}  {:>5}  {:>5}  {}\n",
+                "{:>4}  {:<7}  {:<18}  {:<3}  {:>4} deg  {:>5} cm  {}\n",
                 r.slot,
                 r.kind.name(),
                 mount_name(r.slot),
@@ -81,6 +81,11 @@ impl DesignReport {
                 gait(r.gait)
             ));
         }
+        s.push_str(&format!(
+            "angle: where the sensor points, in the robot frame: degrees clockwise from the robot's forward direction (0 = forward, 90 = right, 180 = back, 270 = left)\n\
+             range: in cm (tactile: the feeler's length, {} cm; IR/UV: {} cm x the range gene 0..31, 0 = never detects)\n",
+            cfg.sensors.tactile_length, cfg.sensors.range_step
+        ));
         s.push_str(&format!("default gait: {}\n", gait(self.default_gait)));
         let on: Vec<String> = self
             .sensors
