@@ -640,3 +640,185 @@ fn sense_has_a_key_for_its_marks() {
         "{out}"
     );
 }
+
+// ---- issue 7 item 18: `encode`, the inverse of `decode` ----
+
+/// `hexevo encode -` with `input` on stdin.
+fn encode_stdin(input: &str) -> assert_cmd::assert::Assert {
+    hexevo()
+        .args(["encode", "-"])
+        .write_stdin(input.to_string())
+        .assert()
+}
+
+#[test]
+fn decode_json_piped_into_encode_gives_back_the_bits() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand::rngs::StdRng::seed_from_u64(2010);
+    let mut chromosomes: Vec<String> = (0..24)
+        .map(|_| {
+            (0..212)
+                .map(|_| if rng.random::<bool>() { '1' } else { '0' })
+                .collect()
+        })
+        .collect();
+    chromosomes.push("0".repeat(212));
+    chromosomes.push("1".repeat(212));
+    chromosomes.push(seeker());
+    for bits in chromosomes {
+        let j = hexevo()
+            .args(["decode", &bits, "--json"])
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone();
+        let out = encode_stdin(&text(&j)).success().get_output().clone();
+        assert_eq!(text(&out.stdout), format!("{bits}\n"));
+        assert!(out.stderr.is_empty());
+    }
+}
+
+#[test]
+fn encode_help_documents_a_toml_format_that_works() {
+    let help = text(
+        &hexevo()
+            .args(["encode", "--help"])
+            .assert()
+            .success()
+            .get_output()
+            .stdout,
+    );
+    // The example in the help, cut out and encoded, is the seeker design.
+    let start = help
+        .find("  # A front UV sensor")
+        .expect("an example in the help");
+    let example: String = help[start..]
+        .lines()
+        .take_while(|l| !l.trim().is_empty() || l.is_empty())
+        .take_while(|l| !l.starts_with("Defaults"))
+        .map(|l| format!("{}\n", l.trim_start()))
+        .collect();
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("seeker.toml");
+    std::fs::write(&p, &example).unwrap();
+    hexevo()
+        .arg("encode")
+        .arg(&p)
+        .assert()
+        .success()
+        .stdout(format!("{}\n", seeker()));
+    for needle in [
+        "angle_deg",
+        "clockwise",
+        "range",
+        "cm",
+        "gait",
+        "slot",
+        "enabled",
+        "decode BITS --json",
+    ] {
+        assert!(help.contains(needle), "help lacks {needle}: {help}");
+    }
+    // Unlisted sensors are off; a listed one may be off with its genes kept.
+    let off = "default_gait = 0\n[[sensors]]\nslot = 3\nenabled = false\nangle_deg = 90\ngait = \"reverse\"\n";
+    let out = encode_stdin(off).success().get_output().stdout.clone();
+    let bits = text(&out);
+    let j = json(
+        &hexevo()
+            .args(["decode", bits.trim(), "--json"])
+            .assert()
+            .success()
+            .get_output()
+            .stdout,
+    );
+    assert_eq!(j["sensors_on"], 0);
+    assert_eq!(j["sensors"][3]["angle_deg"], 90);
+    assert_eq!(j["sensors"][3]["gait"], 15);
+}
+
+#[test]
+fn encode_rejects_bad_designs_in_one_line() {
+    let base = "default_gait = \"right-7\"\n[[sensors]]\nslot = 8\nkind = \"uv\"\nangle_deg = 0\nrange = 434\ngait = \"straight\"\n";
+    encode_stdin(base)
+        .success()
+        .stdout(format!("{}\n", seeker()));
+    let cases = [
+        (
+            "gait = \"straight\"",
+            "gaitt = 1",
+            vec!["<stdin>:7:1", "unknown field `gaitt`"],
+        ),
+        (
+            "angle_deg = 0",
+            "angle_deg = 12.5",
+            vec!["uv#8", "angle_deg 12.5 is not representable"],
+        ),
+        (
+            "angle_deg = 0",
+            "angle_deg = -30",
+            vec!["-30 is written 330"],
+        ),
+        (
+            "range = 434",
+            "range = 448",
+            vec!["range 448 cm is out of range", "0..434"],
+        ),
+        (
+            "range = 434",
+            "range = 100",
+            vec!["range 100 cm is not representable", "98 or 112"],
+        ),
+        (
+            "kind = \"uv\"",
+            "kind = \"tactile\"",
+            vec!["kind \"tactile\" does not fit slot 8", "uv sensor"],
+        ),
+        (
+            "slot = 8\nkind = \"uv\"",
+            "slot = 0",
+            vec!["tactile#0", "range 434 cm cannot be set", "25 cm"],
+        ),
+        (
+            "slot = 8",
+            "slot = 12",
+            vec!["sensors[0]: slot 12: expected 0..11"],
+        ),
+        (
+            "\"straight\"",
+            "\"fast\"",
+            vec!["unknown gait \"fast\"", "right-7"],
+        ),
+        (
+            "\"right-7\"",
+            "16",
+            vec!["default_gait: gait 16: expected 0..15"],
+        ),
+    ];
+    for (from, to, needles) in cases {
+        let input = base.replace(from, to);
+        let out = encode_stdin(&input).code(2).get_output().clone();
+        let err = text(&out.stderr);
+        for n in &needles {
+            assert!(err.contains(n), "{to}: {err:?} lacks {n:?}");
+        }
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(out.stdout.is_empty());
+    }
+    // Twice the same slot; JSON with an unknown key; not a design at all.
+    let twice = format!("{base}[[sensors]]\nslot = 8\n");
+    one_line_error(
+        hexevo().args(["encode", "-"]).write_stdin(twice),
+        &["uv#8", "given twice"],
+    );
+    one_line_error(
+        hexevo()
+            .args(["encode", "-"])
+            .write_stdin("{\"default_gait\": 3, \"colour\": 1}"),
+        &["<stdin>:1:", "unknown field `colour`"],
+    );
+    one_line_error(
+        hexevo().args(["encode", "no-such.toml"]),
+        &["no-such.toml: cannot read design file"],
+    );
+}

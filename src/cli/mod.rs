@@ -46,6 +46,9 @@ pub enum Command {
     Evolve(evolve::EvolveArgs),
     /// Show a chromosome's morphology and rules in words.
     Decode(sim_cmds::DecodeArgs),
+    /// Write a design's 212 bits from words: the inverse of `decode` (its JSON, or a TOML
+    /// design file; see `hexevo encode --help` for the format).
+    Encode(encode::EncodeArgs),
     /// Run one trial of a design and print its trajectory.
     Simulate(sim_cmds::SimulateArgs),
     /// What each sensor reads at a pose, and the rule that fires.
@@ -103,6 +106,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Plot(a)) => render::plot(a),
         Some(Command::Evolve(a)) => evolve::run(a),
         Some(Command::Decode(a)) => sim_cmds::decode(a),
+        Some(Command::Encode(a)) => encode::run(a),
         Some(Command::Simulate(a)) => sim_cmds::simulate(a),
         Some(Command::Sense(a)) => sim_cmds::sense(a),
         Some(Command::Evaluate(a)) => sim_cmds::evaluate(a),

@@ -15,9 +15,13 @@ pub struct SensorReport {
     pub kind: SensorKind,
     /// Whether it is on.
     pub enabled: bool,
-    /// Mount angle relative to the heading.
+    /// Where the sensor points, degrees clockwise from the robot's forward direction
+    /// (0..359).
     pub angle_deg: u16,
-    /// Range in units (tactile: the feeler length).
+    /// The raw 9-bit angle gene (0..511; 360..511 point like 0..151), so that `encode`
+    /// gives back the same bits.
+    pub angle_code: u16,
+    /// Range in cm (tactile: the feeler length).
     pub range: f64,
     /// Gait of its rule (0..15).
     pub gait: u8,
@@ -52,6 +56,7 @@ impl DesignReport {
                     kind: SensorKind::of_slot(slot),
                     enabled: d.sensors[slot].enabled,
                     angle_deg: d.sensors[slot].angle_deg,
+                    angle_code: c.angle_code(slot) as u16,
                     range: d.range(slot, &cfg.sensors),
                     gait: d.sensors[slot].gait,
                 })

@@ -234,6 +234,21 @@ impl Chromosome {
         c
     }
 
+    /// The raw 9-bit angle gene of `slot` (0..511; 360..511 point like 0..151), which
+    /// [`Chromosome::decode`] folds into 0..359. `decode --json` reports it so that `encode`
+    /// can give back the very same bits.
+    pub fn angle_code(&self, slot: usize) -> u32 {
+        let from = ANGLES_FROM + 9 * slot;
+        self.value(from, from + 9)
+    }
+
+    /// Sets the raw 9-bit angle gene of `slot` (`code` below 512).
+    pub fn set_angle_code(&mut self, slot: usize, code: u32) {
+        debug_assert!(code < 512);
+        let from = ANGLES_FROM + 9 * slot;
+        self.set_value(from, from + 9, code);
+    }
+
     /// Number of enable bits set.
     pub fn sensors_on(&self) -> u32 {
         (self.words[0] & 0xFFF).count_ones()
