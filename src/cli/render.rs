@@ -63,9 +63,10 @@ pub struct RenderArgs {
     /// Image width in pixels.
     #[arg(long, default_value_t = 1024)]
     pub width: u32,
-    /// Image height in pixels.
-    #[arg(long, default_value_t = 1024)]
-    pub height: u32,
+    /// Image height in pixels (default 1024; for --figure 7, the height at which its two
+    /// side-by-side panels fill the width: 600 at the default width).
+    #[arg(long)]
+    pub height: Option<u32>,
     /// The PNG to write (atomically).
     #[arg(long, value_name = "FILE.png")]
     pub out: PathBuf,
@@ -140,7 +141,7 @@ fn resolve(a: &RenderArgs) -> Result<ResolvedDesign> {
 }
 
 pub fn render(a: RenderArgs) -> Result<()> {
-    check_png(&a.out, a.width, a.height)?;
+    check_png(&a.out, a.width, a.height.unwrap_or(DEFAULT_HEIGHT))?;
     if let Some(k) = a.trials {
         if k == 0 || k > 1000 {
             return Err(Error::input(format!("--trials {k}: expected 1..=1000")));
@@ -194,19 +195,35 @@ pub fn render(a: RenderArgs) -> Result<()> {
         (_, Some(_)) => return Err(Error::input("--paper DIR goes with --figure 6")),
         (Some(f), None) => return Err(Error::input(format!("--figure {f}: expected 6 or 7"))),
     };
+    let height = match (a.height, a.figure.as_deref()) {
+        (Some(h), _) => h,
+        (None, Some("7")) => fitted_height(&figure, a.width),
+        (None, _) => DEFAULT_HEIGHT,
+    };
+    check_png(&a.out, a.width, height)?;
     let ctx = gpu()?;
     let img = Offscreen::new(&ctx)
-        .render_figure(&figure, a.width, a.height)
+        .render_figure(&figure, a.width, height)
         .map_err(render_err)?;
     save_png_atomic(&img, &a.out).map_err(render_err)?;
     errln!(
         "wrote {} ({}x{}, {})",
         a.out.display(),
         a.width,
-        a.height,
+        height,
         ctx.info
     );
     Ok(())
+}
+
+/// `render`'s default image height.
+pub const DEFAULT_HEIGHT: u32 = 1024;
+
+/// The height at which `figure`'s panels fill `width` (text measured on the CPU with the
+/// renderer's font and shaping).
+pub fn fitted_height(figure: &crate::render::Figure, width: u32) -> u32 {
+    let mut m = crate::render::text::TextMeasure::default();
+    figure.fitted_height(width, &mut |t, size| m.measure(t, size).x)
 }
 
 fn fig7(v: &DesignView<'_>, seed: u64, trials: u32) -> Result<crate::render::Figure> {
@@ -371,7 +388,9 @@ pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> 
             coloring: PathColoring::Time,
         };
         let f7 = fig7(&v, cfg.evaluation.seed, 1)?;
-        let img = off.render_figure(&f7, 1400, 760).map_err(render_err)?;
+        let img = off
+            .render_figure(&f7, 1400, fitted_height(&f7, 1400))
+            .map_err(render_err)?;
         save_png_atomic(&img, dir.join("fig7.png")).map_err(render_err)?;
         written.push("fig7.png".into());
     }

@@ -116,159 +116,472 @@ impl Figure {
     /// Lay the figure out in a `width` x `height` image: returns the overlay scene (pixel
     /// units: background, titles, legend) and one viewport per panel. `measure(text, size)`
     /// gives a label's pixel width.
+    ///
+    /// Every title and legend label is fitted to the width it has (see [`fit_text`]): the
+    /// figure title to the image, each panel title to its grid cell, so titles never run
+    /// into each other or off the image at any size; text that cannot be drawn legibly
+    /// ([`MIN_TEXT_PX`]) is left out. The title, the grid and the legend are stacked
+    /// without gaps between them and the stack is centred vertically, so a figure whose
+    /// panels cannot fill the height (two square panels side by side in a square image)
+    /// has equal margins above and below, not empty bands inside.
     pub fn build(
         &self,
         width: u32,
         height: u32,
         measure: &mut dyn FnMut(&str, f32) -> f32,
     ) -> (Scene, Vec<Viewport>) {
+        let (overlay, viewports, _) = self.layout(width, height, measure);
+        (overlay, viewports)
+    }
+
+    /// [`Figure::build`], plus the height the stacked content uses (without margins).
+    fn layout(
+        &self,
+        width: u32,
+        height: u32,
+        measure: &mut dyn FnMut(&str, f32) -> f32,
+    ) -> (Scene, Vec<Viewport>, f32) {
         let s = self.px_scale_for(width, height);
         let (w, h) = (width as f32, height as f32);
         let mut overlay = Scene::blank(Rect::new(0.0, 0.0, w, h));
         overlay.background = Some(self.background);
         let text = Color::hex(0x202124);
-
         let m = 10.0 * s;
-        let mut top = m;
-        if let Some(t) = &self.title {
-            overlay.labels.push(
-                Label::new(t.clone(), Vec2::new(w * 0.5, top), Space::Colony, 18.0)
-                    .anchored(Anchor::TopCenter)
-                    .colored(text),
-            );
-            top += 28.0 * s;
-        }
-        let mut bottom = h - m;
-        if !self.legend.is_empty() {
-            let lh = 22.0 * s;
-            let fs = 12.0;
-            let sw = 18.0 * s;
-            let gap = 6.0 * s;
-            let sep = 16.0 * s;
-            let widths: Vec<f32> = self
-                .legend
-                .iter()
-                .map(|e| measure(&e.label, fs * s))
-                .collect();
-            // Pack entries into centred rows that fit the width.
-            let avail = w - 2.0 * m;
-            let mut rows: Vec<(Vec<usize>, f32)> = vec![(Vec::new(), 0.0)];
-            for (i, tw) in widths.iter().enumerate() {
-                let ew = sw + gap + tw;
-                let row = rows.last_mut().expect("one row");
-                let add = if row.0.is_empty() { ew } else { sep + ew };
-                if !row.0.is_empty() && row.1 + add > avail {
-                    rows.push((vec![i], ew));
-                } else {
-                    row.0.push(i);
-                    row.1 += add;
-                }
-            }
-            let n_rows = rows.len();
-            for (r, (items, total)) in rows.iter().enumerate() {
-                let mut x = ((w - total) * 0.5).max(m);
-                let cy = bottom - lh * (n_rows - r) as f32 + lh * 0.5;
-                for &i in items {
-                    let (e, tw) = (&self.legend[i], widths[i]);
-                    let c = Vec2::new(x + sw * 0.5, cy);
-                    let line_w = Width::Px(3.0);
-                    match e.swatch {
-                        Swatch::Fill(col) => overlay.shapes.push(Shape::Rect {
-                            rect: Rect::from_center_size(c, Vec2::new(sw, 10.0 * s)),
-                            fill: col,
-                            stroke: col.lerp(Color::BLACK, 0.35),
-                            stroke_width: Width::Px(1.0),
-                        }),
-                        Swatch::Dot(col) => overlay.shapes.push(Shape::Circle {
-                            center: c,
-                            radius: 5.0 * s,
-                            fill: col,
-                            stroke: Color::hex(0x202124),
-                            stroke_width: Width::Px(1.0),
-                        }),
-                        Swatch::Line(col) => overlay.shapes.push(Shape::Line {
-                            a: c - Vec2::X * sw * 0.5,
-                            b: c + Vec2::X * sw * 0.5,
-                            color: col,
-                            width: line_w,
-                        }),
-                        Swatch::Ramp(a, b) => {
-                            let n = 8;
-                            let pts = (0..=n)
-                                .map(|i| c + Vec2::X * sw * (i as f32 / n as f32 - 0.5))
-                                .collect();
-                            let colors = (0..=n).map(|i| a.lerp(b, i as f32 / n as f32)).collect();
-                            overlay.paths.push(Path {
-                                points: pts,
-                                colors,
-                                width: line_w,
-                            });
-                        }
-                    }
-                    overlay.labels.push(
-                        Label::new(
-                            e.label.clone(),
-                            Vec2::new(x + sw + gap, cy),
-                            Space::Colony,
-                            fs,
-                        )
-                        .anchored(Anchor::CenterLeft)
-                        .colored(text),
-                    );
-                    x += sw + gap + tw + sep;
-                }
-            }
-            bottom -= lh * (n_rows - 1) as f32;
-            bottom -= lh + 4.0 * s;
-        }
 
+        // Figure title: up to two lines across the image.
+        let title = self
+            .title
+            .as_deref()
+            .and_then(|t| fit_text(t, 18.0 * s, w - 2.0 * m, 2, measure))
+            .filter(|f| f.height() <= h * 0.2);
+        let title_h = title.as_ref().map_or(0.0, |f| f.height() + 6.0 * s);
+
+        // Legend: entries packed into centred rows; the font shrinks if one entry is wider
+        // than the image, and the legend is left out where it would not be legible.
+        let legend = self.legend_rows(w - 2.0 * m, 12.0 * s, s, measure);
+        let legend = legend.filter(|l| l.height + 4.0 * s <= h * 0.25);
+        let legend_h = legend.as_ref().map_or(0.0, |l| l.height + 4.0 * s);
+
+        // Grid cells in the height left.
         let (cols, rows) = self.grid_shape();
         let gap = 12.0 * s;
+        let avail_h = (h - 2.0 * m - title_h - legend_h).max(1.0);
         let grid_w = (w - 2.0 * m - gap * (cols - 1) as f32).max(1.0);
-        let grid_h = (bottom - top - gap * (rows - 1) as f32).max(1.0);
+        let grid_h = (avail_h - gap * (rows - 1) as f32).max(1.0);
         let cell = Vec2::new(grid_w / cols as f32, grid_h / rows as f32);
-        let title_h = 20.0 * s;
+
+        // Panel titles: each fitted to its cell, then all drawn at the smallest size any
+        // needs, so the grid reads evenly; left out where the scene would lose half its cell.
+        let nominal = 13.0 * s;
+        let fits: Vec<Option<FittedText>> = self
+            .panels
+            .iter()
+            .map(|p| {
+                (!p.title.is_empty())
+                    .then(|| fit_text(&p.title, nominal, cell.x - 4.0 * s, 2, measure))
+                    .flatten()
+            })
+            .collect();
+        let size = fits
+            .iter()
+            .flatten()
+            .map(|f| f.size_px)
+            .fold(nominal, f32::min);
+        let mut panel_titles: Vec<Option<FittedText>> = self
+            .panels
+            .iter()
+            .map(|p| {
+                (!p.title.is_empty())
+                    .then(|| fit_text(&p.title, size, cell.x - 4.0 * s, 2, measure))
+                    .flatten()
+                    .filter(|f| f.size_px == size || f.size_px <= MIN_TEXT_PX)
+            })
+            .collect();
+        let band = |titles: &[Option<FittedText>]| {
+            titles
+                .iter()
+                .flatten()
+                .map(|f| f.height() + 4.0 * s)
+                .fold(0.0, f32::max)
+        };
+        let mut th = band(&panel_titles);
+        if th > cell.y * 0.25 {
+            // Small cells: one line each (smaller, or shortened) leaves room for the scene.
+            let one_line: Vec<Option<FittedText>> = self
+                .panels
+                .iter()
+                .map(|p| {
+                    (!p.title.is_empty())
+                        .then(|| fit_text(&p.title, size, cell.x - 4.0 * s, 1, measure))
+                        .flatten()
+                })
+                .collect();
+            let size = one_line
+                .iter()
+                .flatten()
+                .map(|f| f.size_px)
+                .fold(size, f32::min);
+            panel_titles = self
+                .panels
+                .iter()
+                .map(|p| {
+                    (!p.title.is_empty())
+                        .then(|| fit_text(&p.title, size, cell.x - 4.0 * s, 1, measure))
+                        .flatten()
+                })
+                .collect();
+            th = band(&panel_titles);
+        }
+        if th > cell.y * 0.5 {
+            panel_titles.iter_mut().for_each(|t| *t = None);
+            th = 0.0;
+        }
+
+        // Scene sizes; rows as tall as their tallest panel; the stack centred.
+        let sizes: Vec<Vec2> = self
+            .panels
+            .iter()
+            .map(|p| {
+                let (aw, ah) = (cell.x, (cell.y - th).max(1.0));
+                let view = p.scene.camera.view;
+                let aspect = view.width() / view.height().max(1e-6);
+                if aw / ah > aspect {
+                    Vec2::new(ah * aspect, ah)
+                } else {
+                    Vec2::new(aw, aw / aspect)
+                }
+            })
+            .collect();
+        let row_h: Vec<f32> = (0..rows)
+            .map(|r| {
+                sizes
+                    .iter()
+                    .skip(r * cols)
+                    .take(cols)
+                    .map(|v| v.y + th)
+                    .fold(0.0, f32::max)
+            })
+            .collect();
+        let used = title_h + row_h.iter().sum::<f32>() + gap * (rows - 1) as f32 + legend_h;
+        let top = m + ((h - 2.0 * m - used) * 0.5).max(0.0);
+
+        if let Some(t) = &title {
+            push_lines(&mut overlay, t, Vec2::new(w * 0.5, top), s, text);
+        }
         let mut viewports = Vec::with_capacity(self.panels.len());
-        for (i, p) in self.panels.iter().enumerate() {
-            let (cx, cy) = ((i % cols) as f32, (i / cols) as f32);
-            let x0 = m + cx * (cell.x + gap);
-            let y0 = top + cy * (cell.y + gap);
-            let has_title = !p.title.is_empty();
-            let th = if has_title { title_h } else { 0.0 };
-            // Fit the scene's aspect ratio below the title; centre title + scene in the cell.
-            let (aw, ah) = (cell.x, (cell.y - th).max(1.0));
-            let view = p.scene.camera.view;
-            let aspect = view.width() / view.height().max(1e-6);
-            let (vw, vh) = if aw / ah > aspect {
-                (ah * aspect, ah)
+        let mut y_row = top + title_h;
+        for (r, rh) in row_h.iter().enumerate() {
+            for i in (r * cols)..((r + 1) * cols).min(self.panels.len()) {
+                let cx = m + (i % cols) as f32 * (cell.x + gap) + cell.x * 0.5;
+                let v = sizes[i];
+                if let Some(t) = &panel_titles[i] {
+                    push_lines(&mut overlay, t, Vec2::new(cx, y_row + 2.0 * s), s, text);
+                }
+                let rect = Rect::new(
+                    (cx - v.x * 0.5).round(),
+                    (y_row + th).round(),
+                    (cx + v.x * 0.5).round(),
+                    (y_row + th + v.y).round(),
+                );
+                viewports.push(Viewport::sub(rect, [width, height], s));
+            }
+            y_row += rh + gap;
+        }
+        if let Some(l) = &legend {
+            let y0 = y_row - gap + 4.0 * s;
+            self.push_legend(&mut overlay, l, y0, w, m, s, text);
+        }
+        (overlay, viewports, used)
+    }
+
+    /// Packs the legend into rows of `avail` px at `size_px` (smaller if one entry is wider
+    /// than `avail`); `None` when it cannot be legible.
+    fn legend_rows(
+        &self,
+        avail: f32,
+        size_px: f32,
+        s: f32,
+        measure: &mut dyn FnMut(&str, f32) -> f32,
+    ) -> Option<LegendLayout> {
+        if self.legend.is_empty() {
+            return None;
+        }
+        let (sw, gap, sep) = (18.0 * s, 6.0 * s, 16.0 * s);
+        let widest = self
+            .legend
+            .iter()
+            .map(|e| measure(&e.label, size_px))
+            .fold(0.0, f32::max);
+        let room = avail - sw - gap;
+        let size_px = if widest <= room {
+            size_px
+        } else {
+            size_px * room / widest.max(1e-3) * 0.98
+        };
+        if size_px < MIN_TEXT_PX {
+            return None;
+        }
+        let widths: Vec<f32> = self
+            .legend
+            .iter()
+            .map(|e| measure(&e.label, size_px))
+            .collect();
+        if widths.iter().any(|tw| sw + gap + tw > avail) {
+            return None;
+        }
+        let mut rows: Vec<(Vec<usize>, f32)> = vec![(Vec::new(), 0.0)];
+        for (i, tw) in widths.iter().enumerate() {
+            let ew = sw + gap + tw;
+            let row = rows.last_mut().expect("one row");
+            let add = if row.0.is_empty() { ew } else { sep + ew };
+            if !row.0.is_empty() && row.1 + add > avail {
+                rows.push((vec![i], ew));
             } else {
-                (aw, aw / aspect)
-            };
-            let cx = x0 + cell.x * 0.5;
-            let group_top = y0 + (cell.y - th - vh) * 0.5;
-            if has_title {
+                row.0.push(i);
+                row.1 += add;
+            }
+        }
+        let lh = (22.0 * s).max(size_px * 1.5);
+        Some(LegendLayout {
+            height: lh * rows.len() as f32,
+            line_height: lh,
+            size_px,
+            widths,
+            rows,
+        })
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn push_legend(
+        &self,
+        overlay: &mut Scene,
+        l: &LegendLayout,
+        y0: f32,
+        w: f32,
+        m: f32,
+        s: f32,
+        text: Color,
+    ) {
+        let (sw, gap, sep) = (18.0 * s, 6.0 * s, 16.0 * s);
+        for (r, (items, total)) in l.rows.iter().enumerate() {
+            let mut x = ((w - total) * 0.5).max(m);
+            let cy = y0 + l.line_height * (r as f32 + 0.5);
+            for &i in items {
+                let (e, tw) = (&self.legend[i], l.widths[i]);
+                let c = Vec2::new(x + sw * 0.5, cy);
+                let line_w = Width::Px(3.0);
+                match e.swatch {
+                    Swatch::Fill(col) => overlay.shapes.push(Shape::Rect {
+                        rect: Rect::from_center_size(c, Vec2::new(sw, 10.0 * s)),
+                        fill: col,
+                        stroke: col.lerp(Color::BLACK, 0.35),
+                        stroke_width: Width::Px(1.0),
+                    }),
+                    Swatch::Dot(col) => overlay.shapes.push(Shape::Circle {
+                        center: c,
+                        radius: 5.0 * s,
+                        fill: col,
+                        stroke: Color::hex(0x202124),
+                        stroke_width: Width::Px(1.0),
+                    }),
+                    Swatch::Line(col) => overlay.shapes.push(Shape::Line {
+                        a: c - Vec2::X * sw * 0.5,
+                        b: c + Vec2::X * sw * 0.5,
+                        color: col,
+                        width: line_w,
+                    }),
+                    Swatch::Ramp(a, b) => {
+                        let n = 8;
+                        let pts = (0..=n)
+                            .map(|i| c + Vec2::X * sw * (i as f32 / n as f32 - 0.5))
+                            .collect();
+                        let colors = (0..=n).map(|i| a.lerp(b, i as f32 / n as f32)).collect();
+                        overlay.paths.push(Path {
+                            points: pts,
+                            colors,
+                            width: line_w,
+                        });
+                    }
+                }
                 overlay.labels.push(
                     Label::new(
-                        p.title.clone(),
-                        Vec2::new(cx, group_top + 2.0 * s),
+                        e.label.clone(),
+                        Vec2::new(x + sw + gap, cy),
                         Space::Colony,
-                        13.0,
+                        l.size_px / s,
                     )
-                    .anchored(Anchor::TopCenter)
+                    .anchored(Anchor::CenterLeft)
                     .colored(text),
                 );
+                x += sw + gap + tw + sep;
             }
-            let rect = Rect::new(
-                (cx - vw * 0.5).round(),
-                (group_top + th).round(),
-                (cx + vw * 0.5).round(),
-                (group_top + th + vh).round(),
-            );
-            viewports.push(Viewport::sub(rect, [width, height], s));
         }
-        (overlay, viewports)
+    }
+
+    /// The height at which this figure's panels just fill `width`, with the usual margins:
+    /// the default height of a figure whose panels sit side by side (Fig. 7), so that it
+    /// has no empty bands.
+    pub fn fitted_height(&self, width: u32, measure: &mut dyn FnMut(&str, f32) -> f32) -> u32 {
+        let mut h = width;
+        for _ in 0..6 {
+            // Lay out at this height's scale in a tall image: the panels are then limited
+            // by the width, and the content height is what this width needs.
+            let mut tall = self.clone();
+            let s = self.px_scale_for(width, h);
+            tall.px_scale = Some(s);
+            let (_, _, used) = tall.layout(width, 8192, measure);
+            let need = ((used + 20.0 * s).ceil() as u32).clamp(16, 8192);
+            if need == h {
+                break;
+            }
+            h = need;
+        }
+        h
     }
 }
+
+/// Smallest font size, in pixels, that a title or legend label is drawn at; below it,
+/// text is shortened with "..." or left out.
+pub const MIN_TEXT_PX: f32 = 7.0;
+
+/// Fewest characters of a title kept before "..." when it is shortened.
+const MIN_SHORTENED: usize = 4;
+
+/// Text fitted into a width: the lines to draw and their font size in pixels.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FittedText {
+    /// Lines, top to bottom.
+    pub lines: Vec<String>,
+    /// Font size in pixels.
+    pub size_px: f32,
+}
+
+impl FittedText {
+    /// Height of the lines in pixels.
+    pub fn height(&self) -> f32 {
+        self.lines.len() as f32 * self.size_px * super::text::LINE_HEIGHT
+    }
+}
+
+/// Lays `text` out within `width` px: on one line at `size_px` if it fits; else broken
+/// at spaces onto up to `max_lines` balanced lines (a break after ':' or before '(' is
+/// preferred); else the same at smaller sizes, down to [`MIN_TEXT_PX`]; else shortened
+/// with "..." on one line at that size. `None` when not even that fits.
+pub fn fit_text(
+    text: &str,
+    size_px: f32,
+    width: f32,
+    max_lines: usize,
+    measure: &mut dyn FnMut(&str, f32) -> f32,
+) -> Option<FittedText> {
+    let mut size = size_px;
+    loop {
+        if let Some(lines) = wrap(text, size, width, max_lines, measure) {
+            return Some(FittedText {
+                lines,
+                size_px: size,
+            });
+        }
+        if size <= MIN_TEXT_PX {
+            break;
+        }
+        size = (size * 0.92).max(MIN_TEXT_PX);
+    }
+    // Shorten, character by character, keeping at least a few characters (a lone "..."
+    // says nothing).
+    let chars: Vec<char> = text.chars().collect();
+    for n in (MIN_SHORTENED.min(chars.len())..chars.len()).rev() {
+        let head: String = chars[..n].iter().collect();
+        let cut = format!("{}...", head.trim_end().trim_end_matches([',', ':', ';']));
+        if measure(&cut, size) <= width {
+            return Some(FittedText {
+                lines: vec![cut],
+                size_px: size,
+            });
+        }
+    }
+    None
+}
+
+/// `text` on at most `max_lines` lines no wider than `width` at `size` px, or `None`.
+fn wrap(
+    text: &str,
+    size: f32,
+    width: f32,
+    max_lines: usize,
+    measure: &mut dyn FnMut(&str, f32) -> f32,
+) -> Option<Vec<String>> {
+    if measure(text, size) <= width {
+        return Some(vec![text.to_string()]);
+    }
+    if max_lines < 2 {
+        return None;
+    }
+    // Balanced two-way split first (the common case: "name: details"), then recurse.
+    let spaces: Vec<usize> = text.match_indices(' ').map(|(i, _)| i).collect();
+    let mut best: Option<(f32, Vec<String>)> = None;
+    for &i in &spaces {
+        let (a, b) = (text[..i].trim_end(), text[i + 1..].trim_start());
+        if a.is_empty() || b.is_empty() {
+            continue;
+        }
+        let wa = measure(a, size);
+        if wa > width {
+            continue;
+        }
+        let Some(rest) = wrap(b, size, width, max_lines - 1, measure) else {
+            continue;
+        };
+        let widest = rest.iter().map(|l| measure(l, size)).fold(wa, f32::max);
+        // Breaks between phrases cost less than their width suggests: after "name:", before
+        // "(...)", after a comma.
+        let weight = if a.ends_with(':') {
+            0.6
+        } else if b.starts_with('(') {
+            0.7
+        } else if a.ends_with(',') {
+            0.85
+        } else {
+            1.0
+        };
+        let score = widest * weight;
+        if best.as_ref().is_none_or(|(s, _)| score < *s) {
+            let mut lines = vec![a.to_string()];
+            lines.extend(rest);
+            best = Some((score, lines));
+        }
+    }
+    best.map(|(_, l)| l)
+}
+
+/// Pushes fitted lines centred under `top_center` (pixels) as overlay labels.
+fn push_lines(overlay: &mut Scene, t: &FittedText, top_center: Vec2, s: f32, color: Color) {
+    let lh = t.size_px * super::text::LINE_HEIGHT;
+    for (k, line) in t.lines.iter().enumerate() {
+        overlay.labels.push(
+            Label::new(
+                line.clone(),
+                top_center + Vec2::Y * lh * k as f32,
+                Space::Colony,
+                t.size_px / s,
+            )
+            .anchored(Anchor::TopCenter)
+            .colored(color),
+        );
+    }
+}
+
+/// A packed legend: rows of entry indices with their total widths.
+struct LegendLayout {
+    height: f32,
+    line_height: f32,
+    size_px: f32,
+    widths: Vec<f32>,
+    rows: Vec<(Vec<usize>, f32)>,
+}
+
+/// Narrowest panel, in pixels at scale 1, drawn with its scene's labels (tick labels).
+pub const MIN_TICKED_PANEL_PX: f32 = 300.0;
 
 impl Renderer {
     /// Upload a whole figure for a `width` x `height` target.
@@ -283,14 +596,30 @@ impl Renderer {
         let (overlay, viewports) =
             figure.build(width, height, &mut |t, size| self.measure_text(t, size).x);
         let s = figure.px_scale_for(width, height);
+        // A panel too small for its tick labels (they need a margin of about 20 px) is
+        // drawn without them rather than with labels running into each other.
+        let scenes: Vec<std::borrow::Cow<'_, Scene>> = figure
+            .panels
+            .iter()
+            .zip(&viewports)
+            .map(|(p, vp)| {
+                if p.scene.labels.is_empty() || vp.rect.width() >= MIN_TICKED_PANEL_PX * s {
+                    std::borrow::Cow::Borrowed(&p.scene)
+                } else {
+                    let mut bare = p.scene.clone();
+                    bare.labels.clear();
+                    std::borrow::Cow::Owned(bare)
+                }
+            })
+            .collect();
         let mut layers = Vec::with_capacity(figure.panels.len() + 1);
         layers.push(Layer {
             scene: &overlay,
             viewport: Viewport::full(width, height).with_px_scale(s),
         });
-        for (p, vp) in figure.panels.iter().zip(viewports) {
+        for (scene, vp) in scenes.iter().zip(viewports) {
             layers.push(Layer {
-                scene: &p.scene,
+                scene,
                 viewport: vp,
             });
         }

@@ -27,6 +27,56 @@ pub fn bundled_font_system() -> FontSystem {
     FontSystem::new_with_locale_and_db("en-US".to_string(), db)
 }
 
+/// Shapes `text` at `size` px with the bundled font: the buffer and its extent (widest
+/// line, total height). The one place text is shaped, so what layout measures is what the
+/// GPU draws.
+fn shape(fs: &mut FontSystem, text: &str, size: f32) -> (Buffer, Vec2) {
+    let size = size.max(1.0);
+    let mut buffer = Buffer::new(fs, Metrics::new(size, size * LINE_HEIGHT));
+    buffer.set_size(None, None);
+    buffer.set_text(
+        text,
+        &Attrs::new().family(Family::SansSerif),
+        Shaping::Advanced,
+        None,
+    );
+    buffer.shape_until_scroll(fs, false);
+    let mut w: f32 = 0.0;
+    let mut h: f32 = 0.0;
+    for run in buffer.layout_runs() {
+        w = w.max(run.line_w);
+        h = h.max(run.line_top + run.line_height);
+    }
+    (buffer, Vec2::new(w, h))
+}
+
+/// Text measurement without a GPU (the same shaping as [`TextLayer`]), for laying figures
+/// out and for testing that layout.
+pub struct TextMeasure {
+    font_system: FontSystem,
+    cache: HashMap<(String, u32), Vec2>,
+}
+
+impl Default for TextMeasure {
+    fn default() -> Self {
+        TextMeasure {
+            font_system: bundled_font_system(),
+            cache: HashMap::new(),
+        }
+    }
+}
+
+impl TextMeasure {
+    /// Width and height in pixels of `text` at font size `size` px.
+    pub fn measure(&mut self, text: &str, size: f32) -> Vec2 {
+        let fs = &mut self.font_system;
+        *self
+            .cache
+            .entry(key(text, size))
+            .or_insert_with(|| shape(fs, text, size).1)
+    }
+}
+
 struct CachedBuffer {
     buffer: Buffer,
     size: Vec2,
@@ -34,7 +84,7 @@ struct CachedBuffer {
 }
 
 /// Line height as a multiple of the font size.
-const LINE_HEIGHT: f32 = 1.2;
+pub const LINE_HEIGHT: f32 = 1.2;
 
 /// glyphon state: font system, glyph atlas, text renderer, and shaped buffers cached by
 /// (text, size) across frames.
@@ -90,25 +140,10 @@ impl TextLayer {
         let k = key(text, size);
         let fs = &mut self.font_system;
         let entry = self.buffers.entry(k.clone()).or_insert_with(|| {
-            let size = size.max(1.0);
-            let mut buffer = Buffer::new(fs, Metrics::new(size, size * LINE_HEIGHT));
-            buffer.set_size(None, None);
-            buffer.set_text(
-                text,
-                &Attrs::new().family(Family::SansSerif),
-                Shaping::Advanced,
-                None,
-            );
-            buffer.shape_until_scroll(fs, false);
-            let mut w: f32 = 0.0;
-            let mut h: f32 = 0.0;
-            for run in buffer.layout_runs() {
-                w = w.max(run.line_w);
-                h = h.max(run.line_top + run.line_height);
-            }
+            let (buffer, size) = shape(fs, text, size);
             CachedBuffer {
                 buffer,
-                size: Vec2::new(w, h),
+                size,
                 used: false,
             }
         });
