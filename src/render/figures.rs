@@ -113,7 +113,9 @@ pub fn design_panel(
     } else {
         format!("{title} ({})", v.caption)
     };
-    Panel::new(title, scene)
+    let mut panel = Panel::new(title, scene);
+    panel.labels_min_px = super::figure::MIN_TICKED_PANEL_PX;
+    panel
 }
 
 /// Tick labels every 100 units along the top (x) and left (y) edges of the colony, in cm,
@@ -215,13 +217,14 @@ pub fn arena_figure(config: &ExperimentConfig, env: &Environment) -> Figure {
     add_axes(&mut scene, world.colony.size as f32);
     let style = scene.style.clone();
     let n = env.blocks.len();
-    let panel = Panel::new(
+    let mut panel = Panel::new(
         format!(
             "{n} block{} at their nominal centres (each trial jitters them)",
             if n == 1 { "" } else { "s" }
         ),
         scene,
     );
+    panel.labels_min_px = super::figure::MIN_TICKED_PANEL_PX;
     let legend = vec![
         LegendEntry::new(Swatch::Fill(style.block_fill), "block"),
         LegendEntry::new(Swatch::Dot(style.ir_light), "IR light"),
