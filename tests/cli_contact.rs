@@ -822,3 +822,33 @@ fn encode_rejects_bad_designs_in_one_line() {
         &["no-such.toml: cannot read design file"],
     );
 }
+
+#[test]
+fn paper_prints_no_error_and_counts_runs_done() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = hexevo()
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .args(["paper", "--quick", "--out"])
+        .arg(tmp.path().join("paper"))
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let err = text(&out.stderr);
+    assert!(!err.to_lowercase().contains("error"), "{err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 14, "{err}");
+    for (k, l) in lines.iter().enumerate() {
+        // The quick plan: 24 generations, numbered 0..23.
+        assert!(
+            l.starts_with(&format!("{} of 14 runs done: ", k + 1)),
+            "{l}"
+        );
+        assert!(l.contains("(generation 23)"), "{l}");
+    }
+    assert!(
+        tmp.path().join("paper/fig7.png").exists(),
+        "figures written with a GPU"
+    );
+}

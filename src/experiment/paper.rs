@@ -207,12 +207,13 @@ pub fn run_paper(
             let first_success = curve.iter().find(|r| r.successes > 0).map(|r| r.generation);
             let fresh_eval = fresh(&last.best_chromosome, env, &paper_profile);
             log(&format!(
-                "[{}/{}] {} seed {}: final best {:.1}, fresh success {:.0}%",
+                "{} of {} runs done: {} seed {}, final best {:.1} (generation {}), fresh success {:.0}%",
                 outcomes.len() * plan.seeds.len() + runs.len() + 1,
                 total,
                 env.name,
                 seed,
                 last.best,
+                last.generation,
                 100.0 * fresh_eval.success_rate
             ));
             runs.push(RunOutcome {
