@@ -268,3 +268,69 @@ pub fn run(a: EvolveArgs) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ga::Chromosome;
+
+    fn summary(generation: u32) -> Summary {
+        Summary {
+            generation,
+            best: 11266.7,
+            mean: 5252.4,
+            min: 0.0,
+            successes: 178,
+            mutation_rate_next: 0.01,
+            best_index: 0,
+            best_chromosome: Chromosome::default(),
+            sensors_on: 0,
+            rules_used: 1,
+            robot_steps: 0,
+        }
+    }
+
+    #[test]
+    fn progress_reads_generation_k_and_k_plus_1_of_n_done() {
+        assert_eq!(
+            progress_line(&summary(0), 512, 256),
+            "generation 0: best 11266.7 mean 5252.4, 178 of 256 individuals reached the goal; 1 of 512 generations done"
+        );
+        assert!(progress_line(&summary(511), 512, 256).ends_with("; 512 of 512 generations done"));
+        // The bar shows generations done, never generation k+1 as if it were k's number.
+        assert!(BAR_TEMPLATE.contains("{pos} of {len} generations done"));
+        let bar = indicatif::ProgressBar::hidden();
+        let mut p = CliProgress {
+            bar: Some(bar.clone()),
+            every: 16,
+            population: 256,
+        };
+        p.generation(&summary(0), 512);
+        assert_eq!((bar.position(), bar.length()), (1, Some(512)));
+        assert_eq!(bar.message(), "generation 0 best 11266.7");
+    }
+
+    #[test]
+    fn session_summary_counts_only_this_session() {
+        let s = |before, after, steps| SessionSummary {
+            before,
+            after,
+            total: 30,
+            robot_steps: steps,
+            wall_s: 0.5,
+            best: 1.0,
+            run_dir: "r".into(),
+        };
+        let t = s(20, 30, 1000).text();
+        assert!(t.starts_with("10 generations (generations 20..29; the run now has 30 of 30) in 0.50 s: 1000 robot-steps (2.000e3/s)"), "{t}");
+        let t = s(30, 30, 0).text();
+        assert!(
+            t.starts_with(
+                "nothing left to do: the run already has all 30 of 30 generations (0..29)"
+            ),
+            "{t}"
+        );
+        assert!(s(30, 30, 0).json()["robot_steps_per_s"].is_null());
+        assert_eq!(s(0, 30, 5).json()["generations"], 30);
+    }
+}

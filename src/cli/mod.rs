@@ -49,7 +49,8 @@ pub enum Command {
     /// Write a design's 212 bits from words: the inverse of `decode` (its JSON, or a TOML
     /// design file; see `hexevo encode --help` for the format).
     Encode(encode::EncodeArgs),
-    /// Run one trial of a design and print its trajectory.
+    /// Run one trial of a design and print its trajectory (a table of t, x, y, theta, gait,
+    /// rule and detections; --json for the same as JSON).
     Simulate(sim_cmds::SimulateArgs),
     /// What each sensor reads at a pose, and the rule that fires.
     Sense(sim_cmds::SenseArgs),
