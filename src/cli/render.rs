@@ -64,7 +64,7 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 1024)]
     pub width: u32,
     /// Image height in pixels (default 1024; for --figure 7, the height at which its two
-    /// side-by-side panels fill the width: 600 at the default width).
+    /// side-by-side panels fill the width: about 590 at the default width).
     #[arg(long)]
     pub height: Option<u32>,
     /// The PNG to write (atomically).
