@@ -1,7 +1,23 @@
 //! The `hexevo` command line: thin clap subcommands over the library.
 
+/// Prints to stdout like `print!`; a closed pipe (`hexevo ... | head`) ends the process
+/// quietly (see [`out::stdout`]).
+macro_rules! out {
+    ($($t:tt)*) => { $crate::cli::out::stdout(format_args!($($t)*)) };
+}
+/// Prints a line to stdout like `println!`; a closed pipe ends the process quietly.
+macro_rules! outln {
+    ($($t:tt)*) => { $crate::cli::out::stdout(format_args!("{}\n", format_args!($($t)*))) };
+}
+/// Prints a line to stderr like `eprintln!`, but never panics when stderr is closed.
+macro_rules! errln {
+    ($($t:tt)*) => { $crate::cli::out::stderr(format_args!("{}\n", format_args!($($t)*))) };
+}
+
 mod args;
+mod encode;
 mod evolve;
+pub mod out;
 mod paper;
 mod render;
 mod sim_cmds;
@@ -30,7 +46,11 @@ pub enum Command {
     Evolve(evolve::EvolveArgs),
     /// Show a chromosome's morphology and rules in words.
     Decode(sim_cmds::DecodeArgs),
-    /// Run one trial of a design and print its trajectory.
+    /// Write a design's 212 bits from words: the inverse of `decode` (its JSON, or a TOML
+    /// design file; see `hexevo encode --help` for the format).
+    Encode(encode::EncodeArgs),
+    /// Run one trial of a design and print its trajectory (a table of t, x, y, theta, gait,
+    /// rule and detections; --json for the same as JSON).
     Simulate(sim_cmds::SimulateArgs),
     /// What each sensor reads at a pose, and the rule that fires.
     Sense(sim_cmds::SenseArgs),
@@ -50,22 +70,29 @@ pub enum Command {
 
 /// Runs the CLI on the process arguments and returns the exit code.
 pub fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let args: Vec<String> = std::env::args().collect();
+    let cli = match Cli::try_parse_from(&args) {
         Ok(c) => c,
+        Err(e) if e.use_stderr() => {
+            let path = out::command_path(&<Cli as clap::CommandFactory>::command(), &args);
+            errln!("{}", out::usage_error_line(&e, &path));
+            return ExitCode::from(crate::error::EXIT_BAD_INPUT as u8);
+        }
         Err(e) => {
-            let code = if e.use_stderr() {
-                crate::error::EXIT_BAD_INPUT
-            } else {
-                0
-            };
-            let _ = e.print();
-            return ExitCode::from(code as u8);
+            // --help and --version: clap's own text, on stdout.
+            out!("{}", e.render());
+            return ExitCode::SUCCESS;
         }
     };
+    if !matches!(cli.command, None | Some(Command::Studio(_))) {
+        // Headless commands only: before any thread starts (setting the environment is
+        // only sound while the process has one thread).
+        crate::render::gpu::quiet_headless_probe();
+    }
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             ExitCode::from(e.exit_code() as u8)
         }
     }
@@ -80,6 +107,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Plot(a)) => render::plot(a),
         Some(Command::Evolve(a)) => evolve::run(a),
         Some(Command::Decode(a)) => sim_cmds::decode(a),
+        Some(Command::Encode(a)) => encode::run(a),
         Some(Command::Simulate(a)) => sim_cmds::simulate(a),
         Some(Command::Sense(a)) => sim_cmds::sense(a),
         Some(Command::Evaluate(a)) => sim_cmds::evaluate(a),

@@ -6,20 +6,30 @@ use clap::Args;
 
 use super::args::*;
 use crate::error::{Error, Result};
+use crate::experiment::config::load_environment;
 use crate::experiment::{ExperimentConfig, RunDir};
 use crate::render::build::PathColoring;
 use crate::render::figures::CurvePanel;
 use crate::render::figures::{
-    curve_points, design_figure, design_panel, figure6, figure7, plot_curves, record_trials,
-    DesignView,
+    arena_figure, curve_points, design_figure, design_panel, figure6, figure7, plot_curves,
+    record_trials, DesignView,
 };
 use crate::render::{save_png_atomic, GpuContext, Offscreen, RenderError};
+
+/// What `render --figure 6` needs, when it is missing.
+pub const FIGURE6_NEEDS: &str = "--figure 6 draws the best design of every environment from a `hexevo paper` output folder: give --paper DIR (make one with `hexevo paper --quick --out DIR`, under a minute); for one design in the same style, leave out --figure and give --run DIR or --chromosome BITS --env NAME";
+/// What `render --figure 7` needs, when it is missing.
+pub const FIGURE7_NEEDS: &str = "--figure 7 draws one design in the training world and in the `reality-gap` world: give --run DIR (a run folder of `hexevo evolve`) or --chromosome BITS --env NAME";
+/// What a plain `render` needs, when nothing is given.
+pub const DESIGN_NEEDS: &str = "give --run DIR or --chromosome BITS --env NAME to draw a design, --env NAME alone to draw the empty arena, or --figure 6 --paper DIR";
 
 /// `hexevo render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// `6`: a grid of every environment's best design from `--paper DIR`; `7`: the design in
-    /// the training world beside the `reality-gap` world. Default: one design (Fig. 6 style).
+    /// `6`: a grid of every environment's best design from `--paper DIR` (a `hexevo paper`
+    /// output folder); `7`: one design (--run or --chromosome) in the training world beside
+    /// the `reality-gap` world. Default: one design in the Fig. 6 style, or with only
+    /// `--env NAME` the empty arena.
     #[arg(long, value_parser = ["6", "7"])]
     pub figure: Option<String>,
     /// A `hexevo paper` output folder (for `--figure 6`).
@@ -34,7 +44,8 @@ pub struct RenderArgs {
     /// The design as 212 characters of 0/1.
     #[arg(long, value_name = "BITS")]
     pub chromosome: Option<String>,
-    /// Environment: a shipped name or a .toml file (default with --run: the run's).
+    /// Environment: a shipped name or a .toml file (default with --run: the run's). Alone,
+    /// with no design: draw the empty arena (blocks, IR light, UV goal, start area).
     #[arg(long, value_name = "NAME|FILE")]
     pub env: Option<String>,
     /// Experiment config file merged over the shipped one.
@@ -52,9 +63,10 @@ pub struct RenderArgs {
     /// Image width in pixels.
     #[arg(long, default_value_t = 1024)]
     pub width: u32,
-    /// Image height in pixels.
-    #[arg(long, default_value_t = 1024)]
-    pub height: u32,
+    /// Image height in pixels (default 1024; for --figure 7, the height at which its two
+    /// side-by-side panels fill the width: about 590 at the default width).
+    #[arg(long)]
+    pub height: Option<u32>,
     /// The PNG to write (atomically).
     #[arg(long, value_name = "FILE.png")]
     pub out: PathBuf,
@@ -129,7 +141,7 @@ fn resolve(a: &RenderArgs) -> Result<ResolvedDesign> {
 }
 
 pub fn render(a: RenderArgs) -> Result<()> {
-    check_png(&a.out, a.width, a.height)?;
+    check_png(&a.out, a.width, a.height.unwrap_or(DEFAULT_HEIGHT))?;
     if let Some(k) = a.trials {
         if k == 0 || k > 1000 {
             return Err(Error::input(format!("--trials {k}: expected 1..=1000")));
@@ -139,6 +151,7 @@ pub fn render(a: RenderArgs) -> Result<()> {
         "gait" => PathColoring::Gait,
         _ => PathColoring::Time,
     };
+    let no_design = a.chromosome.is_none() && a.run.is_none();
     let figure = match (a.figure.as_deref(), &a.paper) {
         (Some("6"), Some(dir)) => {
             let cfg = load_config(a.config.as_deref())?;
@@ -150,7 +163,16 @@ pub fn render(a: RenderArgs) -> Result<()> {
                 coloring,
             )?
         }
-        (f @ (Some("6" | "7") | None), None) => {
+        (Some("6"), None) => return Err(Error::input(FIGURE6_NEEDS)),
+        (Some("7"), None) if no_design => return Err(Error::input(FIGURE7_NEEDS)),
+        (None, None) if no_design => match &a.env {
+            Some(env) => {
+                let cfg = load_config(a.config.as_deref())?;
+                arena_figure(&cfg, &load_environment(env, &cfg)?)
+            }
+            None => return Err(Error::input(DESIGN_NEEDS)),
+        },
+        (f @ (Some("7") | None), None) => {
             let d = resolve(&a)?;
             let v = DesignView {
                 config: &d.config,
@@ -173,19 +195,35 @@ pub fn render(a: RenderArgs) -> Result<()> {
         (_, Some(_)) => return Err(Error::input("--paper DIR goes with --figure 6")),
         (Some(f), None) => return Err(Error::input(format!("--figure {f}: expected 6 or 7"))),
     };
+    let height = match (a.height, a.figure.as_deref()) {
+        (Some(h), _) => h,
+        (None, Some("7")) => fitted_height(&figure, a.width),
+        (None, _) => DEFAULT_HEIGHT,
+    };
+    check_png(&a.out, a.width, height)?;
     let ctx = gpu()?;
     let img = Offscreen::new(&ctx)
-        .render_figure(&figure, a.width, a.height)
+        .render_figure(&figure, a.width, height)
         .map_err(render_err)?;
     save_png_atomic(&img, &a.out).map_err(render_err)?;
-    eprintln!(
+    errln!(
         "wrote {} ({}x{}, {})",
         a.out.display(),
         a.width,
-        a.height,
+        height,
         ctx.info
     );
     Ok(())
+}
+
+/// `render`'s default image height.
+pub const DEFAULT_HEIGHT: u32 = 1024;
+
+/// The height at which `figure`'s panels fill `width` (text measured on the CPU with the
+/// renderer's font and shaping).
+pub fn fitted_height(figure: &crate::render::Figure, width: u32) -> u32 {
+    let mut m = crate::render::text::TextMeasure::default();
+    figure.fitted_height(width, &mut |t, size| m.measure(t, size).x)
 }
 
 fn fig7(v: &DesignView<'_>, seed: u64, trials: u32) -> Result<crate::render::Figure> {
@@ -317,7 +355,7 @@ pub fn plot(a: PlotArgs) -> Result<()> {
         (None, None) => return Err(Error::input("give --run DIR or --paper DIR")),
     };
     plot_curves(&panels, a.width, a.height, &a.out).map_err(render_err)?;
-    eprintln!("wrote {}", a.out.display());
+    errln!("wrote {}", a.out.display());
     Ok(())
 }
 
@@ -330,7 +368,7 @@ pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> 
     let ctx = match GpuContext::headless() {
         Ok(c) => c,
         Err(e) => {
-            eprintln!("warning: figures skipped: {e}");
+            errln!("warning: figures skipped: {e}");
             return Ok(written);
         }
     };
@@ -350,7 +388,9 @@ pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> 
             coloring: PathColoring::Time,
         };
         let f7 = fig7(&v, cfg.evaluation.seed, 1)?;
-        let img = off.render_figure(&f7, 1400, 760).map_err(render_err)?;
+        let img = off
+            .render_figure(&f7, 1400, fitted_height(&f7, 1400))
+            .map_err(render_err)?;
         save_png_atomic(&img, dir.join("fig7.png")).map_err(render_err)?;
         written.push("fig7.png".into());
     }

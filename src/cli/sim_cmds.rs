@@ -39,7 +39,7 @@ pub fn decode(a: DecodeArgs) -> Result<()> {
     if a.json {
         print_json(&r);
     } else {
-        print!("{}", r.text(&cfg));
+        out!("{}", r.text(&cfg));
     }
     Ok(())
 }
@@ -157,23 +157,70 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
         }));
     } else {
         let s = tr.frames[0].pose;
-        println!(
+        outln!(
             "start ({:.2}, {:.2}) heading {:.1}",
-            s.pos.x, s.pos.y, s.heading
+            s.pos.x,
+            s.pos.y,
+            s.heading
         );
         match o.reached_at {
-            Some(t) => println!("reached the goal at step {t}"),
-            None => println!(
+            Some(t) => outln!("reached the goal at step {t}"),
+            None => outln!(
                 "did not reach the goal in {} steps ({:.1} units away)",
-                o.limit, o.final_distance
+                o.limit,
+                o.final_distance
             ),
         }
-        println!(
+        outln!(
             "final ({:.2}, {:.2}) heading {:.1}; fitness {fitness}",
-            o.end.pos.x, o.end.pos.y, o.end.heading
+            o.end.pos.x,
+            o.end.pos.y,
+            o.end.heading
         );
+        out!("{}", trajectory_table(&tr.frames, &d.config));
     }
     Ok(())
+}
+
+/// The trajectory as a table, one row per frame: step, pose after it (cm, heading in
+/// degrees clockwise from +x), the gait walked, the rule that chose it and the sensors that
+/// detected.
+pub fn trajectory_table(frames: &[crate::sim::trial::Frame], cfg: &ExperimentConfig) -> String {
+    use std::fmt::Write;
+    let mut s = String::from(
+        "trajectory (x, y in cm; theta in degrees, 0 = +x, growing clockwise as y points down; rule 12 = the default rule; detections: sensors that detected, - for none):\n",
+    );
+    let _ = writeln!(
+        s,
+        "{:>5}  {:>7}  {:>7}  {:>6}  {:<12}  {:>4}  detections",
+        "t", "x", "y", "theta", "gait", "rule"
+    );
+    for f in frames {
+        let gait = f
+            .gait
+            .map_or("-".to_string(), |g| cfg.gaits[g as usize].name.clone());
+        let rule = f.rule.map_or("-".to_string(), |r| r.to_string());
+        let det: Vec<String> = (0..f.detections.len())
+            .filter(|&i| f.detections[i])
+            .map(crate::sim::sensor::sensor_label)
+            .collect();
+        let _ = writeln!(
+            s,
+            "{:>5}  {:>7.2}  {:>7.2}  {:>6.1}  {:<12}  {:>4}  {}",
+            f.t,
+            f.pose.pos.x,
+            f.pose.pos.y,
+            f.pose.heading,
+            gait,
+            rule,
+            if det.is_empty() {
+                "-".to_string()
+            } else {
+                det.join(" ")
+            }
+        );
+    }
+    s
 }
 
 /// `hexevo sense`.
@@ -224,10 +271,11 @@ pub fn sense(a: SenseArgs) -> Result<()> {
     if a.json {
         print_json(&json!({"detections": det, "rule": rule, "gait": gait}));
     } else {
+        outln!("key: DETECTS = on and detecting; - = on, not detecting; off = disabled by the design (reads nothing)");
         for (slot, d) in det.iter().enumerate() {
             let k = crate::sim::SensorKind::of_slot(slot).name();
             let on = design.sensors[slot].enabled;
-            println!(
+            outln!(
                 "sensor {slot:>2} {k:<7} {}",
                 if !on {
                     "off"
@@ -238,7 +286,7 @@ pub fn sense(a: SenseArgs) -> Result<()> {
                 }
             );
         }
-        println!("rule {rule} fires: gait {}", cfg.gaits[gait as usize].name);
+        outln!("rule {rule} fires: gait {}", cfg.gaits[gait as usize].name);
     }
     Ok(())
 }
@@ -292,7 +340,7 @@ pub fn evaluate(a: EvaluateArgs) -> Result<()> {
     if a.json {
         print_json(&r);
     } else {
-        println!(
+        outln!(
             "{} of {} trials reached the goal ({:.1}%); mean steps to goal {}; mean fitness {:.1}",
             r.successes,
             r.trials,
@@ -365,7 +413,7 @@ pub fn envs(a: EnvsArgs) -> Result<()> {
                 print_json(&v);
             } else {
                 for e in envs {
-                    println!("{:<20} {} blocks", e.name, e.blocks.len());
+                    outln!("{:<20} {} blocks", e.name, e.blocks.len());
                 }
             }
         }
@@ -375,7 +423,7 @@ pub fn envs(a: EnvsArgs) -> Result<()> {
             if json {
                 print_json(&e);
             } else {
-                print!("{}", environment_toml(&e));
+                out!("{}", environment_toml(&e));
             }
         }
         EnvsCommand::Generate {
@@ -405,7 +453,7 @@ pub fn envs(a: EnvsArgs) -> Result<()> {
             );
             match out {
                 Some(p) => write_atomic(&p, text.as_bytes())?,
-                None => print!("{text}"),
+                None => out!("{text}"),
             }
         }
     }
