@@ -37,7 +37,7 @@ pub struct StudioArgs {
     /// Run seed.
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Open this run folder (read-only browsing, or continue it).
+    /// Open this run folder: browse it read-only; its Continue / Extend button evolves it on.
     #[arg(long, value_name = "DIR")]
     pub run: Option<PathBuf>,
     /// Run folder for the new evolution (absent or empty).
@@ -79,6 +79,7 @@ pub fn studio_from_args(args: &StudioArgs) -> Result<Studio> {
         }
     };
     let mut studio = Studio::new(base, settings, out)?;
+    studio.set_out_is_default(args.out.is_none());
     studio.set_automation(Automation {
         exit_after: args.exit_after_generations,
         screenshot: args.screenshot.clone(),

@@ -9,17 +9,20 @@ use egui::{Color32, RichText, Ui};
 
 use super::view::{self, ColonyCallback, ViewCamera};
 use super::worker::{
-    record_training_trials, BestDesign, Command, Event, PopulationPaths, RunSpec, RunState,
-    WorkerHandle,
+    record_training_trials, BestDesign, Command, Event, Pace, PopulationPaths, RunSpec,
+    RunState, WorkerHandle,
 };
 use crate::error::{Error, Result};
 use crate::experiment::config::{load_environment, SHIPPED_ENVIRONMENTS};
-use crate::experiment::run::{problem as problem_of, RunDir};
+use crate::experiment::run::{problem as problem_of, CurveRow, RunDir, RunInputs};
 use crate::experiment::ExperimentConfig;
 use crate::ga::chromosome::{fields, FieldKind};
+use crate::ga::fitness::max_fitness;
 use crate::ga::{Chromosome, Problem, Summary, BITS};
 use crate::render::build::{build_scene, SceneInput};
-use crate::render::scene::{Color, Scene};
+use crate::render::figures::{design_figure, DesignView};
+use crate::render::scene::{Camera, Scene};
+use crate::render::{theme, Figure};
 use crate::sim::sensor::{mount_name, SensorKind, DEFAULT_RULE};
 use crate::sim::trial::record_fresh;
 use crate::sim::{Design, Environment, Trajectory, World, SLOT_COUNT};
@@ -168,6 +171,8 @@ pub struct Browsed {
     pub best: Option<Chromosome>,
     /// Fresh-trial seed of reports.
     pub eval_seed: u64,
+    /// Its configuration and environment (what the Experiment panel shows while browsing).
+    pub inputs: RunInputs,
 }
 
 /// Where the studio's data comes from.
@@ -249,6 +254,39 @@ pub struct Studio {
     last_scene: Option<Arc<Scene>>,
     /// Threads of the GA pool (0 = one per core).
     pub threads: usize,
+    /// Whether `spec_out` is a generated name (a new run gets a new one) rather than the
+    /// user's `--out`.
+    out_is_default: bool,
+    /// Continuing an existing run folder: its inputs (the live run's settings come from
+    /// the folder, not from the Experiment panel).
+    continuing: Option<RunInputs>,
+    /// The generation count a continued run is extended to.
+    continue_to: Option<u32>,
+    /// Rows of a continued run's `generations.csv` from before this session.
+    prior_rows: Vec<CurveRow>,
+    /// The configuration of the live run (for the figure export).
+    live_config: ExperimentConfig,
+    /// The evolution's pace.
+    pub pace: Pace,
+    /// Generations per second of [`Pace::PerSecond`] in the pace control.
+    pub pace_rate: f32,
+    /// The Run browser's "extend to N generations" field.
+    pub extend_field: u32,
+    view_geometry: Option<ViewGeometry>,
+    plot_bounds: Option<[f64; 4]>,
+}
+
+/// Where the colony view was drawn in the last frame (egui points), for tests and scripts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewGeometry {
+    /// The view's rectangle.
+    pub view: egui::Rect,
+    /// The visible part of the window around it (the central panel's clip rectangle).
+    pub clip: egui::Rect,
+    /// The colony with its walls, on screen.
+    pub arena: egui::Rect,
+    /// The camera the view was drawn with.
+    pub camera: Camera,
 }
 
 impl Studio {
@@ -258,6 +296,16 @@ impl Studio {
         let (cfg, env) = settings.resolve(&base)?;
         let browse_path = out.display().to_string();
         Ok(Self {
+            out_is_default: false,
+            continuing: None,
+            continue_to: None,
+            prior_rows: Vec::new(),
+            pace: Pace::Fastest,
+            pace_rate: 2.0,
+            extend_field: cfg.ga.generations,
+            view_geometry: None,
+            plot_bounds: None,
+            live_config: cfg.clone(),
             world: cfg.world(),
             env,
             base,
@@ -303,14 +351,41 @@ impl Studio {
         self.automation = a;
     }
 
-    fn spec(&self) -> Result<RunSpec> {
-        let (config, env) = self.applied.resolve(&self.base)?;
+    /// Marks the run folder as a generated default name (a new run then gets a new one).
+    pub fn set_out_is_default(&mut self, yes: bool) {
+        self.out_is_default = yes;
+    }
+
+    /// What the next Start runs: the applied settings, or the continued run folder.
+    pub fn spec(&self) -> Result<RunSpec> {
+        let (config, env) = match &self.continuing {
+            Some(i) => (i.config.clone(), i.env.clone()),
+            None => self.applied.resolve(&self.base)?,
+        };
         Ok(RunSpec {
             config,
             env,
             out: self.spec_out.clone(),
             pause_at: self.automation.exit_after,
+            extend_to: self.continue_to,
         })
+    }
+
+    /// The generation count of the live run (the run's own once it is prepared).
+    pub fn total_generations(&self) -> u32 {
+        if let Some(p) = &self.problem {
+            return p.ga.generations;
+        }
+        match (&self.continuing, self.continue_to) {
+            (_, Some(n)) => n,
+            (Some(i), None) => i.config.ga.generations,
+            (None, None) => self.applied.generations,
+        }
+    }
+
+    /// Generations of the live run evaluated so far (generation numbers are 0..done).
+    pub fn generations_done(&self) -> u32 {
+        self.summaries.last().map_or(0, |s| s.generation + 1)
     }
 
     /// Starts the worker thread; `wake` is called whenever it sends events.
@@ -322,8 +397,17 @@ impl Studio {
         Ok(())
     }
 
-    /// Sends a command to the worker.
+    /// Sends a command to the worker. Start and Step on a run that has not begun apply
+    /// the Experiment panel's edits first, so what the panel shows is what runs.
     pub fn command(&mut self, c: Command) {
+        if matches!(c, Command::Start | Command::Step)
+            && self.state == RunState::Idle
+            && self.settings != self.applied
+        {
+            if !self.apply_settings() {
+                return;
+            }
+        }
         if let Some(w) = &self.worker {
             if matches!(c, Command::Start | Command::Step | Command::Resume) {
                 self.source = Source::Live;
@@ -332,14 +416,29 @@ impl Studio {
         }
     }
 
-    /// Applies the edited settings: a new run in a fresh folder.
-    pub fn apply_settings(&mut self) {
+    /// Sets the evolution's pace (see [`Pace`]).
+    pub fn set_pace(&mut self, p: Pace) {
+        self.pace = p;
+        if let Some(w) = &self.worker {
+            w.send(Command::SetPace(p));
+        }
+    }
+
+    /// Applies the edited settings: a new run (in a fresh folder unless the given `--out`
+    /// is still unused). Returns false (with the reason in the status bar) if they are
+    /// invalid.
+    pub fn apply_settings(&mut self) -> bool {
         match self.settings.resolve(&self.base) {
             Ok((cfg, env)) => {
                 self.applied = self.settings.clone();
+                self.continuing = None;
+                self.continue_to = None;
                 self.world = cfg.world();
                 self.env = env.clone();
-                self.spec_out = default_out(&env.name, cfg.seed);
+                if self.out_is_default || self.run_dir.is_some() || self.spec_out.exists() {
+                    self.spec_out = default_out(&env.name, cfg.seed);
+                    self.out_is_default = true;
+                }
                 self.reset_live();
                 self.message = Some(format!(
                     "new run: {} seed {} into {}",
@@ -347,21 +446,58 @@ impl Studio {
                     cfg.seed,
                     self.spec_out.display()
                 ));
+                true
             }
-            Err(e) => self.message = Some(e.to_string()),
+            Err(e) => {
+                self.message = Some(e.to_string());
+                false
+            }
         }
+    }
+
+    /// Makes the browsed run the live run and continues it (to `extend_to` generations in
+    /// all, or to its own count): the same folder, resumed from its checkpoint, exactly
+    /// as `hexevo evolve --resume DIR [--generations N]`.
+    pub fn continue_browsed(&mut self, extend_to: Option<u32>) {
+        let Some(b) = self.browsed.take() else {
+            return;
+        };
+        self.settings = Settings::of(&b.inputs.config, &b.inputs.env.name);
+        self.applied = self.settings.clone();
+        self.live_config = b.inputs.config.clone();
+        self.world = b.inputs.config.world();
+        self.env = b.inputs.env.clone();
+        self.spec_out = b.dir.clone();
+        self.out_is_default = false;
+        self.continuing = Some(b.inputs.clone());
+        self.continue_to = extend_to;
+        self.reset_live();
+        self.prior_rows = b.curves;
+        self.message = Some(format!("continuing {}", self.spec_out.display()));
+        self.command(Command::Start);
     }
 
     /// Drops the live run and prepares a new one (same settings, fresh folder if the old
     /// one was used).
     pub fn reset(&mut self) {
-        if self.run_dir.is_some() {
+        if self.continuing.take().is_some() {
+            self.continue_to = None;
+            if let Ok((cfg, env)) = self.applied.resolve(&self.base) {
+                self.world = cfg.world();
+                self.env = env;
+            }
+        }
+        if self.run_dir.is_some() || self.spec_out.join("config.toml").exists() {
             self.spec_out = default_out(&self.env.name, self.applied.seed);
+            self.out_is_default = true;
         }
         self.reset_live();
     }
 
     fn reset_live(&mut self) {
+        // A new run follows its latest best, whatever the last one was set to.
+        self.follow_live = true;
+        self.prior_rows.clear();
         self.summaries.clear();
         self.latest_best = None;
         self.shown = None;
@@ -372,6 +508,7 @@ impl Studio {
         self.source = Source::Live;
         match self.spec() {
             Ok(spec) => {
+                self.live_config = spec.config.clone();
                 if let Some(w) = &self.worker {
                     w.send(Command::Reset(Box::new(spec)));
                 }
@@ -396,13 +533,14 @@ impl Studio {
         match e {
             Event::Prepared { dir, problem, done } => {
                 if let Ok(rows) = RunDir::open(&dir).and_then(|d| d.curves()) {
-                    if !done.is_empty() && rows.len() > 1 {
+                    if !done.is_empty() {
                         self.message = Some(format!(
-                            "continuing {} at generation {}",
+                            "continuing {}: {}",
                             dir.display(),
-                            rows.len()
+                            progress_text(rows.len() as u32, problem.ga.generations)
                         ));
                     }
+                    self.prior_rows = rows;
                 }
                 self.world = problem.world.clone();
                 self.env = problem.env.clone();
@@ -458,35 +596,38 @@ impl Studio {
         let problem = Arc::new(problem_of(&inputs)?);
         let curves = dir.curves()?;
         let best = dir.best().ok();
+        self.extend_field = inputs.config.ga.generations.max(curves.len() as u32);
         let b = Browsed {
             dir: path.to_path_buf(),
             problem,
             curves,
             best,
             eval_seed: inputs.config.evaluation.seed,
+            inputs,
         };
         self.world = b.problem.world.clone();
         self.env = b.problem.env.clone();
         self.browsed = Some(b);
         self.source = Source::Browse;
         self.follow_live = false;
-        let best = self.browsed.as_ref().and_then(|b| {
-            b.best
-                .map(|c| (c, "best.txt".to_string(), None))
-                .or_else(|| {
-                    b.curves.last().map(|r| {
-                        (
-                            r.chromosome,
-                            format!("generation {} best", r.generation),
-                            Some(r.generation),
-                        )
-                    })
-                })
+        // The last generation's best, as `hexevo render --run DIR` shows it (the final best,
+        // best.txt, once the run is finished).
+        let last = self.browsed.as_ref().and_then(|b| {
+            b.curves.last().map(|r| {
+                let is_best_txt = b.best == Some(r.chromosome);
+                (r.clone(), is_best_txt)
+            })
         });
-        if let Some((c, label, g)) = best {
-            self.show_browsed(c, label, g, None);
-        } else {
-            self.shown = None;
+        match last {
+            Some((r, is_best_txt)) => {
+                let label = if is_best_txt {
+                    format!("generation {} best (best.txt)", r.generation)
+                } else {
+                    format!("generation {} best", r.generation)
+                };
+                self.show_browsed(r.chromosome, label, Some(r.generation), Some(r.best));
+            }
+            None => self.shown = None,
         }
         Ok(())
     }
@@ -535,6 +676,7 @@ impl Studio {
     /// Returns to the live run after browsing.
     pub fn back_to_live(&mut self) {
         self.source = Source::Live;
+        self.browsed = None;
         self.follow_live = true;
         if let Some(p) = &self.problem {
             self.world = p.world.clone();
@@ -553,12 +695,62 @@ impl Studio {
                 .iter()
                 .map(|r| (r.generation, r.best, r.mean, r.min, r.successes))
                 .collect(),
-            _ => self
-                .summaries
-                .iter()
-                .map(|s| (s.generation, s.best, s.mean, s.min, s.successes))
-                .collect(),
+            _ => {
+                // A continued run: the rows from before this session, then this session's.
+                let first = self.summaries.first().map_or(u32::MAX, |s| s.generation);
+                self.prior_rows
+                    .iter()
+                    .filter(|r| r.generation < first)
+                    .map(|r| (r.generation, r.best, r.mean, r.min, r.successes))
+                    .chain(
+                        self.summaries
+                            .iter()
+                            .map(|s| (s.generation, s.best, s.mean, s.min, s.successes)),
+                    )
+                    .collect()
+            }
         }
+    }
+
+    /// Whether the population cloud can be drawn: it is recorded for one generation, and
+    /// is shown only with that generation's best.
+    pub fn population_matches_shown(&self) -> bool {
+        match (&self.population, &self.shown) {
+            (Some(p), Some(s)) => s.generation == Some(p.generation),
+            _ => false,
+        }
+    }
+
+    /// The colony view's geometry in the last frame.
+    pub fn view_geometry(&self) -> Option<ViewGeometry> {
+        self.view_geometry
+    }
+
+    /// The fitness plot's axis ranges in the last frame: `[x min, x max, y min, y max]`.
+    pub fn plot_bounds(&self) -> Option<[f64; 4]> {
+        self.plot_bounds
+    }
+
+    /// The shown design as a figure: the same function and layout as `hexevo render --run`
+    /// (title, legend, tick labels), independent of the view's pan and zoom.
+    pub fn export_figure(&self) -> Option<Figure> {
+        let shown = self.shown.as_ref()?;
+        let config = match (self.source, &self.browsed) {
+            (Source::Browse, Some(b)) => &b.inputs.config,
+            _ => &self.live_config,
+        };
+        let caption = match (shown.generation, shown.fitness) {
+            (Some(g), Some(f)) => format!("generation {g}, training fitness {f:.1}"),
+            _ => shown.label.clone(),
+        };
+        let v = DesignView {
+            config,
+            env: &self.env,
+            chromosome: shown.chromosome,
+            caption,
+            coloring: Default::default(),
+        };
+        Some(design_figure(&v, &shown.trials))
     }
 
     fn current_frame(&self) -> Option<&crate::sim::trial::Frame> {
@@ -572,7 +764,11 @@ impl Studio {
     pub fn scene(&self) -> Scene {
         let shown = self.shown.as_ref();
         let trials: &[Trajectory] = shown.map_or(&[], |s| s.trials.as_slice());
-        let pop = if self.show_population && self.source == Source::Live {
+        // The cloud belongs to one generation: drawn only with that generation's best.
+        let pop = if self.show_population
+            && self.source == Source::Live
+            && self.population_matches_shown()
+        {
             self.population.as_ref().map(|p| p.paths.as_slice())
         } else {
             None
@@ -670,89 +866,204 @@ impl Studio {
     }
 
     fn top_bar_ui(&mut self, ui: &mut Ui) {
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             ui.heading("hexevo studio");
             ui.separator();
-            let live = self.source == Source::Live;
-            let s = self.state;
-            let can_start = matches!(s, RunState::Idle) && live;
-            if ui
-                .add_enabled(can_start, egui::Button::new("Start"))
-                .on_hover_text("evolve continuously")
-                .clicked()
-            {
-                self.command(Command::Start);
-            }
-            if s == RunState::Running {
-                if ui.button("Pause").clicked() {
-                    self.command(Command::Pause);
-                }
-            } else if ui
-                .add_enabled(s == RunState::Paused, egui::Button::new("Resume"))
-                .clicked()
-            {
-                self.command(Command::Resume);
-            }
-            if ui
-                .add_enabled(
-                    matches!(s, RunState::Idle | RunState::Paused),
-                    egui::Button::new("Step"),
-                )
-                .on_hover_text("evaluate one generation")
-                .clicked()
-            {
-                self.command(Command::Step);
-            }
-            if ui
-                .add_enabled(
-                    matches!(s, RunState::Running | RunState::Paused),
-                    egui::Button::new("Stop"),
-                )
-                .clicked()
-            {
-                self.command(Command::Stop);
-            }
-            if ui
-                .button("Reset")
-                .on_hover_text("a new run with the same settings")
-                .clicked()
-            {
-                self.reset();
+            if self.source == Source::Browse {
+                self.browse_bar_ui(ui);
+            } else {
+                self.live_bar_ui(ui);
             }
             ui.separator();
-            let gen = self.summaries.last().map_or(0, |s| s.generation + 1);
-            ui.label(format!(
-                "{}  ·  generation {}/{}",
-                s.label(),
-                gen,
-                self.applied.generations
-            ));
-            if let Some(s) = self.summaries.last() {
-                ui.label(format!("· best {:.1} · successes {}", s.best, s.successes));
+            let label = if self.dark {
+                "Light theme"
+            } else {
+                "Dark theme"
+            };
+            if ui.button(label).clicked() {
+                self.dark = !self.dark;
             }
-            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-                let label = if self.dark {
-                    "Light theme"
-                } else {
-                    "Dark theme"
-                };
-                if ui.button(label).clicked() {
-                    self.dark = !self.dark;
-                }
-            });
         });
+    }
+
+    /// The top bar while browsing: the browsed run, not the live one.
+    fn browse_bar_ui(&mut self, ui: &mut Ui) {
+        let Some(b) = &self.browsed else { return };
+        let done = b.curves.len() as u32;
+        let total = b.inputs.config.ga.generations;
+        ui.label(self.browse_bar_text());
+        let n = self.extend_field.max(done);
+        let label = if n > total || done >= total {
+            format!("Extend to {n}")
+        } else {
+            "Continue".to_string()
+        };
+        if ui
+            .add_enabled(n > done, egui::Button::new(label))
+            .on_hover_text(
+                "make this run the live run and evolve it on in its own folder, resumed from \
+                 its checkpoint (set the count in the Run browser)",
+            )
+            .clicked()
+        {
+            self.continue_browsed((n != total).then_some(n));
+        }
+        if ui.button("Back to the live run").clicked() {
+            self.back_to_live();
+        }
+    }
+
+    /// `browsing DIR: ENV, seed S, k of N generations done (read-only)`.
+    pub fn browse_bar_text(&self) -> String {
+        let Some(b) = &self.browsed else {
+            return String::new();
+        };
+        format!(
+            "browsing {}: {}, seed {}, {} (read-only)",
+            b.dir.display(),
+            b.inputs.env.name,
+            b.inputs.config.seed,
+            progress_text(b.curves.len() as u32, b.inputs.config.ga.generations)
+        )
+    }
+
+    /// `STATE · k of N generations done`: the live run's progress in the top bar.
+    pub fn live_bar_text(&self) -> String {
+        format!(
+            "{} \u{b7} {}",
+            self.state.label(),
+            progress_text(self.generations_done(), self.total_generations())
+        )
+    }
+
+    fn live_bar_ui(&mut self, ui: &mut Ui) {
+        let s = self.state;
+        if ui
+            .add_enabled(s == RunState::Idle, egui::Button::new("Start"))
+            .on_hover_text("evolve with the Experiment panel's settings")
+            .clicked()
+        {
+            self.command(Command::Start);
+        }
+        if s == RunState::Running {
+            if ui.button("Pause").clicked() {
+                self.command(Command::Pause);
+            }
+        } else if ui
+            .add_enabled(s == RunState::Paused, egui::Button::new("Resume"))
+            .clicked()
+        {
+            self.command(Command::Resume);
+        }
+        if ui
+            .add_enabled(
+                matches!(s, RunState::Idle | RunState::Paused),
+                egui::Button::new("Step"),
+            )
+            .on_hover_text("evaluate one generation, then pause")
+            .clicked()
+        {
+            self.command(Command::Step);
+        }
+        if ui
+            .add_enabled(
+                matches!(s, RunState::Running | RunState::Paused),
+                egui::Button::new("Stop"),
+            )
+            .clicked()
+        {
+            self.command(Command::Stop);
+        }
+        if ui
+            .button("Reset")
+            .on_hover_text("a new run with the same settings")
+            .clicked()
+        {
+            self.reset();
+        }
+        self.pace_ui(ui);
+        ui.separator();
+        ui.label(self.live_bar_text());
+        if let Some(text) = self.successes_bar_text() {
+            let trials = self.problem.as_ref().map_or(3, |p| p.trials);
+            ui.label(text).on_hover_text(format!(
+                "individuals of the last generation that reached the goal in at least one of \
+                 their {trials} trials"
+            ));
+        }
+    }
+
+    /// `· best F · successes N of M individuals` for the last generation, if any.
+    pub fn successes_bar_text(&self) -> Option<String> {
+        let s = self.summaries.last()?;
+        let pop = self
+            .problem
+            .as_ref()
+            .map_or(self.applied.population, |p| p.ga.population);
+        Some(format!(
+            "\u{b7} best {:.1} \u{b7} {}",
+            s.best,
+            successes_text(s.successes, pop as u32)
+        ))
+    }
+
+    /// The pace control: as fast as possible, N generations per second, or one at a time.
+    fn pace_ui(&mut self, ui: &mut Ui) {
+        let mut pace = self.pace;
+        let name = |p: Pace| match p {
+            Pace::Fastest => "as fast as possible",
+            Pace::PerSecond(_) => "generations per second",
+            Pace::Step => "pause after each generation",
+        };
+        let l = ui.label("Pace");
+        egui::ComboBox::from_id_salt("pace-combo")
+            .selected_text(name(pace))
+            .show_ui(ui, |ui| {
+                for p in [Pace::Fastest, Pace::PerSecond(self.pace_rate), Pace::Step] {
+                    let on = std::mem::discriminant(&p) == std::mem::discriminant(&pace);
+                    if ui.selectable_label(on, name(p)).clicked() {
+                        pace = p;
+                    }
+                }
+            })
+            .response
+            .labelled_by(l.id)
+            .on_hover_text("how fast the GA evolves; the results are the same at any pace");
+        if let Pace::PerSecond(_) = pace {
+            let l = ui.label("rate");
+            if ui
+                .add(
+                    egui::DragValue::new(&mut self.pace_rate)
+                        .range(0.1..=100.0)
+                        .speed(0.1)
+                        .suffix(" gen/s"),
+                )
+                .labelled_by(l.id)
+                .changed()
+            {
+                pace = Pace::PerSecond(self.pace_rate);
+            }
+        }
+        if pace != self.pace {
+            self.set_pace(pace);
+        }
     }
 
     fn status_bar_ui(&mut self, ui: &mut Ui) {
         ui.horizontal(|ui| {
             match (&self.source, &self.run_dir, &self.browsed) {
                 (Source::Browse, _, Some(b)) => {
-                    ui.label(format!("browsing {} (read-only)", b.dir.display()));
+                    ui.label(format!(
+                        "browsing {} (read-only): {}",
+                        b.dir.display(),
+                        progress_text(b.curves.len() as u32, b.inputs.config.ga.generations)
+                    ));
                 }
                 (_, Some(d), _) => {
                     ui.label(format!(
-                        "run folder: {} (saved every generation)",
-                        d.display()
+                        "run folder: {} (saved every generation): {}",
+                        d.display(),
+                        progress_text(self.generations_done(), self.total_generations())
                     ));
                 }
                 _ => {
@@ -769,8 +1080,44 @@ impl Studio {
         });
     }
 
-    /// The Experiment panel: environment, seed, GA and fitness settings.
+    /// The Experiment panel: environment, seed, GA and fitness settings. While browsing it
+    /// shows the browsed run's settings, read-only.
     pub fn experiment_ui(&mut self, ui: &mut Ui) {
+        if let (Source::Browse, Some(b)) = (self.source, &self.browsed) {
+            let shown = Settings::of(&b.inputs.config, &b.inputs.env.name);
+            ui.label(RichText::new("The browsed run's settings (read-only):").weak());
+            settings_grid_ro(ui, &shown);
+            return;
+        }
+        if self.continuing.is_some() {
+            ui.label(
+                RichText::new("The continued run's settings (from its folder):").weak(),
+            );
+        }
+        self.settings_grid_edit(ui);
+        let edited = self.settings != self.applied;
+        if edited {
+            let note = if self.state == RunState::Idle {
+                "Edited: Start runs these settings (a new run)."
+            } else {
+                "Edited: the current run keeps its settings until \"Apply: new run\"."
+            };
+            ui.label(RichText::new(note).color(ui.visuals().warn_fg_color));
+        }
+        ui.horizontal(|ui| {
+            if ui
+                .add_enabled(edited, egui::Button::new("Apply: new run"))
+                .clicked()
+            {
+                self.apply_settings();
+            }
+            if edited && ui.button("Revert").clicked() {
+                self.settings = self.applied.clone();
+            }
+        });
+    }
+
+    fn settings_grid_edit(&mut self, ui: &mut Ui) {
         egui::Grid::new("experiment-grid")
             .num_columns(2)
             .spacing([8.0, 4.0])
@@ -863,21 +1210,10 @@ impl Studio {
                     .labelled_by(l.id);
                 ui.end_row();
             });
-        let edited = self.settings != self.applied;
-        ui.horizontal(|ui| {
-            if ui
-                .add_enabled(edited, egui::Button::new("Apply: new run"))
-                .clicked()
-            {
-                self.apply_settings();
-            }
-            if edited && ui.button("Revert").clicked() {
-                self.settings = self.applied.clone();
-            }
-        });
     }
 
-    /// The run browser: open a run folder made by `hexevo evolve` or `hexevo paper`.
+    /// The run browser: open a run folder made by `hexevo evolve` or `hexevo paper`, and
+    /// continue or extend it.
     pub fn run_browser_ui(&mut self, ui: &mut Ui) {
         ui.horizontal(|ui| {
             let l = ui.label("Folder");
@@ -896,16 +1232,23 @@ impl Studio {
             }
         });
         if let Some(b) = &self.browsed {
-            ui.label(format!(
-                "{}: {} generations, {}",
-                b.problem.env.name,
-                b.curves.len(),
-                if b.best.is_some() {
-                    "best.txt present"
-                } else {
-                    "no best.txt yet"
-                }
+            let done = b.curves.len() as u32;
+            ui.label(browser_text(
+                &b.problem.env.name,
+                done,
+                b.inputs.config.ga.generations,
+                b.best.is_some(),
             ));
+            ui.horizontal(|ui| {
+                let l = ui.label("Continue to");
+                ui.add(
+                    egui::DragValue::new(&mut self.extend_field)
+                        .range(done.max(1)..=1_000_000)
+                        .suffix(" generations"),
+                )
+                .labelled_by(l.id)
+                .on_hover_text("the generation count to evolve the browsed run to (Continue / Extend in the top bar)");
+            });
         }
         if self.source == Source::Browse && ui.button("Back to the live run").clicked() {
             self.back_to_live();
@@ -923,13 +1266,19 @@ impl Studio {
             ui.add(egui::TextEdit::singleline(&mut self.export_path).desired_width(160.0))
                 .labelled_by(l.id);
             if ui
-                .add_enabled(gpu.is_some(), egui::Button::new("Save PNG"))
-                .on_hover_text("render the current view offscreen at 1024 x 1024")
+                .add_enabled(
+                    gpu.is_some() && self.shown.is_some(),
+                    egui::Button::new("Save PNG"),
+                )
+                .on_hover_text(
+                    "the shown design as a 1024 x 1024 figure (title, legend, the whole \
+                     colony), as `hexevo render --run` draws it",
+                )
                 .clicked()
             {
                 if let Some(g) = gpu {
                     let p = PathBuf::from(self.export_path.trim());
-                    self.message = Some(match export_png(g, &self.scene(), &p, 1024) {
+                    self.message = Some(match export_png(g, self, &p, 1024) {
                         Ok(()) => format!("saved {}", p.display()),
                         Err(e) => e.to_string(),
                     });
@@ -949,13 +1298,19 @@ impl Studio {
         use egui_plot::{Line, Plot, PlotPoints, VLine};
         let rows = self.curves();
         let shown_gen = self.shown.as_ref().and_then(|s| s.generation);
+        let (best_c, mean_c, min_c, succ_c) = (
+            view::color32_of(theme::PLOT_BEST),
+            view::color32_of(theme::PLOT_MEAN),
+            view::color32_of(theme::PLOT_MIN),
+            view::color32_of(theme::PLOT_SUCCESS),
+        );
         ui.horizontal_wrapped(|ui| {
             ui.strong("Fitness");
             for (name, c) in [
-                ("best", BEST_C),
-                ("mean", MEAN_C),
-                ("min", MIN_C),
-                ("successes (scaled, dashed)", SUCC_C),
+                ("best", best_c),
+                ("mean", mean_c),
+                ("min", min_c),
+                ("individuals with a success (dashed, scaled to the axis)", succ_c),
             ] {
                 swatch_ui(ui, c);
                 ui.label(name);
@@ -970,27 +1325,41 @@ impl Studio {
                 self.shown = self.latest_best.as_deref().map(Shown::of_best);
             }
         });
+        let (total, fmax) = self.plot_axes();
         let pts = |f: fn(&(u32, f64, f64, f64, u32)) -> f64| -> PlotPoints<'static> {
             rows.iter().map(|r| [r.0 as f64, f(r)]).collect()
         };
+        let pop = match (self.source, &self.browsed) {
+            (Source::Browse, Some(b)) => b.problem.ga.population,
+            _ => self
+                .problem
+                .as_ref()
+                .map_or(self.applied.population, |p| p.ga.population),
+        };
+        // A fixed frame: generations 0..N-1 across, fitness 0..the maximum up (the data may
+        // reach below 0: a failure's fitness can be negative far from the goal).
         let resp = Plot::new("fitness-plot")
             .allow_scroll(false)
             .x_axis_label("generation")
+            .y_axis_label("fitness")
+            .include_x(0.0)
+            .include_x(total.saturating_sub(1) as f64)
+            .include_y(0.0)
+            .include_y(fmax)
             .show(ui, |pu| {
-                pu.line(Line::new("best", pts(|r| r.1)).color(BEST_C));
-                pu.line(Line::new("mean", pts(|r| r.2)).color(MEAN_C));
-                pu.line(Line::new("min", pts(|r| r.3)).color(MIN_C));
-                let max_s = rows.iter().map(|r| r.4).max().unwrap_or(0).max(1) as f64;
-                let max_f = rows.iter().map(|r| r.1).fold(1.0, f64::max);
-                let scale = max_f / max_s;
+                pu.line(Line::new("best", pts(|r| r.1)).color(best_c));
+                pu.line(Line::new("mean", pts(|r| r.2)).color(mean_c));
+                pu.line(Line::new("min", pts(|r| r.3)).color(min_c));
+                // Successes on the fitness axis: all individuals = the maximum fitness.
+                let scale = fmax / pop.max(1) as f64;
                 pu.line(
                     Line::new(
-                        "successes (scaled)",
+                        "individuals with a success",
                         rows.iter()
                             .map(|r| [r.0 as f64, r.4 as f64 * scale])
                             .collect::<PlotPoints>(),
                     )
-                    .color(SUCC_C)
+                    .color(succ_c)
                     .style(egui_plot::LineStyle::dashed_loose()),
                 );
                 if let Some(g) = shown_gen {
@@ -998,6 +1367,8 @@ impl Studio {
                 }
                 pu.pointer_coordinate()
             });
+        let b = resp.transform.bounds();
+        self.plot_bounds = Some([b.min()[0], b.max()[0], b.min()[1], b.max()[1]]);
         let resp_clicked = resp
             .response
             .on_hover_text("click a generation to show its best design")
@@ -1008,6 +1379,25 @@ impl Studio {
                 self.show_generation(g);
             }
         }
+    }
+
+    /// The plot's fixed frame: the generation count and the maximum fitness.
+    fn plot_axes(&self) -> (u32, f64) {
+        let (problem, total) = match (self.source, &self.browsed) {
+            (Source::Browse, Some(b)) => (Some(&*b.problem), b.inputs.config.ga.generations),
+            _ => (self.problem.as_deref(), self.total_generations()),
+        };
+        let fmax = match problem {
+            Some(p) => max_fitness(&p.fitness, p.profile.steps),
+            None => {
+                let steps = self
+                    .live_config
+                    .noise_profile(&self.live_config.profile)
+                    .map_or(300, |p| p.steps);
+                max_fitness(&self.live_config.fitness, steps)
+            }
+        };
+        (total, fmax)
     }
 
     /// The genome inspector: the 12 sensors (and rules) as a table, the default gait and
@@ -1028,18 +1418,14 @@ impl Studio {
         let frame = self.current_frame().cloned();
         let fired = frame.as_ref().and_then(|f| f.rule);
         let gaits = &self.world.gaits;
-        let hl = if self.dark {
-            Color32::from_rgb(0xff, 0xd1, 0x66)
-        } else {
-            Color32::from_rgb(0xb0, 0x6d, 0x00)
-        };
+        let hl = view::color32_of(theme::highlight(self.dark));
         egui::Grid::new("genome-grid")
             .striped(true)
             .num_columns(7)
             .spacing([8.0, 3.0])
             .show(ui, |ui| {
-                for h in ["#", "kind", "mount", "on", "angle", "range", "gait (rule)"] {
-                    ui.strong(h);
+                for (h, tip) in GENOME_COLUMNS {
+                    ui.strong(h).on_hover_text(tip);
                 }
                 ui.end_row();
                 for slot in 0..SLOT_COUNT {
@@ -1094,6 +1480,10 @@ impl Studio {
             shown.design.sensors_on(),
             shown.design.rules_used()
         ));
+        ui.horizontal_wrapped(|ui| {
+            swatch_ui(ui, hl);
+            ui.label(RichText::new(GENOME_LEGEND).small());
+        });
         ui.add_space(6.0);
         ui.strong("Chromosome (212 bits)");
         self.bits_ui(ui, &shown.chromosome);
@@ -1108,11 +1498,13 @@ impl Studio {
             egui::Sense::hover(),
         );
         let painter = ui.painter_at(rect);
-        let field_color = |k: FieldKind| match k {
-            FieldKind::Enable => Color32::from_rgb(0x4c, 0xc9, 0x6a),
-            FieldKind::Angle(_) => Color32::from_rgb(0x5b, 0x9b, 0xf0),
-            FieldKind::Range(_) => Color32::from_rgb(0xc0, 0x7b, 0xf0),
-            FieldKind::Gait(_) => Color32::from_rgb(0xe8, 0xb9, 0x3c),
+        let field_color = |k: FieldKind| {
+            view::color32_of(match k {
+                FieldKind::Enable => theme::BITS_ENABLE,
+                FieldKind::Angle(_) => theme::BITS_ANGLE,
+                FieldKind::Range(_) => theme::BITS_RANGE,
+                FieldKind::Gait(_) => theme::BITS_GAIT,
+            })
         };
         let sel = self.selected_slot;
         let mut hovered = None;
@@ -1171,7 +1563,9 @@ impl Studio {
         });
     }
 
-    /// Replay controls: trial, play/pause, speed, scrub slider, the current step.
+    /// Replay controls: trial, play/pause, speed, scrub slider, the current step. Every
+    /// row keeps one height from frame to frame (text that changes is truncated to one
+    /// line), so the colony view below does not move while a trial plays.
     pub fn replay_ui(&mut self, ui: &mut Ui) {
         let Some(shown) = self.shown.clone() else {
             ui.label("Waiting for the first generation…");
@@ -1182,13 +1576,12 @@ impl Studio {
             .trials
             .get(self.replay.trial)
             .map_or(1, |t| t.frames.len());
-        ui.horizontal(|ui| {
-            ui.strong(format!("{} · {}", self.env.name, shown.label));
-            if let Some(f) = shown.fitness {
-                ui.label(format!("fitness {f:.1}"));
-            }
-        });
-        ui.horizontal(|ui| {
+        let title = match shown.fitness {
+            Some(f) => format!("{} \u{b7} {} \u{b7} fitness {f:.1}", self.env.name, shown.label),
+            None => format!("{} \u{b7} {}", self.env.name, shown.label),
+        };
+        ui.add(egui::Label::new(RichText::new(title).strong()).truncate());
+        ui.horizontal_wrapped(|ui| {
             ui.strong("Replay");
             egui::ComboBox::from_id_salt("trial-combo")
                 .width(80.0)
@@ -1199,7 +1592,11 @@ impl Studio {
                     }
                 });
             let label = if self.replay.playing { "Hold" } else { "Play" };
-            if ui.button(label).on_hover_text("play / pause").clicked() {
+            if ui
+                .add(egui::Button::new(label).min_size(egui::vec2(40.0, 0.0)))
+                .on_hover_text("play / pause")
+                .clicked()
+            {
                 self.replay.playing = !self.replay.playing;
             }
             if ui.button(" < ").on_hover_text("back one step").clicked() {
@@ -1215,8 +1612,21 @@ impl Studio {
                     .logarithmic(true)
                     .suffix(" steps/s"),
             );
+            let matches = self.population_matches_shown() || self.population.is_none();
+            let tip = match (&self.population, shown.generation) {
+                (Some(p), g) if !matches => format!(
+                    "every individual's path in its first trial; hidden now: it is recorded for \
+                     generation {}, the view shows {}",
+                    p.generation,
+                    g.map_or("a design of no generation".to_string(), |g| format!(
+                        "generation {g}"
+                    ))
+                ),
+                _ => "every individual's path in its first trial, in the shown best's generation"
+                    .to_string(),
+            };
             ui.checkbox(&mut self.show_population, "population")
-                .on_hover_text("every individual's path in the last generation")
+                .on_hover_text(tip)
                 .changed()
                 .then(|| {
                     let on = self.show_population;
@@ -1225,8 +1635,7 @@ impl Studio {
         });
         ui.horizontal(|ui| {
             let mut f = self.replay.frame.floor() as usize;
-            let w = (ui.available_width() - 260.0).max(120.0);
-            ui.spacing_mut().slider_width = w;
+            ui.spacing_mut().slider_width = (ui.available_width() * 0.5).clamp(80.0, 600.0);
             if ui
                 .add(egui::Slider::new(&mut f, 0..=len.saturating_sub(1)).prefix("t = "))
                 .changed()
@@ -1234,6 +1643,7 @@ impl Studio {
                 self.replay.frame = f as f32;
                 self.replay.playing = false;
             }
+            let mut info = String::new();
             if let Some(fr) = self.current_frame() {
                 let rule = match fr.rule {
                     Some(DEFAULT_RULE) => "default rule".to_string(),
@@ -1241,25 +1651,58 @@ impl Studio {
                     None => "start".to_string(),
                 };
                 let gait = fr.gait.map_or("-", |g| self.world.gaits.name(g));
-                ui.label(format!("{rule} · {gait}"));
+                info.push_str(&format!("{rule} \u{b7} {gait}"));
             }
             if let Some(t) = shown.trials.get(self.replay.trial) {
-                ui.label(match t.outcome.reached_at {
-                    Some(s) => format!("· goal at step {s}"),
-                    None => format!("· missed ({:.0} from goal)", t.outcome.final_distance),
+                info.push_str(&match t.outcome.reached_at {
+                    Some(s) => format!(" \u{b7} goal at step {s}"),
+                    None => format!(
+                        " \u{b7} missed ({:.0} cm from the goal)",
+                        t.outcome.final_distance
+                    ),
                 });
             }
+            ui.add(egui::Label::new(info).truncate());
+        });
+        self.view_legend_ui(ui);
+    }
+
+    /// What the marks in the colony view mean, in the theme's colours.
+    fn view_legend_ui(&self, ui: &mut Ui) {
+        let st = theme::style_for(self.dark);
+        let c = view::color32_of;
+        ui.horizontal_wrapped(|ui| {
+            ui.spacing_mut().item_spacing.x = 4.0;
+            for (col, text) in [
+                (c(st.start_fill.with_alpha(1.0)), "start area"),
+                (c(st.uv_light), "UV light = goal"),
+                (c(st.ir_light), "IR light"),
+                (c(st.block_fill), "block"),
+                (c(st.tactile), "tactile"),
+                (c(st.ir_sensor), "IR"),
+                (c(st.uv_sensor), "UV sensor (bright: detecting)"),
+                (c(crate::render::scene::time_color(0.0)), "path: start"),
+                (c(crate::render::scene::time_color(1.0)), "end"),
+            ] {
+                swatch_ui(ui, col);
+                ui.label(RichText::new(text).small());
+            }
+            ui.label(RichText::new("faint: other trials \u{b7} cm").small());
         });
     }
 
     /// The colony view with pan (drag), zoom (scroll; double-click resets) and tooltips.
+    /// It fills the central panel's remaining space, and at the default camera the whole
+    /// colony with its walls fits in it, centred, at any size, scale factor and zoom.
     pub fn colony_view_ui(&mut self, ui: &mut Ui, gpu: Option<&egui_wgpu::RenderState>) {
-        let avail = ui.available_size();
-        let side = avail.x.min(avail.y).max(50.0);
-        let (rect, resp) = ui.allocate_exact_size(
-            egui::vec2(avail.x.max(50.0), side),
-            egui::Sense::click_and_drag(),
-        );
+        let clip = ui.clip_rect();
+        let mut rect = ui.available_rect_before_wrap().intersect(clip);
+        if rect.width() < 20.0 || rect.height() < 20.0 {
+            rect = egui::Rect::from_min_size(rect.min, rect.size().max(egui::vec2(20.0, 20.0)));
+        }
+        // Whole points, so the view does not shift by sub-pixel amounts between frames.
+        let rect = egui::Rect::from_min_max(rect.min.round(), rect.max.round());
+        let resp = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         let scene = self.scene();
         let cam = scene.camera;
         if resp.dragged() {
@@ -1297,7 +1740,8 @@ impl Studio {
                 scene
             },
         );
-        let clear = view::color_of(ui.visuals().extreme_bg_color);
+        // The surround is the colour the cones are clipped with at the walls.
+        let clear = theme::surround(self.dark);
         let ppp = ui.ctx().pixels_per_point();
         match gpu {
             Some(_) => {
@@ -1332,6 +1776,15 @@ impl Studio {
             egui::FontId::proportional(12.0),
             text,
         );
+        let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
+        let a0 = view::to_screen(&scene.camera, rect, scene.colony.min - glam::Vec2::splat(wall));
+        let a1 = view::to_screen(&scene.camera, rect, scene.colony.max + glam::Vec2::splat(wall));
+        self.view_geometry = Some(ViewGeometry {
+            view: rect,
+            clip,
+            arena: egui::Rect::from_min_max(a0, a1),
+            camera: scene.camera,
+        });
         let c0 = view::to_screen(&scene.camera, rect, scene.colony.min);
         let c1 = view::to_screen(&scene.camera, rect, scene.colony.max);
         self.colony_rect_px = Some([c0.x * ppp, c0.y * ppp, c1.x * ppp, c1.y * ppp]);
@@ -1344,19 +1797,20 @@ impl Studio {
         self.last_scene = Some(scene);
     }
 
-    fn hover_text(&self, scene: &Scene, q: glam::Vec2) -> Option<String> {
+    /// The colony view's tooltip at scene point `q` (robot, block, goal or IR light).
+    pub fn hover_text(&self, scene: &Scene, q: glam::Vec2) -> Option<String> {
         if let Some(r) = scene.robots.first() {
             if (q - r.pose.pos()).length() <= r.size * 0.75 {
                 let f = self.current_frame();
                 let mut s = format!(
-                    "robot at ({:.1}, {:.1}), heading {:.1}°",
+                    "robot at ({:.1}, {:.1}) cm, heading {:.1}\u{b0} (0 = +x, clockwise)",
                     r.pose.x, r.pose.y, r.pose.heading_deg
                 );
                 if let Some(f) = f {
                     s.push_str(&format!("\nstep {}", f.t));
                     if let (Some(rule), Some(g)) = (f.rule, f.gait) {
                         s.push_str(&format!(
-                            ": rule {} fired → {}",
+                            ": rule {} fired -> gait {}",
                             rule,
                             self.world.gaits.name(g)
                         ));
@@ -1378,7 +1832,7 @@ impl Studio {
             if d.x <= h && d.y <= h {
                 let nominal = self.env.blocks.get(i);
                 let mut s = format!(
-                    "block {i}: centre ({:.1}, {:.1}), {:.0} × {:.0}",
+                    "block {i}: centre ({:.1}, {:.1}) cm, {:.0} x {:.0} cm",
                     b.center.x, b.center.y, b.side, b.side
                 );
                 if let Some([x, y]) = nominal {
@@ -1392,13 +1846,13 @@ impl Studio {
         let l = |p: glam::DVec2| (q - glam::Vec2::new(p.x as f32, p.y as f32)).length();
         if l(self.world.goal) <= self.world.colony.goal_radius as f32 {
             return Some(format!(
-                "UV light (the goal) at ({:.1}, {:.1})",
+                "UV light (the goal) at ({:.1}, {:.1}) cm",
                 self.world.goal.x, self.world.goal.y
             ));
         }
         if l(self.world.ir_light) <= 10.0 {
             return Some(format!(
-                "IR light at ({:.1}, {:.1})",
+                "IR light at ({:.1}, {:.1}) cm",
                 self.world.ir_light.x, self.world.ir_light.y
             ));
         }
@@ -1527,10 +1981,11 @@ pub fn save_screenshot(
     Ok(())
 }
 
-/// Renders `scene` offscreen (the CLI's render path) at `size` x `size` and saves a PNG.
+/// The Save PNG button: the studio's [`Studio::export_figure`] rendered offscreen on the
+/// window's GPU at `size` x `size`.
 pub fn export_png(
     gpu: &egui_wgpu::RenderState,
-    scene: &Scene,
+    studio: &Studio,
     path: &Path,
     size: u32,
 ) -> Result<()> {
@@ -1547,33 +2002,108 @@ pub fn export_png(
             driver: info.driver_info.clone(),
         },
     };
-    export_scene_png(&ctx, scene, path, size)
+    export_figure_png(&ctx, studio, path, size)
 }
 
-/// Renders `scene` offscreen on `ctx` at `size` x `size` on white and saves a PNG
-/// atomically: the Save PNG button's path, testable without a window.
-pub fn export_scene_png(
+/// Renders the studio's figure of the shown design ([`Studio::export_figure`]) offscreen
+/// on `ctx` at `size` x `size` and saves it atomically: the Save PNG button's path,
+/// testable without a window.
+pub fn export_figure_png(
     ctx: &crate::render::GpuContext,
-    scene: &Scene,
+    studio: &Studio,
     path: &Path,
     size: u32,
 ) -> Result<()> {
-    let mut off = crate::render::Offscreen::new(ctx);
-    off.clear = Color::WHITE;
-    let mut s = scene.clone();
-    if s.background.is_none() {
-        s.background = Some(Color::WHITE);
-    }
-    let img = off
-        .render_scene(&s, size, size)
+    let fig = studio
+        .export_figure()
+        .ok_or_else(|| Error::input("Save PNG: no design is shown yet"))?;
+    let img = crate::render::Offscreen::new(ctx)
+        .render_figure(&fig, size, size)
         .map_err(|e| Error::Render(e.to_string()))?;
     crate::render::save_png_atomic(&img, path).map_err(|e| Error::Io(e.to_string()))
 }
 
-const BEST_C: Color32 = Color32::from_rgb(0x4c, 0xc9, 0x6a);
-const MEAN_C: Color32 = Color32::from_rgb(0x5b, 0x9b, 0xf0);
-const MIN_C: Color32 = Color32::from_rgb(0xe0, 0x6c, 0x5a);
-const SUCC_C: Color32 = Color32::from_rgb(0xe8, 0xb9, 0x3c);
+/// `k of N generations done`: the one way the studio counts generations. Generations are
+/// numbered 0..N-1 (row k of `generations.csv` is generation k); `k` were evaluated.
+pub fn progress_text(done: u32, total: u32) -> String {
+    format!("{done} of {total} generations done")
+}
+
+/// `successes N of M individuals`: the individuals of a generation that reached the goal
+/// in at least one trial.
+pub fn successes_text(successes: u32, population: u32) -> String {
+    format!("successes {successes} of {population} individuals")
+}
+
+/// The run browser's line for an opened run.
+pub fn browser_text(env: &str, done: u32, total: u32, best_txt: bool) -> String {
+    let range = match done {
+        0 => String::new(),
+        1 => " (generation 0)".to_string(),
+        n => format!(" (generations 0 to {})", n - 1),
+    };
+    format!(
+        "{env}: {}{range}, {}",
+        progress_text(done, total),
+        if best_txt {
+            "best.txt present"
+        } else {
+            "no best.txt yet"
+        }
+    )
+}
+
+/// The genome inspector's columns and what each means.
+pub const GENOME_COLUMNS: [(&str, &str); 7] = [
+    ("#", "sensor slot (= its rule number); highlighted while that sensor detects"),
+    ("kind", "tactile feeler, IR or UV light sensor"),
+    ("mount", "where on the body the sensor sits"),
+    ("on", "whether the sensor is enabled"),
+    (
+        "angle (\u{b0})",
+        "mount angle in the robot frame, degrees: 0 = forward, growing clockwise (90 = to \
+         the robot's right, 270 = to its left)",
+    ),
+    (
+        "range (cm)",
+        "feeler length, or a light sensor's range gene x 14 cm (before trial noise)",
+    ),
+    (
+        "gait (rule)",
+        "the gait this sensor's rule walks when it fires; highlighted: the rule that fired \
+         at the replay step",
+    ),
+];
+
+/// The genome inspector's legend for its highlights and units.
+pub const GENOME_LEGEND: &str = "highlighted # = that sensor detects at the replay step; \
+    highlighted gait = the rule that fired (row 12: the default rule). Angles: robot frame, \
+    degrees, 0 = forward, clockwise (90 = right). Ranges in cm.";
+
+/// The settings as a read-only grid (the browsed run's).
+fn settings_grid_ro(ui: &mut Ui, s: &Settings) {
+    egui::Grid::new("experiment-grid-ro")
+        .num_columns(2)
+        .spacing([8.0, 4.0])
+        .show(ui, |ui| {
+            for (k, v) in [
+                ("Environment", s.env.clone()),
+                ("Seed", s.seed.to_string()),
+                ("Population", s.population.to_string()),
+                ("Generations", s.generations.to_string()),
+                ("Gait mutation", s.gait_mutation.to_string()),
+                ("Mutation (success)", s.mutation_after_success.to_string()),
+                ("Mutation (no success)", s.mutation_no_success.to_string()),
+                ("Goal bonus", s.goal_bonus.to_string()),
+                ("Noise profile", s.profile.clone()),
+            ] {
+                ui.label(k);
+                ui.label(RichText::new(v).strong());
+                ui.end_row();
+            }
+        });
+}
+
 
 /// A small colour square for legends.
 fn swatch_ui(ui: &mut Ui, c: Color32) {

@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender, TryRecvError};
 use std::sync::Arc;
 use std::thread::JoinHandle;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
@@ -31,6 +31,35 @@ pub struct RunSpec {
     pub out: PathBuf,
     /// Pause automatically once this many generations have been evaluated.
     pub pause_at: Option<u32>,
+    /// Continuing an existing run folder: extend it to this many generations in all
+    /// (its `config.toml` is rewritten, as `hexevo evolve --resume DIR --generations N`
+    /// does). `None` keeps the folder's own count.
+    pub extend_to: Option<u32>,
+}
+
+/// How fast a running evolution goes. Pacing only waits between generations in the
+/// worker; the GA computes exactly the same generations at any pace.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum Pace {
+    /// One generation after the other, as fast as the machine can.
+    #[default]
+    Fastest,
+    /// At most this many generations per second (waits between generations).
+    PerSecond(f32),
+    /// Pause after each generation (Start/Resume then evaluates exactly one).
+    Step,
+}
+
+impl Pace {
+    /// The wait from the start of one generation to the start of the next, if any.
+    pub fn interval(self) -> Option<Duration> {
+        match self {
+            Pace::PerSecond(r) if r.is_finite() && r > 0.0 => {
+                Some(Duration::from_secs_f64(1.0 / r as f64))
+            }
+            _ => None,
+        }
+    }
 }
 
 /// A command from the UI to the worker.
@@ -49,6 +78,8 @@ pub enum Command {
     /// Drop the current run and prepare a new one from this spec (nothing is evaluated
     /// until [`Command::Start`] or [`Command::Step`]).
     Reset(Box<RunSpec>),
+    /// How fast to evolve from now on (see [`Pace`]).
+    SetPace(Pace),
     /// Whether to record every individual's path after each generation (the population
     /// cloud). Turning it on also records the last evaluated generation at once.
     WantPopulation(bool),
@@ -180,6 +211,8 @@ impl WorkerHandle {
                     runner: None,
                     state: RunState::Idle,
                     want_population: false,
+                    pace: Pace::Fastest,
+                    next_due: None,
                     events: etx,
                     wake: Box::new(wake),
                     pool: None,
@@ -234,20 +267,53 @@ struct Worker {
     runner: Option<Runner>,
     state: RunState,
     want_population: bool,
+    pace: Pace,
+    /// When the next generation may start (set by [`Pace::PerSecond`]).
+    next_due: Option<Instant>,
     events: Sender<Event>,
     wake: Box<dyn Fn() + Send>,
     pool: Option<rayon::ThreadPool>,
 }
 
-/// Opens `path` if it is a run folder, otherwise creates one there.
+/// Opens `path` if it is a run folder (extending it to `spec.extend_to` generations),
+/// otherwise creates one there.
 fn open_or_create(spec: &RunSpec) -> crate::error::Result<Runner> {
     let path: &Path = &spec.out;
     let dir = if path.join("config.toml").is_file() {
-        RunDir::open(path)?
+        let dir = RunDir::open(path)?;
+        if let Some(n) = spec.extend_to {
+            extend_run(&dir, n)?;
+        }
+        dir
     } else {
         RunDir::create(path, &spec.config, &spec.env)?
     };
     Runner::open(&dir)
+}
+
+/// Raises a run folder's generation count to `n` (never lowers it below what is done),
+/// rewriting its `config.toml` atomically: what `hexevo evolve --resume DIR --generations N`
+/// does, so an extended run equals one evolved to `n` at once.
+pub fn extend_run(dir: &RunDir, n: u32) -> crate::error::Result<()> {
+    let mut inputs = dir.inputs()?;
+    let done = dir.checkpoint()?.map_or(0, |c| c.generation + 1);
+    if n < done {
+        return Err(crate::error::Error::input(format!(
+            "extend to {n} generations: the run already has {done} generations done"
+        )));
+    }
+    if n != inputs.config.ga.generations {
+        inputs.config.ga.generations = n;
+        inputs
+            .config
+            .validate()
+            .map_err(|m| crate::error::Error::input(format!("extend to {n} generations: {m}")))?;
+        crate::experiment::fsutil::write_atomic(
+            &dir.file("config.toml"),
+            inputs.config.to_toml().as_bytes(),
+        )?;
+    }
+    Ok(())
 }
 
 impl Worker {
@@ -265,12 +331,23 @@ impl Worker {
 
     fn main_loop(&mut self, commands: &Receiver<Command>) {
         loop {
-            // Block while idle; poll between generations while running.
+            // Block while idle; while running, wait only as long as the pace asks.
             let cmd = if self.state == RunState::Running {
-                match commands.try_recv() {
-                    Ok(c) => Some(c),
-                    Err(TryRecvError::Empty) => None,
-                    Err(TryRecvError::Disconnected) => return,
+                let wait = self
+                    .next_due
+                    .map_or(Duration::ZERO, |t| t.saturating_duration_since(Instant::now()));
+                if wait.is_zero() {
+                    match commands.try_recv() {
+                        Ok(c) => Some(c),
+                        Err(TryRecvError::Empty) => None,
+                        Err(TryRecvError::Disconnected) => return,
+                    }
+                } else {
+                    match commands.recv_timeout(wait) {
+                        Ok(c) => Some(c),
+                        Err(RecvTimeoutError::Timeout) => None,
+                        Err(RecvTimeoutError::Disconnected) => return,
+                    }
                 }
             } else {
                 match commands.recv_timeout(Duration::from_millis(500)) {
@@ -312,8 +389,14 @@ impl Worker {
                         self.checkpoint();
                         self.runner = None;
                         self.spec = *spec;
+                        self.next_due = None;
                         self.state = RunState::Stopped;
                         self.set_state(RunState::Idle);
+                    }
+                    Command::SetPace(p) => {
+                        self.pace = p;
+                        // A new rate counts from now; the fastest pace waits for nothing.
+                        self.next_due = p.interval().map(|d| Instant::now() + d);
                     }
                     Command::WantPopulation(on) => {
                         self.want_population = on;
@@ -323,9 +406,18 @@ impl Worker {
                     }
                 }
             }
-            if self.state == RunState::Running || step_once {
+            let due = self.next_due.is_none_or(|t| Instant::now() >= t);
+            if (self.state == RunState::Running && due) || step_once {
+                let started = Instant::now();
                 self.step();
-                if step_once && self.state != RunState::Finished {
+                self.next_due = self.pace.interval().map(|d| started + d);
+                let pause_now = step_once || self.pace == Pace::Step;
+                let live = matches!(
+                    self.state,
+                    RunState::Running | RunState::Idle | RunState::Paused
+                );
+                if pause_now && live {
+                    self.checkpoint();
                     self.set_state(RunState::Paused);
                 }
             }

@@ -6,7 +6,7 @@
 
 use glam::Vec2;
 
-use super::scene::{self as rs, Color, Floor, Light, Path, Robot, Scene, Sensor, Shape, Width};
+use super::scene::{self as rs, Color, Light, Path, Robot, Scene, Sensor, Shape, Width};
 use crate::sim::sensor::{mount, SensorKind};
 use crate::sim::trial::Frame;
 use crate::sim::{Design, Trajectory, World, SLOT_COUNT};
@@ -21,17 +21,7 @@ pub enum PathColoring {
     Gait,
 }
 
-/// The colour of gait `g` (0 straight, 1..7 left-k, 8..14 right-k, 15 reverse): sharper
-/// turns are darker.
-pub fn gait_color(g: u8) -> Color {
-    let k = |g: u8| (g as f32 - 1.0) / 6.0;
-    match g {
-        0 => Color::hex(0x2a9d55),
-        1..=7 => Color::hex(0x7fb2f0).lerp(Color::hex(0x1d3f8f), k(g)),
-        8..=14 => Color::hex(0xf5b06b).lerp(Color::hex(0xa8430c), k(g - 7)),
-        _ => Color::hex(0xc2185b),
-    }
-}
+pub use super::theme::{floor_for, gait_color};
 
 /// The gait colours as legend entries.
 pub fn gait_legend() -> Vec<super::figure::LegendEntry> {
@@ -67,25 +57,6 @@ pub struct SceneInput<'a> {
     pub dark: bool,
     /// How the shown trial's path is coloured.
     pub coloring: PathColoring,
-}
-
-/// The floor, wall and block colours of a theme.
-pub fn floor_for(dark: bool, grid: f32) -> Floor {
-    if dark {
-        Floor {
-            color: Color::hex(0x23262b),
-            grid_spacing: grid,
-            grid_color: Color::hex(0x2e3238),
-            grid_width: Width::Px(1.0),
-            wall_thickness: 4.0,
-            wall_color: Color::hex(0x8c939d),
-        }
-    } else {
-        Floor {
-            grid_spacing: grid,
-            ..Floor::default()
-        }
-    }
 }
 
 fn v2(p: glam::DVec2) -> Vec2 {
@@ -167,13 +138,7 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
         sx as f32 + sp,
         sy as f32 + sp,
     ));
-    if input.dark {
-        s.style.block_fill = Color::hex(0x6b7280);
-        s.style.block_stroke = Color::hex(0xa3aab5);
-        s.style.start_fill = Color::hex(0x2f5a3a).with_alpha(0.8);
-        s.style.robot_fill = Color::hex(0x3b4a5c);
-        s.style.robot_stroke = Color::hex(0xd8e1ea);
-    }
+    s.style = super::theme::style_for(input.dark);
     let trial = input
         .trials
         .get(input.trial.min(input.trials.len().saturating_sub(1)));
@@ -196,11 +161,7 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
     s.lights.push(goal);
 
     if let Some(pop) = input.population {
-        let c = if input.dark {
-            Color::hex(0x9fb3c8).with_alpha(0.16)
-        } else {
-            Color::hex(0x40566b).with_alpha(0.14)
-        };
+        let c = super::theme::population(input.dark);
         for p in pop {
             if p.len() >= 2 {
                 let pts = p.iter().map(|&[x, y]| Vec2::new(x, y)).collect();
@@ -244,27 +205,53 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
                         .extend(highlight_shapes(&robot.pose, hs, input.dark));
                 }
                 let m = robot.pose.to_world(v2(mount(slot, w.robot.base_size)));
+                let (fill, stroke) = super::theme::MOUNT_MARK;
                 s.shapes.push(Shape::Circle {
                     center: m,
                     radius: 3.0,
-                    fill: Color::hex(0xffd166),
-                    stroke: Color::hex(0x7a5900),
+                    fill,
+                    stroke,
                     stroke_width: Width::Px(1.0),
                 });
             }
             s.robots.push(robot);
         }
     }
+    clip_to_walls(&mut s, super::theme::surround(input.dark));
     s
+}
+
+/// Clips what reaches past the colony walls (sensor cones, a highlighted cone's outline)
+/// by covering everything outside the walls with `surround`, the colour drawn around the
+/// colony. The covers are shapes, so they lie above the robots and below any text labels
+/// (a figure's tick labels stay visible). Every colony scene, in the studio and in the
+/// figures, is clipped here.
+pub fn clip_to_walls(scene: &mut Scene, surround: Color) {
+    let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
+    let inner = scene.colony.expand(wall);
+    // Far enough out to cover any cone (the longest light range is 434 cm) at any zoom out.
+    let outer = scene
+        .colony
+        .expand(scene.colony.width().max(scene.colony.height()) * 4.0);
+    let r = rs::Rect::new;
+    for rect in [
+        r(outer.min.x, outer.min.y, outer.max.x, inner.min.y),
+        r(outer.min.x, inner.max.y, outer.max.x, outer.max.y),
+        r(outer.min.x, inner.min.y, inner.min.x, inner.max.y),
+        r(inner.max.x, inner.min.y, outer.max.x, inner.max.y),
+    ] {
+        scene.shapes.push(Shape::Rect {
+            rect,
+            fill: surround,
+            stroke: Color::TRANSPARENT,
+            stroke_width: Width::Px(0.0),
+        });
+    }
 }
 
 /// Outline shapes drawn over a selected sensor (in colony coordinates).
 fn highlight_shapes(pose: &rs::Pose, s: &Sensor, dark: bool) -> Vec<Shape> {
-    let color = if dark {
-        Color::hex(0xffd166)
-    } else {
-        Color::hex(0xd18f00)
-    };
+    let color = super::theme::highlight(dark);
     let width = Width::Px(2.5);
     match s.shape {
         rs::SensorShape::Feeler { start, end } => vec![Shape::Line {

@@ -20,6 +20,7 @@ pub mod offscreen;
 pub mod renderer;
 pub mod scene;
 pub mod text;
+pub mod theme;
 
 pub use figure::{Figure, LegendEntry, Panel, Swatch};
 pub use gpu::{AdapterSummary, GpuContext, TARGET_FORMAT};
