@@ -1,12 +1,19 @@
-//! The studio's panels driven headlessly with egui_kittest (no window, no GPU: the colony
-//! view falls back to egui's painter): start, pause, step, selecting a sensor row.
+//! The studio's panels driven headlessly with egui_kittest: start, pause, step, the
+//! Experiment panel, the run browser, the export, the view's fit, legends and glyphs. Most
+//! tests draw the colony with egui's painter; `studio_wgpu_view_*` draws it with the wgpu
+//! colony view (lavapipe), as the window does.
 
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
+use hexevo::app::studio::Shown;
 use hexevo::app::worker::RunState;
 use hexevo::app::{studio_from_args, Studio, StudioArgs};
+use hexevo::experiment::{load_environment, ExperimentConfig};
+use hexevo::ga::Chromosome;
+use hexevo::sim::{Pose, SensorGene, TrialOptions};
 
 fn harness(out: &std::path::Path) -> Harness<'static, Studio> {
     let args = StudioArgs {
@@ -136,23 +143,104 @@ fn studio_panels_open_a_cli_run_read_only() {
     assert_eq!(h.state().shown.as_ref().and_then(|s| s.generation), Some(0));
 }
 
-/// The Save PNG path (the same offscreen renderer as `hexevo render`) on the headless
-/// adapter: the studio's current view, after a step, as a 1024 x 1024 PNG.
+/// A design whose light cones reach far past the walls from the start: a UV sensor on the
+/// front side looking forward and an IR sensor on the back side looking back, both at the
+/// longest range, shown at the start of a trial from (40, 150) heading +x.
+fn far_reaching_shown() -> Shown {
+    let mut c = Chromosome::parse(&"0".repeat(hexevo::ga::BITS)).expect("bits");
+    let mut d = c.decode();
+    d.sensors[8] = SensorGene {
+        enabled: true,
+        angle_deg: 0,
+        range_code: 31,
+        gait: 0,
+    };
+    d.sensors[6] = SensorGene {
+        enabled: true,
+        angle_deg: 180,
+        range_code: 31,
+        gait: 0,
+    };
+    c = Chromosome::encode(&d);
+    let cfg = ExperimentConfig::load(None).expect("config");
+    let env = load_environment("open", &cfg).expect("env");
+    let profile = cfg.noise_profile(&cfg.profile).expect("profile");
+    let opts = TrialOptions {
+        profile,
+        jitter: false,
+        start: Some(Pose {
+            pos: glam::DVec2::new(40.0, 150.0),
+            heading: 0.0,
+        }),
+        steps: Some(5),
+    };
+    let trials = hexevo::sim::trial::record_fresh(&cfg.world(), &env, &d, &opts, 1, 1);
+    Shown {
+        label: "hand-made".into(),
+        generation: None,
+        chromosome: c,
+        design: d,
+        fitness: None,
+        trials: Arc::new(trials),
+    }
+}
+
+/// Item 10: the studio's colony scene clips its sensor cones at the walls, as the figures
+/// do (one clipping code path, `render::build::clip_to_walls`): rendered by the wgpu
+/// renderer, nothing but the surround colour lies outside the walls, in both themes.
 #[test]
-fn studio_export_writes_the_view_as_png() {
+fn studio_cones_are_clipped_at_the_walls() {
     let tmp = tempfile::tempdir().expect("tempdir");
-    let mut h = harness(&tmp.path().join("run"));
-    h.get_by_label("Step").click();
-    step_until(&mut h, "one generation", |s| !s.summaries.is_empty());
+    let args = StudioArgs {
+        env: Some("open".into()),
+        seed: Some(1),
+        out: Some(tmp.path().join("run")),
+        ..Default::default()
+    };
+    let mut studio = studio_from_args(&args).expect("studio");
+    studio.shown = Some(far_reaching_shown());
+    studio.replay.playing = false;
     let ctx = hexevo::render::GpuContext::headless()
         .expect("a GPU adapter (lavapipe: mesa-vulkan-drivers)");
-    let png = tmp.path().join("view.png");
-    hexevo::app::studio::export_scene_png(&ctx, &h.state().scene(), &png, 1024).expect("export");
-    let img = image::open(&png).expect("png").to_rgba8();
-    assert_eq!(img.dimensions(), (1024, 1024));
-    let first = *img.get_pixel(0, 0);
-    assert!(
-        img.pixels().filter(|p| **p != first).count() > 10_000,
-        "the export is blank"
-    );
+    for dark in [true, false] {
+        studio.dark = dark;
+        let scene = studio.scene();
+        assert!(
+            !scene.robots.is_empty() && scene.robots[0].sensors.len() == 2,
+            "the robot carries the two cones"
+        );
+        let surround = hexevo::render::theme::surround(dark);
+        let mut off = hexevo::render::Offscreen::new(&ctx);
+        off.clear = surround;
+        let (w, h) = (900u32, 500u32);
+        let img = off.render_scene(&scene, w, h).expect("render");
+        let vp = hexevo::render::Viewport::full(w, h);
+        let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
+        let inside = scene.colony.expand(wall + 1.5);
+        let want = surround.to_rgba8();
+        let mut outside = 0;
+        let mut wrong = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                let q = scene
+                    .camera
+                    .to_scene(glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5), &vp);
+                if inside.contains(q) {
+                    continue;
+                }
+                outside += 1;
+                let p = img.get_pixel(x, y).0;
+                if (0..3).any(|i| (p[i] as i32 - want[i] as i32).abs() > 3) {
+                    wrong.push((x, y, p));
+                }
+            }
+        }
+        assert!(outside > 50_000, "the view shows the surround ({outside} px)");
+        assert!(
+            wrong.is_empty(),
+            "dark={dark}: {} pixels outside the walls are not the surround colour {want:?}, e.g. {:?}",
+            wrong.len(),
+            &wrong[..wrong.len().min(5)]
+        );
+    }
 }
