@@ -9,8 +9,8 @@ use egui::{Color32, RichText, Ui};
 
 use super::view::{self, ColonyCallback, ViewCamera};
 use super::worker::{
-    record_training_trials, BestDesign, Command, Event, Pace, PopulationPaths, RunSpec,
-    RunState, WorkerHandle,
+    record_training_trials, BestDesign, Command, Event, Pace, PopulationPaths, RunSpec, RunState,
+    WorkerHandle,
 };
 use crate::error::{Error, Result};
 use crate::experiment::config::{load_environment, SHIPPED_ENVIRONMENTS};
@@ -230,7 +230,8 @@ pub struct Studio {
     pub replay: Replay,
     /// Sensor slot selected in the genome inspector.
     pub selected_slot: Option<usize>,
-    camera: ViewCamera,
+    /// The colony view's pan and zoom (the default fits the whole colony).
+    pub camera: ViewCamera,
     /// Dark theme.
     pub dark: bool,
     /// Where the data comes from.
@@ -830,33 +831,49 @@ impl Studio {
             egui::Theme::Light
         });
 
+        // Side and bottom panels take at most a share of the window, so the colony view and
+        // its replay controls keep room at any window size and UI zoom (Ctrl +).
+        let full = ctx.content_rect().size();
         egui::Panel::top("hexevo-top").show(ui, |ui| self.top_bar_ui(ui));
         egui::Panel::bottom("hexevo-status").show(ui, |ui| self.status_bar_ui(ui));
         egui::Panel::left("hexevo-left")
             .resizable(true)
-            .default_size(290.0)
+            .default_size(290.0_f32.min(full.x * 0.23))
+            .max_size((full.x * 0.3).max(120.0))
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| {
-                    egui::CollapsingHeader::new("Experiment")
-                        .default_open(true)
-                        .show(ui, |ui| self.experiment_ui(ui));
-                    egui::CollapsingHeader::new("Run browser")
-                        .default_open(true)
-                        .show(ui, |ui| self.run_browser_ui(ui));
-                    egui::CollapsingHeader::new("Export")
-                        .default_open(true)
-                        .show(ui, |ui| self.export_ui(ui, gpu));
-                });
+                // Wide content is clipped at the panel's share, not allowed to widen it.
+                egui::ScrollArea::vertical()
+                    .auto_shrink([false, false])
+                    .show(ui, |ui| {
+                        egui::CollapsingHeader::new("Experiment")
+                            .default_open(true)
+                            .show(ui, |ui| self.experiment_ui(ui));
+                        egui::CollapsingHeader::new("Run browser")
+                            .default_open(true)
+                            .show(ui, |ui| self.run_browser_ui(ui));
+                        egui::CollapsingHeader::new("Export")
+                            .default_open(true)
+                            .show(ui, |ui| self.export_ui(ui, gpu));
+                    });
             });
         egui::Panel::right("hexevo-right")
             .resizable(true)
-            .default_size(400.0)
+            .default_size(400.0_f32.min(full.x * 0.32))
+            .max_size((full.x * 0.36).max(140.0))
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| self.genome_ui(ui));
+                egui::ScrollArea::vertical()
+                    .auto_shrink([false, false])
+                    .show(ui, |ui| {
+                        egui::CollapsingHeader::new("Colony view legend")
+                            .default_open(true)
+                            .show(ui, |ui| self.view_legend_ui(ui));
+                        self.genome_ui(ui);
+                    });
             });
         egui::Panel::bottom("hexevo-plot")
             .resizable(true)
-            .default_size(200.0)
+            .default_size(200.0_f32.min(full.y * 0.25))
+            .max_size((full.y * 0.33).max(80.0))
             .show(ui, |ui| self.fitness_plot_ui(ui));
         egui::CentralPanel::default().show(ui, |ui| {
             self.replay_ui(ui);
@@ -1090,9 +1107,7 @@ impl Studio {
             return;
         }
         if self.continuing.is_some() {
-            ui.label(
-                RichText::new("The continued run's settings (from its folder):").weak(),
-            );
+            ui.label(RichText::new("The continued run's settings (from its folder):").weak());
         }
         self.settings_grid_edit(ui);
         let edited = self.settings != self.applied;
@@ -1310,10 +1325,13 @@ impl Studio {
                 ("best", best_c),
                 ("mean", mean_c),
                 ("min", min_c),
-                ("individuals with a success (dashed, scaled to the axis)", succ_c),
+                ("successes (dashed)", succ_c),
             ] {
                 swatch_ui(ui, c);
-                ui.label(name);
+                ui.label(name).on_hover_text(match name {
+                    "best" | "mean" | "min" => "fitness of the generation's individuals",
+                    _ => "individuals that reached the goal in at least one trial, drawn so                           that all of the population is the top of the axis",
+                });
             }
 
             if self.source == Source::Live
@@ -1577,12 +1595,15 @@ impl Studio {
             .get(self.replay.trial)
             .map_or(1, |t| t.frames.len());
         let title = match shown.fitness {
-            Some(f) => format!("{} \u{b7} {} \u{b7} fitness {f:.1}", self.env.name, shown.label),
+            Some(f) => format!(
+                "{} \u{b7} {} \u{b7} fitness {f:.1}",
+                self.env.name, shown.label
+            ),
             None => format!("{} \u{b7} {}", self.env.name, shown.label),
         };
         ui.add(egui::Label::new(RichText::new(title).strong()).truncate());
         ui.horizontal_wrapped(|ui| {
-            ui.strong("Replay");
+            let l = ui.strong("Replay");
             egui::ComboBox::from_id_salt("trial-combo")
                 .width(80.0)
                 .selected_text(format!("trial {}", self.replay.trial))
@@ -1590,7 +1611,9 @@ impl Studio {
                     for i in 0..n_trials {
                         ui.selectable_value(&mut self.replay.trial, i, format!("trial {i}"));
                     }
-                });
+                })
+                .response
+                .labelled_by(l.id);
             let label = if self.replay.playing { "Hold" } else { "Play" };
             if ui
                 .add(egui::Button::new(label).min_size(egui::vec2(40.0, 0.0)))
@@ -1610,7 +1633,8 @@ impl Studio {
             ui.add(
                 egui::Slider::new(&mut self.replay.speed, 1.0..=300.0)
                     .logarithmic(true)
-                    .suffix(" steps/s"),
+                    .suffix(" steps/s")
+                    .text("speed"),
             );
             let matches = self.population_matches_shown() || self.population.is_none();
             let tip = match (&self.population, shown.generation) {
@@ -1635,14 +1659,21 @@ impl Studio {
         });
         ui.horizontal(|ui| {
             let mut f = self.replay.frame.floor() as usize;
-            ui.spacing_mut().slider_width = (ui.available_width() * 0.5).clamp(80.0, 600.0);
+            // Room left for the value box and the label, whatever the step number.
+            ui.spacing_mut().slider_width = (ui.available_width() - 130.0).clamp(40.0, 900.0);
             if ui
-                .add(egui::Slider::new(&mut f, 0..=len.saturating_sub(1)).prefix("t = "))
+                .add(
+                    egui::Slider::new(&mut f, 0..=len.saturating_sub(1))
+                        .prefix("t = ")
+                        .text("step"),
+                )
                 .changed()
             {
                 self.replay.frame = f as f32;
                 self.replay.playing = false;
             }
+        });
+        {
             let mut info = String::new();
             if let Some(fr) = self.current_frame() {
                 let rule = match fr.rule {
@@ -1662,9 +1693,11 @@ impl Studio {
                     ),
                 });
             }
+            if info.is_empty() {
+                info.push(' ');
+            }
             ui.add(egui::Label::new(info).truncate());
-        });
-        self.view_legend_ui(ui);
+        }
     }
 
     /// What the marks in the colony view mean, in the theme's colours.
@@ -1680,7 +1713,7 @@ impl Studio {
                 (c(st.block_fill), "block"),
                 (c(st.tactile), "tactile"),
                 (c(st.ir_sensor), "IR"),
-                (c(st.uv_sensor), "UV sensor (bright: detecting)"),
+                (c(st.uv_sensor), "UV sensor (detecting: drawn stronger)"),
                 (c(crate::render::scene::time_color(0.0)), "path: start"),
                 (c(crate::render::scene::time_color(1.0)), "end"),
             ] {
@@ -1777,8 +1810,16 @@ impl Studio {
             text,
         );
         let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
-        let a0 = view::to_screen(&scene.camera, rect, scene.colony.min - glam::Vec2::splat(wall));
-        let a1 = view::to_screen(&scene.camera, rect, scene.colony.max + glam::Vec2::splat(wall));
+        let a0 = view::to_screen(
+            &scene.camera,
+            rect,
+            scene.colony.min - glam::Vec2::splat(wall),
+        );
+        let a1 = view::to_screen(
+            &scene.camera,
+            rect,
+            scene.colony.max + glam::Vec2::splat(wall),
+        );
         self.view_geometry = Some(ViewGeometry {
             view: rect,
             clip,
@@ -2055,7 +2096,10 @@ pub fn browser_text(env: &str, done: u32, total: u32, best_txt: bool) -> String 
 
 /// The genome inspector's columns and what each means.
 pub const GENOME_COLUMNS: [(&str, &str); 7] = [
-    ("#", "sensor slot (= its rule number); highlighted while that sensor detects"),
+    (
+        "#",
+        "sensor slot (= its rule number); highlighted while that sensor detects",
+    ),
     ("kind", "tactile feeler, IR or UV light sensor"),
     ("mount", "where on the body the sensor sits"),
     ("on", "whether the sensor is enabled"),
@@ -2103,7 +2147,6 @@ fn settings_grid_ro(ui: &mut Ui, s: &Settings) {
             }
         });
 }
-
 
 /// A small colour square for legends.
 fn swatch_ui(ui: &mut Ui, c: Color32) {

@@ -333,9 +333,9 @@ impl Worker {
         loop {
             // Block while idle; while running, wait only as long as the pace asks.
             let cmd = if self.state == RunState::Running {
-                let wait = self
-                    .next_due
-                    .map_or(Duration::ZERO, |t| t.saturating_duration_since(Instant::now()));
+                let wait = self.next_due.map_or(Duration::ZERO, |t| {
+                    t.saturating_duration_since(Instant::now())
+                });
                 if wait.is_zero() {
                     match commands.try_recv() {
                         Ok(c) => Some(c),
