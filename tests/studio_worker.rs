@@ -5,7 +5,7 @@ use std::path::Path;
 use std::process::Command as Proc;
 use std::time::{Duration, Instant};
 
-use hexevo::app::worker::{Command, Event, RunSpec, RunState, WorkerHandle};
+use hexevo::app::worker::{Command, Event, Pace, RunSpec, RunState, WorkerHandle};
 use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::ga::fitness::trial_fitness;
 
@@ -18,6 +18,7 @@ fn spec(out: &Path, seed: u64, pause_at: Option<u32>) -> RunSpec {
         env,
         out: out.to_path_buf(),
         pause_at,
+        extend_to: None,
     }
 }
 
@@ -220,4 +221,105 @@ fn studio_without_display_fails_in_one_line() {
         .expect("run hexevo");
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no display found"));
+}
+
+/// Item 8: a paced run (here 8 generations per second) writes the same `generations.csv`,
+/// byte for byte, as an unpaced one; the pace only waits between generations.
+#[test]
+fn studio_worker_pace_does_not_change_results() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let n = 4u32;
+    let mut csvs = Vec::new();
+    for (name, pace) in [("fast", Pace::Fastest), ("paced", Pace::PerSecond(8.0))] {
+        let run = tmp.path().join(name);
+        let w = WorkerHandle::spawn(spec(&run, 1, Some(n)), 0, || {}).expect("spawn worker");
+        w.send(Command::SetPace(pace));
+        let t0 = Instant::now();
+        w.send(Command::Start);
+        let mut seen = Vec::new();
+        wait_for(&w, &mut seen, Duration::from_secs(120), |s| {
+            generations(s) == n as usize && last_state(s) == Some(RunState::Paused)
+        });
+        if let Pace::PerSecond(r) = pace {
+            // n generations at r per second take at least (n - 1) / r seconds.
+            let least = Duration::from_secs_f32((n - 1) as f32 / r);
+            assert!(
+                t0.elapsed() >= least,
+                "the paced run took {:?}, less than {least:?}",
+                t0.elapsed()
+            );
+        }
+        drop(w);
+        csvs.push(std::fs::read(run.join("generations.csv")).expect("csv"));
+    }
+    assert_eq!(
+        String::from_utf8_lossy(&csvs[0]).lines().count(),
+        n as usize + 1
+    );
+    assert!(
+        csvs[0] == csvs[1],
+        "the paced run's generations.csv differs"
+    );
+    assert_eq!(csvs[0], cli_csv(tmp.path(), n).into_bytes());
+}
+
+/// Item 8: "pause after each generation": Start and Resume evaluate exactly one generation
+/// each, then the worker waits.
+#[test]
+fn studio_worker_step_pace_evaluates_one_generation_per_start() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let w = WorkerHandle::spawn(spec(&tmp.path().join("run"), 1, None), 0, || {})
+        .expect("spawn worker");
+    w.send(Command::SetPace(Pace::Step));
+    let mut seen = Vec::new();
+    w.send(Command::Start);
+    wait_for(&w, &mut seen, Duration::from_secs(60), |s| {
+        generations(s) == 1 && last_state(s) == Some(RunState::Paused)
+    });
+    std::thread::sleep(Duration::from_millis(400));
+    seen.extend(w.drain());
+    assert_eq!(generations(&seen), 1, "one generation per Start");
+    for k in 2..=3 {
+        w.send(Command::Resume);
+        wait_for(&w, &mut seen, Duration::from_secs(60), |s| {
+            generations(s) == k && last_state(s) == Some(RunState::Paused)
+        });
+        std::thread::sleep(Duration::from_millis(400));
+        seen.extend(w.drain());
+        assert_eq!(generations(&seen), k, "one generation per Resume");
+    }
+    // Back to full speed: it runs on.
+    w.send(Command::SetPace(Pace::Fastest));
+    w.send(Command::Resume);
+    wait_for(&w, &mut seen, Duration::from_secs(60), |s| {
+        generations(s) >= 6
+    });
+    w.send(Command::Stop);
+}
+
+/// Item 5: continuing a finished run with `extend_to` rewrites its generation count and
+/// evolves on in the same folder; the result is the run evolved to that count in one go.
+#[test]
+fn studio_worker_extends_a_run_as_if_uninterrupted() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let short = tmp.path().join("short");
+    let status = Proc::new(env!("CARGO_BIN_EXE_hexevo"))
+        .args(["evolve", "--env", "central-mountain", "--seed", "1"])
+        .args(["--generations", "2", "--out"])
+        .arg(&short)
+        .output()
+        .expect("run hexevo evolve");
+    assert!(status.status.success());
+    let mut s = spec(&short, 1, None);
+    s.extend_to = Some(4);
+    let w = WorkerHandle::spawn(s, 0, || {}).expect("spawn worker");
+    let mut seen = Vec::new();
+    w.send(Command::Start);
+    wait_for(&w, &mut seen, Duration::from_secs(120), |s| {
+        last_state(s) == Some(RunState::Finished)
+    });
+    assert_eq!(generations(&seen), 2, "generations 2 and 3 evaluated");
+    drop(w);
+    let extended = std::fs::read_to_string(short.join("generations.csv")).expect("csv");
+    assert_eq!(extended, cli_csv(tmp.path(), 4));
 }

@@ -872,7 +872,7 @@ impl Studio {
             });
         egui::Panel::bottom("hexevo-plot")
             .resizable(true)
-            .default_size(200.0_f32.min(full.y * 0.25))
+            .default_size(200.0_f32.min(full.y * 0.22))
             .max_size((full.y * 0.33).max(80.0))
             .show(ui, |ui| self.fitness_plot_ui(ui));
         egui::CentralPanel::default().show(ui, |ui| {
@@ -1434,9 +1434,37 @@ impl Studio {
                 .map_or(String::new(), |f| format!(", fitness {f:.1}"))
         ));
         let frame = self.current_frame().cloned();
-        let fired = frame.as_ref().and_then(|f| f.rule);
-        let gaits = &self.world.gaits;
         let hl = view::color32_of(theme::highlight(self.dark));
+        // Wider than the panel at a high zoom: scroll sideways. (Content wider than a right
+        // panel would otherwise shrink the panel itself.)
+        egui::ScrollArea::horizontal()
+            .id_salt("genome-scroll")
+            .show(ui, |ui| self.genome_grid_ui(ui, &shown, frame.as_ref(), hl));
+        ui.label(format!(
+            "{} sensors on, {} rules used",
+            shown.design.sensors_on(),
+            shown.design.rules_used()
+        ));
+        ui.horizontal_wrapped(|ui| {
+            swatch_ui(ui, hl);
+            ui.label(RichText::new(GENOME_LEGEND).small());
+        });
+        ui.add_space(6.0);
+        ui.strong("Chromosome (212 bits)");
+        egui::ScrollArea::horizontal()
+            .id_salt("bits-scroll")
+            .show(ui, |ui| self.bits_ui(ui, &shown.chromosome));
+    }
+
+    fn genome_grid_ui(
+        &mut self,
+        ui: &mut Ui,
+        shown: &Shown,
+        frame: Option<&crate::sim::trial::Frame>,
+        hl: Color32,
+    ) {
+        let fired = frame.and_then(|f| f.rule);
+        let gaits = &self.world.gaits;
         egui::Grid::new("genome-grid")
             .striped(true)
             .num_columns(7)
@@ -1450,7 +1478,7 @@ impl Studio {
                     let g = shown.design.sensors[slot];
                     let kind = SensorKind::of_slot(slot);
                     let selected = self.selected_slot == Some(slot);
-                    let detecting = frame.as_ref().is_some_and(|f| f.detections[slot]);
+                    let detecting = frame.is_some_and(|f| f.detections[slot]);
                     let is_fired = fired == Some(slot as u8);
                     let mut num = RichText::new(format!("{slot}"));
                     if detecting {
@@ -1493,23 +1521,11 @@ impl Studio {
                 ui.label(gait);
                 ui.end_row();
             });
-        ui.label(format!(
-            "{} sensors on, {} rules used",
-            shown.design.sensors_on(),
-            shown.design.rules_used()
-        ));
-        ui.horizontal_wrapped(|ui| {
-            swatch_ui(ui, hl);
-            ui.label(RichText::new(GENOME_LEGEND).small());
-        });
-        ui.add_space(6.0);
-        ui.strong("Chromosome (212 bits)");
-        self.bits_ui(ui, &shown.chromosome);
     }
 
     fn bits_ui(&mut self, ui: &mut Ui, c: &Chromosome) {
         let cols = 32usize;
-        let cell = (ui.available_width() / cols as f32).clamp(6.0, 12.0);
+        let cell = (ui.available_width() / cols as f32).clamp(4.0, 12.0);
         let rows = BITS.div_ceil(cols);
         let (rect, resp) = ui.allocate_exact_size(
             egui::vec2(cell * cols as f32, cell * rows as f32),
@@ -1659,8 +1675,9 @@ impl Studio {
         });
         ui.horizontal(|ui| {
             let mut f = self.replay.frame.floor() as usize;
-            // Room left for the value box and the label, whatever the step number.
-            ui.spacing_mut().slider_width = (ui.available_width() - 130.0).clamp(40.0, 900.0);
+            // Half the row for the slider; the step's rule and gait, truncated to one line,
+            // in the rest (so the row's height never changes during replay).
+            ui.spacing_mut().slider_width = (ui.available_width() * 0.45 - 60.0).clamp(40.0, 600.0);
             if ui
                 .add(
                     egui::Slider::new(&mut f, 0..=len.saturating_sub(1))
@@ -1672,8 +1689,6 @@ impl Studio {
                 self.replay.frame = f as f32;
                 self.replay.playing = false;
             }
-        });
-        {
             let mut info = String::new();
             if let Some(fr) = self.current_frame() {
                 let rule = match fr.rule {
@@ -1697,7 +1712,7 @@ impl Studio {
                 info.push(' ');
             }
             ui.add(egui::Label::new(info).truncate());
-        }
+        });
     }
 
     /// What the marks in the colony view mean, in the theme's colours.
