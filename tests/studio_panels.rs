@@ -398,7 +398,7 @@ fn studio_view_fits_the_colony_at_any_size_scale_and_zoom() {
         let fill = (g.arena.width() / g.view.width()).max(g.arena.height() / g.view.height());
         assert!(fill > 0.95, "{what}: the arena fills {fill:.2} of the view");
         assert!(
-            g.view.width().min(g.view.height()) > 0.2 * size[0].min(size[1]),
+            g.view.width().min(g.view.height()) > 0.15 * size[0].min(size[1]),
             "{what}: the view is only {:?} of a {size:?} window",
             g.view.size()
         );

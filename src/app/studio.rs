@@ -839,7 +839,7 @@ impl Studio {
         egui::Panel::left("hexevo-left")
             .resizable(true)
             .default_size(290.0_f32.min(full.x * 0.23))
-            .max_size((full.x * 0.3).max(120.0))
+            .max_size((full.x * 0.27).max(120.0))
             .show(ui, |ui| {
                 // Wide content is clipped at the panel's share, not allowed to widen it.
                 egui::ScrollArea::vertical()
@@ -858,8 +858,8 @@ impl Studio {
             });
         egui::Panel::right("hexevo-right")
             .resizable(true)
-            .default_size(400.0_f32.min(full.x * 0.32))
-            .max_size((full.x * 0.36).max(140.0))
+            .default_size(400.0_f32.min(full.x * 0.31))
+            .max_size((full.x * 0.31).max(140.0))
             .show(ui, |ui| {
                 egui::ScrollArea::vertical()
                     .auto_shrink([false, false])
@@ -872,12 +872,14 @@ impl Studio {
             });
         egui::Panel::bottom("hexevo-plot")
             .resizable(true)
-            .default_size(200.0_f32.min(full.y * 0.22))
+            .default_size(200.0_f32.min(full.y * 0.2))
             .max_size((full.y * 0.33).max(80.0))
             .show(ui, |ui| self.fitness_plot_ui(ui));
         egui::CentralPanel::default().show(ui, |ui| {
+            // The panel's own rectangle, before any row could widen it.
+            let area = ui.max_rect();
             self.replay_ui(ui);
-            self.colony_view_ui(ui, gpu);
+            self.colony_view_ui(ui, gpu, area);
         });
         self.automation_step(&ctx);
     }
@@ -1319,7 +1321,16 @@ impl Studio {
             view::color32_of(theme::PLOT_MIN),
             view::color32_of(theme::PLOT_SUCCESS),
         );
-        ui.horizontal_wrapped(|ui| {
+        // One row (clipped when narrow), so the plot keeps its height.
+        ui.horizontal(|ui| {
+            if self.source == Source::Live
+                && ui
+                    .checkbox(&mut self.follow_live, "follow the latest best")
+                    .changed()
+                && self.follow_live
+            {
+                self.shown = self.latest_best.as_deref().map(Shown::of_best);
+            }
             ui.strong("Fitness");
             for (name, c) in [
                 ("best", best_c),
@@ -1332,15 +1343,6 @@ impl Studio {
                     "best" | "mean" | "min" => "fitness of the generation's individuals",
                     _ => "individuals that reached the goal in at least one trial, drawn so                           that all of the population is the top of the axis",
                 });
-            }
-
-            if self.source == Source::Live
-                && ui
-                    .checkbox(&mut self.follow_live, "follow the latest best")
-                    .changed()
-                && self.follow_live
-            {
-                self.shown = self.latest_best.as_deref().map(Shown::of_best);
             }
         });
         let (total, fmax) = self.plot_axes();
@@ -1647,11 +1649,14 @@ impl Studio {
                 self.replay.frame = (self.replay.frame.floor() + 1.0).min((len - 1) as f32);
             }
             ui.add(
-                egui::Slider::new(&mut self.replay.speed, 1.0..=300.0)
-                    .logarithmic(true)
-                    .suffix(" steps/s")
-                    .text("speed"),
-            );
+                egui::DragValue::new(&mut self.replay.speed)
+                    .range(1.0..=300.0)
+                    .speed(1.0)
+                    .max_decimals(0)
+                    .suffix(" steps/s"),
+            )
+            .accessible_name("replay speed")
+            .on_hover_text("replay speed (drag)");
             let matches = self.population_matches_shown() || self.population.is_none();
             let tip = match (&self.population, shown.generation) {
                 (Some(p), g) if !matches => format!(
@@ -1742,9 +1747,18 @@ impl Studio {
     /// The colony view with pan (drag), zoom (scroll; double-click resets) and tooltips.
     /// It fills the central panel's remaining space, and at the default camera the whole
     /// colony with its walls fits in it, centred, at any size, scale factor and zoom.
-    pub fn colony_view_ui(&mut self, ui: &mut Ui, gpu: Option<&egui_wgpu::RenderState>) {
+    /// `area` is the central panel's rectangle: the view takes its full width and the
+    /// height below the replay rows.
+    pub fn colony_view_ui(
+        &mut self,
+        ui: &mut Ui,
+        gpu: Option<&egui_wgpu::RenderState>,
+        area: egui::Rect,
+    ) {
         let clip = ui.clip_rect();
-        let mut rect = ui.available_rect_before_wrap().intersect(clip);
+        let top = ui.cursor().min.y;
+        let mut rect =
+            egui::Rect::from_min_max(egui::pos2(area.min.x, top), area.max).intersect(clip);
         if rect.width() < 20.0 || rect.height() < 20.0 {
             rect = egui::Rect::from_min_size(rect.min, rect.size().max(egui::vec2(20.0, 20.0)));
         }
