@@ -134,6 +134,59 @@ fn check_screenshot(png: &Path) {
     // The blocks look alike (most of them: a path may cross one).
     let alike = blocks.iter().filter(|b| (*b - mb).abs() < 20.0).count();
     assert!(alike >= 6, "block pixels differ: {blocks:?}");
+    // Not just the floor and blocks: the block colour, the IR light's glow and the robot
+    // (body and outline, the dark theme's colours) are where they belong in the colony.
+    let px = |cx: f32, cy: f32| -> (f32, f32) {
+        (x0 + cx / 300.0 * (x1 - x0), y0 + cy / 300.0 * (y1 - y0))
+    };
+    // How far the closest pixel within `r` px of colony point (cx, cy) is from `want`.
+    let near = |cx: f32, cy: f32, want: [u8; 3], r: i32| -> i32 {
+        let (x, y) = px(cx, cy);
+        let mut best = i32::MAX;
+        for dy in -r..=r {
+            for dx in -r..=r {
+                let qx = (x.round() as i32 + dx).clamp(0, img.width() as i32 - 1) as u32;
+                let qy = (y.round() as i32 + dy).clamp(0, img.height() as i32 - 1) as u32;
+                let q = img.get_pixel(qx, qy).0;
+                let d = (0..3)
+                    .map(|i| (q[i] as i32 - want[i] as i32).abs())
+                    .max()
+                    .unwrap_or(255);
+                best = best.min(d);
+            }
+        }
+        best
+    };
+    let block_fill = [0x6b, 0x72, 0x80];
+    let hits = BLOCKS
+        .iter()
+        .filter(|&&[x, y]| near(x, y, block_fill, 2) <= 14)
+        .count();
+    assert!(hits >= 6, "only {hits} of 8 blocks have the block colour");
+    // The IR light glows yellow just below the middle of the top wall.
+    let (gx, gy) = px(150.0, 14.0);
+    let glow = img.get_pixel(gx as u32, gy as u32).0;
+    assert!(
+        glow[0] as i32 > glow[2] as i32 + 30 && glow[1] as i32 > glow[2] as i32 + 15,
+        "no IR glow at the top wall: {glow:?}"
+    );
+    let robot = side["robot"]
+        .as_array()
+        .expect("the sidecar names the robot's position");
+    let (rx, ry) = (
+        robot[0].as_f64().expect("x") as f32,
+        robot[1].as_f64().expect("y") as f32,
+    );
+    for (what, want, tol, r) in [
+        ("body", [0x3b, 0x4a, 0x5c], 16, 6),
+        ("outline", [0xd8, 0xe1, 0xea], 40, 14),
+    ] {
+        let d = near(rx, ry, want, r);
+        assert!(
+            d <= tol,
+            "no robot {what} {want:?} near ({rx:.0}, {ry:.0}) (closest differs by {d})"
+        );
+    }
     // Not a blank window: plenty of distinct colours.
     let mut colours = std::collections::HashSet::new();
     for p in img.pixels().step_by(97) {

@@ -2003,7 +2003,12 @@ impl Studio {
             ExitPhase::Shooting => {
                 if let Some(img) = self.shot_rx.as_ref().and_then(|r| r.try_recv().ok()) {
                     if let Some(p) = self.automation.screenshot.clone() {
-                        if let Err(e) = save_screenshot(&img, &p, self.colony_rect_px) {
+                        let robot = self
+                            .last_scene
+                            .as_ref()
+                            .and_then(|s| s.robots.first())
+                            .map(|r| [r.pose.x, r.pose.y]);
+                        if let Err(e) = save_screenshot(&img, &p, self.colony_rect_px, robot) {
                             self.message = Some(e.to_string());
                             eprintln!("error: {e}");
                         }
@@ -2025,11 +2030,13 @@ impl Studio {
 }
 
 /// Saves an egui screenshot as PNG, and next to it `<file>.json` with the colony square's
-/// pixel rectangle (so tests and scripts can find the colony in the image).
+/// pixel rectangle, the theme and the robot's position in colony units (so tests and
+/// scripts can find the colony and the robot in the image).
 pub fn save_screenshot(
     img: &egui::ColorImage,
     path: &Path,
     colony: Option<[f32; 4]>,
+    robot: Option<[f32; 2]>,
 ) -> Result<()> {
     let [w, h] = img.size;
     let mut bytes = Vec::with_capacity(w * h * 4);
@@ -2044,6 +2051,7 @@ pub fn save_screenshot(
             "width": w, "height": h,
             "colony_px": [x0, y0, x1, y1],
             "colony_size": 300.0,
+            "robot": robot,
         });
         let side = path.with_extension("json");
         std::fs::write(&side, format!("{json}\n")).map_err(|e| Error::io(&side, e))?;
