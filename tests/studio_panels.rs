@@ -222,7 +222,12 @@ fn studio_cones_are_clipped_at_the_walls() {
     studio.replay.playing = false;
     let ctx = hexevo::render::GpuContext::headless()
         .expect("a GPU adapter (lavapipe: mesa-vulkan-drivers)");
-    for dark in [true, false] {
+    for (dark, (w, h), px_scale) in [
+        (true, (900u32, 500u32), 1.0f32),
+        (false, (900, 500), 1.0),
+        (true, (771, 409), 1.5),
+        (true, (500, 900), 2.0),
+    ] {
         studio.dark = dark;
         let scene = studio.scene();
         assert!(
@@ -232,9 +237,17 @@ fn studio_cones_are_clipped_at_the_walls() {
         let surround = hexevo::render::theme::surround(dark);
         let mut off = hexevo::render::Offscreen::new(&ctx);
         off.clear = surround;
-        let (w, h) = (900u32, 500u32);
-        let img = off.render_scene(&scene, w, h).expect("render");
-        let vp = hexevo::render::Viewport::full(w, h);
+        let vp = hexevo::render::Viewport::full(w, h).with_px_scale(px_scale);
+        let img = off
+            .render_layers(
+                w,
+                h,
+                &[hexevo::render::Layer {
+                    scene: &scene,
+                    viewport: vp,
+                }],
+            )
+            .expect("render");
         let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
         let inside = scene.colony.expand(wall + 1.5);
         let want = surround.to_rgba8();
@@ -256,7 +269,7 @@ fn studio_cones_are_clipped_at_the_walls() {
             }
         }
         assert!(
-            outside > 50_000,
+            outside > 40_000,
             "the view shows the surround ({outside} px)"
         );
         assert!(

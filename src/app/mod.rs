@@ -55,6 +55,12 @@ pub struct StudioArgs {
     /// Print frame-time statistics (p50/p99) to stderr on exit.
     #[arg(long)]
     pub stats: bool,
+    /// Colour theme at start (the top bar's button switches it).
+    #[arg(long, value_name = "dark|light", value_parser = ["dark", "light"])]
+    pub theme: Option<String>,
+    /// UI zoom at start, e.g. 1.5 on a projector (Ctrl + and Ctrl - change it).
+    #[arg(long, value_name = "FACTOR")]
+    pub zoom: Option<f32>,
 }
 
 /// Whether a display server is named in the environment.
@@ -80,6 +86,7 @@ pub fn studio_from_args(args: &StudioArgs) -> Result<Studio> {
     };
     let mut studio = Studio::new(base, settings, out)?;
     studio.set_out_is_default(args.out.is_none());
+    studio.dark = args.theme.as_deref() != Some("light");
     studio.set_automation(Automation {
         exit_after: args.exit_after_generations,
         screenshot: args.screenshot.clone(),
@@ -116,7 +123,13 @@ pub fn run(args: StudioArgs) -> Result<()> {
             ));
         }
     }
+    if let Some(z) = args.zoom {
+        if !(0.5..=3.0).contains(&z) {
+            return Err(Error::input(format!("--zoom {z}: expected 0.5..=3")));
+        }
+    }
     let mut studio = studio_from_args(&args)?;
+    let zoom = args.zoom;
     let stats = args.stats;
     let autostart = args.autostart && args.run.is_none();
     let result = std::rc::Rc::new(std::cell::RefCell::new(None::<String>));
@@ -139,6 +152,9 @@ pub fn run(args: StudioArgs) -> Result<()> {
             let gpu = cc.wgpu_render_state.clone();
             if let Some(rs) = &gpu {
                 view::ColonyGpu::install(rs);
+            }
+            if let Some(z) = zoom {
+                cc.egui_ctx.set_zoom_factor(z);
             }
             let ctx = cc.egui_ctx.clone();
             studio.connect(move || ctx.request_repaint())?;

@@ -233,7 +233,10 @@ impl egui_wgpu::CallbackTrait for ColonyCallback {
             return Vec::new();
         };
         let [w, h] = self.size_px;
-        if w == 0 || h == 0 {
+        // A degenerate frame (e.g. the first one after a zoom change, laid out before the
+        // window has its size) draws nothing rather than asking for an impossible texture.
+        let max = device.limits().max_texture_dimension_2d;
+        if w == 0 || h == 0 || w > max || h > max {
             return Vec::new();
         }
         gpu.ensure_target(device, self.size_px);

@@ -229,10 +229,12 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
 pub fn clip_to_walls(scene: &mut Scene, surround: Color) {
     let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
     let inner = scene.colony.expand(wall);
-    // Far enough out to cover any cone (the longest light range is 434 cm) at any zoom out.
+    // Far enough out to cover any cone from inside the colony (the longest light range is
+    // 434 cm); beyond that the view shows its surround colour anyway. Not much further: a
+    // much larger SDF rectangle loses precision on lavapipe and misses the wall's edge.
     let outer = scene
         .colony
-        .expand(scene.colony.width().max(scene.colony.height()) * 4.0);
+        .expand(scene.colony.width().max(scene.colony.height()) * 1.6);
     let r = rs::Rect::new;
     for rect in [
         r(outer.min.x, outer.min.y, outer.max.x, inner.min.y),
