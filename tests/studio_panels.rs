@@ -314,8 +314,9 @@ fn cli(args: &[&str], dir: &std::path::Path) {
     );
 }
 
-/// Every file under `dir` with its bytes (what "nothing was written" compares).
-fn snapshot(dir: &std::path::Path) -> Vec<(std::path::PathBuf, Vec<u8>)> {
+/// Every file under `dir` with its length and a hash of its bytes (what "nothing was
+/// written" compares).
+fn snapshot(dir: &std::path::Path) -> Vec<(std::path::PathBuf, usize, u64)> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -325,7 +326,11 @@ fn snapshot(dir: &std::path::Path) -> Vec<(std::path::PathBuf, Vec<u8>)> {
                 stack.push(p);
             } else {
                 let bytes = std::fs::read(&p).expect("read");
-                out.push((p, bytes));
+                // FNV-1a: enough to see a changed file.
+                let hash = bytes.iter().fold(0xcbf29ce484222325u64, |h, &b| {
+                    (h ^ b as u64).wrapping_mul(0x100000001b3)
+                });
+                out.push((p, bytes.len(), hash));
             }
         }
     }

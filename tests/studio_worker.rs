@@ -274,15 +274,16 @@ fn studio_worker_step_pace_evaluates_one_generation_per_start() {
     let mut seen = Vec::new();
     w.send(Command::Start);
     wait_for(&w, &mut seen, Duration::from_secs(60), |s| {
-        generations(s) == 1 && last_state(s) == Some(RunState::Paused)
+        last_state(s) == Some(RunState::Paused) || generations(s) > 1
     });
     std::thread::sleep(Duration::from_millis(400));
     seen.extend(w.drain());
     assert_eq!(generations(&seen), 1, "one generation per Start");
+    assert_eq!(last_state(&seen), Some(RunState::Paused));
     for k in 2..=3 {
         w.send(Command::Resume);
         wait_for(&w, &mut seen, Duration::from_secs(60), |s| {
-            generations(s) == k && last_state(s) == Some(RunState::Paused)
+            (generations(s) == k && last_state(s) == Some(RunState::Paused)) || generations(s) > k
         });
         std::thread::sleep(Duration::from_millis(400));
         seen.extend(w.drain());
