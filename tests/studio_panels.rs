@@ -908,7 +908,19 @@ fn studio_wgpu_view_draws_goal_blocks_and_robot() {
         h.step();
         let img = h.render().expect("render");
         let g = h.state().view_geometry().expect("drawn");
-        let scene = h.state().scene();
+        // Where things are, from the simulation (not from the scene under test): the blocks
+        // of the trial shown (jitter off: the environment's nominal centres), the robot at
+        // the replay frame.
+        let shown = h.state().shown.clone().expect("shown");
+        let trial = &shown.trials[0];
+        let blocks: Vec<glam::Vec2> = trial
+            .blocks
+            .iter()
+            .map(|b| glam::Vec2::new(b.center.x as f32, b.center.y as f32))
+            .collect();
+        assert_eq!(blocks.len(), 8, "central-mountain has 8 blocks");
+        let pose = trial.frames[0].pose;
+        let robot = glam::Vec2::new(pose.pos.x as f32, pose.pos.y as f32);
         let st = hexevo::render::theme::style_for(dark);
         let near = |p: glam::Vec2, c: hexevo::render::Color, tol: i32, r: i32| {
             let s = hexevo::app::view::to_screen(&g.camera, g.view, p);
@@ -931,12 +943,11 @@ fn studio_wgpu_view_draws_goal_blocks_and_robot() {
                 "dark={dark}: no {want:?} near {p:?} (closest differs by {best})"
             );
         };
-        for b in &scene.blocks {
-            near(b.center, st.block_fill, 12, 2);
+        for &b in &blocks {
+            near(b, st.block_fill, 12, 2);
         }
         near(glam::Vec2::new(275.6, 150.0), st.uv_light, 40, 3);
         near(glam::Vec2::new(150.0, 0.0), st.ir_light, 60, 4);
-        let robot = scene.robots[0].pose.pos();
         near(robot, st.robot_fill, 16, 6);
         near(robot, st.robot_stroke, 40, 14);
         assert!(
