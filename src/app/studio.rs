@@ -404,10 +404,9 @@ impl Studio {
         if matches!(c, Command::Start | Command::Step)
             && self.state == RunState::Idle
             && self.settings != self.applied
+            && !self.apply_settings()
         {
-            if !self.apply_settings() {
-                return;
-            }
+            return;
         }
         if let Some(w) = &self.worker {
             if matches!(c, Command::Start | Command::Step | Command::Resume) {
