@@ -596,7 +596,11 @@ impl Studio {
         let problem = Arc::new(problem_of(&inputs)?);
         let curves = dir.curves()?;
         let best = dir.best().ok();
-        self.extend_field = inputs.config.ga.generations.max(curves.len() as u32);
+        // Continue to the run's own count; a finished run offers to double it.
+        let total = inputs.config.ga.generations;
+        let done = curves.len() as u32;
+        self.extend_field = if done >= total { total * 2 } else { total };
+        self.browse_path = path.display().to_string();
         let b = Browsed {
             dir: path.to_path_buf(),
             problem,
