@@ -68,9 +68,36 @@ fn line_of(text: &str, offset: usize) -> String {
     )
 }
 
+/// Every file of `dir` (recursively) whose name ends with one of `exts`, relative to the root.
+fn files_under(dir: &str, exts: &[&str]) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![root().join(dir)];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap_or_else(|e| panic!("{}: {e}", d.display())) {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if exts.iter().any(|x| p.to_string_lossy().ends_with(x)) {
+                out.push(p.strip_prefix(root()).unwrap().to_string_lossy().into_owned());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
 #[test]
 fn no_documentation_refers_to_spec_md() {
-    for f in markdown_files() {
+    // The rustdoc comments and the shipped config's comments are documentation too.
+    let mut files = markdown_files();
+    files.extend(files_under("src", &[".rs"]));
+    files.extend(files_under("assets", &[".toml"]));
+    files.extend(
+        files_under("tests", &[".rs"])
+            .into_iter()
+            .filter(|f| f != "tests/docs.rs"),
+    );
+    for f in files {
         let hits = spec_references(&read(&f));
         assert!(
             hits.is_empty(),

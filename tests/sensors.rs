@@ -1,4 +1,4 @@
-//! Sensor geometry as table tests (SPEC section 5): feelers against blocks and walls, light
+//! Sensor geometry as table tests (docs/model.md, "Sensors"): feelers against blocks and walls, light
 //! cones at their range and spread edges, for each mount and heading.
 
 use glam::DVec2;

@@ -276,7 +276,7 @@ pub struct Claim {
     pub agrees: bool,
 }
 
-/// The claims of SPEC section 12, each set beside what was measured.
+/// The paper's claims (docs/model.md, "Fresh trials and reports"), each set beside what was measured.
 pub fn claims(cfg: &ExperimentConfig, r: &PaperResults) -> Vec<Claim> {
     let conv = cfg.evaluation.converged_success_rate;
     let works = cfg.evaluation.transfer_success_rate;

@@ -1,4 +1,4 @@
-//! The 212-bit chromosome (SPEC section 7): 34 fields, each most significant bit first.
+//! The 212-bit chromosome (docs/model.md, "Chromosome"): 34 fields, each most significant bit first.
 
 use std::fmt;
 

@@ -1,4 +1,4 @@
-//! The generational loop (SPEC section 9): evaluate, report, keep the elite, breed.
+//! The generational loop (docs/model.md, "Genetic algorithm"): evaluate, report, keep the elite, breed.
 
 use rayon::prelude::*;
 

@@ -1,4 +1,4 @@
-//! The paper's fitness function (Fig. 5; SPEC section 8).
+//! The paper's fitness function (Fig. 5; docs/model.md, "Fitness").
 
 use super::params::FitnessParams;
 use crate::sim::TrialOutcome;

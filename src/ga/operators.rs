@@ -1,4 +1,4 @@
-//! Selection, crossover and mutation (SPEC section 9). Every draw is keyed, so a child is a
+//! Selection, crossover and mutation (docs/model.md, "Genetic algorithm"). Every draw is keyed, so a child is a
 //! pure function of (seed, generation, child index) and the evaluated parents.
 
 use super::chromosome::{fields, Chromosome, BITS, GAITS_FROM};

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Fitness function weights (SPEC section 8, the paper's Fig. 5).
+/// Fitness function weights (the paper's Fig. 5; docs/model.md, "Fitness").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FitnessParams {
@@ -18,7 +18,7 @@ pub struct FitnessParams {
     pub distance_weight: f64,
 }
 
-/// GA settings (SPEC section 9).
+/// GA settings (docs/model.md, "Genetic algorithm").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GaParams {

@@ -1,4 +1,4 @@
-//! Obstacle environments (SPEC section 3).
+//! Obstacle environments (docs/model.md, "Environments").
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
@@ -99,7 +99,7 @@ pub enum EnvError {
 }
 
 impl Environment {
-    /// Checks SPEC section 3's rules: inside the colony, start area and goal always clear.
+    /// Checks the layout rules of docs/model.md, "Environments": inside the colony, start area and goal always clear.
     pub fn validate(&self, colony: &ColonyParams, robot: &RobotParams) -> Result<(), EnvError> {
         if self.blocks.len() > MAX_BLOCKS {
             return Err(EnvError::TooMany(self.blocks.len()));

@@ -1,4 +1,4 @@
-//! The 16 stored gaits (SPEC section 4): one measured step result each.
+//! The 16 stored gaits (docs/model.md, "Robot and gaits"): one measured step result each.
 
 use serde::{Deserialize, Serialize};
 

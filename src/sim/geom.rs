@@ -65,7 +65,7 @@ pub fn rect_rect_dist_sq(amin: DVec2, amax: DVec2, bmin: DVec2, bmax: DVec2) -> 
     d.length_squared()
 }
 
-/// Wraps a heading into `[0, 360)` (SPEC section 1: `rem_euclid` can return 360).
+/// Wraps a heading into `[0, 360)` (docs/model.md, "Colony and coordinates"; `rem_euclid` can return 360).
 #[inline]
 pub fn wrap_deg(h: f64) -> f64 {
     // Fast paths for the common one-step cases, bit-identical to `rem_euclid` there:

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// The colony: its size, stimuli and obstacles (SPEC sections 1-3).
+/// The colony: its size, stimuli and obstacles (docs/model.md, "Colony and coordinates", "Environments").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ColonyParams {
@@ -22,7 +22,7 @@ pub struct ColonyParams {
     pub grid: f64,
 }
 
-/// The robot's body and start area (SPEC section 4).
+/// The robot's body and start area (docs/model.md, "Robot and gaits").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotParams {
@@ -36,7 +36,7 @@ pub struct RobotParams {
     pub start_spread: f64,
 }
 
-/// Sensor hardware (SPEC section 5).
+/// Sensor hardware (docs/model.md, "Sensors").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorParams {
@@ -48,7 +48,7 @@ pub struct SensorParams {
     pub range_step: f64,
 }
 
-/// A noise profile: the world a trial runs in (SPEC sections 4, 8 and 11).
+/// A noise profile: the world a trial runs in (docs/model.md, "Trials and noise").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NoiseProfile {

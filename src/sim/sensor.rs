@@ -1,4 +1,4 @@
-//! The twelve sensor slots, their geometry and the reactive controller (SPEC sections 5-6).
+//! The twelve sensor slots, their geometry and the reactive controller (docs/model.md, "Sensors" and "Controller").
 
 use glam::DVec2;
 use serde::{Deserialize, Serialize};

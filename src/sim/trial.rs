@@ -1,4 +1,4 @@
-//! One trial: sense, pick a gait, move, until the goal or the step limit (SPEC section 8).
+//! One trial: sense, pick a gait, move, until the goal or the step limit (docs/model.md, "Trials and noise").
 
 use glam::DVec2;
 

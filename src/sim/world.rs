@@ -111,7 +111,7 @@ impl World {
     }
 
     /// One step from `pose` with displacement `s` and turn `dtheta` (noise already added),
-    /// resolving collisions by full step, slides, then turning in place (SPEC section 4).
+    /// resolving collisions by full step, slides, then turning in place (docs/model.md, "Collisions").
     pub fn step(&self, pose: Pose, s: f64, dtheta: f64, blocks: &[Block]) -> Pose {
         self.step_from(pose, s, dtheta, blocks).0
     }
