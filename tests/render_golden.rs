@@ -1,28 +1,34 @@
-//! Golden-image tests for `hexevo::render`: render fixed scenes offscreen and compare them
-//! with reference PNGs in `tests/golden/`.
+//! Golden-image tests for `hexevo::render`: fixed scenes and the real Fig. 6 and Fig. 7
+//! layouts (built by the same functions as `hexevo render --figure 6/7`, at its default
+//! 1024x1024) rendered offscreen and compared with the PNGs in `tests/golden/`.
 //!
-//! * Tolerance: mean absolute error per channel and the 99th-percentile per-pixel error
-//!   (max over RGBA) must stay under thresholds loose enough for GPU-vs-lavapipe
-//!   rasterisation differences but tight enough to catch a missing block or robot.
-//! * On failure `<name>.actual.png` and `<name>.diff.png` are written to
-//!   `target/golden-failures/` and the message gives paths and metrics.
-//! * `UPDATE_GOLDEN=1 cargo test --test render_golden` rewrites the references.
+//! * The comparison (`tests/common/golden.rs`) counts differing pixels in absolute numbers,
+//!   over the whole image and per 32x32 region, on RGB only; `golden_detects_each_alteration`
+//!   proves it rejects each small element removed (block, feeler, UV cone, label, panel
+//!   title, path, robot body), and every golden test renders its image three times.
+//! * On failure `<name>.actual.png`, `.expected.png` and `.diff.png` are written to
+//!   `target/golden-failures/`.
+//! * To regenerate on purpose: `UPDATE_GOLDEN=1 cargo test --test render_golden` (exactly
+//!   "1"; any other value compares, and `.ci/run` refuses to run with it set). Look at the
+//!   new PNGs before committing them.
 //! * Without a GPU adapter these tests FAIL with the NoAdapter message (never skip).
 
-use std::path::{Path, PathBuf};
+mod common;
+
 use std::sync::{Mutex, OnceLock};
 
-use hexevo::render::{self, demo, GpuContext, Offscreen};
+use common::designs;
+use common::golden::{self, compare, TOLERANCE};
+use hexevo::experiment::{load_environment, ExperimentConfig};
+use hexevo::ga::Chromosome;
+use hexevo::render::build::PathColoring;
+use hexevo::render::figures::{design_panel, figure6, figure7, record_trials, DesignView};
+use hexevo::render::{self, demo, Figure, GpuContext, Offscreen, RobotStyle, Scene, SensorKind};
+use hexevo::sim::Environment;
 use image::RgbaImage;
 
-/// Mean absolute error per channel, in 0..=255 units.
-const MAX_MEAN_ABS: f64 = 1.0;
-/// 99th percentile of the per-pixel max-channel error, in 0..=255 units.
-const MAX_P99: u8 = 40;
-/// A pixel is "bad" when its max-channel error exceeds this...
-const BAD_ERROR: u8 = 64;
-/// ...and at most this fraction of pixels may be bad (a missing 30 cm block is ~1%).
-const MAX_BAD_FRACTION: f64 = 0.0025;
+/// `hexevo render`'s default size.
+const FIG_SIZE: u32 = 1024;
 
 fn gpu() -> &'static Mutex<Offscreen> {
     static OFF: OnceLock<Mutex<Offscreen>> = OnceLock::new();
@@ -36,191 +42,296 @@ fn gpu() -> &'static Mutex<Offscreen> {
     })
 }
 
-fn golden_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
+/// Something to render: a scene or a figure, at a size.
+#[derive(Clone)]
+enum Subject {
+    Scene(Scene, u32, u32),
+    Figure(Figure, u32, u32),
 }
 
-fn failure_dir() -> PathBuf {
-    // CARGO_TARGET_TMPDIR = <target>/tmp
-    Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .parent()
-        .unwrap_or(Path::new("target"))
-        .join("golden-failures")
-}
-
-#[derive(Debug)]
-struct Metrics {
-    mean_abs: f64,
-    p99: u8,
-    max: u8,
-    bad_fraction: f64,
-}
-
-fn compare(actual: &RgbaImage, expected: &RgbaImage) -> (Metrics, RgbaImage) {
-    assert_eq!(actual.dimensions(), expected.dimensions());
-    let mut sum = 0u64;
-    let mut hist = [0u64; 256];
-    let mut diff = RgbaImage::new(actual.width(), actual.height());
-    for ((a, e), d) in actual
-        .pixels()
-        .zip(expected.pixels())
-        .zip(diff.pixels_mut())
-    {
-        let mut m = 0u8;
-        for c in 0..4 {
-            let v = a.0[c].abs_diff(e.0[c]);
-            sum += v as u64;
-            m = m.max(v);
+impl Subject {
+    fn render(&self) -> RgbaImage {
+        let mut off = gpu().lock().unwrap_or_else(|e| e.into_inner());
+        match self {
+            Subject::Scene(s, w, h) => off.render_scene(s, *w, *h).expect("render scene"),
+            Subject::Figure(f, w, h) => off.render_figure(f, *w, *h).expect("render figure"),
         }
-        hist[m as usize] += 1;
-        // Faded reference with the error in red.
-        let g = (e.0[0] as u16 + e.0[1] as u16 + e.0[2] as u16) / 3;
-        let g = (g / 4 + 160) as u8;
-        *d = if m > 8 {
-            image::Rgba([255, 255 - m, 255 - m, 255])
-        } else {
-            image::Rgba([g, g, g, 255])
-        };
     }
-    let n = (actual.width() * actual.height()) as u64;
-    let mut acc = 0u64;
-    let mut p99 = 0u8;
-    for (v, count) in hist.iter().enumerate() {
-        acc += count;
-        if acc * 100 >= n * 99 {
-            p99 = v as u8;
+
+    /// Every scene of the subject (one, or one per panel).
+    fn scenes_mut(&mut self) -> Vec<&mut Scene> {
+        match self {
+            Subject::Scene(s, ..) => vec![s],
+            Subject::Figure(f, ..) => f.panels.iter_mut().map(|p| &mut p.scene).collect(),
+        }
+    }
+}
+
+fn colony_scene() -> Subject {
+    Subject::Scene(demo::demo_scene(), 384, 384)
+}
+
+fn two_panels() -> Subject {
+    Subject::Figure(demo::demo_figure(), 512, 300)
+}
+
+fn config() -> ExperimentConfig {
+    ExperimentConfig::shipped()
+}
+
+fn view<'a>(cfg: &'a ExperimentConfig, env: &'a Environment, c: Chromosome) -> DesignView<'a> {
+    DesignView {
+        config: cfg,
+        env,
+        chromosome: c,
+        caption: String::new(),
+        coloring: PathColoring::Time,
+    }
+}
+
+/// Fig. 6 as `hexevo render --figure 6 --paper DIR` builds it (`paper_figure6`): one panel
+/// per paper environment, 3 fresh trials at the evaluation seed in the training profile.
+/// The designs are fixed here instead of read from a paper folder's best runs.
+fn fig6() -> Subject {
+    let cfg = config();
+    let picks = [designs::seeker(), designs::mixed(), designs::feelers()];
+    let profile = cfg.noise_profile(&cfg.profile).unwrap();
+    let panels = cfg
+        .paper_experiment
+        .environments
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            let env = load_environment(name, &cfg).unwrap();
+            let v = view(&cfg, &env, picks[i % picks.len()]);
+            let t = record_trials(&v, profile, cfg.evaluation.seed, 3, true);
+            design_panel(&v, &t, None)
+        })
+        .collect();
+    Subject::Figure(figure6(panels, PathColoring::Time), FIG_SIZE, FIG_SIZE)
+}
+
+/// Fig. 7 as `hexevo render --figure 7` builds it (`fig7` in src/cli/render.rs): one fresh
+/// trial in the training profile and in the transfer profile, outlines every 10 steps.
+fn fig7() -> Subject {
+    let cfg = config();
+    let env = load_environment("central-mountain", &cfg).unwrap();
+    let v = view(&cfg, &env, designs::mixed());
+    let seed = cfg.evaluation.seed;
+    let train = record_trials(&v, cfg.noise_profile(&cfg.profile).unwrap(), seed, 1, true);
+    let gap = record_trials(
+        &v,
+        cfg.noise_profile(&cfg.paper_experiment.transfer_profile)
+            .unwrap(),
+        seed,
+        1,
+        true,
+    );
+    Subject::Figure(figure7(&v, &train, &gap, 10), FIG_SIZE, FIG_SIZE)
+}
+
+/// Renders `subject` three times; each must match `tests/golden/<name>.png`.
+fn check_golden(name: &str, subject: &Subject) {
+    for run in 0..3 {
+        let img = subject.render();
+        if let Err(msg) = golden::check(name, &img) {
+            panic!("render {run}: {msg}");
+        }
+        if golden::update_from_env() {
             break;
         }
     }
-    let max = hist.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
-    let bad: u64 = hist[BAD_ERROR as usize + 1..].iter().sum();
-    (
-        Metrics {
-            mean_abs: sum as f64 / (n * 4) as f64,
-            p99,
-            max,
-            bad_fraction: bad as f64 / n as f64,
-        },
-        diff,
-    )
-}
-
-fn metrics_ok(m: &Metrics) -> bool {
-    m.mean_abs <= MAX_MEAN_ABS && m.p99 <= MAX_P99 && m.bad_fraction <= MAX_BAD_FRACTION
-}
-
-/// Compare with `tests/golden/<name>.png`; Err(message) on mismatch.
-fn check_golden(name: &str, actual: &RgbaImage) -> Result<Metrics, String> {
-    let reference = golden_dir().join(format!("{name}.png"));
-    if std::env::var_os("UPDATE_GOLDEN").is_some_and(|v| v != "0") {
-        render::save_png_atomic(actual, &reference).map_err(|e| e.to_string())?;
-        eprintln!("updated {}", reference.display());
-        return Ok(Metrics {
-            mean_abs: 0.0,
-            p99: 0,
-            max: 0,
-            bad_fraction: 0.0,
-        });
-    }
-    let expected = image::open(&reference)
-        .map_err(|e| {
-            format!(
-                "cannot read reference {}: {e} (run with UPDATE_GOLDEN=1 to create it)",
-                reference.display()
-            )
-        })?
-        .to_rgba8();
-    if expected.dimensions() != actual.dimensions() {
-        return Err(format!(
-            "{name}: size {:?} differs from reference {:?}",
-            actual.dimensions(),
-            expected.dimensions()
-        ));
-    }
-    let (m, diff) = compare(actual, &expected);
-    if metrics_ok(&m) {
-        return Ok(m);
-    }
-    let dir = failure_dir();
-    let a = dir.join(format!("{name}.actual.png"));
-    let d = dir.join(format!("{name}.diff.png"));
-    render::save_png_atomic(actual, &a).map_err(|e| e.to_string())?;
-    render::save_png_atomic(&diff, &d).map_err(|e| e.to_string())?;
-    Err(format!(
-        "{name}: image differs from {}: mean abs error {:.3} (limit {MAX_MEAN_ABS}), p99 error {} (limit {MAX_P99}), pixels off by more than {BAD_ERROR}: {:.3}% (limit {:.3}%), max {}; wrote {} and {}",
-        reference.display(),
-        m.mean_abs,
-        m.p99,
-        m.bad_fraction * 100.0,
-        MAX_BAD_FRACTION * 100.0,
-        m.max,
-        a.display(),
-        d.display()
-    ))
-}
-
-fn render_scene(scene: &render::Scene, w: u32, h: u32) -> RgbaImage {
-    let mut off = gpu().lock().unwrap_or_else(|e| e.into_inner());
-    off.render_scene(scene, w, h).expect("render scene")
 }
 
 #[test]
 fn golden_colony_scene() {
-    let img = render_scene(&demo::demo_scene(), 384, 384);
-    if let Err(msg) = check_golden("colony_scene", &img) {
-        panic!("{msg}");
-    }
+    check_golden("colony_scene", &colony_scene());
 }
 
 #[test]
 fn golden_figure_two_panels() {
-    let fig = demo::demo_figure();
-    let img = {
-        let mut off = gpu().lock().unwrap_or_else(|e| e.into_inner());
-        off.render_figure(&fig, 512, 300).expect("render figure")
-    };
-    if let Err(msg) = check_golden("figure_two_panels", &img) {
-        panic!("{msg}");
-    }
+    check_golden("figure_two_panels", &two_panels());
 }
 
-/// The comparison must be able to fail: a scene with one block removed, or a robot moved,
-/// has to be rejected against the reference.
 #[test]
-fn golden_detects_altered_scene() {
-    if std::env::var_os("UPDATE_GOLDEN").is_some() {
-        return;
+fn golden_fig6_default_size() {
+    check_golden("fig6", &fig6());
+}
+
+#[test]
+fn golden_fig7_default_size() {
+    check_golden("fig7", &fig7());
+}
+
+/// An alteration of a subject: what it removes, and the edit.
+type Alteration = (&'static str, fn(&mut Subject) -> bool);
+
+fn remove_sensor(s: &mut Subject, kind: SensorKind) -> bool {
+    for scene in s.scenes_mut() {
+        for r in scene.robots.iter_mut().rev() {
+            if let Some(i) = r.sensors.iter().position(|x| x.kind == kind) {
+                r.sensors.remove(i);
+                return true;
+            }
+        }
     }
-    let reference = image::open(golden_dir().join("colony_scene.png"))
-        .expect("reference colony_scene.png (run with UPDATE_GOLDEN=1 first)")
-        .to_rgba8();
+    false
+}
 
-    let mut missing_block = demo::demo_scene();
-    missing_block.blocks.remove(3);
-    let img = render_scene(&missing_block, 384, 384);
-    let (m, _) = compare(&img, &reference);
-    eprintln!("missing block: {m:?}");
-    assert!(
-        !metrics_ok(&m),
-        "a scene missing a block passed the golden comparison: {m:?}"
-    );
+const ALTERATIONS: &[Alteration] = &[
+    ("a block", |s| {
+        s.scenes_mut().into_iter().any(|sc| {
+            let n = sc.blocks.len();
+            n > 0 && {
+                sc.blocks.remove(n / 2);
+                true
+            }
+        })
+    }),
+    ("a tactile feeler", |s| {
+        remove_sensor(s, SensorKind::Tactile)
+    }),
+    ("a UV cone", |s| remove_sensor(s, SensorKind::Uv)),
+    ("a label", |s| {
+        s.scenes_mut()
+            .into_iter()
+            .any(|sc| sc.labels.pop().is_some())
+    }),
+    ("a panel title", |s| match s {
+        Subject::Figure(f, ..) => f
+            .panels
+            .last_mut()
+            // A blank title keeps the layout: only the text goes.
+            .is_some_and(|p| {
+                !std::mem::replace(&mut p.title, " ".into())
+                    .trim()
+                    .is_empty()
+            }),
+        Subject::Scene(..) => false,
+    }),
+    ("a path", |s| {
+        s.scenes_mut()
+            .into_iter()
+            .any(|sc| sc.paths.pop().is_some())
+    }),
+    ("a time-lapse outline", |s| {
+        s.scenes_mut().into_iter().any(|sc| {
+            sc.robots
+                .iter()
+                .position(|r| r.style == RobotStyle::Outline)
+                .map(|i| sc.robots.remove(i))
+                .is_some()
+        })
+    }),
+    ("the robot body", |s| {
+        s.scenes_mut().into_iter().any(|sc| {
+            sc.robots
+                .iter_mut()
+                .rev()
+                .find(|r| r.style == RobotStyle::Solid)
+                .map(|r| r.style = RobotStyle::Outline)
+                .is_some()
+        })
+    }),
+];
 
-    let mut moved = demo::demo_scene();
-    if let Some(r) = moved.robots.last_mut() {
-        r.pose.heading_deg += 90.0;
+/// The comparison must be able to fail: each small element removed from each subject (where
+/// the subject has one) is rejected against the unaltered render, and the unaltered render
+/// passes against itself rendered again (lavapipe's run-to-run noise).
+#[test]
+fn golden_detects_each_alteration() {
+    let subjects = [
+        ("colony_scene", colony_scene()),
+        ("figure_two_panels", two_panels()),
+        ("fig6", fig6()),
+        ("fig7", fig7()),
+    ];
+    let mut passed = Vec::new();
+    let mut tried = 0;
+    for (name, subject) in &subjects {
+        let base = subject.render();
+        let (again, _) = compare(&subject.render(), &base, &TOLERANCE);
+        assert!(
+            again.passes(&TOLERANCE),
+            "{name}: a second render of the same subject fails: {}",
+            again.describe(&TOLERANCE)
+        );
+        for (what, alter) in ALTERATIONS {
+            let mut altered = subject.clone();
+            if !alter(&mut altered) {
+                continue;
+            }
+            tried += 1;
+            let (r, _) = compare(&altered.render(), &base, &TOLERANCE);
+            eprintln!("{name} without {what}: {}", r.describe(&TOLERANCE));
+            if r.passes(&TOLERANCE) {
+                passed.push(format!("{name} without {what}: {}", r.describe(&TOLERANCE)));
+            }
+        }
     }
-    let img = render_scene(&moved, 384, 384);
-    let (m, _) = compare(&img, &reference);
-    eprintln!("robot turned: {m:?}");
+    assert!(tried >= 20, "only {tried} alterations applied");
     assert!(
-        !metrics_ok(&m),
-        "a scene with the robot turned passed the golden comparison: {m:?}"
+        passed.is_empty(),
+        "altered images passed the golden comparison:\n{}",
+        passed.join("\n")
     );
+}
 
-    // And the unaltered scene passes against its own reference.
-    let img = render_scene(&demo::demo_scene(), 384, 384);
-    let (m, _) = compare(&img, &reference);
-    assert!(metrics_ok(&m), "unaltered scene failed: {m:?}");
+/// Only `UPDATE_GOLDEN=1` rewrites; anything else (unset, "0", "true", "yes", " 1") compares,
+/// and comparing a wrong image fails without touching the reference.
+#[test]
+fn only_update_golden_1_rewrites() {
+    use std::ffi::OsStr;
+    assert!(golden::update_requested(Some(OsStr::new("1"))));
+    for v in ["0", "true", "yes", "", " 1", "1 ", "01", "2"] {
+        assert!(
+            !golden::update_requested(Some(OsStr::new(v))),
+            "UPDATE_GOLDEN={v:?} must compare"
+        );
+    }
+    assert!(!golden::update_requested(None));
+
+    let tmp = tempfile::tempdir().unwrap();
+    let white = RgbaImage::from_pixel(64, 64, image::Rgba([255, 255, 255, 255]));
+    let mut black_square = white.clone();
+    for y in 10..20 {
+        for x in 10..20 {
+            black_square.put_pixel(x, y, image::Rgba([0, 0, 0, 255]));
+        }
+    }
+    let missing = golden::check_in(tmp.path(), "t", &white, false).unwrap_err();
+    assert!(missing.contains("UPDATE_GOLDEN=1"), "{missing}");
+    golden::check_in(tmp.path(), "t", &white, true).unwrap();
+    let before = std::fs::read(tmp.path().join("t.png")).unwrap();
+    golden::check_in(tmp.path(), "t", &white, false).unwrap();
+    let e = golden::check_in(tmp.path(), "t", &black_square, false).unwrap_err();
+    assert!(e.contains("100 pixels off by more than 48"), "{e}");
+    assert_eq!(std::fs::read(tmp.path().join("t.png")).unwrap(), before);
+    assert!(golden::failure_dir().join("t.diff.png").is_file());
+}
+
+/// The comparison ignores alpha and counts per region: one strongly wrong pixel is noise,
+/// a faint 5x5 smudge in one spot is not.
+#[test]
+fn comparison_counts_rgb_per_region() {
+    let base = RgbaImage::from_pixel(128, 128, image::Rgba([200, 200, 200, 255]));
+    let mut alpha = base.clone();
+    for p in alpha.pixels_mut() {
+        p.0[3] = 0;
+    }
+    assert_eq!(compare(&alpha, &base, &TOLERANCE).0.max, 0);
+    let mut one = base.clone();
+    one.put_pixel(5, 5, image::Rgba([0, 0, 0, 255]));
+    assert!(compare(&one, &base, &TOLERANCE).0.passes(&TOLERANCE));
+    let mut smudge = base.clone();
+    for y in 40..45 {
+        for x in 40..45 {
+            smudge.put_pixel(x, y, image::Rgba([170, 170, 170, 255]));
+        }
+    }
+    let (r, _) = compare(&smudge, &base, &TOLERANCE);
+    assert_eq!((r.strong, r.worst_tile), (0, (32, 32, 25)));
+    assert!(!r.passes(&TOLERANCE));
 }
 
 /// Readback returns exactly width x height even when rows need padding (width*4 % 256 != 0).
@@ -228,7 +339,7 @@ fn golden_detects_altered_scene() {
 fn odd_size_readback() {
     let mut s = render::Scene::colony();
     s.blocks.push(render::Block::new(150.0, 150.0));
-    let img = render_scene(&s, 203, 97);
+    let img = Subject::Scene(s, 203, 97).render();
     assert_eq!(img.dimensions(), (203, 97));
     // Centre pixel is the grey block, a corner is the white background.
     let c = img.get_pixel(101, 48).0;

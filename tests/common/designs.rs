@@ -1,0 +1,47 @@
+//! Fixed designs for tests that need a chromosome without running the GA.
+
+use hexevo::ga::Chromosome;
+
+/// One enabled sensor: slot (0-3 tactile, 4-7 IR, 8-11 UV), angle in degrees, range code
+/// (0..=31, ignored for tactile slots) and the gait of its rule.
+pub type Slot = (usize, u32, u32, u32);
+
+/// A chromosome with `slots` on and `default_gait` (layout: SPEC section 6).
+pub fn design(slots: &[Slot], default_gait: u32) -> Chromosome {
+    let mut c = Chromosome::default();
+    for &(s, angle, range, gait) in slots {
+        c.set_bit(s, true);
+        c.set_value(12 + 9 * s, 21 + 9 * s, angle);
+        if s >= 4 {
+            c.set_value(120 + 5 * (s - 4), 125 + 5 * (s - 4), range);
+        }
+        c.set_value(160 + 4 * s, 164 + 4 * s, gait);
+    }
+    c.set_value(208, 212, default_gait);
+    c
+}
+
+/// Front UV sensor (slot 8, range 31, straight), default right-7: turns until it sees the
+/// goal, then walks to it.
+pub fn seeker() -> Chromosome {
+    design(&[(8, 0, 31, 0)], 14)
+}
+
+/// Every kind on: a tactile feeler (left-3 when touching), an IR cone (right-2) and two UV
+/// cones (straight), default right-5.
+pub fn mixed() -> Chromosome {
+    design(
+        &[
+            (0, 20, 0, 3),
+            (5, 300, 12, 9),
+            (8, 0, 31, 0),
+            (10, 40, 20, 0),
+        ],
+        12,
+    )
+}
+
+/// Two feelers and a UV cone, default left-6.
+pub fn feelers() -> Chromosome {
+    design(&[(1, 340, 0, 10), (2, 45, 0, 4), (9, 10, 28, 0)], 6)
+}

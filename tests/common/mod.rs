@@ -1,0 +1,5 @@
+//! Code shared by the integration tests (each test file that needs it says `mod common;`).
+#![allow(dead_code)]
+
+pub mod designs;
+pub mod golden;
