@@ -2,7 +2,10 @@
 //! simulation data holds the right blocks, cones and paths. The GPU tests run on whatever
 //! adapter wgpu finds (lavapipe in CI) and fail, not skip, when there is none.
 
+mod common;
+
 use assert_cmd::Command;
+use common::pixels::{assert_colony, colony};
 use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::ga::Chromosome;
 use hexevo::render::build::{build_scene, SceneInput};
@@ -139,15 +142,15 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
             "--env",
             "double-ridge",
             "--width",
-            "320",
+            "480",
             "--height",
-            "256",
+            "400",
             "--out",
         ])
         .arg(&one)
         .assert()
         .success();
-    assert_eq!(png_size(&one), (320, 256));
+    assert_eq!(png_size(&one), (480, 400));
     let run = tmp.path().join("run");
     hexevo()
         .args([
@@ -165,11 +168,11 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
     hexevo()
         .args(["render", "--figure", "7", "--run"])
         .arg(&run)
-        .args(["--width", "400", "--height", "220", "--out"])
+        .args(["--width", "800", "--height", "440", "--out"])
         .arg(&f7)
         .assert()
         .success();
-    assert_eq!(png_size(&f7), (400, 220));
+    assert_eq!(png_size(&f7), (800, 440));
     let g = tmp.path().join("g2.png");
     hexevo()
         .args(["render", "--run"])
@@ -180,33 +183,52 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
             "--trials",
             "2",
             "--width",
-            "200",
+            "400",
             "--height",
-            "200",
+            "400",
             "--out",
         ])
         .arg(&g)
         .assert()
         .success();
-    assert_eq!(png_size(&g), (200, 200));
+    assert_eq!(png_size(&g), (400, 400));
+    // The same design, trials and size coloured by gait: the paths change colour, nothing
+    // else moves.
     let gait = tmp.path().join("gait.png");
     hexevo()
         .args(["render", "--run"])
         .arg(&run)
         .args([
+            "--generation",
+            "2",
+            "--trials",
+            "2",
             "--color-by",
             "gait",
             "--width",
-            "240",
+            "400",
             "--height",
-            "200",
+            "400",
             "--out",
         ])
         .arg(&gait)
         .assert()
         .success();
-    assert_eq!(png_size(&gait), (240, 200));
-    assert_ne!(std::fs::read(&gait).unwrap(), std::fs::read(&g).unwrap());
+    assert_eq!(png_size(&gait), (400, 400));
+    let (gi, ti) = (
+        image::open(&gait).unwrap().to_rgba8(),
+        image::open(&g).unwrap().to_rgba8(),
+    );
+    let c = colony(&ti, (0, 0, 400, 400));
+    let (x0, y0, x1, y1) = c.floor;
+    let changed = (y0..y1)
+        .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+        .filter(|&(x, y)| common::golden::pixel_error(gi.get_pixel(x, y), ti.get_pixel(x, y)) > 48)
+        .count();
+    assert!(
+        changed >= 100,
+        "--color-by gait changed only {changed} pixels of the colony"
+    );
     let plot = tmp.path().join("plot.png");
     hexevo()
         .args(["plot", "--run"])
@@ -216,10 +238,17 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
         .assert()
         .success();
     assert_eq!(png_size(&plot), (500, 300));
-    // Images show something: not a single colour.
+    // The design figure shows the double ridge's blocks, the goal, the IR light and the path
+    // where they are in the colony; so does each panel of Fig. 7.
     let img = image::open(&one).unwrap().to_rgba8();
-    let first = img.get_pixel(0, 0);
-    assert!(img.pixels().filter(|p| *p != first).count() > 1000);
+    assert_colony(&colony(&img, (0, 0, 480, 400)), 8, "render --chromosome");
+    let f7 = image::open(&f7).unwrap().to_rgba8();
+    assert_colony(&colony(&f7, (0, 0, 400, 440)), 8, "Fig. 7 training panel");
+    assert_colony(
+        &colony(&f7, (400, 0, 800, 440)),
+        8,
+        "Fig. 7 reality-gap panel",
+    );
 }
 
 #[test]
@@ -245,6 +274,27 @@ fn paper_folder_figures_and_curves() {
     }
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(md.contains("![") && md.contains("(fig6.png)"));
+    // Fig. 6: one panel per environment (central-mountain's 8 blocks, open's none), each
+    // with the goal, the IR light and paths from the start area. Fig. 7: the design in
+    // both worlds.
+    let f6img = image::open(out.join("fig6.png")).unwrap().to_rgba8();
+    let (w, h) = f6img.dimensions();
+    assert_colony(
+        &colony(&f6img, (0, 0, w / 2, h)),
+        8,
+        "fig6 central-mountain",
+    );
+    let open = colony(&f6img, (w / 2, 0, w, h));
+    assert_colony(&open, 0, "fig6 open");
+    // Less than half a block of grey (anti-aliased outlines are grey too).
+    assert!(
+        open.block_pixels < 600,
+        "the open colony shows blocks: {open:?}"
+    );
+    let f7img = image::open(out.join("fig7.png")).unwrap().to_rgba8();
+    let (w, h) = f7img.dimensions();
+    assert_colony(&colony(&f7img, (0, 0, w / 2, h)), 8, "fig7 training");
+    assert_colony(&colony(&f7img, (w / 2, 0, w, h)), 8, "fig7 reality-gap");
     let f6 = tmp.path().join("f6.png");
     hexevo()
         .args(["render", "--figure", "6", "--paper"])

@@ -3,3 +3,4 @@
 
 pub mod designs;
 pub mod golden;
+pub mod pixels;
