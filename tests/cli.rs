@@ -114,33 +114,32 @@ fn malformed_chromosomes_name_length_character_and_position() {
 #[test]
 fn simulate_is_deterministic_without_noise_and_jitter() {
     let bits = seeker();
-    let args = [
-        "simulate",
-        "--chromosome",
-        &bits,
-        "--env",
-        "central-mountain",
-        "--start",
-        "40,150,0",
-        "--no-noise",
-        "--no-jitter",
-        "--json",
-    ];
-    let a = hexevo()
-        .args(args)
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let b = hexevo()
-        .args(args)
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    assert_eq!(a, b);
+    let run = |seed: &str, quiet: bool| {
+        let mut c = hexevo();
+        c.args([
+            "simulate",
+            "--chromosome",
+            &bits,
+            "--env",
+            "central-mountain",
+            "--start",
+            "40,150,0",
+            "--seed",
+            seed,
+            "--json",
+        ]);
+        if quiet {
+            c.args(["--no-noise", "--no-jitter"]);
+        }
+        c.assert().success().get_output().stdout.clone()
+    };
+    // Without noise and jitter nothing random is left: different seeds agree exactly ...
+    let a = run("1", true);
+    let b = run("2", true);
+    assert_eq!(a, b, "--no-noise --no-jitter still depends on --seed");
+    assert_eq!(a, run("77", true));
+    // ... and with them the seed matters.
+    assert_ne!(run("1", false), run("2", false), "noise ignores --seed");
     let v = json(&a);
     let traj = v["trajectory"].as_array().unwrap();
     let steps = v["steps"].as_u64().unwrap() as usize;
@@ -424,20 +423,29 @@ fn evaluate_reports_success_rate() {
         .stdout
         .clone();
     assert_eq!(a, b);
-    hexevo()
-        .args([
-            "evaluate",
-            "--chromosome",
-            &bits,
-            "--env",
-            "open",
-            "--profile",
-            "reality-gap",
-            "--trials",
-            "5",
-        ])
-        .assert()
-        .success();
+    // The reality-gap profile is the noisier world: the same design scores worse there, and
+    // its 200-step limit shows in the mean arrival step.
+    let eval = |profile: &str| {
+        json(
+            &hexevo()
+                .args(["evaluate", "--chromosome", &bits, "--env", "open"])
+                .args(["--profile", profile, "--trials", "60", "--json"])
+                .assert()
+                .success()
+                .get_output()
+                .stdout,
+        )
+    };
+    let (paper, gap) = (eval("paper"), eval("reality-gap"));
+    assert_eq!(gap["trials"], 60);
+    let f = |v: &Value, k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+    assert!(
+        f(&gap, "success_rate") < f(&paper, "success_rate"),
+        "reality-gap {gap} vs paper {paper}"
+    );
+    if let Some(t) = gap["mean_steps_to_goal"].as_f64() {
+        assert!(t <= 200.0, "{gap}");
+    }
     fail_with(
         hexevo().args([
             "evaluate",
@@ -461,6 +469,49 @@ fn evaluate_reports_success_rate() {
             "nope",
         ]),
         "reality-gap",
+    );
+}
+
+/// Walking straight with no sensors for 40 steps from a fixed pose (clear of walls and the
+/// goal), the final heading's
+/// spread over seeds is the gait noise alone: +/-0.2 degrees a step in `paper`, +/-3 in
+/// `reality-gap` (15 times the standard deviation).
+#[test]
+fn reality_gap_headings_spread_more_than_papers() {
+    let sd = |profile: &str| {
+        let thetas: Vec<f64> = (0..16)
+            .map(|seed| {
+                let v = json(
+                    &hexevo()
+                        .args(["simulate", "--chromosome", &"0".repeat(212)])
+                        .args(["--env", "open", "--start", "40,100,0", "--steps", "40"])
+                        .args(["--profile", profile, "--seed", &seed.to_string(), "--json"])
+                        .assert()
+                        .success()
+                        .get_output()
+                        .stdout,
+                );
+                let t = v["final"]["theta"].as_f64().unwrap();
+                // Headings near 0 wrap to 360: centre them on 0.
+                if t > 180.0 {
+                    t - 360.0
+                } else {
+                    t
+                }
+            })
+            .collect();
+        let m = thetas.iter().sum::<f64>() / thetas.len() as f64;
+        (thetas.iter().map(|t| (t - m).powi(2)).sum::<f64>() / (thetas.len() - 1) as f64).sqrt()
+    };
+    let (paper, gap) = (sd("paper"), sd("reality-gap"));
+    // Expected sd: 0.2 / sqrt(3) * sqrt(40) = 0.73 and 3 / sqrt(3) * sqrt(40) = 11.
+    assert!(
+        paper > 0.3 && paper < 1.5,
+        "paper heading sd {paper:.3} over 40 steps, expected ~0.73"
+    );
+    assert!(
+        gap > 6.0 && gap < 18.0,
+        "reality-gap heading sd {gap:.3} over 40 steps, expected ~11"
     );
 }
 
@@ -655,19 +706,44 @@ fn evolve_writes_the_run_folder_contract() {
         cfg.contains("seed = 4") && cfg.contains("population = 16"),
         "{cfg}"
     );
-    // The run folder feeds the other commands.
-    hexevo()
-        .args(["evaluate", "--run"])
-        .arg(&dir)
-        .args(["--trials", "5"])
-        .assert()
-        .success();
-    hexevo()
-        .args(["simulate", "--run"])
-        .arg(&dir)
-        .arg("--json")
-        .assert()
-        .success();
+    // The run folder feeds the other commands: its best design, environment and config,
+    // exactly as if given by hand.
+    let cfg_path = dir.join("config.toml");
+    let by_hand = |sub: &str, extra: &[&str]| {
+        hexevo()
+            .args([
+                sub,
+                "--chromosome",
+                last[8],
+                "--env",
+                "central-mountain",
+                "--config",
+            ])
+            .arg(&cfg_path)
+            .args(extra)
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone()
+    };
+    let from_run = |sub: &str, extra: &[&str]| {
+        hexevo()
+            .args([sub, "--run"])
+            .arg(&dir)
+            .args(extra)
+            .assert()
+            .success()
+            .get_output()
+            .stdout
+            .clone()
+    };
+    let ev = from_run("evaluate", &["--trials", "5", "--json"]);
+    assert_eq!(json(&ev)["trials"], 5);
+    assert_eq!(ev, by_hand("evaluate", &["--trials", "5", "--json"]));
+    let sim = from_run("simulate", &["--json"]);
+    assert!(json(&sim)["trajectory"].as_array().unwrap().len() > 1);
+    assert_eq!(sim, by_hand("simulate", &["--json"]));
     // --out must be absent or empty.
     fail_with(
         hexevo()
@@ -749,12 +825,25 @@ fn resume_equals_an_uninterrupted_run() {
         .success();
     assert_eq!(before, read(&part.join("generations.csv")));
     // Resume takes only --generations and --threads; and cannot shrink a run.
-    hexevo()
+    let err = hexevo()
         .args(["evolve", "--resume"])
         .arg(&part)
         .args(["--seed", "3"])
         .assert()
-        .code(2);
+        .code(2)
+        .get_output()
+        .stderr
+        .clone();
+    let err = String::from_utf8_lossy(&err);
+    assert!(
+        err.contains("--seed") && !err.contains("panicked"),
+        "--resume with --seed: {err}"
+    );
+    assert_eq!(
+        before,
+        read(&part.join("generations.csv")),
+        "a refused resume wrote"
+    );
     fail_with(
         hexevo()
             .args(["evolve", "--resume"])
@@ -943,8 +1032,43 @@ fn paper_quick_writes_the_report() {
     assert_eq!(table.lines().count(), 8);
     let spec = read(&out.join("specialisation.csv"));
     assert_eq!(spec.lines().nth(1).unwrap().split(',').count(), 8);
+    // Claim 2 (only Random Two did not converge) is measured from the table: the
+    // environments whose `converged` count is 0 are the ones it lists, and it agrees only if
+    // that is exactly random-two.
+    let cols: Vec<&str> = table.lines().next().unwrap().split(',').collect();
+    let ci = cols.iter().position(|c| *c == "converged").unwrap();
+    let unconverged: Vec<&str> = table
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(ci) == Some("0"))
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    let claims = read(&out.join("claims.csv"));
+    let row = claims.lines().find(|l| l.starts_with("2,")).unwrap();
+    let (rest, agrees) = row.rsplit_once(',').unwrap();
+    let listed = rest.trim_matches('"').rsplit_once(": ").unwrap().1;
+    let listed: Vec<&str> = listed
+        .trim_matches('"')
+        .split(", ")
+        .filter(|e| *e != "none")
+        .collect();
+    assert_eq!(listed, unconverged, "claim 2: {row}");
+    assert_eq!(
+        agrees == "true",
+        unconverged == ["random-two"],
+        "claim 2: {row}"
+    );
     let md = read(&out.join("report.md"));
-    assert!(md.contains("Random Two did not converge") && md.contains("| central-mountain |"));
+    assert!(md.contains("| central-mountain |") && md.contains("| random-two |"));
+    let md_row = md.lines().find(|l| l.starts_with("| 2 |")).unwrap();
+    assert!(
+        md_row.ends_with(if agrees == "true" {
+            "| yes |"
+        } else {
+            "| no |"
+        }),
+        "{md_row}"
+    );
     assert_eq!(read(&out.join("claims.csv")).lines().count(), 7);
     fail_with(
         hexevo().args(["paper", "--quick", "--out"]).arg(&out),
