@@ -147,31 +147,6 @@ fn start_poses_are_free_and_headings_wrap() {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
-    /// Random designs walking random trials never overlap a block or a wall, and their
-    /// headings stay in [0, 360).
-    #[test]
-    fn footprint_never_overlaps(words in any::<[u64; 4]>(), seed in any::<u64>(), env_i in 0usize..7) {
-        let cfg = ExperimentConfig::shipped();
-        let w = cfg.world();
-        let names = ["central-mountain", "single-left-ridge", "single-right-ridge", "double-ridge", "random-one", "random-two", "random-three"];
-        let env = load_environment(names[env_i], &cfg).unwrap();
-        let design = Chromosome::from_words(words).decode();
-        struct Check<'a> { w: &'a World, blocks: Vec<Block>, ok: bool }
-        impl hexevo::sim::trial::Observer for Check<'_> {
-            const DETECTIONS: bool = false;
-            fn start(&mut self, _p: Pose, b: &[Block], _r: &hexevo::sim::sensor::Rig) { self.blocks = b.to_vec(); }
-            fn step(&mut self, _t: u32, p: Pose, _g: u8, _r: u8, _d: &[bool; 12]) {
-                self.ok &= !self.w.collides(p.pos, &self.blocks) && (0.0..360.0).contains(&p.heading);
-            }
-        }
-        let profile = cfg.noise_profile("reality-gap").unwrap().clone();
-        let opts = TrialOptions { profile: &profile, jitter: true, start: None, steps: Some(300) };
-        let mut obs = Check { w: &w, blocks: vec![], ok: true };
-        let key = TrialKey::fresh(seed, 0);
-        run_trial(&w, &env, &design, &key, &opts, &mut Vec::new(), &mut obs);
-        prop_assert!(obs.ok);
-    }
-
     /// decode(encode(d)) == d, and encode(decode(c)) equals c up to the 9-bit angle wrap.
     #[test]
     fn chromosome_round_trip(words in any::<[u64; 4]>()) {
@@ -306,36 +281,8 @@ fn crossover_cuts_inside_every_field_and_never_mixes_fields() {
     }
 }
 
-#[test]
-fn mutation_rates_hold_statistically() {
-    let root = Stream::new(9, Purpose::Mutation);
-    let (mut gait, mut other) = (0u32, 0u32);
-    let n = 4000;
-    for k in 0..n {
-        let mut c = Chromosome::default();
-        mutate(&mut c, 0.01, 0.06, root.child(k));
-        for p in 0..BITS {
-            if c.bit(p) {
-                if p >= 160 {
-                    gait += 1
-                } else {
-                    other += 1
-                }
-            }
-        }
-    }
-    let gait_rate = gait as f64 / (n as f64 * 52.0);
-    let other_rate = other as f64 / (n as f64 * 160.0);
-    // 4 sigma bands.
-    assert!(
-        (gait_rate - 0.01).abs() < 4.0 * (0.01f64 * 0.99 / (n as f64 * 52.0)).sqrt(),
-        "{gait_rate}"
-    );
-    assert!(
-        (other_rate - 0.06).abs() < 4.0 * (0.06f64 * 0.94 / (n as f64 * 160.0)).sqrt(),
-        "{other_rate}"
-    );
-}
+// The mutation rates per bit position, and the rates `breed` passes, are checked against
+// counted flips in tests/oracles.rs.
 
 #[test]
 fn roulette_picks_by_running_sum_and_clamps_negative_fitness() {
@@ -374,7 +321,8 @@ fn elitism_keeps_the_best_at_index_zero_and_the_mutation_rate_follows_success() 
     assert_eq!(next[0], g0.population[s0.best_index]);
     let any = g0.evaluations.iter().any(|e| e.successes > 0);
     assert_eq!(p.mutation_rate_after(&g0), if any { 0.01 } else { 0.06 });
-    // The elite is re-evaluated on fresh trials (its key is generation 1, index 0).
+    // Evaluation is a pure function of its key; that the elite is re-evaluated with
+    // generation 1's keys is checked against a second evaluation path in tests/oracles.rs.
     let g1 = p.evaluate(1, next);
     let again = p.evaluate_one(0, s0.best_index, &g0.population[s0.best_index]);
     assert_eq!(

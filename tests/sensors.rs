@@ -346,3 +346,146 @@ fn disabled_sensors_read_false_and_the_lowest_slot_wins() {
         (8, 7)
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// The noisy profiles, measured: `reality-gap` (shipped) and `test` (a config file,
+// tests/fixtures/pinned/config.toml). Every rate is estimated from many independent draws
+// and compared with the profile's number within 5 standard errors; the draws are keyed, so
+// each estimate is the same on every run.
+
+/// The profiles with sensor noise, with their config.
+fn noisy_profiles() -> Vec<(ExperimentConfig, hexevo::sim::NoiseProfile, &'static str)> {
+    let shipped = ExperimentConfig::shipped();
+    let file = ExperimentConfig::load(Some(std::path::Path::new(
+        "tests/fixtures/pinned/config.toml",
+    )))
+    .unwrap();
+    vec![
+        (
+            shipped.clone(),
+            shipped.noise_profile("reality-gap").unwrap().clone(),
+            "reality-gap",
+        ),
+        (
+            file.clone(),
+            file.noise_profile("test").unwrap().clone(),
+            "test",
+        ),
+    ]
+}
+
+/// Fraction of `n` keyed draws (calibration k, noise k) in which `slot` reads true.
+fn rate(
+    w: &World,
+    profile: &hexevo::sim::NoiseProfile,
+    d: &Design,
+    pose: Pose,
+    blocks: &[Block],
+    slot: usize,
+    n: u64,
+) -> f64 {
+    let hits = (0..n)
+        .filter(|&k| {
+            let rig = Rig::new(d, w, profile, Stream::new(k, Purpose::SensorCalibration));
+            rig.sense_all(
+                pose.pos,
+                pose.forward(),
+                w,
+                blocks,
+                Stream::new(7, Purpose::SensorNoise).child(k),
+            )
+            .0[slot]
+        })
+        .count();
+    hits as f64 / n as f64
+}
+
+fn assert_rate(what: &str, measured: f64, p: f64, n: u64) {
+    let se = (p * (1.0 - p) / n as f64).sqrt().max(1e-9);
+    assert!(
+        (measured - p).abs() <= 5.0 * se,
+        "{what}: measured {measured:.4}, profile says {p} (5 se = {:.4})",
+        5.0 * se
+    );
+}
+
+#[test]
+fn noisy_profiles_miss_and_false_detection_rates_hold() {
+    let n = 20_000;
+    for (cfg, profile, name) in noisy_profiles() {
+        let w = cfg.world();
+        assert!(profile.has_sensor_noise(), "{name}");
+        // A feeler in free space (tip at (190, 135), far from walls) reads true at
+        // tactile_false; touching a block, at tactile_hit.
+        let d = single(0, 0, 0, 1);
+        let pose = Pose::new(150.0, 150.0, 0.0);
+        let free = rate(&w, &profile, &d, pose, &[], 0, n);
+        assert_rate(
+            &format!("{name}: tactile_false"),
+            free,
+            profile.tactile_false,
+            n,
+        );
+        let touching = [block(200.0, 135.0)];
+        let hit = rate(&w, &profile, &d, pose, &touching, 0, n);
+        assert_rate(&format!("{name}: tactile_hit"), hit, profile.tactile_hit, n);
+        // A UV cone pointing straight at the goal 85 units away (well inside any
+        // calibrated range) misses at light_miss; one pointing away never reads true.
+        let uv = single(8, 0, 31, 0);
+        let at_goal = Pose::new(w.goal.x - 100.0, w.goal.y, 0.0);
+        let seen = rate(&w, &profile, &uv, at_goal, &[], 8, n);
+        assert_rate(
+            &format!("{name}: 1 - light_miss"),
+            seen,
+            1.0 - profile.light_miss,
+            n,
+        );
+        let away = Pose::new(w.goal.x - 100.0, w.goal.y, 180.0);
+        assert_eq!(rate(&w, &profile, &uv, away, &[], 8, 2000), 0.0, "{name}");
+    }
+}
+
+/// The per-trial calibration: a light sensor's range is its nominal range times
+/// U[light_range_factor], its full spread U[light_spread_deg]. With misses switched off, a
+/// light at distance f * range is seen by the fraction of calibrations whose factor exceeds
+/// f; one at angle a off the axis by those whose half spread exceeds a.
+#[test]
+fn noisy_profiles_calibrate_light_range_and_spread_uniformly() {
+    let n = 8000;
+    for (cfg, mut profile, name) in noisy_profiles() {
+        profile.light_miss = 0.0;
+        let w = cfg.world();
+        // UV slot 8 (front mount (15, 0)), range gene 10: 140 units nominal.
+        let uv = single(8, 0, 10, 0);
+        let nominal = 14.0 * 10.0;
+        let [flo, fhi] = profile.light_range_factor;
+        for q in [-0.02, 0.25, 0.5, 0.75, 1.02] {
+            let f = flo + q * (fhi - flo);
+            let dist = f * nominal;
+            // The goal straight ahead of the mount at `dist`.
+            let pose = Pose::new(w.goal.x - 15.0 - dist, w.goal.y, 0.0);
+            let seen = rate(&w, &profile, &uv, pose, &[], 8, n);
+            let expect = (1.0 - q).clamp(0.0, 1.0);
+            assert_rate(&format!("{name}: range factor at {f:.3}"), seen, expect, n);
+        }
+        let [slo, shi] = profile.light_spread_deg;
+        for q in [-0.02, 0.25, 0.5, 0.75, 1.02] {
+            let half = 0.5 * (slo + q * (shi - slo));
+            // The goal 60 units from the mount, `half` degrees off the axis: turn the robot
+            // by -half about the mount. Pose heading h puts the mount at pos + 15 * dir(h).
+            let h = -half;
+            let (s, c) = h.to_radians().sin_cos();
+            let mount = w.goal - 60.0 * DVec2::new(1.0, 0.0);
+            let pos = mount - 15.0 * DVec2::new(c, s);
+            let pose = Pose::new(pos.x, pos.y, h.rem_euclid(360.0));
+            let seen = rate(&w, &profile, &uv, pose, &[], 8, n);
+            let expect = (1.0 - q).clamp(0.0, 1.0);
+            assert_rate(
+                &format!("{name}: half spread at {half:.3}"),
+                seen,
+                expect,
+                n,
+            );
+        }
+    }
+}
