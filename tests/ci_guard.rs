@@ -198,7 +198,10 @@ fn ci_fails_when_the_tests_leave_the_tree_changed() {
     let stray = s.repo.join("stray.png");
     let (rc, err, _) = s.run(&[("FAKE_LEAVE", stray.to_str().unwrap())]);
     assert_eq!(rc, Some(1), "{err}");
-    assert!(err.contains("changed the tree") && err.contains("stray.png"), "{err}");
+    assert!(
+        err.contains("changed the tree") && err.contains("stray.png"),
+        "{err}"
+    );
     std::fs::remove_file(&stray).unwrap();
     // A tracked file rewritten (as UPDATE_GOLDEN=1 would a reference).
     let readme = s.repo.join("README.md");

@@ -4,7 +4,7 @@ use glam::DVec2;
 use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::ga::chromosome::{fields, FieldKind};
 use hexevo::ga::fitness::{max_fitness, trial_fitness};
-use hexevo::ga::operators::{crossover, mutate, Roulette};
+use hexevo::ga::operators::{crossover, Roulette};
 use hexevo::ga::{Chromosome, Problem, BITS};
 use hexevo::sim::rng::{Purpose, Stream};
 use hexevo::sim::trial::random_start;
