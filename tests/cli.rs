@@ -786,6 +786,44 @@ fn generations_csv_is_identical_on_one_and_two_threads() {
     }
 }
 
+/// `generations.csv` is appended a row per generation (not rewritten and renamed), so a
+/// kill can leave its last row cut short; resuming drops that row and ends bit-identical to
+/// an uninterrupted run. The cut rows: part of the row after the checkpoint ("12,6..."),
+/// and its first character alone, "1", which reads as an earlier generation.
+#[test]
+fn resume_after_a_torn_last_csv_row_equals_an_uninterrupted_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let full = tmp.path().join("full");
+    evolve(&full, &["--generations", "14"]);
+    let row12 = read(&full.join("generations.csv"))
+        .lines()
+        .nth(13)
+        .unwrap()
+        .to_string();
+    assert!(row12.starts_with("12,"));
+    for (k, torn) in [&row12[..row12.len() / 2], &row12[..1]].iter().enumerate() {
+        let part = tmp.path().join(format!("part{k}"));
+        evolve(&part, &["--generations", "12"]);
+        let csv = part.join("generations.csv");
+        let mut text = read(&csv);
+        text.push_str(torn);
+        std::fs::write(&csv, text).unwrap();
+        hexevo()
+            .args(["evolve", "--resume"])
+            .arg(&part)
+            .args(["--generations", "14"])
+            .assert()
+            .success();
+        for f in ["generations.csv", "best.txt", "checkpoint.json"] {
+            assert_eq!(
+                read(&full.join(f)),
+                read(&part.join(f)),
+                "{f} after resuming past the torn row {torn:?}"
+            );
+        }
+    }
+}
+
 #[test]
 fn resume_equals_an_uninterrupted_run() {
     let tmp = tempfile::tempdir().unwrap();
@@ -996,6 +1034,55 @@ fn bad_config_files_get_one_line_errors_and_write_nothing() {
 fn unknown_arguments_exit_2() {
     hexevo().args(["evolve", "--bogus"]).assert().code(2);
     hexevo().args(["decode"]).assert().code(2);
+}
+
+/// With no GPU adapter (no Vulkan driver reachable), `paper` prints one warning, exits 0
+/// and writes everything but fig6.png and fig7.png (README: Contracts).
+#[test]
+fn paper_quick_without_a_gpu_adapter_warns_once_and_writes_the_rest() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = tmp.path().join("tiny.toml");
+    std::fs::write(
+        &cfg,
+        "[paper_experiment.quick]\nenvironments = [\"central-mountain\", \"open\"]\nseeds = [1]\ngenerations = 3\npopulation = 16\ntrials = 5\n",
+    )
+    .unwrap();
+    let out = tmp.path().join("paper");
+    let run = hexevo()
+        .env("WGPU_BACKEND", "vulkan")
+        .env("VK_ICD_FILENAMES", tmp.path().join("no-driver.json"))
+        .args(["paper", "--quick", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let err = String::from_utf8_lossy(&run.stderr);
+    let warnings: Vec<&str> = err.lines().filter(|l| l.contains("warning")).collect();
+    assert_eq!(warnings.len(), 1, "{err}");
+    assert!(
+        warnings[0].contains("no GPU adapter") && warnings[0].contains("mesa-vulkan-drivers"),
+        "{err}"
+    );
+    assert!(!err.contains("error") && !err.contains("panicked"), "{err}");
+    for f in [
+        "curves.csv",
+        "table.csv",
+        "transfer.csv",
+        "specialisation.csv",
+        "claims.csv",
+        "report.md",
+        "curves.png",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    for f in ["fig6.png", "fig7.png"] {
+        assert!(!out.join(f).exists(), "{f} written without a GPU");
+    }
+    let md = read(&out.join("report.md"));
+    assert!(md.contains("(curves.png)") && !md.contains("fig6.png") && !md.contains("fig7.png"));
 }
 
 #[test]

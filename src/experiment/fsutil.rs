@@ -46,3 +46,77 @@ pub fn check_out_dir(dir: &Path) -> Result<()> {
         },
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Names in `dir` other than `keep`.
+    fn others(dir: &Path, keep: &str) -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter(|n| n != keep)
+            .collect();
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn write_atomic_creates_and_replaces_leaving_no_temporary_file() {
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("a.csv");
+        write_atomic(&p, b"one\n").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"one\n");
+        // Replacing a longer file leaves exactly the new bytes (no tail of the old one).
+        write_atomic(&p, b"two").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"two");
+        write_atomic(&p, b"").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"");
+        assert!(others(tmp.path(), "a.csv").is_empty());
+    }
+
+    /// The old file stays whole until the rename: an open handle to it keeps reading the old
+    /// bytes, and the path never holds a partial file (the new one is a different inode).
+    #[cfg(unix)]
+    #[test]
+    fn write_atomic_swaps_the_file_by_rename() {
+        use std::io::Read;
+        use std::os::unix::fs::MetadataExt;
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("b.json");
+        write_atomic(&p, b"old contents").unwrap();
+        let ino = std::fs::metadata(&p).unwrap().ino();
+        let mut held = std::fs::File::open(&p).unwrap();
+        write_atomic(&p, b"new").unwrap();
+        assert_ne!(
+            std::fs::metadata(&p).unwrap().ino(),
+            ino,
+            "rewritten in place"
+        );
+        let mut old = String::new();
+        held.read_to_string(&mut old).unwrap();
+        assert_eq!(old, "old contents");
+        assert_eq!(std::fs::read(&p).unwrap(), b"new");
+    }
+
+    /// When the write cannot finish, the error names the file, the old contents stay and
+    /// no temporary file is left behind.
+    #[test]
+    fn write_atomic_failure_names_the_file_and_keeps_the_old_one() {
+        let tmp = tempfile::tempdir().unwrap();
+        // The target is a non-empty folder: the rename fails after the temporary is written.
+        let dir = tmp.path().join("c.toml");
+        std::fs::create_dir(&dir).unwrap();
+        std::fs::write(dir.join("inside"), b"x").unwrap();
+        let e = write_atomic(&dir, b"data").unwrap_err().to_string();
+        assert!(e.contains("c.toml"), "{e}");
+        assert!(!e.contains('\n'), "{e}");
+        assert_eq!(others(tmp.path(), "c.toml"), Vec::<String>::new());
+        assert_eq!(std::fs::read(dir.join("inside")).unwrap(), b"x");
+        // The folder does not exist.
+        let missing = tmp.path().join("no/such/d.csv");
+        let e = write_atomic(&missing, b"data").unwrap_err().to_string();
+        assert!(e.contains("d.csv"), "{e}");
+    }
+}

@@ -218,12 +218,19 @@ impl RunDir {
     }
 
     /// Keeps the rows of generations `0..=last` (drops any written after the checkpoint).
+    ///
+    /// `generations.csv` is appended one row per generation, not rewritten, so a kill can
+    /// cut its last row short; such a row has no newline yet (and may even read as an
+    /// earlier generation, "1" of "12,..."), so only newline-terminated rows are kept.
     pub fn truncate_csv(&self, last: Option<u32>) -> Result<()> {
         let text = self.read("generations.csv")?;
         let mut out = String::from(CSV_HEADER);
         out.push('\n');
         if let Some(last) = last {
-            for line in text.lines().skip(1) {
+            for line in text.split_inclusive('\n').skip(1) {
+                let Some(line) = line.strip_suffix('\n') else {
+                    continue;
+                };
                 let g: Option<u32> = line.split(',').next().and_then(|v| v.parse().ok());
                 if matches!(g, Some(g) if g <= last) {
                     out.push_str(line);
