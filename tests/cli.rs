@@ -131,7 +131,7 @@ fn simulate_is_deterministic_without_noise_and_jitter() {
         if quiet {
             c.args(["--no-noise", "--no-jitter"]);
         }
-        c.assert().success().get_output().stdout.clone()
+        String::from_utf8(c.assert().success().get_output().stdout.clone()).unwrap()
     };
     // Without noise and jitter nothing random is left: different seeds agree exactly ...
     let a = run("1", true);
@@ -140,7 +140,7 @@ fn simulate_is_deterministic_without_noise_and_jitter() {
     assert_eq!(a, run("77", true));
     // ... and with them the seed matters.
     assert_ne!(run("1", false), run("2", false), "noise ignores --seed");
-    let v = json(&a);
+    let v = json(a.as_bytes());
     let traj = v["trajectory"].as_array().unwrap();
     let steps = v["steps"].as_u64().unwrap() as usize;
     assert_eq!(traj.len(), steps + 1);
