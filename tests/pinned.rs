@@ -53,31 +53,22 @@ fn pin(profile: &str, name: &str, actual: &[u8]) -> Option<String> {
     if expected == actual {
         return None;
     }
-    let (e, a) = (
-        String::from_utf8_lossy(&expected),
-        String::from_utf8_lossy(actual),
-    );
-    let line = e
-        .lines()
-        .zip(a.lines())
+    // Show the first difference with some context (simulate.json is one long line).
+    let at = expected
+        .iter()
+        .zip(actual)
         .position(|(x, y)| x != y)
-        .unwrap_or(e.lines().count().min(a.lines().count()));
+        .unwrap_or(expected.len().min(actual.len()));
+    let line = expected[..at].iter().filter(|&&b| b == b'\n').count() + 1;
+    let around = |b: &[u8]| {
+        let from = at.saturating_sub(40);
+        String::from_utf8_lossy(&b[from.min(b.len())..(at + 80).min(b.len())]).replace('\n', "\\n")
+    };
     Some(format!(
-        "{} differs from this build's output at line {}:\n  pinned: {}\n  now:    {}",
+        "{} differs from this build's output at byte {at} (line {line}):\n  pinned: ...{}\n  now:    ...{}",
         path.display(),
-        line + 1,
-        e.lines()
-            .nth(line)
-            .unwrap_or("<end>")
-            .chars()
-            .take(160)
-            .collect::<String>(),
-        a.lines()
-            .nth(line)
-            .unwrap_or("<end>")
-            .chars()
-            .take(160)
-            .collect::<String>()
+        around(&expected),
+        around(actual)
     ))
 }
 
