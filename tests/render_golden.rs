@@ -45,7 +45,7 @@ fn gpu() -> &'static Mutex<Offscreen> {
 /// Something to render: a scene or a figure, at a size.
 #[derive(Clone)]
 enum Subject {
-    Scene(Scene, u32, u32),
+    Scene(Box<Scene>, u32, u32),
     Figure(Figure, u32, u32),
 }
 
@@ -61,14 +61,14 @@ impl Subject {
     /// Every scene of the subject (one, or one per panel).
     fn scenes_mut(&mut self) -> Vec<&mut Scene> {
         match self {
-            Subject::Scene(s, ..) => vec![s],
+            Subject::Scene(s, ..) => vec![&mut **s],
             Subject::Figure(f, ..) => f.panels.iter_mut().map(|p| &mut p.scene).collect(),
         }
     }
 }
 
 fn colony_scene() -> Subject {
-    Subject::Scene(demo::demo_scene(), 384, 384)
+    Subject::Scene(Box::new(demo::demo_scene()), 384, 384)
 }
 
 fn two_panels() -> Subject {
@@ -339,7 +339,7 @@ fn comparison_counts_rgb_per_region() {
 fn odd_size_readback() {
     let mut s = render::Scene::colony();
     s.blocks.push(render::Block::new(150.0, 150.0));
-    let img = Subject::Scene(s, 203, 97).render();
+    let img = Subject::Scene(Box::new(s), 203, 97).render();
     assert_eq!(img.dimensions(), (203, 97));
     // Centre pixel is the grey block, a corner is the white background.
     let c = img.get_pixel(101, 48).0;
