@@ -337,3 +337,108 @@ fn gait_noise_and_step_limits_measured_from_trials() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------
+// Checks added for mutants that survived `cargo mutants` on src/ga and src/sim (see the
+// closing note of issue 13): each pins a behaviour no other test looked at.
+
+/// Each new generation is numbered one past its parent (its trials are keyed by it).
+#[test]
+fn next_generation_numbers_one_past_its_parent() {
+    let p = problem(|_| {});
+    let mut g = p.first_generation();
+    assert_eq!(g.index, 0);
+    for want in 1..4 {
+        g = p.next_generation(&g);
+        assert_eq!(g.index, want);
+        assert_eq!(
+            g.evaluations[3],
+            fresh(&p, want, 3, &g.population[3]),
+            "keyed by generation {want}"
+        );
+    }
+}
+
+/// The maximum fitness adds the goal bonus (zero in the shipped config, so set one here).
+#[test]
+fn max_fitness_adds_every_term() {
+    let mut f = ExperimentConfig::shipped().fitness;
+    f.goal_bonus = 100.0;
+    f.sensor_off_weight = 7.0;
+    f.time_weight = 3.0;
+    assert_eq!(
+        hexevo::ga::fitness::max_fitness(&f, 200),
+        7.0 * 12.0 + 3.0 * 200.0 + 100.0
+    );
+}
+
+/// `ga.population` accepts 2 and rejects 1.
+#[test]
+fn population_bounds_are_inclusive_at_two() {
+    let mut ga = ExperimentConfig::shipped().ga;
+    ga.population = 2;
+    assert_eq!(ga.validate(), Ok(()));
+    ga.population = 1;
+    assert!(ga.validate().unwrap_err().contains("ga.population = 1"));
+}
+
+/// `str::parse` is `Chromosome::parse`.
+#[test]
+fn chromosome_from_str_parses() {
+    let c = Chromosome::from_words([0xdead_beef, 7, 1 << 40, 0xfff]);
+    let text = c.to_string();
+    assert_eq!(text.parse::<Chromosome>().unwrap(), c);
+    assert!("01".parse::<Chromosome>().is_err());
+}
+
+/// A segment ending exactly on a square's edge touches it (closed square, t0 == t1).
+#[test]
+fn segment_touching_a_square_at_one_point_touches() {
+    let b = hexevo::sim::Block::new(DVec2::new(15.0, 5.0), 10.0); // [10, 20] x [0, 10]
+    assert!(b.touches_segment(DVec2::new(0.0, 5.0), DVec2::new(10.0, 0.0)));
+    assert!(!b.touches_segment(DVec2::new(0.0, 5.0), DVec2::new(9.999, 0.0)));
+    // Ending on the corner (10, 10) along a diagonal.
+    assert!(b.touches_segment(DVec2::new(0.0, 20.0), DVec2::new(10.0, -10.0)));
+    assert!(!b.touches_segment(DVec2::new(0.0, 20.0), DVec2::new(9.99, -9.99)));
+}
+
+/// `record_fresh` records `trials` trials keyed `TrialKey::fresh(seed, k)`.
+#[test]
+fn record_fresh_records_each_fresh_trial() {
+    let cfg = ExperimentConfig::shipped();
+    let w = cfg.world();
+    let env = load_environment("double-ridge", &cfg).unwrap();
+    let d = Chromosome::from_words([11, 22, 33, 44]).decode();
+    let opts = TrialOptions {
+        profile: cfg.noise_profile("paper").unwrap(),
+        jitter: true,
+        start: None,
+        steps: None,
+    };
+    let rec = hexevo::sim::trial::record_fresh(&w, &env, &d, &opts, 9, 3);
+    assert_eq!(rec.len(), 3);
+    for (k, t) in rec.iter().enumerate() {
+        assert_eq!(
+            *t,
+            record_trial(&w, &env, &d, &TrialKey::fresh(9, k as u64), &opts)
+        );
+    }
+}
+
+/// Touching any of the four walls is free; a hair past collides.
+#[test]
+fn footprint_touching_each_wall_is_free() {
+    let cfg = ExperimentConfig::shipped();
+    let w = cfg.world();
+    let r = cfg.robot.footprint_radius_sq.sqrt();
+    let s = cfg.colony.size;
+    for (x, y, dx, dy) in [
+        (r, 150.0, -1.0, 0.0),
+        (s - r, 150.0, 1.0, 0.0),
+        (150.0, r, 0.0, -1.0),
+        (150.0, s - r, 0.0, 1.0),
+    ] {
+        assert!(!w.collides(DVec2::new(x, y), &[]), "({x}, {y})");
+        assert!(w.collides(DVec2::new(x + dx * 1e-9, y + dy * 1e-9), &[]));
+    }
+}

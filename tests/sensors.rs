@@ -489,3 +489,44 @@ fn noisy_profiles_calibrate_light_range_and_spread_uniformly() {
         }
     }
 }
+
+/// Labels, mount names and mount points of all 12 slots (SPEC section 5), and the design's
+/// sensor and rule counts.
+#[test]
+fn slot_labels_mounts_and_counts() {
+    use hexevo::sim::sensor::{mount, mount_name, sensor_label};
+    let want: [(&str, &str, (f64, f64)); 12] = [
+        ("tactile#0", "front-left corner", (15.0, -15.0)),
+        ("tactile#1", "front-right corner", (15.0, 15.0)),
+        ("tactile#2", "back-right corner", (-15.0, 15.0)),
+        ("tactile#3", "back-left corner", (-15.0, -15.0)),
+        ("ir#4", "front side", (15.0, 0.0)),
+        ("ir#5", "right side", (0.0, 15.0)),
+        ("ir#6", "back side", (-15.0, 0.0)),
+        ("ir#7", "left side", (0.0, -15.0)),
+        ("uv#8", "front side", (15.0, 0.0)),
+        ("uv#9", "right side", (0.0, 15.0)),
+        ("uv#10", "back side", (-15.0, 0.0)),
+        ("uv#11", "left side", (0.0, -15.0)),
+    ];
+    for (slot, (label, name, (x, y))) in want.iter().enumerate() {
+        assert_eq!(sensor_label(slot), *label);
+        assert_eq!(mount_name(slot), *name, "slot {slot}");
+        assert_eq!(mount(slot, 30.0), DVec2::new(*x, *y), "slot {slot}");
+    }
+    let d = single(5, 0, 3, 0);
+    assert_eq!(
+        (d.sensors_on(), d.rules_used(), d.sensors_off()),
+        (1, 2, 11)
+    );
+    let mut c = Chromosome::default();
+    for s in [0, 3, 8, 11] {
+        c.set_bit(s, true);
+    }
+    let d = c.decode();
+    assert_eq!((d.sensors_on(), d.rules_used(), d.sensors_off()), (4, 5, 8));
+    assert_eq!(
+        d.sensors_on_names(),
+        ["tactile#0", "tactile#3", "uv#8", "uv#11"]
+    );
+}
