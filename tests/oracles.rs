@@ -442,3 +442,40 @@ fn footprint_touching_each_wall_is_free() {
         assert!(w.collides(DVec2::new(x + dx * 1e-9, y + dy * 1e-9), &[]));
     }
 }
+
+/// A feeler at full reach, its tip 3e-7 inside a block's corner, detects it in a trial: the
+/// per-step block prefilter (`World::near_radius_sq`) keeps a block whose centre lies
+/// exactly at the farthest distance a feeler can touch (corner mount 15 sqrt(2) + feeler
+/// 25 + half diagonal 15 sqrt(2)), including its rounding margin.
+#[test]
+fn feeler_at_full_reach_detects_in_a_trial() {
+    let cfg = ExperimentConfig::shipped();
+    let w = cfg.world();
+    let mut c = Chromosome::default();
+    c.set_bit(1, true); // tactile#1, front-right corner (15, 15)
+    c.set_value(12 + 9, 21 + 9, 45);
+    let d = c.decode();
+    let start = Pose::new(100.0, 100.0, 0.0);
+    let a = 45f64.to_radians();
+    let tip = DVec2::new(115.0, 115.0) + cfg.sensors.tactile_length * DVec2::new(a.cos(), a.sin());
+    let half = cfg.colony.block_size / 2.0;
+    for (inside, detects) in [(3e-7, true), (-3e-7, false)] {
+        let centre = tip - DVec2::splat(inside) + DVec2::splat(half);
+        let env = hexevo::sim::Environment {
+            name: "reach".into(),
+            blocks: vec![[centre.x, centre.y]],
+        };
+        let opts = TrialOptions {
+            profile: cfg.noise_profile("paper").unwrap(),
+            jitter: false,
+            start: Some(start),
+            steps: Some(1),
+        };
+        let t = record_trial(&w, &env, &d, &TrialKey::fresh(1, 0), &opts);
+        assert_eq!(t.blocks[0].center, centre);
+        assert_eq!(
+            t.frames[1].detections[1], detects,
+            "block corner {inside} inside the feeler tip at {tip:?}"
+        );
+    }
+}
