@@ -1,6 +1,7 @@
 //! Golden-image tests for `hexevo::render`: fixed scenes and the real Fig. 6 and Fig. 7
-//! layouts (built by the same functions as `hexevo render --figure 6/7`, at its default
-//! 1024x1024) rendered offscreen and compared with the PNGs in `tests/golden/`.
+//! layouts (built by the same functions as `hexevo render --figure 6/7`, at their default
+//! sizes: 1024x1024 and 1024 x Fig. 7's fitted height) rendered offscreen and compared with
+//! the PNGs in `tests/golden/`.
 //!
 //! * The comparison (`tests/common/golden.rs`) counts differing pixels in absolute numbers,
 //!   over the whole image and per 32x32 region, on RGB only; `golden_detects_each_alteration`
@@ -111,7 +112,8 @@ fn fig6() -> Subject {
     Subject::Figure(figure6(panels, PathColoring::Time), FIG_SIZE, FIG_SIZE)
 }
 
-/// Fig. 7 as `hexevo render --figure 7` builds it (`fig7` in src/cli/render.rs): one fresh
+/// Fig. 7 as `hexevo render --figure 7` builds it (`fig7` in src/cli/render.rs), at its default
+/// size: one fresh
 /// trial in the training profile and in the transfer profile, outlines every 10 steps.
 fn fig7() -> Subject {
     let cfg = config();
@@ -127,7 +129,11 @@ fn fig7() -> Subject {
         1,
         true,
     );
-    Subject::Figure(figure7(&v, &train, &gap, 10), FIG_SIZE, FIG_SIZE)
+    let f = figure7(&v, &train, &gap, 10);
+    // `render --figure 7`'s default size: the width, and the height its two panels fill.
+    let mut m = hexevo::render::text::TextMeasure::default();
+    let h = f.fitted_height(FIG_SIZE, &mut |t, size| m.measure(t, size).x);
+    Subject::Figure(f, FIG_SIZE, h)
 }
 
 /// Renders `subject` three times; each must match `tests/golden/<name>.png`.
