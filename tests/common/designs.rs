@@ -6,7 +6,7 @@ use hexevo::ga::Chromosome;
 /// (0..=31, ignored for tactile slots) and the gait of its rule.
 pub type Slot = (usize, u32, u32, u32);
 
-/// A chromosome with `slots` on and `default_gait` (layout: SPEC section 6).
+/// A chromosome with `slots` on and `default_gait` (layout: docs/model.md, "Chromosome").
 pub fn design(slots: &[Slot], default_gait: u32) -> Chromosome {
     let mut c = Chromosome::default();
     for &(s, angle, range, gait) in slots {
