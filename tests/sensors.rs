@@ -490,7 +490,7 @@ fn noisy_profiles_calibrate_light_range_and_spread_uniformly() {
     }
 }
 
-/// Labels, mount names and mount points of all 12 slots (SPEC section 5), and the design's
+/// Labels, mount names and mount points of all 12 slots (docs/model.md, "Sensors"), and the design's
 /// sensor and rule counts.
 #[test]
 fn slot_labels_mounts_and_counts() {
