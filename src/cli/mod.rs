@@ -21,6 +21,7 @@ pub mod out;
 mod paper;
 mod render;
 mod sim_cmds;
+mod sweep;
 
 use std::process::ExitCode;
 
@@ -60,6 +61,8 @@ pub enum Command {
     Envs(sim_cmds::EnvsArgs),
     /// Run the paper's experiments and compare with its claims.
     Paper(paper::PaperArgs),
+    /// Many runs from one plan: run it on every core or on Slurm, status, collect.
+    Sweep(sweep::SweepArgs),
     /// Render a design's paths, or the paper's Fig. 6 / Fig. 7, to PNG (headless GPU).
     Render(render::RenderArgs),
     /// Plot learning curves (mean and best per generation) to PNG (CPU).
@@ -113,5 +116,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Evaluate(a)) => sim_cmds::evaluate(a),
         Some(Command::Envs(a)) => sim_cmds::envs(a),
         Some(Command::Paper(a)) => paper::run(a),
+        Some(Command::Sweep(a)) => sweep::run(a),
     }
 }

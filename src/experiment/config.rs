@@ -281,6 +281,51 @@ impl ExperimentConfig {
         Ok(cfg)
     }
 
+    /// This configuration with dotted-key overrides (`"sensors.light_spread_deg" = 15.0`)
+    /// applied by the same merge and checks as a `--config` file: an unknown key, a value of
+    /// another type or out of range is one line naming `origin` and the key.
+    pub fn with_overrides(
+        &self,
+        overrides: &[(String, toml::Value)],
+        origin: &str,
+    ) -> Result<Self> {
+        let mut base = toml::Table::try_from(self).expect("configuration serialises");
+        let mut user = toml::Table::new();
+        for (key, value) in overrides {
+            let parts: Vec<&str> = key.split('.').collect();
+            if parts.iter().any(|p| p.is_empty()) {
+                return Err(Error::input(format!(
+                    "{origin}: `{key}`: expected a dotted key such as `sensors.light_spread_deg`"
+                )));
+            }
+            let mut t = &mut user;
+            for p in &parts[..parts.len() - 1] {
+                let slot = t
+                    .entry(p.to_string())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+                t = match slot {
+                    toml::Value::Table(inner) => inner,
+                    _ => {
+                        return Err(Error::input(format!(
+                            "{origin}: `{key}` overlaps another key"
+                        )))
+                    }
+                };
+            }
+            t.insert(parts[parts.len() - 1].to_string(), value.clone());
+        }
+        merge(&mut base, user, "", origin)?;
+        let cfg: ExperimentConfig =
+            toml::Value::Table(base)
+                .try_into()
+                .map_err(|e: toml::de::Error| {
+                    Error::input(format!("{origin}: {}", e.message().replace('\n', " ")))
+                })?;
+        cfg.validate()
+            .map_err(|m| Error::input(format!("{origin}: {m}")))?;
+        Ok(cfg)
+    }
+
     /// Range checks of every value, one message naming the field.
     pub fn validate(&self) -> std::result::Result<(), String> {
         self.ga.validate()?;

@@ -1,10 +1,13 @@
-//! Experiments: configuration, run folders with checkpoints, reports and the paper's plan.
+//! Experiments: configuration, run folders with checkpoints, reports, sweeps of many runs
+//! and the paper (a sweep of its own).
 
 pub mod config;
 pub mod fsutil;
 pub mod paper;
 pub mod report;
 pub mod run;
+pub mod slurm;
+pub mod sweep;
 
 pub use config::{load_environment, ExperimentConfig};
 pub use run::{run_evolution, RunDir};

@@ -1,0 +1,435 @@
+//! `hexevo sweep run|task|status|collect`: thin wiring over `experiment::sweep`.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+use clap::{Args, Subcommand, ValueEnum};
+
+use super::args::print_json;
+use crate::error::{Error, Result};
+use crate::experiment::slurm::{submit, SlurmOptions};
+use crate::experiment::sweep::{
+    figure_name, run_local, SweepDir, SweepEvent, SweepPlan, TaskState,
+};
+use crate::render::figures::{plot_curves, CurvePanel};
+
+/// `hexevo sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: SweepCommand,
+}
+
+/// The `sweep` subcommands.
+#[derive(Debug, Subcommand)]
+pub enum SweepCommand {
+    /// Run a plan (seeds x environments x every [grid] combination) into a sweep folder, on
+    /// every local core or as a Slurm job array; re-running it resumes.
+    Run(SweepRunArgs),
+    /// Run one task of a sweep folder (what each Slurm array task runs): skipped when
+    /// finished, resumed when partial.
+    Task(SweepTaskArgs),
+    /// Count done, partial, not started and failed runs of a sweep folder.
+    Status(SweepStatusArgs),
+    /// Write runs.csv, curves.csv, summary.md and one learning-curve figure per cell.
+    Collect(SweepCollectArgs),
+}
+
+/// Where the runs of a sweep execute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Executor {
+    /// Whole runs in parallel on this machine, one per thread.
+    Local,
+    /// A Slurm job array (`sbatch`), one task per run, on a shared filesystem.
+    Slurm,
+}
+
+/// How a sweep (or the paper) is executed.
+#[derive(Debug, Clone, Args)]
+pub struct ExecArgs {
+    /// Where the runs execute.
+    #[arg(long, value_enum, default_value = "local")]
+    pub executor: Executor,
+    /// Runs at once (local: default all cores; slurm: the array's %M limit, default none).
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Threads of each run (local: default 1; slurm: --cpus-per-task, default 1).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Slurm: write DIR/slurm/array.sbatch without submitting it.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// Slurm: an extra sbatch argument (partition, account, time), e.g.
+    /// --sbatch-arg=--partition=short; repeatable.
+    #[arg(long, value_name = "ARG", allow_hyphen_values = true)]
+    pub sbatch_arg: Vec<String>,
+}
+
+impl ExecArgs {
+    /// Checks the values before anything is written.
+    pub fn check(&self) -> Result<()> {
+        for (flag, v) in [("--jobs", self.jobs), ("--threads", self.threads)] {
+            if let Some(n) = v {
+                if n == 0 || n > 1024 {
+                    return Err(Error::input(format!("{flag} {n}: expected 1..=1024")));
+                }
+            }
+        }
+        if self.executor == Executor::Local && (self.dry_run || !self.sbatch_arg.is_empty()) {
+            return Err(Error::input(
+                "--dry-run and --sbatch-arg go with --executor slurm",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Executes every task of the sweep folder: locally to the end, or by submitting the
+    /// array. Returns whether every run is done here and now.
+    pub fn execute(&self, sweep: &SweepDir) -> Result<bool> {
+        match self.executor {
+            Executor::Local => {
+                let jobs = self
+                    .jobs
+                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+                run_local_with_progress(sweep, jobs, self.threads.unwrap_or(1))?;
+                Ok(true)
+            }
+            Executor::Slurm => {
+                let opts = SlurmOptions {
+                    sbatch_args: self.sbatch_arg.clone(),
+                    max_parallel: self.jobs,
+                    cpus_per_task: self.threads.unwrap_or(1),
+                    dry_run: self.dry_run,
+                    exe: None,
+                };
+                let abs =
+                    std::path::absolute(&sweep.path).map_err(|e| Error::io(&sweep.path, e))?;
+                let s = submit(&abs, sweep.len(), &opts)?;
+                match &s.job_id {
+                    Some(id) => outln!(
+                        "submitted job array {id} ({} tasks, script {}); follow it with `hexevo sweep status {}`",
+                        sweep.len(),
+                        s.script.display(),
+                        sweep.path.display()
+                    ),
+                    None => outln!(
+                        "wrote {} ({} tasks); not submitted (--dry-run)",
+                        s.script.display(),
+                        sweep.len()
+                    ),
+                }
+                Ok(false)
+            }
+        }
+    }
+}
+
+/// `hexevo sweep run`.
+#[derive(Debug, Args)]
+pub struct SweepRunArgs {
+    /// The plan (TOML: name, environments, seeds, generations, population, config, [grid]).
+    #[arg(value_name = "PLAN")]
+    pub plan: PathBuf,
+    /// Sweep folder (absent or empty; or one of this same plan, to resume).
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub exec: ExecArgs,
+}
+
+/// `hexevo sweep task`.
+#[derive(Debug, Args)]
+pub struct SweepTaskArgs {
+    /// Sweep folder.
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Task index (0-based, as in sweep.json; the Slurm array task id).
+    #[arg(long, value_name = "I")]
+    pub index: usize,
+    /// Threads of the run (default: SLURM_CPUS_PER_TASK, else 1).
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+/// `hexevo sweep status`.
+#[derive(Debug, Args)]
+pub struct SweepStatusArgs {
+    /// Sweep folder.
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Print the counts and every run's state as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `hexevo sweep collect`.
+#[derive(Debug, Args)]
+pub struct SweepCollectArgs {
+    /// Sweep folder.
+    #[arg(value_name = "DIR")]
+    pub dir: PathBuf,
+}
+
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Runs `hexevo sweep`.
+pub fn run(a: SweepArgs) -> Result<()> {
+    match a.command {
+        SweepCommand::Run(a) => run_plan(a),
+        SweepCommand::Task(a) => task(a),
+        SweepCommand::Status(a) => status(a),
+        SweepCommand::Collect(a) => collect(a),
+    }
+}
+
+fn run_plan(a: SweepRunArgs) -> Result<()> {
+    a.exec.check()?;
+    let plan = SweepPlan::load(&a.plan)?;
+    let sweep = plan.resolve()?;
+    sweep.prepare(&a.out)?;
+    let dir = SweepDir::open(&a.out)?;
+    if a.exec.execute(&dir)? {
+        outln!(
+            "sweep {:?}: all {} runs done in {}; summarise with `hexevo sweep collect {}`",
+            dir.list.name,
+            dir.len(),
+            a.out.display(),
+            a.out.display()
+        );
+    }
+    Ok(())
+}
+
+/// Runs every task locally with a progress bar over runs on a terminal (done / running /
+/// left, ETA), plain lines otherwise; Ctrl-C stops after each run's current generation.
+pub fn run_local_with_progress(sweep: &SweepDir, jobs: usize, threads: usize) -> Result<()> {
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::Relaxed));
+    let n = sweep.len();
+    let already = sweep
+        .status()
+        .iter()
+        .filter(|s| s.state == TaskState::Done)
+        .count();
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let bar = indicatif::ProgressBar::new(n as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos} of {len} runs done, {msg}, eta {eta}",
+            )
+            .expect("progress template"),
+        );
+        bar.set_position(already as u64);
+        bar.reset_eta();
+        bar
+    });
+    // (done, running)
+    let counts = Mutex::new((0usize, 0usize));
+    let on_event = |ev: SweepEvent<'_>| {
+        let mut c = counts.lock().unwrap();
+        let line = match ev {
+            SweepEvent::Started(_) => {
+                c.1 += 1;
+                None
+            }
+            SweepEvent::Finished(t, o) => {
+                c.0 += 1;
+                c.1 -= 1;
+                Some(match (&o.last, o.skipped) {
+                    (_, true) => format!("{} already done", t.dir),
+                    (Some(s), _) => format!(
+                        "{}: final best {:.1} (generation {})",
+                        t.dir, s.best, s.generation
+                    ),
+                    (None, _) => t.dir.clone(),
+                })
+            }
+            SweepEvent::Failed(t, e) => {
+                c.0 += 1;
+                c.1 -= 1;
+                Some(format!("{} failed: {e}", t.dir))
+            }
+        };
+        match &bar {
+            Some(bar) => {
+                bar.set_position(c.0.max(already) as u64);
+                bar.set_message(format!(
+                    "{} running, {} left",
+                    c.1,
+                    n.saturating_sub(c.0 + c.1)
+                ));
+            }
+            None => {
+                if let Some(l) = line {
+                    errln!("{} of {n} runs done: {l}", c.0);
+                }
+            }
+        }
+    };
+    let summary = run_local(sweep, jobs, threads, &STOP, &on_event)?;
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    if summary.interrupted {
+        return Err(Error::Interrupted(format!(
+            "interrupted; every run is checkpointed: re-run the same command to continue ({} of {n} done)",
+            sweep
+                .status()
+                .iter()
+                .filter(|s| s.state == TaskState::Done)
+                .count()
+        )));
+    }
+    if summary.failed > 0 {
+        return Err(Error::Io(format!(
+            "{} of {n} runs failed; see `hexevo sweep status {}`",
+            summary.failed,
+            sweep.path.display()
+        )));
+    }
+    Ok(())
+}
+
+fn task(a: SweepTaskArgs) -> Result<()> {
+    let threads = match a.threads {
+        Some(n) => n,
+        None => std::env::var("SLURM_CPUS_PER_TASK")
+            .ok()
+            .and_then(|v| v.trim().parse().ok())
+            .unwrap_or(1),
+    };
+    if threads == 0 || threads > 1024 {
+        return Err(Error::input(format!(
+            "--threads {threads}: expected 1..=1024"
+        )));
+    }
+    let sweep = SweepDir::open(&a.dir)?;
+    let t = sweep.task(a.index)?.clone();
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::Relaxed));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| Error::input(format!("cannot start {threads} threads: {e}")))?;
+    struct Stop;
+    impl crate::experiment::run::Progress for Stop {
+        fn should_stop(&self) -> bool {
+            STOP.load(Ordering::Relaxed)
+        }
+    }
+    let o = pool.install(|| sweep.run_task(a.index, &mut Stop))?;
+    if o.skipped {
+        outln!("task {}: {} already done", a.index, t.dir);
+    } else {
+        outln!(
+            "task {}: {} done ({} generations; final best {})",
+            a.index,
+            t.dir,
+            o.generations,
+            o.last.as_ref().map_or(f64::NAN, |s| s.best)
+        );
+    }
+    Ok(())
+}
+
+fn status(a: SweepStatusArgs) -> Result<()> {
+    let sweep = SweepDir::open(&a.dir)?;
+    let st = sweep.status();
+    let count = |s: TaskState| st.iter().filter(|t| t.state == s).count();
+    let (done, partial, not_started, failed) = (
+        count(TaskState::Done),
+        count(TaskState::Partial),
+        count(TaskState::NotStarted),
+        count(TaskState::Failed),
+    );
+    if a.json {
+        print_json(&serde_json::json!({
+            "name": sweep.list.name, "plan_hash": sweep.list.plan_hash,
+            "tasks": st.len(), "done": done, "partial": partial,
+            "not_started": not_started, "failed": failed, "runs": st,
+        }));
+        return Ok(());
+    }
+    outln!(
+        "sweep {:?}: {} runs: {done} done, {partial} partial, {not_started} not started, {failed} failed",
+        sweep.list.name,
+        st.len()
+    );
+    for t in &st {
+        match t.state {
+            TaskState::Partial => outln!(
+                "partial  task {}: {} ({} of {} generations)",
+                t.index,
+                t.dir,
+                t.generations_done,
+                t.generations
+            ),
+            TaskState::Failed => outln!(
+                "failed   task {}: {}: {}",
+                t.index,
+                t.dir,
+                t.error.as_deref().unwrap_or_default()
+            ),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Draws one learning-curve figure per cell (a panel per environment: best and mean
+/// averaged over the seeds) under `DIR/figures/`.
+fn cell_figures(dir: &Path, c: &crate::experiment::sweep::Collected) -> Result<usize> {
+    let figs = dir.join("figures");
+    let mut cells: Vec<&str> = Vec::new();
+    for g in &c.curves {
+        if !cells.contains(&g.cell.as_str()) {
+            cells.push(&g.cell);
+        }
+    }
+    if !cells.is_empty() {
+        std::fs::create_dir_all(&figs).map_err(|e| Error::io(&figs, e))?;
+    }
+    for cell in &cells {
+        let panels: Vec<CurvePanel> = c
+            .curves
+            .iter()
+            .filter(|g| g.cell == *cell)
+            .map(|g| {
+                (
+                    format!("{} (mean of {} runs)", g.env, g.runs),
+                    g.rows.iter().map(|(gen, v)| (*gen, v[3], v[0])).collect(),
+                )
+            })
+            .collect();
+        let (w, h) = if panels.len() > 1 {
+            (1500, 1000)
+        } else {
+            (1000, 700)
+        };
+        let path = figs.join(format!("{}.png", figure_name(cell)));
+        plot_curves(&panels, w, h, &path).map_err(|e| Error::Render(e.to_string()))?;
+    }
+    Ok(cells.len())
+}
+
+fn collect(a: SweepCollectArgs) -> Result<()> {
+    let sweep = SweepDir::open(&a.dir)?;
+    let c = sweep.collect()?;
+    for s in &c.skipped {
+        errln!("not collected: {}: {}", s.dir.display(), s.reason);
+    }
+    let figures = cell_figures(&a.dir, &c)?;
+    outln!(
+        "collected {} of {} runs ({} not collected); wrote {}, {}, {} and {figures} figure{} under {}",
+        c.runs.len(),
+        sweep.len(),
+        c.skipped.len(),
+        a.dir.join("runs.csv").display(),
+        a.dir.join("curves.csv").display(),
+        a.dir.join("summary.md").display(),
+        if figures == 1 { "" } else { "s" },
+        a.dir.join("figures").display()
+    );
+    Ok(())
+}
