@@ -1,14 +1,16 @@
 //! The paper's experiments: Section IV (7 environments x 5 runs x 512 generations), a
 //! Section V stand-in (the `reality-gap` profile) and the specialisation matrix, with a
-//! table that sets each claim of the paper beside what hexevo measured.
+//! table that sets each claim of the paper beside what hexevo measured. The runs are a
+//! sweep (`super::sweep`) of one cell, so they fill every core, run on Slurm and resume.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::config::{load_environment, ExperimentConfig};
-use super::fsutil::{check_out_dir, write_atomic};
-use super::run::{run_evolution, CurveRow, Quiet, RunDir};
+use super::fsutil::write_atomic;
+use super::run::{CurveRow, RunDir};
+use super::sweep::{Cell, Layout, Sweep, SweepDir};
 use crate::error::{Error, Result};
 use crate::ga::{evaluate_fresh, Chromosome, FreshEvaluation};
 use crate::sim::{Environment, SensorKind, TrialOptions};
@@ -49,6 +51,26 @@ impl Plan {
                 trials: cfg.evaluation.trials,
             }
         }
+    }
+
+    /// The plan as the sweep folder's `plan.toml` (a record of what was run).
+    pub fn to_toml(&self) -> String {
+        let q = |v: &[String]| {
+            v.iter()
+                .map(|s| format!("{s:?}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        format!(
+            "# The plan of `hexevo paper`, run as a sweep of one cell (cells/paper/config.toml);\n\
+             # its runs are under runs/<env>/seed-<k>. Fresh trials per evaluation in the report: {}.\n\
+             name = \"paper\"\nenvironments = [{}]\nseeds = [{}]\ngenerations = {}\npopulation = {}\n",
+            self.trials,
+            q(&self.environments),
+            self.seeds.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", "),
+            self.generations,
+            self.population
+        )
     }
 }
 
@@ -149,27 +171,74 @@ pub struct PaperResults {
     pub wall_s: f64,
 }
 
-/// Runs the experiment into `out` (absent or empty), writing run folders and reports.
-pub fn run_paper(
-    cfg: &ExperimentConfig,
-    plan: &Plan,
-    out: &Path,
-    log: &mut dyn FnMut(&str),
-) -> Result<PaperResults> {
-    check_out_dir(out)?;
+/// The paper's plan as a one-cell sweep: every (environment, seed) run with the configured
+/// settings and the plan's generations and population, under `runs/<env>/seed-<k>` as
+/// `paper` always wrote them.
+pub fn paper_sweep(cfg: &ExperimentConfig, plan: &Plan) -> Result<Sweep> {
     let envs: Vec<Environment> = plan
         .environments
         .iter()
         .map(|n| load_environment(n, cfg))
         .collect::<Result<_>>()?;
+    cfg.noise_profile(&cfg.paper_experiment.transfer_profile)?;
+    let mut cell_cfg = cfg.clone();
+    cell_cfg.ga.generations = plan.generations;
+    cell_cfg.ga.population = plan.population;
+    let cell = Cell {
+        id: "paper".into(),
+        values: Vec::new(),
+        config: cell_cfg,
+    };
+    Ok(Sweep::new(
+        "paper".into(),
+        plan.to_toml(),
+        Layout::Runs,
+        Vec::new(),
+        vec![cell],
+        envs,
+        plan.seeds.clone(),
+    ))
+}
+
+/// Writes (or, for a folder of this same plan whose report is not written yet, resumes)
+/// the paper's sweep folder `out`. A finished paper folder is not run again.
+pub fn prepare_paper(cfg: &ExperimentConfig, plan: &Plan, out: &Path) -> Result<SweepDir> {
+    let sweep = paper_sweep(cfg, plan)?;
+    if out.join("report.md").exists() {
+        return Err(Error::input(format!(
+            "--out {}: folder is not empty (a finished paper report); give a new --out, or rewrite its report with `hexevo paper --collect {}`",
+            out.display(),
+            out.display()
+        )));
+    }
+    sweep.prepare(out)?;
+    SweepDir::open(out)
+}
+
+/// Reads the finished runs of the paper folder `out` and writes its reports: each run's
+/// best over fresh trials, each environment's best design in the transfer profile and in
+/// every environment. The folder must hold this plan's runs (same config, same `--quick`).
+pub fn collect_paper(
+    cfg: &ExperimentConfig,
+    plan: &Plan,
+    out: &Path,
+    t0: Instant,
+) -> Result<PaperResults> {
+    let sweep = paper_sweep(cfg, plan)?;
+    let dir = SweepDir::open(out)?;
+    if dir.list.plan_hash != sweep.list.plan_hash {
+        return Err(Error::input(format!(
+            "{}: holds runs of another plan (hash {}, this one {}): give the same --quick and --config as when it was run",
+            out.display(),
+            dir.list.plan_hash,
+            sweep.list.plan_hash
+        )));
+    }
     let transfer_profile = cfg
         .noise_profile(&cfg.paper_experiment.transfer_profile)?
         .clone();
     let paper_profile = cfg.noise_profile(&cfg.profile)?.clone();
     let world = cfg.world();
-    let t0 = Instant::now();
-    let total = envs.len() * plan.seeds.len();
-    let mut outcomes = Vec::new();
     let fresh = |design: &Chromosome, env: &Environment, profile| {
         let opts = TrialOptions {
             profile,
@@ -187,42 +256,35 @@ pub fn run_paper(
             plan.trials,
         )
     };
-    for env in &envs {
+    let mut outcomes = Vec::new();
+    for env in &sweep.envs {
         let mut runs = Vec::new();
-        for &seed in &plan.seeds {
-            let mut run_cfg = cfg.clone();
-            run_cfg.seed = seed;
-            run_cfg.ga.generations = plan.generations;
-            run_cfg.ga.population = plan.population;
-            let dir_path = out
-                .join("runs")
-                .join(&env.name)
-                .join(format!("seed-{seed}"));
-            let dir = RunDir::create(&dir_path, &run_cfg, env)?;
-            let result = run_evolution(&dir, &mut Quiet)?;
-            let last = result
-                .last
-                .ok_or_else(|| Error::Io("a run evaluated no generation".into()))?;
-            let curve = dir.curves()?;
+        for t in dir.list.tasks.iter().filter(|t| t.env == env.name) {
+            let dir_path = dir.run_path(t);
+            let rd = RunDir::open(&dir_path)?;
+            let curve = rd.curves()?;
+            let last = curve
+                .last()
+                .cloned()
+                .filter(|_| curve.len() as u32 == plan.generations);
+            let (Some(last), Ok(best)) = (last, rd.best()) else {
+                return Err(Error::input(format!(
+                    "{}: unfinished run ({} of {} generations); finish it with `hexevo sweep task {} --index {}` or re-run the paper",
+                    dir_path.display(),
+                    curve.len(),
+                    plan.generations,
+                    out.display(),
+                    t.index
+                )));
+            };
             let first_success = curve.iter().find(|r| r.successes > 0).map(|r| r.generation);
-            let fresh_eval = fresh(&last.best_chromosome, env, &paper_profile);
-            log(&format!(
-                "{} of {} runs done: {} seed {}, final best {:.1} (generation {}), fresh success {:.0}%",
-                outcomes.len() * plan.seeds.len() + runs.len() + 1,
-                total,
-                env.name,
-                seed,
-                last.best,
-                last.generation,
-                100.0 * fresh_eval.success_rate
-            ));
             runs.push(RunOutcome {
-                seed,
+                seed: t.seed,
                 dir: dir_path,
-                best: last.best_chromosome,
+                best,
                 final_fitness: last.best,
                 first_success,
-                fresh: fresh_eval,
+                fresh: fresh(&best, env, &paper_profile),
                 curve,
             });
         }
@@ -236,7 +298,8 @@ pub fn run_paper(
         let best = runs[best_run].best;
         outcomes.push(EnvOutcome {
             transfer: fresh(&best, env, &transfer_profile),
-            specialisation: envs
+            specialisation: sweep
+                .envs
                 .iter()
                 .map(|other| fresh(&best, other, &paper_profile))
                 .collect(),

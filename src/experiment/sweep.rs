@@ -769,10 +769,12 @@ impl SweepDir {
             let p = run.join(name);
             match std::fs::read_to_string(&p) {
                 Ok(t) if t == want => {}
-                Ok(_) => return Err(Error::input(format!(
+                Ok(_) => {
+                    return Err(Error::input(format!(
                     "{}: {name} is not this sweep's (a run of another plan); move the folder away",
                     run.display()
-                ))),
+                )))
+                }
                 Err(e) => return Err(Error::input(format!("{}: {e}", p.display()))),
             }
         }
