@@ -346,7 +346,8 @@ impl SweepPlan {
         }
         let mut envs = Vec::new();
         for arg in &self.environments {
-            let env = load_environment(arg, &base)?;
+            let env = load_environment(arg, &base)
+                .map_err(|e| Error::input(format!("{origin}: `environments`: {e}")))?;
             if envs.iter().any(|e: &Environment| e.name == env.name) {
                 return Err(Error::input(format!(
                     "{origin}: `environments` names {:?} twice",
