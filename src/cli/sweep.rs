@@ -13,7 +13,7 @@ use crate::experiment::slurm::{submit, SlurmOptions};
 use crate::experiment::sweep::{
     figure_name, run_local, SweepDir, SweepEvent, SweepPlan, TaskState,
 };
-use crate::render::figures::{plot_curves, CurvePanel};
+use crate::render::figures::{plot_curves_with_bands, CurveBand, CurvePanel};
 
 /// `hexevo sweep`.
 #[derive(Debug, Args)]
@@ -56,7 +56,8 @@ pub struct ExecArgs {
     /// Runs at once (local: default all cores; slurm: the array's %M limit, default none).
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
-    /// Threads of each run (local: default 1; slurm: --cpus-per-task, default 1).
+    /// Threads per run (local: the runs share a pool of jobs x N threads, default N = 1;
+    /// slurm: --cpus-per-task, default 1).
     #[arg(long, value_name = "N")]
     pub threads: Option<usize>,
     /// Slurm: write DIR/slurm/array.sbatch without submitting it.
@@ -378,7 +379,7 @@ fn status(a: SweepStatusArgs) -> Result<()> {
 }
 
 /// Draws one learning-curve figure per cell (a panel per environment: best and mean
-/// averaged over the seeds) under `DIR/figures/`.
+/// averaged over the seeds, each with its 95% bootstrap band) under `DIR/figures/`.
 fn cell_figures(dir: &Path, c: &crate::experiment::sweep::Collected) -> Result<usize> {
     let figs = dir.join("figures");
     let mut cells: Vec<&str> = Vec::new();
@@ -391,15 +392,23 @@ fn cell_figures(dir: &Path, c: &crate::experiment::sweep::Collected) -> Result<u
         std::fs::create_dir_all(&figs).map_err(|e| Error::io(&figs, e))?;
     }
     for cell in &cells {
-        let panels: Vec<CurvePanel> = c
-            .curves
+        let groups: Vec<_> = c.curves.iter().filter(|g| g.cell == *cell).collect();
+        let panels: Vec<CurvePanel> = groups
             .iter()
-            .filter(|g| g.cell == *cell)
             .map(|g| {
                 (
-                    format!("{} (mean of {} runs)", g.env, g.runs),
+                    format!("{cell}: {} (mean of {} runs, 95% band)", g.env, g.runs),
                     g.rows.iter().map(|(gen, v)| (*gen, v[3], v[0])).collect(),
                 )
+            })
+            .collect();
+        let bands: Vec<CurveBand> = groups
+            .iter()
+            .map(|g| {
+                g.rows
+                    .iter()
+                    .map(|(gen, v)| (*gen, [v[4], v[5]], [v[1], v[2]]))
+                    .collect()
             })
             .collect();
         let (w, h) = if panels.len() > 1 {
@@ -408,7 +417,8 @@ fn cell_figures(dir: &Path, c: &crate::experiment::sweep::Collected) -> Result<u
             (1000, 700)
         };
         let path = figs.join(format!("{}.png", figure_name(cell)));
-        plot_curves(&panels, w, h, &path).map_err(|e| Error::Render(e.to_string()))?;
+        plot_curves_with_bands(&panels, &bands, w, h, &path)
+            .map_err(|e| Error::Render(e.to_string()))?;
     }
     Ok(cells.len())
 }

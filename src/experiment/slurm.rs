@@ -1,6 +1,5 @@
-//! Slurm executor of a sweep: a stand-in with the agreed interface (see
-//! /work/wt/slurm-interface.txt) until the Slurm half lands; it writes nothing and submits
-//! nothing.
+//! Slurm executor of a sweep: a stand-in with the agreed interface until the Slurm
+//! executor lands; it writes nothing and submits nothing.
 
 use std::path::{Path, PathBuf};
 

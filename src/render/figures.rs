@@ -296,10 +296,26 @@ pub fn figure7(
 /// One panel of learning curves: a title and `(generation, mean, best)` rows.
 pub type CurvePanel = (String, Vec<(u32, f64, f64)>);
 
+/// Per generation of a panel, the (low, high) interval around its mean and its best curve
+/// (a sweep's 95% bootstrap interval over seeds).
+pub type CurveBand = Vec<(u32, [f64; 2], [f64; 2])>;
+
 /// Learning curves of one run or of several environments (mean and best per generation),
 /// drawn with plotters on the CPU (no GPU needed).
 pub fn plot_curves(
     panels: &[CurvePanel],
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), RenderError> {
+    plot_curves_with_bands(panels, &[], width, height, path)
+}
+
+/// [`plot_curves`] with a shaded band behind each curve of the panels that `bands` covers
+/// (same order as `panels`).
+pub fn plot_curves_with_bands(
+    panels: &[CurvePanel],
+    bands: &[CurveBand],
     width: u32,
     height: u32,
     path: &Path,
@@ -331,13 +347,21 @@ pub fn plot_curves(
         let rows = n.div_ceil(cols);
         let areas = root.split_evenly((rows, cols));
         let fs = (height as f64 / rows as f64 / 18.0).clamp(11.0, 28.0);
-        for ((title, rows), area) in panels.iter().zip(areas) {
+        for (i, ((title, rows), area)) in panels.iter().zip(areas).enumerate() {
+            let band = bands.get(i);
+            let band_hi = band.map_or(0.0, |b| {
+                b.iter().map(|r| r.1[1].max(r.2[1])).fold(0.0, f64::max)
+            });
+            let band_lo = band.map_or(0.0, |b| {
+                b.iter().map(|r| r.1[0].min(r.2[0])).fold(0.0, f64::min)
+            });
             let gmax = rows.iter().map(|r| r.0).max().unwrap_or(1).max(1);
-            let ymax = rows.iter().map(|r| r.2).fold(0.0, f64::max).max(1.0) * 1.05;
+            let ymax = rows.iter().map(|r| r.2).fold(band_hi, f64::max).max(1.0) * 1.05;
             let ymin = rows
                 .iter()
                 .map(|r| r.1)
                 .fold(f64::INFINITY, f64::min)
+                .min(band_lo)
                 .min(0.0);
             let mut chart = ChartBuilder::on(&area)
                 .caption(title, ("sans-serif", fs * 1.2))
@@ -358,6 +382,19 @@ pub fn plot_curves(
                 .map_err(|e| err(e.to_string()))?;
             let best = RGBColor(200, 40, 40);
             let mean = RGBColor(40, 90, 200);
+            if let Some(b) = band {
+                for (k, colour) in [(0usize, mean), (1, best)] {
+                    let iv = |r: &(u32, [f64; 2], [f64; 2])| if k == 0 { r.1 } else { r.2 };
+                    let mut outline: Vec<(u32, f64)> = b.iter().map(|r| (r.0, iv(r)[1])).collect();
+                    outline.extend(b.iter().rev().map(|r| (r.0, iv(r)[0])));
+                    chart
+                        .draw_series(std::iter::once(Polygon::new(
+                            outline,
+                            colour.mix(0.18).filled(),
+                        )))
+                        .map_err(|e| err(e.to_string()))?;
+                }
+            }
             chart
                 .draw_series(LineSeries::new(
                     rows.iter().map(|r| (r.0, r.2)),
