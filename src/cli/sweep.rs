@@ -397,7 +397,7 @@ fn cell_figures(dir: &Path, c: &crate::experiment::sweep::Collected) -> Result<u
             .iter()
             .map(|g| {
                 (
-                    format!("{cell}: {} (mean of {} runs, 95% band)", g.env, g.runs),
+                    format!("{} ({} runs, 95% bands)", g.env, g.runs),
                     g.rows.iter().map(|(gen, v)| (*gen, v[3], v[0])).collect(),
                 )
             })

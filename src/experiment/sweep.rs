@@ -1331,7 +1331,13 @@ impl SweepDir {
         md.push_str("\n## Learning curves\n\nPer cell, one panel per environment: best and mean fitness per generation, averaged over the seeds, each with its 95% bootstrap band.\n\n");
         for c in &self.list.cells {
             if curves.iter().any(|g| g.cell == c.id) {
-                let _ = writeln!(md, "![{}](figures/{}.png)\n", c.id, figure_name(&c.id));
+                let _ = writeln!(
+                    md,
+                    "### {}\n\n![{}](figures/{}.png)\n",
+                    c.id,
+                    c.id,
+                    figure_name(&c.id)
+                );
             }
         }
         write_atomic(&self.path.join("summary.md"), md.as_bytes())?;
