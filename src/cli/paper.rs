@@ -41,6 +41,7 @@ pub fn run(a: PaperArgs) -> Result<()> {
     let out = match &a.collect {
         Some(dir) => dir.clone(),
         None => {
+            a.exec.check_out(&a.out)?;
             let dir = prepare_paper(&cfg, &plan, &a.out)?;
             if !a.exec.execute(&dir)? {
                 let mut again = String::new();

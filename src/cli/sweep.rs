@@ -9,7 +9,7 @@ use clap::{Args, Subcommand, ValueEnum};
 
 use super::args::print_json;
 use crate::error::{Error, Result};
-use crate::experiment::slurm::{submit, SlurmOptions};
+use crate::experiment::slurm::{check_folder, submit, SlurmOptions};
 use crate::experiment::sweep::{
     figure_name, run_local, SweepDir, SweepEvent, SweepPlan, TaskState,
 };
@@ -83,6 +83,15 @@ impl ExecArgs {
             return Err(Error::input(
                 "--dry-run and --sbatch-arg go with --executor slurm",
             ));
+        }
+        Ok(())
+    }
+
+    /// Checks, before the sweep folder `out` is written, that the executor can use it (a
+    /// Slurm array script must be able to name it).
+    pub fn check_out(&self, out: &Path) -> Result<()> {
+        if self.executor == Executor::Slurm {
+            check_folder(&std::path::absolute(out).map_err(|e| Error::io(out, e))?)?;
         }
         Ok(())
     }
@@ -190,6 +199,7 @@ fn run_plan(a: SweepRunArgs) -> Result<()> {
     a.exec.check()?;
     let plan = SweepPlan::load(&a.plan)?;
     let sweep = plan.resolve()?;
+    a.exec.check_out(&a.out)?;
     sweep.prepare(&a.out)?;
     let dir = SweepDir::open(&a.out)?;
     if a.exec.execute(&dir)? {
