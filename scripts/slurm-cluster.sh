@@ -160,6 +160,8 @@ SlurmdLogFile=$log_dir/slurmd.log
 SlurmctldTimeout=30
 SlurmdTimeout=30
 MinJobAge=30
+# hexevo sweeps allow up to 99 999 tasks; Slurm's default caps an array at 1001.
+MaxArraySize=100000
 NodeName=$node NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=main Nodes=$node Default=YES MaxTime=INFINITE State=UP
 EOF

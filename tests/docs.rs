@@ -78,7 +78,12 @@ fn files_under(dir: &str, exts: &[&str]) -> Vec<String> {
             if p.is_dir() {
                 stack.push(p);
             } else if exts.iter().any(|x| p.to_string_lossy().ends_with(x)) {
-                out.push(p.strip_prefix(root()).unwrap().to_string_lossy().into_owned());
+                out.push(
+                    p.strip_prefix(root())
+                        .unwrap()
+                        .to_string_lossy()
+                        .into_owned(),
+                );
             }
         }
     }
