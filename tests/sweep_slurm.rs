@@ -1,0 +1,299 @@
+//! The Slurm executor on a real cluster: `hexevo sweep run --executor slurm` submits a job
+//! array with `sbatch`, its tasks run on the cluster, and the results equal the local
+//! executor's byte for byte; a cancelled task (`scancel`) is completed by re-submitting.
+//!
+//! Needs a reachable Slurm cluster whose nodes share this machine's filesystem. CI starts a
+//! one-node cluster with `bash scripts/slurm-cluster.sh` (as root) before `cargo test`; this
+//! test FAILS, never skips, when `sinfo` cannot reach one.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::process::Command as StdCommand;
+use std::time::{Duration, Instant};
+
+use assert_cmd::Command;
+use hexevo::experiment::slurm::wait_for_job;
+use serde_json::Value;
+
+/// 2 cells x 1 environment x 2 seeds = 4 tasks of 10 generations, a small population.
+const PLAN: &str = r#"
+name = "slurm-test"
+environments = ["central-mountain"]
+seeds = [1, 2]
+generations = 10
+population = 12
+[grid]
+"sensors.light_spread_deg" = [15.0, 30.0]
+"#;
+const TASKS: usize = 4;
+
+/// How long an array may take on a 2-core CI machine before the test gives up.
+const JOB_TIMEOUT: Duration = Duration::from_secs(600);
+
+fn hexevo() -> Command {
+    let mut c = Command::cargo_bin("hexevo").unwrap();
+    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
+    c
+}
+
+/// Panics (the test fails) unless `sinfo` reaches a cluster with a node that can run jobs.
+fn require_cluster() {
+    let hint = "start a one-node cluster with `bash scripts/slurm-cluster.sh` (as root) \
+                before cargo test";
+    let out = StdCommand::new("sinfo")
+        .args(["-h", "-o", "%T"])
+        .output()
+        .unwrap_or_else(|e| panic!("no Slurm cluster: cannot run sinfo ({e}); {hint}"));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "no Slurm cluster: sinfo failed ({}); {hint}",
+        String::from_utf8_lossy(&out.stderr).trim()
+    );
+    assert!(
+        stdout
+            .lines()
+            .any(|s| matches!(s.trim(), "idle" | "mixed" | "allocated" | "completing")),
+        "no Slurm node can run jobs (sinfo states: {:?}); {hint}",
+        stdout.trim()
+    );
+}
+
+/// Runs `hexevo sweep run PLAN --out DIR` with `args`, asserting success; returns stdout.
+fn sweep_run(plan: &Path, dir: &Path, args: &[&str]) -> String {
+    let out = hexevo()
+        .args(["sweep", "run"])
+        .arg(plan)
+        .arg("--out")
+        .arg(dir)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "sweep run {args:?} failed: {}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The job id in `sweep run --executor slurm`'s output: the number after the word "job".
+fn job_id(stdout: &str) -> String {
+    let words: Vec<&str> = stdout.split_whitespace().collect();
+    words
+        .windows(2)
+        .find(|w| w[0].eq_ignore_ascii_case("job"))
+        .map(|w| w[1].trim_matches(|c: char| !c.is_ascii_digit()).to_string())
+        .filter(|id| !id.is_empty())
+        .unwrap_or_else(|| panic!("no job id in sweep run's output: {stdout:?}"))
+}
+
+/// Each task's run folder, relative to the sweep folder, from `sweep.json`.
+fn run_dirs(dir: &Path) -> Vec<String> {
+    let list: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("sweep.json")).unwrap()).unwrap();
+    let dirs: Vec<String> = list["tasks"]
+        .as_array()
+        .expect("sweep.json has a task list")
+        .iter()
+        .map(|t| t["dir"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(dirs.len(), TASKS, "{dirs:?}");
+    dirs
+}
+
+/// The files of a run that must not depend on the executor.
+const RESULT_FILES: [&str; 2] = ["generations.csv", "best.txt"];
+
+/// Every run's result files, keyed by run folder and file name.
+fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
+    let mut m = BTreeMap::new();
+    for run in run_dirs(dir) {
+        for f in RESULT_FILES {
+            let p = dir.join(&run).join(f);
+            let bytes = std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+            m.insert(format!("{run}/{f}"), bytes);
+        }
+    }
+    m
+}
+
+/// Each task's state from `hexevo sweep status DIR --json`, by index.
+fn states(dir: &Path) -> Vec<String> {
+    let out = hexevo()
+        .args(["sweep", "status"])
+        .arg(dir)
+        .arg("--json")
+        .output()
+        .unwrap();
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "sweep status --json is not JSON ({e}): {}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    let tasks = v
+        .as_array()
+        .or_else(|| v["tasks"].as_array())
+        .unwrap_or_else(|| {
+            panic!("sweep status --json has no task list: {v}");
+        });
+    let mut s = vec![String::new(); TASKS];
+    for t in tasks {
+        s[t["index"].as_u64().unwrap() as usize] = t["state"].as_str().unwrap().to_string();
+    }
+    s
+}
+
+fn wait(id: &str) {
+    wait_for_job(id, JOB_TIMEOUT).unwrap_or_else(|e| panic!("{e}"));
+}
+
+fn slurm(args: &[&str]) {
+    let out = StdCommand::new(args[0]).args(&args[1..]).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The state Slurm reports for one array task (`PENDING`, `RUNNING`, ...), empty once gone.
+fn task_state(id: &str, index: usize) -> String {
+    let out = StdCommand::new("squeue")
+        .args(["-h", "-o", "%T", "-j", &format!("{id}_{index}")])
+        .output()
+        .unwrap();
+    String::from_utf8_lossy(&out.stdout).trim().to_string()
+}
+
+fn modified(dir: &Path, runs: &[String]) -> BTreeMap<String, std::time::SystemTime> {
+    let mut m = BTreeMap::new();
+    for run in runs {
+        for f in RESULT_FILES {
+            let p = dir.join(run).join(f);
+            m.insert(
+                p.display().to_string(),
+                p.metadata().unwrap().modified().unwrap(),
+            );
+        }
+    }
+    m
+}
+
+/// A folder under the system temporary folder (shared with the one-node cluster), absolute.
+fn tempdir() -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix("hexevo-slurm")
+        .tempdir()
+        .unwrap()
+}
+
+#[test]
+fn slurm_array_equals_local_sweep_and_resubmission_completes_a_cancelled_task() {
+    require_cluster();
+    let tmp = tempdir();
+    let root: PathBuf = std::fs::canonicalize(tmp.path()).unwrap();
+    let plan = root.join("plan.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+
+    // The reference: the same plan on the local executor.
+    let local = root.join("local");
+    sweep_run(&plan, &local, &["--executor", "local"]);
+    let want = results(&local);
+
+    // 1. One submission runs every task on the cluster; results equal the local ones.
+    let dir = root.join("slurm");
+    let started = Instant::now();
+    let out = sweep_run(&plan, &dir, &["--executor", "slurm", "--jobs", "2"]);
+    let id = job_id(&out);
+    let script = std::fs::read_to_string(dir.join("slurm/array.sbatch")).unwrap();
+    assert!(
+        script.contains(&format!("#SBATCH --array=0-{}%2\n", TASKS - 1)),
+        "{script}"
+    );
+    wait(&id);
+    eprintln!(
+        "array {id}: {TASKS} tasks in {:.1} s",
+        started.elapsed().as_secs_f64()
+    );
+    let logs: Vec<_> = (0..TASKS)
+        .map(|i| dir.join(format!("slurm/logs/task-{i}.job-{id}.out")))
+        .collect();
+    for l in &logs {
+        assert!(l.is_file(), "no task log {}", l.display());
+    }
+    assert_eq!(
+        states(&dir),
+        vec!["done"; TASKS],
+        "after job {id}; task logs: {logs:?}"
+    );
+    assert_eq!(
+        results(&dir),
+        want,
+        "Slurm runs differ from the local executor's"
+    );
+    hexevo()
+        .args(["sweep", "collect"])
+        .arg(&dir)
+        .assert()
+        .success();
+    hexevo()
+        .args(["sweep", "collect"])
+        .arg(&local)
+        .assert()
+        .success();
+    assert_eq!(
+        std::fs::read(dir.join("runs.csv")).unwrap(),
+        std::fs::read(local.join("runs.csv")).unwrap(),
+        "runs.csv differs between the Slurm and local sweeps"
+    );
+
+    // 2. A second sweep, held so one task can be cancelled before it runs; the others run.
+    let dir2 = root.join("slurm2");
+    let held = sweep_run(
+        &plan,
+        &dir2,
+        &["--executor", "slurm", "--sbatch-arg=--hold"],
+    );
+    let id2 = job_id(&held);
+    let cancelled = 1;
+    slurm(&["scancel", &format!("{id2}_{cancelled}")]);
+    let deadline = Instant::now() + Duration::from_secs(30);
+    while !task_state(&id2, cancelled).is_empty() && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    slurm(&["scontrol", "release", &id2]);
+    wait(&id2);
+    let after_cancel = states(&dir2);
+    assert_ne!(after_cancel[cancelled], "done", "{after_cancel:?}");
+    let runs = run_dirs(&dir2);
+    let finished: Vec<String> = (0..TASKS)
+        .filter(|&i| i != cancelled)
+        .map(|i| runs[i].clone())
+        .collect();
+    for (i, s) in after_cancel.iter().enumerate() {
+        assert!(i == cancelled || s == "done", "task {i}: {after_cancel:?}");
+    }
+    let before = modified(&dir2, &finished);
+
+    // Re-submitting (the same command, without the hold) completes the sweep; the runs that
+    // had finished are left as they were.
+    let again = sweep_run(&plan, &dir2, &["--executor", "slurm"]);
+    let id3 = job_id(&again);
+    assert_ne!(id3, id2);
+    wait(&id3);
+    assert_eq!(states(&dir2), vec!["done"; TASKS]);
+    assert_eq!(
+        results(&dir2),
+        want,
+        "re-submitted runs differ from the local executor's"
+    );
+    assert_eq!(
+        modified(&dir2, &finished),
+        before,
+        "re-submission rewrote finished runs"
+    );
+}
