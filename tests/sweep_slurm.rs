@@ -78,14 +78,12 @@ fn sweep_run(plan: &Path, dir: &Path, args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
-/// The job id in `sweep run --executor slurm`'s output: the number after the word "job".
+/// The job id in `sweep run --executor slurm`'s output: its first all-digit word.
 fn job_id(stdout: &str) -> String {
-    let words: Vec<&str> = stdout.split_whitespace().collect();
-    words
-        .windows(2)
-        .find(|w| w[0].eq_ignore_ascii_case("job"))
-        .map(|w| w[1].trim_matches(|c: char| !c.is_ascii_digit()).to_string())
-        .filter(|id| !id.is_empty())
+    stdout
+        .split_whitespace()
+        .find(|w| w.bytes().all(|b| b.is_ascii_digit()))
+        .map(str::to_string)
         .unwrap_or_else(|| panic!("no job id in sweep run's output: {stdout:?}"))
 }
 

@@ -1,4 +1,5 @@
-//! Experiments: configuration, run folders with checkpoints, reports and the paper's plan.
+//! Experiments: configuration, run folders with checkpoints, reports, sweeps of many runs
+//! and the paper (a sweep of its own).
 
 pub mod config;
 pub mod fsutil;
@@ -6,6 +7,7 @@ pub mod paper;
 pub mod report;
 pub mod run;
 pub mod slurm;
+pub mod sweep;
 
 pub use config::{load_environment, ExperimentConfig};
 pub use run::{run_evolution, RunDir};

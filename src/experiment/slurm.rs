@@ -179,9 +179,8 @@ pub fn array_script(dir: &Path, exe: &Path, tasks: usize, opts: &SlurmOptions) -
     s += &format!(
         "#\n# Written by hexevo sweep run --executor slurm: {tasks} task(s), one run each.\n\
          # Tasks are resumable; to finish an interrupted sweep, submit again: sbatch {}\n\
+         # `sweep task` runs with SLURM_CPUS_PER_TASK threads (results do not depend on it).\n\
          set -eu\n\
-         # The GA's thread pool gets the CPUs Slurm gave the task (results do not depend on it).\n\
-         export RAYON_NUM_THREADS=\"${{SLURM_CPUS_PER_TASK:-1}}\"\n\
          exec {} sweep task {} --index \"$SLURM_ARRAY_TASK_ID\"\n",
         sh_quote(&format!("{dir_str}/{SCRIPT}")),
         sh_quote(exe_str),
