@@ -15,17 +15,17 @@ use assert_cmd::Command;
 use hexevo::experiment::slurm::wait_for_job;
 use serde_json::Value;
 
-/// 2 cells x 1 environment x 2 seeds = 4 tasks of 10 generations, a small population.
+/// 2 cells x 2 environments x 2 seeds = 8 tasks of 10 generations, a small population.
 const PLAN: &str = r#"
 name = "slurm-test"
-environments = ["central-mountain"]
+environments = ["central-mountain", "double-ridge"]
 seeds = [1, 2]
 generations = 10
 population = 12
 [grid]
 "sensors.light_spread_deg" = [15.0, 30.0]
 "#;
-const TASKS: usize = 4;
+const TASKS: usize = 8;
 
 /// How long an array may take on a 2-core CI machine before the test gives up.
 const JOB_TIMEOUT: Duration = Duration::from_secs(600);
@@ -132,12 +132,9 @@ fn states(dir: &Path) -> Vec<String> {
             String::from_utf8_lossy(&out.stderr)
         )
     });
-    let tasks = v
+    let tasks = v["runs"]
         .as_array()
-        .or_else(|| v["tasks"].as_array())
-        .unwrap_or_else(|| {
-            panic!("sweep status --json has no task list: {v}");
-        });
+        .unwrap_or_else(|| panic!("sweep status --json has no `runs` list: {v}"));
     let mut s = vec![String::new(); TASKS];
     for t in tasks {
         s[t["index"].as_u64().unwrap() as usize] = t["state"].as_str().unwrap().to_string();

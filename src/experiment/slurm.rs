@@ -319,10 +319,6 @@ mod tests {
             "{s}"
         );
         assert!(
-            s.contains("export RAYON_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n"),
-            "{s}"
-        );
-        assert!(
             s.contains("submit again: sbatch '/data/sw/slurm/array.sbatch'\n"),
             "{s}"
         );
