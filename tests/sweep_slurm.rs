@@ -292,3 +292,116 @@ fn slurm_array_equals_local_sweep_and_resubmission_completes_a_cancelled_task() 
         "re-submission rewrote finished runs"
     );
 }
+
+/// Runs `hexevo sweep run` expecting failure with `code`; returns its one-line stderr.
+fn sweep_run_fails(cmd: &mut Command, code: i32) -> String {
+    let out = cmd.output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(code), "stderr: {err}");
+    assert_eq!(
+        err.trim_end().lines().count(),
+        1,
+        "one-line error expected: {err:?}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    err
+}
+
+#[test]
+fn sbatch_refusing_the_array_is_one_line_naming_sbatch_and_its_reason() {
+    require_cluster();
+    let tmp = tempdir();
+    let plan = tmp.path().join("plan.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+    let err = sweep_run_fails(
+        hexevo()
+            .args(["sweep", "run"])
+            .arg(&plan)
+            .arg("--out")
+            .arg(tmp.path().join("sw"))
+            .args([
+                "--executor",
+                "slurm",
+                "--sbatch-arg=--partition=no-such-partition",
+            ]),
+        1,
+    );
+    assert!(
+        err.contains("sbatch refused") && err.contains("array.sbatch"),
+        "{err}"
+    );
+    assert!(err.to_lowercase().contains("partition"), "{err}");
+}
+
+#[test]
+fn dry_run_writes_the_script_without_slurm_and_a_missing_sbatch_is_named() {
+    let tmp = tempdir();
+    let root = std::fs::canonicalize(tmp.path()).unwrap();
+    let plan = root.join("plan.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+    // No Slurm command on PATH: a dry run needs none and submits nothing.
+    let dir = root.join("dry");
+    let out = hexevo()
+        .env("PATH", "")
+        .args(["sweep", "run"])
+        .arg(&plan)
+        .arg("--out")
+        .arg(&dir)
+        .args([
+            "--executor",
+            "slurm",
+            "--dry-run",
+            "--jobs",
+            "3",
+            "--sbatch-arg=--time=00:10:00",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let script = std::fs::read_to_string(dir.join("slurm/array.sbatch")).unwrap();
+    let exe = std::fs::canonicalize(assert_cmd::cargo::cargo_bin("hexevo")).unwrap();
+    for line in [
+        format!("#SBATCH --array=0-{}%3", TASKS - 1),
+        "#SBATCH --cpus-per-task=1".to_string(),
+        format!(
+            "#SBATCH --output={}/slurm/logs/task-%a.job-%A.out",
+            dir.display()
+        ),
+        "#SBATCH --time=00:10:00".to_string(),
+        format!(
+            "exec '{}' sweep task '{}' --index \"$SLURM_ARRAY_TASK_ID\"",
+            exe.display(),
+            dir.display()
+        ),
+    ] {
+        assert!(
+            script.lines().any(|l| l == line),
+            "no line {line:?} in:\n{script}"
+        );
+    }
+    assert!(dir.join("slurm/logs").is_dir());
+    assert!(std::fs::read_dir(dir.join("slurm/logs"))
+        .unwrap()
+        .next()
+        .is_none());
+
+    // Submitting without sbatch on PATH: one line naming sbatch and what to do.
+    let err = sweep_run_fails(
+        hexevo()
+            .env("PATH", "")
+            .args(["sweep", "run"])
+            .arg(&plan)
+            .arg("--out")
+            .arg(&dir)
+            .args(["--executor", "slurm"]),
+        1,
+    );
+    assert!(
+        err.contains("sbatch not found") && err.contains("scripts/slurm-cluster.sh"),
+        "{err}"
+    );
+}

@@ -141,15 +141,13 @@ pub fn array_script(dir: &Path, exe: &Path, tasks: usize, opts: &SlurmOptions) -
     debug_assert!(dir.is_absolute() && exe.is_absolute());
     let dir_str = utf8(dir, "sweep folder")?;
     let exe_str = utf8(exe, "hexevo executable")?;
-    // sbatch reads `#SBATCH` lines itself (not through a shell): whitespace or quotes in the
-    // path would split or mangle the option, so such a folder is refused, not misread.
-    if let Some(c) = dir_str
-        .chars()
-        .find(|c| c.is_whitespace() || "\"'\\".contains(*c))
-    {
+    // sbatch reads `#SBATCH` lines itself (not through a shell): it splits them at
+    // whitespace outside double quotes, so a double quote, a backslash or a line break in the
+    // path cannot be carried; such a folder is refused, not misread.
+    if let Some(c) = dir_str.chars().find(|c| UNCARRIED.contains(*c)) {
         return Err(Error::input(format!(
             "{}: the Slurm array script cannot carry a sweep folder whose path has {c:?}; \
-             use a folder path without spaces or quotes",
+             use a folder path without double quotes, backslashes or line breaks",
             dir.display()
         )));
     }
@@ -167,12 +165,15 @@ pub fn array_script(dir: &Path, exe: &Path, tasks: usize, opts: &SlurmOptions) -
     let mut s = String::from("#!/bin/sh\n");
     s += &format!(
         "#SBATCH --job-name={}\n",
-        sbatch_word(&format!("hexevo-{name}"))?
+        quote_spaces(&format!("hexevo-{name}"))
     );
     s += &format!("#SBATCH --array={array}\n");
     s += &format!("#SBATCH --cpus-per-task={}\n", opts.cpus_per_task);
     // One file per task and submission, so a re-submission keeps the earlier task's log.
-    s += &format!("#SBATCH --output={logs}/task-%a.job-%A.out\n");
+    s += &format!(
+        "#SBATCH {}\n",
+        quote_spaces(&format!("--output={logs}/task-%a.job-%A.out"))
+    );
     for arg in &opts.sbatch_args {
         s += &format!("#SBATCH {}\n", sbatch_word(arg)?);
     }
@@ -260,11 +261,12 @@ fn utf8<'a>(p: &'a Path, what: &str) -> Result<&'a str> {
         .ok_or_else(|| Error::input(format!("{}: the {what}'s path is not UTF-8", p.display())))
 }
 
-/// One `#SBATCH` argument: sbatch splits these lines at whitespace outside double quotes,
-/// so an argument with spaces is double-quoted; one with a quote, a backslash or a line
-/// break cannot be carried and is refused.
+/// Characters a `#SBATCH` line cannot carry (sbatch has no escape for them there).
+const UNCARRIED: &str = "\"\\\n\r";
+
+/// One `#SBATCH` argument given by the user (`--sbatch-arg`), checked and quoted.
 fn sbatch_word(arg: &str) -> Result<String> {
-    if let Some(c) = arg.chars().find(|c| "\"\\\n\r".contains(*c)) {
+    if let Some(c) = arg.chars().find(|c| UNCARRIED.contains(*c)) {
         return Err(Error::input(format!(
             "--sbatch-arg {arg:?}: cannot carry {c:?} into the array script; \
              expected one sbatch option such as --partition=short"
@@ -275,10 +277,16 @@ fn sbatch_word(arg: &str) -> Result<String> {
             "--sbatch-arg: empty; expected one sbatch option such as --partition=short",
         ));
     }
+    Ok(quote_spaces(arg))
+}
+
+/// sbatch splits a `#SBATCH` line at whitespace outside double quotes: an argument with
+/// whitespace is double-quoted whole (it has no double quote: see [`UNCARRIED`]).
+fn quote_spaces(arg: &str) -> String {
     if arg.chars().any(char::is_whitespace) {
-        Ok(format!("\"{arg}\""))
+        format!("\"{arg}\"")
     } else {
-        Ok(arg.to_string())
+        arg.to_string()
     }
 }
 
@@ -348,6 +356,17 @@ mod tests {
     }
 
     #[test]
+    fn a_folder_with_spaces_is_quoted_in_sbatch_lines_and_for_sh() {
+        let s = array_script(Path::new("/my runs/it's"), Path::new("/x"), 2, &opts()).unwrap();
+        assert!(s.contains("#SBATCH --job-name=hexevo-it's\n"), "{s}");
+        assert!(
+            s.contains("#SBATCH \"--output=/my runs/it's/slurm/logs/task-%a.job-%A.out\"\n"),
+            "{s}"
+        );
+        assert!(s.contains("sweep task '/my runs/it'\\''s' --index"), "{s}");
+    }
+
+    #[test]
     fn sbatch_args_with_spaces_are_quoted_and_unsafe_ones_refused() {
         let o = SlurmOptions {
             sbatch_args: vec!["--comment=a b".into()],
@@ -390,7 +409,7 @@ mod tests {
                 },
                 "%M",
             ),
-            (Path::new("/my runs/d"), 2, opts(), "/my runs/d"),
+            (Path::new("/my\"runs/d"), 2, opts(), "/my\"runs/d"),
         ];
         for (dir, n, o, want) in cases {
             let e = array_script(dir, x, n, &o).unwrap_err();
