@@ -31,6 +31,10 @@ die() {
   exit 1
 }
 
+case ${1:-} in
+"" | stop) ;;
+*) die "unknown argument '$1' (expected nothing, to start, or 'stop')" ;;
+esac
 [[ $(id -u) -eq 0 ]] || die "must run as root (it installs packages and starts daemons)"
 
 # Kills the process whose id a pid file holds, if it is alive, and waits for it to end.
@@ -60,8 +64,6 @@ if [[ ${1:-} == stop ]]; then
   stop_pidfile "$ctld_pid" slurmctld
   stop_pidfile "$munge_pid" munged
   exit 0
-elif [[ -n ${1:-} ]]; then
-  die "unknown argument '$1' (expected nothing, to start, or 'stop')"
 fi
 
 # The node's state as sinfo reports it ("idle", "mixed", "down*", ...), empty when the
