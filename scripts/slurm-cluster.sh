@@ -96,7 +96,20 @@ if ((${#missing[@]})); then
   command -v apt-get >/dev/null || die "missing packages ${missing[*]} and no apt-get to install them"
   export DEBIAN_FRONTEND=noninteractive
   apt-get update
+  # The packages' scripts would start the daemons through init.d before slurm.conf exists
+  # (and munged as the package sees fit); this script starts them itself, so forbid that
+  # for the install, as Debian's policy-rc.d mechanism allows, unless a policy is in place.
+  policy=/usr/sbin/policy-rc.d
+  if [[ ! -e $policy ]]; then
+    printf '#!/bin/sh\n# Temporary: written by hexevo scripts/slurm-cluster.sh\nexit 101\n' >"$policy"
+    chmod 0755 "$policy"
+    trap 'rm -f "$policy"' EXIT
+  fi
   apt-get install -y --no-install-recommends "${missing[@]}"
+  if [[ $(trap -p EXIT) ]]; then
+    rm -f "$policy"
+    trap - EXIT
+  fi
 fi
 
 # Munge: the authentication Slurm's daemons and clients share. The package normally creates
