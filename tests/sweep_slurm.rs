@@ -89,14 +89,7 @@ fn job_id(stdout: &str) -> String {
 
 /// Each task's run folder, relative to the sweep folder, from `sweep.json`.
 fn run_dirs(dir: &Path) -> Vec<String> {
-    let list: Value =
-        serde_json::from_slice(&std::fs::read(dir.join("sweep.json")).unwrap()).unwrap();
-    let dirs: Vec<String> = list["tasks"]
-        .as_array()
-        .expect("sweep.json has a task list")
-        .iter()
-        .map(|t| t["dir"].as_str().unwrap().to_string())
-        .collect();
+    let dirs = run_dirs_any(dir);
     assert_eq!(dirs.len(), TASKS, "{dirs:?}");
     dirs
 }
@@ -404,4 +397,91 @@ fn dry_run_writes_the_script_without_slurm_and_a_missing_sbatch_is_named() {
         err.contains("sbatch not found") && err.contains("scripts/slurm-cluster.sh"),
         "{err}"
     );
+}
+
+/// One run long enough to be caught mid-way: 1 cell x 1 environment x 1 seed.
+const LONG_PLAN: &str = r#"
+name = "slurm-preempt"
+environments = ["double-ridge"]
+seeds = [3]
+generations = 200
+population = 12
+"#;
+const LONG_GENERATIONS: u64 = 200;
+
+/// The one run's (state, generations done) from `sweep status --json`.
+fn run_progress(dir: &Path) -> (String, u64) {
+    let out = hexevo()
+        .args(["sweep", "status"])
+        .arg(dir)
+        .arg("--json")
+        .output()
+        .unwrap();
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let r = &v["runs"][0];
+    (
+        r["state"].as_str().unwrap().to_string(),
+        r["generations_done"].as_u64().unwrap(),
+    )
+}
+
+#[test]
+fn a_task_cancelled_while_running_resumes_from_its_checkpoint_on_resubmission() {
+    require_cluster();
+    let tmp = tempdir();
+    let root = std::fs::canonicalize(tmp.path()).unwrap();
+    let plan = root.join("plan.toml");
+    std::fs::write(&plan, LONG_PLAN).unwrap();
+    let local = root.join("local");
+    sweep_run(&plan, &local, &["--executor", "local"]);
+    let runs = run_dirs_any(&local);
+    assert_eq!(runs.len(), 1, "{runs:?}");
+    let run = runs[0].clone();
+    let want: Vec<Vec<u8>> = RESULT_FILES
+        .iter()
+        .map(|f| std::fs::read(local.join(&run).join(f)).unwrap())
+        .collect();
+
+    let dir = root.join("slurm");
+    let id = job_id(&sweep_run(&plan, &dir, &["--executor", "slurm"]));
+    // Cancel the task as a pre-emption would, once it has evaluated a few generations
+    // (read from its generations.csv: cheaper than a status call, so the poll is quick).
+    let csv = dir.join(&run).join("generations.csv");
+    let deadline = Instant::now() + JOB_TIMEOUT;
+    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 3 {
+        assert!(Instant::now() < deadline, "task {id}_0 never started");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    slurm(&["scancel", &id]);
+    wait(&id);
+    let (state, done) = run_progress(&dir);
+    assert!(
+        state == "partial" && done < LONG_GENERATIONS,
+        "after scancel: {state}, {done} generations"
+    );
+    eprintln!("job {id} cancelled after {done} of {LONG_GENERATIONS} generations");
+
+    // Re-submitting resumes the run from its checkpoint; it ends as an uninterrupted run.
+    let id2 = job_id(&sweep_run(&plan, &dir, &["--executor", "slurm"]));
+    wait(&id2);
+    assert_eq!(run_progress(&dir), ("done".to_string(), LONG_GENERATIONS));
+    for (f, want) in RESULT_FILES.iter().zip(&want) {
+        let got = std::fs::read(dir.join(&run).join(f)).unwrap();
+        assert!(
+            &got == want,
+            "{run}/{f} differs from the uninterrupted local run"
+        );
+    }
+}
+
+/// Each task's run folder from `sweep.json`, any number of tasks.
+fn run_dirs_any(dir: &Path) -> Vec<String> {
+    let list: Value =
+        serde_json::from_slice(&std::fs::read(dir.join("sweep.json")).unwrap()).unwrap();
+    list["tasks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t["dir"].as_str().unwrap().to_string())
+        .collect()
 }
