@@ -139,18 +139,9 @@ pub fn array_script(dir: &Path, exe: &Path, tasks: usize, opts: &SlurmOptions) -
         ));
     }
     debug_assert!(dir.is_absolute() && exe.is_absolute());
+    check_folder(dir)?;
     let dir_str = utf8(dir, "sweep folder")?;
     let exe_str = utf8(exe, "hexevo executable")?;
-    // sbatch reads `#SBATCH` lines itself (not through a shell): it splits them at
-    // whitespace outside double quotes, so a double quote, a backslash or a line break in the
-    // path cannot be carried; such a folder is refused, not misread.
-    if let Some(c) = dir_str.chars().find(|c| UNCARRIED.contains(*c)) {
-        return Err(Error::input(format!(
-            "{}: the Slurm array script cannot carry a sweep folder whose path has {c:?}; \
-             use a folder path without double quotes, backslashes or line breaks",
-            dir.display()
-        )));
-    }
     // In --output, `%` starts a pattern (`%a` is the task, `%A` the job); `%%` is a `%`.
     let logs = format!("{}/{LOGS}", dir_str).replace('%', "%%");
     let last = tasks - 1;
@@ -226,6 +217,24 @@ pub fn wait_for_job(job_id: &str, timeout: Duration) -> Result<()> {
             )));
         }
         std::thread::sleep(Duration::from_millis(500));
+    }
+}
+
+/// Checks that the array script can name `dir` (call it before writing a sweep folder, so a
+/// folder Slurm cannot carry is refused with nothing written).
+///
+/// sbatch reads `#SBATCH` lines itself (not through a shell): it splits them at whitespace
+/// outside double quotes, so a double quote, a backslash or a line break in the path cannot
+/// be carried; such a folder is refused, not misread.
+pub fn check_folder(dir: &Path) -> Result<()> {
+    let s = utf8(dir, "sweep folder")?;
+    match s.chars().find(|c| UNCARRIED.contains(*c)) {
+        Some(c) => Err(Error::input(format!(
+            "{}: the Slurm array script cannot carry a sweep folder whose path has {c:?}; \
+             use a folder path without double quotes, backslashes or line breaks",
+            dir.display()
+        ))),
+        None => Ok(()),
     }
 }
 
