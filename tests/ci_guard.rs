@@ -41,6 +41,13 @@ fn ci_rejects_test_commands_that_filter_or_hide_the_suite() {
         "apt-get update && apt-get install -y x; cargo test",
         "apt-get update && apt-get install -y $(echo x) && cargo test",
         "cargo test\ntrue",
+        "bash scripts/slurm-cluster.sh; cargo test",
+        "bash scripts/slurm-cluster.sh || cargo test",
+        "bash scripts/slurm-cluster.sh && cargo test || true",
+        "bash /tmp/x.sh && cargo test",
+        "bash scripts/../x.sh && cargo test",
+        "bash scripts/x.sh --y && cargo test",
+        "cargo test && bash scripts/slurm-cluster.sh",
         "# cargo test",
         "",
     ];
@@ -57,6 +64,8 @@ fn ci_rejects_test_commands_that_filter_or_hide_the_suite() {
         "cargo test",
         "apt-get update && apt-get install -y --no-install-recommends mesa-vulkan-drivers libvulkan1 xvfb && cargo test",
         "apt-get update && apt-get install -y libx11-xcb1 && cargo test",
+        "bash scripts/slurm-cluster.sh && cargo test",
+        "apt-get update && apt-get install -y xvfb && bash scripts/slurm-cluster.sh && cargo test",
     ] {
         let out = check(good);
         assert!(
