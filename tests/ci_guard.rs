@@ -7,6 +7,23 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+/// The `bash scripts/NAME.sh` steps of the README's test command, by file name.
+fn service_scripts() -> Vec<String> {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let block = readme
+        .split("<!-- test-command -->")
+        .nth(1)
+        .and_then(|r| r.split("<!-- /test-command -->").next())
+        .expect("README.md has the test-command markers");
+    block
+        .split("bash scripts/")
+        .skip(1)
+        .filter_map(|rest| rest.split_whitespace().next())
+        .filter(|n| n.ends_with(".sh"))
+        .map(str::to_string)
+        .collect()
+}
+
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
@@ -114,9 +131,6 @@ impl Scratch {
         std::fs::create_dir_all(&bin).unwrap();
         std::fs::copy(root().join(".ci/run"), repo.join(".ci/run")).unwrap();
         std::fs::copy(root().join("README.md"), repo.join("README.md")).unwrap();
-        git(&repo, &["init", "-q"]);
-        git(&repo, &["add", "."]);
-        git(&repo, &["commit", "-qm", "scratch"]);
         let log = tmp.path().join("calls.log");
         // FAKE_TEST_RC: exit status of `cargo test`; FAKE_BENCH_RC: of `cargo bench`;
         // FAKE_LEAVE: a file `cargo test` leaves in the repository.
@@ -129,6 +143,29 @@ impl Scratch {
             std::fs::write(&p, &fake).unwrap();
             Command::new("chmod").arg("+x").arg(&p).status().unwrap();
         }
+        // The service scripts the README command starts and the quick start's studio.sh:
+        // stand-ins that log their call (studio.sh also writes the screenshot it is asked for).
+        std::fs::create_dir_all(repo.join("scripts")).unwrap();
+        for name in service_scripts()
+            .iter()
+            .map(String::as_str)
+            .chain(["studio.sh"])
+        {
+            let body = format!(
+                "#!/usr/bin/env bash\necho \"script {name}\" >> '{}'\n{}",
+                log.display(),
+                if name == "studio.sh" {
+                    "mkdir -p \"$(dirname \"$HEXEVO_SCREENSHOT\")\"\n[[ -n \"${FAKE_NO_SHOT:-}\" ]] || echo png > \"$HEXEVO_SCREENSHOT\"\n"
+                } else {
+                    ""
+                }
+            );
+            std::fs::write(repo.join("scripts").join(name), body).unwrap();
+        }
+        std::fs::write(repo.join(".gitignore"), "/target\n").unwrap();
+        git(&repo, &["init", "-q"]);
+        git(&repo, &["add", "."]);
+        git(&repo, &["commit", "-qm", "scratch"]);
         Self {
             _tmp: tmp,
             repo,
@@ -167,15 +204,19 @@ fn ci_runs_the_suite_and_the_benches_with_the_suites_exit_status() {
     let s = Scratch::new();
     let (rc, err, calls) = s.run(&[]);
     assert_eq!(rc, Some(0), "{err}");
-    assert_eq!(
-        calls,
-        [
-            "apt-get update",
-            // The README's package list, then the suite, then the benches.
-            calls[1].as_str(),
-            "cargo test",
-            "cargo bench --no-run"
-        ]
+    // The README's package list, its service scripts, then the suite, the benches and the
+    // quick start.
+    let mut want = vec!["apt-get update".to_string(), calls[1].clone()];
+    want.extend(service_scripts().iter().map(|n| format!("script {n}")));
+    want.extend([
+        "cargo test".to_string(),
+        "cargo bench --no-run".to_string(),
+        "script studio.sh".to_string(),
+    ]);
+    assert_eq!(calls, want);
+    assert!(
+        service_scripts().contains(&"slurm-cluster.sh".to_string()),
+        "the README's test command starts the Slurm cluster: {calls:?}"
     );
     assert!(calls[1].starts_with("apt-get install -y"), "{calls:?}");
     // A failing suite fails the run with its own status, and nothing runs after it.
@@ -185,6 +226,13 @@ fn ci_runs_the_suite_and_the_benches_with_the_suites_exit_status() {
     // Benches that do not compile fail the run.
     let (rc, _, _) = s.run(&[("FAKE_BENCH_RC", "101")]);
     assert_eq!(rc, Some(101));
+    // A quick start that writes no screenshot fails the run.
+    let (rc, err, _) = s.run(&[("FAKE_NO_SHOT", "1")]);
+    assert_eq!(rc, Some(1), "{err}");
+    assert!(
+        err.contains("scripts/studio.sh wrote no screenshot"),
+        "{err}"
+    );
 }
 
 #[test]
