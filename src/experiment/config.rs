@@ -179,7 +179,8 @@ pub fn toml_message(origin: &str, text: &str, e: &toml::de::Error) -> String {
     format!("{origin}:{line}:{col}: {msg}")
 }
 
-fn kind(v: &toml::Value) -> &'static str {
+/// What a TOML value is, for messages ("expected a number, found a string").
+pub(crate) fn kind(v: &toml::Value) -> &'static str {
     match v {
         toml::Value::String(_) => "a string",
         toml::Value::Integer(_) => "an integer",
@@ -270,6 +271,12 @@ impl ExperimentConfig {
         if let Some((text, origin)) = user {
             merge(&mut base, parse_table(text, origin)?, "", origin)?;
         }
+        Self::from_merged(base, &origin)
+    }
+
+    /// The merged table as a configuration: deserialised and range-checked, errors naming
+    /// `origin` (shared by `--config` files and sweep overrides, so both say the same).
+    fn from_merged(base: toml::Table, origin: &str) -> Result<Self> {
         let cfg: ExperimentConfig =
             toml::Value::Table(base)
                 .try_into()
@@ -315,15 +322,7 @@ impl ExperimentConfig {
             t.insert(parts[parts.len() - 1].to_string(), value.clone());
         }
         merge(&mut base, user, "", origin)?;
-        let cfg: ExperimentConfig =
-            toml::Value::Table(base)
-                .try_into()
-                .map_err(|e: toml::de::Error| {
-                    Error::input(format!("{origin}: {}", e.message().replace('\n', " ")))
-                })?;
-        cfg.validate()
-            .map_err(|m| Error::input(format!("{origin}: {m}")))?;
-        Ok(cfg)
+        Self::from_merged(base, origin)
     }
 
     /// Range checks of every value, one message naming the field.

@@ -23,7 +23,9 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::config::{environment_toml, load_environment, parse_environment, ExperimentConfig};
+use super::config::{
+    environment_toml, kind, load_environment, parse_environment, ExperimentConfig,
+};
 use super::fsutil::{check_out_dir, write_atomic};
 use super::run::{run_evolution, CurveRow, Progress, RunDir, CHECKPOINT};
 use crate::error::{Error, Result};
@@ -80,18 +82,6 @@ pub struct SweepPlan {
     pub fixed: Vec<(String, toml::Value)>,
     /// The varied keys; every combination of their values is a cell.
     pub grid: Vec<GridKey>,
-}
-
-fn kind(v: &toml::Value) -> &'static str {
-    match v {
-        toml::Value::String(_) => "a string",
-        toml::Value::Integer(_) => "an integer",
-        toml::Value::Float(_) => "a number",
-        toml::Value::Boolean(_) => "a boolean",
-        toml::Value::Datetime(_) => "a date",
-        toml::Value::Array(_) => "an array",
-        toml::Value::Table(_) => "a table",
-    }
 }
 
 /// Parses `seeds`: a list of integers or a range `"A..B"` (both ends included, as in
