@@ -282,38 +282,13 @@ fn open_or_create(spec: &RunSpec) -> crate::error::Result<Runner> {
     let dir = if path.join("config.toml").is_file() {
         let dir = RunDir::open(path)?;
         if let Some(n) = spec.extend_to {
-            extend_run(&dir, n)?;
+            dir.extend_to(n, &format!("extend to {n} generations"))?;
         }
         dir
     } else {
         RunDir::create(path, &spec.config, &spec.env)?
     };
     Runner::open(&dir)
-}
-
-/// Raises a run folder's generation count to `n` (never lowers it below what is done),
-/// rewriting its `config.toml` atomically: what `hexevo evolve --resume DIR --generations N`
-/// does, so an extended run equals one evolved to `n` at once.
-pub fn extend_run(dir: &RunDir, n: u32) -> crate::error::Result<()> {
-    let mut inputs = dir.inputs()?;
-    let done = dir.checkpoint()?.map_or(0, |c| c.generation + 1);
-    if n < done {
-        return Err(crate::error::Error::input(format!(
-            "extend to {n} generations: the run already has {done} generations done"
-        )));
-    }
-    if n != inputs.config.ga.generations {
-        inputs.config.ga.generations = n;
-        inputs
-            .config
-            .validate()
-            .map_err(|m| crate::error::Error::input(format!("extend to {n} generations: {m}")))?;
-        crate::experiment::fsutil::write_atomic(
-            &dir.file("config.toml"),
-            inputs.config.to_toml().as_bytes(),
-        )?;
-    }
-    Ok(())
 }
 
 impl Worker {

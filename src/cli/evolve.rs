@@ -11,7 +11,6 @@ use serde_json::json;
 use super::args::*;
 use crate::error::{Error, Result};
 use crate::experiment::config::load_environment;
-use crate::experiment::fsutil::write_atomic;
 use crate::experiment::run::{run_evolution, Progress, RunDir};
 use crate::ga::Summary;
 
@@ -178,22 +177,8 @@ pub fn run(a: EvolveArgs) -> Result<()> {
     let dir = match &a.resume {
         Some(path) => {
             let dir = RunDir::open(path)?;
-            let mut inputs = dir.inputs()?;
             if let Some(n) = a.generations {
-                let done = dir.checkpoint()?.map_or(0, |c| c.generation + 1);
-                if n < done {
-                    return Err(Error::input(format!(
-                        "--generations {n}: the run already has {done} generations; a resume can only extend it"
-                    )));
-                }
-                if n != inputs.config.ga.generations {
-                    inputs.config.ga.generations = n;
-                    inputs
-                        .config
-                        .validate()
-                        .map_err(|m| Error::input(format!("--generations: {m}")))?;
-                    write_atomic(&dir.file("config.toml"), inputs.config.to_toml().as_bytes())?;
-                }
+                dir.extend_to(n, &format!("--generations {n}"))?;
             }
             dir
         }

@@ -183,6 +183,31 @@ impl RunDir {
         Ok(RunInputs { config, env })
     }
 
+    /// Raises the run's generation count to `n`, rewriting `config.toml` atomically, so the
+    /// resumed run equals one evolved to `n` at once. Never lowers it below what is done:
+    /// that is an input error naming `what` (the flag or button that asked for `n`).
+    pub fn extend_to(&self, n: u32, what: &str) -> Result<()> {
+        let mut inputs = self.inputs()?;
+        let done = self.checkpoint()?.map_or(0, |c| c.generation + 1);
+        if n < done {
+            return Err(Error::input(format!(
+                "{what}: the run already has {done} generations done; a resume can only extend it"
+            )));
+        }
+        if n != inputs.config.ga.generations {
+            inputs.config.ga.generations = n;
+            inputs
+                .config
+                .validate()
+                .map_err(|m| Error::input(format!("{what}: {m}")))?;
+            write_atomic(
+                &self.file("config.toml"),
+                inputs.config.to_toml().as_bytes(),
+            )?;
+        }
+        Ok(())
+    }
+
     /// The checkpoint, if one was written.
     pub fn checkpoint(&self) -> Result<Option<Checkpoint>> {
         let p = self.file(CHECKPOINT);
