@@ -180,30 +180,23 @@ impl Figure {
         // Panel titles: each fitted to its cell, then all drawn at the smallest size any
         // needs, so the grid reads evenly; left out where the scene would lose half its cell.
         let nominal = 13.0 * s;
-        let fits: Vec<Option<FittedText>> = self
-            .panels
-            .iter()
-            .map(|p| {
-                (!p.title.is_empty())
-                    .then(|| fit_text(&p.title, nominal, cell.x - 4.0 * s, 2, measure))
-                    .flatten()
-            })
-            .collect();
-        let size = fits
-            .iter()
-            .flatten()
-            .map(|f| f.size_px)
-            .fold(nominal, f32::min);
-        let mut panel_titles: Vec<Option<FittedText>> = self
-            .panels
-            .iter()
-            .map(|p| {
-                (!p.title.is_empty())
-                    .then(|| fit_text(&p.title, size, cell.x - 4.0 * s, 2, measure))
-                    .flatten()
-                    .filter(|f| f.size_px == size || f.size_px <= MIN_TEXT_PX)
-            })
-            .collect();
+        let title_w = cell.x - 4.0 * s;
+        let mut fit_all = |size: f32, lines: usize| -> Vec<Option<FittedText>> {
+            self.panels
+                .iter()
+                .map(|p| {
+                    (!p.title.is_empty())
+                        .then(|| fit_text(&p.title, size, title_w, lines, measure))
+                        .flatten()
+                })
+                .collect()
+        };
+        let smallest = |fits: &[Option<FittedText>], from: f32| {
+            fits.iter()
+                .flatten()
+                .map(|f| f.size_px)
+                .fold(from, f32::min)
+        };
         let band = |titles: &[Option<FittedText>]| {
             titles
                 .iter()
@@ -211,32 +204,16 @@ impl Figure {
                 .map(|f| f.height() + 4.0 * s)
                 .fold(0.0, f32::max)
         };
+        let size = smallest(&fit_all(nominal, 2), nominal);
+        let mut panel_titles: Vec<Option<FittedText>> = fit_all(size, 2)
+            .into_iter()
+            .map(|f| f.filter(|f| f.size_px == size || f.size_px <= MIN_TEXT_PX))
+            .collect();
         let mut th = band(&panel_titles);
         if th > cell.y * 0.25 {
             // Small cells: one line each (smaller, or shortened) leaves room for the scene.
-            let one_line: Vec<Option<FittedText>> = self
-                .panels
-                .iter()
-                .map(|p| {
-                    (!p.title.is_empty())
-                        .then(|| fit_text(&p.title, size, cell.x - 4.0 * s, 1, measure))
-                        .flatten()
-                })
-                .collect();
-            let size = one_line
-                .iter()
-                .flatten()
-                .map(|f| f.size_px)
-                .fold(size, f32::min);
-            panel_titles = self
-                .panels
-                .iter()
-                .map(|p| {
-                    (!p.title.is_empty())
-                        .then(|| fit_text(&p.title, size, cell.x - 4.0 * s, 1, measure))
-                        .flatten()
-                })
-                .collect();
+            let size = smallest(&fit_all(size, 1), size);
+            panel_titles = fit_all(size, 1);
             th = band(&panel_titles);
         }
         if th > cell.y * 0.5 {

@@ -155,26 +155,8 @@ fn add_axes(scene: &mut super::scene::Scene, size: f32) {
         .anchored(Anchor::BottomRight)
         .colored(color),
     );
-    // Sensor cones reach past the walls; cover what lies outside so the margin holds only
-    // the tick labels (drawn as shapes, above the robots and below the text).
-    let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
-    let inner = scene.colony.expand(wall);
-    let outer = scene.colony.expand(size);
-    let bg = scene.background.unwrap_or(super::scene::Color::WHITE);
-    let r = super::scene::Rect::new;
-    for rect in [
-        r(outer.min.x, outer.min.y, outer.max.x, inner.min.y),
-        r(outer.min.x, inner.max.y, outer.max.x, outer.max.y),
-        r(outer.min.x, inner.min.y, inner.min.x, inner.max.y),
-        r(inner.max.x, inner.min.y, outer.max.x, inner.max.y),
-    ] {
-        scene.shapes.push(super::scene::Shape::Rect {
-            rect,
-            fill: bg,
-            stroke: super::scene::Color::TRANSPARENT,
-            stroke_width: super::scene::Width::Px(0.0),
-        });
-    }
+    // Cones that reach past the walls are clipped by `build_scene` (`clip_to_walls`), the
+    // one clipping path the studio shares.
 }
 
 fn legend(style: &super::scene::Style, coloring: PathColoring) -> Vec<LegendEntry> {
