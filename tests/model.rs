@@ -5,9 +5,9 @@ use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::ga::chromosome::{fields, FieldKind};
 use hexevo::ga::fitness::{max_fitness, trial_fitness};
 use hexevo::ga::operators::{crossover, Roulette};
-use hexevo::ga::{Chromosome, Problem, BITS};
+use hexevo::ga::{Chromosome, ElitePolicy, Problem, TrialCombine, BITS};
 use hexevo::sim::rng::{Purpose, Stream};
-use hexevo::sim::trial::random_start;
+use hexevo::sim::trial::{random_start, run_trials};
 use hexevo::sim::{run_trial, Block, Pose, TrialKey, TrialOptions, TrialOutcome, World};
 use proptest::prelude::*;
 
@@ -337,6 +337,49 @@ fn elitism_keeps_the_best_at_index_zero_and_the_mutation_rate_follows_success() 
     assert!(g1.evaluations[..s1.best_index]
         .iter()
         .all(|e| e.fitness < s1.best));
+}
+
+#[test]
+fn a_kept_elite_carries_its_evaluation_and_a_min_fitness_is_the_worst_trial() {
+    let mut p = small_problem();
+    let g0 = p.first_generation();
+    let s0 = p.summarize(&g0);
+    let reevaluated = p.next_generation(&g0);
+    p.ga.elite = ElitePolicy::Keep;
+    let kept = p.next_generation(&g0);
+    assert_eq!(kept.population, reevaluated.population, "breeding is the same");
+    let e = g0.evaluations[s0.best_index];
+    assert_eq!(kept.evaluations[0].fitness, e.fitness);
+    assert_eq!(kept.evaluations[0].successes, e.successes);
+    assert_eq!(kept.evaluations[0].robot_steps, 0, "the kept elite is not simulated");
+    assert_eq!(kept.evaluations[1..], reevaluated.evaluations[1..]);
+    assert_eq!(
+        reevaluated.evaluations[0],
+        p.evaluate_one(1, 0, &kept.population[0]),
+        "re-evaluated on generation 1's own keys"
+    );
+
+    // min: the worst of the three trials; never above the mean, and below it whenever the
+    // trials differ.
+    let mut q = small_problem();
+    q.fitness.combine = TrialCombine::Min;
+    let c = g0.population[3];
+    let design = c.decode();
+    let keys: Vec<TrialKey> = (0..3).map(|t| q.trial_key(0, 3, t)).collect();
+    let outs = run_trials(&q.world, &q.env, &design, &keys, &q.trial_options());
+    let fit: Vec<f64> = outs
+        .iter()
+        .map(|o| trial_fitness(&q.fitness, design.sensors_off(), o))
+        .collect();
+    let worst = fit.iter().copied().fold(f64::INFINITY, f64::min);
+    assert_eq!(q.evaluate_one(0, 3, &c).fitness, worst);
+    assert_eq!(
+        g0.evaluations[3].fitness,
+        (fit[0] + fit[1] + fit[2]) / 3.0,
+        "the default is the mean, summed in trial order"
+    );
+    assert_eq!(TrialCombine::Min.combine([3.0, -1.0, 2.0]), -1.0);
+    assert_eq!(TrialCombine::Mean.combine([3.0, -1.0, 2.0]), 4.0 / 3.0);
 }
 
 #[test]

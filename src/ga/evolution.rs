@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use super::chromosome::Chromosome;
 use super::fitness::trial_fitness;
 use super::operators::{crossover, mutate, Roulette};
-use super::params::{FitnessParams, GaParams};
+use super::params::{ElitePolicy, FitnessParams, GaParams};
 use crate::sim::rng::{Purpose, Stream};
 use crate::sim::trial::run_trials;
 use crate::sim::{
@@ -121,14 +121,18 @@ impl Problem {
         let keys: Vec<TrialKey> = (0..self.trials)
             .map(|trial| self.trial_key(generation, individual, trial))
             .collect();
-        let (mut sum, mut successes, mut steps) = (0.0, 0, 0u64);
-        for out in run_trials(&self.world, &self.env, &design, &keys, &opts) {
-            sum += trial_fitness(&self.fitness, off, &out);
+        let outcomes = run_trials(&self.world, &self.env, &design, &keys, &opts);
+        let (mut successes, mut steps) = (0, 0u64);
+        for out in &outcomes {
             successes += out.reached_at.is_some() as u32;
             steps += out.steps as u64;
         }
+        let fitness = self
+            .fitness
+            .combine
+            .combine(outcomes.iter().map(|o| trial_fitness(&self.fitness, off, o)));
         Evaluation {
-            fitness: sum / self.trials as f64,
+            fitness,
             successes,
             robot_steps: steps,
         }
@@ -154,10 +158,35 @@ impl Problem {
         self.evaluate(0, self.initial_population())
     }
 
-    /// Breeds and evaluates the generation after `prev`.
+    /// Breeds and evaluates the generation after `prev`. With [`ElitePolicy::Keep`] the
+    /// elite (index 0) is not simulated again: it carries the evaluation it earned in `prev`
+    /// (its robot-steps count 0, since none were simulated for it).
     pub fn next_generation(&self, prev: &Generation) -> Generation {
         let index = prev.index + 1;
-        self.evaluate(index, self.breed(prev, index))
+        let population = self.breed(prev, index);
+        match self.ga.elite {
+            ElitePolicy::Reevaluate => self.evaluate(index, population),
+            ElitePolicy::Keep => {
+                let fitness: Vec<f64> = prev.evaluations.iter().map(|e| e.fitness).collect();
+                let kept = Evaluation {
+                    robot_steps: 0,
+                    ..prev.evaluations[best_index(&fitness)]
+                };
+                let rest: Vec<Evaluation> = population[1..]
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, c)| self.evaluate_one(index, i + 1, c))
+                    .collect();
+                let mut evaluations = Vec::with_capacity(population.len());
+                evaluations.push(kept);
+                evaluations.extend(rest);
+                Generation {
+                    index,
+                    population,
+                    evaluations,
+                }
+            }
+        }
     }
 
     /// The non-gait mutation rate `g` sets for the next generation.

@@ -10,4 +10,4 @@ pub mod params;
 
 pub use chromosome::{Chromosome, ParseError, BITS};
 pub use evolution::{evaluate_fresh, FreshEvaluation, Generation, Problem, Summary};
-pub use params::{FitnessParams, GaParams};
+pub use params::{ElitePolicy, FitnessParams, GaParams, TrialCombine};

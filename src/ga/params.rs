@@ -16,6 +16,55 @@ pub struct FitnessParams {
     pub failure_constant: f64,
     /// See `failure_constant`.
     pub distance_weight: f64,
+    /// How an individual's trials make its fitness (default: their mean).
+    ///
+    /// Omitted from a written configuration when it is the default, so that run and sweep
+    /// folders written before this option existed keep their identity.
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub combine: TrialCombine,
+}
+
+/// How the fitness of an individual is made from its trials' fitnesses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrialCombine {
+    /// The mean of the trials (hexevo's reading of the paper, [chosen]).
+    #[default]
+    Mean,
+    /// The worst trial: a design is as good as its unluckiest start.
+    Min,
+}
+
+impl TrialCombine {
+    /// Combines trial fitnesses given in trial order (the mean sums in that order).
+    pub fn combine(self, fitness: impl IntoIterator<Item = f64>) -> f64 {
+        let (mut sum, mut min, mut n) = (0.0, f64::INFINITY, 0u32);
+        for f in fitness {
+            sum += f;
+            min = min.min(f);
+            n += 1;
+        }
+        match self {
+            TrialCombine::Mean => sum / n as f64,
+            TrialCombine::Min => min,
+        }
+    }
+}
+
+/// What the elite (the best individual, passed on unchanged) scores in its next generation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ElitePolicy {
+    /// It is evaluated again on the new generation's fresh trials like everyone else
+    /// ([chosen]): a lucky score is not carried forward.
+    #[default]
+    Reevaluate,
+    /// It keeps the fitness (and successes) it earned; it is not simulated again.
+    Keep,
+}
+
+fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
 }
 
 /// GA settings (docs/model.md, "Genetic algorithm").
@@ -34,6 +83,12 @@ pub struct GaParams {
     pub mutation_no_success: f64,
     /// Generations between checkpoints.
     pub checkpoint_every: u32,
+    /// Whether the elite is re-evaluated (default) or keeps its fitness.
+    ///
+    /// Omitted from a written configuration when it is the default (see
+    /// [`FitnessParams::combine`]).
+    #[serde(default, skip_serializing_if = "is_default")]
+    pub elite: ElitePolicy,
 }
 
 impl GaParams {
