@@ -1119,32 +1119,30 @@ fn paper_quick_writes_the_report() {
     assert_eq!(table.lines().count(), 8);
     let spec = read(&out.join("specialisation.csv"));
     assert_eq!(spec.lines().nth(1).unwrap().split(',').count(), 8);
-    // Claim 2 (only Random Two did not converge) is measured from the table: the
-    // environments whose `converged` count is 0 are the ones it lists, and it agrees only if
-    // that is exactly random-two.
+    // Claim 2 (random-two: at most 1 run converged; each of the six: at least 3) is judged
+    // from the runs the table counts: its verdict and its numbers follow `converged`.
     let cols: Vec<&str> = table.lines().next().unwrap().split(',').collect();
     let ci = cols.iter().position(|c| *c == "converged").unwrap();
-    let unconverged: Vec<&str> = table
+    let converged: Vec<(&str, u32)> = table
         .lines()
         .skip(1)
-        .filter(|l| l.split(',').nth(ci) == Some("0"))
-        .map(|l| l.split(',').next().unwrap())
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            (f[0], f[ci].parse().unwrap())
+        })
         .collect();
+    let r2 = converged.iter().find(|c| c.0 == "random-two").unwrap().1;
+    let expect = r2 <= 1 && converged.iter().filter(|c| c.0 != "random-two").all(|c| c.1 >= 3);
     let claims = read(&out.join("claims.csv"));
     let row = claims.lines().find(|l| l.starts_with("2,")).unwrap();
-    let (rest, agrees) = row.rsplit_once(',').unwrap();
-    let listed = rest.trim_matches('"').rsplit_once(": ").unwrap().1;
-    let listed: Vec<&str> = listed
-        .trim_matches('"')
-        .split(", ")
-        .filter(|e| *e != "none")
-        .collect();
-    assert_eq!(listed, unconverged, "claim 2: {row}");
-    assert_eq!(
-        agrees == "true",
-        unconverged == ["random-two"],
-        "claim 2: {row}"
-    );
+    let (_, agrees) = row.rsplit_once(',').unwrap();
+    assert!(row.contains(&format!("random-two {r2} of 2")), "claim 2: {row}");
+    for (env, c) in &converged {
+        if *env != "random-two" {
+            assert!(row.contains(&format!("{env} {c}")), "claim 2 lists {env}: {row}");
+        }
+    }
+    assert_eq!(agrees == "true", expect, "claim 2: {row}");
     let md = read(&out.join("report.md"));
     assert!(md.contains("| central-mountain |") && md.contains("| random-two |"));
     let md_row = md.lines().find(|l| l.starts_with("| 2 |")).unwrap();

@@ -21,6 +21,7 @@ pub mod out;
 mod paper;
 mod render;
 mod sim_cmds;
+mod study;
 mod sweep;
 
 use std::process::ExitCode;
@@ -61,6 +62,9 @@ pub enum Command {
     Envs(sim_cmds::EnvsArgs),
     /// Run the paper's experiments and compare with its claims.
     Paper(paper::PaperArgs),
+    /// The replication study: each claim's probability over many seeds, the unpublished
+    /// choices that decide it, a calibrated world (resumable; local or Slurm).
+    Study(study::StudyArgs),
     /// Many runs from one plan: run it on every core or on Slurm, status, collect.
     Sweep(sweep::SweepArgs),
     /// Render a design's paths, or the paper's Fig. 6 / Fig. 7, to PNG (headless GPU).
@@ -116,6 +120,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Evaluate(a)) => sim_cmds::evaluate(a),
         Some(Command::Envs(a)) => sim_cmds::envs(a),
         Some(Command::Paper(a)) => paper::run(a),
+        Some(Command::Study(a)) => study::run(a),
         Some(Command::Sweep(a)) => sweep::run(a),
     }
 }

@@ -118,7 +118,7 @@ fn check_png(out: &Path, width: u32, height: u32) -> Result<()> {
     Ok(())
 }
 
-fn render_err(e: RenderError) -> Error {
+pub(super) fn render_err(e: RenderError) -> Error {
     match e {
         RenderError::BadSize { .. } => Error::input(e.to_string()),
         e => Error::Render(e.to_string()),

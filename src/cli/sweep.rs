@@ -9,7 +9,7 @@ use clap::{Args, Subcommand, ValueEnum};
 
 use super::args::print_json;
 use crate::error::{Error, Result};
-use crate::experiment::slurm::{check_folder, submit, SlurmOptions};
+use crate::experiment::slurm::{check_folder, submit, wait_for_job, SlurmOptions};
 use crate::experiment::sweep::{
     figure_name, run_local, SweepDir, SweepEvent, SweepPlan, TaskState,
 };
@@ -108,32 +108,69 @@ impl ExecArgs {
                 Ok(true)
             }
             Executor::Slurm => {
-                let opts = SlurmOptions {
-                    sbatch_args: self.sbatch_arg.clone(),
-                    max_parallel: self.jobs,
-                    cpus_per_task: self.threads.unwrap_or(1),
-                    dry_run: self.dry_run,
-                    exe: None,
-                };
-                let abs =
-                    std::path::absolute(&sweep.path).map_err(|e| Error::io(&sweep.path, e))?;
-                let s = submit(&abs, sweep.len(), &opts)?;
-                match &s.job_id {
-                    Some(id) => outln!(
-                        "submitted job array {id} ({} tasks, script {}); follow it with `hexevo sweep status {}`",
-                        sweep.len(),
-                        s.script.display(),
-                        sweep.path.display()
-                    ),
-                    None => outln!(
-                        "wrote {} ({} tasks); not submitted (--dry-run)",
-                        s.script.display(),
-                        sweep.len()
-                    ),
-                }
+                self.submit_array(sweep)?;
                 Ok(false)
             }
         }
+    }
+
+    /// Submits the sweep's job array (or writes its script, `--dry-run`) and says so.
+    fn submit_array(&self, sweep: &SweepDir) -> Result<Option<String>> {
+        let opts = SlurmOptions {
+            sbatch_args: self.sbatch_arg.clone(),
+            max_parallel: self.jobs,
+            cpus_per_task: self.threads.unwrap_or(1),
+            dry_run: self.dry_run,
+            exe: None,
+        };
+        let abs = std::path::absolute(&sweep.path).map_err(|e| Error::io(&sweep.path, e))?;
+        let s = submit(&abs, sweep.len(), &opts)?;
+        match &s.job_id {
+            Some(id) => outln!(
+                "submitted job array {id} ({} tasks, script {}); follow it with `hexevo sweep status {}`",
+                sweep.len(),
+                s.script.display(),
+                sweep.path.display()
+            ),
+            None => outln!(
+                "wrote {} ({} tasks); not submitted (--dry-run)",
+                s.script.display(),
+                sweep.len()
+            ),
+        }
+        Ok(s.job_id)
+    }
+
+    /// Executes every task of the sweep folder and returns when all are done: locally, or
+    /// by submitting the array and waiting for it (polling `squeue`); a task that did not
+    /// finish is an error naming `sweep status`.
+    pub fn execute_and_wait(&self, sweep: &SweepDir) -> Result<()> {
+        if self.executor == Executor::Local {
+            self.execute(sweep)?;
+            return Ok(());
+        }
+        if self.dry_run {
+            return Err(Error::input(
+                "--dry-run: this command needs each sweep's runs before it can go on; leave --dry-run out",
+            ));
+        }
+        let id = self
+            .submit_array(sweep)?
+            .expect("a submitted array has a job id");
+        wait_for_job(&id, std::time::Duration::from_secs(30 * 24 * 3600))?;
+        let left = sweep
+            .status()
+            .iter()
+            .filter(|s| s.state != TaskState::Done)
+            .count();
+        if left > 0 {
+            return Err(Error::Io(format!(
+                "job {id} ended with {left} of {} runs not done; see `hexevo sweep status {}`, then run the same command again",
+                sweep.len(),
+                sweep.path.display()
+            )));
+        }
+        Ok(())
     }
 }
 

@@ -261,17 +261,20 @@ impl ExperimentConfig {
     }
 
     fn from_user_text(user: Option<(&str, &str)>) -> Result<Self> {
+        match user {
+            None => Self::from_table(toml::Table::new(), "assets/experiment.toml"),
+            Some((text, origin)) => Self::from_table(parse_table(text, origin)?, origin),
+        }
+    }
+
+    /// The shipped configuration with `user` merged over it, exactly as a `--config` file
+    /// with these keys would be (the study builds its world settings this way).
+    pub fn from_table(user: toml::Table, origin: &str) -> Result<Self> {
         let mut base = parse_table(DEFAULT_EXPERIMENT, "assets/experiment.toml")?;
         let gaits = parse_table(DEFAULT_GAITS, "assets/gaits.toml")?;
         base.extend(gaits);
-        let origin = user
-            .map(|u| u.1)
-            .unwrap_or("assets/experiment.toml")
-            .to_string();
-        if let Some((text, origin)) = user {
-            merge(&mut base, parse_table(text, origin)?, "", origin)?;
-        }
-        Self::from_merged(base, &origin)
+        merge(&mut base, user, "", origin)?;
+        Self::from_merged(base, origin)
     }
 
     /// The merged table as a configuration: deserialised and range-checked, errors naming

@@ -1,12 +1,14 @@
 //! Experiments: configuration, run folders with checkpoints, reports, sweeps of many runs
 //! and the paper (a sweep of its own).
 
+pub mod claims;
 pub mod config;
 pub mod fsutil;
 pub mod paper;
 pub mod report;
 pub mod run;
 pub mod slurm;
+pub mod study;
 pub mod sweep;
 
 pub use config::{load_environment, ExperimentConfig};

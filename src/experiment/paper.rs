@@ -10,10 +10,16 @@ use std::time::Instant;
 use super::config::{load_environment, ExperimentConfig};
 use super::fsutil::write_atomic;
 use super::run::{CurveRow, RunDir};
+use super::claims::{
+    judge, measure, windows, EnvQuantities, Experiment, RunMeasure, Verdict, RANDOM_TWO,
+    SINGLE_LEFT_RIDGE,
+};
 use super::sweep::{Cell, Layout, Sweep, SweepDir};
 use crate::error::{Error, Result};
 use crate::ga::{evaluate_fresh, Chromosome, FreshEvaluation};
+use crate::sim::rng::{Purpose, Stream};
 use crate::sim::{Environment, SensorKind, TrialOptions};
+use rayon::prelude::*;
 
 /// What the experiment runs.
 #[derive(Clone, Debug)]
@@ -167,6 +173,8 @@ pub struct PaperResults {
     pub plan: Plan,
     /// Per environment, in plan order.
     pub envs: Vec<EnvOutcome>,
+    /// The claim tests on these runs (the study's "seeds 1..5" experiment).
+    pub verdict: Verdict,
     /// Wall time, seconds.
     pub wall_s: f64,
 }
@@ -184,6 +192,8 @@ pub fn paper_sweep(cfg: &ExperimentConfig, plan: &Plan) -> Result<Sweep> {
     let mut cell_cfg = cfg.clone();
     cell_cfg.ga.generations = plan.generations;
     cell_cfg.ga.population = plan.population;
+    // The report's fresh evaluations read the cell's own numbers (`--quick` has fewer).
+    cell_cfg.evaluation.trials = plan.trials;
     let cell = Cell {
         id: "paper".into(),
         values: Vec::new(),
@@ -288,10 +298,11 @@ pub fn collect_paper(
                 curve,
             });
         }
+        // The environment's design: the highest fresh success rate, ties to the lowest seed
+        // (runs are in seed order), as the claim tests define it.
         let mut best_run = 0;
         for (i, r) in runs.iter().enumerate() {
-            let b = &runs[best_run].fresh;
-            if (r.fresh.success_rate, r.fresh.mean_fitness) > (b.success_rate, b.mean_fitness) {
+            if r.fresh.success_rate > runs[best_run].fresh.success_rate {
                 best_run = i;
             }
         }
@@ -308,9 +319,45 @@ pub fn collect_paper(
             best_run,
         });
     }
+    // The claim tests read every run's measures (its design in the transfer profile and in
+    // the other environments too), from the same run folders.
+    let measure_cfg = dir.cell_config("paper")?;
+    let measures: Vec<RunMeasure> = dir
+        .list
+        .tasks
+        .par_iter()
+        .map(|t| {
+            let run = dir
+                .read_run(t)
+                .map_err(|why| Error::input(format!("{}: {why}", dir.run_path(t).display())))?;
+            let env = sweep
+                .envs
+                .iter()
+                .find(|e| e.name == t.env)
+                .expect("a plan environment");
+            measure(&measure_cfg, env, &sweep.envs, &run)
+        })
+        .collect::<Result<_>>()?;
+    let experiment = Experiment {
+        envs: sweep
+            .envs
+            .iter()
+            .map(|e| {
+                let mut v: Vec<&RunMeasure> = measures.iter().filter(|m| m.env == e.name).collect();
+                v.sort_by_key(|m| m.seed);
+                (e.name.as_str(), v)
+            })
+            .collect(),
+    };
+    let verdict = judge(
+        &experiment,
+        cfg,
+        Stream::new(cfg.evaluation.seed, Purpose::Bootstrap).child(u64::MAX),
+    );
     let results = PaperResults {
         plan: plan.clone(),
         envs: outcomes,
+        verdict,
         wall_s: t0.elapsed().as_secs_f64(),
     };
     write_reports(cfg, &results, out)?;
@@ -339,121 +386,90 @@ pub struct Claim {
     pub agrees: bool,
 }
 
-/// The paper's claims (docs/model.md, "Fresh trials and reports"), each set beside what was measured.
+/// The paper's six claims, each judged by its test (docs/replication.md, "How each claim is
+/// tested") on this experiment's runs, beside the quantities the test read.
 pub fn claims(cfg: &ExperimentConfig, r: &PaperResults) -> Vec<Claim> {
-    let conv = cfg.evaluation.converged_success_rate;
-    let works = cfg.evaluation.transfer_success_rate;
-    let named = |pred: &dyn Fn(&EnvOutcome) -> bool| -> Vec<String> {
-        r.envs
-            .iter()
-            .filter(|e| pred(e))
-            .map(|e| e.env.name.clone())
-            .collect()
-    };
-    let list = |v: &[String]| {
+    let q = &r.verdict.quantities;
+    let get = |n: &str| q.iter().find(|(e, _)| e == n).map(|(_, v)| v);
+    let six: Vec<&(String, EnvQuantities)> = q.iter().filter(|(e, _)| e != RANDOM_TWO).collect();
+    let names = |f: &dyn Fn(&EnvQuantities) -> bool| -> String {
+        let v: Vec<&str> = q.iter().filter(|(_, x)| f(x)).map(|(e, _)| e.as_str()).collect();
         if v.is_empty() {
-            "none".to_string()
+            "none".into()
         } else {
             v.join(", ")
         }
     };
-    let n = r.envs.len();
-    let mut out = Vec::new();
-
-    let rising = named(&|e| e.curve_rises_and_improves());
-    out.push(Claim {
-        paper: "Learning curves rise quickly and keep improving over 512 generations in 6 of 7 environments".into(),
-        measured: format!("{} of {n} rise quickly and keep improving: {}", rising.len(), list(&rising)),
-        agrees: rising.len() + 1 == n && !rising.iter().any(|e| e == "random-two"),
-    });
-
-    let unconverged = named(&|e| e.converged(conv) == 0);
-    out.push(Claim {
-        paper: "Random Two did not converge (the only one)".into(),
-        measured: format!(
-            "environments with no converged run (best succeeds in >= {:.0}% of fresh trials): {}",
-            100.0 * conv,
-            list(&unconverged)
+    let per = |f: &dyn Fn(&EnvQuantities) -> String| -> String {
+        six.iter()
+            .map(|(e, x)| format!("{e} {}", f(x)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let missing = |what: &str| format!("not judged: the plan has no {what}");
+    let (by, from) = windows(r.plan.generations as usize);
+    let works = cfg.evaluation.transfer_success_rate;
+    let paper = [
+        "Learning curves rise quickly and keep improving over 512 generations in 6 of 7 environments",
+        "Random Two did not converge; the six robot environments did",
+        "Evolved solutions use few sensors and none uses the IR light",
+        "Single Left Ridge needed the most: 4 sensors and 5 rules",
+        "On the real robot (200 steps, more noise) designs succeeded in 5 environments and failed in Single Left Ridge",
+        "A design evolved for one environment fails in the others (specialisation)",
+    ];
+    let measured = [
+        format!(
+            "{} of {} rise quickly (M at half its gain by generation {by}) and keep improving (B's slope over generations {from}.. above 0 with its 95% interval): {}",
+            q.iter().filter(|(_, x)| x.rises_and_improves).count(),
+            q.len(),
+            names(&|x| x.rises_and_improves)
         ),
-        agrees: unconverged == ["random-two".to_string()],
-    });
-
-    let bests: Vec<&RunOutcome> = r.envs.iter().map(|e| e.best()).collect();
-    let on: Vec<f64> = bests.iter().map(|b| b.best.sensors_on() as f64).collect();
-    let ir: u32 = bests.iter().map(|b| kinds_used(&b.best)[1]).sum();
-    let (mean_on, _) = mean_sd(&on);
-    out.push(Claim {
-        paper: "Evolved solutions use few sensors and none uses the IR light".into(),
-        measured: format!("best designs use {mean_on:.1} sensors on average; {ir} IR sensors are on across the {n} best designs"),
-        agrees: ir == 0 && mean_on <= 4.0,
-    });
-
-    let max_on = on.iter().copied().fold(0.0, f64::max);
-    let most = named(&|e| e.best().best.sensors_on() as f64 == max_on);
-    let slr = r.envs.iter().find(|e| e.env.name == "single-left-ridge");
-    out.push(Claim {
-        paper: "Single Left Ridge needed the most: 4 sensors and 5 rules".into(),
-        measured: match slr {
-            Some(e) => format!(
-                "single-left-ridge: {} sensors, {} rules; most sensors ({max_on}): {}",
-                e.best().best.sensors_on(),
-                e.best().best.sensors_on() + 1,
-                list(&most)
+        match get(RANDOM_TWO) {
+            Some(r2) => format!(
+                "converged runs: random-two {:.0} of {} (<= 1 asked); {} (>= 3 asked)",
+                r2.converged,
+                r.plan.seeds.len(),
+                per(&|x| format!("{:.0}", x.converged))
             ),
-            None => "single-left-ridge not in this plan".into(),
+            None => missing(RANDOM_TWO),
         },
-        agrees: most.iter().any(|e| e == "single-left-ridge"),
-    });
-
-    let tested: Vec<&EnvOutcome> = r
-        .envs
-        .iter()
-        .filter(|e| e.env.name != "random-two")
-        .collect();
-    let ok: Vec<String> = tested
-        .iter()
-        .filter(|e| e.transfer.success_rate >= works)
-        .map(|e| e.env.name.clone())
-        .collect();
-    let failed: Vec<String> = tested
-        .iter()
-        .filter(|e| e.transfer.success_rate < works)
-        .map(|e| e.env.name.clone())
-        .collect();
-    out.push(Claim {
-        paper: "On the real robot (200 steps, more noise) designs succeeded in 5 environments and failed in Single Left Ridge".into(),
-        measured: format!(
-            "{} profile, success >= {:.0}%: works in {}; fails in {}",
-            cfg.paper_experiment.transfer_profile,
-            100.0 * works,
-            list(&ok),
-            list(&failed)
+        format!(
+            "the six designs: {:.1} sensors on average (<= 4 asked); IR-decided steps {} (< 1% asked); IR sensors on {:.0}",
+            six.iter().map(|(_, x)| x.design_sensors_on).sum::<f64>() / six.len().max(1) as f64,
+            per(&|x| format!("{:.1}%", 100.0 * x.design_ir_fraction)),
+            six.iter().map(|(_, x)| x.design_ir_on).sum::<f64>()
         ),
-        agrees: failed == ["single-left-ridge".to_string()],
-    });
-
-    let specialised = named(&|e| {
-        let home = r
-            .envs
-            .iter()
-            .position(|o| o.env.name == e.env.name)
-            .unwrap_or(0);
-        e.specialisation
-            .iter()
-            .enumerate()
-            .all(|(j, s)| j == home || s.success_rate < works)
-    });
-    out.push(Claim {
-        paper: "A design evolved for one environment fails in the others (specialisation)".into(),
-        measured: format!(
-            "{} of {n} best designs fail (< {:.0}%) in every other environment: {}",
-            specialised.len(),
-            100.0 * works,
-            list(&specialised)
+        match get(SINGLE_LEFT_RIDGE) {
+            Some(_) => format!("mean sensors on over the runs' final bests: {}", per(&|x| format!("{:.1}", x.mean_sensors_on))),
+            None => missing(SINGLE_LEFT_RIDGE),
+        },
+        match get(SINGLE_LEFT_RIDGE) {
+            Some(_) => format!(
+                "{} profile success of each design: {} (single-left-ridge lowest and < {:.0}%, the others >= {:.0}% asked)",
+                cfg.paper_experiment.transfer_profile,
+                per(&|x| format!("{:.0}%", 100.0 * x.design_transfer)),
+                100.0 * works,
+                100.0 * works
+            ),
+            None => missing(SINGLE_LEFT_RIDGE),
+        },
+        format!(
+            "mean success in the other five environments: {} (mean < 20% asked); at home: {} (each >= {:.0}% asked)",
+            per(&|x| x.design_elsewhere.map_or("-".into(), |v| format!("{:.0}%", 100.0 * v))),
+            per(&|x| format!("{:.0}%", 100.0 * x.design_success)),
+            100.0 * cfg.evaluation.converged_success_rate
         ),
-        agrees: specialised.len() == n,
-    });
-    out
+    ];
+    paper
+        .iter()
+        .zip(measured)
+        .zip(r.verdict.holds)
+        .map(|((p, m), h)| Claim {
+            paper: p.to_string(),
+            measured: m,
+            agrees: h == Some(true),
+        })
+        .collect()
 }
 
 fn csv_field(s: &str) -> String {
@@ -611,7 +627,7 @@ pub fn write_reports(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Re
          Plan: {} environments x {} seeds x {} generations, population {}, {} fresh trials per evaluation \
          (evaluation seed {}). Wall time {:.1} s.\n\n\
          ## The paper's claims beside the measurements\n\n\
-         How each claim is judged, and every rule and number of the model: `docs/model.md` in the hexevo repository.\n\n{claims_md}\n\
+         Each claim is judged by its test on these runs (seeds as listed above): `docs/replication.md` in the hexevo repository says how each is tested, and how likely each is over many seeds; every rule and number of the model is in `docs/model.md`.\n\n{claims_md}\n\
          ## Section IV: per environment\n\n\
          Converged = the run's final best succeeds in >= {:.0}% of fresh trials. Sensors t/i/u = tactile/IR/UV sensors on, summed over the runs' best designs. \
          Best = the environment's best design (highest fresh success rate) in its own world; transfer = the same design in the `{}` profile.\n\n\

@@ -302,14 +302,7 @@ pub fn plot_curves_with_bands(
     height: u32,
     path: &Path,
 ) -> Result<(), RenderError> {
-    static FONT: std::sync::Once = std::sync::Once::new();
-    FONT.call_once(|| {
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            super::text::FONT_BYTES,
-        );
-    });
+    register_plot_font();
     let mut buf = vec![255u8; width as usize * height as usize * 3];
     let err = |e: String| RenderError::Png {
         path: path.display().to_string(),
@@ -412,6 +405,19 @@ pub fn plot_curves_with_bands(
         image::RgbImage::from_raw(width, height, buf).ok_or_else(|| err("buffer size".into()))?;
     let rgba: RgbaImage = image::DynamicImage::ImageRgb8(rgb).to_rgba8();
     super::save_png_atomic(&rgba, path)
+}
+
+/// Registers hexevo's font as plotters' "sans-serif" (once per process), so that charts
+/// look the same on every machine.
+pub(crate) fn register_plot_font() {
+    static FONT: std::sync::Once = std::sync::Once::new();
+    FONT.call_once(|| {
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            super::text::FONT_BYTES,
+        );
+    });
 }
 
 /// `(generation, mean, best)` of a run's curve.

@@ -19,6 +19,7 @@ pub mod gpu;
 pub mod offscreen;
 pub mod renderer;
 pub mod scene;
+pub mod study_plots;
 pub mod text;
 pub mod theme;
 

@@ -42,6 +42,8 @@ pub enum Purpose {
     Environment = 10,
     /// Trials of a single `simulate` call or a report's fresh evaluation.
     Evaluation = 11,
+    /// Resampling of runs in the replication study's bootstrap.
+    Bootstrap = 12,
 }
 
 /// A keyed stream of random numbers. Cheap to copy; deriving a child costs two mixes.

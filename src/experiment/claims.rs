@@ -1,0 +1,649 @@
+//! The paper's six claims as tests over an *experiment* (the 7 environments x 5 runs the
+//! paper ran), fixed before any result was seen (docs/replication.md, "How each claim is
+//! tested"), and their *probability*: the fraction of bootstrap experiments, each 5 seeds
+//! drawn with replacement per environment from N >= 20 runs, in which a claim holds.
+//!
+//! Everything here is computed from [`RunMeasure`]s, which are read from finished run
+//! folders: no number of a report is a constant. `paper` judges its seeds 1..5 with
+//! [`judge`]; `study` adds [`bootstrap`].
+//!
+//! Randomness: the bootstrap draws with the keyed [`Stream`]s of the model (purpose
+//! [`Purpose::Bootstrap`]), keyed by (experiment, environment, draw), so every world setting
+//! is resampled with the *same* seed indices (common random numbers: differences between
+//! settings are not resampling noise) and a result never depends on threads.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use super::config::ExperimentConfig;
+use super::sweep::CollectedRun;
+use crate::error::Result;
+use crate::ga::{evaluate_fresh, Chromosome};
+use crate::sim::rng::{Purpose, Stream};
+use crate::sim::{Environment, SensorKind, TrialOptions};
+
+/// The environment the paper could not solve.
+pub const RANDOM_TWO: &str = "random-two";
+/// The environment the paper says needed the most sensors and failed on the robot.
+pub const SINGLE_LEFT_RIDGE: &str = "single-left-ridge";
+/// Runs per experiment, as in the paper.
+pub const RUNS_PER_EXPERIMENT: usize = 5;
+/// Resamples of the runs for the interval of `B`'s slope inside one experiment.
+pub const SLOPE_RESAMPLES: usize = 1000;
+/// Claim 3: a design "uses" the IR light when at least this fraction of its fresh-trial
+/// steps are decided by an IR sensor.
+pub const IR_USE_FRACTION: f64 = 0.01;
+/// Claim 3: "few sensors" means a mean of at most this many on.
+pub const FEW_SENSORS: f64 = 4.0;
+/// Claim 6: the mean success elsewhere below which designs count as specialised.
+pub const SPECIALISED_ELSEWHERE: f64 = 0.2;
+/// A claim *reproduces* when its probability is at least this.
+pub const REPRODUCES: f64 = 0.5;
+
+/// The six claims' short names, in order (claim k is `CLAIMS[k - 1]`).
+pub const CLAIMS: [&str; 6] = [
+    "curves rise quickly and keep improving (6 of 7)",
+    "random-two does not converge, the six do",
+    "few sensors, no use of the IR light",
+    "single-left-ridge needs the most sensors",
+    "on the robot, only single-left-ridge fails",
+    "designs are specialised",
+];
+
+/// What the claim tests need of one finished run: its curves, its final best design and
+/// that design over fresh trials (never the training trials).
+#[derive(Clone, Debug, Serialize)]
+pub struct RunMeasure {
+    /// Environment trained in.
+    pub env: String,
+    /// Seed.
+    pub seed: u64,
+    /// Mean fitness per generation.
+    #[serde(skip)]
+    pub mean_curve: Vec<f64>,
+    /// Best fitness per generation.
+    #[serde(skip)]
+    pub best_curve: Vec<f64>,
+    /// The final best design.
+    #[serde(skip)]
+    pub best: Chromosome,
+    /// Its sensors on.
+    pub sensors_on: u32,
+    /// Its IR sensors on.
+    pub ir_on: u32,
+    /// Least-squares slope of `best_curve` over its second half (generations 256..511 of
+    /// 512), fitness per generation.
+    pub best_slope: f64,
+    /// Fresh success rate in its own environment, training profile.
+    pub own_success: f64,
+    /// Fraction of those trials' steps decided by an IR sensor (the lowest detecting slot).
+    pub ir_step_fraction: f64,
+    /// Fresh success rate in its own environment in the transfer (`reality-gap`) profile.
+    pub transfer_success: f64,
+    /// Fresh success rate in each other robot environment (the six but its own), training
+    /// profile, in the order of the study's environments. Empty for random-two's runs.
+    pub elsewhere: Vec<(String, f64)>,
+}
+
+/// The generation by which the mean curve must reach half its gain (51 of 512) and the
+/// first generation of the slope window (256 of 512), for a run of `n` generations.
+pub fn windows(n: usize) -> (usize, usize) {
+    (n / 10, n / 2)
+}
+
+/// Least-squares slope of `y` against its index over `from..y.len()`.
+pub fn slope(y: &[f64], from: usize) -> f64 {
+    let w = &y[from.min(y.len())..];
+    let n = w.len() as f64;
+    if w.len() < 2 {
+        return 0.0;
+    }
+    let xm = (n - 1.0) / 2.0;
+    let ym = w.iter().sum::<f64>() / n;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (i, y) in w.iter().enumerate() {
+        let dx = i as f64 - xm;
+        sxy += dx * (y - ym);
+        sxx += dx * dx;
+    }
+    sxy / sxx
+}
+
+/// Measures one finished run (read by [`super::sweep::SweepDir::read_run`]): fresh trials
+/// of its final best in its own environment (with the IR-decided steps), in the transfer
+/// profile, and in every other environment of `robot_envs`. The configuration is the run's
+/// own (its cell's), so each world setting is judged in its own world.
+pub fn measure(
+    cfg: &ExperimentConfig,
+    env: &Environment,
+    robot_envs: &[Environment],
+    run: &CollectedRun,
+) -> Result<RunMeasure> {
+    let world = cfg.world();
+    let transfer = cfg.noise_profile(&cfg.paper_experiment.transfer_profile)?;
+    let training = cfg.noise_profile(&cfg.profile)?;
+    let design = run.best.decode();
+    let success_in = |env: &Environment, profile| {
+        let opts = TrialOptions {
+            profile,
+            jitter: true,
+            start: None,
+            steps: None,
+        };
+        evaluate_fresh(
+            &world,
+            env,
+            &design,
+            &cfg.fitness,
+            &opts,
+            cfg.evaluation.seed,
+            cfg.evaluation.trials,
+        )
+        .success_rate
+    };
+    let (own_success, ir_step_fraction) = (run.fresh_success_rate, run.ir_step_fraction);
+    let elsewhere = if env.name == RANDOM_TWO {
+        Vec::new()
+    } else {
+        robot_envs
+            .iter()
+            .filter(|e| e.name != env.name && e.name != RANDOM_TWO)
+            .map(|e| (e.name.clone(), success_in(e, training)))
+            .collect()
+    };
+    let mean_curve: Vec<f64> = run.curve.iter().map(|r| r.mean).collect();
+    let best_curve: Vec<f64> = run.curve.iter().map(|r| r.best).collect();
+    let (_, from) = windows(best_curve.len());
+    let mut ir_on = 0;
+    for (slot, s) in design.sensors.iter().enumerate() {
+        if s.enabled && SensorKind::of_slot(slot) == SensorKind::Ir {
+            ir_on += 1;
+        }
+    }
+    Ok(RunMeasure {
+        env: env.name.clone(),
+        seed: run.task.seed,
+        best_slope: slope(&best_curve, from),
+        mean_curve,
+        best_curve,
+        best: run.best,
+        sensors_on: run.best.sensors_on(),
+        ir_on,
+        own_success,
+        ir_step_fraction,
+        transfer_success: success_in(env, transfer),
+        elsewhere,
+    })
+}
+
+/// The runs of one experiment, per environment (each list in the order drawn).
+#[derive(Clone, Debug)]
+pub struct Experiment<'a> {
+    /// Environment name and its runs.
+    pub envs: Vec<(&'a str, Vec<&'a RunMeasure>)>,
+}
+
+/// What one experiment shows in one environment: the quantities behind the claims.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct EnvQuantities {
+    /// Runs whose final best converged (fresh success >= the converged rate).
+    pub converged: f64,
+    /// First generation at which `M` reached half its total gain (`None`: no gain).
+    pub half_gain_generation: Option<f64>,
+    /// Slope of `B` over the second half, fitness per generation (mean of the runs').
+    pub best_slope: f64,
+    /// Lower end of its 95% bootstrap interval over the runs.
+    pub best_slope_lo: f64,
+    /// Whether `M` rises quickly and `B` keeps improving (claim 1 in this environment).
+    pub rises_and_improves: bool,
+    /// Mean sensors on over the runs' final bests.
+    pub mean_sensors_on: f64,
+    /// The environment's design: sensors on.
+    pub design_sensors_on: f64,
+    /// The environment's design: IR sensors on.
+    pub design_ir_on: f64,
+    /// The environment's design: fraction of fresh-trial steps decided by an IR sensor.
+    pub design_ir_fraction: f64,
+    /// The environment's design: fresh success at home.
+    pub design_success: f64,
+    /// The environment's design: success in the transfer profile.
+    pub design_transfer: f64,
+    /// The environment's design: mean success in the other five robot environments
+    /// (`None` for random-two).
+    pub design_elsewhere: Option<f64>,
+}
+
+/// Names of [`EnvQuantities`]' fields as they read in CSVs, with their values.
+impl EnvQuantities {
+    /// `(name, value)` pairs in a fixed order (`NaN` for an absent value).
+    pub fn named(&self) -> [(&'static str, f64); 11] {
+        [
+            ("converged_of_5", self.converged),
+            (
+                "half_gain_generation",
+                self.half_gain_generation.unwrap_or(f64::NAN),
+            ),
+            ("best_slope", self.best_slope),
+            ("best_slope_lo95", self.best_slope_lo),
+            ("mean_sensors_on", self.mean_sensors_on),
+            ("design_sensors_on", self.design_sensors_on),
+            ("design_ir_on", self.design_ir_on),
+            ("design_ir_step_fraction", self.design_ir_fraction),
+            ("design_success", self.design_success),
+            ("design_transfer_success", self.design_transfer),
+            (
+                "design_success_elsewhere",
+                self.design_elsewhere.unwrap_or(f64::NAN),
+            ),
+        ]
+    }
+}
+
+/// One experiment judged: per claim whether it holds (`None`: an environment it names is
+/// not in the plan), and per environment the quantities.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    /// Claims 1..6.
+    pub holds: [Option<bool>; 6],
+    /// Per environment, in the experiment's order.
+    pub quantities: Vec<(String, EnvQuantities)>,
+}
+
+/// The environment's design: its run whose final best has the highest fresh success rate,
+/// ties to the lowest seed.
+pub fn design_of<'a>(runs: &[&'a RunMeasure]) -> &'a RunMeasure {
+    let mut best = runs[0];
+    for r in &runs[1..] {
+        if r.own_success > best.own_success
+            || (r.own_success == best.own_success && r.seed < best.seed)
+        {
+            best = r;
+        }
+    }
+    best
+}
+
+fn mean(v: impl Iterator<Item = f64>) -> f64 {
+    let (mut s, mut n) = (0.0, 0usize);
+    for x in v {
+        s += x;
+        n += 1;
+    }
+    if n == 0 {
+        f64::NAN
+    } else {
+        s / n as f64
+    }
+}
+
+/// The p-quantile of sorted values (nearest rank, as the sweep's intervals).
+pub fn quantile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    sorted[((p * (sorted.len() - 1) as f64).round()) as usize]
+}
+
+fn env_quantities(runs: &[&RunMeasure], converged_rate: f64, slope_stream: Stream) -> EnvQuantities {
+    let k = runs.len();
+    let g = runs.iter().map(|r| r.mean_curve.len()).min().unwrap_or(0);
+    let m: Vec<f64> = (0..g).map(|i| mean(runs.iter().map(|r| r.mean_curve[i]))).collect();
+    let (by, _) = windows(g);
+    let half_gain_generation = if g >= 2 && m[g - 1] > m[0] {
+        let half = 0.5 * (m[g - 1] - m[0]);
+        m.iter().position(|&v| v - m[0] >= half).map(|i| i as f64)
+    } else {
+        None
+    };
+    // The slope of the averaged B is the mean of the runs' slopes (least squares is linear
+    // in y), so resampling runs resamples their slopes.
+    let slopes: Vec<f64> = runs.iter().map(|r| r.best_slope).collect();
+    let best_slope = mean(slopes.iter().copied());
+    let mut boot: Vec<f64> = (0..SLOPE_RESAMPLES as u64)
+        .map(|b| {
+            let s = slope_stream.child(b);
+            mean((0..k as u64).map(|j| slopes[s.below(j, k as u64) as usize]))
+        })
+        .collect();
+    boot.sort_by(f64::total_cmp);
+    let best_slope_lo = quantile(&boot, 0.025);
+    let rises = half_gain_generation.is_some_and(|h| h <= by as f64);
+    let d = design_of(runs);
+    EnvQuantities {
+        converged: runs.iter().filter(|r| r.own_success >= converged_rate).count() as f64,
+        half_gain_generation,
+        best_slope,
+        best_slope_lo,
+        rises_and_improves: rises && best_slope > 0.0 && best_slope_lo > 0.0,
+        mean_sensors_on: mean(runs.iter().map(|r| r.sensors_on as f64)),
+        design_sensors_on: d.sensors_on as f64,
+        design_ir_on: d.ir_on as f64,
+        design_ir_fraction: d.ir_step_fraction,
+        design_success: d.own_success,
+        design_transfer: d.transfer_success,
+        design_elsewhere: (!d.elsewhere.is_empty()).then(|| mean(d.elsewhere.iter().map(|e| e.1))),
+    }
+}
+
+/// Judges one experiment (docs/replication.md, "How each claim is tested"). `slope_stream`
+/// keys the resampling of runs for `B`'s slope interval.
+pub fn judge(x: &Experiment<'_>, cfg: &ExperimentConfig, slope_stream: Stream) -> Verdict {
+    let conv = cfg.evaluation.converged_success_rate;
+    let works = cfg.evaluation.transfer_success_rate;
+    let q: Vec<(String, EnvQuantities)> = x
+        .envs
+        .iter()
+        .enumerate()
+        .map(|(i, (name, runs))| {
+            (
+                name.to_string(),
+                env_quantities(runs, conv, slope_stream.child(i as u64)),
+            )
+        })
+        .collect();
+    let get = |n: &str| q.iter().find(|(e, _)| e == n).map(|(_, v)| v);
+    let six: Vec<&EnvQuantities> = q
+        .iter()
+        .filter(|(e, _)| e != RANDOM_TWO)
+        .map(|(_, v)| v)
+        .collect();
+    let have_r2 = get(RANDOM_TWO);
+    let have_slr = get(SINGLE_LEFT_RIDGE);
+    let all = |f: &dyn Fn(&EnvQuantities) -> bool| six.iter().all(|v| f(v));
+
+    let c1 = (q.len() == 7).then(|| q.iter().filter(|(_, v)| v.rises_and_improves).count() >= 6);
+    let c2 = have_r2.map(|r2| r2.converged <= 1.0 && all(&|v| v.converged >= 3.0));
+    let c3 = (!six.is_empty()).then(|| {
+        mean(six.iter().map(|v| v.design_sensors_on)) <= FEW_SENSORS
+            && all(&|v| v.design_ir_fraction < IR_USE_FRACTION)
+    });
+    let others = |slr: &EnvQuantities| -> Vec<&EnvQuantities> {
+        six.iter()
+            .copied()
+            .filter(|v| !std::ptr::eq(*v, slr))
+            .collect()
+    };
+    let c4 = have_slr.map(|slr| {
+        others(slr)
+            .iter()
+            .all(|v| slr.mean_sensors_on > v.mean_sensors_on)
+    });
+    let c5 = have_slr.map(|slr| {
+        let o = others(slr);
+        slr.design_transfer < works
+            && o.iter().all(|v| v.design_transfer >= works && slr.design_transfer < v.design_transfer)
+    });
+    let c6 = (!six.is_empty()).then(|| {
+        mean(six.iter().map(|v| v.design_elsewhere.unwrap_or(f64::NAN))) < SPECIALISED_ELSEWHERE
+            && all(&|v| v.design_success >= conv)
+    });
+    Verdict {
+        holds: [c1, c2, c3, c4, c5, c6],
+        quantities: q,
+    }
+}
+
+/// The runs available per environment (all seeds of a world setting), in seed order.
+pub type Pool<'a> = Vec<(&'a str, Vec<&'a RunMeasure>)>;
+
+/// The plain experiment: the first [`RUNS_PER_EXPERIMENT`] seeds of each environment.
+pub fn plain<'a>(pool: &Pool<'a>) -> Experiment<'a> {
+    Experiment {
+        envs: pool
+            .iter()
+            .map(|(e, runs)| (*e, runs.iter().take(RUNS_PER_EXPERIMENT).copied().collect()))
+            .collect(),
+    }
+}
+
+/// A quantity over the bootstrap experiments: mean and 95% interval, beside the plain
+/// seeds-1..5 value.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Spread {
+    /// The plain experiment's value.
+    pub plain: f64,
+    /// Mean over bootstrap experiments.
+    pub mean: f64,
+    /// 2.5% quantile.
+    pub lo: f64,
+    /// 97.5% quantile.
+    pub hi: f64,
+}
+
+/// A world setting's claims judged by the bootstrap.
+#[derive(Clone, Debug)]
+pub struct Probabilities {
+    /// Seeds per environment the experiments were drawn from.
+    pub seeds: usize,
+    /// Experiments drawn.
+    pub experiments: usize,
+    /// Per claim: the fraction of experiments in which it holds (`None`: not judgeable).
+    pub probability: [Option<f64>; 6],
+    /// Per claim: whether it holds in the plain experiment.
+    pub plain: [Option<bool>; 6],
+    /// Per environment and quantity (in [`EnvQuantities::named`] order).
+    pub quantities: Vec<(String, Vec<(&'static str, Spread)>)>,
+}
+
+impl Probabilities {
+    /// Claims whose probability is at least [`REPRODUCES`].
+    pub fn reproduced(&self) -> usize {
+        self.probability
+            .iter()
+            .filter(|p| p.is_some_and(|p| p >= REPRODUCES))
+            .count()
+    }
+    /// Sum of the claim probabilities (ties of [`Probabilities::reproduced`] are broken by it).
+    pub fn total(&self) -> f64 {
+        self.probability.iter().map(|p| p.unwrap_or(0.0)).sum()
+    }
+}
+
+/// Draws `experiments` experiments of [`RUNS_PER_EXPERIMENT`] seeds per environment (with
+/// replacement) from `pool` and judges each; `seed` keys every draw.
+pub fn bootstrap(pool: &Pool<'_>, cfg: &ExperimentConfig, experiments: usize, seed: u64) -> Probabilities {
+    let root = Stream::new(seed, Purpose::Bootstrap);
+    let plain_v = judge(&plain(pool), cfg, root.child(u64::MAX));
+    let verdicts: Vec<Verdict> = (0..experiments as u64)
+        .into_par_iter()
+        .map(|b| {
+            let s = root.child(b);
+            let x = Experiment {
+                envs: pool
+                    .iter()
+                    .enumerate()
+                    .map(|(i, (e, runs))| {
+                        let d = s.child(i as u64);
+                        let n = runs.len() as u64;
+                        (
+                            *e,
+                            (0..RUNS_PER_EXPERIMENT as u64)
+                                .map(|j| runs[d.below(j, n) as usize])
+                                .collect(),
+                        )
+                    })
+                    .collect(),
+            };
+            judge(&x, cfg, s.child(u64::MAX))
+        })
+        .collect();
+    let mut probability = [None; 6];
+    for (k, p) in probability.iter_mut().enumerate() {
+        if plain_v.holds[k].is_some() {
+            let n = verdicts.iter().filter(|v| v.holds[k] == Some(true)).count();
+            *p = Some(n as f64 / experiments.max(1) as f64);
+        }
+    }
+    let quantities = plain_v
+        .quantities
+        .iter()
+        .enumerate()
+        .map(|(i, (env, pq))| {
+            let spreads = pq
+                .named()
+                .iter()
+                .enumerate()
+                .map(|(j, (name, plain))| {
+                    let mut v: Vec<f64> = verdicts
+                        .iter()
+                        .map(|x| x.quantities[i].1.named()[j].1)
+                        .filter(|v| !v.is_nan())
+                        .collect();
+                    v.sort_by(f64::total_cmp);
+                    (
+                        *name,
+                        Spread {
+                            plain: *plain,
+                            mean: mean(v.iter().copied()),
+                            lo: quantile(&v, 0.025),
+                            hi: quantile(&v, 0.975),
+                        },
+                    )
+                })
+                .collect();
+            (env.clone(), spreads)
+        })
+        .collect();
+    Probabilities {
+        seeds: pool.iter().map(|p| p.1.len()).min().unwrap_or(0),
+        experiments,
+        probability,
+        plain: plain_v.holds,
+        quantities,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(env: &str, seed: u64, slope_up: bool, success: f64, on: u32) -> RunMeasure {
+        let g = 512;
+        let mean_curve: Vec<f64> = (0..g).map(|i| 8000.0 + 4000.0 * (1.0 - (-(i as f64) / 10.0).exp())).collect();
+        let best_curve: Vec<f64> = (0..g)
+            .map(|i| 11000.0 + if slope_up { i as f64 } else { -(i as f64) })
+            .collect();
+        RunMeasure {
+            env: env.into(),
+            seed,
+            best_slope: slope(&best_curve, 256),
+            mean_curve,
+            best_curve,
+            best: Chromosome::from_words([0; 4]),
+            sensors_on: on,
+            ir_on: 0,
+            own_success: success,
+            ir_step_fraction: 0.0,
+            transfer_success: if env == SINGLE_LEFT_RIDGE { 0.2 } else { 0.9 },
+            elsewhere: if env == RANDOM_TWO { vec![] } else { vec![("x".into(), 0.05); 5] },
+        }
+    }
+
+    const ENVS: [&str; 7] = [
+        "central-mountain",
+        SINGLE_LEFT_RIDGE,
+        "single-right-ridge",
+        "double-ridge",
+        "random-one",
+        RANDOM_TWO,
+        "random-three",
+    ];
+
+    fn paper_like() -> Vec<RunMeasure> {
+        let mut v = Vec::new();
+        for e in ENVS {
+            for seed in 1..=6 {
+                let r2 = e == RANDOM_TWO;
+                v.push(run(e, seed, !r2, if r2 { 0.1 } else { 0.95 }, if e == SINGLE_LEFT_RIDGE { 4 } else { 2 }));
+            }
+        }
+        v
+    }
+
+    fn pool(v: &[RunMeasure]) -> Pool<'_> {
+        ENVS.iter()
+            .map(|e| (*e, v.iter().filter(|r| r.env == *e).collect()))
+            .collect()
+    }
+
+    #[test]
+    fn the_least_squares_slope_is_exact_on_a_line() {
+        let y: Vec<f64> = (0..512).map(|i| 3.0 + 0.5 * i as f64).collect();
+        assert!((slope(&y, 256) - 0.5).abs() < 1e-12);
+        assert_eq!(windows(512), (51, 256));
+    }
+
+    #[test]
+    fn a_world_like_the_papers_reproduces_every_claim_and_each_test_can_fail() {
+        let cfg = ExperimentConfig::shipped();
+        let mut v = paper_like();
+        let p = bootstrap(&pool(&v), &cfg, 50, 7);
+        assert_eq!(p.plain, [Some(true); 6]);
+        assert_eq!(p.probability, [Some(1.0); 6]);
+        // Each claim's test, broken one at a time by the data it reads.
+        let break_one = |k: usize, f: &dyn Fn(&mut RunMeasure)| {
+            let mut w = paper_like();
+            w.iter_mut().for_each(|r| f(r));
+            let j = judge(&plain(&pool(&w)), &cfg, Stream::new(1, Purpose::Bootstrap));
+            assert_eq!(j.holds[k], Some(false), "claim {}", k + 1);
+            for (i, h) in j.holds.iter().enumerate() {
+                if i != k {
+                    assert_eq!(*h, Some(true), "claim {} while breaking {}", i + 1, k + 1);
+                }
+            }
+        };
+        break_one(0, &|r| {
+            if r.env == "central-mountain" {
+                r.best_slope = -1.0
+            }
+        });
+        break_one(1, &|r| {
+            if r.env == RANDOM_TWO && r.seed <= 2 {
+                r.own_success = 0.9
+            }
+        });
+        break_one(2, &|r| {
+            if r.env == "double-ridge" {
+                r.ir_step_fraction = 0.02
+            }
+        });
+        break_one(3, &|r| {
+            if r.env == "random-one" {
+                r.sensors_on = 4
+            }
+        });
+        break_one(4, &|r| {
+            if r.env == SINGLE_LEFT_RIDGE {
+                r.transfer_success = 0.6
+            }
+        });
+        break_one(5, &|r| {
+            r.elsewhere.iter_mut().for_each(|e| e.1 = 0.5);
+        });
+        // A quantity follows its runs.
+        v[0].own_success = 0.0;
+        v[1].own_success = 0.0;
+        let q = bootstrap(&pool(&v), &cfg, 50, 7);
+        assert_ne!(q.quantities[0].1[0].1.plain, p.quantities[0].1[0].1.plain);
+    }
+
+    #[test]
+    fn the_environments_design_is_the_best_fresh_success_ties_to_the_lowest_seed() {
+        let a = run("x", 3, true, 0.9, 1);
+        let b = run("x", 1, true, 0.9, 2);
+        let c = run("x", 2, true, 0.5, 3);
+        assert_eq!(design_of(&[&a, &b, &c]).seed, 1);
+        assert_eq!(design_of(&[&c, &a]).seed, 3);
+    }
+
+    #[test]
+    fn the_bootstrap_does_not_depend_on_threads() {
+        let cfg = ExperimentConfig::shipped();
+        let v = paper_like();
+        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let a = one.install(|| bootstrap(&pool(&v), &cfg, 64, 3));
+        let b = bootstrap(&pool(&v), &cfg, 64, 3);
+        assert_eq!(a.probability, b.probability);
+        assert_eq!(format!("{:?}", a.quantities), format!("{:?}", b.quantities));
+    }
+}

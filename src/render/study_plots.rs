@@ -1,0 +1,426 @@
+//! The replication study's charts (plotters, on the CPU, like the learning curves): claim
+//! probabilities of several worlds, the sensitivity of one claim to each choice, and
+//! specialisation heatmaps. Each takes plain numbers; `hexevo study` gathers them.
+
+use std::path::Path;
+
+use image::RgbaImage;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::figures::{plot_curves_with_bands, CurveBand, CurvePanel};
+use super::RenderError;
+use crate::experiment::claims::CLAIMS;
+use crate::experiment::study::{StudyFigures, StudyResults, WorldResult};
+
+/// Colours of the worlds in the claim chart, in order (a colour-blind-safe set).
+const WORLD_COLOURS: [RGBColor; 4] = [
+    RGBColor(0, 114, 178),
+    RGBColor(86, 180, 233),
+    RGBColor(213, 94, 0),
+    RGBColor(230, 159, 0),
+];
+
+fn draw_png(
+    width: u32,
+    height: u32,
+    path: &Path,
+    body: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>, f64) -> Result<(), String>,
+) -> Result<(), RenderError> {
+    super::figures::register_plot_font();
+    let err = |e: String| RenderError::Png {
+        path: path.display().to_string(),
+        message: e,
+    };
+    let mut buf = vec![255u8; width as usize * height as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        let fs = (height.min(width) as f64 / 40.0).clamp(11.0, 24.0);
+        body(&root, fs).map_err(err)?;
+        root.present().map_err(|e| err(e.to_string()))?;
+    }
+    let rgb = image::RgbImage::from_raw(width, height, buf)
+        .ok_or_else(|| err("buffer size".into()))?;
+    let rgba: RgbaImage = image::DynamicImage::ImageRgb8(rgb).to_rgba8();
+    super::save_png_atomic(&rgba, path)
+}
+
+/// Grouped bars: for each claim (rows, labelled by `claims`), one bar per world with its
+/// probability (absent: not judgeable, no bar), and the 50% line at which a claim
+/// reproduces.
+pub fn claims_chart(
+    claims: &[&str],
+    worlds: &[(String, Vec<Option<f64>>)],
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), RenderError> {
+    draw_png(width, height, path, |root, fs| {
+        let e = |x: DrawingAreaErrorKind<_>| x.to_string();
+        let n = claims.len().max(1);
+        let k = worlds.len().max(1);
+        let mut chart = ChartBuilder::on(root)
+            .caption("Probability of each claim (fraction of bootstrap experiments)", ("sans-serif", fs * 1.1))
+            .margin(fs)
+            .x_label_area_size(fs * 2.6)
+            .y_label_area_size(fs * 2.5)
+            .build_cartesian_2d(0.0f64..1.0, 0.0f64..n as f64)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .x_desc("probability")
+            .x_label_formatter(&|v| format!("{:.0}%", 100.0 * v))
+            .y_labels(0)
+            .label_style(("sans-serif", fs * 0.8))
+            .axis_desc_style(("sans-serif", fs * 0.9))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(e)?;
+        let band = 0.8 / k as f64;
+        for (w, (name, ps)) in worlds.iter().enumerate() {
+            let colour = WORLD_COLOURS[w % WORLD_COLOURS.len()];
+            let bars = ps.iter().enumerate().filter_map(|(c, p)| {
+                p.map(|p| {
+                    // Claim 1 at the top.
+                    let y0 = (n - 1 - c) as f64 + 0.1 + band * w as f64;
+                    Rectangle::new([(0.0, y0), (p.max(0.004), y0 + band * 0.9)], colour.filled())
+                })
+            });
+            chart
+                .draw_series(bars)
+                .map_err(e)?
+                .label(name.as_str())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.filled()));
+        }
+        for (c, label) in claims.iter().enumerate() {
+            let y = (n - 1 - c) as f64 + 0.95;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    format!("{}. {label}", c + 1),
+                    (0.01, y),
+                    ("sans-serif", fs * 0.75).into_font().color(&BLACK.mix(0.8)),
+                )))
+                .map_err(e)?;
+        }
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(0.5, 0.0), (0.5, n as f64)],
+                BLACK.mix(0.6).stroke_width(2),
+            )))
+            .map_err(e)?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .label_font(("sans-serif", fs * 0.8))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK.mix(0.3))
+            .draw()
+            .map_err(e)?;
+        Ok(())
+    })
+}
+
+/// One row of a sensitivity chart: a choice, its tag, and its screened values with the
+/// claim's probability at each.
+pub type SensitivityRow = (String, Vec<(String, f64)>);
+
+/// The sensitivity of one claim: one row per choice (in the order given: the caller ranks
+/// them), a dot per screened value labelled with the value, a line from the defaults'
+/// probability to it, and the defaults' probability as a vertical line.
+pub fn sensitivity_chart(
+    title: &str,
+    rows: &[SensitivityRow],
+    default: f64,
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), RenderError> {
+    draw_png(width, height, path, |root, fs| {
+        let e = |x: DrawingAreaErrorKind<_>| x.to_string();
+        let n = rows.len().max(1);
+        let mut chart = ChartBuilder::on(root)
+            .caption(title, ("sans-serif", fs * 1.0))
+            .margin(fs)
+            .x_label_area_size(fs * 2.6)
+            .y_label_area_size(fs * 1.0)
+            .build_cartesian_2d(-0.02f64..1.02, 0.0f64..n as f64)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .x_desc("probability of the claim")
+            .x_label_formatter(&|v| format!("{:.0}%", 100.0 * v))
+            .y_labels(0)
+            .label_style(("sans-serif", fs * 0.8))
+            .axis_desc_style(("sans-serif", fs * 0.9))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(e)?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(default, 0.0), (default, n as f64)],
+                RGBColor(0, 114, 178).stroke_width(2),
+            )))
+            .map_err(e)?
+            .label(format!("defaults: {:.0}%", 100.0 * default))
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RGBColor(0, 114, 178).stroke_width(2)));
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(0.5, 0.0), (0.5, n as f64)],
+                BLACK.mix(0.35).stroke_width(1),
+            )))
+            .map_err(e)?;
+        let dot = RGBColor(213, 94, 0);
+        for (i, (label, values)) in rows.iter().enumerate() {
+            let y = (n - 1 - i) as f64 + 0.5;
+            chart
+                .draw_series(std::iter::once(Text::new(
+                    label.clone(),
+                    (0.0, y + 0.38),
+                    ("sans-serif", fs * 0.72).into_font().color(&BLACK.mix(0.75)),
+                )))
+                .map_err(e)?;
+            for (j, (value, p)) in values.iter().enumerate() {
+                let yy = y - 0.12 * j as f64;
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(default, yy), (*p, yy)],
+                        dot.mix(0.5).stroke_width(2),
+                    )))
+                    .map_err(e)?;
+                chart
+                    .draw_series(std::iter::once(Circle::new((*p, yy), fs * 0.35, dot.filled())))
+                    .map_err(e)?;
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        value.clone(),
+                        (p + 0.012, yy + 0.12),
+                        ("sans-serif", fs * 0.7).into_font().color(&dot),
+                    )))
+                    .map_err(e)?;
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .label_font(("sans-serif", fs * 0.8))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK.mix(0.3))
+            .draw()
+            .map_err(e)?;
+        Ok(())
+    })
+}
+
+/// A heatmap panel: its title, the row and column names and the values in 0..1 (NaN:
+/// not measured).
+pub type Heatmap = (String, Vec<String>, Vec<String>, Vec<Vec<f64>>);
+
+/// Heatmaps side by side, each cell a success rate (white 0% to dark blue 100%) with its
+/// value written in it.
+pub fn heatmaps(panels: &[Heatmap], width: u32, height: u32, path: &Path) -> Result<(), RenderError> {
+    draw_png(width, height, path, |root, fs| {
+        let e = |x: DrawingAreaErrorKind<_>| x.to_string();
+        let areas = root.split_evenly((1, panels.len().max(1)));
+        for ((title, rows, cols, v), area) in panels.iter().zip(areas) {
+            let (nr, nc) = (rows.len().max(1), cols.len().max(1));
+            let mut chart = ChartBuilder::on(&area)
+                .caption(title, ("sans-serif", fs * 1.0))
+                .margin(fs * 0.8)
+                .x_label_area_size(fs * 5.5)
+                .y_label_area_size(fs * 7.5)
+                .build_cartesian_2d(0.0f64..nc as f64, 0.0f64..nr as f64)
+                .map_err(e)?;
+            let rows_c = rows.clone();
+            let cols_c = cols.clone();
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_labels(nc * 2 + 1)
+                .y_labels(nr * 2 + 1)
+                .x_label_formatter(&move |x| {
+                    let i = (x - 0.5).round();
+                    if (x - 0.5 - i).abs() < 1e-6 && i >= 0.0 {
+                        cols_c.get(i as usize).cloned().unwrap_or_default()
+                    } else {
+                        String::new()
+                    }
+                })
+                .y_label_formatter(&move |y| {
+                    let i = (y - 0.5).round();
+                    if (y - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < nr {
+                        rows_c.get(nr - 1 - i as usize).cloned().unwrap_or_default()
+                    } else {
+                        String::new()
+                    }
+                })
+                .x_desc("tested in")
+                .y_desc("evolved in")
+                .label_style(("sans-serif", fs * 0.62))
+                .axis_desc_style(("sans-serif", fs * 0.8))
+                .draw()
+                .map_err(e)?;
+            for (r, row) in v.iter().enumerate() {
+                for (c, &x) in row.iter().enumerate() {
+                    let y0 = (nr - 1 - r) as f64;
+                    let t = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
+                    let colour = RGBColor(
+                        (255.0 - 247.0 * t) as u8,
+                        (255.0 - 207.0 * t) as u8,
+                        (255.0 - 148.0 * t) as u8,
+                    );
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new(
+                            [(c as f64, y0), (c as f64 + 1.0, y0 + 1.0)],
+                            colour.filled(),
+                        )))
+                        .map_err(e)?;
+                    let label = if x.is_nan() { "-".to_string() } else { format!("{:.0}%", 100.0 * x) };
+                    let ink = if t > 0.55 { WHITE } else { BLACK };
+                    chart
+                        .draw_series(std::iter::once(Text::new(
+                            label,
+                            (c as f64 + 0.3, y0 + 0.62),
+                            ("sans-serif", fs * 0.75).into_font().color(&ink),
+                        )))
+                        .map_err(e)?;
+                }
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Draws every figure of a study's report into `out/figures/` and says what it drew
+/// (paths relative to `out`).
+pub fn draw_study(r: &StudyResults, out: &Path) -> Result<StudyFigures, RenderError> {
+    let dir = out.join("figures");
+    std::fs::create_dir_all(&dir).map_err(|e| RenderError::Png {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let mut f = StudyFigures::default();
+    let worlds: Vec<(String, Vec<Option<f64>>)> = [
+        (&r.default, "defaults"),
+        (&r.default_fresh, "defaults"),
+        (&r.calibrated, "calibrated"),
+        (&r.calibrated_fresh, "calibrated"),
+    ]
+    .iter()
+    .map(|(w, name)| (format!("{name}, seeds {}", w.seeds), w.probs.probability.to_vec()))
+    .collect();
+    claims_chart(&CLAIMS, &worlds, 1100, 720, &dir.join("claims.png"))?;
+    f.claims = Some("figures/claims.png".into());
+    for (k, claim) in CLAIMS.iter().enumerate() {
+        let at = |w: &WorldResult| w.probs.probability[k].unwrap_or(0.0);
+        let d = at(&r.default_screen);
+        let mut rows: Vec<(f64, SensitivityRow)> = r
+            .plan
+            .choices
+            .iter()
+            .map(|c| {
+                let values: Vec<(String, f64)> = r
+                    .screen
+                    .iter()
+                    .filter(|w| w.setting.values[0].0 == c.key)
+                    .map(|w| (w.setting.values[0].1.to_string(), at(w)))
+                    .collect();
+                let moved = values.iter().map(|v| (v.1 - d).abs()).fold(0.0, f64::max);
+                (
+                    moved,
+                    (format!("{} {} (default {})", c.key, c.tag, c.default), values),
+                )
+            })
+            .collect();
+        rows.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let rows: Vec<SensitivityRow> = rows.into_iter().map(|r| r.1).collect();
+        let name = format!("sensitivity-claim-{}.png", k + 1);
+        sensitivity_chart(
+            &format!("Claim {}: {claim} (seeds {})", k + 1, r.default_screen.seeds),
+            &rows,
+            d,
+            1000,
+            90 + 46 * rows.len() as u32,
+            &dir.join(&name),
+        )?;
+        f.sensitivity.push(format!("figures/{name}"));
+    }
+    for (w, name) in [(&r.default, "curves-default.png"), (&r.calibrated, "curves-calibrated.png")] {
+        if name == "curves-calibrated.png" && w.setting.values.is_empty() {
+            continue;
+        }
+        let panels: Vec<CurvePanel> = w
+            .curves
+            .iter()
+            .map(|(e, rows)| {
+                (
+                    format!("{e} ({}, seeds {})", w.setting.id(), w.seeds),
+                    rows.iter().map(|(g, m, b)| (*g, m[0], b[0])).collect(),
+                )
+            })
+            .collect();
+        let bands: Vec<CurveBand> = w
+            .curves
+            .iter()
+            .map(|(_, rows)| rows.iter().map(|(g, m, b)| (*g, [m[1], m[2]], [b[1], b[2]])).collect())
+            .collect();
+        plot_curves_with_bands(&panels, &bands, 1500, 1100, &dir.join(name))?;
+        let slot = if name == "curves-default.png" {
+            &mut f.curves_default
+        } else {
+            &mut f.curves_calibrated
+        };
+        *slot = Some(format!("figures/{name}"));
+    }
+    let heat = |w: &WorldResult, title: String| -> Heatmap {
+        let names: Vec<String> = w.specialisation.iter().map(|s| s.0.clone()).collect();
+        (title, names.clone(), names, w.specialisation.iter().map(|s| s.1.clone()).collect())
+    };
+    let mut panels = vec![heat(&r.default, format!("defaults, seeds {}", r.default.seeds))];
+    if !r.calibrated.setting.values.is_empty() {
+        panels.push(heat(&r.calibrated, format!("calibrated, seeds {}", r.calibrated.seeds)));
+    }
+    heatmaps(&panels, 700 * panels.len() as u32, 620, &dir.join("specialisation.png"))?;
+    f.specialisation = Some("figures/specialisation.png".into());
+    Ok(f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn distinct_colours(path: &Path) -> usize {
+        let img = image::open(path).unwrap().to_rgb8();
+        let mut seen = std::collections::BTreeSet::new();
+        for p in img.pixels() {
+            seen.insert(p.0);
+        }
+        seen.len()
+    }
+
+    #[test]
+    fn the_study_charts_draw_what_they_are_given() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.png");
+        let worlds = vec![
+            ("defaults".to_string(), vec![Some(0.2), Some(0.9), None, Some(0.0), Some(0.5), Some(1.0)]),
+            ("calibrated".to_string(), vec![Some(0.6); 6]),
+        ];
+        claims_chart(&["a", "b", "c", "d", "e", "f"], &worlds, 900, 600, &a).unwrap();
+        let b = dir.path().join("b.png");
+        let mut other = worlds.clone();
+        other[1].1[0] = Some(0.1);
+        claims_chart(&["a", "b", "c", "d", "e", "f"], &other, 900, 600, &b).unwrap();
+        assert_ne!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap(), "a probability moves a bar");
+        assert!(distinct_colours(&a) > 4);
+        let s = dir.path().join("s.png");
+        sensitivity_chart("claim 1", &[("goal radius".into(), vec![("10".into(), 0.8), ("25".into(), 0.1)])], 0.4, 900, 500, &s).unwrap();
+        assert_eq!(image::image_dimensions(&s).unwrap(), (900, 500));
+        let h = dir.path().join("h.png");
+        let m = vec![vec![1.0, 0.1], vec![f64::NAN, 0.9]];
+        heatmaps(&[("defaults".into(), vec!["x".into(), "y".into()], vec!["x".into(), "y".into()], m)], 600, 400, &h).unwrap();
+        assert!(distinct_colours(&h) > 4);
+    }
+}
