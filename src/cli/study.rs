@@ -23,6 +23,10 @@ pub struct StudyArgs {
     /// --quick); the screen and the grid use the first half.
     #[arg(long, value_name = "N")]
     pub seeds: Option<u64>,
+    /// Values screened per choice: 1 (the first of each, in the direction of a harder
+    /// world) or 2 (both values around the default; about twice the screen's runs).
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
+    pub values: u8,
     /// Study folder (absent or empty; or a study of the same plan, to continue it).
     #[arg(long, value_name = "DIR", default_value = "study-out")]
     pub out: PathBuf,
@@ -46,7 +50,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
         }
     }
     a.exec.check_out(&a.out)?;
-    let plan = StudyPlan::new(a.quick, a.seeds);
+    let plan = StudyPlan::new(a.quick, a.seeds, Some(a.values as usize));
     let exec = a.exec.clone();
     let results = run_study(
         &plan,

@@ -229,7 +229,7 @@ pub struct StudyPlan {
     pub grid_choices: usize,
     /// Settings extended to N seeds before the calibrated world is chosen.
     pub candidates: usize,
-    /// The choices and values screened.
+    /// The choices and the values screened (the first `--values` of each).
     pub choices: Vec<Choice>,
     /// Overrides of every setting's configuration (`--quick`: generations, population,
     /// fresh trials).
@@ -237,13 +237,15 @@ pub struct StudyPlan {
 }
 
 impl StudyPlan {
-    /// The full study (`seeds` = N, default 20) or the `--quick` one.
-    pub fn new(quick: bool, seeds: Option<u64>) -> Self {
+    /// The full study (`seeds` = N, default 20; `values` screened per choice, default 1 of
+    /// the 2 each choice lists) or the `--quick` one (one value per choice).
+    pub fn new(quick: bool, seeds: Option<u64>, values: Option<usize>) -> Self {
         let mut choices = choices();
+        let keep = if quick { 1 } else { values.unwrap_or(1) };
+        for c in &mut choices {
+            c.values.truncate(keep.max(1));
+        }
         let (n, fixed, experiments) = if quick {
-            for c in &mut choices {
-                c.values.truncate(1);
-            }
             (
                 seeds.unwrap_or(6),
                 vec![
@@ -263,7 +265,7 @@ impl StudyPlan {
             fresh_from: 101,
             experiments,
             grid_choices: 2,
-            candidates: if quick { 1 } else { 2 },
+            candidates: 1,
             choices,
             fixed,
         }
@@ -980,6 +982,7 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
         r.wall_s,
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
+    md.push_str(HOW_TESTED);
     md.push_str("## The claims in both worlds\n\n");
     let _ = writeln!(
         md,
@@ -1122,6 +1125,24 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
     write_atomic(&out.join("calibrated.toml"), calibrated_toml(r).as_bytes())
 }
 
+/// The claim tests, as every report states them (fixed before any result was seen).
+const HOW_TESTED: &str = "## How each claim is tested\n\n\
+An *experiment* is what the paper ran: the 7 environments x 5 runs (seeds), 512 generations, then 100 fresh trials per evaluation. \
+A run *converged* when its final best design succeeds in >= 80% of 100 fresh trials in its own environment. \
+The *environment's design* is its run whose final best has the highest fresh success rate (ties: lowest seed). \
+The *six* are the environments other than random-two (the paper's robot environments). \
+`B(g)`, `M(g)`: best and mean fitness of generation g, averaged over the 5 runs.\n\n\
+| # | the paper reports | the claim holds when |\n|---|---|---|\n\
+| 1 | learning curves rise quickly and keep improving over 512 generations, in 6 of the 7 environments | in at least 6 of the 7 environments: `M` reaches half its total gain `M(511) - M(0)` by generation 51 (rises quickly), and the least-squares slope of `B` over generations 256..511 is positive with its 95% bootstrap interval (resampling runs) above 0 (keeps improving) |\n\
+| 2 | Random Two did not converge | random-two: at most 1 of its 5 runs converged; each of the six: at least 3 of 5 converged |\n\
+| 3 | solutions use few sensors; none used the IR light | over the six environments' designs: mean sensors on <= 4, and no design uses the IR light: in 100 fresh trials the rule is decided by an IR sensor's detection (the lowest detecting slot is IR) at < 1% of its steps |\n\
+| 4 | Single Left Ridge needed the most: 4 sensors and 5 rules | single-left-ridge has the highest mean sensors on over its 5 runs' final best designs among the six (strictly) |\n\
+| 5 | on the robot (200 steps, more noise) the designs succeeded in 5 environments and failed in Single Left Ridge | in the `reality-gap` profile (100 fresh trials), single-left-ridge's design has the lowest success rate of the six and below 50%, and each of the other five has >= 50% |\n\
+| 6 | a design evolved for one environment fails in the others | over the six designs, the mean success rate in the other five environments is < 20%, while each design succeeds >= 80% in its own |\n\n\
+A claim's *probability*: from N seeds per environment, draw experiments of 5 seeds each (with replacement, per environment), judge each, and count the fraction in which the claim holds; \
+the plain seeds-1..5 result is beside it. A claim *reproduces* when its probability is >= 50%. Every world setting is resampled with the same seed indices, so differences between settings are not resampling noise. \
+For fewer than 512 generations (`--quick`) the windows scale: half the gain by generation n/10, the slope over n/2..n-1.\n\n";
+
 /// The figures a report embeds (paths relative to the study folder; `None`: not drawn).
 #[derive(Clone, Debug, Default)]
 pub struct StudyFigures {
@@ -1143,7 +1164,7 @@ mod tests {
 
     #[test]
     fn settings_resolve_to_the_same_configs_as_their_config_files() {
-        let plan = StudyPlan::new(false, None);
+        let plan = StudyPlan::new(false, None, Some(2));
         let d = plan.config(&Setting::defaults()).unwrap();
         assert_eq!(d.to_toml(), ExperimentConfig::shipped().to_toml(), "defaults are the shipped world");
         let s = Setting {
