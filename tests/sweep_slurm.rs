@@ -485,3 +485,35 @@ fn run_dirs_any(dir: &Path) -> Vec<String> {
         .map(|t| t["dir"].as_str().unwrap().to_string())
         .collect()
 }
+
+#[test]
+fn study_on_slurm_equals_the_local_study() {
+    require_cluster();
+    let tmp = tempdir();
+    let (slurm_dir, local_dir) = (tmp.path().join("slurm"), tmp.path().join("local"));
+    for (dir, exec) in [(&slurm_dir, "slurm"), (&local_dir, "local")] {
+        let o = hexevo()
+            .args(["study", "--quick", "--seeds", "5", "--choices", "gait_step,goal_radius"])
+            .args(["--executor", exec, "--out"])
+            .arg(dir)
+            .timeout(JOB_TIMEOUT * 2)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "study --executor {exec}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        if exec == "slurm" {
+            let out = String::from_utf8_lossy(&o.stdout);
+            assert!(out.contains("submitted job array"), "{out}");
+        }
+    }
+    for f in ["claims.csv", "quantities.csv", "sensitivity.csv", "calibrated.toml"] {
+        assert_eq!(
+            std::fs::read(slurm_dir.join(f)).unwrap(),
+            std::fs::read(local_dir.join(f)).unwrap(),
+            "{f}: Slurm and local studies differ"
+        );
+    }
+}

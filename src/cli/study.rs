@@ -27,6 +27,10 @@ pub struct StudyArgs {
     /// world) or 2 (both values around the default; about twice the screen's runs).
     #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
     pub values: u8,
+    /// Screen only these choices (comma-separated keys, e.g. `gait_step,goal_radius`;
+    /// default: all eleven).
+    #[arg(long, value_name = "KEYS", value_delimiter = ',')]
+    pub choices: Vec<String>,
     /// Study folder (absent or empty; or a study of the same plan, to continue it).
     #[arg(long, value_name = "DIR", default_value = "study-out")]
     pub out: PathBuf,
@@ -50,7 +54,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
         }
     }
     a.exec.check_out(&a.out)?;
-    let plan = StudyPlan::new(a.quick, a.seeds, Some(a.values as usize));
+    let plan = StudyPlan::new(a.quick, a.seeds, Some(a.values as usize)).only(&a.choices)?;
     let exec = a.exec.clone();
     let results = run_study(
         &plan,

@@ -141,12 +141,14 @@ impl ExecArgs {
         Ok(s.job_id)
     }
 
-    /// Executes every task of the sweep folder and returns when all are done: locally, or
+    /// Executes every task of the sweep folders and returns when all are done: locally, or
     /// by submitting the array and waiting for it (polling `squeue`); a task that did not
     /// finish is an error naming `sweep status`.
-    pub fn execute_and_wait(&self, sweep: &SweepDir) -> Result<()> {
+    pub fn execute_and_wait(&self, sweeps: &[SweepDir]) -> Result<()> {
         if self.executor == Executor::Local {
-            self.execute(sweep)?;
+            for sweep in sweeps {
+                self.execute(sweep)?;
+            }
             return Ok(());
         }
         if self.dry_run {
@@ -154,21 +156,25 @@ impl ExecArgs {
                 "--dry-run: this command needs each sweep's runs before it can go on; leave --dry-run out",
             ));
         }
-        let id = self
-            .submit_array(sweep)?
-            .expect("a submitted array has a job id");
-        wait_for_job(&id, std::time::Duration::from_secs(30 * 24 * 3600))?;
-        let left = sweep
-            .status()
-            .iter()
-            .filter(|s| s.state != TaskState::Done)
-            .count();
-        if left > 0 {
-            return Err(Error::Io(format!(
-                "job {id} ended with {left} of {} runs not done; see `hexevo sweep status {}`, then run the same command again",
-                sweep.len(),
-                sweep.path.display()
-            )));
+        // Every array first, so that the cluster runs them side by side; then wait for each.
+        let mut ids = Vec::new();
+        for sweep in sweeps {
+            ids.push(self.submit_array(sweep)?.expect("a submitted array has a job id"));
+        }
+        for (sweep, id) in sweeps.iter().zip(&ids) {
+            wait_for_job(id, std::time::Duration::from_secs(30 * 24 * 3600))?;
+            let left = sweep
+                .status()
+                .iter()
+                .filter(|s| s.state != TaskState::Done)
+                .count();
+            if left > 0 {
+                return Err(Error::Io(format!(
+                    "job {id} ended with {left} of {} runs not done; see `hexevo sweep status {}`, then run the same command again",
+                    sweep.len(),
+                    sweep.path.display()
+                )));
+            }
         }
         Ok(())
     }

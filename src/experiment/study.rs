@@ -237,6 +237,26 @@ pub struct StudyPlan {
 }
 
 impl StudyPlan {
+    /// Keeps only the choices named (all when `keys` is empty); an unknown key is an error
+    /// naming the known ones.
+    pub fn only(mut self, keys: &[String]) -> Result<Self> {
+        if keys.is_empty() {
+            return Ok(self);
+        }
+        let known: Vec<&str> = self.choices.iter().map(|c| c.key).collect();
+        for k in keys {
+            if !known.contains(&k.as_str()) {
+                return Err(Error::input(format!(
+                    "--choices: unknown choice {k:?}; expected some of {}",
+                    known.join(", ")
+                )));
+            }
+        }
+        self.choices.retain(|c| keys.iter().any(|k| k == c.key));
+        Ok(self)
+    }
+
+
     /// The full study (`seeds` = N, default 20; `values` screened per choice, default 1 of
     /// the 2 each choice lists) or the `--quick` one (one value per choice).
     pub fn new(quick: bool, seeds: Option<u64>, values: Option<usize>) -> Self {
@@ -424,12 +444,13 @@ fn rank_key(p: &Probabilities) -> (usize, f64) {
     (p.reproduced(), p.total())
 }
 
-/// Runs (or resumes) the whole study in `out`, calling `execute` for every sweep that is
-/// not finished, stage by stage, then reads every run and returns what the report shows.
+/// Runs (or resumes) the whole study in `out`, calling `execute` once per stage with the
+/// sweeps of that stage that are not finished (a Slurm executor submits them all, then
+/// waits), then reads every run and returns what the report shows.
 pub fn run_study(
     plan: &StudyPlan,
     out: &Path,
-    execute: &mut dyn FnMut(&SweepDir) -> Result<()>,
+    execute: &mut dyn FnMut(&[SweepDir]) -> Result<()>,
     progress: &mut dyn FnMut(&str),
 ) -> Result<StudyResults> {
     let record = plan_record(plan);
@@ -607,18 +628,23 @@ fn run_stage(
     plan: &StudyPlan,
     out: &Path,
     stage: &[(Setting, u64, u64)],
-    execute: &mut dyn FnMut(&SweepDir) -> Result<()>,
+    execute: &mut dyn FnMut(&[SweepDir]) -> Result<()>,
 ) -> Result<()> {
+    let mut todo = Vec::new();
     for (s, a, b) in stage {
         let path = sweep_path(out, s, *a, *b);
         let sweep = plan.sweep(s, *a, *b)?;
         sweep.prepare(&path)?;
         let dir = SweepDir::open(&path)?;
         if dir.status().iter().any(|t| t.state != TaskState::Done) {
-            execute(&dir)?;
+            todo.push(dir);
         }
     }
-    Ok(())
+    if todo.is_empty() {
+        Ok(())
+    } else {
+        execute(&todo)
+    }
 }
 
 /// Measured runs per sweep folder, read once per study invocation.
