@@ -71,11 +71,12 @@ pub fn claims_chart(
             .configure_mesh()
             .disable_y_mesh()
             .x_desc("probability")
+            .x_labels(11)
             .x_label_formatter(&|v| format!("{:.0}%", 100.0 * v))
             .y_labels(0)
             .label_style(("sans-serif", fs * 0.8))
             .axis_desc_style(("sans-serif", fs * 0.9))
-            .light_line_style(RGBColor(235, 235, 235))
+            .light_line_style(WHITE)
             .draw()
             .map_err(e)?;
         let band = 0.8 / k as f64;
@@ -84,10 +85,21 @@ pub fn claims_chart(
             let bars = ps.iter().enumerate().filter_map(|(c, p)| {
                 p.map(|p| {
                     // Claim 1 at the top.
-                    let y0 = (n - 1 - c) as f64 + 0.1 + band * w as f64;
+                    let y0 = (n - 1 - c) as f64 + 0.1 + band * (k - 1 - w) as f64;
                     Rectangle::new([(0.0, y0), (p.max(0.004), y0 + band * 0.9)], colour.filled())
                 })
             });
+            let values = ps.iter().enumerate().filter_map(|(c, p)| {
+                p.map(|p| {
+                    let y0 = (n - 1 - c) as f64 + 0.1 + band * (k - 1 - w) as f64;
+                    Text::new(
+                        format!("{:.0}%", 100.0 * p),
+                        (p.max(0.004) + 0.006, y0 + band * 0.8),
+                        ("sans-serif", fs * 0.62).into_font().color(&BLACK.mix(0.7)),
+                    )
+                })
+            });
+            chart.draw_series(values).map_err(e)?;
             chart
                 .draw_series(bars)
                 .map_err(e)?
@@ -140,22 +152,33 @@ pub fn sensitivity_chart(
     draw_png(width, height, path, |root, fs| {
         let e = |x: DrawingAreaErrorKind<_>| x.to_string();
         let n = rows.len().max(1);
+        let names: Vec<String> = rows.iter().map(|r| r.0.clone()).collect();
         let mut chart = ChartBuilder::on(root)
             .caption(title, ("sans-serif", fs * 1.0))
             .margin(fs)
             .x_label_area_size(fs * 2.6)
-            .y_label_area_size(fs * 1.0)
+            .y_label_area_size(fs * 17.0)
             .build_cartesian_2d(-0.02f64..1.02, 0.0f64..n as f64)
             .map_err(e)?;
         chart
             .configure_mesh()
             .disable_y_mesh()
             .x_desc("probability of the claim")
+            .x_labels(11)
             .x_label_formatter(&|v| format!("{:.0}%", 100.0 * v))
-            .y_labels(0)
+            // One label per row, at its centre (rows run top to bottom).
+            .y_labels(n * 2 + 1)
+            .y_label_formatter(&move |y| {
+                let i = (y - 0.5).round();
+                if (y - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < n {
+                    names.get(n - 1 - i as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
             .label_style(("sans-serif", fs * 0.8))
             .axis_desc_style(("sans-serif", fs * 0.9))
-            .light_line_style(RGBColor(235, 235, 235))
+            .light_line_style(WHITE)
             .draw()
             .map_err(e)?;
         chart
@@ -174,16 +197,10 @@ pub fn sensitivity_chart(
             .map_err(e)?;
         let dot = RGBColor(213, 94, 0);
         for (i, (label, values)) in rows.iter().enumerate() {
+            let _ = label;
             let y = (n - 1 - i) as f64 + 0.5;
-            chart
-                .draw_series(std::iter::once(Text::new(
-                    label.clone(),
-                    (0.0, y + 0.38),
-                    ("sans-serif", fs * 0.72).into_font().color(&BLACK.mix(0.75)),
-                )))
-                .map_err(e)?;
             for (j, (value, p)) in values.iter().enumerate() {
-                let yy = y - 0.12 * j as f64;
+                let yy = y + 0.15 * (values.len() as f64 - 1.0) / 2.0 - 0.15 * j as f64;
                 chart
                     .draw_series(std::iter::once(PathElement::new(
                         vec![(default, yy), (*p, yy)],
@@ -196,7 +213,7 @@ pub fn sensitivity_chart(
                 chart
                     .draw_series(std::iter::once(Text::new(
                         value.clone(),
-                        (p + 0.012, yy + 0.12),
+                        (p + 0.014, yy + 0.1),
                         ("sans-serif", fs * 0.7).into_font().color(&dot),
                     )))
                     .map_err(e)?;
@@ -229,8 +246,8 @@ pub fn heatmaps(panels: &[Heatmap], width: u32, height: u32, path: &Path) -> Res
             let mut chart = ChartBuilder::on(&area)
                 .caption(title, ("sans-serif", fs * 1.0))
                 .margin(fs * 0.8)
-                .x_label_area_size(fs * 5.5)
-                .y_label_area_size(fs * 7.5)
+                .x_label_area_size(fs * 3.2)
+                .y_label_area_size(fs * 8.5)
                 .build_cartesian_2d(0.0f64..nc as f64, 0.0f64..nr as f64)
                 .map_err(e)?;
             let rows_c = rows.clone();
@@ -258,7 +275,7 @@ pub fn heatmaps(panels: &[Heatmap], width: u32, height: u32, path: &Path) -> Res
                 })
                 .x_desc("tested in")
                 .y_desc("evolved in")
-                .label_style(("sans-serif", fs * 0.62))
+                .label_style(("sans-serif", fs * 0.72))
                 .axis_desc_style(("sans-serif", fs * 0.8))
                 .draw()
                 .map_err(e)?;
