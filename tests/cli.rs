@@ -1132,14 +1132,24 @@ fn paper_quick_writes_the_report() {
         })
         .collect();
     let r2 = converged.iter().find(|c| c.0 == "random-two").unwrap().1;
-    let expect = r2 <= 1 && converged.iter().filter(|c| c.0 != "random-two").all(|c| c.1 >= 3);
+    let expect = r2 <= 1
+        && converged
+            .iter()
+            .filter(|c| c.0 != "random-two")
+            .all(|c| c.1 >= 3);
     let claims = read(&out.join("claims.csv"));
     let row = claims.lines().find(|l| l.starts_with("2,")).unwrap();
     let (_, agrees) = row.rsplit_once(',').unwrap();
-    assert!(row.contains(&format!("random-two {r2} of 2")), "claim 2: {row}");
+    assert!(
+        row.contains(&format!("random-two {r2} of 2")),
+        "claim 2: {row}"
+    );
     for (env, c) in &converged {
         if *env != "random-two" {
-            assert!(row.contains(&format!("{env} {c}")), "claim 2 lists {env}: {row}");
+            assert!(
+                row.contains(&format!("{env} {c}")),
+                "claim 2 lists {env}: {row}"
+            );
         }
     }
     assert_eq!(agrees == "true", expect, "claim 2: {row}");

@@ -6,6 +6,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use hexevo::experiment::claims::Verdict;
 use hexevo::experiment::config::SHIPPED_ENVIRONMENTS;
 use hexevo::experiment::paper::{
     append_figures, write_reports, EnvOutcome, PaperResults, Plan, RunOutcome,
@@ -157,6 +158,10 @@ fn tiny_results(cfg: &ExperimentConfig, dir: &Path) -> PaperResults {
             transfer: fresh,
             specialisation: vec![fresh],
         }],
+        verdict: Verdict {
+            holds: [None; 6],
+            quantities: Vec::new(),
+        },
         wall_s: 1.0,
     }
 }

@@ -84,8 +84,17 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
     // Every screened choice is in the sensitivity table, each with its six probabilities.
     let sens = read(&out.join("sensitivity.csv"));
     for c in [
-        "gait_step", "gait_turn", "gait_noise_s", "light_spread", "goal_radius", "gait_noise_deg",
-        "random_two_layout", "start_spread", "ir_light_x", "elite", "fitness",
+        "gait_step",
+        "gait_turn",
+        "gait_noise_s",
+        "light_spread",
+        "goal_radius",
+        "gait_noise_deg",
+        "random_two_layout",
+        "start_spread",
+        "ir_light_x",
+        "elite",
+        "fitness",
     ] {
         let row = sens
             .lines()
@@ -93,7 +102,10 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
             .unwrap_or_else(|| panic!("{c} missing from sensitivity.csv"));
         assert_eq!(row.split(',').count(), 14, "{row}");
     }
-    assert!(read(&out.join("calibrated.toml")).contains("[calibrated]") || read(&out.join("calibrated.toml")).contains("is the\n# default world"));
+    assert!(
+        read(&out.join("calibrated.toml")).contains("[calibrated]")
+            || read(&out.join("calibrated.toml")).contains("is the\n# default world")
+    );
 
     // The report's claim probabilities are claims.csv's.
     let p1 = claims
@@ -103,7 +115,10 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
     let p1: f64 = p1.split(',').nth(4).unwrap().parse().unwrap();
     let table = &md[md.find("## The claims in both worlds").unwrap()..];
     let row1 = table.lines().find(|l| l.starts_with("| 1 | ")).unwrap();
-    assert!(row1.contains(&format!("{:.0}%", 100.0 * p1)), "{row1} vs {p1}");
+    assert!(
+        row1.contains(&format!("{:.0}%", 100.0 * p1)),
+        "{row1} vs {p1}"
+    );
 
     // Perturb one run: the defaults' central-mountain seed 1 starts from a far lower mean.
     let q0 = read(&out.join("quantities.csv"));
@@ -111,7 +126,10 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
     let run = out.join("sweeps/default/s1-6/cells/base/central-mountain/seed-1/generations.csv");
     let csv = read(&run);
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let mi = header.iter().position(|h| *h == "mean").expect("a mean column");
+    let mi = header
+        .iter()
+        .position(|h| *h == "mean")
+        .expect("a mean column");
     let mut lines: Vec<String> = csv.lines().map(String::from).collect();
     let mut f: Vec<String> = lines[1].split(',').map(String::from).collect();
     f[mi] = "-1000000".into();
@@ -120,13 +138,20 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
     study(&out);
     let q1 = read(&out.join("quantities.csv"));
     let after = quantity(&q1, "defaults", "central-mountain", "half_gain_generation");
-    assert_ne!(before, after, "the half-gain generation follows generation 0's mean");
+    assert_ne!(
+        before, after,
+        "the half-gain generation follows generation 0's mean"
+    );
     assert_eq!(
         quantity(&q0, "defaults", "double-ridge", "half_gain_generation"),
         quantity(&q1, "defaults", "double-ridge", "half_gain_generation"),
         "another environment's runs are untouched"
     );
-    assert_ne!(read(&out.join("report.md")), md, "the report's tables change with it");
+    assert_ne!(
+        read(&out.join("report.md")),
+        md,
+        "the report's tables change with it"
+    );
 
     // Another plan in the same folder is refused, nothing written.
     let o = hexevo()
@@ -136,5 +161,8 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("another plan") && err.lines().count() == 1, "{err}");
+    assert!(
+        err.contains("another plan") && err.lines().count() == 1,
+        "{err}"
+    );
 }

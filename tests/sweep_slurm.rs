@@ -493,7 +493,14 @@ fn study_on_slurm_equals_the_local_study() {
     let (slurm_dir, local_dir) = (tmp.path().join("slurm"), tmp.path().join("local"));
     for (dir, exec) in [(&slurm_dir, "slurm"), (&local_dir, "local")] {
         let o = hexevo()
-            .args(["study", "--quick", "--seeds", "5", "--choices", "gait_step,goal_radius"])
+            .args([
+                "study",
+                "--quick",
+                "--seeds",
+                "5",
+                "--choices",
+                "gait_step,goal_radius",
+            ])
             .args(["--executor", exec, "--out"])
             .arg(dir)
             .timeout(JOB_TIMEOUT * 2)
@@ -509,7 +516,12 @@ fn study_on_slurm_equals_the_local_study() {
             assert!(out.contains("submitted job array"), "{out}");
         }
     }
-    for f in ["claims.csv", "quantities.csv", "sensitivity.csv", "calibrated.toml"] {
+    for f in [
+        "claims.csv",
+        "quantities.csv",
+        "sensitivity.csv",
+        "calibrated.toml",
+    ] {
         assert_eq!(
             std::fs::read(slurm_dir.join(f)).unwrap(),
             std::fs::read(local_dir.join(f)).unwrap(),

@@ -107,5 +107,8 @@ fn copy_to_docs(out: &Path, doc: &Path) -> Result<()> {
         }
     }
     let md = std::fs::read_to_string(out.join("report.md")).map_err(|e| Error::io(out, e))?;
-    write_atomic(doc, md.replace("](figures/", &format!("]({stem}/")).as_bytes())
+    write_atomic(
+        doc,
+        md.replace("](figures/", &format!("]({stem}/")).as_bytes(),
+    )
 }

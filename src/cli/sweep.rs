@@ -159,7 +159,10 @@ impl ExecArgs {
         // Every array first, so that the cluster runs them side by side; then wait for each.
         let mut ids = Vec::new();
         for sweep in sweeps {
-            ids.push(self.submit_array(sweep)?.expect("a submitted array has a job id"));
+            ids.push(
+                self.submit_array(sweep)?
+                    .expect("a submitted array has a job id"),
+            );
         }
         for (sweep, id) in sweeps.iter().zip(&ids) {
             wait_for_job(id, std::time::Duration::from_secs(30 * 24 * 3600))?;

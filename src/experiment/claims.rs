@@ -284,10 +284,16 @@ pub fn quantile(sorted: &[f64], p: f64) -> f64 {
     sorted[((p * (sorted.len() - 1) as f64).round()) as usize]
 }
 
-fn env_quantities(runs: &[&RunMeasure], converged_rate: f64, slope_stream: Stream) -> EnvQuantities {
+fn env_quantities(
+    runs: &[&RunMeasure],
+    converged_rate: f64,
+    slope_stream: Stream,
+) -> EnvQuantities {
     let k = runs.len();
     let g = runs.iter().map(|r| r.mean_curve.len()).min().unwrap_or(0);
-    let m: Vec<f64> = (0..g).map(|i| mean(runs.iter().map(|r| r.mean_curve[i]))).collect();
+    let m: Vec<f64> = (0..g)
+        .map(|i| mean(runs.iter().map(|r| r.mean_curve[i])))
+        .collect();
     let (by, _) = windows(g);
     let half_gain_generation = if g >= 2 && m[g - 1] > m[0] {
         let half = 0.5 * (m[g - 1] - m[0]);
@@ -310,7 +316,10 @@ fn env_quantities(runs: &[&RunMeasure], converged_rate: f64, slope_stream: Strea
     let rises = half_gain_generation.is_some_and(|h| h <= by as f64);
     let d = design_of(runs);
     EnvQuantities {
-        converged: runs.iter().filter(|r| r.own_success >= converged_rate).count() as f64,
+        converged: runs
+            .iter()
+            .filter(|r| r.own_success >= converged_rate)
+            .count() as f64,
         half_gain_generation,
         best_slope,
         best_slope_lo,
@@ -371,7 +380,8 @@ pub fn judge(x: &Experiment<'_>, cfg: &ExperimentConfig, slope_stream: Stream) -
     let c5 = have_slr.map(|slr| {
         let o = others(slr);
         slr.design_transfer < works
-            && o.iter().all(|v| v.design_transfer >= works && slr.design_transfer < v.design_transfer)
+            && o.iter()
+                .all(|v| v.design_transfer >= works && slr.design_transfer < v.design_transfer)
     });
     let c6 = (!six.is_empty()).then(|| {
         mean(six.iter().map(|v| v.design_elsewhere.unwrap_or(f64::NAN))) < SPECIALISED_ELSEWHERE
@@ -441,7 +451,12 @@ impl Probabilities {
 
 /// Draws `experiments` experiments of [`RUNS_PER_EXPERIMENT`] seeds per environment (with
 /// replacement) from `pool` and judges each; `seed` keys every draw.
-pub fn bootstrap(pool: &Pool<'_>, cfg: &ExperimentConfig, experiments: usize, seed: u64) -> Probabilities {
+pub fn bootstrap(
+    pool: &Pool<'_>,
+    cfg: &ExperimentConfig,
+    experiments: usize,
+    seed: u64,
+) -> Probabilities {
     let root = Stream::new(seed, Purpose::Bootstrap);
     let plain_v = judge(&plain(pool), cfg, root.child(u64::MAX));
     let verdicts: Vec<Verdict> = (0..experiments as u64)
@@ -519,7 +534,9 @@ mod tests {
 
     fn run(env: &str, seed: u64, slope_up: bool, success: f64, on: u32) -> RunMeasure {
         let g = 512;
-        let mean_curve: Vec<f64> = (0..g).map(|i| 8000.0 + 4000.0 * (1.0 - (-(i as f64) / 10.0).exp())).collect();
+        let mean_curve: Vec<f64> = (0..g)
+            .map(|i| 8000.0 + 4000.0 * (1.0 - (-(i as f64) / 10.0).exp()))
+            .collect();
         let best_curve: Vec<f64> = (0..g)
             .map(|i| 11000.0 + if slope_up { i as f64 } else { -(i as f64) })
             .collect();
@@ -535,7 +552,11 @@ mod tests {
             own_success: success,
             ir_step_fraction: 0.0,
             transfer_success: if env == SINGLE_LEFT_RIDGE { 0.2 } else { 0.9 },
-            elsewhere: if env == RANDOM_TWO { vec![] } else { vec![("x".into(), 0.05); 5] },
+            elsewhere: if env == RANDOM_TWO {
+                vec![]
+            } else {
+                vec![("x".into(), 0.05); 5]
+            },
         }
     }
 
@@ -554,7 +575,13 @@ mod tests {
         for e in ENVS {
             for seed in 1..=6 {
                 let r2 = e == RANDOM_TWO;
-                v.push(run(e, seed, !r2, if r2 { 0.1 } else { 0.95 }, if e == SINGLE_LEFT_RIDGE { 4 } else { 2 }));
+                v.push(run(
+                    e,
+                    seed,
+                    !r2,
+                    if r2 { 0.1 } else { 0.95 },
+                    if e == SINGLE_LEFT_RIDGE { 4 } else { 2 },
+                ));
             }
         }
         v
@@ -583,7 +610,7 @@ mod tests {
         // Each claim's test, broken one at a time by the data it reads.
         let break_one = |k: usize, f: &dyn Fn(&mut RunMeasure)| {
             let mut w = paper_like();
-            w.iter_mut().for_each(|r| f(r));
+            w.iter_mut().for_each(f);
             let j = judge(&plain(&pool(&w)), &cfg, Stream::new(1, Purpose::Bootstrap));
             assert_eq!(j.holds[k], Some(false), "claim {}", k + 1);
             for (i, h) in j.holds.iter().enumerate() {
@@ -640,7 +667,10 @@ mod tests {
     fn the_bootstrap_does_not_depend_on_threads() {
         let cfg = ExperimentConfig::shipped();
         let v = paper_like();
-        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
         let a = one.install(|| bootstrap(&pool(&v), &cfg, 64, 3));
         let b = bootstrap(&pool(&v), &cfg, 64, 3);
         assert_eq!(a.probability, b.probability);

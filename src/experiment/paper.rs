@@ -7,13 +7,13 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use super::config::{load_environment, ExperimentConfig};
-use super::fsutil::write_atomic;
-use super::run::{CurveRow, RunDir};
 use super::claims::{
     judge, measure, windows, EnvQuantities, Experiment, RunMeasure, Verdict, RANDOM_TWO,
     SINGLE_LEFT_RIDGE,
 };
+use super::config::{load_environment, ExperimentConfig};
+use super::fsutil::write_atomic;
+use super::run::{CurveRow, RunDir};
 use super::sweep::{Cell, Layout, Sweep, SweepDir};
 use crate::error::{Error, Result};
 use crate::ga::{evaluate_fresh, Chromosome, FreshEvaluation};
@@ -393,7 +393,11 @@ pub fn claims(cfg: &ExperimentConfig, r: &PaperResults) -> Vec<Claim> {
     let get = |n: &str| q.iter().find(|(e, _)| e == n).map(|(_, v)| v);
     let six: Vec<&(String, EnvQuantities)> = q.iter().filter(|(e, _)| e != RANDOM_TWO).collect();
     let names = |f: &dyn Fn(&EnvQuantities) -> bool| -> String {
-        let v: Vec<&str> = q.iter().filter(|(_, x)| f(x)).map(|(e, _)| e.as_str()).collect();
+        let v: Vec<&str> = q
+            .iter()
+            .filter(|(_, x)| f(x))
+            .map(|(e, _)| e.as_str())
+            .collect();
         if v.is_empty() {
             "none".into()
         } else {

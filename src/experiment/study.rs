@@ -83,17 +83,83 @@ pub fn choices() -> Vec<Choice> {
         values,
     };
     vec![
-        c("gait_step", "straight step length s of the gait table (units; left-k, right-k: s (1 - k/8))", "[chosen]", Num(5.0), vec![Num(3.0), Num(7.0)]),
-        c("gait_turn", "turn increment of the gait table (degrees; left-k, right-k: -/+ k x it)", "[chosen]", Num(6.0), vec![Num(3.0), Num(9.0)]),
-        c("gait_noise_s", "gait noise on s in training (+/- units)", "[paper]", Num(0.2), vec![Num(1.0), Num(0.0)]),
-        c("light_spread", "full spread of the light sensors' cones (degrees)", "[chosen]", Num(30.0), vec![Num(15.0), Num(60.0)]),
-        c("goal_radius", "goal radius (units)", "[chosen]", Num(15.0), vec![Num(10.0), Num(25.0)]),
-        c("gait_noise_deg", "gait noise on the turn in training (+/- degrees)", "[chosen]", Num(0.2), vec![Num(2.0), Num(0.0)]),
-        c("random_two_layout", "random-two's layout (`envs generate --seed`)", "[chosen]", Num(2.0), vec![Num(4.0), Num(5.0)]),
-        c("start_spread", "start-area spread (+/- units in x and y)", "[paper]", Num(10.0), vec![Num(15.0), Num(0.0)]),
-        c("ir_light_x", "IR light's position along the top wall (x, units)", "[chosen]", Num(150.0), vec![Num(50.0), Num(250.0)]),
-        c("elite", "the elite's fitness", "[chosen]", Word("reevaluate"), vec![Word("keep")]),
-        c("fitness", "an individual's fitness from its 3 trials", "[chosen]", Word("mean"), vec![Word("min")]),
+        c(
+            "gait_step",
+            "straight step length s of the gait table (units; left-k, right-k: s (1 - k/8))",
+            "[chosen]",
+            Num(5.0),
+            vec![Num(3.0), Num(7.0)],
+        ),
+        c(
+            "gait_turn",
+            "turn increment of the gait table (degrees; left-k, right-k: -/+ k x it)",
+            "[chosen]",
+            Num(6.0),
+            vec![Num(3.0), Num(9.0)],
+        ),
+        c(
+            "gait_noise_s",
+            "gait noise on s in training (+/- units)",
+            "[paper]",
+            Num(0.2),
+            vec![Num(1.0), Num(0.0)],
+        ),
+        c(
+            "light_spread",
+            "full spread of the light sensors' cones (degrees)",
+            "[chosen]",
+            Num(30.0),
+            vec![Num(15.0), Num(60.0)],
+        ),
+        c(
+            "goal_radius",
+            "goal radius (units)",
+            "[chosen]",
+            Num(15.0),
+            vec![Num(10.0), Num(25.0)],
+        ),
+        c(
+            "gait_noise_deg",
+            "gait noise on the turn in training (+/- degrees)",
+            "[chosen]",
+            Num(0.2),
+            vec![Num(2.0), Num(0.0)],
+        ),
+        c(
+            "random_two_layout",
+            "random-two's layout (`envs generate --seed`)",
+            "[chosen]",
+            Num(2.0),
+            vec![Num(4.0), Num(5.0)],
+        ),
+        c(
+            "start_spread",
+            "start-area spread (+/- units in x and y)",
+            "[paper]",
+            Num(10.0),
+            vec![Num(15.0), Num(0.0)],
+        ),
+        c(
+            "ir_light_x",
+            "IR light's position along the top wall (x, units)",
+            "[chosen]",
+            Num(150.0),
+            vec![Num(50.0), Num(250.0)],
+        ),
+        c(
+            "elite",
+            "the elite's fitness",
+            "[chosen]",
+            Word("reevaluate"),
+            vec![Word("keep")],
+        ),
+        c(
+            "fitness",
+            "an individual's fitness from its 3 trials",
+            "[chosen]",
+            Word("mean"),
+            vec![Word("min")],
+        ),
     ]
 }
 
@@ -188,7 +254,10 @@ impl Setting {
                 ("light_spread", v) => {
                     let v = num(v);
                     set(&["sensors", "light_spread_deg"], f(v));
-                    set(&["profiles", "paper", "light_spread_deg"], toml::Value::Array(vec![f(v), f(v)]));
+                    set(
+                        &["profiles", "paper", "light_spread_deg"],
+                        toml::Value::Array(vec![f(v), f(v)]),
+                    );
                     // The robot-test world keeps its +/- 1/6 spread around the nominal one.
                     set(
                         &["profiles", "reality-gap", "light_spread_deg"],
@@ -196,10 +265,15 @@ impl Setting {
                     );
                 }
                 ("goal_radius", v) => set(&["colony", "goal_radius"], f(num(v))),
-                ("ir_light_x", v) => set(&["colony", "ir_light"], toml::Value::Array(vec![f(num(v)), f(0.0)])),
+                ("ir_light_x", v) => set(
+                    &["colony", "ir_light"],
+                    toml::Value::Array(vec![f(num(v)), f(0.0)]),
+                ),
                 ("start_spread", v) => set(&["robot", "start_spread"], f(num(v))),
                 ("elite", Value::Word(w)) => set(&["ga", "elite"], toml::Value::String(w.into())),
-                ("fitness", Value::Word(w)) => set(&["fitness", "combine"], toml::Value::String(w.into())),
+                ("fitness", Value::Word(w)) => {
+                    set(&["fitness", "combine"], toml::Value::String(w.into()))
+                }
                 _ => {}
             }
         }
@@ -256,7 +330,6 @@ impl StudyPlan {
         Ok(self)
     }
 
-
     /// The full study (`seeds` = N, default 20; `values` screened per choice, default 1 of
     /// the 2 each choice lists) or the `--quick` one (one value per choice).
     pub fn new(quick: bool, seeds: Option<u64>, values: Option<usize>) -> Self {
@@ -292,7 +365,10 @@ impl StudyPlan {
     }
 
     fn choice(&self, key: &str) -> &Choice {
-        self.choices.iter().find(|c| c.key == key).expect("a known choice")
+        self.choices
+            .iter()
+            .find(|c| c.key == key)
+            .expect("a known choice")
     }
 
     /// The screen: each choice at each of its values, alone.
@@ -375,6 +451,12 @@ pub fn sweep_path(out: &Path, s: &Setting, a: u64, b: u64) -> PathBuf {
     out.join("sweeps").join(s.id()).join(format!("s{a}-{b}"))
 }
 
+/// Per generation: (generation, [mean, lo, hi] of the mean curve, the same of the best).
+pub type BandedCurve = Vec<(u32, [f64; 3], [f64; 3])>;
+
+/// What reading one run gave: its measures, robot-steps and (start, end) times.
+type ReadRun = std::result::Result<(RunMeasure, u64, [f64; 2]), String>;
+
 /// A world setting judged on some seeds.
 #[derive(Clone, Debug)]
 pub struct WorldResult {
@@ -386,7 +468,7 @@ pub struct WorldResult {
     pub probs: Probabilities,
     /// Per environment: (generation, mean, best) averaged over the seeds, with 95%
     /// bootstrap intervals of both.
-    pub curves: Vec<(String, Vec<(u32, [f64; 3], [f64; 3])>)>,
+    pub curves: Vec<(String, BandedCurve)>,
     /// Specialisation: per robot environment, the mean success of its runs' final bests in
     /// each robot environment (same order).
     pub specialisation: Vec<(String, Vec<f64>)>,
@@ -473,7 +555,9 @@ pub fn run_study(
     let (n, s) = (plan.seeds, plan.screen);
     let defaults = Setting::defaults();
 
-    progress(&format!("stage 1 of 4: the defaults on seeds 1..{n} and the screen on seeds 1..{s}"));
+    progress(&format!(
+        "stage 1 of 4: the defaults on seeds 1..{n} and the screen on seeds 1..{s}"
+    ));
     let screen = plan.screen_settings();
     let mut stage = vec![(defaults.clone(), 1, n)];
     stage.extend(screen.iter().map(|x| (x.clone(), 1, s)));
@@ -552,7 +636,11 @@ pub fn run_study(
         .collect();
     progress(&format!(
         "stage 3 of 4: candidates {} extended to seeds 1..{n}",
-        picked.iter().map(Setting::id).collect::<Vec<_>>().join(", ")
+        picked
+            .iter()
+            .map(Setting::id)
+            .collect::<Vec<_>>()
+            .join(", ")
     ));
     let stage: Vec<(Setting, u64, u64)> = if n > s {
         picked.iter().map(|p| (p.clone(), s + 1, n)).collect()
@@ -618,7 +706,15 @@ fn plan_record(plan: &StudyPlan) -> String {
     s.push_str("\n[choices]\n");
     for c in &plan.choices {
         let vals: Vec<String> = c.values.iter().map(|v| format!("\"{v}\"")).collect();
-        let _ = writeln!(s, "{} = [{}]  # {} {}, default {}", c.key, vals.join(", "), c.tag, c.label, c.default);
+        let _ = writeln!(
+            s,
+            "{} = [{}]  # {} {}, default {}",
+            c.key,
+            vals.join(", "),
+            c.tag,
+            c.label,
+            c.default
+        );
     }
     s
 }
@@ -657,7 +753,14 @@ struct Cache {
 
 impl Cache {
     /// The measured runs of one sweep folder (every task must be finished).
-    fn sweep(&mut self, plan: &StudyPlan, out: &Path, s: &Setting, a: u64, b: u64) -> Result<&[RunMeasure]> {
+    fn sweep(
+        &mut self,
+        plan: &StudyPlan,
+        out: &Path,
+        s: &Setting,
+        a: u64,
+        b: u64,
+    ) -> Result<&[RunMeasure]> {
         let path = sweep_path(out, s, a, b);
         if !self.runs.contains_key(&path) {
             let sweep = plan.sweep(s, a, b)?;
@@ -672,15 +775,21 @@ impl Cache {
             }
             let cfg = dir.cell_config("base")?;
             let envs = sweep.envs.clone();
-            let read: Vec<std::result::Result<(RunMeasure, u64, [f64; 2]), String>> = dir
+            let read: Vec<ReadRun> = dir
                 .list
                 .tasks
                 .par_iter()
                 .map(|t| {
                     let run = dir.read_run(t)?;
-                    let env = envs.iter().find(|e| e.name == t.env).expect("a sweep environment");
-                    let m = super::claims::measure(&cfg, env, &envs, &run).map_err(|e| e.to_string())?;
-                    let rd = super::run::RunDir { path: dir.run_path(t) };
+                    let env = envs
+                        .iter()
+                        .find(|e| e.name == t.env)
+                        .expect("a sweep environment");
+                    let m = super::claims::measure(&cfg, env, &envs, &run)
+                        .map_err(|e| e.to_string())?;
+                    let rd = super::run::RunDir {
+                        path: dir.run_path(t),
+                    };
                     let steps = rd
                         .checkpoint()
                         .ok()
@@ -692,9 +801,8 @@ impl Cache {
             let mut runs = Vec::new();
             let (mut steps, mut t0, mut t1) = (0u64, f64::INFINITY, 0.0f64);
             for (t, r) in dir.list.tasks.iter().zip(read) {
-                let (m, s, [a, b]) = r.map_err(|why| {
-                    Error::input(format!("{}: {why}", dir.run_path(t).display()))
-                })?;
+                let (m, s, [a, b]) =
+                    r.map_err(|why| Error::input(format!("{}: {why}", dir.run_path(t).display())))?;
                 runs.push(m);
                 steps += s;
                 t0 = t0.min(a);
@@ -709,7 +817,14 @@ impl Cache {
 
     /// The runs of setting `s` on seeds `a..=b` per environment (in the paper's order):
     /// its own sweeps' runs, and the defaults' for the environments it does not run.
-    fn pool(&mut self, plan: &StudyPlan, out: &Path, s: &Setting, a: u64, b: u64) -> Result<Vec<RunMeasure>> {
+    fn pool(
+        &mut self,
+        plan: &StudyPlan,
+        out: &Path,
+        s: &Setting,
+        a: u64,
+        b: u64,
+    ) -> Result<Vec<RunMeasure>> {
         let mut runs: Vec<RunMeasure> = Vec::new();
         for (x, lo, hi) in sweeps_of(plan, s, a, b) {
             runs.extend(
@@ -722,7 +837,14 @@ impl Cache {
         Ok(runs)
     }
 
-    fn world(&mut self, plan: &StudyPlan, out: &Path, s: &Setting, a: u64, b: u64) -> Result<WorldResult> {
+    fn world(
+        &mut self,
+        plan: &StudyPlan,
+        out: &Path,
+        s: &Setting,
+        a: u64,
+        b: u64,
+    ) -> Result<WorldResult> {
         let runs = self.pool(plan, out, s, a, b)?;
         let cfg = plan.config(s)?;
         let names = &cfg.paper_experiment.environments;
@@ -750,13 +872,21 @@ impl Cache {
                         let m: Vec<f64> = rs.iter().map(|r| r.mean_curve[k]).collect();
                         let b: Vec<f64> = rs.iter().map(|r| r.best_curve[k]).collect();
                         let key = (i as u64) << 32 | k as u64;
-                        (k as u32, mean_with_interval(&m, key), mean_with_interval(&b, key ^ 1 << 63))
+                        (
+                            k as u32,
+                            mean_with_interval(&m, key),
+                            mean_with_interval(&b, key ^ 1 << 63),
+                        )
                     })
                     .collect();
                 (e.to_string(), rows)
             })
             .collect();
-        let robot: Vec<&str> = names.iter().map(String::as_str).filter(|n| *n != RANDOM_TWO).collect();
+        let robot: Vec<&str> = names
+            .iter()
+            .map(String::as_str)
+            .filter(|n| *n != RANDOM_TWO)
+            .collect();
         let specialisation = pool
             .iter()
             .filter(|(e, _)| *e != RANDOM_TWO)
@@ -770,7 +900,10 @@ impl Cache {
                                 if t == e {
                                     r.own_success
                                 } else {
-                                    r.elsewhere.iter().find(|x| x.0 == *t).map_or(f64::NAN, |x| x.1)
+                                    r.elsewhere
+                                        .iter()
+                                        .find(|x| x.0 == *t)
+                                        .map_or(f64::NAN, |x| x.1)
                                 }
                             })
                             .collect();
@@ -805,7 +938,10 @@ fn sweeps_of(plan: &StudyPlan, s: &Setting, a: u64, b: u64) -> Vec<(Setting, u64
             .filter(|(lo, hi)| lo <= hi && *lo <= b && *hi >= a)
             .collect()
     };
-    let mut v: Vec<(Setting, u64, u64)> = ranges(s).into_iter().map(|(lo, hi)| (s.clone(), lo, hi)).collect();
+    let mut v: Vec<(Setting, u64, u64)> = ranges(s)
+        .into_iter()
+        .map(|(lo, hi)| (s.clone(), lo, hi))
+        .collect();
     if !s.changes_config() && !s.values.is_empty() {
         let d = Setting::defaults();
         v.extend(ranges(&d).into_iter().map(|(lo, hi)| (d.clone(), lo, hi)));
@@ -824,6 +960,19 @@ fn times(run: &Path) -> [f64; 2] {
             .map_or(0.0, |d| d.as_secs_f64())
     };
     [t(&run.join("config.toml")), t(&run.join("generations.csv"))]
+}
+
+/// The CPU the report was written on (Linux's `/proc/cpuinfo`), for the compute line.
+fn machine() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
+        .unwrap_or_else(|| "an unknown CPU".into())
 }
 
 fn pct(p: Option<f64>) -> String {
@@ -893,9 +1042,21 @@ pub fn calibrated_toml(r: &StudyResults) -> String {
                     )
                 })
                 .collect();
-            format!("alone on seeds {}: {}", w.seeds, if moved.is_empty() { "no claim moved".into() } else { moved.join(", ") })
+            format!(
+                "alone on seeds {}: {}",
+                w.seeds,
+                if moved.is_empty() {
+                    "no claim moved".into()
+                } else {
+                    moved.join(", ")
+                }
+            )
         });
-        let _ = writeln!(s, "# {k} = {v} [calibrated] (default {}): {why}", r.plan.choice(k).default);
+        let _ = writeln!(
+            s,
+            "# {k} = {v} [calibrated] (default {}): {why}",
+            r.plan.choice(k).default
+        );
     }
     let body = toml::to_string(&c.setting.table()).expect("a table serialises");
     s.push_str(&body);
@@ -966,7 +1127,10 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
             [(k, v)] => (k.to_string(), v.to_string(), p.choice(k).tag.to_string()),
             many => (
                 many.iter().map(|m| m.0).collect::<Vec<_>>().join("+"),
-                many.iter().map(|m| m.1.to_string()).collect::<Vec<_>>().join("+"),
+                many.iter()
+                    .map(|m| m.1.to_string())
+                    .collect::<Vec<_>>()
+                    .join("+"),
                 "".into(),
             ),
         };
@@ -1000,12 +1164,13 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
     );
     let _ = writeln!(
         md,
-        "Compute: {} runs ({} generations, population {}), {:.3e} robot-steps, {:.0} s of wall time in the runs' sweeps ({} threads).\n",
+        "Compute: {} runs ({} generations, population {}), {:.3e} robot-steps, {:.0} s of wall time in the runs' sweeps, on {} with {} threads (each run one thread, as many at once).\n",
         r.runs,
         r.default.curves.first().map_or(0, |c| c.1.len()),
         p.config(&Setting::defaults())?.ga.population,
         r.robot_steps as f64,
         r.wall_s,
+        machine(),
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
     md.push_str(HOW_TESTED);
@@ -1027,10 +1192,14 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
     md.push_str("\n|---|---|");
     md.push_str(&"---|---|".repeat(worlds.len()));
     md.push('\n');
-    for k in 0..6 {
-        let _ = write!(md, "| {} | {} |", k + 1, CLAIMS[k]);
+    for (k, claim) in CLAIMS.iter().enumerate() {
+        let _ = write!(md, "| {} | {claim} |", k + 1);
         for (_, w) in &worlds {
-            let plain = if w.seeds.starts_with("1..") { yes(w.probs.plain[k]) } else { "-" };
+            let plain = if w.seeds.starts_with("1..") {
+                yes(w.probs.plain[k])
+            } else {
+                "-"
+            };
             let _ = write!(md, " {} | {} |", mark(w.probs.probability[k]), plain);
         }
         md.push('\n');
@@ -1046,8 +1215,12 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
     if let Some(f) = &figures.claims {
         let _ = writeln!(md, "![Claim probabilities in both worlds]({f})\n");
     }
+    md.push_str(&findings(r));
 
-    for (name, w) in [("defaults", &r.default), ("calibrated world", &r.calibrated)] {
+    for (name, w) in [
+        ("defaults", &r.default),
+        ("calibrated world", &r.calibrated),
+    ] {
         let _ = writeln!(
             md,
             "## The quantities behind the claims: {name}, seeds {}\n\nPer environment, the plain seeds-1..5 value and the 95% interval over the bootstrap experiments. \
@@ -1059,7 +1232,12 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
         );
         md.push_str("| environment | converged | half gain (gen) | B slope | mean sensors on | design sensors (IR) | IR-decided steps | design success | on the robot | success elsewhere |\n|---|---|---|---|---|---|---|---|---|---|\n");
         for (env, qs) in &w.probs.quantities {
-            let g = |n: &str| qs.iter().find(|q| q.0 == n).map(|q| q.1).expect("a quantity");
+            let g = |n: &str| {
+                qs.iter()
+                    .find(|q| q.0 == n)
+                    .map(|q| q.1)
+                    .expect("a quantity")
+            };
             let iv = |n: &str, f: &dyn Fn(f64) -> String| {
                 let s = g(n);
                 if s.plain.is_nan() && s.mean.is_nan() {
@@ -1068,11 +1246,41 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
                     format!("{} [{}, {}]", f(s.plain), f(s.lo), f(s.hi))
                 }
             };
-            let int = |v: f64| if v.is_nan() { "-".into() } else { format!("{v:.0}") };
-            let one = |v: f64| if v.is_nan() { "-".into() } else { format!("{v:.1}") };
-            let two = |v: f64| if v.is_nan() { "-".into() } else { format!("{v:.2}") };
-            let per = |v: f64| if v.is_nan() { "-".into() } else { format!("{:.0}%", 100.0 * v) };
-            let per1 = |v: f64| if v.is_nan() { "-".into() } else { format!("{:.1}%", 100.0 * v) };
+            let int = |v: f64| {
+                if v.is_nan() {
+                    "-".into()
+                } else {
+                    format!("{v:.0}")
+                }
+            };
+            let one = |v: f64| {
+                if v.is_nan() {
+                    "-".into()
+                } else {
+                    format!("{v:.1}")
+                }
+            };
+            let two = |v: f64| {
+                if v.is_nan() {
+                    "-".into()
+                } else {
+                    format!("{v:.2}")
+                }
+            };
+            let per = |v: f64| {
+                if v.is_nan() {
+                    "-".into()
+                } else {
+                    format!("{:.0}%", 100.0 * v)
+                }
+            };
+            let per1 = |v: f64| {
+                if v.is_nan() {
+                    "-".into()
+                } else {
+                    format!("{:.1}%", 100.0 * v)
+                }
+            };
             let _ = writeln!(
                 md,
                 "| {env} | {} | {} | {} | {} | {} ({}) | {} | {} | {} | {} |",
@@ -1103,20 +1311,40 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
         for k in 0..6 {
             let _ = write!(md, " {} |", mark(w.probs.probability[k]));
         }
-        let _ = writeln!(md, " {} | {:.2} |", w.probs.reproduced(), influence(&w.probs, &r.default_screen.probs));
+        let _ = writeln!(
+            md,
+            " {} | {:.2} |",
+            w.probs.reproduced(),
+            influence(&w.probs, &r.default_screen.probs)
+        );
     };
     row(&mut md, "(defaults)", "", "", &r.default_screen);
     for c in &p.choices {
         for w in r.screen.iter().filter(|w| w.setting.values[0].0 == c.key) {
-            row(&mut md, c.label, c.tag, &format!("{} (default {})", w.setting.values[0].1, c.default), w);
+            row(
+                &mut md,
+                c.label,
+                c.tag,
+                &format!("{} (default {})", w.setting.values[0].1, c.default),
+                w,
+            );
         }
     }
     md.push('\n');
     for (k, f) in figures.sensitivity.iter().enumerate() {
-        let _ = writeln!(md, "![Claim {}: {} — choices ranked by how far they move it]({f})\n", k + 1, CLAIMS[k]);
+        let _ = writeln!(
+            md,
+            "![Claim {}: {} — choices ranked by how far they move it]({f})\n",
+            k + 1,
+            CLAIMS[k]
+        );
     }
     if !r.grid.is_empty() {
-        let _ = writeln!(md, "### The grid over the choices that moved the claims most (seeds 1..{})\n", p.screen);
+        let _ = writeln!(
+            md,
+            "### The grid over the choices that moved the claims most (seeds 1..{})\n",
+            p.screen
+        );
         md.push_str("| setting | | | claim 1 | claim 2 | claim 3 | claim 4 | claim 5 | claim 6 | reproduced | influence |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
         for w in &r.grid {
             row(&mut md, &w.setting.id(), "", "", w);
@@ -1128,9 +1356,18 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
         "## Calibration\n\nThe calibratable settings that reproduce the most claims on seeds 1..{} (ties: the higher sum of probabilities), extended to seeds 1..{}:\n",
         p.screen, p.seeds
     );
-    md.push_str("| setting | seeds | claims reproduced | sum of probabilities |\n|---|---|---|---|\n");
+    md.push_str(
+        "| setting | seeds | claims reproduced | sum of probabilities |\n|---|---|---|---|\n",
+    );
     for w in std::iter::once(&r.default).chain(&r.candidates) {
-        let _ = writeln!(md, "| {} | {} | {} | {:.2} |", w.setting.id(), w.seeds, w.probs.reproduced(), w.probs.total());
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.2} |",
+            w.setting.id(),
+            w.seeds,
+            w.probs.reproduced(),
+            w.probs.total()
+        );
     }
     let _ = writeln!(
         md,
@@ -1149,6 +1386,80 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
     md.push_str("Data: `claims.csv` (every setting), `quantities.csv`, `sensitivity.csv`, `calibrated.toml`; run folders under `sweeps/<setting>/s<a>-<b>/`.\n");
     write_atomic(&out.join("report.md"), md.as_bytes())?;
     write_atomic(&out.join("calibrated.toml"), calibrated_toml(r).as_bytes())
+}
+
+/// What the numbers say, claim by claim: where it reproduces, and which choice moves it
+/// most (all read from the results; nothing here is written by hand).
+fn findings(r: &StudyResults) -> String {
+    let mut all: Vec<&WorldResult> = vec![
+        &r.default,
+        &r.default_fresh,
+        &r.calibrated,
+        &r.calibrated_fresh,
+        &r.default_screen,
+    ];
+    all.extend(&r.screen);
+    all.extend(&r.grid);
+    all.extend(&r.candidates);
+    let mut md = String::from("### Findings\n\n");
+    let mut never = Vec::new();
+    for (k, claim) in CLAIMS.iter().enumerate() {
+        let at = |w: &WorldResult| w.probs.probability[k].unwrap_or(0.0);
+        let best = all
+            .iter()
+            .max_by(|a, b| at(a).total_cmp(&at(b)))
+            .expect("at least the defaults");
+        let mover = r.screen.iter().max_by(|a, b| {
+            (at(a) - at(&r.default_screen))
+                .abs()
+                .total_cmp(&(at(b) - at(&r.default_screen)).abs())
+        });
+        let verdict = match (
+            at(&r.default_fresh) >= REPRODUCES,
+            at(&r.calibrated_fresh) >= REPRODUCES,
+        ) {
+            (true, true) => "reproduces in both worlds",
+            (true, false) => "reproduces in the default world only",
+            (false, true) => "reproduces in the calibrated world only",
+            (false, false) if at(best) >= REPRODUCES => {
+                "reproduces in neither world, but in a setting tried"
+            }
+            (false, false) => "reproduces in no world tried",
+        };
+        if at(best) < REPRODUCES {
+            never.push(format!("{}", k + 1));
+        }
+        let _ = write!(
+            md,
+            "- **Claim {}** ({claim}): {verdict} (fresh seeds: defaults {}, calibrated {}). Highest in any setting: {} in {} (seeds {}).",
+            k + 1,
+            pct(Some(at(&r.default_fresh))),
+            pct(Some(at(&r.calibrated_fresh))),
+            pct(Some(at(best))),
+            best.setting.id(),
+            best.seeds
+        );
+        if let Some(m) = mover {
+            let _ = write!(
+                md,
+                " The choice that moves it most alone: {} ({} -> {}).",
+                m.setting.id(),
+                pct(Some(at(&r.default_screen))),
+                pct(Some(at(m)))
+            );
+        }
+        md.push('\n');
+    }
+    let _ = writeln!(
+        md,
+        "\nClaims that reproduce in no world tried: {}.\n",
+        if never.is_empty() {
+            "none".to_string()
+        } else {
+            never.join(", ")
+        }
+    );
+    md
 }
 
 /// The claim tests, as every report states them (fixed before any result was seen).
@@ -1192,13 +1503,27 @@ mod tests {
     fn settings_resolve_to_the_same_configs_as_their_config_files() {
         let plan = StudyPlan::new(false, None, Some(2));
         let d = plan.config(&Setting::defaults()).unwrap();
-        assert_eq!(d.to_toml(), ExperimentConfig::shipped().to_toml(), "defaults are the shipped world");
+        assert_eq!(
+            d.to_toml(),
+            ExperimentConfig::shipped().to_toml(),
+            "defaults are the shipped world"
+        );
         let s = Setting {
-            values: vec![("gait_step", Value::Num(5.0)), ("gait_turn", Value::Num(6.0))],
+            values: vec![
+                ("gait_step", Value::Num(5.0)),
+                ("gait_turn", Value::Num(6.0)),
+            ],
         };
-        assert_eq!(plan.config(&s).unwrap().gaits, d.gaits, "the formula gives the shipped gait table");
+        assert_eq!(
+            plan.config(&s).unwrap().gaits,
+            d.gaits,
+            "the formula gives the shipped gait table"
+        );
         let s = Setting {
-            values: vec![("light_spread", Value::Num(15.0)), ("elite", Value::Word("keep"))],
+            values: vec![
+                ("light_spread", Value::Num(15.0)),
+                ("elite", Value::Word("keep")),
+            ],
         };
         let c = plan.config(&s).unwrap();
         assert_eq!(c.sensors.light_spread_deg, 15.0);
@@ -1212,7 +1537,10 @@ mod tests {
         let envs = plan.environments(&l, &d).unwrap();
         assert_eq!(envs.len(), 1);
         assert_eq!(envs[0].name, RANDOM_TWO);
-        assert_ne!(envs[0].blocks, load_environment(RANDOM_TWO, &d).unwrap().blocks);
+        assert_ne!(
+            envs[0].blocks,
+            load_environment(RANDOM_TWO, &d).unwrap().blocks
+        );
         let two = Setting {
             values: vec![("random_two_layout", Value::Num(2.0))],
         };

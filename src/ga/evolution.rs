@@ -127,10 +127,11 @@ impl Problem {
             successes += out.reached_at.is_some() as u32;
             steps += out.steps as u64;
         }
-        let fitness = self
-            .fitness
-            .combine
-            .combine(outcomes.iter().map(|o| trial_fitness(&self.fitness, off, o)));
+        let fitness = self.fitness.combine.combine(
+            outcomes
+                .iter()
+                .map(|o| trial_fitness(&self.fitness, off, o)),
+        );
         Evaluation {
             fitness,
             successes,

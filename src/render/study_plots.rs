@@ -40,8 +40,8 @@ fn draw_png(
         body(&root, fs).map_err(err)?;
         root.present().map_err(|e| err(e.to_string()))?;
     }
-    let rgb = image::RgbImage::from_raw(width, height, buf)
-        .ok_or_else(|| err("buffer size".into()))?;
+    let rgb =
+        image::RgbImage::from_raw(width, height, buf).ok_or_else(|| err("buffer size".into()))?;
     let rgba: RgbaImage = image::DynamicImage::ImageRgb8(rgb).to_rgba8();
     super::save_png_atomic(&rgba, path)
 }
@@ -61,7 +61,10 @@ pub fn claims_chart(
         let n = claims.len().max(1);
         let k = worlds.len().max(1);
         let mut chart = ChartBuilder::on(root)
-            .caption("Probability of each claim (fraction of bootstrap experiments)", ("sans-serif", fs * 1.1))
+            .caption(
+                "Probability of each claim (fraction of bootstrap experiments)",
+                ("sans-serif", fs * 1.1),
+            )
             .margin(fs)
             .x_label_area_size(fs * 2.6)
             .y_label_area_size(fs * 2.5)
@@ -86,7 +89,10 @@ pub fn claims_chart(
                 p.map(|p| {
                     // Claim 1 at the top.
                     let y0 = (n - 1 - c) as f64 + 0.1 + band * (k - 1 - w) as f64;
-                    Rectangle::new([(0.0, y0), (p.max(0.004), y0 + band * 0.9)], colour.filled())
+                    Rectangle::new(
+                        [(0.0, y0), (p.max(0.004), y0 + band * 0.9)],
+                        colour.filled(),
+                    )
                 })
             });
             let values = ps.iter().enumerate().filter_map(|(c, p)| {
@@ -104,7 +110,9 @@ pub fn claims_chart(
                 .draw_series(bars)
                 .map_err(e)?
                 .label(name.as_str())
-                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.filled()));
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.filled())
+                });
         }
         for (c, label) in claims.iter().enumerate() {
             let y = (n - 1 - c) as f64 + 0.95;
@@ -188,7 +196,12 @@ pub fn sensitivity_chart(
             )))
             .map_err(e)?
             .label(format!("defaults: {:.0}%", 100.0 * default))
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RGBColor(0, 114, 178).stroke_width(2)));
+            .legend(|(x, y)| {
+                PathElement::new(
+                    vec![(x, y), (x + 16, y)],
+                    RGBColor(0, 114, 178).stroke_width(2),
+                )
+            });
         chart
             .draw_series(std::iter::once(PathElement::new(
                 vec![(0.5, 0.0), (0.5, n as f64)],
@@ -208,7 +221,11 @@ pub fn sensitivity_chart(
                     )))
                     .map_err(e)?;
                 chart
-                    .draw_series(std::iter::once(Circle::new((*p, yy), fs * 0.35, dot.filled())))
+                    .draw_series(std::iter::once(Circle::new(
+                        (*p, yy),
+                        fs * 0.35,
+                        dot.filled(),
+                    )))
                     .map_err(e)?;
                 chart
                     .draw_series(std::iter::once(Text::new(
@@ -237,7 +254,12 @@ pub type Heatmap = (String, Vec<String>, Vec<String>, Vec<Vec<f64>>);
 
 /// Heatmaps side by side, each cell a success rate (white 0% to dark blue 100%) with its
 /// value written in it.
-pub fn heatmaps(panels: &[Heatmap], width: u32, height: u32, path: &Path) -> Result<(), RenderError> {
+pub fn heatmaps(
+    panels: &[Heatmap],
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), RenderError> {
     draw_png(width, height, path, |root, fs| {
         let e = |x: DrawingAreaErrorKind<_>| x.to_string();
         let areas = root.split_evenly((1, panels.len().max(1)));
@@ -294,7 +316,11 @@ pub fn heatmaps(panels: &[Heatmap], width: u32, height: u32, path: &Path) -> Res
                             colour.filled(),
                         )))
                         .map_err(e)?;
-                    let label = if x.is_nan() { "-".to_string() } else { format!("{:.0}%", 100.0 * x) };
+                    let label = if x.is_nan() {
+                        "-".to_string()
+                    } else {
+                        format!("{:.0}%", 100.0 * x)
+                    };
                     let ink = if t > 0.55 { WHITE } else { BLACK };
                     chart
                         .draw_series(std::iter::once(Text::new(
@@ -326,7 +352,12 @@ pub fn draw_study(r: &StudyResults, out: &Path) -> Result<StudyFigures, RenderEr
         (&r.calibrated_fresh, "calibrated"),
     ]
     .iter()
-    .map(|(w, name)| (format!("{name}, seeds {}", w.seeds), w.probs.probability.to_vec()))
+    .map(|(w, name)| {
+        (
+            format!("{name}, seeds {}", w.seeds),
+            w.probs.probability.to_vec(),
+        )
+    })
     .collect();
     claims_chart(&CLAIMS, &worlds, 1100, 720, &dir.join("claims.png"))?;
     f.claims = Some("figures/claims.png".into());
@@ -347,7 +378,10 @@ pub fn draw_study(r: &StudyResults, out: &Path) -> Result<StudyFigures, RenderEr
                 let moved = values.iter().map(|v| (v.1 - d).abs()).fold(0.0, f64::max);
                 (
                     moved,
-                    (format!("{} {} (default {})", c.key, c.tag, c.default), values),
+                    (
+                        format!("{} {} (default {})", c.key, c.tag, c.default),
+                        values,
+                    ),
                 )
             })
             .collect();
@@ -355,7 +389,11 @@ pub fn draw_study(r: &StudyResults, out: &Path) -> Result<StudyFigures, RenderEr
         let rows: Vec<SensitivityRow> = rows.into_iter().map(|r| r.1).collect();
         let name = format!("sensitivity-claim-{}.png", k + 1);
         sensitivity_chart(
-            &format!("Claim {}: {claim} (seeds {})", k + 1, r.default_screen.seeds),
+            &format!(
+                "Claim {}: {claim} (seeds {})",
+                k + 1,
+                r.default_screen.seeds
+            ),
             &rows,
             d,
             1000,
@@ -364,7 +402,10 @@ pub fn draw_study(r: &StudyResults, out: &Path) -> Result<StudyFigures, RenderEr
         )?;
         f.sensitivity.push(format!("figures/{name}"));
     }
-    for (w, name) in [(&r.default, "curves-default.png"), (&r.calibrated, "curves-calibrated.png")] {
+    for (w, name) in [
+        (&r.default, "curves-default.png"),
+        (&r.calibrated, "curves-calibrated.png"),
+    ] {
         if name == "curves-calibrated.png" && w.setting.values.is_empty() {
             continue;
         }
@@ -381,7 +422,11 @@ pub fn draw_study(r: &StudyResults, out: &Path) -> Result<StudyFigures, RenderEr
         let bands: Vec<CurveBand> = w
             .curves
             .iter()
-            .map(|(_, rows)| rows.iter().map(|(g, m, b)| (*g, [m[1], m[2]], [b[1], b[2]])).collect())
+            .map(|(_, rows)| {
+                rows.iter()
+                    .map(|(g, m, b)| (*g, [m[1], m[2]], [b[1], b[2]]))
+                    .collect()
+            })
             .collect();
         plot_curves_with_bands(&panels, &bands, 1500, 1100, &dir.join(name))?;
         let slot = if name == "curves-default.png" {
@@ -393,13 +438,29 @@ pub fn draw_study(r: &StudyResults, out: &Path) -> Result<StudyFigures, RenderEr
     }
     let heat = |w: &WorldResult, title: String| -> Heatmap {
         let names: Vec<String> = w.specialisation.iter().map(|s| s.0.clone()).collect();
-        (title, names.clone(), names, w.specialisation.iter().map(|s| s.1.clone()).collect())
+        (
+            title,
+            names.clone(),
+            names,
+            w.specialisation.iter().map(|s| s.1.clone()).collect(),
+        )
     };
-    let mut panels = vec![heat(&r.default, format!("defaults, seeds {}", r.default.seeds))];
+    let mut panels = vec![heat(
+        &r.default,
+        format!("defaults, seeds {}", r.default.seeds),
+    )];
     if !r.calibrated.setting.values.is_empty() {
-        panels.push(heat(&r.calibrated, format!("calibrated, seeds {}", r.calibrated.seeds)));
+        panels.push(heat(
+            &r.calibrated,
+            format!("calibrated, seeds {}", r.calibrated.seeds),
+        ));
     }
-    heatmaps(&panels, 700 * panels.len() as u32, 620, &dir.join("specialisation.png"))?;
+    heatmaps(
+        &panels,
+        700 * panels.len() as u32,
+        620,
+        &dir.join("specialisation.png"),
+    )?;
     f.specialisation = Some("figures/specialisation.png".into());
     Ok(f)
 }
@@ -422,7 +483,10 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let a = dir.path().join("a.png");
         let worlds = vec![
-            ("defaults".to_string(), vec![Some(0.2), Some(0.9), None, Some(0.0), Some(0.5), Some(1.0)]),
+            (
+                "defaults".to_string(),
+                vec![Some(0.2), Some(0.9), None, Some(0.0), Some(0.5), Some(1.0)],
+            ),
             ("calibrated".to_string(), vec![Some(0.6); 6]),
         ];
         claims_chart(&["a", "b", "c", "d", "e", "f"], &worlds, 900, 600, &a).unwrap();
@@ -430,14 +494,40 @@ mod tests {
         let mut other = worlds.clone();
         other[1].1[0] = Some(0.1);
         claims_chart(&["a", "b", "c", "d", "e", "f"], &other, 900, 600, &b).unwrap();
-        assert_ne!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap(), "a probability moves a bar");
+        assert_ne!(
+            std::fs::read(&a).unwrap(),
+            std::fs::read(&b).unwrap(),
+            "a probability moves a bar"
+        );
         assert!(distinct_colours(&a) > 4);
         let s = dir.path().join("s.png");
-        sensitivity_chart("claim 1", &[("goal radius".into(), vec![("10".into(), 0.8), ("25".into(), 0.1)])], 0.4, 900, 500, &s).unwrap();
+        sensitivity_chart(
+            "claim 1",
+            &[(
+                "goal radius".into(),
+                vec![("10".into(), 0.8), ("25".into(), 0.1)],
+            )],
+            0.4,
+            900,
+            500,
+            &s,
+        )
+        .unwrap();
         assert_eq!(image::image_dimensions(&s).unwrap(), (900, 500));
         let h = dir.path().join("h.png");
         let m = vec![vec![1.0, 0.1], vec![f64::NAN, 0.9]];
-        heatmaps(&[("defaults".into(), vec!["x".into(), "y".into()], vec!["x".into(), "y".into()], m)], 600, 400, &h).unwrap();
+        heatmaps(
+            &[(
+                "defaults".into(),
+                vec!["x".into(), "y".into()],
+                vec!["x".into(), "y".into()],
+                m,
+            )],
+            600,
+            400,
+            &h,
+        )
+        .unwrap();
         assert!(distinct_colours(&h) > 4);
     }
 }
