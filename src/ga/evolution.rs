@@ -6,10 +6,12 @@ use super::chromosome::Chromosome;
 use super::fitness::trial_fitness;
 use super::operators::{crossover, mutate, Roulette};
 use super::params::{ElitePolicy, FitnessParams, GaParams};
+use crate::sim::batch::{self, Evaluator, Job, Unsupported};
 use crate::sim::rng::{Purpose, Stream};
 use crate::sim::trial::run_trials;
 use crate::sim::{
-    run_trial, trial::NoObserver, Design, Environment, NoiseProfile, TrialKey, TrialOptions, World,
+    run_trial, trial::NoObserver, Design, Environment, NoiseProfile, TrialKey, TrialOptions,
+    TrialOutcome, World,
 };
 
 /// Everything that defines a run's evaluations, fixed for the whole run.
@@ -113,24 +115,31 @@ impl Problem {
         }
     }
 
-    /// Evaluates individual `individual` of generation `generation` on its own trials.
+    /// Evaluates individual `individual` of generation `generation` on its own trials, on
+    /// the scalar reference path (the batch path of [`Problem::evaluate`] gives the same).
     pub fn evaluate_one(&self, generation: u32, individual: usize, c: &Chromosome) -> Evaluation {
         let design = c.decode();
-        let off = design.sensors_off();
         let opts = self.trial_options();
         let keys: Vec<TrialKey> = (0..self.trials)
             .map(|trial| self.trial_key(generation, individual, trial))
             .collect();
         let outcomes = run_trials(&self.world, &self.env, &design, &keys, &opts);
+        self.evaluation_of(&design, &outcomes)
+    }
+
+    /// What an individual earned from its trials' outcomes, in trial order.
+    fn evaluation_of(&self, design: &Design, outcomes: &[TrialOutcome]) -> Evaluation {
+        let off = design.sensors_off();
         let (mut successes, mut steps) = (0, 0u64);
-        for out in &outcomes {
+        for out in outcomes {
             successes += out.reached_at.is_some() as u32;
             steps += out.steps as u64;
         }
-        let fitness = self
-            .fitness
-            .combine
-            .combine(outcomes.iter().map(|o| trial_fitness(&self.fitness, off, o)));
+        let fitness = self.fitness.combine.combine(
+            outcomes
+                .iter()
+                .map(|o| trial_fitness(&self.fitness, off, o)),
+        );
         Evaluation {
             fitness,
             successes,
@@ -138,14 +147,66 @@ impl Problem {
         }
     }
 
+    /// Evaluates `population`, whose individual `i` has index `first + i` in generation
+    /// `generation`, with `evaluator` ([`Problem::evaluate`] uses [`batch::evaluator`]): on a
+    /// batch path every trial of every individual
+    /// goes into one batch job list, stepped in SIMD lanes on every thread of the current
+    /// rayon pool. The result does not depend on the number of threads or the path: each
+    /// trial is keyed by its individual's index and trial number.
+    pub fn evaluate_individuals(
+        &self,
+        generation: u32,
+        population: &[Chromosome],
+        first: usize,
+        evaluator: Evaluator,
+    ) -> Result<Vec<Evaluation>, Unsupported> {
+        let path = match evaluator {
+            Evaluator::Batch(path) => path,
+            Evaluator::Scalar => {
+                return Ok(population
+                    .par_iter()
+                    .enumerate()
+                    .map(|(i, c)| self.evaluate_one(generation, first + i, c))
+                    .collect())
+            }
+        };
+        let designs: Vec<Design> = population.iter().map(Chromosome::decode).collect();
+        let jobs: Vec<Job> = designs
+            .iter()
+            .enumerate()
+            .flat_map(|(i, design)| {
+                (0..self.trials).map(move |trial| Job {
+                    design,
+                    key: self.trial_key(generation, first + i, trial),
+                })
+            })
+            .collect();
+        let opts = self.trial_options();
+        let outcomes = batch::run_batch_par(&self.world, &self.env, &opts, &jobs, path)?;
+        let n = self.trials as usize;
+        Ok(designs
+            .iter()
+            .enumerate()
+            .map(|(i, d)| self.evaluation_of(d, &outcomes[i * n..(i + 1) * n]))
+            .collect())
+    }
+
+    /// [`Problem::evaluate_individuals`] with [`batch::evaluator`], which picks only paths
+    /// this CPU has.
+    fn evaluate_all(
+        &self,
+        generation: u32,
+        population: &[Chromosome],
+        first: usize,
+    ) -> Vec<Evaluation> {
+        self.evaluate_individuals(generation, population, first, batch::evaluator())
+            .expect("batch::evaluator picks an available path")
+    }
+
     /// Evaluates a population in parallel on the current rayon pool. The result does not
     /// depend on the number of threads: each individual's trials are keyed by its index.
     pub fn evaluate(&self, generation: u32, population: Vec<Chromosome>) -> Generation {
-        let evaluations = population
-            .par_iter()
-            .enumerate()
-            .map(|(i, c)| self.evaluate_one(generation, i, c))
-            .collect();
+        let evaluations = self.evaluate_all(generation, &population, 0);
         Generation {
             index: generation,
             population,
@@ -172,11 +233,7 @@ impl Problem {
                     robot_steps: 0,
                     ..prev.evaluations[best_index(&fitness)]
                 };
-                let rest: Vec<Evaluation> = population[1..]
-                    .par_iter()
-                    .enumerate()
-                    .map(|(i, c)| self.evaluate_one(index, i + 1, c))
-                    .collect();
+                let rest = self.evaluate_all(index, &population[1..], 1);
                 let mut evaluations = Vec::with_capacity(population.len());
                 evaluations.push(kept);
                 evaluations.extend(rest);

@@ -96,7 +96,13 @@ pub fn wrap_deg(h: f64) -> f64 {
 /// evaluate sin and cos of `r` in radians (error below 1 ulp on `|x| <= pi/4`).
 #[inline]
 pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
-    let h = wrap_deg(deg);
+    sin_cos_wrapped(wrap_deg(deg))
+}
+
+/// [`sin_cos_deg`] of an angle already wrapped into `[0, 360)`: branch-free, so the batch
+/// evaluator runs it in SIMD lanes (`crate::sim::batch`) with the same bits.
+#[inline(always)]
+pub fn sin_cos_wrapped(h: f64) -> (f64, f64) {
     // h >= 0, so truncation rounds to the nearest quadrant (and compiles to one instruction,
     // where `f64::round` is a libm call on baseline x86-64).
     let q = (h * (1.0 / 90.0) + 0.5) as i32;

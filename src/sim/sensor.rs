@@ -134,21 +134,22 @@ impl Design {
 }
 
 /// A sensor ready for the hot loop of one trial: trig and squares precomputed.
+/// The batch evaluator (`crate::sim::batch`) reads these into its lanes.
 #[derive(Clone, Copy, Debug, Default)]
-struct Active {
-    slot: u8,
+pub(crate) struct Active {
+    pub(crate) slot: u8,
     /// 0 tactile, 1 light.
     light: bool,
-    mount: DVec2,
+    pub(crate) mount: DVec2,
     /// `(cos alpha, sin alpha)`: composed with the heading by a rotation, no trig per step.
-    dir: DVec2,
+    pub(crate) dir: DVec2,
     /// Feeler length.
-    length: f64,
+    pub(crate) length: f64,
     /// Which light a light sensor sees: false IR, true UV.
     uv: bool,
-    range_sq: f64,
-    cos_half_sq: f64,
-    gait: u8,
+    pub(crate) range_sq: f64,
+    pub(crate) cos_half_sq: f64,
+    pub(crate) gait: u8,
 }
 
 /// The pose of one step as every sensor needs it.
@@ -254,6 +255,16 @@ impl Rig {
             (DVec2::ZERO, DVec2::ZERO)
         };
         StepFrame { pos, h, ir, uv }
+    }
+
+    /// The enabled, able-to-detect sensors in slot order (for the batch evaluator).
+    pub(crate) fn active(&self) -> &[Active] {
+        &self.active[..self.count]
+    }
+
+    /// The gait of the default rule.
+    pub(crate) fn default_gait(&self) -> u8 {
+        self.default_gait
     }
 
     /// Whether any reading is noisy (so each step needs its own noise stream).

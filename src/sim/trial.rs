@@ -137,21 +137,24 @@ pub fn place_blocks(
 
 /// A trial in progress: its placed blocks, calibrated sensors, pose and random streams.
 /// [`run_trial`] steps one to the end; [`run_trials`] steps several in lockstep.
+///
+/// The batch evaluator (`crate::sim::batch`) starts its trials here too and reads the
+/// crate-visible fields into its lanes, so both paths share one setup.
 pub struct TrialRun<'w> {
     world: &'w World,
-    rig: Rig,
-    blocks: Vec<Block>,
+    pub(crate) rig: Rig,
+    pub(crate) blocks: Vec<Block>,
     /// Blocks within reach of this step's feelers and footprint: usually none or a couple of
     /// the eight, so sensing and collision tests skip most of them (results are the same).
     near: Vec<Block>,
-    pose: Pose,
-    forward: DVec2,
-    gait_noise: Stream,
-    sensor_noise: Stream,
+    pub(crate) pose: Pose,
+    pub(crate) forward: DVec2,
+    pub(crate) gait_noise: Stream,
+    pub(crate) sensor_noise: Stream,
     noise_s: f64,
     noise_deg: f64,
     near_sq: f64,
-    limit: u32,
+    pub(crate) limit: u32,
     t: u32,
     reached_at: Option<u32>,
 }
