@@ -1,13 +1,17 @@
-//! Simulation speed: ns per robot-step on one thread, robot-steps per second on all cores,
-//! and the wall time of a full 512-generation `central-mountain` run.
+//! Simulation speed: ns per robot-step on one thread for the scalar reference and each batch
+//! (SIMD) path, robot-steps per second on all cores, and the wall time of a full
+//! 512-generation `central-mountain` run.
 //!
-//! `cargo bench --bench sim`
+//! `cargo bench --bench sim`; `cargo bench --bench sim -- robot-step` for the per-step group
+//! alone. The bench ends with the batch/scalar ratio from interleaved repetitions (on a loaded
+//! machine the ratio is the figure that counts).
 
 use std::time::{Duration, Instant};
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::ga::Problem;
+use hexevo::sim::batch::{Evaluator, Path};
 
 fn problem(seed: u64) -> Problem {
     let cfg = ExperimentConfig::shipped();
@@ -50,6 +54,30 @@ fn bench(c: &mut Criterion) {
     let g = one.install(|| evolved_population(&p));
     let steps = steps_of(&p.evaluate(65, g.population.clone()));
 
+    // The same population through each evaluator on one thread: elements are robot-steps,
+    // so criterion's time per element is the ns per robot-step.
+    let evaluators: Vec<(String, Evaluator)> =
+        std::iter::once(("scalar".to_string(), Evaluator::Scalar))
+            .chain(Path::ALL.into_iter().filter(|p| p.available()).map(|p| {
+                (
+                    format!("batch-{p} ({} lanes)", p.lanes()),
+                    Evaluator::Batch(p),
+                )
+            }))
+            .collect();
+    for p in Path::ALL.into_iter().filter(|p| !p.available()) {
+        eprintln!("note: this CPU lacks the {p} path; not benchmarked");
+    }
+    let mut group = c.benchmark_group("robot-step");
+    group.throughput(Throughput::Elements(steps));
+    group.sample_size(20);
+    for (name, e) in &evaluators {
+        group.bench_function(format!("{name}, 1 thread"), |b| {
+            b.iter(|| one.install(|| p.evaluate_individuals(65, &g.population, 0, *e)))
+        });
+    }
+    group.finish();
+
     let mut group = c.benchmark_group("evaluate-generation");
     group.throughput(Throughput::Elements(steps));
     group.sample_size(20);
@@ -86,6 +114,43 @@ fn bench(c: &mut Criterion) {
         })
     });
     group.finish();
+
+    ratios(&p, &g, &one, &evaluators, steps);
+}
+
+/// ns per robot-step of each evaluator from interleaved repetitions on one thread (medians),
+/// and each one's speed-up over the scalar path: background load hits all of them alike.
+fn ratios(
+    p: &Problem,
+    g: &hexevo::ga::Generation,
+    one: &rayon::ThreadPool,
+    evaluators: &[(String, Evaluator)],
+    steps: u64,
+) {
+    let mut times: Vec<Vec<f64>> = vec![Vec::new(); evaluators.len()];
+    for _ in 0..15 {
+        for (k, (_, e)) in evaluators.iter().enumerate() {
+            let t = Instant::now();
+            std::hint::black_box(
+                one.install(|| p.evaluate_individuals(65, &g.population, 0, *e))
+                    .expect("an available evaluator"),
+            );
+            times[k].push(t.elapsed().as_secs_f64() * 1e9 / steps as f64);
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let ns: Vec<f64> = times.iter_mut().map(median).collect();
+    eprintln!("robot-step, 1 thread, median of 15 interleaved repetitions ({steps} steps each):");
+    for ((name, _), &t) in evaluators.iter().zip(&ns) {
+        eprintln!(
+            "  {name:<28} {t:7.2} ns/step  {:6.2} M steps/s  x{:.2} vs scalar",
+            1e3 / t,
+            ns[0] / t
+        );
+    }
 }
 
 criterion_group!(benches, bench);

@@ -13,7 +13,7 @@
 //! operations in the same order as [`TrialRun::step`] (Rust never contracts `a * b + c`
 //! into a fused multiply-add, and every vector add, multiply, divide, compare, min and max
 //! is exactly rounded like its scalar form); the shared pieces are the scalar functions
-//! themselves ([`Stream`] draws, [`sin_cos_wrapped`], [`mount`], [`TrialRun::start`] for the
+//! themselves ([`Stream`] draws, the trig kernel of `sin_cos_wrapped`, [`mount`], [`TrialRun::start`] for the
 //! whole setup of a trial). Where the scalar step stops early (the first detecting slot,
 //! the first free slide), the lanes evaluate more and select, which reads the same bits:
 //! every random draw is a pure function of its key, not of how many were drawn before.
@@ -30,9 +30,9 @@ use glam::DVec2;
 use rayon::prelude::*;
 
 use super::env::Environment;
-use super::geom::{sin_cos_wrapped, wrap_deg, Block};
+use super::geom::{sin_cos_reduced, wrap_deg, Block};
 use super::rng::{Purpose, Stream};
-use super::sensor::{mount, Design, SLOT_COUNT};
+use super::sensor::{mount, Design, DEFAULT_RULE, SLOT_COUNT};
 use super::trial::{TrialKey, TrialOptions, TrialOutcome, TrialRun};
 use super::world::{Pose, World};
 
@@ -401,8 +401,9 @@ struct Lanes<const W: usize> {
     dir_y: [[f64; W]; SLOT_COUNT],
     range_sq: [[f64; W]; SLOT_COUNT],
     cos_half_sq: [[f64; W]; SLOT_COUNT],
-    gait: [[u8; W]; SLOT_COUNT],
-    default_gait: [u8; W],
+    /// Per lane, the gait of each rule (index 12 the default; 13..15 unused), looked up
+    /// once per step by the rule that fired.
+    gaits: [[u32; 16]; W],
     blocks: Vec<LaneBlock<W>>,
     /// Per block, which lanes have it within this step's near radius.
     near: Vec<[bool; W]>,
@@ -442,12 +443,29 @@ fn wrap_lanes<const W: usize>(x: &[f64; W]) -> [f64; W] {
     out
 }
 
+/// `sin_cos_wrapped` of every lane: the same kernel, its quadrant mapping
+/// (`0: (s, c), 1: (c, -s), 2: (-s, -c), 3: (-c, s)`) as selects and sign flips (negation is
+/// exact), so the loop vectorizes.
+#[inline(always)]
+fn sin_cos_lanes<const W: usize>(h: &[f64; W]) -> ([f64; W], [f64; W]) {
+    let (mut sin, mut cos) = ([0.0; W], [0.0; W]);
+    for l in 0..W {
+        let (q, s, c) = sin_cos_reduced(h[l]);
+        let odd = q & 1 != 0;
+        let (a, b) = (if odd { c } else { s }, if odd { s } else { c });
+        sin[l] = if q & 2 != 0 { -a } else { a };
+        cos[l] = if (q + 1) & 2 != 0 { -b } else { b };
+    }
+    (sin, cos)
+}
+
 /// One axis of [`Block::touches_segment`]'s slab test, without its early return: `ok`
 /// turns false where the scalar test returns false.
+/// `inv` is `1 / v` (the same for every block, so computed once per feeler).
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn slab(o: f64, v: f64, lo: f64, hi: f64, t0: &mut f64, t1: &mut f64, ok: &mut bool) {
+fn slab(o: f64, v: f64, inv: f64, lo: f64, hi: f64, t0: &mut f64, t1: &mut f64, ok: &mut bool) {
     let zero = v == 0.0;
-    let inv = 1.0 / v;
     let (ta, tb) = ((lo - o) * inv, (hi - o) * inv);
     let swap = ta > tb;
     let (ta, tb) = (if swap { tb } else { ta }, if swap { ta } else { tb });
@@ -491,8 +509,7 @@ impl<const W: usize> Lanes<W> {
             dir_y: [zero; SLOT_COUNT],
             range_sq: [zero; SLOT_COUNT],
             cos_half_sq: [zero; SLOT_COUNT],
-            gait: [[0; W]; SLOT_COUNT],
-            default_gait: [0; W],
+            gaits: [[0; 16]; W],
             blocks: vec![
                 LaneBlock {
                     cx: zero,
@@ -562,11 +579,11 @@ impl<const W: usize> Lanes<W> {
                 self.dir_y[k][l] = s.dir.y;
                 self.range_sq[k][l] = s.range_sq;
                 self.cos_half_sq[k][l] = s.cos_half_sq;
-                self.gait[k][l] = s.gait;
+                self.gaits[l][k] = s.gait as u32;
                 debug_assert_eq!(s.mount.to_array(), c.mounts[k]);
                 debug_assert_eq!(s.length, c.feeler_length);
             }
-            self.default_gait[l] = run.rig.default_gait();
+            self.gaits[l][DEFAULT_RULE as usize] = run.rig.default_gait() as u32;
             // Environments place one block per nominal centre, so every trial has as many.
             for (b, blk) in run.blocks.iter().enumerate() {
                 let lb = &mut self.blocks[b];
@@ -608,6 +625,7 @@ impl<const W: usize> Lanes<W> {
     fn feeler(&self, c: &Ctx, slot: usize) -> [bool; W] {
         let [mx, my] = c.mounts[slot];
         let (mut ax, mut ay, mut dx, mut dy) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
+        let (mut inv_x, mut inv_y) = ([0.0; W], [0.0; W]);
         let mut hit = [false; W];
         for l in 0..W {
             let (hx, hy) = (self.fx[l], self.fy[l]);
@@ -616,6 +634,8 @@ impl<const W: usize> Lanes<W> {
             ay[l] = self.py[l] + (hy * mx + hx * my);
             dx[l] = (hx * vx - hy * vy) * c.feeler_length;
             dy[l] = (hy * vx + hx * vy) * c.feeler_length;
+            inv_x[l] = 1.0 / dx[l];
+            inv_y[l] = 1.0 / dy[l];
             let (bx, by) = (ax[l] + dx[l], ay[l] + dy[l]);
             hit[l] = (ax[l].min(bx) <= 0.0)
                 | (ay[l].min(by) <= 0.0)
@@ -632,6 +652,7 @@ impl<const W: usize> Lanes<W> {
                 slab(
                     ax[l],
                     dx[l],
+                    inv_x[l],
                     blk.min_x[l],
                     blk.max_x[l],
                     &mut t0,
@@ -641,6 +662,7 @@ impl<const W: usize> Lanes<W> {
                 slab(
                     ay[l],
                     dy[l],
+                    inv_y[l],
                     blk.min_y[l],
                     blk.max_y[l],
                     &mut t0,
@@ -711,7 +733,7 @@ impl<const W: usize> Lanes<W> {
             }
         }
         let mut pending = self.live;
-        let mut gait = self.default_gait;
+        let mut rule = [DEFAULT_RULE as u32; W];
         for slot in 0..SLOT_COUNT {
             let mut act = [false; W];
             for l in 0..W {
@@ -740,7 +762,7 @@ impl<const W: usize> Lanes<W> {
             }
             for l in 0..W {
                 let fire = act[l] & g[l];
-                gait[l] = if fire { self.gait[slot][l] } else { gait[l] };
+                rule[l] = if fire { slot as u32 } else { rule[l] };
                 pending[l] &= !fire;
             }
             if !any(&pending) {
@@ -752,7 +774,7 @@ impl<const W: usize> Lanes<W> {
         // mid-step direction, then the full step or a slide.
         let (mut hraw, mut mraw, mut sv) = ([0.0; W], [0.0; W], [0.0; W]);
         for l in 0..W {
-            let gi = (gait[l] & 15) as usize;
+            let gi = (self.gaits[l][(rule[l] & 15) as usize] & 15) as usize;
             let (u1, u2) = self.gait_noise[l].unit_pair(t[l]);
             let s = c.gait_s[gi] + c.noise_s * (2.0 * u1 - 1.0);
             let dtheta = c.gait_dtheta[gi] + c.noise_deg * (2.0 * u2 - 1.0);
@@ -764,10 +786,11 @@ impl<const W: usize> Lanes<W> {
         let mid = wrap_lanes(&mraw);
         let (mut fx, mut fy, mut dx, mut dy) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
         let (mut full_x, mut full_y) = ([0.0; W], [0.0; W]);
+        let (hs, hc) = sin_cos_lanes(&heading);
+        let (ms, mc) = sin_cos_lanes(&mid);
         for l in 0..W {
-            let (sin, cos) = sin_cos_wrapped(heading[l]);
-            (fx[l], fy[l]) = (cos, sin);
-            let (sm, cm) = sin_cos_wrapped(mid[l]);
+            (fx[l], fy[l]) = (hc[l], hs[l]);
+            let (sm, cm) = (ms[l], mc[l]);
             dx[l] = sv[l] * cm;
             dy[l] = sv[l] * sm;
             full_x[l] = self.px[l] + dx[l];
@@ -835,6 +858,48 @@ fn drive_lanes<const W: usize>(c: &Ctx, jobs: &[Job], feed: &mut dyn Feed) {
                     feed.done(lanes.job[l], lanes.outcome(l, c.world));
                     lanes.fill(l, c, jobs, feed);
                 }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::geom::sin_cos_wrapped;
+
+    #[test]
+    fn lane_trig_and_wrap_equal_the_scalar_bits() {
+        let s = Stream::new(17, Purpose::Evaluation);
+        let mut hs: Vec<f64> = (0..80_000).map(|i| s.uniform(i, 0.0, 360.0)).collect();
+        // Quadrant edges and the ends of the range.
+        for k in 0..=8 {
+            let e = 45.0 * k as f64;
+            hs.extend([e, e.next_up(), e.next_down().max(0.0)]);
+        }
+        hs.retain(|h| (0.0..360.0).contains(h));
+        for chunk in hs.chunks_exact(8) {
+            let h: [f64; 8] = chunk.try_into().unwrap();
+            let (sin, cos) = sin_cos_lanes(&h);
+            for l in 0..8 {
+                let (es, ec) = sin_cos_wrapped(h[l]);
+                assert_eq!(
+                    (sin[l].to_bits(), cos[l].to_bits()),
+                    (es.to_bits(), ec.to_bits()),
+                    "{}",
+                    h[l]
+                );
+            }
+        }
+        let raw: Vec<f64> = (0..80_000)
+            .map(|i| s.uniform(i, -800.0, 800.0) * if i % 5 == 0 { 1e-14 } else { 1.0 })
+            .chain([-360.0, -0.0, 0.0, 360.0, 720.0, -1e-300, 359.99999999999994])
+            .collect();
+        for chunk in raw.chunks_exact(4) {
+            let h: [f64; 4] = chunk.try_into().unwrap();
+            let w = wrap_lanes(&h);
+            for l in 0..4 {
+                assert_eq!(w[l].to_bits(), wrap_deg(h[l]).to_bits(), "{}", h[l]);
             }
         }
     }

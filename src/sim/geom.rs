@@ -99,10 +99,23 @@ pub fn sin_cos_deg(deg: f64) -> (f64, f64) {
     sin_cos_wrapped(wrap_deg(deg))
 }
 
-/// [`sin_cos_deg`] of an angle already wrapped into `[0, 360)`: branch-free, so the batch
-/// evaluator runs it in SIMD lanes (`crate::sim::batch`) with the same bits.
+/// [`sin_cos_deg`] of an angle already wrapped into `[0, 360)`.
 #[inline(always)]
 pub fn sin_cos_wrapped(h: f64) -> (f64, f64) {
+    let (q, sin, cos) = sin_cos_reduced(h);
+    match q & 3 {
+        0 => (sin, cos),
+        1 => (cos, -sin),
+        2 => (-sin, -cos),
+        _ => (-cos, sin),
+    }
+}
+
+/// The quadrant `q` of `h` in `[0, 360)` and `(sin, cos)` of the remainder `r` in
+/// `[-45, 45]`: the branch-free part of [`sin_cos_wrapped`], which the batch evaluator
+/// (`crate::sim::batch`) runs in SIMD lanes, mapping the quadrant with selects.
+#[inline(always)]
+pub(crate) fn sin_cos_reduced(h: f64) -> (i32, f64, f64) {
     // h >= 0, so truncation rounds to the nearest quadrant (and compiles to one instruction,
     // where `f64::round` is a libm call on baseline x86-64).
     let q = (h * (1.0 / 90.0) + 0.5) as i32;
@@ -134,12 +147,7 @@ pub fn sin_cos_wrapped(h: f64) -> (f64, f64) {
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     let cos = w + (((1.0 - w) - hz) + z2 * pc);
-    match q & 3 {
-        0 => (sin, cos),
-        1 => (cos, -sin),
-        2 => (-sin, -cos),
-        _ => (-cos, sin),
-    }
+    (q, sin, cos)
 }
 
 #[cfg(test)]
