@@ -18,8 +18,9 @@
 //! the first free slide), the lanes evaluate more and select, which reads the same bits:
 //! every random draw is a pure function of its key, not of how many were drawn before.
 //!
-//! Dispatch: the kernel is one generic function compiled three times, for AVX-512 (8 lanes
-//! of f64), AVX2 (4 lanes) and baseline x86-64/any target (portable, 4 lanes), chosen at run
+//! Dispatch: the kernel is one generic function compiled three times, for AVX-512 (16 lanes
+//! in pairs of 8-lane registers), AVX2 (4 lanes) and baseline x86-64/any target (portable,
+//! 4 lanes), chosen at run
 //! time by CPU feature detection ([`Path::best`]); `HEXEVO_SIMD` overrides it for the GA
 //! ([`evaluator`]). Tests force each path in turn ([`run_batch`] takes the path).
 
@@ -39,8 +40,10 @@ use super::world::{Pose, World};
 /// A code path of the batch evaluator: which instruction set its kernel is compiled for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Path {
-    /// AVX-512 (F, DQ, VL, BW): 8 f64 lanes, 64-bit multiplies and conversions in one
-    /// instruction each (the random draws need both).
+    /// AVX-512 (F, DQ, VL, BW): 16 trials, two 8-lane f64 registers per value (one
+    /// register of 8 left the per-step control work, which does not scale with the lanes,
+    /// dominating: 1.16x scalar at 8, 1.45x at 16, 1.17x at 32 on this machine); 64-bit
+    /// multiplies and conversions in one instruction each (the random draws need both).
     Avx512,
     /// AVX2: 4 f64 lanes.
     Avx2,
@@ -69,7 +72,7 @@ impl Path {
     /// Trials stepped at once.
     pub fn lanes(self) -> usize {
         match self {
-            Path::Avx512 => 8,
+            Path::Avx512 => 16,
             Path::Avx2 | Path::Portable => 4,
         }
     }
@@ -294,7 +297,7 @@ fn drive(ctx: &Ctx, jobs: &[Job], feed: &mut dyn Feed, path: Path) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw")]
 fn drive_avx512(ctx: &Ctx, jobs: &[Job], feed: &mut dyn Feed) {
-    drive_lanes::<8>(ctx, jobs, feed)
+    drive_lanes::<16>(ctx, jobs, feed)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -380,6 +383,9 @@ struct LaneBlock<const W: usize> {
     max_y: [f64; W],
 }
 
+/// Most near blocks per lane for which a step packs each lane's own into rows.
+const PACKED_ROWS: usize = 4;
+
 /// W trials in progress, structure-of-arrays.
 struct Lanes<const W: usize> {
     /// Whether the lane holds a running trial (an idle lane computes but is never read).
@@ -409,6 +415,14 @@ struct Lanes<const W: usize> {
     near: Vec<[bool; W]>,
     /// Blocks near at least one live lane this step.
     cand: Vec<usize>,
+    /// This step's block rows: row `k` holds in lane `l` a block that the lane tests where
+    /// `row_mask[k][l]`. Either each lane's own near blocks packed into the first rows
+    /// (when no lane has more than [`PACKED_ROWS`]), or one row per block near any lane.
+    /// Sensing and collisions loop over the rows, so their work follows the lanes' near
+    /// lists rather than the union of them.
+    rows: Vec<LaneBlock<W>>,
+    row_mask: Vec<[bool; W]>,
+    row_count: usize,
     scratch: Vec<Block>,
 }
 
@@ -523,6 +537,19 @@ impl<const W: usize> Lanes<W> {
             ],
             near: vec![[false; W]; blocks],
             cand: Vec::with_capacity(blocks),
+            rows: vec![
+                LaneBlock {
+                    cx: zero,
+                    cy: zero,
+                    min_x: zero,
+                    min_y: zero,
+                    max_x: zero,
+                    max_y: zero,
+                };
+                blocks
+            ],
+            row_mask: vec![[false; W]; blocks],
+            row_count: 0,
             scratch: Vec::with_capacity(blocks),
         }
     }
@@ -607,9 +634,10 @@ impl<const W: usize> Lanes<W> {
             hit[l] =
                 (x[l] < c.r) | (y[l] < c.r) | (x[l] > c.size_minus_r) | (y[l] > c.size_minus_r);
         }
-        for &b in &self.cand {
-            let blk = &self.blocks[b];
-            let near = &self.near[b];
+        for (blk, near) in self.rows[..self.row_count]
+            .iter()
+            .zip(&self.row_mask[..self.row_count])
+        {
             for l in 0..W {
                 // Block::dist_sq: (min - p).max(p - max).max(0), squared length.
                 let dx = gmax(gmax(blk.min_x[l] - x[l], x[l] - blk.max_x[l]), 0.0);
@@ -642,9 +670,10 @@ impl<const W: usize> Lanes<W> {
                 | (ax[l].max(bx) >= c.size)
                 | (ay[l].max(by) >= c.size);
         }
-        for &b in &self.cand {
-            let blk = &self.blocks[b];
-            let near = &self.near[b];
+        for (blk, near) in self.rows[..self.row_count]
+            .iter()
+            .zip(&self.row_mask[..self.row_count])
+        {
             for l in 0..W {
                 let (ex, ey) = (blk.cx[l] - ax[l], blk.cy[l] - ay[l]);
                 let reach = ex * ex + ey * ey <= c.feeler_reach_sq;
@@ -702,6 +731,8 @@ impl<const W: usize> Lanes<W> {
         }
         // The blocks within reach of this step, per lane (TrialRun's near list).
         self.cand.clear();
+        let mut count = [0u32; W];
+        let mut packed = [[0u32; W]; PACKED_ROWS];
         for (b, blk) in self.blocks.iter().enumerate() {
             let mut m = [false; W];
             for l in 0..W {
@@ -711,7 +742,42 @@ impl<const W: usize> Lanes<W> {
             if any(&m) {
                 self.near[b] = m;
                 self.cand.push(b);
+                for (k, row) in packed.iter_mut().enumerate() {
+                    for l in 0..W {
+                        row[l] = if m[l] & (count[l] == k as u32) {
+                            b as u32
+                        } else {
+                            row[l]
+                        };
+                    }
+                }
+                for l in 0..W {
+                    count[l] += m[l] as u32;
+                }
             }
+        }
+        let most = count.iter().copied().max().unwrap_or(0) as usize;
+        if most <= PACKED_ROWS && most < self.cand.len() {
+            for k in 0..most {
+                let (row, mask) = (&mut self.rows[k], &mut self.row_mask[k]);
+                for l in 0..W {
+                    let blk = &self.blocks[packed[k][l] as usize];
+                    row.cx[l] = blk.cx[l];
+                    row.cy[l] = blk.cy[l];
+                    row.min_x[l] = blk.min_x[l];
+                    row.min_y[l] = blk.min_y[l];
+                    row.max_x[l] = blk.max_x[l];
+                    row.max_y[l] = blk.max_y[l];
+                    mask[l] = count[l] > k as u32;
+                }
+            }
+            self.row_count = most;
+        } else {
+            for (k, &b) in self.cand.iter().enumerate() {
+                self.rows[k] = self.blocks[b];
+                self.row_mask[k] = self.near[b];
+            }
+            self.row_count = self.cand.len();
         }
 
         // Sense and decide: the lights in the robot frame (Rig::frame), then slot by slot
