@@ -24,6 +24,11 @@
 //! time by CPU feature detection ([`Path::best`]); `HEXEVO_SIMD` overrides it for the GA
 //! ([`evaluator`]). Tests force each path in turn ([`run_batch`] takes the path).
 
+// Lane loops index by lane on purpose (`for l in 0..W` over several arrays is what the
+// vectorizer turns into one instruction per operation), and combine comparisons with the
+// non-short-circuit `&` / `|` (a `&&` or `Range::contains` is a branch per lane).
+#![allow(clippy::needless_range_loop, clippy::manual_range_contains)]
+
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::OnceLock;
 
@@ -714,9 +719,10 @@ impl<const W: usize> Lanes<W> {
             let (vx, vy) = (sx[l] - mx, sy[l] - my);
             let dsq = vx * vx + vy * vy;
             let dot = vx * self.dir_x[slot][l] + vy * self.dir_y[slot][l];
-            g[l] = !(dsq > self.range_sq[slot][l])
-                & (dot >= 0.0)
-                & (dot * dot >= dsq * self.cos_half_sq[slot][l]);
+            // `!(a > b)`, not `a <= b`: the scalar test's early return, NaN included.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            let in_range = !(dsq > self.range_sq[slot][l]);
+            g[l] = in_range & (dot >= 0.0) & (dot * dot >= dsq * self.cos_half_sq[slot][l]);
         }
         g
     }
@@ -724,11 +730,10 @@ impl<const W: usize> Lanes<W> {
     /// One step of every lane ([`TrialRun::step`]); returns which live lanes finished.
     #[inline(always)]
     fn step(&mut self, c: &Ctx) -> [bool; W] {
-        let mut t = [0u64; W];
         for l in 0..W {
             self.t[l] += 1;
-            t[l] = self.t[l];
         }
+        let t = self.t;
         // The blocks within reach of this step, per lane (TrialRun's near list).
         self.cand.clear();
         let mut count = [0u32; W];
