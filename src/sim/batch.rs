@@ -653,9 +653,10 @@ impl<const W: usize> Lanes<W> {
         hit
     }
 
-    /// The exact geometry of feeler `slot` in every lane (Rig::geometric, tactile arm).
+    /// The exact geometry of feeler `slot` in the lanes `act` (Rig::geometric, tactile arm;
+    /// other lanes may read false).
     #[inline(always)]
-    fn feeler(&self, c: &Ctx, slot: usize) -> [bool; W] {
+    fn feeler(&self, c: &Ctx, slot: usize, act: &[bool; W]) -> [bool; W] {
         let [mx, my] = c.mounts[slot];
         let (mut ax, mut ay, mut dx, mut dy) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
         let (mut inv_x, mut inv_y) = ([0.0; W], [0.0; W]);
@@ -679,9 +680,17 @@ impl<const W: usize> Lanes<W> {
             .iter()
             .zip(&self.row_mask[..self.row_count])
         {
+            // The scalar test's centre-distance check first, for the lanes that read this
+            // slot: where it fails in all of them, the slab test is skipped.
+            let mut reach = [false; W];
             for l in 0..W {
                 let (ex, ey) = (blk.cx[l] - ax[l], blk.cy[l] - ay[l]);
-                let reach = ex * ex + ey * ey <= c.feeler_reach_sq;
+                reach[l] = act[l] & near[l] & (ex * ex + ey * ey <= c.feeler_reach_sq);
+            }
+            if !any(&reach) {
+                continue;
+            }
+            for l in 0..W {
                 let (mut t0, mut t1, mut ok) = (0.0f64, 1.0f64, true);
                 slab(
                     ax[l],
@@ -703,7 +712,7 @@ impl<const W: usize> Lanes<W> {
                     &mut t1,
                     &mut ok,
                 );
-                hit[l] |= near[l] & reach & ok;
+                hit[l] |= reach[l] & ok;
             }
         }
         hit
@@ -814,7 +823,7 @@ impl<const W: usize> Lanes<W> {
                 continue;
             }
             let mut g = if slot < 4 {
-                self.feeler(c, slot)
+                self.feeler(c, slot, &act)
             } else if slot < 8 {
                 self.light(c, slot, &irx, &iry)
             } else {
