@@ -319,6 +319,8 @@ struct Ctx<'a> {
     /// Mount point of each slot in the robot frame ([`mount`], as the rig has it).
     mounts: [[f64; 2]; SLOT_COUNT],
     feeler_length: f64,
+    /// Half the block side, as [`Block::new`] computes it.
+    half_block: f64,
     size: f64,
     r: f64,
     size_minus_r: f64,
@@ -356,6 +358,7 @@ impl<'a> Ctx<'a> {
             opts,
             mounts,
             feeler_length: world.sensors.tactile_length,
+            half_block: world.colony.block_size * 0.5,
             size: world.colony.size,
             r,
             size_minus_r: world.colony.size - r,
@@ -625,6 +628,15 @@ impl<const W: usize> Lanes<W> {
                 lb.min_y[l] = blk.min.y;
                 lb.max_x[l] = blk.max.x;
                 lb.max_y[l] = blk.max.y;
+                // The packed rows rebuild the corners from the centre.
+                let h = c.half_block;
+                assert!(
+                    blk.min.x == blk.center.x - h
+                        && blk.min.y == blk.center.y - h
+                        && blk.max.x == blk.center.x + h
+                        && blk.max.y == blk.center.y + h,
+                    "blocks are squares of the colony's block size (Block::new)"
+                );
             }
             self.scratch = run.into_blocks();
             return;
@@ -778,11 +790,15 @@ impl<const W: usize> Lanes<W> {
                     let blk = &self.blocks[packed[k][l] as usize];
                     row.cx[l] = blk.cx[l];
                     row.cy[l] = blk.cy[l];
-                    row.min_x[l] = blk.min_x[l];
-                    row.min_y[l] = blk.min_y[l];
-                    row.max_x[l] = blk.max_x[l];
-                    row.max_y[l] = blk.max_y[l];
                     mask[l] = count[l] > k as u32;
+                }
+                // The corners as Block::new makes them from the centre (checked in `fill`):
+                // two gathers instead of six.
+                for l in 0..W {
+                    row.min_x[l] = row.cx[l] - c.half_block;
+                    row.min_y[l] = row.cy[l] - c.half_block;
+                    row.max_x[l] = row.cx[l] + c.half_block;
+                    row.max_y[l] = row.cy[l] + c.half_block;
                 }
             }
             self.row_count = most;
