@@ -347,17 +347,11 @@ fn a_kept_elite_carries_its_evaluation_and_a_min_fitness_is_the_worst_trial() {
     let reevaluated = p.next_generation(&g0);
     p.ga.elite = ElitePolicy::Keep;
     let kept = p.next_generation(&g0);
-    assert_eq!(
-        kept.population, reevaluated.population,
-        "breeding is the same"
-    );
+    assert_eq!(kept.population, reevaluated.population, "breeding is the same");
     let e = g0.evaluations[s0.best_index];
     assert_eq!(kept.evaluations[0].fitness, e.fitness);
     assert_eq!(kept.evaluations[0].successes, e.successes);
-    assert_eq!(
-        kept.evaluations[0].robot_steps, 0,
-        "the kept elite is not simulated"
-    );
+    assert_eq!(kept.evaluations[0].robot_steps, 0, "the kept elite is not simulated");
     assert_eq!(kept.evaluations[1..], reevaluated.evaluations[1..]);
     assert_eq!(
         reevaluated.evaluations[0],
