@@ -18,9 +18,9 @@
 //! the first free slide), the lanes evaluate more and select, which reads the same bits:
 //! every random draw is a pure function of its key, not of how many were drawn before.
 //!
-//! Dispatch: the kernel is one generic function compiled three times, for AVX-512 (16 lanes
-//! in pairs of 8-lane registers), AVX2 (4 lanes) and baseline x86-64/any target (portable,
-//! 4 lanes), chosen at run
+//! Dispatch: the kernel is one generic function compiled three times, for AVX-512 (16
+//! trials, two 8-lane registers per value), AVX2 (16 trials, four 4-lane registers) and
+//! baseline x86-64/any target (portable, 4 trials), chosen at run
 //! time by CPU feature detection ([`Path::best`]); `HEXEVO_SIMD` overrides it for the GA
 //! ([`evaluator`]). Tests force each path in turn ([`run_batch`] takes the path).
 
@@ -47,12 +47,15 @@ use super::world::{Pose, World};
 pub enum Path {
     /// AVX-512 (F, DQ, VL, BW): 16 trials, two 8-lane f64 registers per value (one
     /// register of 8 left the per-step control work, which does not scale with the lanes,
-    /// dominating: 1.16x scalar at 8, 1.45x at 16, 1.17x at 32 on this machine); 64-bit
+    /// dominating: 1.16x scalar at 8, 1.45x at 16, 1.17x at 32 while tuning); 64-bit
     /// multiplies and conversions in one instruction each (the random draws need both).
     Avx512,
-    /// AVX2: 4 f64 lanes.
+    /// AVX2: 16 trials, four 4-lane f64 registers per value (measured here: 1.03x scalar
+    /// at 4 trials, 1.11x at 8, 1.16x at 16; its 64-bit multiplies and conversions for the
+    /// random draws are emulated).
     Avx2,
-    /// No instruction set beyond the target's baseline (SSE2 on x86-64): 4 lanes.
+    /// No instruction set beyond the target's baseline (SSE2 on x86-64): 4 trials (8 ran
+    /// slower).
     Portable,
 }
 
@@ -77,8 +80,8 @@ impl Path {
     /// Trials stepped at once.
     pub fn lanes(self) -> usize {
         match self {
-            Path::Avx512 => 16,
-            Path::Avx2 | Path::Portable => 4,
+            Path::Avx512 | Path::Avx2 => 16,
+            Path::Portable => 4,
         }
     }
 
@@ -308,7 +311,7 @@ fn drive_avx512(ctx: &Ctx, jobs: &[Job], feed: &mut dyn Feed) {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn drive_avx2(ctx: &Ctx, jobs: &[Job], feed: &mut dyn Feed) {
-    drive_lanes::<4>(ctx, jobs, feed)
+    drive_lanes::<16>(ctx, jobs, feed)
 }
 
 /// What every lane of a batch shares: the world's constants as the hot loop reads them.
