@@ -31,6 +31,10 @@ pub struct StudyArgs {
     /// default: all eleven).
     #[arg(long, value_name = "KEYS", value_delimiter = ',')]
     pub choices: Vec<String>,
+    /// The base world every setting is merged over (a file, or a shipped world:
+    /// `original`, `calibrated`); default: the shipped configuration.
+    #[arg(long, value_name = "FILE|NAME")]
+    pub config: Option<PathBuf>,
     /// Study folder (absent or empty; or a study of the same plan, to continue it).
     #[arg(long, value_name = "DIR", default_value = "study-out")]
     pub out: PathBuf,
@@ -54,7 +58,12 @@ pub fn run(a: StudyArgs) -> Result<()> {
         }
     }
     a.exec.check_out(&a.out)?;
-    let plan = StudyPlan::new(a.quick, a.seeds, Some(a.values as usize)).only(&a.choices)?;
+    let base = a
+        .config
+        .as_deref()
+        .map(crate::experiment::config::user_table)
+        .transpose()?;
+    let plan = StudyPlan::new(a.quick, a.seeds, Some(a.values as usize), base)?.only(&a.choices)?;
     let exec = a.exec.clone();
     let results = run_study(
         &plan,

@@ -50,6 +50,42 @@ pub const SHIPPED_ENVIRONMENTS: [(&str, &str); 8] = [
     ("open", include_str!("../../assets/environments/open.toml")),
 ];
 
+/// The shipped worlds, by name (`--config NAME`): settings of the choices the paper does not
+/// publish, merged over the shipped configuration like a user's file.
+pub const SHIPPED_WORLDS: [(&str, &str); 2] = [
+    (
+        "calibrated",
+        include_str!("../../assets/profiles/calibrated.toml"),
+    ),
+    (
+        "original",
+        include_str!("../../assets/profiles/original.toml"),
+    ),
+];
+
+/// The table of a `--config FILE|NAME` (a file, or a shipped world's text) and its name
+/// for messages, not yet merged.
+pub fn user_table(p: &Path) -> Result<(toml::Table, String)> {
+    if !p.exists() && !is_file_arg(&p.to_string_lossy()) {
+        let name = p.to_string_lossy();
+        let (_, text) = SHIPPED_WORLDS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .ok_or_else(|| {
+                Error::input(format!(
+                    "--config {name}: no such file, and not a shipped world (expected one of {}, or a .toml file)",
+                    SHIPPED_WORLDS.iter().map(|w| w.0).collect::<Vec<_>>().join(", ")
+                ))
+            })?;
+        let origin = format!("assets/profiles/{name}.toml");
+        return Ok((parse_table(text, &origin)?, origin));
+    }
+    let text = std::fs::read_to_string(p)
+        .map_err(|e| Error::input(format!("{}: cannot read config file: {e}", p.display())))?;
+    let origin = p.display().to_string();
+    Ok((parse_table(&text, &origin)?, origin))
+}
+
 /// Trial settings of training.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -242,15 +278,15 @@ impl ExperimentConfig {
         Self::from_user_text(None).expect("the shipped assets/experiment.toml is valid")
     }
 
-    /// Loads the shipped configuration with a user's file merged over it.
+    /// Loads the shipped configuration with a user's file merged over it. A name that is not
+    /// a file (no `/`, no `.toml`, nothing of that name here) is a shipped world of
+    /// [`SHIPPED_WORLDS`] (`--config calibrated`).
     pub fn load(path: Option<&Path>) -> Result<Self> {
         match path {
             None => Self::from_user_text(None),
             Some(p) => {
-                let text = std::fs::read_to_string(p).map_err(|e| {
-                    Error::input(format!("{}: cannot read config file: {e}", p.display()))
-                })?;
-                Self::from_user_text(Some((&text, &p.display().to_string())))
+                let (table, origin) = user_table(p)?;
+                Self::from_table(table, &origin)
             }
         }
     }

@@ -72,57 +72,76 @@ impl Choice {
     }
 }
 
-/// The choices the study screens (docs/replication.md says why each value).
-pub fn choices() -> Vec<Choice> {
+/// The gait table's (straight step, turn increment) in `cfg`: straight's `s` and right-1's
+/// heading change.
+pub fn gait_parameters(cfg: &ExperimentConfig) -> (f64, f64) {
+    let s = cfg.gaits.iter().find(|g| g.name == "straight").map_or(f64::NAN, |g| g.s);
+    let turn = cfg.gaits.iter().find(|g| g.name == "right-1").map_or(f64::NAN, |g| g.dtheta);
+    (s, turn)
+}
+
+/// The choices the study screens, with their defaults read from the base world `base`
+/// (a value equal to its default is not screened). docs/replication.md says why each value.
+pub fn choices(base: &ExperimentConfig) -> Vec<Choice> {
     use Value::{Num, Word};
-    let c = |key, label, tag, default, values: Vec<Value>| Choice {
+    let (step, turn) = gait_parameters(base);
+    let paper = base.profiles.get("paper");
+    let c = |key, label, tag, default: Value, values: Vec<Value>| Choice {
         key,
         label,
         tag,
         default,
-        values,
+        values: values.into_iter().filter(|v| *v != default).collect(),
+    };
+    let elite = match base.ga.elite {
+        crate::ga::ElitePolicy::Reevaluate => "reevaluate",
+        crate::ga::ElitePolicy::Keep => "keep",
+    };
+    let combine = match base.fitness.combine {
+        crate::ga::TrialCombine::Mean => "mean",
+        crate::ga::TrialCombine::Min => "min",
     };
     vec![
         c(
             "gait_step",
             "straight step length s of the gait table (units; left-k, right-k: s (1 - k/8))",
             "[chosen]",
-            Num(5.0),
+            Num(step),
             vec![Num(3.0), Num(7.0)],
         ),
         c(
             "gait_turn",
             "turn increment of the gait table (degrees; left-k, right-k: -/+ k x it)",
             "[chosen]",
-            Num(6.0),
+            Num(turn),
             vec![Num(3.0), Num(9.0)],
         ),
         c(
             "gait_noise_s",
             "gait noise on s in training (+/- units)",
             "[paper]",
-            Num(0.2),
+            Num(paper.map_or(f64::NAN, |p| p.gait_noise_s)),
             vec![Num(1.0), Num(0.0)],
         ),
         c(
             "light_spread",
             "full spread of the light sensors' cones (degrees)",
             "[chosen]",
-            Num(30.0),
+            Num(base.sensors.light_spread_deg),
             vec![Num(15.0), Num(60.0)],
         ),
         c(
             "goal_radius",
             "goal radius (units)",
             "[chosen]",
-            Num(15.0),
+            Num(base.colony.goal_radius),
             vec![Num(10.0), Num(25.0)],
         ),
         c(
             "gait_noise_deg",
             "gait noise on the turn in training (+/- degrees)",
             "[chosen]",
-            Num(0.2),
+            Num(paper.map_or(f64::NAN, |p| p.gait_noise_deg)),
             vec![Num(2.0), Num(0.0)],
         ),
         c(
@@ -136,29 +155,29 @@ pub fn choices() -> Vec<Choice> {
             "start_spread",
             "start-area spread (+/- units in x and y)",
             "[paper]",
-            Num(10.0),
+            Num(base.robot.start_spread),
             vec![Num(15.0), Num(0.0)],
         ),
         c(
             "ir_light_x",
             "IR light's position along the top wall (x, units)",
             "[chosen]",
-            Num(150.0),
+            Num(base.colony.ir_light[0]),
             vec![Num(50.0), Num(250.0)],
         ),
         c(
             "elite",
             "the elite's fitness",
             "[chosen]",
-            Word("reevaluate"),
-            vec![Word("keep")],
+            Word(elite),
+            vec![Word("keep"), Word("reevaluate")],
         ),
         c(
             "fitness",
             "an individual's fitness from its 3 trials",
             "[chosen]",
-            Word("mean"),
-            vec![Word("min")],
+            Word(combine),
+            vec![Word("min"), Word("mean")],
         ),
     ]
 }
@@ -227,8 +246,9 @@ impl Setting {
         self.values.iter().any(|(k, _)| *k != "random_two_layout")
     }
 
-    /// Its keys as a configuration file would hold them (merged over the shipped one).
-    pub fn table(&self) -> toml::Table {
+    /// Its keys as a configuration file would hold them (merged over the base world `base`,
+    /// whose gait table gives the parameter the setting does not change).
+    pub fn table(&self, base: &ExperimentConfig) -> toml::Table {
         let mut root = toml::Table::new();
         let mut set = |path: &[&str], v: toml::Value| {
             let mut t = &mut root;
@@ -243,8 +263,9 @@ impl Setting {
         };
         let f = toml::Value::Float;
         if self.get("gait_step").is_some() || self.get("gait_turn").is_some() {
-            let s = self.get("gait_step").map_or(5.0, num);
-            let turn = self.get("gait_turn").map_or(6.0, num);
+            let (s0, t0) = gait_parameters(base);
+            let s = self.get("gait_step").map_or(s0, num);
+            let turn = self.get("gait_turn").map_or(t0, num);
             set(&["gaits"], gait_table(s, turn));
         }
         for (key, v) in &self.values {
@@ -308,6 +329,11 @@ pub struct StudyPlan {
     /// Overrides of every setting's configuration (`--quick`: generations, population,
     /// fresh trials).
     pub fixed: Vec<(String, toml::Value)>,
+    /// The base world's keys (`--config`), merged over the shipped configuration under every
+    /// setting, and where they came from (`None`: the shipped world).
+    pub base: (toml::Table, Option<String>),
+    /// The base world, resolved.
+    pub base_config: ExperimentConfig,
 }
 
 impl StudyPlan {
@@ -332,8 +358,21 @@ impl StudyPlan {
 
     /// The full study (`seeds` = N, default 20; `values` screened per choice, default 1 of
     /// the 2 each choice lists) or the `--quick` one (one value per choice).
-    pub fn new(quick: bool, seeds: Option<u64>, values: Option<usize>) -> Self {
-        let mut choices = choices();
+    pub fn new(
+        quick: bool,
+        seeds: Option<u64>,
+        values: Option<usize>,
+        base: Option<(toml::Table, String)>,
+    ) -> Result<Self> {
+        let (table, origin) = match base {
+            Some((t, o)) => (t, Some(o)),
+            None => (toml::Table::new(), None),
+        };
+        let base_config = ExperimentConfig::from_table(
+            table.clone(),
+            origin.as_deref().unwrap_or("assets/experiment.toml"),
+        )?;
+        let mut choices = choices(&base_config);
         let keep = if quick { 1 } else { values.unwrap_or(1) };
         for c in &mut choices {
             c.values.truncate(keep.max(1));
@@ -351,7 +390,7 @@ impl StudyPlan {
         } else {
             (seeds.unwrap_or(20), Vec::new(), 2000)
         };
-        Self {
+        Ok(Self {
             quick,
             seeds: n,
             screen: (n / 2).max(1),
@@ -361,7 +400,9 @@ impl StudyPlan {
             candidates: 1,
             choices,
             fixed,
-        }
+            base: (table, origin),
+            base_config,
+        })
     }
 
     fn choice(&self, key: &str) -> &Choice {
@@ -385,7 +426,9 @@ impl StudyPlan {
 
     /// A setting's resolved configuration.
     pub fn config(&self, s: &Setting) -> Result<ExperimentConfig> {
-        let cfg = ExperimentConfig::from_table(s.table(), &format!("study setting {}", s.id()))?;
+        let mut t = self.base.0.clone();
+        deep_merge(&mut t, s.table(&self.base_config));
+        let cfg = ExperimentConfig::from_table(t, &format!("study setting {}", s.id()))?;
         if self.fixed.is_empty() {
             Ok(cfg)
         } else {
@@ -443,6 +486,18 @@ impl StudyPlan {
             envs,
             (a..=b).collect(),
         ))
+    }
+}
+
+/// `over` merged into `into`, tables key by key, every other value replaced.
+fn deep_merge(into: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (into.get_mut(&k), v) {
+            (Some(toml::Value::Table(a)), toml::Value::Table(b)) => deep_merge(a, b),
+            (_, v) => {
+                into.insert(k, v);
+            }
+        }
     }
 }
 
@@ -700,6 +755,9 @@ fn plan_record(plan: &StudyPlan) -> String {
         plan.grid_choices,
         plan.candidates
     );
+    if let Some(o) = &plan.base.1 {
+        let _ = writeln!(s, "base_world = {o:?}");
+    }
     for (k, v) in &plan.fixed {
         let _ = writeln!(s, "# fixed: {k} = {v}");
     }
@@ -1032,7 +1090,12 @@ pub fn calibrated_toml(r: &StudyResults) -> String {
         let screen = r.screen.iter().find(|w| w.setting.values == vec![(*k, *v)]);
         let why = screen.map_or(String::new(), |w| {
             let moved: Vec<String> = (0..6)
-                .filter(|&i| w.probs.probability[i] != r.default_screen.probs.probability[i])
+                .filter(|&i| {
+                    (w.probs.probability[i].unwrap_or(0.0)
+                        - r.default_screen.probs.probability[i].unwrap_or(0.0))
+                    .abs()
+                        >= 0.005
+                })
                 .map(|i| {
                     format!(
                         "claim {} {} -> {}",
@@ -1058,7 +1121,7 @@ pub fn calibrated_toml(r: &StudyResults) -> String {
             r.plan.choice(k).default
         );
     }
-    let body = toml::to_string(&c.setting.table()).expect("a table serialises");
+    let body = toml::to_string(&c.setting.table(&r.plan.base_config)).expect("a table serialises");
     s.push_str(&body);
     s
 }
@@ -1501,7 +1564,7 @@ mod tests {
 
     #[test]
     fn settings_resolve_to_the_same_configs_as_their_config_files() {
-        let plan = StudyPlan::new(false, None, Some(2));
+        let plan = StudyPlan::new(false, None, Some(2), None).unwrap();
         let d = plan.config(&Setting::defaults()).unwrap();
         assert_eq!(
             d.to_toml(),
