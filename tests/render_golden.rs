@@ -220,11 +220,20 @@ const ALTERATIONS: &[Alteration] = &[
             .into_iter()
             .any(|sc| sc.paths.pop().is_some())
     }),
+    // The loneliest one of the trail (farthest from every other robot): the first can sit
+    // under the start body, and a stuck robot's last ones lie on top of each other.
     ("a time-lapse outline", |s| {
         s.scenes_mut().into_iter().any(|sc| {
-            sc.robots
-                .iter()
-                .position(|r| r.style == RobotStyle::Outline)
+            let far = |i: usize| {
+                let p = sc.robots[i].pose.pos();
+                (0..sc.robots.len())
+                    .filter(|&j| j != i)
+                    .map(|j| (sc.robots[j].pose.pos() - p).length())
+                    .fold(f32::INFINITY, f32::min)
+            };
+            (0..sc.robots.len())
+                .filter(|&i| sc.robots[i].style == RobotStyle::Outline)
+                .max_by(|&a, &b| far(a).total_cmp(&far(b)))
                 .map(|i| sc.robots.remove(i))
                 .is_some()
         })
