@@ -172,9 +172,13 @@ fn ga_evaluation_equals_scalar_on_every_path() {
         ("double-ridge", "reality-gap", TrialCombine::Min, 2),
     ] {
         let p = problem(env, prof, combine, seed);
+        // Evolve until the population holds successes (realistic designs, early ends).
         let mut g = p.first_generation();
-        for _ in 0..8 {
+        for _ in 0..60 {
             g = p.next_generation(&g);
+            if g.index >= 8 && g.evaluations.iter().any(|e| e.successes > 0) {
+                break;
+            }
         }
         let gen = g.index + 1;
         for first in [0usize, 1] {

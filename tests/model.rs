@@ -23,17 +23,20 @@ fn close(a: DVec2, b: DVec2) -> bool {
 fn gaits_move_along_the_mid_step_heading() {
     let w = world();
     let p = Pose::new(100.0, 100.0, 0.0);
-    // straight: 5 along +x.
+    // straight: s along +x.
     let (s, d) = w.gaits.step(0);
+    assert!(s > 0.0 && d == 0.0);
     let q = w.step(p, s, d, &[]);
-    assert!(close(q.pos, DVec2::new(105.0, 100.0)) && q.heading == 0.0);
-    // right-7 (index 14): s = 0.625, +42 degrees, moving along +21 degrees (clockwise on screen = +y).
-    let (s, d) = w.gaits.step(14);
-    let q = w.step(p, s, d, &[]);
+    assert!(close(q.pos, DVec2::new(100.0 + s, 100.0)) && q.heading == 0.0);
+    // right-7 (index 14): s = s0 / 8, +42 degrees, moving along +21 degrees (clockwise on
+    // screen = +y).
+    let (s7, d) = w.gaits.step(14);
+    assert_eq!((s7, d), (s / 8.0, 42.0));
+    let q = w.step(p, s7, d, &[]);
     let a = 21f64.to_radians();
     assert!(close(
         q.pos,
-        DVec2::new(100.0 + 0.625 * a.cos(), 100.0 + 0.625 * a.sin())
+        DVec2::new(100.0 + s7 * a.cos(), 100.0 + s7 * a.sin())
     ));
     assert_eq!(q.heading, 42.0);
     // left-1 from heading 3 wraps below zero.
@@ -41,8 +44,12 @@ fn gaits_move_along_the_mid_step_heading() {
     let q = w.step(Pose::new(100.0, 100.0, 3.0), s, d, &[]);
     assert!((q.heading - 357.0).abs() < 1e-9);
     // reverse walks backwards.
+    let s0 = w.gaits.step(0).0;
     let (s, d) = w.gaits.step(15);
-    assert!(close(w.step(p, s, d, &[]).pos, DVec2::new(95.0, 100.0)));
+    assert!(close(
+        w.step(p, s, d, &[]).pos,
+        DVec2::new(100.0 - s0, 100.0)
+    ));
     // The table's names and values.
     assert_eq!(w.gaits.name(0), "straight");
     assert_eq!(w.gaits.name(7), "left-7");
@@ -51,11 +58,11 @@ fn gaits_move_along_the_mid_step_heading() {
     for k in 1..=7u8 {
         assert_eq!(
             w.gaits.step(k),
-            (5.0 * (1.0 - k as f64 / 8.0), -6.0 * k as f64)
+            (s0 * (1.0 - k as f64 / 8.0), -6.0 * k as f64)
         );
         assert_eq!(
             w.gaits.step(k + 7),
-            (5.0 * (1.0 - k as f64 / 8.0), 6.0 * k as f64)
+            (s0 * (1.0 - k as f64 / 8.0), 6.0 * k as f64)
         );
     }
 }

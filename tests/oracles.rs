@@ -309,7 +309,7 @@ fn gait_noise_and_step_limits_measured_from_trials() {
             };
             let tr = record_trial(&w, &open, &straight, &TrialKey::fresh(5, k), &opts);
             for f in tr.frames.windows(2) {
-                ds.push((f[1].pose.pos - f[0].pose.pos).length() - 5.0);
+                ds.push((f[1].pose.pos - f[0].pose.pos).length() - w.gaits.step(0).0);
                 let mut d = f[1].pose.heading - f[0].pose.heading;
                 if d > 180.0 {
                     d -= 360.0

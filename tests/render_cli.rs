@@ -159,6 +159,9 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
             "central-mountain",
             "--config",
             "tests/fixtures/small.toml",
+            // Enough generations for a best design that walks out of the start area.
+            "--generations",
+            "24",
             "--out",
         ])
         .arg(&run)

@@ -75,8 +75,16 @@ impl Choice {
 /// The gait table's (straight step, turn increment) in `cfg`: straight's `s` and right-1's
 /// heading change.
 pub fn gait_parameters(cfg: &ExperimentConfig) -> (f64, f64) {
-    let s = cfg.gaits.iter().find(|g| g.name == "straight").map_or(f64::NAN, |g| g.s);
-    let turn = cfg.gaits.iter().find(|g| g.name == "right-1").map_or(f64::NAN, |g| g.dtheta);
+    let s = cfg
+        .gaits
+        .iter()
+        .find(|g| g.name == "straight")
+        .map_or(f64::NAN, |g| g.s);
+    let turn = cfg
+        .gaits
+        .iter()
+        .find(|g| g.name == "right-1")
+        .map_or(f64::NAN, |g| g.dtheta);
     (s, turn)
 }
 
@@ -1571,16 +1579,34 @@ mod tests {
             ExperimentConfig::shipped().to_toml(),
             "defaults are the shipped world"
         );
+        let (s0, t0) = gait_parameters(&d);
+        assert_eq!(
+            (s0, t0),
+            (3.0, 6.0),
+            "the calibrated straight step is the default"
+        );
         let s = Setting {
-            values: vec![
-                ("gait_step", Value::Num(5.0)),
-                ("gait_turn", Value::Num(6.0)),
-            ],
+            values: vec![("gait_step", Value::Num(s0)), ("gait_turn", Value::Num(t0))],
         };
         assert_eq!(
             plan.config(&s).unwrap().gaits,
             d.gaits,
             "the formula gives the shipped gait table"
+        );
+        // Over the original world (`--config original`), the study's base: step 5, and its
+        // gait_step=3 setting is today's default table.
+        let original = crate::experiment::config::user_table(Path::new("original")).unwrap();
+        let op = StudyPlan::new(false, None, Some(2), Some(original)).unwrap();
+        assert_eq!(gait_parameters(&op.base_config), (5.0, 6.0));
+        let three = Setting {
+            values: vec![("gait_step", Value::Num(3.0))],
+        };
+        assert_eq!(op.config(&three).unwrap().gaits, d.gaits);
+        assert_eq!(op.choices[0].values, vec![Value::Num(3.0), Value::Num(7.0)]);
+        assert_eq!(
+            plan.choices[0].values,
+            vec![Value::Num(7.0)],
+            "the default is not screened"
         );
         let s = Setting {
             values: vec![
