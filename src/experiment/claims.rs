@@ -18,9 +18,9 @@ use serde::Serialize;
 use super::config::ExperimentConfig;
 use super::sweep::CollectedRun;
 use crate::error::Result;
-use crate::ga::{evaluate_fresh, Chromosome};
+use crate::ga::{evaluate_fresh, Chromosome, FreshEvaluation};
 use crate::sim::rng::{Purpose, Stream};
-use crate::sim::{Environment, SensorKind, TrialOptions};
+use crate::sim::{Design, Environment, NoiseProfile, SensorKind, TrialOptions, World};
 
 /// The environment the paper could not solve.
 pub const RANDOM_TWO: &str = "random-two";
@@ -109,6 +109,26 @@ pub fn slope(y: &[f64], from: usize) -> f64 {
     sxy / sxx
 }
 
+/// `design` over the configuration's fresh evaluation trials (`evaluation.seed`,
+/// `evaluation.trials`) in `env` and `profile`: trial k is trial k of `hexevo evaluate`.
+pub fn fresh_in(
+    cfg: &ExperimentConfig,
+    world: &World,
+    env: &Environment,
+    design: &Design,
+    profile: &NoiseProfile,
+) -> FreshEvaluation {
+    evaluate_fresh(
+        world,
+        env,
+        design,
+        &cfg.fitness,
+        &TrialOptions::training(profile),
+        cfg.evaluation.seed,
+        cfg.evaluation.trials,
+    )
+}
+
 /// Measures one finished run (read by [`super::sweep::SweepDir::read_run`]): fresh trials
 /// of its final best in its own environment (with the IR-decided steps), in the transfer
 /// profile, and in every other environment of `robot_envs`. The configuration is the run's
@@ -123,24 +143,8 @@ pub fn measure(
     let transfer = cfg.noise_profile(&cfg.paper_experiment.transfer_profile)?;
     let training = cfg.noise_profile(&cfg.profile)?;
     let design = run.best.decode();
-    let success_in = |env: &Environment, profile| {
-        let opts = TrialOptions {
-            profile,
-            jitter: true,
-            start: None,
-            steps: None,
-        };
-        evaluate_fresh(
-            &world,
-            env,
-            &design,
-            &cfg.fitness,
-            &opts,
-            cfg.evaluation.seed,
-            cfg.evaluation.trials,
-        )
-        .success_rate
-    };
+    let success_in =
+        |env: &Environment, profile| fresh_in(cfg, &world, env, &design, profile).success_rate;
     let (own_success, ir_step_fraction) = (run.fresh_success_rate, run.ir_step_fraction);
     let elsewhere = if env.name == RANDOM_TWO {
         Vec::new()
@@ -494,14 +498,17 @@ pub fn bootstrap(
         .iter()
         .enumerate()
         .map(|(i, (env, pq))| {
+            // Each experiment's named quantities in this environment, built once.
+            let drawn: Vec<[(&str, f64); 11]> =
+                verdicts.iter().map(|x| x.quantities[i].1.named()).collect();
             let spreads = pq
                 .named()
                 .iter()
                 .enumerate()
                 .map(|(j, (name, plain))| {
-                    let mut v: Vec<f64> = verdicts
+                    let mut v: Vec<f64> = drawn
                         .iter()
-                        .map(|x| x.quantities[i].1.named()[j].1)
+                        .map(|q| q[j].1)
                         .filter(|v| !v.is_nan())
                         .collect();
                     v.sort_by(f64::total_cmp);

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::claims::{
-    judge, measure, windows, EnvQuantities, Experiment, RunMeasure, Verdict, RANDOM_TWO,
+    fresh_in, judge, measure, windows, EnvQuantities, Experiment, RunMeasure, Verdict, RANDOM_TWO,
     SINGLE_LEFT_RIDGE,
 };
 use super::config::{load_environment, ExperimentConfig};
@@ -16,9 +16,9 @@ use super::fsutil::write_atomic;
 use super::run::{CurveRow, RunDir};
 use super::sweep::{Cell, Layout, Sweep, SweepDir};
 use crate::error::{Error, Result};
-use crate::ga::{evaluate_fresh, Chromosome, FreshEvaluation};
+use crate::ga::{Chromosome, FreshEvaluation};
 use crate::sim::rng::{Purpose, Stream};
-use crate::sim::{Environment, SensorKind, TrialOptions};
+use crate::sim::{Environment, NoiseProfile, SensorKind};
 use rayon::prelude::*;
 
 /// What the experiment runs.
@@ -249,22 +249,10 @@ pub fn collect_paper(
         .clone();
     let paper_profile = cfg.noise_profile(&cfg.profile)?.clone();
     let world = cfg.world();
-    let fresh = |design: &Chromosome, env: &Environment, profile| {
-        let opts = TrialOptions {
-            profile,
-            jitter: true,
-            start: None,
-            steps: None,
-        };
-        evaluate_fresh(
-            &world,
-            env,
-            &design.decode(),
-            &cfg.fitness,
-            &opts,
-            cfg.evaluation.seed,
-            plan.trials,
-        )
+    // The cell's own configuration: its fresh trials are the plan's (`--quick` has fewer).
+    let cell = dir.cell_config("paper")?;
+    let fresh = |design: &Chromosome, env: &Environment, profile: &NoiseProfile| {
+        fresh_in(&cell, &world, env, &design.decode(), profile)
     };
     let mut outcomes = Vec::new();
     for env in &sweep.envs {
@@ -321,7 +309,6 @@ pub fn collect_paper(
     }
     // The claim tests read every run's measures (its design in the transfer profile and in
     // the other environments too), from the same run folders.
-    let measure_cfg = dir.cell_config("paper")?;
     let measures: Vec<RunMeasure> = dir
         .list
         .tasks
@@ -335,7 +322,7 @@ pub fn collect_paper(
                 .iter()
                 .find(|e| e.name == t.env)
                 .expect("a plan environment");
-            measure(&measure_cfg, env, &sweep.envs, &run)
+            measure(&cell, env, &sweep.envs, &run)
         })
         .collect::<Result<_>>()?;
     let experiment = Experiment {

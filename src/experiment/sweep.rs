@@ -1001,12 +1001,7 @@ pub fn fresh_with_ir(
     let world = cfg.world();
     let profile = cfg.noise_profile(&cfg.profile)?;
     let d = design.decode();
-    let opts = TrialOptions {
-        profile,
-        jitter: true,
-        start: None,
-        steps: None,
-    };
+    let opts = TrialOptions::training(profile);
     let trials = cfg.evaluation.trials;
     let per: Vec<(bool, u64, u64)> = (0..trials)
         .into_par_iter()

@@ -107,12 +107,7 @@ impl Problem {
 
     /// The trial options of training.
     pub fn trial_options(&self) -> TrialOptions<'_> {
-        TrialOptions {
-            profile: &self.profile,
-            jitter: true,
-            start: None,
-            steps: None,
-        }
+        TrialOptions::training(&self.profile)
     }
 
     /// Evaluates individual `individual` of generation `generation` on its own trials, on

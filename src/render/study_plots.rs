@@ -46,6 +46,18 @@ fn draw_png(
     super::save_png_atomic(&rgba, path)
 }
 
+/// The label of the row whose centre is at `y` (rows of height 1 from the top, so
+/// `names[0]` is at `y = n - 0.5`); empty between centres.
+fn row_label(names: &[String], y: f64) -> String {
+    let n = names.len();
+    let i = (y - 0.5).round();
+    if (y - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < n {
+        names[n - 1 - i as usize].clone()
+    } else {
+        String::new()
+    }
+}
+
 /// Grouped bars: for each claim (rows, labelled by `claims`), one bar per world with its
 /// probability (absent: not judgeable, no bar), and the 50% line at which a claim
 /// reproduces.
@@ -174,16 +186,8 @@ pub fn sensitivity_chart(
             .x_desc("probability of the claim")
             .x_labels(11)
             .x_label_formatter(&|v| format!("{:.0}%", 100.0 * v))
-            // One label per row, at its centre (rows run top to bottom).
             .y_labels(n * 2 + 1)
-            .y_label_formatter(&move |y| {
-                let i = (y - 0.5).round();
-                if (y - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < n {
-                    names.get(n - 1 - i as usize).cloned().unwrap_or_default()
-                } else {
-                    String::new()
-                }
-            })
+            .y_label_formatter(&move |y| row_label(&names, *y))
             .label_style(("sans-serif", fs * 0.8))
             .axis_desc_style(("sans-serif", fs * 0.9))
             .light_line_style(WHITE)
@@ -230,7 +234,15 @@ pub fn sensitivity_chart(
                 chart
                     .draw_series(std::iter::once(Text::new(
                         value.clone(),
-                        (p + 0.014, yy + 0.1),
+                        // On the side away from the defaults' line, so it stays readable.
+                        (
+                            if *p < default {
+                                p - 0.014 - 0.008 * value.len() as f64
+                            } else {
+                                p + 0.014
+                            },
+                            yy + 0.1,
+                        ),
                         ("sans-serif", fs * 0.7).into_font().color(&dot),
                     )))
                     .map_err(e)?;
@@ -272,29 +284,16 @@ pub fn heatmaps(
                 .y_label_area_size(fs * 8.5)
                 .build_cartesian_2d(0.0f64..nc as f64, 0.0f64..nr as f64)
                 .map_err(e)?;
-            let rows_c = rows.clone();
-            let cols_c = cols.clone();
+
+            // Columns run left to right: the row rule with the order reversed.
+            let cols_reversed: Vec<String> = cols.iter().rev().cloned().collect();
             chart
                 .configure_mesh()
                 .disable_mesh()
                 .x_labels(nc * 2 + 1)
                 .y_labels(nr * 2 + 1)
-                .x_label_formatter(&move |x| {
-                    let i = (x - 0.5).round();
-                    if (x - 0.5 - i).abs() < 1e-6 && i >= 0.0 {
-                        cols_c.get(i as usize).cloned().unwrap_or_default()
-                    } else {
-                        String::new()
-                    }
-                })
-                .y_label_formatter(&move |y| {
-                    let i = (y - 0.5).round();
-                    if (y - 0.5 - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < nr {
-                        rows_c.get(nr - 1 - i as usize).cloned().unwrap_or_default()
-                    } else {
-                        String::new()
-                    }
-                })
+                .x_label_formatter(&|x| row_label(&cols_reversed, *x))
+                .y_label_formatter(&|y| row_label(rows, *y))
                 .x_desc("tested in")
                 .y_desc("evolved in")
                 .label_style(("sans-serif", fs * 0.72))

@@ -59,7 +59,18 @@ pub struct TrialOptions<'a> {
     pub steps: Option<u32>,
 }
 
-impl TrialOptions<'_> {
+impl<'a> TrialOptions<'a> {
+    /// The options of training and of fresh evaluations: jittered blocks, a random start,
+    /// the profile's own step limit.
+    pub fn training(profile: &'a NoiseProfile) -> Self {
+        Self {
+            profile,
+            jitter: true,
+            start: None,
+            steps: None,
+        }
+    }
+
     /// The trial's step limit T.
     pub fn step_limit(&self) -> u32 {
         self.steps.unwrap_or(self.profile.steps)
