@@ -17,7 +17,7 @@
 //! let design = Chromosome::parse(&"0".repeat(212)).unwrap().decode();
 //! assert_eq!(design.sensors_on(), 0);
 //! let profile = cfg.noise_profile("paper").unwrap();
-//! let opts = TrialOptions { profile, jitter: true, start: None, steps: None };
+//! let opts = TrialOptions::training(profile);
 //! let out = run_trial(&world, &env, &design, &TrialKey::fresh(1, 0), &opts, &mut Vec::new(), &mut NoObserver);
 //! // With no sensors the robot walks its default gait (straight) into the colony.
 //! assert!(out.reached_at.is_none() && out.steps == 300);

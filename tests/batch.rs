@@ -107,10 +107,10 @@ proptest! {
         let env = load_environment(SHIPPED_ENVIRONMENTS[env_index].0, &cfg).unwrap();
         let prof = profile(&cfg, which_profile);
         let opts = TrialOptions {
-            profile: &prof,
             jitter,
             start: start.map(|(x, y, h)| Pose::new(x, y, h)),
             steps,
+            ..TrialOptions::training(&prof)
         };
         let ds: Vec<Design> = (0..designs as u64).map(|i| design(seed, i)).collect();
         let jobs: Vec<Job> = ds

@@ -425,12 +425,7 @@ fn lockstep_trials_equal_trials_run_one_by_one() {
     let env = load_environment("double-ridge", &cfg).unwrap();
     for profile in ["paper", "reality-gap"] {
         let profile = cfg.noise_profile(profile).unwrap().clone();
-        let opts = TrialOptions {
-            profile: &profile,
-            jitter: true,
-            start: None,
-            steps: None,
-        };
+        let opts = TrialOptions::training(&profile);
         for i in 0..40u64 {
             let s = Stream::new(i, Purpose::InitialPopulation);
             let design =

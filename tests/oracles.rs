@@ -46,7 +46,7 @@ proptest! {
         let env = load_environment(ENVS[env_i], &cfg).unwrap();
         let design = Chromosome::from_words(words).decode();
         let profile = cfg.noise_profile(if gap { "reality-gap" } else { "paper" }).unwrap();
-        let opts = TrialOptions { profile, jitter: true, start: None, steps: Some(300) };
+        let opts = TrialOptions { steps: Some(300), ..TrialOptions::training(profile) };
         let t = record_trial(&w, &env, &design, &TrialKey::fresh(seed, 0), &opts);
         let eps = 1e-9;
         for f in &t.frames {
@@ -82,12 +82,7 @@ fn problem(ga: impl FnOnce(&mut hexevo::ga::GaParams)) -> Problem {
 /// `run_trial` (the GA evaluates in lockstep with `run_trials`).
 fn fresh(p: &Problem, g: u32, i: usize, c: &Chromosome) -> Evaluation {
     let design = c.decode();
-    let opts = TrialOptions {
-        profile: &p.profile,
-        jitter: true,
-        start: None,
-        steps: None,
-    };
+    let opts = TrialOptions::training(&p.profile);
     let (mut sum, mut successes, mut steps) = (0.0, 0, 0);
     for trial in 0..p.trials {
         let key = TrialKey {
@@ -277,12 +272,7 @@ fn gait_noise_and_step_limits_measured_from_trials() {
     {
         let profile = cfg.noise_profile(name).unwrap();
         // No sensors: it walks straight until the step limit (never reaching the goal).
-        let opts = TrialOptions {
-            profile,
-            jitter: true,
-            start: None,
-            steps: None,
-        };
+        let opts = TrialOptions::training(profile);
         let t = run_trial(
             &w,
             &open,
@@ -302,10 +292,9 @@ fn gait_noise_and_step_limits_measured_from_trials() {
         for k in 0..400u64 {
             let start = Pose::new(150.0, 150.0, (k * 37 % 360) as f64);
             let opts = TrialOptions {
-                profile,
-                jitter: true,
                 start: Some(start),
                 steps: Some(15),
+                ..TrialOptions::training(profile)
             };
             let tr = record_trial(&w, &open, &straight, &TrialKey::fresh(5, k), &opts);
             for f in tr.frames.windows(2) {
@@ -409,12 +398,7 @@ fn record_fresh_records_each_fresh_trial() {
     let w = cfg.world();
     let env = load_environment("double-ridge", &cfg).unwrap();
     let d = Chromosome::from_words([11, 22, 33, 44]).decode();
-    let opts = TrialOptions {
-        profile: cfg.noise_profile("paper").unwrap(),
-        jitter: true,
-        start: None,
-        steps: None,
-    };
+    let opts = TrialOptions::training(cfg.noise_profile("paper").unwrap());
     let rec = hexevo::sim::trial::record_fresh(&w, &env, &d, &opts, 9, 3);
     assert_eq!(rec.len(), 3);
     for (k, t) in rec.iter().enumerate() {
@@ -466,10 +450,10 @@ fn feeler_at_full_reach_detects_in_a_trial() {
             blocks: vec![[centre.x, centre.y]],
         };
         let opts = TrialOptions {
-            profile: cfg.noise_profile("paper").unwrap(),
             jitter: false,
             start: Some(start),
             steps: Some(1),
+            ..TrialOptions::training(cfg.noise_profile("paper").unwrap())
         };
         let t = record_trial(&w, &env, &d, &TrialKey::fresh(1, 0), &opts);
         assert_eq!(t.blocks[0].center, centre);

@@ -50,12 +50,7 @@ fn scene_from_a_trial_has_its_blocks_cones_and_path() {
     let c = Chromosome::parse(&design_bits()).unwrap();
     let design = c.decode();
     let profile = cfg.noise_profile("paper").unwrap().clone();
-    let opts = TrialOptions {
-        profile: &profile,
-        jitter: true,
-        start: None,
-        steps: None,
-    };
+    let opts = TrialOptions::training(&profile);
     let t = record_trial(&world, &env, &design, &TrialKey::fresh(5, 0), &opts);
     let trials = [t.clone()];
     let scene = build_scene(&SceneInput {
@@ -152,9 +147,9 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
         .success();
     assert_eq!(png_size(&one), (480, 400));
     let run = tmp.path().join("run");
-    hexevo()
-        .args([
-            "evolve",
+    common::run::evolve(
+        &run,
+        &[
             "--env",
             "central-mountain",
             "--config",
@@ -162,11 +157,8 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
             // Enough generations for a best design that walks out of the start area.
             "--generations",
             "24",
-            "--out",
-        ])
-        .arg(&run)
-        .assert()
-        .success();
+        ],
+    );
     let f7 = tmp.path().join("f7.png");
     hexevo()
         .args(["render", "--figure", "7", "--run"])

@@ -24,7 +24,8 @@ use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::ga::Chromosome;
 use hexevo::render::build::PathColoring;
 use hexevo::render::figures::{design_panel, figure6, figure7, record_trials, DesignView};
-use hexevo::render::{self, demo, Figure, GpuContext, Offscreen, RobotStyle, Scene, SensorKind};
+use hexevo::render::scene::{self as rs, RobotStyle, Scene, SensorKind};
+use hexevo::render::{self, demo, Figure, GpuContext, Offscreen};
 use hexevo::sim::Environment;
 use image::RgbaImage;
 
@@ -352,8 +353,8 @@ fn comparison_counts_rgb_per_region() {
 /// Readback returns exactly width x height even when rows need padding (width*4 % 256 != 0).
 #[test]
 fn odd_size_readback() {
-    let mut s = render::Scene::colony();
-    s.blocks.push(render::Block::new(150.0, 150.0));
+    let mut s = Scene::colony();
+    s.blocks.push(rs::Block::new(150.0, 150.0));
     let img = Subject::Scene(Box::new(s), 203, 97).render();
     assert_eq!(img.dimensions(), (203, 97));
     // Centre pixel is the grey block, a corner is the white background.

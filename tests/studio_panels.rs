@@ -8,7 +8,9 @@ use std::time::{Duration, Instant};
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
-use hexevo::app::studio::Shown;
+mod common;
+
+use hexevo::app::replay::Shown;
 use hexevo::app::worker::RunState;
 use hexevo::app::{studio_from_args, Studio, StudioArgs};
 use hexevo::experiment::{load_environment, ExperimentConfig};
@@ -48,31 +50,37 @@ fn studio_panels_step_start_pause() {
     let out = tmp.path().join("run");
     let mut h = harness(&out);
     h.step();
-    assert_eq!(h.state().state, RunState::Idle);
+    assert_eq!(h.state().live.state, RunState::Idle);
     assert!(h.state().shown.is_none());
 
     h.get_by_label("Step").click();
     h.step();
     step_until(&mut h, "one generation", |s| {
-        s.summaries.len() == 1 && s.state == RunState::Paused
+        s.live.summaries.len() == 1 && s.live.state == RunState::Paused
     });
     // The view shows generation 0's best, with its recorded trials.
     let shown = h.state().shown.clone().expect("a design is shown");
     assert_eq!(shown.generation, Some(0));
     assert_eq!(shown.trials.len(), 3);
-    assert_eq!(h.state().run_dir.as_deref(), Some(out.as_path()));
+    assert_eq!(h.state().live.run_dir.as_deref(), Some(out.as_path()));
 
     h.get_by_label("Resume").click();
     h.step();
-    step_until(&mut h, "running", |s| s.state == RunState::Running);
-    step_until(&mut h, "a second generation", |s| s.summaries.len() >= 2);
+    step_until(&mut h, "running", |s| s.live.state == RunState::Running);
+    step_until(&mut h, "a second generation", |s| {
+        s.live.summaries.len() >= 2
+    });
     h.get_by_label("Pause").click();
     h.step();
-    step_until(&mut h, "paused", |s| s.state == RunState::Paused);
-    let n = h.state().summaries.len();
+    step_until(&mut h, "paused", |s| s.live.state == RunState::Paused);
+    let n = h.state().live.summaries.len();
     std::thread::sleep(Duration::from_millis(500));
     h.step();
-    assert_eq!(h.state().summaries.len(), n, "no generation after a pause");
+    assert_eq!(
+        h.state().live.summaries.len(),
+        n,
+        "no generation after a pause"
+    );
     let csv = std::fs::read_to_string(out.join("generations.csv")).expect("csv");
     assert_eq!(csv.lines().count(), n + 1);
 }
@@ -87,7 +95,7 @@ fn studio_panels_start_then_select_sensor_row() {
     step_until(&mut h, "a design", |s| s.shown.is_some());
     h.get_by_label("Stop").click();
     h.step();
-    step_until(&mut h, "stopped", |s| s.state == RunState::Stopped);
+    step_until(&mut h, "stopped", |s| s.live.state == RunState::Stopped);
 
     assert_eq!(h.state().selected_slot, None);
     h.get_by_label("7").click();
@@ -109,24 +117,9 @@ fn studio_panels_start_then_select_sensor_row() {
 fn studio_panels_open_a_cli_run_read_only() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let cli = tmp.path().join("cli");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
-        .args([
-            "evolve",
-            "--env",
-            "open",
-            "--seed",
-            "3",
-            "--generations",
-            "2",
-            "--out",
-        ])
-        .arg(&cli)
-        .output()
-        .expect("run hexevo evolve");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    common::run::evolve(
+        &cli,
+        &["--env", "open", "--seed", "3", "--generations", "2"],
     );
     let before = snapshot(&cli);
     let live = tmp.path().join("run");
@@ -186,13 +179,13 @@ fn far_reaching_shown_with(steps: u32) -> Shown {
     let env = load_environment("open", &cfg).expect("env");
     let profile = cfg.noise_profile(&cfg.profile).expect("profile");
     let opts = TrialOptions {
-        profile,
         jitter: false,
         start: Some(Pose {
             pos: glam::DVec2::new(40.0, 150.0),
             heading: 0.0,
         }),
         steps: Some(steps),
+        ..TrialOptions::training(profile)
     };
     let trials = hexevo::sim::trial::record_fresh(&cfg.world(), &env, &d, &opts, 1, 1);
     Shown {
@@ -299,19 +292,6 @@ fn harness_sized(
         .with_size(size)
         .with_pixels_per_point(ppp)
         .build_ui_state(|ui, s: &mut Studio| s.ui(ui, None), studio)
-}
-
-fn cli(args: &[&str], dir: &std::path::Path) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
-        .args(args)
-        .arg(dir)
-        .output()
-        .expect("run hexevo");
-    assert!(
-        out.status.success(),
-        "hexevo {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
 }
 
 /// Every file under `dir` with its length and a hash of its bytes (what "nothing was
@@ -448,10 +428,9 @@ fn far_reaching_shown_steps(env: &str, steps: u32) -> Shown {
     let env = load_environment(env, &cfg).expect("env");
     let profile = cfg.noise_profile(&cfg.profile).expect("profile");
     let opts = TrialOptions {
-        profile,
         jitter: false,
-        start: None,
         steps: Some(steps),
+        ..TrialOptions::training(profile)
     };
     s.trials = Arc::new(hexevo::sim::trial::record_fresh(
         &cfg.world(),
@@ -471,18 +450,9 @@ fn far_reaching_shown_steps(env: &str, steps: u32) -> Shown {
 fn studio_save_png_is_the_render_run_figure() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let run = tmp.path().join("cli");
-    cli(
-        &[
-            "evolve",
-            "--env",
-            "open",
-            "--seed",
-            "3",
-            "--generations",
-            "2",
-            "--out",
-        ],
+    common::run::evolve(
         &run,
+        &["--env", "open", "--seed", "3", "--generations", "2"],
     );
     let reference = tmp.path().join("render.png");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
@@ -553,20 +523,22 @@ fn studio_start_runs_what_the_panel_shows() {
     h.step();
     h.get_by_label("double-ridge").click();
     h.step();
-    assert_eq!(h.state().settings.env, "double-ridge");
+    assert_eq!(h.state().plan.settings.env, "double-ridge");
     assert!(
         has_text(&h, "Start runs these settings"),
         "the panel says the edit is pending"
     );
     h.get_by_label("Start").click();
     h.step();
-    step_until(&mut h, "the run to be prepared", |s| s.run_dir.is_some());
+    step_until(&mut h, "the run to be prepared", |s| {
+        s.live.run_dir.is_some()
+    });
     h.get_by_label("Stop").click();
     h.step();
     let spec = h.state().spec().expect("spec");
     assert_eq!(spec.env.name, "double-ridge", "the worker's RunSpec");
     // The given --out is used (nothing had been written there yet) and holds the new env.
-    assert_eq!(h.state().run_dir.as_deref(), Some(out.as_path()));
+    assert_eq!(h.state().live.run_dir.as_deref(), Some(out.as_path()));
     let inputs = hexevo::experiment::RunDir::open(&out)
         .and_then(|d| d.inputs())
         .expect("run folder");
@@ -584,16 +556,19 @@ fn studio_a_new_run_follows_its_latest_best() {
     step_until(&mut h, "one generation", |s| s.shown.is_some());
     h.get_by_label("follow the latest best").click();
     h.step();
-    assert!(!h.state().follow_live);
+    assert!(!h.state().live.follow_live);
     h.get_by_label("Reset").click();
     h.step();
-    step_until(&mut h, "the reset", |s| s.state == RunState::Idle);
+    step_until(&mut h, "the reset", |s| s.live.state == RunState::Idle);
     h.get_by_label("Step").click();
     h.step();
     step_until(&mut h, "the new run's first generation", |s| {
-        s.summaries.len() == 1 && s.state == RunState::Paused
+        s.live.summaries.len() == 1 && s.live.state == RunState::Paused
     });
-    assert!(h.state().follow_live, "a new run follows its latest best");
+    assert!(
+        h.state().live.follow_live,
+        "a new run follows its latest best"
+    );
     let shown = h
         .state()
         .shown
@@ -609,18 +584,9 @@ fn studio_a_new_run_follows_its_latest_best() {
 fn studio_browsing_shows_the_run_and_extends_it() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let run = tmp.path().join("cli");
-    cli(
-        &[
-            "evolve",
-            "--env",
-            "double-ridge",
-            "--seed",
-            "3",
-            "--generations",
-            "2",
-            "--out",
-        ],
+    common::run::evolve(
         &run,
+        &["--env", "double-ridge", "--seed", "3", "--generations", "2"],
     );
     let before = snapshot(&run);
     let args = StudioArgs {
@@ -662,12 +628,12 @@ fn studio_browsing_shows_the_run_and_extends_it() {
     );
 
     // Extend to 4 generations.
-    h.state_mut().extend_field = 4;
+    h.state_mut().browser.extend_field = 4;
     h.step();
     h.get_by_label("Extend to 4").click();
     h.step();
     step_until(&mut h, "the extended run to finish", |s| {
-        s.state == RunState::Finished
+        s.live.state == RunState::Finished
     });
     h.step();
     assert!(
@@ -676,18 +642,9 @@ fn studio_browsing_shows_the_run_and_extends_it() {
         h.state().live_bar_text()
     );
     let fresh = tmp.path().join("fresh");
-    cli(
-        &[
-            "evolve",
-            "--env",
-            "double-ridge",
-            "--seed",
-            "3",
-            "--generations",
-            "4",
-            "--out",
-        ],
+    common::run::evolve(
         &fresh,
+        &["--env", "double-ridge", "--seed", "3", "--generations", "4"],
     );
     let a = std::fs::read_to_string(run.join("generations.csv")).expect("extended csv");
     let b = std::fs::read_to_string(fresh.join("generations.csv")).expect("fresh csv");
@@ -729,7 +686,7 @@ fn studio_text_has_glyphs_and_the_plot_a_fixed_frame() {
     check_plot(h.state().plot_bounds().expect("plot drawn"), "empty plot");
     h.get_by_label("Step").click();
     h.step();
-    step_until(&mut h, "one generation", |s| s.summaries.len() == 1);
+    step_until(&mut h, "one generation", |s| s.live.summaries.len() == 1);
     h.step();
     check_plot(h.state().plot_bounds().expect("plot drawn"), "after a step");
 
@@ -763,11 +720,11 @@ fn studio_text_has_glyphs_and_the_plot_a_fixed_frame() {
     let mut texts = all_texts(&h);
     texts.extend(tips);
     texts.extend(
-        hexevo::app::studio::GENOME_COLUMNS
+        hexevo::app::panels::genome::GENOME_COLUMNS
             .iter()
             .flat_map(|(a, b)| [a.to_string(), b.to_string()]),
     );
-    texts.push(hexevo::app::studio::GENOME_LEGEND.to_string());
+    texts.push(hexevo::app::panels::genome::GENOME_LEGEND.to_string());
     assert!(texts.len() > 100, "{} texts", texts.len());
     for t in &texts {
         for c in t.chars().filter(|c| !c.is_control()) {
@@ -794,7 +751,7 @@ fn studio_generation_strings_and_legends() {
         h.get_by_label("Step").click();
         h.step();
         step_until(&mut h, "a generation", |s| {
-            s.summaries.len() == k as usize && s.state == RunState::Paused
+            s.live.summaries.len() == k as usize && s.live.state == RunState::Paused
         });
         h.step();
         let last = k - 1;
@@ -816,7 +773,7 @@ fn studio_generation_strings_and_legends() {
         );
     }
     assert_eq!(
-        hexevo::app::studio::browser_text("open", 2, 512, false),
+        hexevo::app::panels::run_browser::browser_text("open", 2, 512, false),
         "open: 2 of 512 generations done (generations 0 to 1), no best.txt yet"
     );
     // Legends and units.
@@ -836,7 +793,7 @@ fn studio_generation_strings_and_legends() {
         assert!(has_text(&h, want), "no {want:?} on screen");
     }
     let succ = h.state().successes_bar_text().expect("successes");
-    let s = h.state().summaries.last().expect("summary").successes;
+    let s = h.state().live.summaries.last().expect("summary").successes;
     assert!(
         succ.contains(&format!("successes {s} of 256 individuals")),
         "{succ}"
@@ -851,13 +808,13 @@ fn studio_population_cloud_is_the_shown_generation() {
     h.step();
     h.get_by_label("Step").click();
     h.step();
-    step_until(&mut h, "one generation", |s| s.summaries.len() == 1);
+    step_until(&mut h, "one generation", |s| s.live.summaries.len() == 1);
     h.get_by_label("population").click();
     h.step();
     h.get_by_label("Step").click();
     h.step();
     step_until(&mut h, "generation 1 and its cloud", |s| {
-        s.summaries.len() == 2 && s.population_matches_shown()
+        s.live.summaries.len() == 2 && s.population_matches_shown()
     });
     let paths = |s: &Studio| s.scene().paths.len();
     assert_eq!(

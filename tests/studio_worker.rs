@@ -5,6 +5,8 @@ use std::path::Path;
 use std::process::Command as Proc;
 use std::time::{Duration, Instant};
 
+mod common;
+
 use hexevo::app::worker::{Command, Event, Pace, RunSpec, RunState, WorkerHandle};
 use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::ga::fitness::trial_fitness;
@@ -60,16 +62,16 @@ fn generations(seen: &[Event]) -> usize {
 
 fn cli_csv(dir: &Path, generations: u32) -> String {
     let out = dir.join("cli");
-    let status = Proc::new(env!("CARGO_BIN_EXE_hexevo"))
-        .args(["evolve", "--env", "central-mountain", "--seed", "1"])
-        .args(["--generations", &generations.to_string(), "--out"])
-        .arg(&out)
-        .output()
-        .expect("run hexevo evolve");
-    assert!(
-        status.status.success(),
-        "hexevo evolve failed: {}",
-        String::from_utf8_lossy(&status.stderr)
+    common::run::evolve(
+        &out,
+        &[
+            "--env",
+            "central-mountain",
+            "--seed",
+            "1",
+            "--generations",
+            &generations.to_string(),
+        ],
     );
     std::fs::read_to_string(out.join("generations.csv")).expect("CLI csv")
 }
@@ -304,13 +306,17 @@ fn studio_worker_step_pace_evaluates_one_generation_per_start() {
 fn studio_worker_extends_a_run_as_if_uninterrupted() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let short = tmp.path().join("short");
-    let status = Proc::new(env!("CARGO_BIN_EXE_hexevo"))
-        .args(["evolve", "--env", "central-mountain", "--seed", "1"])
-        .args(["--generations", "2", "--out"])
-        .arg(&short)
-        .output()
-        .expect("run hexevo evolve");
-    assert!(status.status.success());
+    common::run::evolve(
+        &short,
+        &[
+            "--env",
+            "central-mountain",
+            "--seed",
+            "1",
+            "--generations",
+            "2",
+        ],
+    );
     let mut s = spec(&short, 1, None);
     s.extend_to = Some(4);
     let w = WorkerHandle::spawn(s, 0, || {}).expect("spawn worker");

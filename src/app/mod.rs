@@ -2,14 +2,26 @@
 //!
 //! * [`worker`]: the GA on a background thread with its own rayon pool, driving the same
 //!   [`crate::experiment::run::Runner`] as `hexevo evolve`, talking to the UI over channels.
-//! * [`studio`]: the UI state and panels (experiment, fitness plot, genome inspector,
-//!   replay, run browser, export).
+//! * [`studio`]: the studio's state, made of sub-states ([`settings::RunPlan`],
+//!   [`live::LiveRun`], [`browse::Browsed`], [`replay`], [`view::ViewCamera`],
+//!   [`frame_stats::FrameStats`], [`automation`]), and its frame: lay out the
+//!   [`panels`], then apply the [`Action`]s they pushed.
+//! * [`panels`]: one file per panel (top bar, status bar, experiment, run browser,
+//!   export, legend, genome inspector, fitness plot, replay controls, colony view).
 //! * [`view`]: the colony view, drawn by the wgpu renderer through an egui-wgpu paint
 //!   callback.
 //!
 //! Scenes are built from simulation data by [`crate::render::build`], the same builder
 //! `hexevo render` uses.
 
+pub mod action;
+pub mod automation;
+pub mod browse;
+pub mod frame_stats;
+pub mod live;
+pub mod panels;
+pub mod replay;
+pub mod settings;
 pub mod studio;
 pub mod view;
 pub mod worker;
@@ -20,6 +32,7 @@ use clap::Args;
 
 use crate::error::{Error, Result};
 use crate::experiment::ExperimentConfig;
+pub use action::Action;
 pub use studio::{Automation, Settings, Studio};
 
 /// The message for a machine without a display.
@@ -81,7 +94,7 @@ pub fn studio_from_args(args: &StudioArgs) -> Result<Studio> {
         Some(o) => o.clone(),
         None => {
             let (_, e) = settings.resolve(&base)?;
-            studio::default_out(&e.name, settings.seed)
+            settings::default_out(&e.name, settings.seed)
         }
     };
     let mut studio = Studio::new(base, settings, out)?;

@@ -165,23 +165,6 @@ pub enum Event {
     Error(String),
 }
 
-/// Records the training trials of individual `individual` of generation `generation`:
-/// the trials the GA evaluated for it, reproduced exactly.
-pub fn record_training_trials(
-    problem: &Problem,
-    generation: u32,
-    individual: usize,
-    design: &Design,
-) -> Vec<Trajectory> {
-    let opts = problem.trial_options();
-    (0..problem.trials)
-        .map(|trial| {
-            let key = problem.trial_key(generation, individual, trial);
-            record_trial(&problem.world, &problem.env, design, &key, &opts)
-        })
-        .collect()
-}
-
 /// The handle the UI keeps: a command sender, an event receiver and the thread.
 pub struct WorkerHandle {
     commands: Sender<Command>,
@@ -461,7 +444,9 @@ impl Worker {
             chromosome: s.best_chromosome,
             design,
             fitness: s.best,
-            trials: record_training_trials(r.problem(), s.generation, s.best_index, &design),
+            trials: r
+                .problem()
+                .record_training_trials(s.generation, s.best_index, &design),
         })
     }
 

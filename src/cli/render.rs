@@ -14,7 +14,7 @@ use crate::render::figures::{
     arena_figure, curve_points, design_figure, design_panel, figure6, figure7, plot_curves,
     record_trials, DesignView,
 };
-use crate::render::{save_png_atomic, GpuContext, Offscreen, RenderError};
+use crate::render::{save_png_atomic, GpuContext, Offscreen};
 
 /// What `render --figure 6` needs, when it is missing.
 pub const FIGURE6_NEEDS: &str = "--figure 6 draws the best design of every environment from a `hexevo paper` output folder: give --paper DIR (make one with `hexevo paper --quick --out DIR`, under a minute); for one design in the same style, leave out --figure and give --run DIR or --chromosome BITS --env NAME";
@@ -118,16 +118,9 @@ fn check_png(out: &Path, width: u32, height: u32) -> Result<()> {
     Ok(())
 }
 
-pub(super) fn render_err(e: RenderError) -> Error {
-    match e {
-        RenderError::BadSize { .. } => Error::input(e.to_string()),
-        e => Error::Render(e.to_string()),
-    }
-}
-
 /// A headless GPU context, or the one-line error that says what to install.
 fn gpu() -> Result<GpuContext> {
-    GpuContext::headless().map_err(render_err)
+    Ok(GpuContext::headless()?)
 }
 
 fn resolve(a: &RenderArgs) -> Result<ResolvedDesign> {
@@ -202,10 +195,8 @@ pub fn render(a: RenderArgs) -> Result<()> {
     };
     check_png(&a.out, a.width, height)?;
     let ctx = gpu()?;
-    let img = Offscreen::new(&ctx)
-        .render_figure(&figure, a.width, height)
-        .map_err(render_err)?;
-    save_png_atomic(&img, &a.out).map_err(render_err)?;
+    let img = Offscreen::new(&ctx).render_figure(&figure, a.width, height)?;
+    save_png_atomic(&img, &a.out)?;
     errln!(
         "wrote {} ({}x{}, {})",
         a.out.display(),
@@ -354,7 +345,7 @@ pub fn plot(a: PlotArgs) -> Result<()> {
         (None, Some(dir)) => paper_curves(dir)?,
         (None, None) => return Err(Error::input("give --run DIR or --paper DIR")),
     };
-    plot_curves(&panels, a.width, a.height, &a.out).map_err(render_err)?;
+    plot_curves(&panels, a.width, a.height, &a.out)?;
     errln!("wrote {}", a.out.display());
     Ok(())
 }
@@ -363,7 +354,7 @@ pub fn plot(a: PlotArgs) -> Result<()> {
 /// `fig7.png`) and returns their names; with no adapter, one warning and no GPU figures.
 pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> {
     let mut written = Vec::new();
-    plot_curves(&paper_curves(dir)?, 1500, 1000, &dir.join("curves.png")).map_err(render_err)?;
+    plot_curves(&paper_curves(dir)?, 1500, 1000, &dir.join("curves.png"))?;
     written.push("curves.png".to_string());
     let ctx = match GpuContext::headless() {
         Ok(c) => c,
@@ -374,8 +365,8 @@ pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> 
     };
     let mut off = Offscreen::new(&ctx);
     let f6 = paper_figure6(dir, cfg, cfg.evaluation.seed, 3, PathColoring::Time)?;
-    let img = off.render_figure(&f6, 1500, 1100).map_err(render_err)?;
-    save_png_atomic(&img, dir.join("fig6.png")).map_err(render_err)?;
+    let img = off.render_figure(&f6, 1500, 1100)?;
+    save_png_atomic(&img, dir.join("fig6.png"))?;
     written.push("fig6.png".into());
     if let Some((_, run)) = paper_best_runs(dir)?.into_iter().next() {
         let rd = RunDir::open(&run)?;
@@ -388,10 +379,8 @@ pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> 
             coloring: PathColoring::Time,
         };
         let f7 = fig7(&v, cfg.evaluation.seed, 1)?;
-        let img = off
-            .render_figure(&f7, 1400, fitted_height(&f7, 1400))
-            .map_err(render_err)?;
-        save_png_atomic(&img, dir.join("fig7.png")).map_err(render_err)?;
+        let img = off.render_figure(&f7, 1400, fitted_height(&f7, 1400))?;
+        save_png_atomic(&img, dir.join("fig7.png"))?;
         written.push("fig7.png".into());
     }
     Ok(written)

@@ -131,10 +131,10 @@ pub fn simulate(a: SimulateArgs) -> Result<()> {
         check_pose("--start", p, &world, &blocks)?;
     }
     let opts = TrialOptions {
-        profile: &profile,
         jitter: !a.no_jitter,
         start,
         steps: a.world.steps,
+        ..TrialOptions::training(&profile)
     };
     let design = d.chromosome.decode();
     let tr = record_trial(&world, &d.env, &design, &key, &opts);
@@ -320,10 +320,8 @@ pub fn evaluate(a: EvaluateArgs) -> Result<()> {
     }
     let seed = a.world.seed.unwrap_or(d.config.evaluation.seed);
     let opts = TrialOptions {
-        profile: &profile,
-        jitter: true,
-        start: None,
         steps: a.world.steps,
+        ..TrialOptions::training(&profile)
     };
     let design = d.chromosome.decode();
     let r = a.threads.install(|| {

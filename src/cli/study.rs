@@ -71,7 +71,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
         &mut |dir| exec.execute_and_wait(dir),
         &mut |line| errln!("{line}"),
     )?;
-    let figures = draw_study(&results, &a.out).map_err(super::render::render_err)?;
+    let figures = draw_study(&results, &a.out)?;
     crate::experiment::study::write_report(&results, &a.out, &figures)?;
     if let Some(doc) = &a.docs {
         copy_to_docs(&a.out, doc)?;

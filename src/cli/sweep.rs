@@ -473,8 +473,7 @@ fn cell_figures(dir: &Path, c: &crate::experiment::sweep::Collected) -> Result<u
             (1000, 700)
         };
         let path = figs.join(format!("{}.png", figure_name(cell)));
-        plot_curves_with_bands(&panels, &bands, w, h, &path)
-            .map_err(|e| Error::Render(e.to_string()))?;
+        plot_curves_with_bands(&panels, &bands, w, h, &path)?;
     }
     Ok(cells.len())
 }

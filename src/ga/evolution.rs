@@ -10,8 +10,8 @@ use crate::sim::batch::{self, Evaluator, Job, Unsupported};
 use crate::sim::rng::{Purpose, Stream};
 use crate::sim::trial::run_trials;
 use crate::sim::{
-    run_trial, trial::NoObserver, Design, Environment, NoiseProfile, TrialKey, TrialOptions,
-    TrialOutcome, World,
+    record_trial, run_trial, trial::NoObserver, Design, Environment, NoiseProfile, Trajectory,
+    TrialKey, TrialOptions, TrialOutcome, World,
 };
 
 /// Everything that defines a run's evaluations, fixed for the whole run.
@@ -108,6 +108,23 @@ impl Problem {
     /// The trial options of training.
     pub fn trial_options(&self) -> TrialOptions<'_> {
         TrialOptions::training(&self.profile)
+    }
+
+    /// Records the training trials of individual `individual` of generation `generation`:
+    /// the trials the GA evaluated for it ([`Problem::trial_key`]), reproduced exactly.
+    pub fn record_training_trials(
+        &self,
+        generation: u32,
+        individual: usize,
+        design: &Design,
+    ) -> Vec<Trajectory> {
+        let opts = self.trial_options();
+        (0..self.trials)
+            .map(|trial| {
+                let key = self.trial_key(generation, individual, trial);
+                record_trial(&self.world, &self.env, design, &key, &opts)
+            })
+            .collect()
     }
 
     /// Evaluates individual `individual` of generation `generation` on its own trials, on

@@ -3,9 +3,74 @@
 //! Marks that mean different things get colours far apart: the gait palette keeps clear of
 //! the sensor colours ([`Style::default`]'s tactile green, IR orange and UV purple), so a
 //! path coloured by gait is never read as a sensor. The studio converts these to egui
-//! colours; nothing else in the crate picks a colour for these marks.
+//! colours; nothing else in the crate picks a colour: the engine's defaults
+//! ([`Style::default`], [`Floor::default`], a label's ink), the figures' and plots' inks
+//! and the studio's panels all read them here.
 
 use super::scene::{Color, Floor, Style, Width};
+
+/// Text and outlines on a light page (labels, titles, legend strokes).
+pub const INK: Color = Color::hex(0x202124);
+
+/// A figure panel's axis ticks and tick labels.
+pub const AXIS: Color = Color::hex(0x555555);
+
+/// A tactile feeler's colour is mixed halfway towards this while it touches something.
+pub const FEELER_CONTACT: Color = Color::hex(0x00e040);
+
+/// The light theme's scene style (the engine's [`Style::default`]).
+pub fn light_style() -> Style {
+    Style {
+        block_fill: Color::hex(0x9a9a9a),
+        block_stroke: Color::hex(0x5c5c5c),
+        start_fill: Color::hex(0xcfe7d3).with_alpha(0.8),
+        start_stroke: Color::hex(0x5b9a68),
+        ir_glow: Color::hex(0xffc933).with_alpha(0.55),
+        uv_glow: Color::hex(0x8a3ffc).with_alpha(0.35),
+        ir_light: Color::hex(0xf2a900),
+        uv_light: Color::hex(0x7b2cbf),
+        goal_stroke: Color::hex(0x7b2cbf),
+        robot_fill: Color::hex(0xc9d6e3),
+        robot_stroke: Color::hex(0x2d3e50),
+        tactile: Color::hex(0x2ca02c),
+        ir_sensor: Color::hex(0xff7f0e),
+        uv_sensor: Color::hex(0x9d4edd),
+    }
+}
+
+/// The light theme's floor (the engine's [`Floor::default`]).
+pub fn light_floor() -> Floor {
+    Floor {
+        color: Color::hex(0xf7f5f0),
+        grid_spacing: 10.0,
+        grid_color: Color::hex(0xe2ddd2),
+        grid_width: Width::Px(1.0),
+        wall_thickness: 4.0,
+        wall_color: Color::hex(0x2f3136),
+    }
+}
+
+/// Blue -> purple -> red colour ramp for "colour by time" (t in 0..=1).
+pub fn time_color(t: f32) -> Color {
+    const STOPS: [Color; 4] = [
+        Color::hex(0x2166ac),
+        Color::hex(0x6a51a3),
+        Color::hex(0xc2378b),
+        Color::hex(0xd7301f),
+    ];
+    let t = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f32;
+    let i = (t.floor() as usize).min(STOPS.len() - 2);
+    STOPS[i].lerp(STOPS[i + 1], t - i as f32)
+}
+
+/// A qualitative palette (Tableau 10) for colouring paths by gait, run, etc.
+pub fn category_color(i: usize) -> Color {
+    const P: [u32; 10] = [
+        0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b, 0xe377c2, 0x7f7f7f, 0xbcbd22,
+        0x17becf,
+    ];
+    Color::hex(P[i % P.len()])
+}
 
 /// The colour of gait `g` (0 straight, 1..7 left-k, 8..14 right-k, 15 reverse): sharper
 /// turns are darker. Straight is a neutral near-black, left turns blue, right turns red,
@@ -81,8 +146,11 @@ pub fn highlight(dark: bool) -> Color {
     }
 }
 
-/// The selected sensor's mount marker (fill, stroke).
-pub const MOUNT_MARK: (Color, Color) = (Color::hex(0xffd166), Color::hex(0x7a5900));
+/// The selected sensor's mount marker (fill, stroke): filled with the theme's
+/// [`highlight`], like the sensor's outline, so each theme has one highlight colour.
+pub fn mount_mark(dark: bool) -> (Color, Color) {
+    (highlight(dark), Color::hex(0x7a5900))
+}
 
 /// Fitness plot: best fitness.
 pub const PLOT_BEST: Color = Color::hex(0x2e9e4f);
@@ -92,6 +160,30 @@ pub const PLOT_MEAN: Color = Color::hex(0x5b9bf0);
 pub const PLOT_MIN: Color = Color::hex(0xe06c5a);
 /// Fitness plot: individuals with a success (scaled).
 pub const PLOT_SUCCESS: Color = Color::hex(0xc99a1e);
+
+/// Fitness plot: the line at the shown design's generation.
+pub const PLOT_SHOWN: Color = Color::hex(0xa0a0a0);
+
+/// The paper figures' curve plots (plotters, sRGB bytes): the grid's light lines.
+pub const CURVES_GRID_RGB: [u8; 3] = [235, 235, 235];
+/// The curve plots' best-fitness line.
+pub const CURVES_BEST_RGB: [u8; 3] = [200, 40, 40];
+/// The curve plots' mean-fitness line.
+pub const CURVES_MEAN_RGB: [u8; 3] = [40, 90, 200];
+
+/// The study plots' colour per world setting (Okabe-Ito blue, sky blue, vermillion,
+/// orange: distinguishable with colour blindness).
+pub const STUDY_WORLDS_RGB: [[u8; 3]; 4] =
+    [[0, 114, 178], [86, 180, 233], [213, 94, 0], [230, 159, 0]];
+
+/// The study's specialisation heatmap: white at 0, this at 1 (a success rate's cell).
+pub fn study_heat_rgb(t: f64) -> [u8; 3] {
+    [
+        (255.0 - 247.0 * t) as u8,
+        (255.0 - 207.0 * t) as u8,
+        (255.0 - 148.0 * t) as u8,
+    ]
+}
 
 /// Chromosome bits in the genome inspector: enable, angle, range and gait fields.
 pub const BITS_ENABLE: Color = Color::hex(0x4cc96a);

@@ -59,6 +59,12 @@ impl Block {
     }
 }
 
+/// Rotates robot-frame vector `v` by the heading given as `(cos, sin)`.
+#[inline]
+pub fn rotate(h: DVec2, v: DVec2) -> DVec2 {
+    DVec2::new(h.x * v.x - h.y * v.y, h.y * v.x + h.x * v.y)
+}
+
 /// Distance between two closed axis-aligned rectangles given by corners (0 if they meet).
 pub fn rect_rect_dist_sq(amin: DVec2, amax: DVec2, bmin: DVec2, bmax: DVec2) -> f64 {
     let d = (amin - bmax).max(bmin - amax).max(DVec2::ZERO);

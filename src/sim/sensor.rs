@@ -3,7 +3,7 @@
 use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
-use super::geom::Block;
+use super::geom::{rotate, Block};
 use super::params::{NoiseProfile, SensorParams};
 use super::rng::Stream;
 use super::world::World;
@@ -176,12 +176,6 @@ pub struct Rig {
     tactile_false: f64,
     /// Per-slot effective range and full spread, for figures and reports.
     pub effective: [(f64, f64); SLOT_COUNT],
-}
-
-/// Rotates robot-frame vector `v` by the heading given as `(cos, sin)`.
-#[inline]
-pub fn rotate(h: DVec2, v: DVec2) -> DVec2 {
-    DVec2::new(h.x * v.x - h.y * v.y, h.y * v.x + h.x * v.y)
 }
 
 impl Rig {

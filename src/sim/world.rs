@@ -3,7 +3,7 @@
 use glam::DVec2;
 
 use super::gait::GaitTable;
-use super::geom::{sin_cos_deg, wrap_deg, Block};
+use super::geom::{rotate, sin_cos_deg, wrap_deg, Block};
 use super::params::{ColonyParams, RobotParams, SensorParams};
 
 /// A robot pose: position in colony units, heading in degrees in `[0, 360)`.
@@ -33,7 +33,7 @@ impl Pose {
 
     /// Maps a robot-frame point (+x forward, +y right) into the colony.
     pub fn arena_from_robot(&self, p: DVec2) -> DVec2 {
-        self.pos + super::sensor::rotate(self.forward(), p)
+        self.pos + rotate(self.forward(), p)
     }
 }
 

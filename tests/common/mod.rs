@@ -4,3 +4,4 @@
 pub mod designs;
 pub mod golden;
 pub mod pixels;
+pub mod run;

@@ -3,7 +3,9 @@
 //! (not merely that it is not one colour).
 
 use hexevo::render::build::floor_for;
-use hexevo::render::{time_color, Color, Style};
+use hexevo::render::scene::Style;
+use hexevo::render::theme::time_color;
+use hexevo::render::Color;
 use image::RgbaImage;
 
 /// A pixel rectangle `[x0, x1) x [y0, y1)`.

@@ -5,11 +5,11 @@ use std::path::Path;
 
 use image::RgbaImage;
 
-use super::geometry::{padded_bytes_per_row, unpad_rows};
 use super::gpu::{GpuContext, TARGET_FORMAT};
+use super::readback::{padded_bytes_per_row, unpad_rows};
 use super::renderer::{Layer, Renderer};
 use super::scene::{Color, Scene, Viewport};
-use super::RenderError;
+use crate::render::RenderError;
 
 /// Default MSAA sample count for offscreen images. Shapes are antialiased by their SDF
 /// coverage, so MSAA adds little and costs 3-4x on software rasterisers (lavapipe); use
@@ -91,10 +91,12 @@ pub struct Offscreen {
 }
 
 impl Offscreen {
+    /// An offscreen renderer on `ctx` with the default MSAA sample count.
     pub fn new(ctx: &GpuContext) -> Offscreen {
         Self::with_sample_count(ctx, DEFAULT_SAMPLE_COUNT)
     }
 
+    /// An offscreen renderer on `ctx` with `sample_count` MSAA samples.
     pub fn with_sample_count(ctx: &GpuContext, sample_count: u32) -> Offscreen {
         Offscreen {
             device: ctx.device.clone(),
@@ -110,6 +112,7 @@ impl Offscreen {
         (self.device.clone(), self.queue.clone())
     }
 
+    /// The renderer it draws with.
     pub fn renderer(&mut self) -> &mut Renderer {
         &mut self.renderer
     }

@@ -7,13 +7,14 @@ use std::path::Path;
 use image::RgbaImage;
 use plotters::prelude::*;
 
-use super::build::{build_scene, gait_legend, pose_of, PathColoring, SceneInput};
-use super::figure::{Figure, LegendEntry, Panel, Swatch};
-use super::scene::{Robot, RobotStyle};
-use super::RenderError;
 use crate::experiment::run::CurveRow;
 use crate::experiment::ExperimentConfig;
 use crate::ga::Chromosome;
+use crate::render::build::{build_scene, gait_legend, pose_of, PathColoring, SceneInput};
+use crate::render::figure::{Figure, LegendEntry, Panel, Swatch};
+use crate::render::scene::{Robot, RobotStyle};
+use crate::render::theme;
+use crate::render::RenderError;
 use crate::sim::trial::record_fresh;
 use crate::sim::{Environment, NoiseProfile, Trajectory, TrialOptions};
 
@@ -42,10 +43,8 @@ pub fn record_trials(
     jitter: bool,
 ) -> Vec<Trajectory> {
     let opts = TrialOptions {
-        profile,
         jitter,
-        start: None,
-        steps: None,
+        ..TrialOptions::training(profile)
     };
     record_fresh(
         &v.config.world(),
@@ -114,17 +113,17 @@ pub fn design_panel(
         format!("{title} ({})", v.caption)
     };
     let mut panel = Panel::new(title, scene);
-    panel.labels_min_px = super::figure::MIN_TICKED_PANEL_PX;
+    panel.labels_min_px = crate::render::figure::MIN_TICKED_PANEL_PX;
     panel
 }
 
 /// Tick labels every 100 units along the top (x) and left (y) edges of the colony, in cm,
 /// with room made for them around the colony.
-fn add_axes(scene: &mut super::scene::Scene, size: f32) {
-    use super::scene::{Anchor, Camera, Label, Space};
+fn add_axes(scene: &mut crate::render::scene::Scene, size: f32) {
+    use crate::render::scene::{Anchor, Camera, Label, Space};
     let margin = size * 0.075;
     scene.camera = Camera::fit(scene.colony.expand(margin));
-    let color = super::scene::Color::hex(0x555555);
+    let color = crate::render::theme::AXIS;
     let mut v = 0.0;
     while v <= size + 0.5 {
         let text = format!("{v:.0}");
@@ -159,7 +158,7 @@ fn add_axes(scene: &mut super::scene::Scene, size: f32) {
     // one clipping path the studio shares.
 }
 
-fn legend(style: &super::scene::Style, coloring: PathColoring) -> Vec<LegendEntry> {
+fn legend(style: &crate::render::scene::Style, coloring: PathColoring) -> Vec<LegendEntry> {
     let mut l = Figure::default_legend(style);
     if coloring == PathColoring::Gait {
         l.pop();
@@ -206,7 +205,7 @@ pub fn arena_figure(config: &ExperimentConfig, env: &Environment) -> Figure {
         ),
         scene,
     );
-    panel.labels_min_px = super::figure::MIN_TICKED_PANEL_PX;
+    panel.labels_min_px = crate::render::figure::MIN_TICKED_PANEL_PX;
     let legend = vec![
         LegendEntry::new(Swatch::Fill(style.block_fill), "block"),
         LegendEntry::new(Swatch::Dot(style.ir_light), "IR light"),
@@ -222,7 +221,7 @@ pub fn figure6(mut panels: Vec<Panel>, coloring: PathColoring) -> Figure {
     for p in &mut panels {
         let wall = p.scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
         p.scene.labels.clear();
-        p.scene.camera = super::scene::Camera::fit(p.scene.colony.expand(wall + 2.0));
+        p.scene.camera = crate::render::scene::Camera::fit(p.scene.colony.expand(wall + 2.0));
     }
     let style = panels
         .first()
@@ -352,11 +351,11 @@ pub fn plot_curves_with_bands(
                 .y_label_formatter(&|v| format!("{v:.0}"))
                 .label_style(("sans-serif", fs * 0.8))
                 .axis_desc_style(("sans-serif", fs * 0.9))
-                .light_line_style(RGBColor(235, 235, 235))
+                .light_line_style(rgb(theme::CURVES_GRID_RGB))
                 .draw()
                 .map_err(|e| err(e.to_string()))?;
-            let best = RGBColor(200, 40, 40);
-            let mean = RGBColor(40, 90, 200);
+            let best = rgb(theme::CURVES_BEST_RGB);
+            let mean = rgb(theme::CURVES_MEAN_RGB);
             if let Some(b) = band {
                 for (k, colour) in [(0usize, mean), (1, best)] {
                     let iv = |r: &(u32, [f64; 2], [f64; 2])| if k == 0 { r.1 } else { r.2 };
@@ -404,7 +403,7 @@ pub fn plot_curves_with_bands(
     let rgb =
         image::RgbImage::from_raw(width, height, buf).ok_or_else(|| err("buffer size".into()))?;
     let rgba: RgbaImage = image::DynamicImage::ImageRgb8(rgb).to_rgba8();
-    super::save_png_atomic(&rgba, path)
+    crate::render::save_png_atomic(&rgba, path)
 }
 
 /// Registers hexevo's font as plotters' "sans-serif" (once per process), so that charts
@@ -415,7 +414,7 @@ pub(crate) fn register_plot_font() {
         let _ = plotters::style::register_font(
             "sans-serif",
             FontStyle::Normal,
-            super::text::FONT_BYTES,
+            crate::render::text::FONT_BYTES,
         );
     });
 }
@@ -425,4 +424,9 @@ pub fn curve_points(rows: &[CurveRow]) -> Vec<(u32, f64, f64)> {
     rows.iter()
         .map(|r| (r.generation, r.mean, r.best))
         .collect()
+}
+
+/// A theme colour as plotters' colour.
+pub(crate) fn rgb([r, g, b]: [u8; 3]) -> RGBColor {
+    RGBColor(r, g, b)
 }

@@ -8,18 +8,17 @@ use image::RgbaImage;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::figures::{plot_curves_with_bands, CurveBand, CurvePanel};
-use super::RenderError;
 use crate::experiment::claims::CLAIMS;
 use crate::experiment::study::{StudyFigures, StudyResults, WorldResult};
+use crate::render::figures::rgb;
+use crate::render::figures::{plot_curves_with_bands, CurveBand, CurvePanel};
+use crate::render::theme;
+use crate::render::RenderError;
 
-/// Colours of the worlds in the claim chart, in order (a colour-blind-safe set).
-const WORLD_COLOURS: [RGBColor; 4] = [
-    RGBColor(0, 114, 178),
-    RGBColor(86, 180, 233),
-    RGBColor(213, 94, 0),
-    RGBColor(230, 159, 0),
-];
+/// Colours of the worlds in the claim chart, in order (the theme's colour-blind-safe set).
+fn world_colours() -> [RGBColor; 4] {
+    theme::STUDY_WORLDS_RGB.map(rgb)
+}
 
 fn draw_png(
     width: u32,
@@ -27,7 +26,7 @@ fn draw_png(
     path: &Path,
     body: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>, f64) -> Result<(), String>,
 ) -> Result<(), RenderError> {
-    super::figures::register_plot_font();
+    crate::render::figures::register_plot_font();
     let err = |e: String| RenderError::Png {
         path: path.display().to_string(),
         message: e,
@@ -43,7 +42,7 @@ fn draw_png(
     let rgb =
         image::RgbImage::from_raw(width, height, buf).ok_or_else(|| err("buffer size".into()))?;
     let rgba: RgbaImage = image::DynamicImage::ImageRgb8(rgb).to_rgba8();
-    super::save_png_atomic(&rgba, path)
+    crate::render::save_png_atomic(&rgba, path)
 }
 
 /// The label of the row whose centre is at `y` (rows of height 1 from the top, so
@@ -96,7 +95,7 @@ pub fn claims_chart(
             .map_err(e)?;
         let band = 0.8 / k as f64;
         for (w, (name, ps)) in worlds.iter().enumerate() {
-            let colour = WORLD_COLOURS[w % WORLD_COLOURS.len()];
+            let colour = world_colours()[w % world_colours().len()];
             let bars = ps.iter().enumerate().filter_map(|(c, p)| {
                 p.map(|p| {
                     // Claim 1 at the top.
@@ -196,14 +195,14 @@ pub fn sensitivity_chart(
         chart
             .draw_series(std::iter::once(PathElement::new(
                 vec![(default, 0.0), (default, n as f64)],
-                RGBColor(0, 114, 178).stroke_width(2),
+                rgb(theme::STUDY_WORLDS_RGB[0]).stroke_width(2),
             )))
             .map_err(e)?
             .label(format!("defaults: {:.0}%", 100.0 * default))
             .legend(|(x, y)| {
                 PathElement::new(
                     vec![(x, y), (x + 16, y)],
-                    RGBColor(0, 114, 178).stroke_width(2),
+                    rgb(theme::STUDY_WORLDS_RGB[0]).stroke_width(2),
                 )
             });
         chart
@@ -212,7 +211,7 @@ pub fn sensitivity_chart(
                 BLACK.mix(0.35).stroke_width(1),
             )))
             .map_err(e)?;
-        let dot = RGBColor(213, 94, 0);
+        let dot = rgb(theme::STUDY_WORLDS_RGB[2]);
         for (i, (label, values)) in rows.iter().enumerate() {
             let _ = label;
             let y = (n - 1 - i) as f64 + 0.5;
@@ -304,11 +303,7 @@ pub fn heatmaps(
                 for (c, &x) in row.iter().enumerate() {
                     let y0 = (nr - 1 - r) as f64;
                     let t = if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) };
-                    let colour = RGBColor(
-                        (255.0 - 247.0 * t) as u8,
-                        (255.0 - 207.0 * t) as u8,
-                        (255.0 - 148.0 * t) as u8,
-                    );
+                    let colour = rgb(theme::study_heat_rgb(t));
                     chart
                         .draw_series(std::iter::once(Rectangle::new(
                             [(c as f64, y0), (c as f64 + 1.0, y0 + 1.0)],

@@ -4,14 +4,17 @@
 use glam::Vec2;
 use image::RgbaImage;
 
-use super::offscreen::Offscreen;
-use super::renderer::{Layer, Renderer};
-use super::scene::*;
-use super::RenderError;
+use crate::render::offscreen::Offscreen;
+use crate::render::renderer::{Layer, Renderer};
+use crate::render::scene::*;
+use crate::render::RenderError;
 
+/// One panel of a figure: a titled scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Panel {
+    /// Its title.
     pub title: String,
+    /// Its scene.
     pub scene: Scene,
     /// Narrowest the panel may be drawn, in pixels at scale 1, with its scene's labels
     /// (0: always). Tick labels need a margin the panel only has when it is large enough;
@@ -20,6 +23,7 @@ pub struct Panel {
 }
 
 impl Panel {
+    /// A panel of `scene` titled `title`.
     pub fn new(title: impl Into<String>, scene: Scene) -> Panel {
         Panel {
             title: title.into(),
@@ -29,6 +33,7 @@ impl Panel {
     }
 }
 
+/// What a legend entry shows before its label.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Swatch {
     /// Filled square.
@@ -41,13 +46,17 @@ pub enum Swatch {
     Dot(Color),
 }
 
+/// One legend entry.
 #[derive(Clone, Debug, PartialEq)]
 pub struct LegendEntry {
+    /// Its mark.
     pub swatch: Swatch,
+    /// Its text.
     pub label: String,
 }
 
 impl LegendEntry {
+    /// A legend entry.
     pub fn new(swatch: Swatch, label: impl Into<String>) -> LegendEntry {
         LegendEntry {
             swatch,
@@ -56,19 +65,25 @@ impl LegendEntry {
     }
 }
 
+/// A grid of panels with a title and a legend.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Figure {
+    /// Its title.
     pub title: Option<String>,
+    /// Its panels, row by row.
     pub panels: Vec<Panel>,
     /// Grid columns; 0 = automatic (ceil(sqrt(n))).
     pub columns: usize,
+    /// The legend below the panels.
     pub legend: Vec<LegendEntry>,
+    /// The page colour.
     pub background: Color,
     /// Scale for font sizes and line widths; `None` = `max(1, min(w, h) / 700)`.
     pub px_scale: Option<f32>,
 }
 
 impl Figure {
+    /// A figure of `panels` in `columns` columns.
     pub fn new(title: Option<String>, panels: Vec<Panel>, columns: usize) -> Figure {
         Figure {
             title,
@@ -83,6 +98,7 @@ impl Figure {
     pub fn side_by_side(title: impl Into<String>, left: Panel, right: Panel) -> Figure {
         Figure::new(Some(title.into()), vec![left, right], 2)
     }
+    /// The figure with `legend`.
     pub fn with_legend(mut self, legend: Vec<LegendEntry>) -> Figure {
         self.legend = legend;
         self
@@ -103,11 +119,13 @@ impl Figure {
         ]
     }
 
+    /// The pixel scale of text and lines at `width` x `height` pixels.
     pub fn px_scale_for(&self, width: u32, height: u32) -> f32 {
         self.px_scale
             .unwrap_or_else(|| (width.min(height) as f32 / 700.0).max(1.0))
     }
 
+    /// Columns and rows of the grid.
     pub fn grid_shape(&self) -> (usize, usize) {
         let n = self.panels.len().max(1);
         let cols = if self.columns == 0 {
@@ -150,7 +168,7 @@ impl Figure {
         let (w, h) = (width as f32, height as f32);
         let mut overlay = Scene::blank(Rect::new(0.0, 0.0, w, h));
         overlay.background = Some(self.background);
-        let text = Color::hex(0x202124);
+        let text = crate::render::theme::INK;
         // Margins and gaps shrink with tiny images, so the panels stay inside.
         let small = w.min(h);
         let m = (10.0 * s).min(small * 0.05);
@@ -365,7 +383,7 @@ impl Figure {
                         center: c,
                         radius: 5.0 * s,
                         fill: col,
-                        stroke: Color::hex(0x202124),
+                        stroke: crate::render::theme::INK,
                         stroke_width: Width::Px(1.0),
                     }),
                     Swatch::Line(col) => overlay.shapes.push(Shape::Line {
@@ -443,7 +461,7 @@ pub struct FittedText {
 impl FittedText {
     /// Height of the lines in pixels.
     pub fn height(&self) -> f32 {
-        self.lines.len() as f32 * self.size_px * super::text::LINE_HEIGHT
+        self.lines.len() as f32 * self.size_px * crate::render::text::LINE_HEIGHT
     }
 }
 
@@ -540,7 +558,7 @@ fn wrap(
 
 /// Pushes fitted lines centred under `top_center` (pixels) as overlay labels.
 fn push_lines(overlay: &mut Scene, t: &FittedText, top_center: Vec2, s: f32, color: Color) {
-    let lh = t.size_px * super::text::LINE_HEIGHT;
+    let lh = t.size_px * crate::render::text::LINE_HEIGHT;
     for (k, line) in t.lines.iter().enumerate() {
         overlay.labels.push(
             Label::new(

@@ -6,7 +6,7 @@
 
 use glam::Vec2;
 
-use super::scene::{self as rs, Color, Light, Path, Robot, Scene, Sensor, Shape, Width};
+use crate::render::scene::{self as rs, Color, Light, Path, Robot, Scene, Sensor, Shape, Width};
 use crate::sim::sensor::{mount, SensorKind};
 use crate::sim::trial::Frame;
 use crate::sim::{Design, Trajectory, World, SLOT_COUNT};
@@ -21,11 +21,11 @@ pub enum PathColoring {
     Gait,
 }
 
-pub use super::theme::{floor_for, gait_color};
+pub use crate::render::theme::{floor_for, gait_color};
 
 /// The gait colours as legend entries.
-pub fn gait_legend() -> Vec<super::figure::LegendEntry> {
-    use super::figure::{LegendEntry, Swatch};
+pub fn gait_legend() -> Vec<crate::render::figure::LegendEntry> {
+    use crate::render::figure::{LegendEntry, Swatch};
     vec![
         LegendEntry::new(Swatch::Line(gait_color(0)), "straight"),
         LegendEntry::new(Swatch::Ramp(gait_color(1), gait_color(7)), "left-1..7"),
@@ -138,7 +138,7 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
         sx as f32 + sp,
         sy as f32 + sp,
     ));
-    s.style = super::theme::style_for(input.dark);
+    s.style = crate::render::theme::style_for(input.dark);
     let trial = input
         .trials
         .get(input.trial.min(input.trials.len().saturating_sub(1)));
@@ -161,7 +161,7 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
     s.lights.push(goal);
 
     if let Some(pop) = input.population {
-        let c = super::theme::population(input.dark);
+        let c = crate::render::theme::population(input.dark);
         for p in pop {
             if p.len() >= 2 {
                 let pts = p.iter().map(|&[x, y]| Vec2::new(x, y)).collect();
@@ -205,7 +205,7 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
                         .extend(highlight_shapes(&robot.pose, hs, input.dark));
                 }
                 let m = robot.pose.to_world(v2(mount(slot, w.robot.base_size)));
-                let (fill, stroke) = super::theme::MOUNT_MARK;
+                let (fill, stroke) = crate::render::theme::mount_mark(input.dark);
                 s.shapes.push(Shape::Circle {
                     center: m,
                     radius: 3.0,
@@ -217,7 +217,7 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
             s.robots.push(robot);
         }
     }
-    clip_to_walls(&mut s, super::theme::surround(input.dark));
+    clip_to_walls(&mut s, crate::render::theme::surround(input.dark));
     s
 }
 
@@ -253,7 +253,7 @@ pub fn clip_to_walls(scene: &mut Scene, surround: Color) {
 
 /// Outline shapes drawn over a selected sensor (in colony coordinates).
 fn highlight_shapes(pose: &rs::Pose, s: &Sensor, dark: bool) -> Vec<Shape> {
-    let color = super::theme::highlight(dark);
+    let color = crate::render::theme::highlight(dark);
     let width = Width::Px(2.5);
     match s.shape {
         rs::SensorShape::Feeler { start, end } => vec![Shape::Line {

@@ -4,24 +4,31 @@
 
 use std::mem::size_of;
 
-use super::geometry::{DrawCmd, FrameBuilder, Pipe, SegmentVertex, ShapeInstance};
+use super::frame::{DrawCmd, FrameBuilder, Pipe};
+use super::instance::{SegmentVertex, ShapeInstance, ShapeKind};
 use super::scene::{Scene, Viewport};
 use super::text::TextLayer;
-use super::RenderError;
+use crate::render::RenderError;
 
 /// One scene placed into a viewport of the target.
 #[derive(Clone, Copy, Debug)]
 pub struct Layer<'a> {
+    /// The scene.
     pub scene: &'a Scene,
+    /// Where it is drawn.
     pub viewport: Viewport,
 }
 
 /// Counts of what the last `prepare` uploaded.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct FrameStats {
+    /// Shape instances.
     pub shapes: usize,
+    /// Path segments.
     pub segments: usize,
+    /// Text labels.
     pub labels: usize,
+    /// Draw calls.
     pub draw_calls: usize,
 }
 
@@ -76,10 +83,11 @@ impl GrowBuffer {
     }
 }
 
+/// The wgpu pipelines and buffers that draw scenes: `prepare` uploads a frame, `render` draws it into a render pass.
 pub struct Renderer {
     format: wgpu::TextureFormat,
     sample_count: u32,
-    /// One pipeline per shape kind, indexed by `geometry::kind`.
+    /// One pipeline per shape kind, indexed by [`ShapeKind::id`].
     shape_pipelines: Vec<wgpu::RenderPipeline>,
     segments_pipeline: wgpu::RenderPipeline,
     globals: wgpu::Buffer,
@@ -148,11 +156,11 @@ impl Renderer {
         });
         let shapes_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("hexevo shapes.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/shapes.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/shapes.wgsl").into()),
         });
         let paths_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("hexevo paths.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../shaders/paths.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/paths.wgsl").into()),
         });
 
         let make = |label: &str,
@@ -209,28 +217,21 @@ impl Renderer {
                 cache: None,
             })
         };
-        // Order matches geometry::kind.
-        let shape_pipelines = [
-            ("hexevo shapes: rect", "fs_rect"),
-            ("hexevo shapes: circle", "fs_circle"),
-            ("hexevo shapes: segment", "fs_segment"),
-            ("hexevo shapes: cone", "fs_cone"),
-            ("hexevo shapes: glow", "fs_glow"),
-            ("hexevo shapes: solid", "fs_solid"),
-        ]
-        .iter()
-        .map(|(label, fs)| {
-            make(
-                label,
-                &shapes_module,
-                &shapes_layout,
-                fs,
-                size_of::<ShapeInstance>(),
-                &SHAPE_ATTRS,
-                true,
-            )
-        })
-        .collect();
+        // ShapeKind::ALL is in the order of the kinds' ids: pipeline i draws kind i.
+        let shape_pipelines = ShapeKind::ALL
+            .iter()
+            .map(|k| {
+                make(
+                    k.label(),
+                    &shapes_module,
+                    &shapes_layout,
+                    k.entry_point(),
+                    size_of::<ShapeInstance>(),
+                    &SHAPE_ATTRS,
+                    true,
+                )
+            })
+            .collect();
         let segments_pipeline = make(
             "hexevo path segments",
             &paths_module,
@@ -277,12 +278,15 @@ impl Renderer {
         }
     }
 
+    /// The target's texture format.
     pub fn format(&self) -> wgpu::TextureFormat {
         self.format
     }
+    /// The MSAA sample count the pipelines were built for.
     pub fn sample_count(&self) -> u32 {
         self.sample_count
     }
+    /// What the last prepared frame held.
     pub fn stats(&self) -> FrameStats {
         self.stats
     }
@@ -402,7 +406,7 @@ impl Renderer {
             match c.pipe {
                 Pipe::Shape(k) => {
                     if current != Some(c.pipe) {
-                        let Some(p) = self.shape_pipelines.get(k as usize) else {
+                        let Some(p) = self.shape_pipelines.get(k.id() as usize) else {
                             continue;
                         };
                         pass.set_pipeline(p);

@@ -1,7 +1,7 @@
 //! Headless GPU context: instance, adapter selection (real GPU preferred, software
 //! Vulkan such as Mesa lavapipe accepted), device and queue.
 
-use super::RenderError;
+use crate::render::RenderError;
 
 /// The texture format used for every offscreen target: sRGB-encoded storage, blending in
 /// linear space.
@@ -10,9 +10,13 @@ pub const TARGET_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSr
 /// Short description of the adapter in use, for logs.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct AdapterSummary {
+    /// The adapter's name.
     pub name: String,
+    /// Discrete, integrated, CPU (lavapipe), ...
     pub device_type: wgpu::DeviceType,
+    /// Vulkan, Metal, DX12, GL, ...
     pub backend: wgpu::Backend,
+    /// The driver's description.
     pub driver: String,
 }
 
@@ -40,10 +44,15 @@ impl std::fmt::Display for AdapterSummary {
 /// A wgpu device + queue with no window or surface.
 #[derive(Clone, Debug)]
 pub struct GpuContext {
+    /// The wgpu instance.
     pub instance: wgpu::Instance,
+    /// The adapter.
     pub adapter: wgpu::Adapter,
+    /// The device.
     pub device: wgpu::Device,
+    /// Its queue.
     pub queue: wgpu::Queue,
+    /// What the adapter is.
     pub info: AdapterSummary,
 }
 
@@ -73,6 +82,7 @@ impl GpuContext {
         pollster::block_on(Self::headless_async())
     }
 
+    /// [`GpuContext::headless`] as a future (for callers with their own executor).
     pub async fn headless_async() -> Result<GpuContext, RenderError> {
         let desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         let backends = desc.backends;

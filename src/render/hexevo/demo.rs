@@ -3,8 +3,8 @@
 
 use glam::Vec2;
 
-use super::figure::{Figure, Panel};
-use super::scene::*;
+use crate::render::figure::{Figure, Panel};
+use crate::render::scene::*;
 
 /// A deterministic wiggly trajectory from the start area towards `goal`.
 pub fn demo_trajectory(n: usize, start: Vec2, goal: Vec2, phase: f32) -> Vec<Vec2> {

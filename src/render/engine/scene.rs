@@ -10,20 +10,29 @@ use glam::Vec2;
 /// An sRGB colour with straight (non-premultiplied) alpha, each channel in 0..=1.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Color {
+    /// Red, sRGB, 0..=1.
     pub r: f32,
+    /// Green, sRGB, 0..=1.
     pub g: f32,
+    /// Blue, sRGB, 0..=1.
     pub b: f32,
+    /// Alpha (straight), 0..=1.
     pub a: f32,
 }
 
 impl Color {
+    /// Opaque white.
     pub const WHITE: Color = Color::rgb(1.0, 1.0, 1.0);
+    /// Opaque black.
     pub const BLACK: Color = Color::rgb(0.0, 0.0, 0.0);
+    /// Fully transparent.
     pub const TRANSPARENT: Color = Color::rgba(0.0, 0.0, 0.0, 0.0);
 
+    /// An opaque colour from sRGB channels in 0..=1.
     pub const fn rgb(r: f32, g: f32, b: f32) -> Color {
         Color { r, g, b, a: 1.0 }
     }
+    /// A colour from sRGB channels and straight alpha in 0..=1.
     pub const fn rgba(r: f32, g: f32, b: f32, a: f32) -> Color {
         Color { r, g, b, a }
     }
@@ -36,6 +45,7 @@ impl Color {
             a: 1.0,
         }
     }
+    /// The same colour with alpha `a`.
     pub const fn with_alpha(self, a: f32) -> Color {
         Color { a, ..self }
     }
@@ -87,66 +97,56 @@ pub fn srgb_to_linear(c: f32) -> f32 {
     }
 }
 
-/// Blue -> purple -> red colour ramp for "colour by time" (t in 0..=1).
-pub fn time_color(t: f32) -> Color {
-    const STOPS: [Color; 4] = [
-        Color::hex(0x2166ac),
-        Color::hex(0x6a51a3),
-        Color::hex(0xc2378b),
-        Color::hex(0xd7301f),
-    ];
-    let t = t.clamp(0.0, 1.0) * (STOPS.len() - 1) as f32;
-    let i = (t.floor() as usize).min(STOPS.len() - 2);
-    STOPS[i].lerp(STOPS[i + 1], t - i as f32)
-}
-
-/// A qualitative palette (Tableau 10) for colouring paths by gait, run, etc.
-pub fn category_color(i: usize) -> Color {
-    const P: [u32; 10] = [
-        0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b, 0xe377c2, 0x7f7f7f, 0xbcbd22,
-        0x17becf,
-    ];
-    Color::hex(P[i % P.len()])
-}
+pub use crate::render::theme::{category_color, time_color};
 
 /// Axis-aligned rectangle, `min` = top-left (smallest x and y).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rect {
+    /// Smallest x and y (top-left).
     pub min: Vec2,
+    /// Largest x and y (bottom-right).
     pub max: Vec2,
 }
 
 impl Rect {
+    /// The rectangle from corner (x0, y0) to corner (x1, y1), in any order.
     pub fn new(x0: f32, y0: f32, x1: f32, y1: f32) -> Rect {
         Rect {
             min: Vec2::new(x0.min(x1), y0.min(y1)),
             max: Vec2::new(x0.max(x1), y0.max(y1)),
         }
     }
+    /// The rectangle of `size` centred on `c`.
     pub fn from_center_size(c: Vec2, size: Vec2) -> Rect {
         Rect {
             min: c - size * 0.5,
             max: c + size * 0.5,
         }
     }
+    /// Width (max.x - min.x).
     pub fn width(&self) -> f32 {
         self.max.x - self.min.x
     }
+    /// Height (max.y - min.y).
     pub fn height(&self) -> f32 {
         self.max.y - self.min.y
     }
+    /// Width and height.
     pub fn size(&self) -> Vec2 {
         self.max - self.min
     }
+    /// The centre point.
     pub fn center(&self) -> Vec2 {
         (self.min + self.max) * 0.5
     }
+    /// Grown by `by` on every side (shrunk if negative).
     pub fn expand(&self, by: f32) -> Rect {
         Rect {
             min: self.min - Vec2::splat(by),
             max: self.max + Vec2::splat(by),
         }
     }
+    /// Whether `p` lies inside or on the edge.
     pub fn contains(&self, p: Vec2) -> bool {
         p.x >= self.min.x && p.y >= self.min.y && p.x <= self.max.x && p.y <= self.max.y
     }
@@ -155,44 +155,46 @@ impl Rect {
 /// A length either in output pixels (scaled by the viewport's `px_scale`) or colony units.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Width {
+    /// Pixels (multiplied by the viewport's pixel scale).
     Px(f32),
+    /// Colony units (scaled with the camera).
     Units(f32),
 }
 
 /// Floor, light grid and walls of the colony.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Floor {
+    /// Floor colour.
     pub color: Color,
     /// Grid spacing in colony units; 0 disables the grid.
     pub grid_spacing: f32,
+    /// Grid line colour.
     pub grid_color: Color,
+    /// Grid line width.
     pub grid_width: Width,
     /// Wall thickness in colony units, drawn outside the colony rectangle.
     pub wall_thickness: f32,
+    /// Wall colour.
     pub wall_color: Color,
 }
 
 impl Default for Floor {
     fn default() -> Self {
-        Floor {
-            color: Color::hex(0xf7f5f0),
-            grid_spacing: 10.0,
-            grid_color: Color::hex(0xe2ddd2),
-            grid_width: Width::Px(1.0),
-            wall_thickness: 4.0,
-            wall_color: Color::hex(0x2f3136),
-        }
+        crate::render::theme::light_floor()
     }
 }
 
 /// An axis-aligned square obstacle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Block {
+    /// Centre in colony units.
     pub center: Vec2,
+    /// Side length in colony units.
     pub side: f32,
 }
 
 impl Block {
+    /// A block of the standard side centred on (x, y).
     pub fn new(x: f32, y: f32) -> Block {
         Block {
             center: Vec2::new(x, y),
@@ -201,6 +203,7 @@ impl Block {
     }
 }
 
+/// What a light is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum LightKind {
     /// Infra-red point light.
@@ -209,9 +212,12 @@ pub enum LightKind {
     Uv,
 }
 
+/// A light in the colony.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Light {
+    /// IR or UV.
     pub kind: LightKind,
+    /// Position in colony units.
     pub pos: Vec2,
     /// Radius of the soft glow in colony units.
     pub glow_radius: f32,
@@ -220,6 +226,7 @@ pub struct Light {
 }
 
 impl Light {
+    /// An IR light at (x, y).
     pub fn ir(x: f32, y: f32) -> Light {
         Light {
             kind: LightKind::Ir,
@@ -242,15 +249,20 @@ impl Light {
 /// Robot pose: position in colony units, heading in degrees (0 = +x, clockwise on screen).
 #[derive(Clone, Copy, Debug, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Pose {
+    /// x in colony units.
     pub x: f32,
+    /// y in colony units (growing downward).
     pub y: f32,
+    /// Heading in degrees: 0 = +x, growing clockwise.
     pub heading_deg: f32,
 }
 
 impl Pose {
+    /// A pose at (x, y) facing `heading_deg`.
     pub fn new(x: f32, y: f32, heading_deg: f32) -> Pose {
         Pose { x, y, heading_deg }
     }
+    /// The position as a vector.
     pub fn pos(&self) -> Vec2 {
         Vec2::new(self.x, self.y)
     }
@@ -267,10 +279,14 @@ impl Pose {
     }
 }
 
+/// The kind of a drawn sensor (picks its colour).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum SensorKind {
+    /// A tactile feeler.
     Tactile,
+    /// An IR light sensor.
     Ir,
+    /// A UV light sensor.
     Uv,
 }
 
@@ -278,21 +294,34 @@ pub enum SensorKind {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SensorShape {
     /// A tactile feeler: straight segment from `start` to `end`.
-    Feeler { start: Vec2, end: Vec2 },
+    Feeler {
+        /// Where it leaves the body.
+        start: Vec2,
+        /// Its tip.
+        end: Vec2,
+    },
     /// A light sensor's field of view: circular sector with apex at `mount`, axis at
     /// `angle_deg` relative to the heading, `range` units long, `spread_deg` full width.
     Cone {
+        /// Apex on the body, robot frame.
         mount: Vec2,
+        /// Direction in degrees, robot frame (0 = forward, clockwise).
         angle_deg: f32,
+        /// Range in colony units.
         range: f32,
+        /// Full opening angle in degrees.
         spread_deg: f32,
     },
 }
 
+/// A sensor drawn on a robot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sensor {
+    /// What it senses.
     pub kind: SensorKind,
+    /// Its shape in the robot frame.
     pub shape: SensorShape,
+    /// Whether it detects something in this frame (drawn stronger).
     pub detecting: bool,
 }
 
@@ -312,6 +341,7 @@ impl Sensor {
             detecting,
         }
     }
+    /// A light sensor's cone.
     pub fn cone(
         kind: SensorKind,
         mount: Vec2,
@@ -333,6 +363,7 @@ impl Sensor {
     }
 }
 
+/// How a robot's body is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RobotStyle {
     /// Filled body with outline and heading mark.
@@ -344,18 +375,22 @@ pub enum RobotStyle {
 /// The robot's 30 x 30 base square at a pose, plus its sensors.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {
+    /// Where it is.
     pub pose: Pose,
     /// Side of the base square (30).
     pub size: f32,
+    /// How its body is drawn.
     pub style: RobotStyle,
     /// Overall opacity multiplier (time-lapse outlines use < 1).
     pub alpha: f32,
     /// Body fill; `None` = default.
     pub color: Option<Color>,
+    /// Its sensors.
     pub sensors: Vec<Sensor>,
 }
 
 impl Robot {
+    /// A robot at `pose` with no sensors, in the default size and style.
     pub fn new(pose: Pose) -> Robot {
         Robot {
             pose,
@@ -374,6 +409,7 @@ impl Robot {
             ..Robot::new(pose)
         }
     }
+    /// The robot with `sensors`.
     pub fn with_sensors(mut self, sensors: Vec<Sensor>) -> Robot {
         self.sensors = sensors;
         self
@@ -383,13 +419,16 @@ impl Robot {
 /// A polyline with per-vertex colour.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Path {
+    /// Points in colony units.
     pub points: Vec<Vec2>,
     /// One colour per point, or a single colour for the whole path.
     pub colors: Vec<Color>,
+    /// Line width.
     pub width: Width,
 }
 
 impl Path {
+    /// A path of one colour.
     pub fn new(points: Vec<Vec2>, color: Color, width: Width) -> Path {
         Path {
             points,
@@ -409,6 +448,7 @@ impl Path {
             width,
         }
     }
+    /// The colour at point `i` (the last colour past the end; black if none).
     pub fn color_at(&self, i: usize) -> Color {
         match self.colors.len() {
             0 => Color::BLACK,
@@ -425,23 +465,39 @@ impl Path {
 /// A generic primitive drawn above robots (legend swatches, annotations, markers).
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
+    /// A rectangle.
     Rect {
+        /// Where.
         rect: Rect,
+        /// Fill.
         fill: Color,
+        /// Outline.
         stroke: Color,
+        /// Outline width.
         stroke_width: Width,
     },
+    /// A circle.
     Circle {
+        /// Centre.
         center: Vec2,
+        /// Radius in colony units.
         radius: f32,
+        /// Fill.
         fill: Color,
+        /// Outline.
         stroke: Color,
+        /// Outline width.
         stroke_width: Width,
     },
+    /// A straight line.
     Line {
+        /// Start.
         a: Vec2,
+        /// End.
         b: Vec2,
+        /// Colour.
         color: Color,
+        /// Width.
         width: Width,
     },
 }
@@ -458,15 +514,24 @@ pub enum Space {
 /// Which point of the text box sits at `pos`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Anchor {
+    /// The text's top-left corner.
     #[default]
     TopLeft,
+    /// The middle of its top edge.
     TopCenter,
+    /// Its top-right corner.
     TopRight,
+    /// The middle of its left edge.
     CenterLeft,
+    /// Its centre.
     Center,
+    /// The middle of its right edge.
     CenterRight,
+    /// Its bottom-left corner.
     BottomLeft,
+    /// The middle of its bottom edge.
     BottomCenter,
+    /// Its bottom-right corner.
     BottomRight,
 }
 
@@ -488,18 +553,25 @@ impl Anchor {
     }
 }
 
+/// A text label.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Label {
+    /// The text.
     pub text: String,
+    /// Anchor position, in `space`.
     pub pos: Vec2,
+    /// Whether `pos` is in colony units or pixels.
     pub space: Space,
+    /// Which point of the text lies at `pos`.
     pub anchor: Anchor,
     /// Font size in pixels (scaled by the viewport's `px_scale`).
     pub size_px: f32,
+    /// Text colour.
     pub color: Color,
 }
 
 impl Label {
+    /// A label of `size_px` pixels at `pos`, anchored top-left, in the theme's ink.
     pub fn new(text: impl Into<String>, pos: Vec2, space: Space, size_px: f32) -> Label {
         Label {
             text: text.into(),
@@ -507,13 +579,15 @@ impl Label {
             space,
             anchor: Anchor::TopLeft,
             size_px,
-            color: Color::hex(0x202124),
+            color: crate::render::theme::INK,
         }
     }
+    /// The label anchored at `anchor`.
     pub fn anchored(mut self, anchor: Anchor) -> Label {
         self.anchor = anchor;
         self
     }
+    /// The label in `color`.
     pub fn colored(mut self, color: Color) -> Label {
         self.color = color;
         self
@@ -523,44 +597,44 @@ impl Label {
 /// Colours used for the fixed parts of a scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Style {
+    /// Block fill.
     pub block_fill: Color,
+    /// Block outline.
     pub block_stroke: Color,
+    /// Start area fill.
     pub start_fill: Color,
+    /// Start area outline.
     pub start_stroke: Color,
+    /// The IR light's glow.
     pub ir_glow: Color,
+    /// The UV light's glow.
     pub uv_glow: Color,
+    /// The IR light's dot.
     pub ir_light: Color,
+    /// The UV light's (the goal's) dot.
     pub uv_light: Color,
+    /// The goal circle's outline.
     pub goal_stroke: Color,
+    /// Robot body fill.
     pub robot_fill: Color,
+    /// Robot body outline.
     pub robot_stroke: Color,
+    /// Tactile feelers.
     pub tactile: Color,
+    /// IR sensors.
     pub ir_sensor: Color,
+    /// UV sensors.
     pub uv_sensor: Color,
 }
 
 impl Default for Style {
     fn default() -> Self {
-        Style {
-            block_fill: Color::hex(0x9a9a9a),
-            block_stroke: Color::hex(0x5c5c5c),
-            start_fill: Color::hex(0xcfe7d3).with_alpha(0.8),
-            start_stroke: Color::hex(0x5b9a68),
-            ir_glow: Color::hex(0xffc933).with_alpha(0.55),
-            uv_glow: Color::hex(0x8a3ffc).with_alpha(0.35),
-            ir_light: Color::hex(0xf2a900),
-            uv_light: Color::hex(0x7b2cbf),
-            goal_stroke: Color::hex(0x7b2cbf),
-            robot_fill: Color::hex(0xc9d6e3),
-            robot_stroke: Color::hex(0x2d3e50),
-            tactile: Color::hex(0x2ca02c),
-            ir_sensor: Color::hex(0xff7f0e),
-            uv_sensor: Color::hex(0x9d4edd),
-        }
+        crate::render::theme::light_style()
     }
 }
 
 impl Style {
+    /// The colour of a sensor of `kind`.
     pub fn sensor_color(&self, kind: SensorKind) -> Color {
         match kind {
             SensorKind::Tactile => self.tactile,
@@ -576,12 +650,16 @@ impl Style {
 /// point shown at the viewport centre (pan); `zoom > 1` magnifies.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
+    /// The area the camera fits into the viewport (colony units).
     pub view: Rect,
+    /// The point at the viewport's centre (colony units).
     pub center: Vec2,
+    /// Magnification over the fitted view (1 = fit).
     pub zoom: f32,
 }
 
 impl Camera {
+    /// A camera showing all of `view`, centred.
     pub fn fit(view: Rect) -> Camera {
         Camera {
             view,
@@ -642,6 +720,7 @@ impl Viewport {
             clip: false,
         }
     }
+    /// A viewport of `rect` inside a target of `target_size` pixels, at `px_scale`.
     pub fn sub(rect: Rect, target_size: [u32; 2], px_scale: f32) -> Viewport {
         Viewport {
             rect,
@@ -650,6 +729,7 @@ impl Viewport {
             clip: true,
         }
     }
+    /// The viewport with pixel scale `s` (line widths and text sizes in pixels are multiplied by it).
     pub fn with_px_scale(mut self, s: f32) -> Viewport {
         self.px_scale = s;
         self
@@ -666,18 +746,27 @@ pub fn auto_px_scale(width: u32, height: u32) -> f32 {
 pub struct Scene {
     /// The colony rectangle (0,0)-(300,300).
     pub colony: Rect,
+    /// The camera.
     pub camera: Camera,
     /// Fills the whole viewport first; `None` leaves what is there.
     pub background: Option<Color>,
+    /// The floor with its grid and walls, if drawn.
     pub floor: Option<Floor>,
+    /// The start area, if drawn.
     pub start_area: Option<Rect>,
+    /// Obstacles.
     pub blocks: Vec<Block>,
+    /// Lights.
     pub lights: Vec<Light>,
+    /// Paths (trajectories).
     pub paths: Vec<Path>,
+    /// Robots.
     pub robots: Vec<Robot>,
     /// Extra primitives drawn above robots.
     pub shapes: Vec<Shape>,
+    /// Text labels.
     pub labels: Vec<Label>,
+    /// Colours of the colony's marks.
     pub style: Style,
 }
 
@@ -726,5 +815,78 @@ impl Scene {
     /// Total path segments (for sizing / stats).
     pub fn segment_count(&self) -> usize {
         self.paths.iter().map(Path::segment_count).sum()
+    }
+}
+
+#[cfg(test)]
+mod camera_tests {
+    use super::*;
+
+    fn vp(w: u32, h: u32) -> Viewport {
+        Viewport::full(w, h)
+    }
+
+    #[test]
+    fn camera_maps_colony_to_pixels_y_down() {
+        let cam = Camera::fit(Rect::new(0.0, 0.0, 300.0, 300.0));
+        let v = vp(600, 600);
+        assert_eq!(cam.scale(&v), 2.0);
+        assert_eq!(cam.to_pixel(Vec2::new(0.0, 0.0), &v), Vec2::new(0.0, 0.0));
+        assert_eq!(
+            cam.to_pixel(Vec2::new(300.0, 0.0), &v),
+            Vec2::new(600.0, 0.0)
+        );
+        // y grows downward on screen too.
+        assert_eq!(
+            cam.to_pixel(Vec2::new(0.0, 300.0), &v),
+            Vec2::new(0.0, 600.0)
+        );
+        assert_eq!(
+            cam.to_pixel(Vec2::new(150.0, 75.0), &v),
+            Vec2::new(300.0, 150.0)
+        );
+        let back = cam.to_scene(Vec2::new(300.0, 150.0), &v);
+        assert!((back - Vec2::new(150.0, 75.0)).length() < 1e-4);
+    }
+
+    #[test]
+    fn camera_preserves_aspect_and_centres() {
+        let cam = Camera::fit(Rect::new(0.0, 0.0, 300.0, 300.0));
+        let v = vp(800, 400);
+        assert_eq!(cam.scale(&v), 400.0 / 300.0);
+        // Colony centred horizontally: 200 px bars left and right.
+        assert_eq!(cam.to_pixel(Vec2::new(0.0, 0.0), &v), Vec2::new(200.0, 0.0));
+        assert_eq!(
+            cam.to_pixel(Vec2::new(300.0, 300.0), &v),
+            Vec2::new(600.0, 400.0)
+        );
+        // Sub-viewport offset.
+        let sub = Viewport::sub(Rect::new(100.0, 50.0, 400.0, 350.0), [800, 400], 1.0);
+        assert_eq!(cam.to_pixel(Vec2::ZERO, &sub), Vec2::new(100.0, 50.0));
+    }
+
+    #[test]
+    fn camera_pan_and_zoom() {
+        let mut cam = Camera::fit(Rect::new(0.0, 0.0, 300.0, 300.0));
+        let v = vp(300, 300);
+        cam.pan_pixels(Vec2::new(10.0, -20.0), &v);
+        assert!(
+            (cam.to_pixel(Vec2::new(150.0, 150.0), &v) - Vec2::new(160.0, 130.0)).length() < 1e-4
+        );
+        let cursor = Vec2::new(50.0, 70.0);
+        let under = cam.to_scene(cursor, &v);
+        cam.zoom_about(2.0, cursor, &v);
+        assert_eq!(cam.scale(&v), 2.0);
+        assert!((cam.to_pixel(under, &v) - cursor).length() < 1e-3);
+    }
+
+    #[test]
+    fn pose_frame_heading_clockwise() {
+        let p = Pose::new(100.0, 100.0, 90.0);
+        // Heading 90 points down the screen (+y); robot's right (+y local) is then -x.
+        let f = p.to_world(Vec2::new(10.0, 0.0));
+        assert!((f - Vec2::new(100.0, 110.0)).length() < 1e-4);
+        let r = p.to_world(Vec2::new(0.0, 10.0));
+        assert!((r - Vec2::new(90.0, 100.0)).length() < 1e-4);
     }
 }

@@ -9,11 +9,11 @@ use glyphon::{
     TextArea, TextAtlas, TextBounds, TextRenderer, Viewport,
 };
 
-use super::geometry::PlacedLabel;
-use super::RenderError;
+use super::frame::PlacedLabel;
+use crate::render::RenderError;
 
 /// Ubuntu Light (Ubuntu Font Licence 1.0, see `assets/fonts/UFL.txt`).
-pub static FONT_BYTES: &[u8] = include_bytes!("../../assets/fonts/Ubuntu-Light.ttf");
+pub static FONT_BYTES: &[u8] = include_bytes!("../../../assets/fonts/Ubuntu-Light.ttf");
 /// Family name of the bundled font.
 pub const FONT_FAMILY: &str = "Ubuntu";
 
@@ -107,6 +107,7 @@ fn key(text: &str, size: f32) -> (String, u32) {
 }
 
 impl TextLayer {
+    /// A text layer for targets of `format` with `sample_count` samples.
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,

@@ -1,0 +1,229 @@
+//! The colony view with pan (drag), zoom (scroll; double-click resets) and tooltips. It
+//! fills the central panel's remaining space, and at the default camera the whole colony
+//! with its walls fits in it, centred, at any size, scale factor and zoom.
+
+use std::sync::Arc;
+
+use egui::Ui;
+
+use crate::app::view::{self, ColonyCallback, ViewCamera};
+use crate::render::scene::{Camera, Scene};
+use crate::render::theme;
+use crate::sim::trial::Frame;
+use crate::sim::{Environment, World, SLOT_COUNT};
+
+/// Where the colony view was drawn in the last frame (egui points), for tests and scripts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ViewGeometry {
+    /// The view's rectangle.
+    pub view: egui::Rect,
+    /// The visible part of the window around it (the central panel's clip rectangle).
+    pub clip: egui::Rect,
+    /// The colony with its walls, on screen.
+    pub arena: egui::Rect,
+    /// The camera the view was drawn with.
+    pub camera: Camera,
+    /// The colony square (without walls) in window pixels (for the screenshot's JSON).
+    pub colony_px: [f32; 4],
+}
+
+/// What the view's tooltips read.
+pub struct Hover<'a> {
+    /// The world drawn.
+    pub world: &'a World,
+    /// Its environment (the blocks' nominal places).
+    pub env: &'a Environment,
+    /// The replay's frame.
+    pub frame: Option<&'a Frame>,
+}
+
+/// Draws the view. `camera` is its own state; `fitted` is the scene at the fitted camera
+/// (the view applies `camera` to it). `area` is the central panel's rectangle: the view
+/// takes its full width and the height below the replay rows. Returns where the view was
+/// drawn and the robot's position in colony units (if a robot is drawn).
+pub fn ui(
+    ui: &mut Ui,
+    gpu: Option<&egui_wgpu::RenderState>,
+    area: egui::Rect,
+    camera: &mut ViewCamera,
+    fitted: Scene,
+    hover: &Hover,
+    dark: bool,
+) -> (ViewGeometry, Option<[f32; 2]>) {
+    let fitted_camera = fitted.camera;
+    let mut scene = fitted;
+    scene.camera = camera.apply(fitted_camera);
+    let clip = ui.clip_rect();
+    let top = ui.cursor().min.y;
+    let mut rect = egui::Rect::from_min_max(egui::pos2(area.min.x, top), area.max).intersect(clip);
+    if rect.width() < 20.0 || rect.height() < 20.0 {
+        rect = egui::Rect::from_min_size(rect.min, rect.size().max(egui::vec2(20.0, 20.0)));
+    }
+    // Whole points, so the view does not shift by sub-pixel amounts between frames.
+    let rect = egui::Rect::from_min_max(rect.min.round(), rect.max.round());
+    let resp = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+    let cam = scene.camera;
+    if resp.dragged() {
+        let d = resp.drag_delta();
+        let mut c = cam;
+        c.pan_pixels(
+            glam::Vec2::new(d.x, d.y),
+            &view::points_viewport(rect.size()),
+        );
+        camera.center = Some(c.center);
+    }
+    if resp.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            if let Some(p) = resp.hover_pos() {
+                let mut c = cam;
+                let px = p - rect.min;
+                c.zoom_about(
+                    (scroll / 200.0).exp(),
+                    glam::Vec2::new(px.x, px.y),
+                    &view::points_viewport(rect.size()),
+                );
+                camera.zoom = c.zoom.clamp(0.5, 20.0);
+                camera.center = Some(c.center);
+            }
+        }
+    }
+    if resp.double_clicked() {
+        *camera = ViewCamera::default();
+    }
+    let scene = Arc::new(
+        if camera.center != Some(cam.center) || camera.zoom != cam.zoom {
+            let mut moved = scene;
+            moved.camera = camera.apply(fitted_camera);
+            moved
+        } else {
+            scene
+        },
+    );
+    // The surround is the colour the cones are clipped with at the walls.
+    let clear = theme::surround(dark);
+    let ppp = ui.ctx().pixels_per_point();
+    match gpu {
+        Some(_) => {
+            let size_px = [
+                (rect.width() * ppp).round().max(1.0) as u32,
+                (rect.height() * ppp).round().max(1.0) as u32,
+            ];
+            ui.painter().add(egui_wgpu::Callback::new_paint_callback(
+                rect,
+                ColonyCallback {
+                    scene: scene.clone(),
+                    size_px,
+                    px_scale: ppp,
+                    clear,
+                },
+            ));
+        }
+        None => view::paint_fallback(ui.painter(), rect, &scene, clear),
+    }
+    // Overlay labels drawn by egui (crisp at any DPI).
+    let painter = ui.painter_at(rect);
+    let text = ui.visuals().text_color();
+    let goal = view::to_screen(
+        &scene.camera,
+        rect,
+        glam::Vec2::new(hover.world.goal.x as f32, hover.world.goal.y as f32),
+    );
+    painter.text(
+        goal + egui::vec2(0.0, 20.0 * scene.camera.zoom.min(2.0)),
+        egui::Align2::CENTER_TOP,
+        "UV goal",
+        egui::FontId::proportional(12.0),
+        text,
+    );
+    let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
+    let a0 = view::to_screen(
+        &scene.camera,
+        rect,
+        scene.colony.min - glam::Vec2::splat(wall),
+    );
+    let a1 = view::to_screen(
+        &scene.camera,
+        rect,
+        scene.colony.max + glam::Vec2::splat(wall),
+    );
+    let c0 = view::to_screen(&scene.camera, rect, scene.colony.min);
+    let c1 = view::to_screen(&scene.camera, rect, scene.colony.max);
+    let geometry = ViewGeometry {
+        view: rect,
+        clip,
+        arena: egui::Rect::from_min_max(a0, a1),
+        camera: scene.camera,
+        colony_px: [c0.x * ppp, c0.y * ppp, c1.x * ppp, c1.y * ppp],
+    };
+    let robot = scene.robots.first().map(|r| [r.pose.x, r.pose.y]);
+    if let Some(p) = resp.hover_pos() {
+        let q = view::to_scene(&scene.camera, rect, p);
+        if let Some(tip) = hover_text(&scene, q, hover) {
+            resp.on_hover_text_at_pointer(tip);
+        }
+    }
+    (geometry, robot)
+}
+
+/// The colony view's tooltip at scene point `q` (robot, block, goal or IR light).
+pub fn hover_text(scene: &Scene, q: glam::Vec2, hv: &Hover) -> Option<String> {
+    if let Some(r) = scene.robots.first() {
+        if (q - r.pose.pos()).length() <= r.size * 0.75 {
+            let f = hv.frame;
+            let mut s = format!(
+                "robot at ({:.1}, {:.1}) cm, heading {:.1}\u{b0} (0 = +x, clockwise)",
+                r.pose.x, r.pose.y, r.pose.heading_deg
+            );
+            if let Some(f) = f {
+                s.push_str(&format!("\nstep {}", f.t));
+                if let (Some(rule), Some(g)) = (f.rule, f.gait) {
+                    s.push_str(&format!(
+                        ": rule {} fired -> gait {}",
+                        rule,
+                        hv.world.gaits.name(g)
+                    ));
+                }
+                let det: Vec<String> = (0..SLOT_COUNT)
+                    .filter(|&i| f.detections[i])
+                    .map(|i| format!("{i}"))
+                    .collect();
+                if !det.is_empty() {
+                    s.push_str(&format!("\ndetecting: sensors {}", det.join(", ")));
+                }
+            }
+            return Some(s);
+        }
+    }
+    for (i, b) in scene.blocks.iter().enumerate() {
+        let h = b.side * 0.5;
+        let d = (q - b.center).abs();
+        if d.x <= h && d.y <= h {
+            let nominal = hv.env.blocks.get(i);
+            let mut s = format!(
+                "block {i}: centre ({:.1}, {:.1}) cm, {:.0} x {:.0} cm",
+                b.center.x, b.center.y, b.side, b.side
+            );
+            if let Some([x, y]) = nominal {
+                s.push_str(&format!(
+                    "\nnominal ({x:.0}, {y:.0}), jittered in this trial"
+                ));
+            }
+            return Some(s);
+        }
+    }
+    let l = |p: glam::DVec2| (q - glam::Vec2::new(p.x as f32, p.y as f32)).length();
+    if l(hv.world.goal) <= hv.world.colony.goal_radius as f32 {
+        return Some(format!(
+            "UV light (the goal) at ({:.1}, {:.1}) cm",
+            hv.world.goal.x, hv.world.goal.y
+        ));
+    }
+    if l(hv.world.ir_light) <= 10.0 {
+        return Some(format!(
+            "IR light at ({:.1}, {:.1}) cm",
+            hv.world.ir_light.x, hv.world.ir_light.y
+        ));
+    }
+    None
+}

@@ -1,0 +1,168 @@
+//! The Experiment panel: environment, seed, GA and fitness settings. While browsing it
+//! shows the browsed run's settings, read-only.
+
+use egui::{RichText, Ui};
+
+use crate::app::action::Action;
+use crate::app::browse::Browsed;
+use crate::app::settings::{RunPlan, Settings};
+use crate::app::worker::RunState;
+use crate::experiment::config::SHIPPED_ENVIRONMENTS;
+
+/// Draws the panel; it edits `plan.settings` (its own draft) and asks for the rest.
+pub fn ui(
+    ui: &mut Ui,
+    plan: &mut RunPlan,
+    browsing: Option<&Browsed>,
+    state: RunState,
+    out: &mut Vec<Action>,
+) {
+    if let Some(b) = browsing {
+        let shown = Settings::of(&b.inputs.config, &b.inputs.env.name);
+        ui.label(RichText::new("The browsed run's settings (read-only):").weak());
+        settings_grid_ro(ui, &shown);
+        return;
+    }
+    if plan.continuing.is_some() {
+        ui.label(RichText::new("The continued run's settings (from its folder):").weak());
+    }
+    settings_grid_edit(ui, plan);
+    let edited = plan.edited();
+    if edited {
+        let note = if state == RunState::Idle {
+            "Edited: Start runs these settings (a new run)."
+        } else {
+            "Edited: the current run keeps its settings until \"Apply: new run\"."
+        };
+        ui.label(RichText::new(note).color(ui.visuals().warn_fg_color));
+    }
+    ui.horizontal(|ui| {
+        if ui
+            .add_enabled(edited, egui::Button::new("Apply: new run"))
+            .clicked()
+        {
+            out.push(Action::ApplySettings);
+        }
+        if edited && ui.button("Revert").clicked() {
+            plan.settings = plan.applied.clone();
+        }
+    });
+}
+
+fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
+    let RunPlan { base, settings, .. } = plan;
+    egui::Grid::new("experiment-grid")
+        .num_columns(2)
+        .spacing([8.0, 4.0])
+        .show(ui, |ui| {
+            let l = ui.label("Environment");
+            let shipped = SHIPPED_ENVIRONMENTS.iter().any(|(n, _)| *n == settings.env);
+            egui::ComboBox::from_id_salt("env-combo")
+                .selected_text(if shipped {
+                    settings.env.as_str()
+                } else {
+                    "file…"
+                })
+                .show_ui(ui, |ui| {
+                    for (n, _) in SHIPPED_ENVIRONMENTS {
+                        ui.selectable_value(&mut settings.env, n.to_string(), n);
+                    }
+                })
+                .response
+                .labelled_by(l.id);
+            ui.end_row();
+            let l = ui.label("or TOML file");
+            let mut file = if shipped {
+                String::new()
+            } else {
+                settings.env.clone()
+            };
+            if ui
+                .add(egui::TextEdit::singleline(&mut file).hint_text("path/to/env.toml"))
+                .labelled_by(l.id)
+                .changed()
+                && !file.trim().is_empty()
+            {
+                settings.env = file;
+            }
+            ui.end_row();
+            let l = ui.label("Seed");
+            ui.add(egui::DragValue::new(&mut settings.seed))
+                .labelled_by(l.id);
+            ui.end_row();
+            let l = ui.label("Population");
+            ui.add(egui::DragValue::new(&mut settings.population).range(2..=100_000))
+                .labelled_by(l.id);
+            ui.end_row();
+            let l = ui.label("Generations");
+            ui.add(egui::DragValue::new(&mut settings.generations).range(1..=1_000_000))
+                .labelled_by(l.id);
+            ui.end_row();
+            let l = ui.label("Gait mutation");
+            ui.add(
+                egui::DragValue::new(&mut settings.gait_mutation)
+                    .range(0.0..=1.0)
+                    .speed(0.001)
+                    .max_decimals(4),
+            )
+            .labelled_by(l.id);
+            ui.end_row();
+            let l = ui.label("Mutation (success)");
+            ui.add(
+                egui::DragValue::new(&mut settings.mutation_after_success)
+                    .range(0.0..=1.0)
+                    .speed(0.001)
+                    .max_decimals(4),
+            )
+            .labelled_by(l.id);
+            ui.end_row();
+            let l = ui.label("Mutation (no success)");
+            ui.add(
+                egui::DragValue::new(&mut settings.mutation_no_success)
+                    .range(0.0..=1.0)
+                    .speed(0.001)
+                    .max_decimals(4),
+            )
+            .labelled_by(l.id);
+            ui.end_row();
+            let l = ui.label("Goal bonus");
+            ui.add(egui::DragValue::new(&mut settings.goal_bonus).speed(10.0))
+                .labelled_by(l.id);
+            ui.end_row();
+            let l = ui.label("Noise profile");
+            egui::ComboBox::from_id_salt("profile-combo")
+                .selected_text(settings.profile.as_str())
+                .show_ui(ui, |ui| {
+                    for n in base.profiles.keys() {
+                        ui.selectable_value(&mut settings.profile, n.clone(), n);
+                    }
+                })
+                .response
+                .labelled_by(l.id);
+            ui.end_row();
+        });
+}
+
+/// The settings as a read-only grid (the browsed run's).
+fn settings_grid_ro(ui: &mut Ui, s: &Settings) {
+    egui::Grid::new("experiment-grid-ro")
+        .num_columns(2)
+        .spacing([8.0, 4.0])
+        .show(ui, |ui| {
+            for (k, v) in [
+                ("Environment", s.env.clone()),
+                ("Seed", s.seed.to_string()),
+                ("Population", s.population.to_string()),
+                ("Generations", s.generations.to_string()),
+                ("Gait mutation", s.gait_mutation.to_string()),
+                ("Mutation (success)", s.mutation_after_success.to_string()),
+                ("Mutation (no success)", s.mutation_no_success.to_string()),
+                ("Goal bonus", s.goal_bonus.to_string()),
+                ("Noise profile", s.profile.clone()),
+            ] {
+                ui.label(k);
+                ui.label(RichText::new(v).strong());
+                ui.end_row();
+            }
+        });
+}

@@ -1,0 +1,101 @@
+//! The fitness plot: best, mean and min per generation and successes; click a generation
+//! to show its best design.
+
+use egui::Ui;
+
+use super::swatch_ui;
+use crate::app::action::Action;
+use crate::app::view;
+use crate::app::Studio;
+use crate::render::theme;
+
+/// Draws the plot; returns its axis ranges `[x min, x max, y min, y max]`.
+pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) -> [f64; 4] {
+    use egui_plot::{Line, Plot, PlotPoints, VLine};
+    let rows = s.curves();
+    let shown_gen = s.shown.as_ref().and_then(|s| s.generation);
+    let (best_c, mean_c, min_c, succ_c) = (
+        view::color32_of(theme::PLOT_BEST),
+        view::color32_of(theme::PLOT_MEAN),
+        view::color32_of(theme::PLOT_MIN),
+        view::color32_of(theme::PLOT_SUCCESS),
+    );
+    // One row (clipped when narrow), so the plot keeps its height.
+    ui.horizontal(|ui| {
+        let mut follow = s.live.follow_live;
+        if s.browsing().is_none()
+            && ui
+                .checkbox(&mut follow, "follow the latest best")
+                .changed()
+        {
+            out.push(Action::FollowLive(follow));
+        }
+        ui.strong("Fitness");
+        for (name, c) in [
+            ("best", best_c),
+            ("mean", mean_c),
+            ("min", min_c),
+            ("successes (dashed)", succ_c),
+        ] {
+            swatch_ui(ui, c);
+            ui.label(name).on_hover_text(match name {
+                "best" | "mean" | "min" => "fitness of the generation's individuals",
+                _ => "individuals that reached the goal in at least one trial, drawn so                           that all of the population is the top of the axis",
+            });
+        }
+    });
+    let (total, fmax) = s.plot_axes();
+    let pts = |f: fn(&(u32, f64, f64, f64, u32)) -> f64| -> PlotPoints<'static> {
+        rows.iter().map(|r| [r.0 as f64, f(r)]).collect()
+    };
+    let pop = match s.browsing() {
+        Some(b) => b.problem.ga.population,
+        None => s
+            .live
+            .problem
+            .as_ref()
+            .map_or(s.plan.applied.population, |p| p.ga.population),
+    };
+    // A fixed frame: generations 0..N-1 across, fitness 0..the maximum up (the data may
+    // reach below 0: a failure's fitness can be negative far from the goal).
+    let resp = Plot::new("fitness-plot")
+        .allow_scroll(false)
+        .x_axis_label("generation")
+        .y_axis_label("fitness")
+        .include_x(0.0)
+        .include_x(total.saturating_sub(1) as f64)
+        .include_y(0.0)
+        .include_y(fmax)
+        .show(ui, |pu| {
+            pu.line(Line::new("best", pts(|r| r.1)).color(best_c));
+            pu.line(Line::new("mean", pts(|r| r.2)).color(mean_c));
+            pu.line(Line::new("min", pts(|r| r.3)).color(min_c));
+            // Successes on the fitness axis: all individuals = the maximum fitness.
+            let scale = fmax / pop.max(1) as f64;
+            pu.line(
+                Line::new(
+                    "individuals with a success",
+                    rows.iter()
+                        .map(|r| [r.0 as f64, r.4 as f64 * scale])
+                        .collect::<PlotPoints>(),
+                )
+                .color(succ_c)
+                .style(egui_plot::LineStyle::dashed_loose()),
+            );
+            if let Some(g) = shown_gen {
+                pu.vline(VLine::new("shown", g as f64).color(view::color32_of(theme::PLOT_SHOWN)));
+            }
+            pu.pointer_coordinate()
+        });
+    let b = resp.transform.bounds();
+    let clicked = resp
+        .response
+        .on_hover_text("click a generation to show its best design")
+        .clicked();
+    if clicked {
+        if let Some(p) = resp.inner {
+            out.push(Action::ShowGeneration(p.x.round().max(0.0) as u32));
+        }
+    }
+    [b.min()[0], b.max()[0], b.min()[1], b.max()[1]]
+}

@@ -1,0 +1,150 @@
+//! The top bar: the live run's controls and progress, or the browsed run's; the theme.
+
+use egui::Ui;
+
+use crate::app::action::Action;
+use crate::app::browse::Browsed;
+use crate::app::worker::{Command, Pace, RunState};
+use crate::app::Studio;
+
+/// Draws the top bar.
+pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
+    ui.horizontal_wrapped(|ui| {
+        ui.heading("hexevo studio");
+        ui.separator();
+        match s.browsing() {
+            Some(b) => browse_bar_ui(ui, s, b, out),
+            None => live_bar_ui(ui, s, out),
+        }
+        ui.separator();
+        let label = if s.dark { "Light theme" } else { "Dark theme" };
+        if ui.button(label).clicked() {
+            out.push(Action::ToggleTheme);
+        }
+    });
+}
+
+/// The top bar while browsing: the browsed run, not the live one.
+fn browse_bar_ui(ui: &mut Ui, s: &Studio, b: &Browsed, out: &mut Vec<Action>) {
+    let done = b.curves.len() as u32;
+    let total = b.inputs.config.ga.generations;
+    ui.label(s.browse_bar_text());
+    let n = s.browser.extend_field.max(done);
+    let label = if n > total || done >= total {
+        format!("Extend to {n}")
+    } else {
+        "Continue".to_string()
+    };
+    if ui
+        .add_enabled(n > done, egui::Button::new(label))
+        .on_hover_text(
+            "make this run the live run and evolve it on in its own folder, resumed from \
+             its checkpoint (set the count in the Run browser)",
+        )
+        .clicked()
+    {
+        out.push(Action::ContinueBrowsed((n != total).then_some(n)));
+    }
+    if ui.button("Back to the live run").clicked() {
+        out.push(Action::BackToLive);
+    }
+}
+
+fn live_bar_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
+    let st = s.live.state;
+    if ui
+        .add_enabled(st == RunState::Idle, egui::Button::new("Start"))
+        .on_hover_text("evolve with the Experiment panel's settings")
+        .clicked()
+    {
+        out.push(Action::Command(Command::Start));
+    }
+    if st == RunState::Running {
+        if ui.button("Pause").clicked() {
+            out.push(Action::Command(Command::Pause));
+        }
+    } else if ui
+        .add_enabled(st == RunState::Paused, egui::Button::new("Resume"))
+        .clicked()
+    {
+        out.push(Action::Command(Command::Resume));
+    }
+    if ui
+        .add_enabled(
+            matches!(st, RunState::Idle | RunState::Paused),
+            egui::Button::new("Step"),
+        )
+        .on_hover_text("evaluate one generation, then pause")
+        .clicked()
+    {
+        out.push(Action::Command(Command::Step));
+    }
+    if ui
+        .add_enabled(
+            matches!(st, RunState::Running | RunState::Paused),
+            egui::Button::new("Stop"),
+        )
+        .clicked()
+    {
+        out.push(Action::Command(Command::Stop));
+    }
+    if ui
+        .button("Reset")
+        .on_hover_text("a new run with the same settings")
+        .clicked()
+    {
+        out.push(Action::Reset);
+    }
+    pace_ui(ui, s.live.pace, s.live.pace_rate, out);
+    ui.separator();
+    ui.label(s.live_bar_text());
+    if let Some(text) = s.successes_bar_text() {
+        let trials = s.live.problem.as_ref().map_or(3, |p| p.trials);
+        ui.label(text).on_hover_text(format!(
+            "individuals of the last generation that reached the goal in at least one of \
+             their {trials} trials"
+        ));
+    }
+}
+
+/// The pace control: as fast as possible, N generations per second, or one at a time.
+fn pace_ui(ui: &mut Ui, current: Pace, mut rate: f32, out: &mut Vec<Action>) {
+    let mut pace = current;
+    let name = |p: Pace| match p {
+        Pace::Fastest => "as fast as possible",
+        Pace::PerSecond(_) => "generations per second",
+        Pace::Step => "pause after each generation",
+    };
+    let l = ui.label("Pace");
+    egui::ComboBox::from_id_salt("pace-combo")
+        .selected_text(name(pace))
+        .show_ui(ui, |ui| {
+            for p in [Pace::Fastest, Pace::PerSecond(rate), Pace::Step] {
+                let on = std::mem::discriminant(&p) == std::mem::discriminant(&pace);
+                if ui.selectable_label(on, name(p)).clicked() {
+                    pace = p;
+                }
+            }
+        })
+        .response
+        .labelled_by(l.id)
+        .on_hover_text("how fast the GA evolves; the results are the same at any pace");
+    if let Pace::PerSecond(_) = pace {
+        let l = ui.label("rate");
+        if ui
+            .add(
+                egui::DragValue::new(&mut rate)
+                    .range(0.1..=100.0)
+                    .speed(0.1)
+                    .suffix(" gen/s"),
+            )
+            .labelled_by(l.id)
+            .changed()
+        {
+            pace = Pace::PerSecond(rate);
+        }
+    }
+    if pace != current {
+        out.push(Action::SetPace(pace));
+    }
+}
