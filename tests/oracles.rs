@@ -448,6 +448,7 @@ fn feeler_at_full_reach_detects_in_a_trial() {
         let env = hexevo::sim::Environment {
             name: "reach".into(),
             blocks: vec![[centre.x, centre.y]],
+            ..Default::default()
         };
         let opts = TrialOptions {
             jitter: false,

@@ -38,4 +38,12 @@ pub enum Action {
     ToggleTheme,
     /// Save the shown design as a PNG figure.
     SavePng(PathBuf),
+    /// Open (true: on the world on show) or close the world editor.
+    EditWorld(bool),
+    /// The world editor's draft changed: show it.
+    WorldEdited,
+    /// Save the world editor's draft as an environment file.
+    SaveWorld(PathBuf),
+    /// Save the world editor's draft and start a new run in it.
+    RunInEditedWorld,
 }

@@ -4,8 +4,8 @@
 //!   [`crate::experiment::run::Runner`] as `hexevo evolve`, talking to the UI over channels.
 //! * [`studio`]: the studio's state, made of sub-states ([`settings::RunPlan`],
 //!   [`live::LiveRun`], [`browse::Browsed`], [`replay`], [`view::ViewCamera`],
-//!   [`frame_stats::FrameStats`], [`automation`]), and its frame: lay out the
-//!   [`panels`], then apply the [`Action`]s they pushed.
+//!   [`frame_stats::FrameStats`], [`automation`], [`editor::Editor`]), and its frame:
+//!   lay out the [`panels`], then apply the [`Action`]s they pushed.
 //! * [`panels`]: one file per panel (top bar, status bar, experiment, run browser,
 //!   export, legend, genome inspector, fitness plot, replay controls, colony view).
 //! * [`view`]: the colony view, drawn by the wgpu renderer through an egui-wgpu paint
@@ -17,6 +17,7 @@
 pub mod action;
 pub mod automation;
 pub mod browse;
+pub mod editor;
 pub mod frame_stats;
 pub mod live;
 pub mod panels;

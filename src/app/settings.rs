@@ -62,7 +62,7 @@ impl Settings {
         cfg.validate()
             .map_err(|m| Error::input(format!("invalid settings: {m}")))?;
         let env = load_environment(self.env.trim(), &cfg)?;
-        Ok((cfg, env))
+        Ok((cfg.in_environment(&env), env))
     }
 }
 

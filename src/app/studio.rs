@@ -13,6 +13,7 @@ use egui::Ui;
 use super::action::Action;
 use super::automation::{AutomationInputs, AutomationState, AutomationStep};
 use super::browse::{Browsed, BrowserFields};
+use super::editor::Editor;
 use super::frame_stats::FrameStats;
 use super::live::LiveRun;
 use super::panels::{
@@ -26,7 +27,7 @@ use crate::experiment::run::{problem as problem_of, RunDir};
 use crate::experiment::ExperimentConfig;
 use crate::ga::fitness::max_fitness;
 use crate::ga::Chromosome;
-use crate::render::build::{build_scene, SceneInput};
+use crate::render::build::{add_edit_marks, build_scene, EditMarks, SceneInput};
 use crate::render::figures::{design_figure, DesignView};
 use crate::render::scene::Scene;
 use crate::render::Figure;
@@ -71,6 +72,8 @@ pub struct Studio {
     pub selected_slot: Option<usize>,
     /// The colony view's pan and zoom (the default fits the whole colony).
     pub camera: ViewCamera,
+    /// The world editor (while open, the world on show is its draft).
+    pub editor: Editor,
     /// Dark theme.
     pub dark: bool,
     /// The last message for the status bar.
@@ -96,6 +99,7 @@ impl Studio {
         };
         Ok(Self {
             world: cfg.world(),
+            editor: Editor::new(&cfg, &env),
             env,
             live: LiveRun::new(cfg),
             plan: RunPlan {
@@ -165,10 +169,16 @@ impl Studio {
         &self.env
     }
 
-    /// Sets the world and environment on show from the mode and the runs: the browsed
-    /// run's while browsing, else the live run's once prepared, else the continued
-    /// folder's, else the applied settings'. The one place the world is assigned.
+    /// Sets the world and environment on show from the mode and the runs: the world
+    /// editor's draft while it is open, else the browsed run's while browsing, else the
+    /// live run's once prepared, else the continued folder's, else the applied settings'.
+    /// The one place the world is assigned.
     fn refresh_world(&mut self) {
+        if self.editor.active {
+            self.world = self.editor.world();
+            self.env = self.editor.environment();
+            return;
+        }
         let (world, env) = match (self.browsing(), &self.live.problem, &self.plan.continuing) {
             (Some(b), _, _) => (b.problem.world.clone(), b.problem.env.clone()),
             (None, Some(p), _) => (p.world.clone(), p.env.clone()),
@@ -561,8 +571,34 @@ impl Studio {
         self.replay.frame_of(self.shown.as_ref())
     }
 
-    /// The scene of the colony view at the fitted camera (the whole colony).
+    /// The scene of the colony view at the fitted camera (the whole colony). While the
+    /// world editor is open: its draft's nominal blocks with the editor's marks, no robot.
     fn fitted_scene(&self) -> Scene {
+        if self.editor.active {
+            let mut scene = build_scene(&SceneInput {
+                world: &self.world,
+                nominal_blocks: &self.env.blocks,
+                trials: &[],
+                trial: 0,
+                frame: 0,
+                design: None,
+                highlight_slot: None,
+                population: None,
+                dark: self.dark,
+                coloring: Default::default(),
+            });
+            add_edit_marks(
+                &mut scene,
+                &EditMarks {
+                    world: &self.world,
+                    blocks: &self.env.blocks,
+                    selected: self.editor.selected,
+                    invalid: self.editor.invalid_item(),
+                    dark: self.dark,
+                },
+            );
+            return scene;
+        }
         let shown = self.shown.as_ref();
         let trials: &[Trajectory] = shown.map_or(&[], |s| s.trials.as_slice());
         // The cloud belongs to one generation: drawn only with that generation's best.
@@ -679,6 +715,11 @@ impl Studio {
                                     out,
                                 )
                             });
+                        egui::CollapsingHeader::new("World editor")
+                            .default_open(true)
+                            .show(ui, |ui| {
+                                panels::editor::ui(ui, &mut self.editor, self.dark, out)
+                            });
                     });
             });
         egui::Panel::right("hexevo-right")
@@ -733,8 +774,18 @@ impl Studio {
             env: &self.env,
             frame: self.replay.frame_of(self.shown.as_ref()),
         };
-        let (g, robot) =
-            panels::colony_view::ui(ui, gpu, area, &mut self.camera, fitted, &hover, self.dark);
+        let edit = self.editor.active.then_some(&mut self.editor);
+        let (g, robot) = panels::colony_view::ui(
+            ui,
+            gpu,
+            area,
+            &mut self.camera,
+            fitted,
+            &hover,
+            self.dark,
+            edit,
+            out,
+        );
         self.view_geometry = Some(g);
         self.robot = robot;
     }
@@ -777,6 +828,52 @@ impl Studio {
                     });
                 }
             }
+            Action::EditWorld(open) => {
+                if open {
+                    let config = match self.browsing() {
+                        Some(b) => b.inputs.config.clone(),
+                        None => self.live.config.clone(),
+                    };
+                    let env = self.env.clone();
+                    self.editor.open(&config, &env);
+                } else {
+                    self.editor.active = false;
+                }
+                self.refresh_world();
+            }
+            Action::WorldEdited => self.refresh_world(),
+            Action::SaveWorld(p) => {
+                self.editor.message = Some(match self.editor.save(&p) {
+                    Ok(()) => format!("saved {}", p.display()),
+                    Err(m) => m,
+                });
+            }
+            Action::RunInEditedWorld => self.run_in_edited_world(),
+        }
+    }
+
+    /// Saves the editor's draft to its save field and starts a new run in it with the
+    /// Experiment panel's settings: the run's `environment.toml` and `config.toml` record
+    /// the edited world, as every run's do. A draft that fails the check starts nothing.
+    fn run_in_edited_world(&mut self) {
+        let saved = self
+            .editor
+            .save_path()
+            .and_then(|p| self.editor.save(&p).map(|()| p));
+        let path = match saved {
+            Ok(p) => p,
+            Err(m) => {
+                self.editor.message = Some(m);
+                return;
+            }
+        };
+        self.editor.message = Some(format!("saved {}", path.display()));
+        self.editor.active = false;
+        self.plan.settings.env = path.display().to_string();
+        if self.apply_settings() {
+            self.command(Command::Start);
+        } else {
+            self.refresh_world();
         }
     }
 

@@ -172,6 +172,8 @@ pub fn resolve_design(
             ))
         }
     };
+    // The environment's own lights and start area, if it gives any, are the world's.
+    let config = config.in_environment(&env);
     Ok(ResolvedDesign {
         chromosome,
         config,

@@ -186,6 +186,7 @@ pub fn run(a: EvolveArgs) -> Result<()> {
             let mut cfg = load_config(a.config.as_deref())?;
             let env_arg = a.env.as_deref().unwrap_or_default();
             let env = load_environment(env_arg, &cfg)?;
+            cfg = cfg.in_environment(&env);
             if let Some(s) = a.seed {
                 cfg.seed = s;
             }

@@ -161,7 +161,8 @@ pub fn render(a: RenderArgs) -> Result<()> {
         (None, None) if no_design => match &a.env {
             Some(env) => {
                 let cfg = load_config(a.config.as_deref())?;
-                arena_figure(&cfg, &load_environment(env, &cfg)?)
+                let env = load_environment(env, &cfg)?;
+                arena_figure(&cfg.in_environment(&env), &env)
             }
             None => return Err(Error::input(DESIGN_NEEDS)),
         },

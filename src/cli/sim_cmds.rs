@@ -247,6 +247,7 @@ pub fn sense(a: SenseArgs) -> Result<()> {
     let c = parse_chromosome("--chromosome", &a.chromosome)?;
     let cfg = load_config(a.config.as_deref())?;
     let env = load_environment(&a.env, &cfg)?;
+    let cfg = cfg.in_environment(&env);
     let pose = parse_pose("--pose", &a.pose)?;
     let world = cfg.world();
     let blocks = env.nominal_blocks(&cfg.colony);

@@ -139,12 +139,14 @@ pub fn measure(
     robot_envs: &[Environment],
     run: &CollectedRun,
 ) -> Result<RunMeasure> {
-    let world = cfg.world();
     let transfer = cfg.noise_profile(&cfg.paper_experiment.transfer_profile)?;
     let training = cfg.noise_profile(&cfg.profile)?;
     let design = run.best.decode();
-    let success_in =
-        |env: &Environment, profile| fresh_in(cfg, &world, env, &design, profile).success_rate;
+    // Each environment in its own world (its own lights and start area, if it gives any).
+    let success_in = |env: &Environment, profile| {
+        let world = cfg.in_environment(env).world();
+        fresh_in(cfg, &world, env, &design, profile).success_rate
+    };
     let (own_success, ir_step_fraction) = (run.fresh_success_rate, run.ir_step_fraction);
     let elsewhere = if env.name == RANDOM_TWO {
         Vec::new()

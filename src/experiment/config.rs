@@ -481,6 +481,15 @@ impl ExperimentConfig {
         )
     }
 
+    /// This configuration with `env`'s own lights and start area, where it gives them
+    /// (an environment drawn in the studio's editor): every command that takes an `--env`
+    /// runs in this, and a run folder's `config.toml` records it.
+    pub fn in_environment(&self, env: &Environment) -> Self {
+        let mut c = self.clone();
+        env.place_in(&mut c.colony, &mut c.robot);
+        c
+    }
+
     /// The resolved configuration as TOML (what a run folder's `config.toml` holds).
     pub fn to_toml(&self) -> String {
         toml::to_string(self).expect("configuration serialises")
@@ -531,9 +540,20 @@ pub fn load_environment(arg: &str, cfg: &ExperimentConfig) -> Result<Environment
     }
 }
 
-/// Serialises an environment as the TOML file format.
+/// Serialises an environment as the TOML file format (its own lights and start area only
+/// where it gives them, so the shipped files' form is unchanged).
 pub fn environment_toml(env: &Environment) -> String {
-    let mut s = format!("name = {:?}\nblocks = [\n", env.name);
+    let mut s = format!("name = {:?}\n", env.name);
+    for (key, p) in [
+        ("goal", env.goal),
+        ("ir_light", env.ir_light),
+        ("start", env.start),
+    ] {
+        if let Some([x, y]) = p {
+            s.push_str(&format!("{key} = [{x:?}, {y:?}]\n"));
+        }
+    }
+    s.push_str("blocks = [\n");
     for b in &env.blocks {
         s.push_str(&format!("  [{:?}, {:?}],\n", b[0], b[1]));
     }

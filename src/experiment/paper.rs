@@ -248,10 +248,11 @@ pub fn collect_paper(
         .noise_profile(&cfg.paper_experiment.transfer_profile)?
         .clone();
     let paper_profile = cfg.noise_profile(&cfg.profile)?.clone();
-    let world = cfg.world();
     // The cell's own configuration: its fresh trials are the plan's (`--quick` has fewer).
     let cell = dir.cell_config("paper")?;
+    // Each environment in its own world (its own lights and start area, if it gives any).
     let fresh = |design: &Chromosome, env: &Environment, profile: &NoiseProfile| {
+        let world = cfg.in_environment(env).world();
         fresh_in(&cell, &world, env, &design.decode(), profile)
     };
     let mut outcomes = Vec::new();

@@ -743,6 +743,7 @@ impl SweepDir {
         let text = std::fs::read_to_string(&p)
             .map_err(|e| Error::input(format!("{}: {e}", p.display())))?;
         let env = parse_environment(&text, &p.display().to_string(), &config)?;
+        let config = config.in_environment(&env);
         Ok(TaskInputs { config, env })
     }
 
@@ -998,7 +999,7 @@ pub fn fresh_with_ir(
     env: &Environment,
     design: &Chromosome,
 ) -> Result<(f64, f64)> {
-    let world = cfg.world();
+    let world = cfg.in_environment(env).world();
     let profile = cfg.noise_profile(&cfg.profile)?;
     let d = design.decode();
     let opts = TrialOptions::training(profile);

@@ -152,6 +152,35 @@ pub fn mount_mark(dark: bool) -> (Color, Color) {
     (highlight(dark), Color::hex(0x7a5900))
 }
 
+/// The world editor: the outline of the squares a block can cover once jittered (its
+/// +/-10 jitter box).
+pub fn edit_jitter(dark: bool) -> Color {
+    if dark {
+        Color::hex(0x9fb3c8).with_alpha(0.7)
+    } else {
+        Color::hex(0x40566b).with_alpha(0.6)
+    }
+}
+
+/// The world editor's handles on the lights and the start area (fill, stroke).
+pub fn edit_handle(dark: bool) -> (Color, Color) {
+    if dark {
+        (Color::hex(0xe8edf2), Color::hex(0x141619))
+    } else {
+        (Color::WHITE, Color::hex(0x202124))
+    }
+}
+
+/// What fails the world editor's check: the item's outline in the view and the message in
+/// the panel.
+pub fn invalid(dark: bool) -> Color {
+    if dark {
+        Color::hex(0xff6b6b)
+    } else {
+        Color::hex(0xc62828)
+    }
+}
+
 /// Fitness plot: best fitness.
 pub const PLOT_BEST: Color = Color::hex(0x2e9e4f);
 /// Fitness plot: mean fitness.

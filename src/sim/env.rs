@@ -10,8 +10,10 @@ use super::rng::Stream;
 /// Most blocks an environment may hold.
 pub const MAX_BLOCKS: usize = 64;
 
-/// An environment: a name and the nominal block centres.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// An environment: a name, the nominal block centres and, optionally, its own places for
+/// the lights and the start area (a world drawn in the studio's editor moves them; the
+/// shipped environments keep the configuration's).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Environment {
     /// Short name (`central-mountain`, ...).
@@ -19,6 +21,40 @@ pub struct Environment {
     /// Nominal block centres.
     #[serde(deserialize_with = "centres")]
     pub blocks: Vec<[f64; 2]>,
+    /// The UV light (the goal), replacing the configuration's `colony.goal`.
+    #[serde(
+        default,
+        deserialize_with = "point",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub goal: Option<[f64; 2]>,
+    /// The IR light, replacing the configuration's `colony.ir_light`.
+    #[serde(
+        default,
+        deserialize_with = "point",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub ir_light: Option<[f64; 2]>,
+    /// The centre of the start area, replacing the configuration's `robot.start`.
+    #[serde(
+        default,
+        deserialize_with = "point",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub start: Option<[f64; 2]>,
+}
+
+/// A point `[x, y]`: exactly two numbers, for the same reason as [`centres`].
+fn point<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<[f64; 2]>, D::Error> {
+    let v = Vec::<f64>::deserialize(d)?;
+    match v[..] {
+        [x, y] => Ok(Some([x, y])),
+        _ => Err(serde::de::Error::custom(format!(
+            "{} number{}, expected exactly 2 (a point's x, y)",
+            v.len(),
+            if v.len() == 1 { "" } else { "s" }
+        ))),
+    }
 }
 
 /// Block centres, each exactly two numbers: a third number (a size, a typo) is an error
@@ -86,6 +122,18 @@ pub enum EnvError {
         /// Centre y.
         y: f64,
     },
+    /// A light or the start area given outside the colony.
+    #[error("{field} = [{x}, {y}]: expected a point inside the {size} x {size} colony")]
+    PointOutside {
+        /// `goal`, `ir_light` or `start`.
+        field: &'static str,
+        /// Its x.
+        x: f64,
+        /// Its y.
+        y: f64,
+        /// Colony size.
+        size: f64,
+    },
     /// A block that can overlap the footprint centred on the goal.
     #[error("blocks[{index}] at ({x}, {y}): jittered, it can overlap the robot at the goal; keep it clear of the goal")]
     BlocksGoal {
@@ -99,16 +147,58 @@ pub enum EnvError {
 }
 
 impl Environment {
-    /// Checks the layout rules of docs/model.md, "Environments": inside the colony, start area and goal always clear.
+    /// An environment of blocks that keeps the configuration's lights and start area.
+    pub fn new(name: &str, blocks: Vec<[f64; 2]>) -> Self {
+        Self {
+            name: name.to_string(),
+            blocks,
+            ..Self::default()
+        }
+    }
+
+    /// Sets the lights and the start area this environment gives (if any) in the
+    /// configuration's colony and robot: the one place its own places take effect.
+    pub fn place_in(&self, colony: &mut ColonyParams, robot: &mut RobotParams) {
+        if let Some(g) = self.goal {
+            colony.goal = g;
+        }
+        if let Some(l) = self.ir_light {
+            colony.ir_light = l;
+        }
+        if let Some(s) = self.start {
+            robot.start = s;
+        }
+    }
+
+    /// Checks the layout rules of docs/model.md, "Environments": inside the colony, start
+    /// area and goal always clear, with this environment's own lights and start area where
+    /// it gives them (each inside the colony).
     pub fn validate(&self, colony: &ColonyParams, robot: &RobotParams) -> Result<(), EnvError> {
         if self.blocks.len() > MAX_BLOCKS {
             return Err(EnvError::TooMany(self.blocks.len()));
         }
+        for (field, p) in [
+            ("goal", self.goal),
+            ("ir_light", self.ir_light),
+            ("start", self.start),
+        ] {
+            if let Some([x, y]) = p {
+                let inside = |v: f64| v.is_finite() && (0.0..=colony.size).contains(&v);
+                if !(inside(x) && inside(y)) {
+                    return Err(EnvError::PointOutside {
+                        field,
+                        x,
+                        y,
+                        size: colony.size,
+                    });
+                }
+            }
+        }
         let h = colony.block_size * 0.5;
         let r_sq = robot.footprint_radius_sq;
-        let start = DVec2::from(robot.start);
+        let start = DVec2::from(self.start.unwrap_or(robot.start));
         let spread = DVec2::splat(robot.start_spread);
-        let goal = DVec2::from(colony.goal);
+        let goal = DVec2::from(self.goal.unwrap_or(colony.goal));
         for (index, &[x, y]) in self.blocks.iter().enumerate() {
             if !(x.is_finite() && y.is_finite()) {
                 return Err(EnvError::NotFinite(index));
@@ -168,10 +258,7 @@ impl Environment {
     ) -> Result<Self, String> {
         let h = colony.block_size * 0.5;
         let mut rng = stream.rng();
-        let mut env = Environment {
-            name: name.to_string(),
-            blocks: Vec::with_capacity(count),
-        };
+        let mut env = Environment::new(name, Vec::with_capacity(count));
         let mut tries = 0u32;
         while env.blocks.len() < count {
             tries += 1;
@@ -200,8 +287,9 @@ impl Environment {
     }
 }
 
-/// The box of centres a block at `c` can take once jittered and clamped.
-fn jitter_bounds(c: DVec2, colony: &ColonyParams) -> (DVec2, DVec2) {
+/// The box of centres a block at `c` can take once jittered and clamped (the studio's
+/// editor draws the squares it can cover: this box grown by half a block).
+pub fn jitter_bounds(c: DVec2, colony: &ColonyParams) -> (DVec2, DVec2) {
     let h = colony.block_size * 0.5;
     let j = DVec2::splat(colony.block_jitter);
     let (lo, hi) = (DVec2::splat(h), DVec2::splat(colony.size - h));

@@ -6,6 +6,8 @@ use std::sync::Arc;
 
 use egui::Ui;
 
+use crate::app::action::Action;
+use crate::app::editor::Editor;
 use crate::app::view::{self, ColonyCallback, ViewCamera};
 use crate::render::scene::{Camera, Scene};
 use crate::render::theme;
@@ -39,8 +41,11 @@ pub struct Hover<'a> {
 
 /// Draws the view. `camera` is its own state; `fitted` is the scene at the fitted camera
 /// (the view applies `camera` to it). `area` is the central panel's rectangle: the view
-/// takes its full width and the height below the replay rows. Returns where the view was
-/// drawn and the robot's position in colony units (if a robot is drawn).
+/// takes its full width and the height below the replay rows. `edit` is the world editor
+/// while it is open: a drag that grabs an item moves it instead of panning
+/// ([`super::editor::view_input`]). Returns where the view was drawn and the robot's
+/// position in colony units (if a robot is drawn).
+#[allow(clippy::too_many_arguments)]
 pub fn ui(
     ui: &mut Ui,
     gpu: Option<&egui_wgpu::RenderState>,
@@ -49,6 +54,8 @@ pub fn ui(
     fitted: Scene,
     hover: &Hover,
     dark: bool,
+    edit: Option<&mut Editor>,
+    out: &mut Vec<Action>,
 ) -> (ViewGeometry, Option<[f32; 2]>) {
     let fitted_camera = fitted.camera;
     let mut scene = fitted;
@@ -63,7 +70,11 @@ pub fn ui(
     let rect = egui::Rect::from_min_max(rect.min.round(), rect.max.round());
     let resp = ui.allocate_rect(rect, egui::Sense::click_and_drag());
     let cam = scene.camera;
-    if resp.dragged() {
+    let grabbed = match edit {
+        Some(ed) => super::editor::view_input(ui, &resp, rect, &cam, ed, out),
+        None => false,
+    };
+    if resp.dragged() && !grabbed {
         let d = resp.drag_delta();
         let mut c = cam;
         c.pan_pixels(

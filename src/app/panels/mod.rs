@@ -7,6 +7,7 @@
 //! in `Studio::apply`), and one call in the layout of `Studio::ui`.
 
 pub mod colony_view;
+pub mod editor;
 pub mod experiment;
 pub mod export;
 pub mod fitness_plot;

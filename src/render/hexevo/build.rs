@@ -221,6 +221,103 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
     s
 }
 
+/// What the world editor can select and drag in the colony view.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EditItem {
+    /// Block `i` of the environment.
+    Block(usize),
+    /// The UV light, the goal.
+    Goal,
+    /// The IR light.
+    IrLight,
+    /// The start area.
+    Start,
+}
+
+/// What the world editor draws over a colony scene.
+#[derive(Clone, Copy, Debug)]
+pub struct EditMarks<'a> {
+    /// The world edited (its colony, lights and start area).
+    pub world: &'a World,
+    /// The nominal block centres.
+    pub blocks: &'a [[f64; 2]],
+    /// The selected item, outlined in the theme's highlight.
+    pub selected: Option<EditItem>,
+    /// The item the editor's check fails on, outlined in the theme's invalid colour.
+    pub invalid: Option<EditItem>,
+    /// Dark colours.
+    pub dark: bool,
+}
+
+/// Radius of the editor's handles on the lights and the start area, in colony units.
+const HANDLE_RADIUS: f32 = 4.0;
+
+/// Adds the world editor's marks to a colony scene: each block's jitter box (every square
+/// the block can cover once jittered and clamped, the box validation checks), a handle on
+/// each light and on the start area's centre, the selected item in the highlight colour and
+/// the item that fails validation in the invalid colour. Drawn after [`clip_to_walls`], so
+/// a handle on a wall stays whole.
+pub fn add_edit_marks(scene: &mut Scene, m: &EditMarks<'_>) {
+    let colony = &m.world.colony;
+    let h = colony.block_size * 0.5;
+    let jitter = crate::render::theme::edit_jitter(m.dark);
+    let hl = crate::render::theme::highlight(m.dark);
+    let bad = crate::render::theme::invalid(m.dark);
+    let mark = |item: EditItem| {
+        if m.invalid == Some(item) {
+            Some(bad)
+        } else if m.selected == Some(item) {
+            Some(hl)
+        } else {
+            None
+        }
+    };
+    let outline = |min: Vec2, max: Vec2, color: Color, width: f32| Shape::Rect {
+        rect: rs::Rect::new(min.x, min.y, max.x, max.y),
+        fill: Color::TRANSPARENT,
+        stroke: color,
+        stroke_width: Width::Px(width),
+    };
+    for (i, &c) in m.blocks.iter().enumerate() {
+        let (lo, hi) = crate::sim::env::jitter_bounds(glam::DVec2::from(c), colony);
+        let (lo, hi) = (
+            v2(lo) - Vec2::splat(h as f32),
+            v2(hi) + Vec2::splat(h as f32),
+        );
+        scene.shapes.push(outline(lo, hi, jitter, 1.0));
+        if let Some(color) = mark(EditItem::Block(i)) {
+            let c = Vec2::new(c[0] as f32, c[1] as f32);
+            let half = Vec2::splat(h as f32);
+            scene.shapes.push(outline(c - half, c + half, color, 2.5));
+        }
+    }
+    let sp = m.world.robot.start_spread as f32;
+    let start = Vec2::new(m.world.robot.start[0] as f32, m.world.robot.start[1] as f32);
+    if let Some(color) = mark(EditItem::Start) {
+        scene.shapes.push(outline(
+            start - Vec2::splat(sp),
+            start + Vec2::splat(sp),
+            color,
+            2.5,
+        ));
+    }
+    let (fill, stroke) = crate::render::theme::edit_handle(m.dark);
+    for (item, p) in [
+        (EditItem::Start, start),
+        (EditItem::IrLight, v2(m.world.ir_light)),
+        (EditItem::Goal, v2(m.world.goal)),
+    ] {
+        let marked = mark(item);
+        scene.shapes.push(Shape::Circle {
+            center: p,
+            radius: HANDLE_RADIUS,
+            fill: marked.unwrap_or(fill),
+            stroke,
+            stroke_width: Width::Px(1.5),
+        });
+    }
+}
+
 /// Clips what reaches past the colony walls (sensor cones, a highlighted cone's outline)
 /// by covering everything outside the walls with `surround`, the colour drawn around the
 /// colony. The covers are shapes, so they lie above the robots and below any text labels

@@ -1,0 +1,580 @@
+//! The world editor's state: a draft of the environment on show (its blocks, the lights and
+//! the start area), the selection, the drag in progress and the undo history, with the pure
+//! hit-testing and drag maths of the colony view in world units.
+//!
+//! The draft is checked by [`Environment::validate`], the validator `hexevo envs` and every
+//! `--env` use, and saved by [`environment_toml`], the format they read; the panel
+//! ([`crate::app::panels::editor`]) shows the check's message and refuses to save or run a
+//! draft that fails it.
+
+use std::path::{Path, PathBuf};
+
+use glam::DVec2;
+
+use crate::experiment::config::{environment_toml, ExperimentConfig};
+use crate::experiment::fsutil::write_atomic;
+use crate::render::build::EditItem;
+use crate::sim::env::{EnvError, MAX_BLOCKS};
+use crate::sim::params::ColonyParams;
+use crate::sim::{Environment, World};
+
+/// What the colony view's editor can select and drag.
+pub type Item = EditItem;
+
+/// Radius of a light's handle in colony units (the IR light's; the goal's is at least its
+/// goal circle).
+pub const HANDLE_RADIUS: f64 = 8.0;
+
+/// Positions are kept to a tenth of a unit: far below the +/-10 jitter, and the saved
+/// files stay readable.
+fn round_tenth(v: f64) -> f64 {
+    (v * 10.0).round() / 10.0
+}
+
+/// The environment being edited: everything an environment file of the editor holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Draft {
+    /// Its name (the saved file's `name`, and the run folder's).
+    pub name: String,
+    /// Nominal block centres.
+    pub blocks: Vec<[f64; 2]>,
+    /// The UV light, the goal.
+    pub goal: [f64; 2],
+    /// The IR light.
+    pub ir_light: [f64; 2],
+    /// The start area's centre.
+    pub start: [f64; 2],
+}
+
+impl Draft {
+    /// The draft of `env` in the world of `config` (the lights and start area the world
+    /// uses: the environment's own where it gives them, else the configuration's).
+    pub fn of(config: &ExperimentConfig, env: &Environment) -> Self {
+        let c = config.in_environment(env);
+        Self {
+            name: env.name.clone(),
+            blocks: env.blocks.clone(),
+            goal: c.colony.goal,
+            ir_light: c.colony.ir_light,
+            start: c.robot.start,
+        }
+    }
+
+    /// The draft as an environment. It always names its lights and start area, so the
+    /// saved file is the world drawn, whatever `--config` a command is given.
+    pub fn environment(&self) -> Environment {
+        Environment {
+            name: self.name.clone(),
+            blocks: self.blocks.clone(),
+            goal: Some(self.goal),
+            ir_light: Some(self.ir_light),
+            start: Some(self.start),
+        }
+    }
+
+    /// Where `item` is.
+    pub fn pos(&self, item: Item) -> Option<DVec2> {
+        let p = match item {
+            Item::Block(i) => *self.blocks.get(i)?,
+            Item::Goal => self.goal,
+            Item::IrLight => self.ir_light,
+            Item::Start => self.start,
+        };
+        Some(DVec2::from(p))
+    }
+
+    /// Moves `item` to `p` (rounded to a tenth of a unit). Returns whether it moved.
+    pub fn set_pos(&mut self, item: Item, p: DVec2) -> bool {
+        let q = [round_tenth(p.x), round_tenth(p.y)];
+        let slot = match item {
+            Item::Block(i) => match self.blocks.get_mut(i) {
+                Some(b) => b,
+                None => return false,
+            },
+            Item::Goal => &mut self.goal,
+            Item::IrLight => &mut self.ir_light,
+            Item::Start => &mut self.start,
+        };
+        let moved = *slot != q;
+        *slot = q;
+        moved
+    }
+}
+
+/// The item under scene point `p` (colony units), `tol` units of slack around each (a few
+/// screen points at the view's zoom). Lights first (they are small), then the blocks from
+/// the last drawn, then the start area.
+pub fn hit_test(draft: &Draft, colony: &ColonyParams, p: DVec2, tol: f64) -> Option<Item> {
+    let near = |c: [f64; 2], r: f64| (p - DVec2::from(c)).length() <= r + tol;
+    if near(draft.ir_light, HANDLE_RADIUS) {
+        return Some(Item::IrLight);
+    }
+    if near(draft.goal, colony.goal_radius.max(HANDLE_RADIUS)) {
+        return Some(Item::Goal);
+    }
+    let h = colony.block_size * 0.5 + tol;
+    if let Some(i) = draft
+        .blocks
+        .iter()
+        .rposition(|&[x, y]| (p.x - x).abs() <= h && (p.y - y).abs() <= h)
+    {
+        return Some(Item::Block(i));
+    }
+    None
+}
+
+/// [`hit_test`], with the start area (`+/- spread` around its centre, at least a handle's
+/// radius) below everything else.
+pub fn hit_test_with_start(
+    draft: &Draft,
+    colony: &ColonyParams,
+    spread: f64,
+    p: DVec2,
+    tol: f64,
+) -> Option<Item> {
+    hit_test(draft, colony, p, tol).or_else(|| {
+        let s = spread.max(HANDLE_RADIUS) + tol;
+        let d = (p - DVec2::from(draft.start)).abs();
+        (d.x <= s && d.y <= s).then_some(Item::Start)
+    })
+}
+
+/// Where a dragged item goes: the pointer plus the offset it was grabbed at, so the item
+/// moves by exactly the pointer's movement in world units.
+pub fn drag_target(pointer: DVec2, grab_offset: DVec2) -> DVec2 {
+    pointer + grab_offset
+}
+
+/// The item a validation error is about, to mark it in the view.
+pub fn item_of_error(e: &EnvError) -> Option<Item> {
+    match e {
+        EnvError::NotFinite(i) => Some(Item::Block(*i)),
+        EnvError::Outside { index, .. }
+        | EnvError::BlocksStart { index, .. }
+        | EnvError::BlocksGoal { index, .. } => Some(Item::Block(*index)),
+        EnvError::PointOutside { field, .. } => Some(match *field {
+            "goal" => Item::Goal,
+            "ir_light" => Item::IrLight,
+            _ => Item::Start,
+        }),
+        EnvError::TooMany(_) => None,
+    }
+}
+
+#[derive(Clone, Debug)]
+struct Drag {
+    item: Item,
+    offset: DVec2,
+    before: Draft,
+}
+
+/// The world editor: the draft, its configuration, the selection, the drag and the history.
+#[derive(Clone, Debug)]
+pub struct Editor {
+    /// Whether the editor is open: the colony view shows the draft, and dragging in it
+    /// moves what is under the pointer instead of the camera.
+    pub active: bool,
+    /// The configuration the draft's world is built on (the world on show's when opened).
+    pub base: ExperimentConfig,
+    /// What is being edited.
+    pub draft: Draft,
+    /// The selected item (Delete removes a selected block).
+    pub selected: Option<Item>,
+    /// The save field: where Save and "Start a run in it" write the environment.
+    pub path: String,
+    /// The last save's (or refusal's) message.
+    pub message: Option<String>,
+    drag: Option<Drag>,
+    undo: Vec<Draft>,
+    redo: Vec<Draft>,
+}
+
+impl Editor {
+    /// A closed editor holding `env` in the world of `config`.
+    pub fn new(config: &ExperimentConfig, env: &Environment) -> Self {
+        Self {
+            active: false,
+            base: config.clone(),
+            draft: Draft::of(config, env),
+            selected: None,
+            path: format!("{}-edited.toml", env.name),
+            message: None,
+            drag: None,
+            undo: Vec::new(),
+            redo: Vec::new(),
+        }
+    }
+
+    /// Opens the editor on `env` in the world of `config` (a fresh history).
+    pub fn open(&mut self, config: &ExperimentConfig, env: &Environment) {
+        *self = Self {
+            active: true,
+            path: if self.path.trim().is_empty() {
+                format!("{}-edited.toml", env.name)
+            } else {
+                self.path.clone()
+            },
+            ..Self::new(config, env)
+        };
+    }
+
+    /// The draft as an environment.
+    pub fn environment(&self) -> Environment {
+        self.draft.environment()
+    }
+
+    /// The configuration of the draft's world (its lights and start area applied).
+    pub fn config(&self) -> ExperimentConfig {
+        self.base.in_environment(&self.environment())
+    }
+
+    /// The draft's world.
+    pub fn world(&self) -> World {
+        self.config().world()
+    }
+
+    /// The draft checked as `hexevo envs` checks a file: a usable name, then
+    /// [`Environment::validate`] (the one validator).
+    pub fn check(&self) -> Result<(), String> {
+        self.check_env().map_err(|(m, _)| m)
+    }
+
+    /// The check's message and the item it is about.
+    fn check_env(&self) -> Result<(), (String, Option<Item>)> {
+        let n = self.draft.name.trim();
+        if n.is_empty()
+            || !n
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        {
+            return Err((
+                format!(
+                    "name {n:?}: expected letters, digits, '-' or '_' (it names the run folder)"
+                ),
+                None,
+            ));
+        }
+        self.environment()
+            .validate(&self.base.colony, &self.base.robot)
+            .map_err(|e| (e.to_string(), item_of_error(&e)))
+    }
+
+    /// The item the check fails on, if any (marked in the view).
+    pub fn invalid_item(&self) -> Option<Item> {
+        self.check_env().err().and_then(|(_, i)| i)
+    }
+
+    /// Whether a drag of an item is in progress.
+    pub fn dragging(&self) -> bool {
+        self.drag.is_some()
+    }
+
+    /// Whether there is an edit to undo.
+    pub fn can_undo(&self) -> bool {
+        !self.undo.is_empty()
+    }
+
+    /// Whether there is an undone edit to redo.
+    pub fn can_redo(&self) -> bool {
+        !self.redo.is_empty()
+    }
+
+    fn commit(&mut self, before: Draft) {
+        if before != self.draft {
+            self.undo.push(before);
+            self.redo.clear();
+        }
+    }
+
+    /// Selects what is at `p` (or nothing).
+    pub fn select_at(&mut self, p: DVec2, tol: f64) {
+        self.selected = self.pick(p, tol);
+    }
+
+    fn pick(&self, p: DVec2, tol: f64) -> Option<Item> {
+        hit_test_with_start(
+            &self.draft,
+            &self.base.colony,
+            self.base.robot.start_spread,
+            p,
+            tol,
+        )
+    }
+
+    /// A press at `p` grabs (and selects) what is there. Returns whether something was
+    /// grabbed (the view then does not pan).
+    pub fn press(&mut self, p: DVec2, tol: f64) -> bool {
+        self.selected = self.pick(p, tol);
+        self.drag = self.selected.and_then(|item| {
+            Some(Drag {
+                item,
+                offset: self.draft.pos(item)? - p,
+                before: self.draft.clone(),
+            })
+        });
+        self.drag.is_some()
+    }
+
+    /// The pointer of a drag is at `p`. Returns whether the draft changed.
+    pub fn drag_to(&mut self, p: DVec2) -> bool {
+        match &self.drag {
+            Some(d) => {
+                let (item, to) = (d.item, drag_target(p, d.offset));
+                self.draft.set_pos(item, to)
+            }
+            None => false,
+        }
+    }
+
+    /// Ends a drag: one undo step for the whole drag.
+    pub fn release(&mut self) {
+        if let Some(d) = self.drag.take() {
+            self.commit(d.before);
+        }
+    }
+
+    /// Adds a block at the free place nearest the colony's centre (on a grid of block
+    /// sides) that keeps the draft valid, and selects it.
+    pub fn add_block(&mut self) -> Result<usize, String> {
+        let n = self.draft.blocks.len();
+        if n >= MAX_BLOCKS {
+            return Err(format!(
+                "already {MAX_BLOCKS} blocks, the most an environment may hold: delete one first"
+            ));
+        }
+        let c = &self.base.colony;
+        let side = c.block_size;
+        let h = side * 0.5;
+        let steps = ((c.size - side) / side).floor().max(0.0) as usize;
+        let mid = DVec2::splat(c.size * 0.5);
+        let mut spots: Vec<DVec2> = (0..=steps)
+            .flat_map(|j| (0..=steps).map(move |i| (i, j)))
+            .map(|(i, j)| DVec2::new(h + i as f64 * side, h + j as f64 * side))
+            .collect();
+        spots.sort_by(|a, b| {
+            let (da, db) = ((*a - mid).length_squared(), (*b - mid).length_squared());
+            da.total_cmp(&db)
+                .then(a.y.total_cmp(&b.y))
+                .then(a.x.total_cmp(&b.x))
+        });
+        let free = |s: DVec2, blocks: &[[f64; 2]]| {
+            blocks
+                .iter()
+                .all(|b| (b[0] - s.x).abs() >= side || (b[1] - s.y).abs() >= side)
+        };
+        for s in spots {
+            if !free(s, &self.draft.blocks) {
+                continue;
+            }
+            let mut env = self.environment();
+            env.blocks.push([s.x, s.y]);
+            if env.validate(&self.base.colony, &self.base.robot).is_ok() {
+                let before = self.draft.clone();
+                self.draft.blocks.push([round_tenth(s.x), round_tenth(s.y)]);
+                self.commit(before);
+                self.selected = Some(Item::Block(n));
+                return Ok(n);
+            }
+        }
+        Err("no free place keeps the start area and the goal clear: move a block first".into())
+    }
+
+    /// Deletes the selected block. Returns whether one was deleted.
+    pub fn delete_selected(&mut self) -> bool {
+        let Some(Item::Block(i)) = self.selected else {
+            return false;
+        };
+        if i >= self.draft.blocks.len() {
+            return false;
+        }
+        let before = self.draft.clone();
+        self.draft.blocks.remove(i);
+        self.commit(before);
+        self.selected = None;
+        true
+    }
+
+    /// Undoes the last edit. Returns whether there was one.
+    pub fn undo(&mut self) -> bool {
+        match self.undo.pop() {
+            Some(d) => {
+                self.redo.push(std::mem::replace(&mut self.draft, d));
+                self.fix_selection();
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Redoes the last undone edit. Returns whether there was one.
+    pub fn redo(&mut self) -> bool {
+        match self.redo.pop() {
+            Some(d) => {
+                self.undo.push(std::mem::replace(&mut self.draft, d));
+                self.fix_selection();
+                true
+            }
+            None => false,
+        }
+    }
+
+    fn fix_selection(&mut self) {
+        if let Some(Item::Block(i)) = self.selected {
+            if i >= self.draft.blocks.len() {
+                self.selected = None;
+            }
+        }
+    }
+
+    /// The save field as a path: a `.toml` file (so every `--env` reads it as a file).
+    pub fn save_path(&self) -> Result<PathBuf, String> {
+        let p = self.path.trim();
+        if !p.ends_with(".toml") {
+            return Err(format!(
+                "save as {p:?}: expected a file name ending in .toml"
+            ));
+        }
+        Ok(PathBuf::from(p))
+    }
+
+    /// Writes the draft to `path` (atomically) as an environment file, if it passes the
+    /// check; else nothing is written and the check's message is returned.
+    pub fn save(&self, path: &Path) -> Result<(), String> {
+        self.check().map_err(|m| format!("not saved: {m}"))?;
+        write_atomic(path, environment_toml(&self.environment()).as_bytes())
+            .map_err(|e| e.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::load_environment;
+
+    fn editor() -> Editor {
+        let cfg = ExperimentConfig::shipped();
+        let env = load_environment("central-mountain", &cfg).unwrap();
+        let mut e = Editor::new(&cfg, &env);
+        e.active = true;
+        e
+    }
+
+    #[test]
+    fn hit_test_finds_lights_blocks_and_the_start_area() {
+        let e = editor();
+        let c = &e.base.colony;
+        let d = &e.draft;
+        assert_eq!(
+            hit_test(d, c, DVec2::new(150.0, 2.0), 0.0),
+            Some(Item::IrLight)
+        );
+        assert_eq!(
+            hit_test(d, c, DVec2::new(275.6 - 14.0, 150.0), 0.0),
+            Some(Item::Goal)
+        );
+        // Block 0 of central-mountain is at (150, 105); its square is 30 wide.
+        assert_eq!(
+            hit_test(d, c, DVec2::new(150.0 + 14.9, 105.0 - 14.9), 0.0),
+            Some(Item::Block(0))
+        );
+        assert_eq!(hit_test(d, c, DVec2::new(150.0 + 15.5, 90.0), 0.0), None);
+        assert_eq!(
+            hit_test(d, c, DVec2::new(150.0 + 15.5, 90.0), 1.0),
+            Some(Item::Block(0)),
+            "the slack widens the target"
+        );
+        assert_eq!(hit_test(d, c, DVec2::new(40.0, 150.0), 0.0), None);
+        assert_eq!(
+            hit_test_with_start(d, c, 10.0, DVec2::new(49.0, 141.0), 0.0),
+            Some(Item::Start)
+        );
+        assert_eq!(
+            hit_test_with_start(d, c, 10.0, DVec2::new(60.0, 150.0), 0.0),
+            None
+        );
+    }
+
+    #[test]
+    fn hit_test_takes_the_block_drawn_last() {
+        let mut e = editor();
+        e.draft.blocks.push([160.0, 110.0]);
+        let n = e.draft.blocks.len() - 1;
+        assert_eq!(
+            hit_test(&e.draft, &e.base.colony, DVec2::new(155.0, 108.0), 0.0),
+            Some(Item::Block(n))
+        );
+    }
+
+    #[test]
+    fn a_drag_moves_the_item_by_the_pointers_movement_and_is_one_undo_step() {
+        let mut e = editor();
+        // Grab block 3 (180, 135) off-centre: it keeps that offset.
+        assert!(e.press(DVec2::new(185.0, 130.0), 0.0));
+        assert!(e.drag_to(DVec2::new(190.0, 131.0)));
+        assert!(e.drag_to(DVec2::new(205.25, 160.0)));
+        e.release();
+        assert_eq!(e.draft.blocks[3], [200.3, 165.0]);
+        assert!(e.can_undo());
+        assert!(e.undo());
+        assert_eq!(e.draft.blocks[3], [180.0, 135.0]);
+        assert!(!e.can_undo());
+        assert!(e.redo());
+        assert_eq!(e.draft.blocks[3], [200.3, 165.0]);
+        // A press on nothing grabs nothing; a press without a move adds no undo step.
+        assert!(!e.press(DVec2::new(10.0, 290.0), 0.0));
+        assert!(e.press(DVec2::new(150.0, 105.0), 0.0));
+        e.release();
+        assert!(!e.can_redo());
+        assert!(e.undo());
+        assert!(!e.can_undo());
+    }
+
+    #[test]
+    fn the_check_is_the_environment_validator_and_names_the_block() {
+        let mut e = editor();
+        assert_eq!(e.check(), Ok(()));
+        e.draft.blocks[0] = [45.0, 150.0];
+        let m = e.check().unwrap_err();
+        assert_eq!(
+            m,
+            e.environment()
+                .validate(&e.base.colony, &e.base.robot)
+                .unwrap_err()
+                .to_string()
+        );
+        assert!(m.contains("blocks[0]") && m.contains("start"), "{m}");
+        assert_eq!(e.invalid_item(), Some(Item::Block(0)));
+        let tmp = tempfile::tempdir().unwrap();
+        let p = tmp.path().join("x.toml");
+        assert!(e.save(&p).unwrap_err().starts_with("not saved: blocks[0]"));
+        assert!(!p.exists(), "nothing is written");
+        e.draft.blocks[0] = [150.0, 105.0];
+        e.draft.goal = [301.0, 150.0];
+        assert!(e.check().unwrap_err().starts_with("goal = [301, 150]"));
+        assert_eq!(e.invalid_item(), Some(Item::Goal));
+        e.draft.goal = [275.6, 150.0];
+        e.draft.name = "a b".into();
+        assert!(e.check().unwrap_err().starts_with("name \"a b\""));
+    }
+
+    #[test]
+    fn add_and_delete_blocks_up_to_64() {
+        let mut e = editor();
+        let n = e.draft.blocks.len();
+        let i = e.add_block().unwrap();
+        assert_eq!(i, n);
+        assert_eq!(e.selected, Some(Item::Block(n)));
+        assert_eq!(e.check(), Ok(()));
+        assert!(e.delete_selected());
+        assert_eq!(e.draft.blocks.len(), n);
+        assert!(e.undo());
+        assert_eq!(e.draft.blocks.len(), n + 1);
+        while e.draft.blocks.len() < MAX_BLOCKS {
+            e.add_block().unwrap();
+        }
+        assert_eq!(e.check(), Ok(()));
+        let m = e.add_block().unwrap_err();
+        assert!(m.contains("64"), "{m}");
+        assert_eq!(e.draft.blocks.len(), MAX_BLOCKS);
+    }
+}
