@@ -560,3 +560,68 @@ pub fn environment_toml(env: &Environment) -> String {
     s.push_str("]\n");
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An environment's own lights and start area: written only when given, read back
+    /// exactly, applied to the world, checked by the validator (inside the colony, and the
+    /// blocks clear of the moved goal and start area), and a point of three numbers is an
+    /// error naming the field.
+    #[test]
+    fn an_environment_may_give_its_lights_and_start_area() {
+        let cfg = ExperimentConfig::shipped();
+        let shipped = load_environment("central-mountain", &cfg).unwrap();
+        assert!(!environment_toml(&shipped).contains("goal"));
+        let env = Environment {
+            goal: Some([200.5, 60.0]),
+            ir_light: Some([0.0, 150.0]),
+            start: Some([260.0, 260.0]),
+            ..shipped.clone()
+        };
+        let text = environment_toml(&env);
+        assert!(text.contains("goal = [200.5, 60.0]\n"), "{text}");
+        assert_eq!(parse_environment(&text, "e.toml", &cfg).unwrap(), env);
+        let c = cfg.in_environment(&env);
+        assert_eq!(c.colony.goal, [200.5, 60.0]);
+        assert_eq!(c.colony.ir_light, [0.0, 150.0]);
+        assert_eq!(c.robot.start, [260.0, 260.0]);
+        assert_eq!(c.world().goal, glam::DVec2::new(200.5, 60.0));
+        assert_eq!(
+            cfg.in_environment(&shipped),
+            cfg,
+            "nothing given, nothing changed"
+        );
+
+        // A block clear of the configuration's goal but not of the environment's.
+        let near_goal = Environment {
+            goal: Some([150.0, 60.0]),
+            ..shipped.clone()
+        };
+        let e = parse_environment(&environment_toml(&near_goal), "e.toml", &cfg).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "e.toml: blocks[0] at (150, 105): jittered, it can overlap the robot at the goal; keep it clear of the goal"
+        );
+        let outside = Environment {
+            start: Some([40.0, 300.5]),
+            ..shipped.clone()
+        };
+        let e = parse_environment(&environment_toml(&outside), "e.toml", &cfg).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "e.toml: start = [40, 300.5]: expected a point inside the 300 x 300 colony"
+        );
+        let e = parse_environment(
+            "name = \"x\"\nir_light = [1.0, 2.0, 3.0]\nblocks = []\n",
+            "e.toml",
+            &cfg,
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("3 numbers, expected exactly 2"),
+            "{e}"
+        );
+    }
+}

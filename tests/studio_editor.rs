@@ -1,0 +1,401 @@
+//! The world editor (issue 10 item 2.1) driven headlessly with egui_kittest: drag a block
+//! and the goal in the colony view and save (the file moves them by the drag in world
+//! units, and `hexevo envs show` and `hexevo evolve` read it); add, delete, undo and redo
+//! with the buttons and the shortcuts; an invalid placement shows the validator's message
+//! and nothing is saved; "Start a run in it" evolves in the edited world, as the CLI does
+//! in the saved file; and image snapshots of the editor in both themes (wgpu on lavapipe,
+//! `UPDATE_GOLDEN=1` rewrites them).
+
+use std::path::Path;
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use glam::Vec2;
+mod common;
+
+use hexevo::app::editor::Item;
+use hexevo::app::view::{to_scene, to_screen};
+use hexevo::app::worker::RunState;
+use hexevo::app::{studio_from_args, Action, Studio, StudioArgs};
+use hexevo::experiment::config::environment_toml;
+use hexevo::experiment::{load_environment, ExperimentConfig};
+
+fn studio(out: &Path) -> Studio {
+    let args = StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some(out.to_path_buf()),
+        ..Default::default()
+    };
+    studio_from_args(&args).expect("studio")
+}
+
+fn harness(out: &Path) -> Harness<'static, Studio> {
+    Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui_state(|ui, s: &mut Studio| s.ui(ui, None), studio(out))
+}
+
+fn all_texts(h: &Harness<'static, Studio>) -> Vec<String> {
+    let texts = std::cell::RefCell::new(Vec::new());
+    let _ = h
+        .query_all_by(|n| {
+            if let Some(l) = n.label() {
+                texts.borrow_mut().push(l.to_string());
+            }
+            if let Some(v) = n.value() {
+                texts.borrow_mut().push(v.to_string());
+            }
+            false
+        })
+        .count();
+    texts.into_inner()
+}
+
+fn has_text(h: &Harness<'static, Studio>, want: &str) -> bool {
+    all_texts(h).iter().any(|t| t.contains(want))
+}
+
+/// Opens the editor with its button.
+fn open_editor(h: &mut Harness<'static, Studio>) {
+    h.step();
+    h.get_by_label("Edit this world").click();
+    h.step();
+    h.step();
+    assert!(h.state().editor.active, "the editor is open");
+}
+
+/// Where scene point `p` is on screen in the last frame.
+fn screen_of(h: &Harness<'static, Studio>, p: Vec2) -> egui::Pos2 {
+    let g = h.state().view_geometry().expect("the view was drawn");
+    to_screen(&g.camera, g.view, p)
+}
+
+/// Drags with the mouse from `from` to `to` (screen points) in several moves, and returns
+/// the drag in world units, from the view's camera.
+fn drag(h: &mut Harness<'static, Studio>, from: egui::Pos2, to: egui::Pos2) -> Vec2 {
+    let g = h.state().view_geometry().expect("the view was drawn");
+    h.hover_at(from);
+    h.step();
+    h.drag_at(from);
+    h.step();
+    for k in 1..=4 {
+        h.hover_at(from + (to - from) * (k as f32 / 4.0));
+        h.step();
+    }
+    h.drop_at(to);
+    h.step();
+    h.step();
+    to_scene(&g.camera, g.view, to) - to_scene(&g.camera, g.view, from)
+}
+
+fn hexevo(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hexevo"))
+        .args(args)
+        .output()
+        .expect("run hexevo")
+}
+
+#[test]
+fn editor_drag_a_block_and_the_goal_then_save() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"));
+    open_editor(&mut h);
+    let cfg = ExperimentConfig::shipped();
+    let before = load_environment("central-mountain", &cfg).unwrap();
+    // Block 3 of central-mountain, grabbed off-centre and dragged 40 points right and 25 down.
+    let [bx, by] = before.blocks[3];
+    let from = screen_of(&h, Vec2::new(bx as f32 + 4.0, by as f32 - 3.0));
+    let d = drag(&mut h, from, from + egui::vec2(40.0, 25.0));
+    assert!(d.length() > 10.0, "the drag is {d:?} world units");
+    assert!(!h.state().editor.dragging(), "the drop ends the drag");
+    // The goal, 20 points up.
+    let g0 = cfg.colony.goal;
+    let from = screen_of(&h, Vec2::new(g0[0] as f32, g0[1] as f32));
+    let dg = drag(&mut h, from, from + egui::vec2(-6.0, -20.0));
+    assert!(has_text(&h, "valid: the start area"), "{:?}", all_texts(&h));
+
+    let file = tmp.path().join("edited.toml");
+    h.state_mut().editor.path = file.display().to_string();
+    h.get_by_label("Save").click();
+    h.step();
+    let text = std::fs::read_to_string(&file).expect("saved");
+    let saved = load_environment(file.to_str().unwrap(), &cfg).expect("the file loads");
+    let near = |got: f64, want: f64| (got - want).abs() <= 0.051;
+    assert!(
+        near(saved.blocks[3][0], bx + d.x as f64) && near(saved.blocks[3][1], by + d.y as f64),
+        "block 3 at {:?}, expected ({bx}, {by}) + {d:?}",
+        saved.blocks[3]
+    );
+    for (i, (a, b)) in saved.blocks.iter().zip(&before.blocks).enumerate() {
+        if i != 3 {
+            assert_eq!(a, b, "block {i} did not move");
+        }
+    }
+    let goal = saved.goal.expect("the file names the goal");
+    assert!(
+        near(goal[0], g0[0] + dg.x as f64) && near(goal[1], g0[1] + dg.y as f64),
+        "goal at {goal:?}, expected {g0:?} + {dg:?}"
+    );
+    assert_eq!(saved.ir_light, Some(cfg.colony.ir_light));
+    assert_eq!(saved.start, Some(cfg.robot.start));
+
+    // `hexevo envs show FILE` prints the file as it is; `hexevo evolve --env FILE` runs in
+    // it and its run folder records the edited world.
+    let show = hexevo(&["envs", "show", file.to_str().unwrap()]);
+    assert!(
+        show.status.success(),
+        "{}",
+        String::from_utf8_lossy(&show.stderr)
+    );
+    assert_eq!(String::from_utf8_lossy(&show.stdout), text);
+    let run = tmp.path().join("cli-run");
+    common::run::evolve(
+        &run,
+        &[
+            "--env",
+            file.to_str().unwrap(),
+            "--seed",
+            "1",
+            "--generations",
+            "1",
+        ],
+    );
+    let inputs = hexevo::experiment::RunDir::open(&run)
+        .and_then(|d| d.inputs())
+        .expect("run folder");
+    assert_eq!(inputs.env, saved);
+    assert_eq!(
+        inputs.config.colony.goal, goal,
+        "config.toml records the goal"
+    );
+    assert_eq!(
+        std::fs::read_to_string(run.join("environment.toml")).unwrap(),
+        text
+    );
+}
+
+#[test]
+fn editor_add_delete_undo_redo() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"));
+    open_editor(&mut h);
+    let n = h.state().editor.draft.blocks.len();
+    let world_blocks = |h: &Harness<'static, Studio>| h.state().env().blocks.len();
+    h.get_by_label("Add block").click();
+    h.step();
+    h.step();
+    assert_eq!(h.state().editor.draft.blocks.len(), n + 1);
+    assert_eq!(world_blocks(&h), n + 1, "the view shows the added block");
+    assert_eq!(h.state().editor.selected, Some(Item::Block(n)));
+    assert_eq!(
+        h.state().editor.check(),
+        Ok(()),
+        "it is placed where it is valid"
+    );
+    let added = h.state().editor.draft.blocks[n];
+    h.get_by_label("Delete block").click();
+    h.step();
+    h.step();
+    assert_eq!(h.state().editor.draft.blocks.len(), n);
+    assert_eq!(world_blocks(&h), n);
+    // Ctrl+Z restores the deleted block, Ctrl+Shift+Z deletes it again, the Undo button
+    // restores it once more.
+    let ctrl = egui::Modifiers::COMMAND | egui::Modifiers::CTRL;
+    h.key_press_modifiers(ctrl, egui::Key::Z);
+    h.step();
+    h.step();
+    assert_eq!(h.state().editor.draft.blocks.len(), n + 1);
+    assert_eq!(h.state().editor.draft.blocks[n], added);
+    assert_eq!(world_blocks(&h), n + 1);
+    h.key_press_modifiers(ctrl | egui::Modifiers::SHIFT, egui::Key::Z);
+    h.step();
+    h.step();
+    assert_eq!(h.state().editor.draft.blocks.len(), n);
+    h.get_by_label("Undo").click();
+    h.step();
+    h.step();
+    assert_eq!(h.state().editor.draft.blocks.len(), n + 1);
+    h.get_by_label("Redo").click();
+    h.step();
+    assert_eq!(h.state().editor.draft.blocks.len(), n);
+    // Undo back to the start: the draft is central-mountain again.
+    while h.state().editor.can_undo() {
+        h.get_by_label("Undo").click();
+        h.step();
+    }
+    let cfg = ExperimentConfig::shipped();
+    let original = load_environment("central-mountain", &cfg).unwrap();
+    assert_eq!(h.state().editor.draft.blocks, original.blocks);
+    // Done shows the run's world again.
+    h.get_by_label("Done").click();
+    h.step();
+    assert!(!h.state().editor.active);
+    assert_eq!(h.state().env(), &original);
+}
+
+#[test]
+fn editor_invalid_placement_shows_the_message_and_is_not_saved() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"));
+    open_editor(&mut h);
+    let file = tmp.path().join("bad.toml");
+    h.state_mut().editor.path = file.display().to_string();
+    // Block 1 (120, 135) dragged onto the start area (40, 150).
+    let from = screen_of(&h, Vec2::new(120.0, 135.0));
+    let to = screen_of(&h, Vec2::new(55.0, 150.0));
+    drag(&mut h, from, to);
+    let want = h
+        .state()
+        .editor
+        .environment()
+        .validate(
+            &ExperimentConfig::shipped().colony,
+            &ExperimentConfig::shipped().robot,
+        )
+        .expect_err("block 1 now blocks the start")
+        .to_string();
+    assert!(want.starts_with("blocks[1]"), "{want}");
+    assert!(
+        has_text(&h, &format!("invalid: {want}")),
+        "the panel shows the validator's message: {:?}",
+        all_texts(&h)
+    );
+    assert_eq!(h.state().editor.invalid_item(), Some(Item::Block(1)));
+    h.get_by_label("Save").click();
+    h.step();
+    h.get_by_label("Start a run in it").click();
+    h.step();
+    assert!(!file.exists(), "the disabled buttons saved nothing");
+    // The action itself refuses too (a panel cannot bypass the check).
+    h.state_mut().apply(Action::SaveWorld(file.clone()), None);
+    h.state_mut().apply(Action::RunInEditedWorld, None);
+    assert!(!file.exists(), "nothing is written");
+    assert_eq!(
+        h.state().editor.message.as_deref(),
+        Some(format!("not saved: {want}").as_str())
+    );
+    assert!(h.state().editor.active, "no run was started");
+    h.step();
+    // Undo puts the block back, and the message goes.
+    h.key_press_modifiers(
+        egui::Modifiers::COMMAND | egui::Modifiers::CTRL,
+        egui::Key::Z,
+    );
+    h.step();
+    h.step();
+    assert_eq!(h.state().editor.check(), Ok(()));
+    assert!(!has_text(&h, "invalid:"));
+}
+
+fn step_until(h: &mut Harness<'static, Studio>, what: &str, done: impl Fn(&Studio) -> bool) {
+    let t0 = Instant::now();
+    while !done(h.state()) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(180),
+            "timed out waiting for {what}"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+        h.step();
+    }
+}
+
+/// "Start a run in it": the live run evolves in the edited world, exactly as `hexevo
+/// evolve --env FILE` does with the saved file, and its folder records that world.
+#[test]
+fn editor_start_a_run_in_it_equals_the_cli_in_the_saved_file() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let out = tmp.path().join("run");
+    let mut s = studio(&out);
+    s.plan.settings.population = 16;
+    s.plan.settings.generations = 2;
+    s.connect(|| {}).expect("worker");
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui_state(|ui, s: &mut Studio| s.ui(ui, None), s);
+    open_editor(&mut h);
+    let from = screen_of(&h, Vec2::new(150.0, 105.0));
+    drag(&mut h, from, from + egui::vec2(0.0, -30.0));
+    let file = tmp.path().join("moved.toml");
+    h.state_mut().editor.path = file.display().to_string();
+    let edited = h.state().editor.environment();
+    assert_ne!(edited.blocks[0], [150.0, 105.0], "block 0 moved");
+    h.get_by_label("Start a run in it").click();
+    h.step();
+    step_until(&mut h, "the run to finish", |s| {
+        s.live.state == RunState::Finished
+    });
+    assert!(!h.state().editor.active, "the view shows the run");
+    assert_eq!(
+        h.state().env(),
+        &edited,
+        "the world on show is the edited one"
+    );
+    assert_eq!(h.state().live.run_dir.as_deref(), Some(out.as_path()));
+    assert_eq!(
+        std::fs::read_to_string(out.join("environment.toml")).unwrap(),
+        environment_toml(&edited)
+    );
+    let cli = tmp.path().join("cli");
+    let config = tmp.path().join("small.toml");
+    std::fs::write(&config, "[ga]\npopulation = 16\n").unwrap();
+    common::run::evolve(
+        &cli,
+        &[
+            "--env",
+            file.to_str().unwrap(),
+            "--config",
+            config.to_str().unwrap(),
+            "--seed",
+            "1",
+            "--generations",
+            "2",
+        ],
+    );
+    for f in ["generations.csv", "config.toml", "environment.toml"] {
+        assert_eq!(
+            std::fs::read_to_string(out.join(f)).unwrap(),
+            std::fs::read_to_string(cli.join(f)).unwrap(),
+            "{f}: the studio's run equals the CLI's in the saved file"
+        );
+    }
+}
+
+/// Image snapshots of the editor in both themes, drawn through the wgpu colony view
+/// (lavapipe) as the window draws it: the jitter boxes, the handles, a selected block and
+/// an invalid one with the panel's message.
+#[test]
+fn editor_snapshots_in_both_themes() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut s = studio(&tmp.path().join("run"));
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    hexevo::app::view::ColonyGpu::install(&rs);
+    s.apply(Action::EditWorld(true), None);
+    // Block 1 too close to the start area (invalid), block 6 selected.
+    s.editor.draft.blocks[1] = [70.0, 135.0];
+    s.editor.selected = Some(Item::Block(6));
+    s.apply(Action::WorldEdited, None);
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .renderer(renderer)
+        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), s);
+    let mut failures = Vec::new();
+    for dark in [true, false] {
+        h.state_mut().dark = dark;
+        h.step();
+        h.step();
+        assert!(has_text(&h, "invalid: blocks[1]"), "{:?}", all_texts(&h));
+        let img = h.render().expect("render");
+        let name = format!("studio_editor_{}", if dark { "dark" } else { "light" });
+        if let Err(e) = common::golden::check(&name, &img) {
+            failures.push(e);
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
