@@ -368,8 +368,9 @@ fn editor_start_a_run_in_it_equals_the_cli_in_the_saved_file() {
 /// an invalid one with the panel's message.
 #[test]
 fn editor_snapshots_in_both_themes() {
-    let tmp = tempfile::tempdir().expect("tempdir");
-    let mut s = studio(&tmp.path().join("run"));
+    // A fixed run folder name (never created: nothing is started), so the panels' text is
+    // the same on every machine.
+    let mut s = studio(Path::new("runs/editor-snapshot"));
     let rs = egui_kittest::wgpu::create_render_state(
         egui_kittest::wgpu::default_wgpu_setup(),
         egui_wgpu::RendererOptions::PREDICTABLE,
