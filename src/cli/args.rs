@@ -6,6 +6,7 @@ use clap::Args;
 
 use crate::error::{Error, Result};
 use crate::experiment::config::{load_environment, ExperimentConfig};
+use crate::experiment::design_file::read_design_file;
 use crate::experiment::RunDir;
 use crate::ga::Chromosome;
 use crate::sim::{Environment, Pose};
@@ -178,6 +179,17 @@ pub fn resolve_design(
         env,
         caption,
     })
+}
+
+/// Resolves a design given as a path (`evolve --from FILE|DIR`): a run folder's final
+/// best through [`resolve_design`], else a chromosome or design file
+/// ([`read_design_file`]) read with `cfg`'s sensor hardware and gait names.
+pub fn resolve_design_source(path: &Path, cfg: &ExperimentConfig) -> Result<Chromosome> {
+    if path.is_dir() {
+        Ok(resolve_design(None, Some(path), None, None, None)?.chromosome)
+    } else {
+        read_design_file(path, cfg)
+    }
 }
 
 /// Prints JSON to stdout.

@@ -38,6 +38,12 @@ pub struct EvolveArgs {
     /// Continue the run in this folder.
     #[arg(long, value_name = "DIR")]
     pub resume: Option<PathBuf>,
+    /// Start from this design: generation 0 holds it at index 0 beside random individuals
+    /// (recorded in the run's config.toml as `ga.initial_design`). A chromosome file (212
+    /// characters of 0/1, as best.txt), a design file (best.json, `decode --json`, the TOML
+    /// of `encode`), or a run folder (its final best).
+    #[arg(long, value_name = "FILE|DIR", conflicts_with = "resume")]
+    pub from: Option<PathBuf>,
     #[command(flatten)]
     pub threads: ThreadArgs,
     /// Print the summary as JSON.
@@ -195,6 +201,9 @@ pub fn run(a: EvolveArgs) -> Result<()> {
             if let Some(p) = &a.profile {
                 cfg.noise_profile(p)?;
                 cfg.profile = p.clone();
+            }
+            if let Some(p) = &a.from {
+                cfg.ga.initial_design = Some(resolve_design_source(p, &cfg)?);
             }
             cfg.validate()
                 .map_err(|m| Error::input(format!("invalid settings: {m}")))?;

@@ -3,6 +3,7 @@
 
 pub mod claims;
 pub mod config;
+pub mod design_file;
 pub mod fsutil;
 pub mod paper;
 pub mod report;

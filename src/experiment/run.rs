@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use super::config::{environment_toml, parse_environment, ExperimentConfig};
+use super::design_file::design_json;
 use super::fsutil::{check_out_dir, write_atomic};
-use super::report::DesignReport;
 use crate::error::{Error, Result};
 use crate::ga::evolution::Evaluation;
 use crate::ga::{Chromosome, Generation, Problem, Summary};
@@ -510,8 +510,6 @@ pub fn write_best(dir: &RunDir, inputs: &RunInputs, s: &Summary) -> Result<()> {
         &dir.file("best.txt"),
         format!("{}\n", s.best_chromosome).as_bytes(),
     )?;
-    let mut report = DesignReport::new(&s.best_chromosome, &inputs.config);
-    report.fitness = Some(s.best);
-    let json = serde_json::to_string_pretty(&report).expect("design serialises");
-    write_atomic(&dir.file("best.json"), format!("{json}\n").as_bytes())
+    let json = design_json(&s.best_chromosome, &inputs.config, Some(s.best));
+    write_atomic(&dir.file("best.json"), json.as_bytes())
 }

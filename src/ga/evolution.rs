@@ -83,13 +83,18 @@ pub struct Summary {
 }
 
 impl Problem {
-    /// The random initial population.
+    /// The initial population: random, except index 0 when the configuration names an
+    /// initial design (`ga.initial_design`). Individual i is drawn from child i of the
+    /// seed's stream either way, so individuals 1..N are those of the plain run.
     pub fn initial_population(&self) -> Vec<Chromosome> {
         let root = Stream::new(self.seed, Purpose::InitialPopulation);
         (0..self.ga.population)
-            .map(|i| {
-                let s = root.child(i as u64);
-                Chromosome::from_words([s.bits(0), s.bits(1), s.bits(2), s.bits(3)])
+            .map(|i| match self.ga.initial_design {
+                Some(c) if i == 0 => c,
+                _ => {
+                    let s = root.child(i as u64);
+                    Chromosome::from_words([s.bits(0), s.bits(1), s.bits(2), s.bits(3)])
+                }
             })
             .collect()
     }
@@ -355,7 +360,6 @@ pub fn evaluate_fresh(
     seed: u64,
     trials: u32,
 ) -> FreshEvaluation {
-    let off = design.sensors_off();
     let outcomes: Vec<_> = (0..trials)
         .into_par_iter()
         .map_init(Vec::new, |scratch, k| {
@@ -363,18 +367,33 @@ pub fn evaluate_fresh(
             run_trial(world, env, design, &key, opts, scratch, &mut NoObserver)
         })
         .collect();
-    let successes: Vec<u32> = outcomes.iter().filter_map(|o| o.reached_at).collect();
-    let mean_fitness = outcomes
-        .iter()
-        .map(|o| trial_fitness(fitness, off, o))
-        .sum::<f64>()
-        / trials.max(1) as f64;
-    FreshEvaluation {
-        trials,
-        successes: successes.len() as u32,
-        success_rate: successes.len() as f64 / trials.max(1) as f64,
-        mean_steps_to_goal: (!successes.is_empty())
-            .then(|| successes.iter().map(|&t| t as f64).sum::<f64>() / successes.len() as f64),
-        mean_fitness,
+    FreshEvaluation::of_outcomes(design, fitness, &outcomes)
+}
+
+impl FreshEvaluation {
+    /// What the outcomes of `design`'s fresh trials, in trial order, amount to: the one
+    /// formula of [`evaluate_fresh`] and of the studio's design lab (which records the
+    /// trials to draw them).
+    pub fn of_outcomes(
+        design: &Design,
+        fitness: &FitnessParams,
+        outcomes: &[TrialOutcome],
+    ) -> Self {
+        let off = design.sensors_off();
+        let trials = outcomes.len() as u32;
+        let successes: Vec<u32> = outcomes.iter().filter_map(|o| o.reached_at).collect();
+        let mean_fitness = outcomes
+            .iter()
+            .map(|o| trial_fitness(fitness, off, o))
+            .sum::<f64>()
+            / trials.max(1) as f64;
+        FreshEvaluation {
+            trials,
+            successes: successes.len() as u32,
+            success_rate: successes.len() as f64 / trials.max(1) as f64,
+            mean_steps_to_goal: (!successes.is_empty())
+                .then(|| successes.iter().map(|&t| t as f64).sum::<f64>() / successes.len() as f64),
+            mean_fitness,
+        }
     }
 }

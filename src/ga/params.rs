@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::chromosome::Chromosome;
+
 /// Fitness function weights (the paper's Fig. 5; docs/model.md, "Fitness").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -89,6 +91,13 @@ pub struct GaParams {
     /// [`FitnessParams::combine`]).
     #[serde(default, skip_serializing_if = "is_default")]
     pub elite: ElitePolicy,
+    /// A design placed at index 0 of generation 0, beside the random individuals 1..N
+    /// (the studio's "Evolve from this design", `hexevo evolve --from`). The random
+    /// individuals are drawn exactly as without it.
+    ///
+    /// Omitted from a written configuration when absent (see [`FitnessParams::combine`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_design: Option<Chromosome>,
 }
 
 impl GaParams {
