@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 
 use super::worker::{Command, Pace};
+use crate::ga::Chromosome;
 
 /// A change requested by a panel, applied at the end of the frame.
 #[must_use = "an Action does nothing until it is pushed to the frame's queue"]
@@ -38,4 +39,13 @@ pub enum Action {
     ToggleTheme,
     /// Save the shown design as a PNG figure.
     SavePng(PathBuf),
+    /// Open (true) or close the design lab: the view shows the lab's design while open.
+    OpenLab(bool),
+    /// A new run with the applied settings whose generation 0 holds this design at
+    /// index 0 (`ga.initial_design`), started at once.
+    EvolveFromDesign(Chromosome),
+    /// Save the lab's design: a `.json` path as `best.json`, else the 212 bits.
+    SaveDesign(PathBuf),
+    /// Load the lab's design from a chromosome file, `best.json` or a design file.
+    LoadDesign(PathBuf),
 }

@@ -18,6 +18,7 @@ pub mod action;
 pub mod automation;
 pub mod browse;
 pub mod frame_stats;
+pub mod lab;
 pub mod live;
 pub mod panels;
 pub mod replay;

@@ -100,6 +100,9 @@ pub struct RunPlan {
     pub continuing: Option<RunInputs>,
     /// The generation count a continued run is extended to.
     pub continue_to: Option<u32>,
+    /// The design a new run's generation 0 holds at index 0 (the design lab's "Evolve
+    /// from this design"); `ga.initial_design` of its configuration.
+    pub initial_design: Option<crate::ga::Chromosome>,
 }
 
 impl RunPlan {
@@ -107,7 +110,11 @@ impl RunPlan {
     pub fn resolve(&self) -> Result<(ExperimentConfig, Environment)> {
         match &self.continuing {
             Some(i) => Ok((i.config.clone(), i.env.clone())),
-            None => self.applied.resolve(&self.base),
+            None => {
+                let (mut cfg, env) = self.applied.resolve(&self.base)?;
+                cfg.ga.initial_design = self.initial_design;
+                Ok((cfg, env))
+            }
         }
     }
 

@@ -14,6 +14,7 @@ use super::action::Action;
 use super::automation::{AutomationInputs, AutomationState, AutomationStep};
 use super::browse::{Browsed, BrowserFields};
 use super::frame_stats::FrameStats;
+use super::lab::Lab;
 use super::live::LiveRun;
 use super::panels::{
     self, colony_view::Hover, export::ExportFields, progress_text, successes_text,
@@ -22,6 +23,8 @@ use super::replay::{Replay, Shown};
 use super::view::ViewCamera;
 use super::worker::{Command, Event, Pace, RunSpec, RunState, WorkerHandle};
 use crate::error::{Error, Result};
+use crate::experiment::design_file::{design_json, read_design_file};
+use crate::experiment::fsutil::write_atomic;
 use crate::experiment::run::{problem as problem_of, RunDir};
 use crate::experiment::ExperimentConfig;
 use crate::ga::fitness::max_fitness;
@@ -65,6 +68,8 @@ pub struct Studio {
     pub shown: Option<Shown>,
     /// Replay state.
     pub replay: Replay,
+    /// The design lab.
+    pub lab: Lab,
     /// Whether the population cloud is drawn.
     pub show_population: bool,
     /// Sensor slot selected in the genome inspector.
@@ -106,12 +111,14 @@ impl Studio {
                 out_is_default: false,
                 continuing: None,
                 continue_to: None,
+                initial_design: None,
             },
             source: Source::Live,
             browsed: None,
             browser,
             shown: None,
             replay: Replay::default(),
+            lab: Lab::default(),
             show_population: false,
             selected_slot: None,
             camera: ViewCamera::default(),
@@ -372,7 +379,7 @@ impl Studio {
             }
             Event::Generation(s) => self.live.summaries.push(s),
             Event::Best(b) => {
-                if self.live.follow_live && self.source == Source::Live {
+                if self.live.follow_live && self.source == Source::Live && !self.lab.open {
                     let keep = self.replay;
                     self.shown = Some(Shown::of_best(&b));
                     self.replay.trial = keep.trial.min(b.trials.len().saturating_sub(1));
@@ -614,6 +621,7 @@ impl Studio {
     pub fn ui(&mut self, ui: &mut Ui, gpu: Option<&egui_wgpu::RenderState>) {
         let ctx = ui.ctx().clone();
         self.drain_events();
+        self.poll_lab();
         let dt = self.frames.tick();
         if self.replay.advance(self.shown.as_ref(), dt) {
             ctx.request_repaint_after(Duration::from_millis(16));
@@ -689,6 +697,24 @@ impl Studio {
                 egui::ScrollArea::vertical()
                     .auto_shrink([false, false])
                     .show(ui, |ui| {
+                        let mut open = self.lab.open;
+                        if ui
+                            .toggle_value(&mut open, "Design lab")
+                            .on_hover_text(
+                                "edit a design by hand and see its paths in fresh trials",
+                            )
+                            .changed()
+                        {
+                            out.push(Action::OpenLab(open));
+                        }
+                        if self.lab.open {
+                            let inputs = panels::lab::LabInputs {
+                                world: &self.world,
+                                dark: self.dark,
+                            };
+                            panels::lab::ui(ui, &mut self.lab, &inputs, out);
+                            ui.separator();
+                        }
                         egui::CollapsingHeader::new("Colony view legend")
                             .default_open(true)
                             .show(ui, |ui| panels::legend::ui(ui, self.dark));
@@ -706,6 +732,7 @@ impl Studio {
         for a in actions {
             self.apply(a, gpu);
         }
+        self.sync_lab(&ctx);
         self.automation_step(&ctx);
     }
 
@@ -746,6 +773,8 @@ impl Studio {
             Action::SetPace(p) => self.set_pace(p),
             Action::Reset => self.reset(),
             Action::ApplySettings => {
+                // Settings applied by hand start from random individuals again.
+                self.plan.initial_design = None;
                 self.apply_settings();
             }
             Action::OpenRun(p) => {
@@ -769,6 +798,20 @@ impl Studio {
             }
             Action::SelectSlot(s) => self.selected_slot = s,
             Action::ToggleTheme => self.dark = !self.dark,
+            Action::OpenLab(open) => self.open_lab(open),
+            Action::EvolveFromDesign(c) => self.evolve_from_design(c),
+            Action::SaveDesign(p) => {
+                self.message = Some(match self.save_design(&p) {
+                    Ok(()) => format!("saved the design to {}", p.display()),
+                    Err(e) => e.to_string(),
+                });
+            }
+            Action::LoadDesign(p) => {
+                self.message = Some(match self.load_design(&p) {
+                    Ok(()) => format!("loaded the design from {}", p.display()),
+                    Err(e) => e.to_string(),
+                });
+            }
             Action::SavePng(p) => {
                 if let Some(g) = gpu {
                     self.message = Some(match self.export_png(g, &p) {
@@ -778,6 +821,94 @@ impl Studio {
                 }
             }
         }
+    }
+
+    /// The configuration of the world on show (the browsed run's or the live run's).
+    fn config_on_show(&self) -> &ExperimentConfig {
+        match self.browsing() {
+            Some(b) => &b.inputs.config,
+            None => &self.live.config,
+        }
+    }
+
+    /// Asks the lab's worker for the lab design's fresh trials if the design or the world
+    /// on show changed (after the frame's actions; never computed here).
+    fn sync_lab(&mut self, ctx: &egui::Context) {
+        if !self.lab.open {
+            return;
+        }
+        let cfg = match (self.source, &self.browsed) {
+            (Source::Browse, Some(b)) => &b.inputs.config,
+            _ => &self.live.config,
+        };
+        let c = ctx.clone();
+        self.lab.sync(cfg, &self.env, move || c.request_repaint());
+    }
+
+    /// Shows the lab worker's newest result while the lab is open.
+    fn poll_lab(&mut self) {
+        let Some(r) = self.lab.poll() else { return };
+        if self.lab.open {
+            let keep = self.replay.trial;
+            self.shown = Some(Lab::shown_of(&r));
+            self.replay.trial = keep.min(r.trials.len().saturating_sub(1));
+        }
+    }
+
+    /// Opens or closes the design lab: while open the view shows the lab's design; closed,
+    /// what it showed before (or the live run's latest best, when following it).
+    pub fn open_lab(&mut self, open: bool) {
+        if open == self.lab.open {
+            return;
+        }
+        self.lab.open = open;
+        if open {
+            self.lab.outside = self.shown.clone();
+            if let (true, Some(r)) = (self.lab.is_current(), &self.lab.result) {
+                self.shown = Some(Lab::shown_of(r));
+            }
+        } else {
+            let outside = self.lab.outside.take();
+            self.shown = match (&self.live.latest_best, self.source) {
+                (Some(b), Source::Live) if self.live.follow_live => Some(Shown::of_best(b)),
+                _ => outside,
+            };
+        }
+        self.replay = Replay::default();
+    }
+
+    /// A new run from the applied settings whose generation 0 holds `c` at index 0, started
+    /// at once (the lab closes so the view follows the run).
+    pub fn evolve_from_design(&mut self, c: Chromosome) {
+        self.open_lab(false);
+        self.browsed = None;
+        self.plan.initial_design = Some(c);
+        self.reset();
+        self.command(Command::Start);
+        self.message = Some(format!(
+            "evolving from the lab's design (generation 0, individual 0) into {}",
+            self.plan.out.display()
+        ));
+    }
+
+    /// Saves the lab's design: `best.json`'s form for a `.json` path, else the 212 bits.
+    pub fn save_design(&self, path: &Path) -> Result<()> {
+        let c = self.lab.chromosome;
+        let json = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        let text = if json {
+            design_json(&c, self.config_on_show(), None)
+        } else {
+            format!("{c}\n")
+        };
+        write_atomic(path, text.as_bytes())
+    }
+
+    /// Loads the lab's design from a chromosome file, `best.json` or a design file.
+    pub fn load_design(&mut self, path: &Path) -> Result<()> {
+        self.lab.chromosome = read_design_file(path, self.config_on_show())?;
+        Ok(())
     }
 
     fn export_png(&self, gpu: &egui_wgpu::RenderState, path: &Path) -> Result<()> {

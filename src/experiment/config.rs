@@ -228,6 +228,11 @@ pub(crate) fn kind(v: &toml::Value) -> &'static str {
     }
 }
 
+/// Keys the shipped configuration leaves out because their default is "absent" (written
+/// only when set, so run folders without them keep their config): a user's file or a run's
+/// `config.toml` may add them.
+const OPTIONAL_KEYS: &[&str] = &["ga.initial_design"];
+
 /// Merges `user` over `base`, rejecting keys the base does not have (except new profiles)
 /// and values of another type, with the dotted key path in the message.
 fn merge(base: &mut toml::Table, user: toml::Table, path: &str, origin: &str) -> Result<()> {
@@ -238,7 +243,7 @@ fn merge(base: &mut toml::Table, user: toml::Table, path: &str, origin: &str) ->
             format!("{path}.{k}")
         };
         match base.get_mut(&k) {
-            None if path == "profiles" => {
+            None if path == "profiles" || OPTIONAL_KEYS.contains(&key.as_str()) => {
                 base.insert(k, v);
             }
             None => return Err(Error::input(format!("{origin}: unknown key `{key}`"))),

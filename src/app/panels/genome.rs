@@ -123,7 +123,9 @@ fn genome_grid_ui(
         });
 }
 
-fn bits_ui(ui: &mut Ui, sel: Option<usize>, c: &Chromosome) {
+/// The 212 bits of `c` coloured by field (the fields of slot `sel` outlined), with a
+/// tooltip naming the hovered bit's field.
+pub fn bits_ui(ui: &mut Ui, sel: Option<usize>, c: &Chromosome) {
     let cols = 32usize;
     let cell = (ui.available_width() / cols as f32).clamp(4.0, 12.0);
     let rows = BITS.div_ceil(cols);

@@ -11,6 +11,7 @@ pub mod experiment;
 pub mod export;
 pub mod fitness_plot;
 pub mod genome;
+pub mod lab;
 pub mod legend;
 pub mod replay;
 pub mod run_browser;
