@@ -436,11 +436,11 @@ fn cli_a_resumed_run_from_a_design_equals_an_uninterrupted_one() {
 /// studio_lab_{dark,light}.png` (`UPDATE_GOLDEN=1` rewrites them).
 #[test]
 fn lab_snapshots_in_both_themes() {
-    let tmp = tempfile::tempdir().expect("tempdir");
     let args = StudioArgs {
         env: Some("central-mountain".into()),
         seed: Some(1),
-        out: Some(tmp.path().join("run")),
+        // A fixed name (shown in the panels; never created: nothing is started).
+        out: Some("runs/studio-lab-snapshot".into()),
         ..Default::default()
     };
     let mut s = studio_from_args(&args).expect("studio");
@@ -476,6 +476,7 @@ fn lab_snapshots_in_both_themes() {
     let shown = h.state().shown.clone();
     h.state_mut().replay.playing = false;
     h.state_mut().replay.hold_at_end(shown.as_ref());
+    h.remove_cursor();
     for dark in [true, false] {
         h.state_mut().dark = dark;
         for _ in 0..3 {
@@ -491,4 +492,63 @@ fn lab_snapshots_in_both_themes() {
             panic!("{m}");
         }
     }
+}
+
+#[test]
+fn lab_drag_a_cone_tip_and_a_knob_on_the_robot() {
+    use hexevo::app::panels::lab::{handles, RobotCanvas};
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"), "open");
+    open_lab(&mut h);
+    let mut c = homing(true);
+    LabEdit::Enable(5, true).apply(&mut c);
+    LabEdit::Angle(5, 90).apply(&mut c);
+    LabEdit::Range(5, 5).apply(&mut c);
+    h.state_mut().lab.chromosome = c;
+    h.step();
+    h.step();
+    let world = h.state().world().clone();
+    let rect = h.state().lab.canvas_rect.expect("canvas drawn");
+    let step = world.sensors.range_step;
+    let cv = RobotCanvas::new(rect, world.robot.base_size, step * 31.0);
+    let drag = |h: &mut Harness<'static, Studio>, from: egui::Pos2, to: egui::Pos2| {
+        h.drag_at(from);
+        h.step();
+        h.hover_at(from + (to - from) * 0.5);
+        h.step();
+        h.hover_at(to);
+        h.step();
+        h.drop_at(to);
+        h.step();
+    };
+    // uv#8's cone tip (434 cm, forward) dragged back to 10.4 steps from its mount: the
+    // range snaps to 10 steps (140 cm).
+    let hs = handles(&cv, &world, &c.decode(), 8);
+    let to = hs.mount + RobotCanvas::dir(0.0) * (10.4 * step as f32 * cv.range_scale);
+    drag(&mut h, hs.tip.unwrap(), to);
+    let d = h.state().lab.chromosome.decode();
+    assert_eq!(d.sensors[8].range_code, 10, "snapped to 140 cm");
+    assert_eq!(
+        d.sensors[8].angle_deg, 0,
+        "the tip moves along the sensor's axis"
+    );
+    // ir#5's knob (pointing right) turned to point backwards.
+    let hs = handles(&cv, &world, &d, 5);
+    let to = hs.mount + RobotCanvas::dir(180.0) * 40.0;
+    drag(&mut h, hs.knob, to);
+    let d2 = h.state().lab.chromosome.decode();
+    assert_eq!(d2.sensors[5].angle_deg, 180);
+    assert_eq!(
+        d2.sensors[8], d.sensors[8],
+        "only the dragged sensor changed"
+    );
+    // The bits are the codec's, and the worker recomputes for the dragged design.
+    let mut want = d;
+    want.sensors[5].angle_deg = 180;
+    assert_eq!(h.state().lab.chromosome.decode(), want);
+    step_until(&mut h, "the recomputed result", |s| s.lab.is_current());
+    assert_eq!(
+        h.state().lab.result.as_ref().unwrap().chromosome,
+        h.state().lab.chromosome
+    );
 }

@@ -271,6 +271,8 @@ pub struct Lab {
     pub picked: Option<usize>,
     /// The handle being dragged on the robot.
     pub drag: Option<(usize, Handle)>,
+    /// Where the robot canvas was in the last frame (for tests and tools).
+    pub canvas_rect: Option<egui::Rect>,
     /// The Save / Load path field.
     pub path_field: String,
     /// What the view showed when the lab opened (shown again when it closes, and the
@@ -296,6 +298,7 @@ impl Default for Lab {
             trials: DEFAULT_TRIALS,
             picked: None,
             drag: None,
+            canvas_rect: None,
             path_field: "design.json".into(),
             outside: None,
             result: None,

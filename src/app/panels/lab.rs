@@ -233,8 +233,11 @@ fn robot_ui(ui: &mut Ui, lab: &mut Lab, inputs: &LabInputs) {
         }
         best.map(|b| (b.1, b.2))
     };
+    lab.canvas_rect = Some(rect);
     if resp.drag_started() {
-        if let Some(p) = resp.interact_pointer_pos() {
+        // Where the press began: the drag is detected only after the pointer has moved.
+        let origin = ui.input(|i| i.pointer.press_origin());
+        if let Some(p) = origin.or(resp.interact_pointer_pos()) {
             lab.drag = near(p, lab, &design);
             if let Some((slot, _)) = lab.drag {
                 lab.picked = Some(slot);
