@@ -175,10 +175,10 @@ fn a_closed_stderr_does_not_stop_a_run() {
 
 #[test]
 fn usage_errors_are_one_line_with_exit_2() {
-    let e = one_line_error(hexevo().args(["evolve", "--foo"]), &["--foo"]);
+    let e = one_line_error(hexevo().args(["evolve", "--xyzzy"]), &["--xyzzy"]);
     assert_eq!(
         e.trim_end(),
-        "hexevo: error: unexpected argument '--foo' found; see 'hexevo evolve --help'"
+        "hexevo: error: unexpected argument '--xyzzy' found; see 'hexevo evolve --help'"
     );
     one_line_error(
         hexevo().arg("evolve"),

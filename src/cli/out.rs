@@ -99,10 +99,10 @@ mod tests {
 
     #[test]
     fn usage_errors_are_one_line_naming_the_subcommand() {
-        let l = line(&["hexevo", "evolve", "--foo"]);
+        let l = line(&["hexevo", "evolve", "--xyzzy"]);
         assert_eq!(
             l,
-            "hexevo: error: unexpected argument '--foo' found; see 'hexevo evolve --help'"
+            "hexevo: error: unexpected argument '--xyzzy' found; see 'hexevo evolve --help'"
         );
         let l = line(&["hexevo", "envs", "show"]);
         assert!(
