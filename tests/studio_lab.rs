@@ -229,6 +229,24 @@ fn lab_evolve_from_design_holds_it_at_index_0_of_generation_0() {
     let random = p.initial_population();
     assert_ne!(random[0], design);
     assert_eq!(ck.population[1..], random[1..]);
+
+    // The view follows the new run; reopening the lab keeps it aside, "Take the shown
+    // design" copies it, and closing the lab shows it again.
+    step_until(&mut h, "generation 0's best shown", |s| {
+        s.shown.as_ref().and_then(|s| s.generation) == Some(0)
+    });
+    let best = h.state().shown.clone().unwrap().chromosome;
+    h.get_by_label("Design lab").click();
+    h.step();
+    step_until(&mut h, "the lab's result", |s| s.lab.is_current());
+    assert_eq!(h.state().shown.as_ref().unwrap().generation, None);
+    h.get_by_label("Take the shown design").click_accesskit();
+    h.step();
+    assert_eq!(h.state().lab.chromosome, best);
+    h.get_by_label("Design lab").click();
+    h.step();
+    assert!(!h.state().lab.open);
+    assert_eq!(h.state().shown.as_ref().unwrap().generation, Some(0));
 }
 
 #[test]

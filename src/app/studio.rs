@@ -271,6 +271,8 @@ impl Studio {
         match self.plan.settings.resolve(&self.plan.base) {
             Ok((cfg, env)) => {
                 let plan = &mut self.plan;
+                // Settings applied anew start from random individuals again.
+                plan.initial_design = None;
                 plan.applied = plan.settings.clone();
                 plan.continuing = None;
                 plan.continue_to = None;
@@ -773,8 +775,6 @@ impl Studio {
             Action::SetPace(p) => self.set_pace(p),
             Action::Reset => self.reset(),
             Action::ApplySettings => {
-                // Settings applied by hand start from random individuals again.
-                self.plan.initial_design = None;
                 self.apply_settings();
             }
             Action::OpenRun(p) => {
@@ -882,6 +882,10 @@ impl Studio {
     pub fn evolve_from_design(&mut self, c: Chromosome) {
         self.open_lab(false);
         self.browsed = None;
+        // The Experiment panel's edits first, so the run is what the panel shows.
+        if self.plan.edited() && !self.apply_settings() {
+            return;
+        }
         self.plan.initial_design = Some(c);
         self.reset();
         self.command(Command::Start);
