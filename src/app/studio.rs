@@ -530,10 +530,7 @@ impl Studio {
     /// (title, legend, tick labels), independent of the view's pan and zoom.
     pub fn export_figure(&self) -> Option<Figure> {
         let shown = self.shown.as_ref()?;
-        let config = match self.browsing() {
-            Some(b) => &b.inputs.config,
-            None => &self.live.config,
-        };
+        let config = self.config_on_show();
         let caption = match (shown.generation, shown.fitness) {
             (Some(g), Some(f)) => format!("generation {g}, training fitness {f:.1}"),
             _ => shown.label.clone(),
