@@ -364,10 +364,9 @@ fn robot_ui(ui: &mut Ui, lab: &mut Lab, inputs: &LabInputs) {
             painter.circle(t, 4.5, c.gamma_multiply(0.9), Stroke::new(1.5, ring_c));
         }
     }
-    let mut resp = resp;
     if let Some((slot, kind)) = lab.drag.or(hover_handle) {
         let g = design.sensors[slot];
-        resp = resp.on_hover_text(match kind {
+        resp.on_hover_text(match kind {
             Handle::Angle => format!("{}: angle {}°", sensor_label(slot), g.angle_deg),
             Handle::Range => format!(
                 "{}: range {:.0} cm (gene {})",
@@ -377,7 +376,6 @@ fn robot_ui(ui: &mut Ui, lab: &mut Lab, inputs: &LabInputs) {
             ),
         });
     }
-    let _ = resp;
 }
 
 /// The sensor and rule table: on, angle, range and gait of every slot, and the default
