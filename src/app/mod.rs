@@ -19,6 +19,7 @@ pub mod automation;
 pub mod browse;
 pub mod editor;
 pub mod frame_stats;
+pub mod lab;
 pub mod live;
 pub mod panels;
 pub mod replay;
