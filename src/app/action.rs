@@ -38,4 +38,18 @@ pub enum Action {
     ToggleTheme,
     /// Save the shown design as a PNG figure.
     SavePng(PathBuf),
+    /// Open a lesson (a shipped name or a lesson file): its world, its design, its text.
+    OpenLesson(String),
+    /// Close the lesson's text (the world and the design stay on show).
+    CloseLesson,
+    /// Presenter mode on or off: large text, slow-motion replay, the side panels hidden.
+    SetPresenter(bool),
+    /// Open or close the keyboard shortcuts window.
+    ShowShortcuts(bool),
+    /// Play or hold the replay.
+    ReplayPlayPause,
+    /// Step the replay by this many steps (and hold it).
+    ReplayStep(i32),
+    /// Hold the replay at its first step (false) or its last (true).
+    ReplaySeek(bool),
 }

@@ -8,6 +8,8 @@
 //!   [`panels`], then apply the [`Action`]s they pushed.
 //! * [`panels`]: one file per panel (top bar, status bar, experiment, run browser,
 //!   export, legend, genome inspector, fitness plot, replay controls, colony view).
+//! * [`lessons`], [`shortcuts`], [`remembered`]: the open lesson and presenter mode, the
+//!   keyboard shortcuts, what is remembered between sessions.
 //! * [`view`]: the colony view, drawn by the wgpu renderer through an egui-wgpu paint
 //!   callback.
 //!
@@ -18,10 +20,13 @@ pub mod action;
 pub mod automation;
 pub mod browse;
 pub mod frame_stats;
+pub mod lessons;
 pub mod live;
 pub mod panels;
+pub mod remembered;
 pub mod replay;
 pub mod settings;
+pub mod shortcuts;
 pub mod studio;
 pub mod view;
 pub mod worker;
@@ -74,6 +79,13 @@ pub struct StudioArgs {
     /// UI zoom at start, e.g. 1.5 on a projector (Ctrl + and Ctrl - change it).
     #[arg(long, value_name = "FACTOR")]
     pub zoom: Option<f32>,
+    /// Open this lesson at start: a shipped name (`hexevo lessons` lists them) or a lesson
+    /// .toml file.
+    #[arg(long, value_name = "NAME|FILE", conflicts_with = "run")]
+    pub lesson: Option<String>,
+    /// Start in presenter mode (large text, slow-motion replay, side panels hidden; F5).
+    #[arg(long)]
+    pub presenter: bool,
 }
 
 /// Whether a display server is named in the environment.
@@ -107,6 +119,10 @@ pub fn studio_from_args(args: &StudioArgs) -> Result<Studio> {
     if let Some(run) = &args.run {
         studio.open_run(run)?;
     }
+    if let Some(l) = &args.lesson {
+        studio.open_lesson(l)?;
+    }
+    studio.set_presenter(args.presenter);
     Ok(studio)
 }
 
@@ -121,6 +137,10 @@ impl eframe::App for StudioApp {
             self.studio.record_frame_time(t);
         }
         self.studio.ui(ui, self.gpu.as_ref());
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        remembered::save(storage, &self.studio.remembered);
     }
 }
 
@@ -156,6 +176,9 @@ pub fn run(args: StudioArgs) -> Result<()> {
         renderer: eframe::Renderer::Wgpu,
         multisampling: 0,
         wgpu_options: wgpu_options(),
+        // The window's size and position and egui's memory (panel widths, open sections)
+        // are remembered by eframe's storage, beside [`remembered::Remembered`].
+        persist_window: true,
         ..Default::default()
     };
     let run = eframe::run_native(
@@ -168,6 +191,9 @@ pub fn run(args: StudioArgs) -> Result<()> {
             }
             if let Some(z) = zoom {
                 cc.egui_ctx.set_zoom_factor(z);
+            }
+            if let Some(r) = cc.storage.and_then(remembered::load) {
+                studio.restore(r);
             }
             let ctx = cc.egui_ctx.clone();
             studio.connect(move || ctx.request_repaint())?;
@@ -215,6 +241,10 @@ struct StatsOnDrop {
 impl eframe::App for StatsOnDrop {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.app.ui(ui, frame);
+    }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::App::save(&mut self.app, storage);
     }
 }
 

@@ -111,6 +111,22 @@ impl Replay {
         true
     }
 
+    /// Holds the replay `n` steps from its current step (clamped to the trial).
+    pub fn step_by(&mut self, shown: Option<&Shown>, n: i32) {
+        let Some(t) = shown.and_then(|s| s.trials.get(self.trial)) else {
+            return;
+        };
+        self.playing = false;
+        let last = t.frames.len().saturating_sub(1) as f32;
+        self.frame = (self.frame.floor() + n as f32).clamp(0.0, last);
+    }
+
+    /// Holds the replay at the first step of its trial.
+    pub fn hold_at_start(&mut self) {
+        self.playing = false;
+        self.frame = 0.0;
+    }
+
     /// Holds the replay at the last step of its trial (the whole path drawn).
     pub fn hold_at_end(&mut self, shown: Option<&Shown>) {
         self.playing = false;

@@ -14,10 +14,12 @@ use super::action::Action;
 use super::automation::{AutomationInputs, AutomationState, AutomationStep};
 use super::browse::{Browsed, BrowserFields};
 use super::frame_stats::FrameStats;
+use super::lessons::{LessonState, PRESENTER_REPLAY_SPEED};
 use super::live::LiveRun;
 use super::panels::{
     self, colony_view::Hover, export::ExportFields, progress_text, successes_text,
 };
+use super::remembered::Remembered;
 use super::replay::{Replay, Shown};
 use super::view::ViewCamera;
 use super::worker::{Command, Event, Pace, RunSpec, RunState, WorkerHandle};
@@ -31,7 +33,7 @@ use crate::render::figures::{design_figure, DesignView};
 use crate::render::scene::Scene;
 use crate::render::Figure;
 use crate::sim::trial::{record_fresh, Frame};
-use crate::sim::{Environment, Trajectory, World};
+use crate::sim::{Environment, TrialOptions, Trajectory, World};
 
 pub use super::automation::{save_screenshot, Automation};
 pub use super::panels::colony_view::ViewGeometry;
@@ -83,6 +85,13 @@ pub struct Studio {
     /// The robot's position in colony units in the last frame (for the screenshot's JSON).
     robot: Option<[f32; 2]>,
     plot_bounds: Option<[f64; 4]>,
+    /// The open lesson, presenter mode and the shortcuts window.
+    pub lessons: LessonState,
+    /// The Lessons menu: (name, title, summary) of each shipped lesson, read once, or why
+    /// they could not be read.
+    pub catalogue: std::result::Result<Vec<(String, String, String)>, String>,
+    /// What the studio remembers between sessions ([`super::remembered`]).
+    pub remembered: Remembered,
 }
 
 impl Studio {
@@ -123,6 +132,15 @@ impl Studio {
             view_geometry: None,
             robot: None,
             plot_bounds: None,
+            lessons: LessonState::default(),
+            catalogue: crate::experiment::lessons::shipped_lessons()
+                .map(|all| {
+                    all.into_iter()
+                        .map(|l| (l.name, l.title, l.summary))
+                        .collect()
+                })
+                .map_err(|e| e.to_string()),
+            remembered: Remembered::default(),
         })
     }
 
@@ -445,6 +463,7 @@ impl Studio {
             inputs,
         });
         self.set_source(Source::Browse);
+        self.remembered.last_folder = Some(path.display().to_string());
         self.live.follow_live = false;
         match last {
             Some((r, is_best_txt)) => {
@@ -480,6 +499,75 @@ impl Studio {
             Arc::new(trials),
         ));
         self.replay = Replay::default();
+    }
+
+    /// Opens a lesson (a shipped name or a lesson file): its world becomes the planned
+    /// run's environment (a new live run, with the lesson's noise profile if it names one;
+    /// the world is set by `refresh_world`, as always), its design is shown on fresh trials
+    /// in that world, and its text in the lesson panel. Nothing changes if it cannot be
+    /// opened.
+    pub fn open_lesson(&mut self, arg: &str) -> Result<()> {
+        let lesson = crate::experiment::lessons::lesson(arg)?;
+        let mut settings = Settings::of(&self.plan.base, &lesson.env);
+        if let Some(p) = &lesson.profile {
+            settings.profile = p.clone();
+        }
+        let (cfg, _) = settings.resolve(&self.plan.base)?;
+        let profile = cfg.noise_profile(&cfg.profile)?.clone();
+        self.browsed = None;
+        self.plan.settings = settings;
+        if !self.apply_settings() {
+            return Err(Error::input(self.message.clone().unwrap_or_default()));
+        }
+        let design = lesson.design.decode();
+        let trials = record_fresh(
+            &self.world,
+            &self.env,
+            &design,
+            &TrialOptions::training(&profile),
+            cfg.evaluation.seed,
+            cfg.trial.trials.max(1),
+        );
+        self.shown = Some(Shown::new(
+            format!("lesson design ({}, fresh trials)", lesson.design_file),
+            None,
+            lesson.design,
+            None,
+            Arc::new(trials),
+        ));
+        self.replay = Replay::default();
+        if self.lessons.presenter {
+            self.replay.speed = PRESENTER_REPLAY_SPEED;
+        }
+        self.message = Some(format!("lesson: {}", lesson.title));
+        self.lessons.open = Some(lesson);
+        Ok(())
+    }
+
+    /// Presenter mode on or off: slow-motion replay while on (the speed before is given
+    /// back after), large text and the side panels hidden (in [`Studio::ui`]).
+    pub fn set_presenter(&mut self, on: bool) {
+        if on == self.lessons.presenter {
+            return;
+        }
+        self.lessons.presenter = on;
+        if on {
+            self.lessons.saved_speed = Some(self.replay.speed);
+            self.replay.speed = PRESENTER_REPLAY_SPEED;
+        } else if let Some(v) = self.lessons.saved_speed.take() {
+            self.replay.speed = v;
+        }
+    }
+
+    /// Puts back what an earlier session remembered: the last folder in the run browser's
+    /// field (unless this session was given a run to open).
+    pub fn restore(&mut self, r: Remembered) {
+        if self.browsed.is_none() {
+            if let Some(f) = &r.last_folder {
+                self.browser.path = f.clone();
+            }
+        }
+        self.remembered = r;
     }
 
     /// Returns to the live run after browsing.
@@ -623,13 +711,68 @@ impl Studio {
         } else {
             egui::Theme::Light
         });
-        let mut actions = Vec::new();
+        self.apply_font_scale(&ctx);
+        // Shortcuts first: a key they take is not also a focused button's.
+        let mut actions =
+            super::shortcuts::read(&ctx, self.lessons.presenter, self.lessons.shortcuts_open);
         let out = &mut actions;
+        let presenter = self.lessons.presenter;
 
         // Side and bottom panels take at most a share of the window, so the colony view and
         // its replay controls keep room at any window size and UI zoom (Ctrl +).
         let full = ctx.content_rect().size();
         egui::Panel::top("hexevo-top").show(ui, |ui| panels::top_bar::ui(ui, self, out));
+        if !presenter {
+            self.side_panels_ui(ui, gpu, out);
+        }
+        if let Some(lesson) = &self.lessons.open {
+            egui::Panel::right("hexevo-lesson")
+                .resizable(true)
+                .default_size(320.0_f32.min(full.x * 0.28))
+                .max_size((full.x * 0.4).max(160.0))
+                .show(ui, |ui| panels::lesson::ui(ui, lesson, presenter, out));
+        }
+        if !presenter {
+            let bounds = egui::Panel::bottom("hexevo-plot")
+                .resizable(true)
+                .default_size(200.0_f32.min(full.y * 0.2))
+                .max_size((full.y * 0.33).max(80.0))
+                .show(ui, |ui| panels::fitness_plot::ui(ui, self, out))
+                .inner;
+            self.plot_bounds = Some(bounds);
+        }
+        egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, gpu, out));
+        panels::shortcuts::ui(&ctx, self.lessons.shortcuts_open, out);
+        for a in actions {
+            self.apply(a, gpu);
+        }
+        self.automation_step(&ctx);
+    }
+
+    /// Sets egui's text sizes for the mode (presenter mode's large text), when it changes.
+    fn apply_font_scale(&mut self, ctx: &egui::Context) {
+        let scale = self.lessons.font_scale();
+        if self.lessons.applied_font_scale == Some(scale) {
+            return;
+        }
+        let sizes = egui::style::default_text_styles();
+        ctx.all_styles_mut(|st| {
+            for (k, f) in &sizes {
+                st.text_styles
+                    .insert(k.clone(), egui::FontId::new(f.size * scale, f.family.clone()));
+            }
+        });
+        self.lessons.applied_font_scale = Some(scale);
+    }
+
+    /// The status bar and the side panels (hidden in presenter mode).
+    fn side_panels_ui(
+        &mut self,
+        ui: &mut Ui,
+        gpu: Option<&egui_wgpu::RenderState>,
+        out: &mut Vec<Action>,
+    ) {
+        let full = ui.ctx().content_rect().size();
         egui::Panel::bottom("hexevo-status").show(ui, |ui| panels::status_bar::ui(ui, self));
         egui::Panel::left("hexevo-left")
             .resizable(true)
@@ -695,18 +838,6 @@ impl Studio {
                         panels::genome::ui(ui, self, out);
                     });
             });
-        let bounds = egui::Panel::bottom("hexevo-plot")
-            .resizable(true)
-            .default_size(200.0_f32.min(full.y * 0.2))
-            .max_size((full.y * 0.33).max(80.0))
-            .show(ui, |ui| panels::fitness_plot::ui(ui, self, out))
-            .inner;
-        self.plot_bounds = Some(bounds);
-        egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, gpu, out));
-        for a in actions {
-            self.apply(a, gpu);
-        }
-        self.automation_step(&ctx);
     }
 
     /// The central panel: the replay controls above the colony view.
@@ -769,6 +900,22 @@ impl Studio {
             }
             Action::SelectSlot(s) => self.selected_slot = s,
             Action::ToggleTheme => self.dark = !self.dark,
+            Action::OpenLesson(name) => {
+                if let Err(e) = self.open_lesson(&name) {
+                    self.message = Some(e.to_string());
+                }
+            }
+            Action::CloseLesson => self.lessons.open = None,
+            Action::SetPresenter(on) => self.set_presenter(on),
+            Action::ShowShortcuts(on) => self.lessons.shortcuts_open = on,
+            Action::ReplayPlayPause => {
+                if self.shown.is_some() {
+                    self.replay.playing = !self.replay.playing;
+                }
+            }
+            Action::ReplayStep(n) => self.replay.step_by(self.shown.as_ref(), n),
+            Action::ReplaySeek(false) => self.replay.hold_at_start(),
+            Action::ReplaySeek(true) => self.replay.hold_at_end(self.shown.as_ref()),
             Action::SavePng(p) => {
                 if let Some(g) = gpu {
                     self.message = Some(match self.export_png(g, &p) {

@@ -17,6 +17,7 @@ macro_rules! errln {
 mod args;
 mod encode;
 mod evolve;
+mod lessons;
 pub mod out;
 mod paper;
 mod render;
@@ -60,6 +61,9 @@ pub enum Command {
     Evaluate(sim_cmds::EvaluateArgs),
     /// List, show or generate environments.
     Envs(sim_cmds::EnvsArgs),
+    /// The studio's guided lessons: list them, or show one's text and preset world and
+    /// design.
+    Lessons(lessons::LessonsArgs),
     /// Run the paper's experiments and compare with its claims.
     Paper(paper::PaperArgs),
     /// The replication study: each claim's probability over many seeds, the unpublished
@@ -119,6 +123,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Sense(a)) => sim_cmds::sense(a),
         Some(Command::Evaluate(a)) => sim_cmds::evaluate(a),
         Some(Command::Envs(a)) => sim_cmds::envs(a),
+        Some(Command::Lessons(a)) => lessons::run(a),
         Some(Command::Paper(a)) => paper::run(a),
         Some(Command::Study(a)) => study::run(a),
         Some(Command::Sweep(a)) => sweep::run(a),

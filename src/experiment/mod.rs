@@ -4,6 +4,7 @@
 pub mod claims;
 pub mod config;
 pub mod fsutil;
+pub mod lessons;
 pub mod paper;
 pub mod report;
 pub mod run;

@@ -39,11 +39,17 @@ pub fn ui(
     ui.horizontal(|ui| {
         if ui
             .add_enabled(edited, egui::Button::new("Apply: new run"))
+            .on_hover_text("start a new run with these settings")
             .clicked()
         {
             out.push(Action::ApplySettings);
         }
-        if edited && ui.button("Revert").clicked() {
+        if edited
+            && ui
+                .button("Revert")
+                .on_hover_text("back to the live run's settings")
+                .clicked()
+        {
             plan.settings = plan.applied.clone();
         }
     });
@@ -69,7 +75,8 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
                     }
                 })
                 .response
-                .labelled_by(l.id);
+                .labelled_by(l.id)
+                .on_hover_text("the world of the next run: a shipped environment");
             ui.end_row();
             let l = ui.label("or TOML file");
             let mut file = if shipped {
@@ -80,6 +87,7 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
             if ui
                 .add(egui::TextEdit::singleline(&mut file).hint_text("path/to/env.toml"))
                 .labelled_by(l.id)
+                .on_hover_text("or an environment TOML file (as `hexevo envs show FILE` reads)")
                 .changed()
                 && !file.trim().is_empty()
             {
@@ -88,15 +96,18 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
             ui.end_row();
             let l = ui.label("Seed");
             ui.add(egui::DragValue::new(&mut settings.seed))
-                .labelled_by(l.id);
+                .labelled_by(l.id)
+                .on_hover_text("the run's seed: the same seed and settings give the same run");
             ui.end_row();
             let l = ui.label("Population");
             ui.add(egui::DragValue::new(&mut settings.population).range(2..=100_000))
-                .labelled_by(l.id);
+                .labelled_by(l.id)
+                .on_hover_text("individuals per generation");
             ui.end_row();
             let l = ui.label("Generations");
             ui.add(egui::DragValue::new(&mut settings.generations).range(1..=1_000_000))
-                .labelled_by(l.id);
+                .labelled_by(l.id)
+                .on_hover_text("generations to evaluate");
             ui.end_row();
             let l = ui.label("Gait mutation");
             ui.add(
@@ -105,7 +116,8 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
                     .speed(0.001)
                     .max_decimals(4),
             )
-            .labelled_by(l.id);
+            .labelled_by(l.id)
+                .on_hover_text("per-bit mutation rate of the gait bits");
             ui.end_row();
             let l = ui.label("Mutation (success)");
             ui.add(
@@ -114,7 +126,8 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
                     .speed(0.001)
                     .max_decimals(4),
             )
-            .labelled_by(l.id);
+            .labelled_by(l.id)
+                .on_hover_text("per-bit rate of the other bits after a generation in which an individual reached the goal");
             ui.end_row();
             let l = ui.label("Mutation (no success)");
             ui.add(
@@ -123,11 +136,13 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
                     .speed(0.001)
                     .max_decimals(4),
             )
-            .labelled_by(l.id);
+            .labelled_by(l.id)
+                .on_hover_text("per-bit rate of the other bits after a generation without a success");
             ui.end_row();
             let l = ui.label("Goal bonus");
             ui.add(egui::DragValue::new(&mut settings.goal_bonus).speed(10.0))
-                .labelled_by(l.id);
+                .labelled_by(l.id)
+                .on_hover_text("fitness added when a trial reaches the goal");
             ui.end_row();
             let l = ui.label("Noise profile");
             egui::ComboBox::from_id_salt("profile-combo")
@@ -138,7 +153,8 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
                     }
                 })
                 .response
-                .labelled_by(l.id);
+                .labelled_by(l.id)
+                .on_hover_text("the noise of training's trials: `paper` or the noisier `reality-gap`");
             ui.end_row();
         });
 }

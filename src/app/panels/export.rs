@@ -33,7 +33,8 @@ pub fn ui(
     ui.horizontal(|ui| {
         let l = ui.label("PNG");
         ui.add(egui::TextEdit::singleline(&mut fields.path).desired_width(160.0))
-            .labelled_by(l.id);
+            .labelled_by(l.id)
+            .on_hover_text("where Save PNG writes the figure");
         if ui
             .add_enabled(can_save, egui::Button::new("Save PNG"))
             .on_hover_text(

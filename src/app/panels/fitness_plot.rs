@@ -26,6 +26,7 @@ pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) -> [f64; 4] {
         if s.browsing().is_none()
             && ui
                 .checkbox(&mut follow, "follow the latest best")
+                .on_hover_text("show each new generation's best as it is evaluated")
                 .changed()
         {
             out.push(Action::FollowLive(follow));

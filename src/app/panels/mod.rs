@@ -12,8 +12,10 @@ pub mod export;
 pub mod fitness_plot;
 pub mod genome;
 pub mod legend;
+pub mod lesson;
 pub mod replay;
 pub mod run_browser;
+pub mod shortcuts;
 pub mod status_bar;
 pub mod top_bar;
 

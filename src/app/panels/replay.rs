@@ -53,22 +53,21 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
                 }
             })
             .response
-            .labelled_by(l.id);
+            .labelled_by(l.id)
+            .on_hover_text("which of the design's trials the view replays");
         let label = if replay.playing { "Hold" } else { "Play" };
         if ui
             .add(egui::Button::new(label).min_size(egui::vec2(40.0, 0.0)))
-            .on_hover_text("play / pause")
+            .on_hover_text("play / hold the replay (Space)")
             .clicked()
         {
             replay.playing = !replay.playing;
         }
-        if ui.button(" < ").on_hover_text("back one step").clicked() {
-            replay.playing = false;
-            replay.frame = (replay.frame.floor() - 1.0).max(0.0);
+        if ui.button(" < ").on_hover_text("back one step (Left)").clicked() {
+            replay.step_by(Some(shown), -1);
         }
-        if ui.button(" > ").on_hover_text("forward one step").clicked() {
-            replay.playing = false;
-            replay.frame = (replay.frame.floor() + 1.0).min((len - 1) as f32);
+        if ui.button(" > ").on_hover_text("forward one step (Right)").clicked() {
+            replay.step_by(Some(shown), 1);
         }
         ui.add(
             egui::DragValue::new(&mut replay.speed)
@@ -112,6 +111,7 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
                     .prefix("t = ")
                     .text("step"),
             )
+            .on_hover_text("scrub through the trial's steps (Left / Right, Home / End)")
             .changed()
         {
             replay.frame = f as f32;

@@ -25,8 +25,13 @@ pub fn ui(
                 .hint_text("runs/…")
                 .desired_width(160.0),
         )
-        .labelled_by(l.id);
-        if ui.button("Open").clicked() {
+        .labelled_by(l.id)
+        .on_hover_text("a run folder made by `hexevo evolve` or the studio");
+        if ui
+            .button("Open")
+            .on_hover_text("open the folder read-only: its curves, its best designs")
+            .clicked()
+        {
             out.push(Action::OpenRun(PathBuf::from(fields.path.trim())));
         }
     });
@@ -51,7 +56,12 @@ pub fn ui(
             );
         });
     }
-    if browsing && ui.button("Back to the live run").clicked() {
+    if browsing
+        && ui
+            .button("Back to the live run")
+            .on_hover_text("leave the browsed run; the view shows the live run again")
+            .clicked()
+    {
         out.push(Action::BackToLive);
     }
 }

@@ -17,11 +17,67 @@ pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
             None => live_bar_ui(ui, s, out),
         }
         ui.separator();
+        lessons_menu_ui(ui, s, out);
         let label = if s.dark { "Light theme" } else { "Dark theme" };
-        if ui.button(label).clicked() {
+        if ui
+            .button(label)
+            .on_hover_text("switch the colour theme")
+            .clicked()
+        {
             out.push(Action::ToggleTheme);
         }
+        if ui
+            .button("?")
+            .on_hover_text("keyboard shortcuts (?)")
+            .clicked()
+        {
+            out.push(Action::ShowShortcuts(!s.lessons.shortcuts_open));
+        }
     });
+}
+
+/// The Lessons menu: each shipped lesson, presenter mode, closing the open lesson.
+fn lessons_menu_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
+    ui.menu_button("Lessons", |ui| {
+        match &s.catalogue {
+            Ok(all) => {
+                for (name, title, summary) in all {
+                    let open = s.lessons.open.as_ref().is_some_and(|l| &l.name == name);
+                    if ui
+                        .add(egui::Button::selectable(open, title.as_str()))
+                        .on_hover_text(summary.as_str())
+                        .clicked()
+                    {
+                        out.push(Action::OpenLesson(name.clone()));
+                        ui.close();
+                    }
+                }
+            }
+            Err(e) => {
+                ui.label(format!("the lessons could not be read: {e}"));
+            }
+        }
+        ui.separator();
+        let mut on = s.lessons.presenter;
+        if ui
+            .checkbox(&mut on, "Presenter mode (F5)")
+            .on_hover_text("large text, slow-motion replay, the side panels hidden")
+            .changed()
+        {
+            out.push(Action::SetPresenter(on));
+            ui.close();
+        }
+        if ui
+            .add_enabled(s.lessons.open.is_some(), egui::Button::new("Close lesson"))
+            .on_hover_text("close the lesson's text; its world and design stay on show")
+            .clicked()
+        {
+            out.push(Action::CloseLesson);
+            ui.close();
+        }
+    })
+    .response
+    .on_hover_text("guided lessons: a world, a design and what to try");
 }
 
 /// The top bar while browsing: the browsed run, not the live one.
@@ -45,7 +101,11 @@ fn browse_bar_ui(ui: &mut Ui, s: &Studio, b: &Browsed, out: &mut Vec<Action>) {
     {
         out.push(Action::ContinueBrowsed((n != total).then_some(n)));
     }
-    if ui.button("Back to the live run").clicked() {
+    if ui
+        .button("Back to the live run")
+        .on_hover_text("leave the browsed run; the view shows the live run again")
+        .clicked()
+    {
         out.push(Action::BackToLive);
     }
 }
@@ -60,11 +120,16 @@ fn live_bar_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
         out.push(Action::Command(Command::Start));
     }
     if st == RunState::Running {
-        if ui.button("Pause").clicked() {
+        if ui
+            .button("Pause")
+            .on_hover_text("pause the evolution after the generation being evaluated")
+            .clicked()
+        {
             out.push(Action::Command(Command::Pause));
         }
     } else if ui
         .add_enabled(st == RunState::Paused, egui::Button::new("Resume"))
+        .on_hover_text("go on evolving")
         .clicked()
     {
         out.push(Action::Command(Command::Resume));
@@ -84,6 +149,7 @@ fn live_bar_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
             matches!(st, RunState::Running | RunState::Paused),
             egui::Button::new("Stop"),
         )
+        .on_hover_text("end the run; its folder keeps every generation done")
         .clicked()
     {
         out.push(Action::Command(Command::Stop));
@@ -139,6 +205,7 @@ fn pace_ui(ui: &mut Ui, current: Pace, mut rate: f32, out: &mut Vec<Action>) {
                     .suffix(" gen/s"),
             )
             .labelled_by(l.id)
+            .on_hover_text("generations per second")
             .changed()
         {
             pace = Pace::PerSecond(rate);

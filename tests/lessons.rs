@@ -1,0 +1,260 @@
+//! Lessons, headless: `hexevo lessons` lists them, `hexevo lessons show` prints one, a bad
+//! lesson file is a one-line error (exit 2), and every shipped design is what the command
+//! in its lesson's `made_by` makes.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+
+use hexevo::experiment::lessons::{lesson, shipped_lessons, SHIPPED_LESSONS};
+
+fn hexevo() -> Command {
+    let mut c = Command::cargo_bin("hexevo").unwrap();
+    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
+    c
+}
+
+fn stdout(c: &mut Command) -> String {
+    let out = c.assert().success().get_output().clone();
+    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).expect("utf-8")
+}
+
+#[test]
+fn lessons_lists_every_shipped_lesson() {
+    let text = stdout(hexevo().arg("lessons"));
+    let all = shipped_lessons().expect("the shipped lessons load");
+    assert!((4..=6).contains(&all.len()), "{} lessons", all.len());
+    for l in &all {
+        let line = text
+            .lines()
+            .find(|r| r.split_whitespace().next() == Some(&l.name))
+            .unwrap_or_else(|| panic!("{} not listed:\n{text}", l.name));
+        assert!(line.contains(&l.env) && line.contains(&l.title), "{line}");
+    }
+    assert_eq!(stdout(hexevo().args(["lessons", "list"])), text);
+}
+
+#[test]
+fn lessons_show_prints_the_text_and_the_preset() {
+    for (name, _) in SHIPPED_LESSONS {
+        let l = lesson(name).expect("loads");
+        let text = stdout(hexevo().args(["lessons", "show", name]));
+        assert!(text.starts_with(&format!("{}\n", l.title)), "{text}");
+        let first_para = l.text.split("\n\n").next().expect("a paragraph");
+        assert!(text.contains(first_para), "{name}: the text is missing");
+        for t in l.try_.iter().chain(&l.watch) {
+            assert!(text.contains(t.as_str()), "{name}: {t:?} missing");
+        }
+        assert!(text.contains(&format!("Preset world: {}\n", l.env)));
+        let bits = std::fs::read_to_string(format!("assets/lessons/{}", l.design_file))
+            .expect("the design file");
+        assert!(
+            text.contains(&format!("): {}\n", bits.trim())),
+            "{name}: the design's bits are not the shipped file's"
+        );
+        assert!(text.contains(&format!("Made by: {}\n", l.made_by)));
+    }
+    // A closed pipe ends it quietly.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
+        .args(["lessons", "show", "uv-homing"])
+        .stdout(std::process::Stdio::null())
+        .output()
+        .expect("run");
+    assert!(out.status.success());
+}
+
+/// Writes a lesson file (and a design beside it) and returns `hexevo lessons show FILE`'s
+/// exit code and stderr.
+fn show_file(dir: &Path, name: &str, toml: &str) -> (Option<i32>, String) {
+    let p = dir.join(name);
+    std::fs::write(&p, toml).expect("write");
+    let out = hexevo()
+        .args(["lessons", "show"])
+        .arg(&p)
+        .output()
+        .expect("run");
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+#[test]
+fn lessons_a_bad_file_is_a_one_line_error() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let bits = std::fs::read_to_string("assets/lessons/uv-homing.txt").expect("bits");
+    std::fs::write(tmp.path().join("d.txt"), &bits).expect("write");
+    let good = std::fs::read_to_string("assets/lessons/uv-homing.toml")
+        .expect("lesson")
+        .replace("\"uv-homing.txt\"", "\"d.txt\"");
+    // The good file, from a folder of its own, loads (its design read beside it).
+    let ok = hexevo()
+        .args(["lessons", "show"])
+        .arg(tmp.path().join("none.toml"))
+        .output()
+        .expect("run");
+    assert_eq!(ok.status.code(), Some(2), "a missing file");
+    std::fs::write(tmp.path().join("good.toml"), &good).expect("write");
+    let text = stdout(hexevo().args(["lessons", "show"]).arg(tmp.path().join("good.toml")));
+    assert!(text.contains(bits.trim()));
+
+    std::fs::write(tmp.path().join("short.txt"), "0101\n").expect("write");
+    let cases = [
+        (
+            "env.toml",
+            good.replace("env = \"open\"", "env = \"moon\""),
+            "field `env`",
+        ),
+        (
+            "design.toml",
+            good.replace("\"d.txt\"", "\"missing.txt\""),
+            "field `design`",
+        ),
+        (
+            "bits.toml",
+            good.replace("\"d.txt\"", "\"short.txt\""),
+            "field `design`",
+        ),
+        (
+            "extra.toml",
+            format!("colour = \"red\"\n{good}"),
+            "colour",
+        ),
+        (
+            "notry.toml",
+            good.replace("try = [", "try = [] \nignored = ["),
+            "ignored",
+        ),
+        (
+            "empty-try.toml",
+            {
+                let i = good.find("try = [").expect("try");
+                let j = good[i..].find(']').expect("end") + i + 1;
+                format!("{}try = []{}", &good[..i], &good[j..])
+            },
+            "field `try`",
+        ),
+        (
+            "profile.toml",
+            good.replace("env = \"open\"", "env = \"open\"\nprofile = \"lunar\""),
+            "field `profile`",
+        ),
+        ("syntax.toml", good.replace("title = ", "title "), "syntax.toml:2:"),
+    ];
+    for (name, toml, needle) in cases {
+        let (code, err) = show_file(tmp.path(), name, &toml);
+        assert_eq!(code, Some(2), "{name}: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: not one line: {err}");
+        assert!(
+            err.contains(name) && err.contains(needle),
+            "{name}: {err:?} should name the file and {needle:?}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    let out = hexevo()
+        .args(["lessons", "show", "no-such-lesson"])
+        .output()
+        .expect("run");
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("uv-homing") && err.lines().count() == 1, "{err}");
+}
+
+/// Every shipped design is what its lesson's `made_by` command makes: `hexevo encode FILE`
+/// prints the bits; `hexevo evolve ... --out DIR` writes them to `DIR/best.txt`.
+#[test]
+fn lessons_designs_are_made_by_their_commands() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut done = std::collections::HashMap::new();
+    for l in shipped_lessons().expect("load") {
+        let shipped = std::fs::read_to_string(format!("assets/lessons/{}", l.design_file))
+            .expect("the design file");
+        let made = done.entry(l.made_by.clone()).or_insert_with(|| {
+            let words: Vec<&str> = l.made_by.split_whitespace().collect();
+            assert_eq!(words[0], "hexevo", "{}: {}", l.name, l.made_by);
+            let out_dir = tmp.path().join(&l.name);
+            let args: Vec<String> = words[1..]
+                .iter()
+                .map(|w| match *w {
+                    "DIR" => out_dir.display().to_string(),
+                    w => w.to_string(),
+                })
+                .collect();
+            // `evolve` reports its progress on stderr; only the exit status matters here.
+            let out = hexevo().args(&args).assert().success().get_output().clone();
+            let text = String::from_utf8(out.stdout).expect("utf-8");
+            match words[1] {
+                "encode" => text,
+                "evolve" => {
+                    assert!(words.contains(&"DIR"), "{}: --out DIR", l.made_by);
+                    std::fs::read_to_string(out_dir.join("best.txt")).expect("best.txt")
+                }
+                other => panic!("{}: a design is made by encode or evolve, not {other}", l.name),
+            }
+        });
+        assert_eq!(
+            made.trim(),
+            shipped.trim(),
+            "{}: `{}` does not make assets/lessons/{}",
+            l.name,
+            l.made_by,
+            l.design_file
+        );
+        assert_eq!(l.design.to_string(), shipped.trim());
+    }
+}
+
+/// `hexevo evaluate --json`'s success count over the config's 100 fresh trials.
+fn successes(bits: &str, env: &str, profile: Option<&str>) -> u64 {
+    let mut c = hexevo();
+    c.args(["evaluate", "--json", "--chromosome", bits, "--env", env]);
+    if let Some(p) = profile {
+        c.args(["--profile", p]);
+    }
+    let v: serde_json::Value = serde_json::from_str(&stdout(&mut c)).expect("JSON");
+    assert_eq!(v["trials"], 100);
+    v["successes"].as_u64().expect("successes")
+}
+
+/// What the lessons' texts say about their designs, measured as they say it is measured
+/// (`hexevo evaluate`, 100 fresh trials): if the model changes, the text must too.
+#[test]
+fn lessons_what_the_texts_say_holds() {
+    let bits = |name: &str| lesson(name).expect("lesson").design.to_string();
+    let say = |name: &str, what: &str| {
+        let l = lesson(name).expect("lesson");
+        assert!(l.text.replace('\n', " ").contains(what), "{name}: {what:?}");
+    };
+    let uv = bits("uv-homing");
+    assert!(successes(&uv, "open", None) >= 90, "uv-homing homes in the open");
+    assert_eq!(successes(&uv, "single-left-ridge", None), 0);
+    say("feeler-at-ridge", "reaches the goal in none of 100 fresh trials here");
+
+    let feeler = bits("feeler-at-ridge");
+    assert_eq!(successes(&feeler, "single-left-ridge", None), 90);
+    let mut d = lesson("feeler-at-ridge").expect("lesson").design.decode();
+    assert_eq!(hexevo::sim::SensorKind::of_slot(1), hexevo::sim::SensorKind::Tactile);
+    assert!(d.sensors[1].enabled, "slot 1 (front-right feeler) is on");
+    d.sensors[1].enabled = false;
+    let off = hexevo::ga::Chromosome::encode(&d).to_string();
+    assert_eq!(successes(&off, "single-left-ridge", None), 0);
+    say("feeler-at-ridge", "in none of 100 fresh trials; with it, in 90 of 100");
+
+    let cm = bits("wrong-world");
+    assert_eq!(successes(&cm, "central-mountain", None), 100);
+    assert_eq!(successes(&cm, "double-ridge", None), 11);
+    say("wrong-world", "100 of 100");
+    say("wrong-world", "in 11 of 100");
+    assert_eq!(successes(&cm, "central-mountain", Some("reality-gap")), 63);
+    say("reality-gap", "in 63 of 100");
+
+    let dr = bits("double-ridge-evolved");
+    assert_eq!(successes(&dr, "double-ridge", None), 60);
+    say("double-ridge-evolved", "60 of 100");
+    let on: Vec<usize> = (0..12)
+        .filter(|&s| lesson("double-ridge-evolved").expect("l").design.decode().sensors[s].enabled)
+        .collect();
+    assert_eq!(on.len(), 5, "{on:?}");
+    say("double-ridge-evolved", "switched on 5");
+}
