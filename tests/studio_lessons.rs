@@ -71,6 +71,7 @@ fn studio_lesson_menu_sets_world_design_and_text() {
         let l = lesson(name).expect("lesson");
         h.get_by_label("Lessons").click();
         h.step();
+        h.step();
         h.get_by_label(&l.title).click();
         h.step();
         h.step();
@@ -108,9 +109,11 @@ fn studio_lesson_menu_sets_world_design_and_text() {
     // Closing the lesson keeps the world.
     h.get_by_label("Close").click();
     h.step();
+    h.step();
     assert!(h.state().lessons.open.is_none());
     assert_eq!(h.state().env().name, "central-mountain");
-    assert!(!has_text(&h, "Noise and the reality gap"));
+    let gap = lesson("reality-gap").expect("lesson");
+    assert!(!has_text(&h, &gap.try_[0]), "the lesson's text is gone");
 }
 
 /// `--lesson NAME` opens it at start; a bad name is a clear error before any window.
@@ -191,7 +194,7 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     assert!(has_text(&h, "Experiment"));
     let size = |h: &Harness<'static, Studio>| {
         h.ctx
-            .style()
+            .global_style()
             .text_styles
             .get(&egui::TextStyle::Body)
             .expect("body")
@@ -268,7 +271,7 @@ fn studio_every_control_has_a_tooltip() {
         &["--env", "open", "--seed", "3", "--generations", "2"],
     );
     let mut h = harness(&tmp.path().join("run"));
-    let mut check = |h: &mut Harness<'static, Studio>, state: &str| {
+    let check = |h: &mut Harness<'static, Studio>, state: &str| {
         h.step();
         h.step();
         let bad = controls_without_tooltip(h);
@@ -314,6 +317,9 @@ impl eframe::Storage for MemStorage {
     }
     fn set_string(&mut self, key: &str, value: String) {
         self.0.insert(key.to_string(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
     }
     fn flush(&mut self) {}
 }

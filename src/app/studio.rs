@@ -725,12 +725,16 @@ impl Studio {
         if !presenter {
             self.side_panels_ui(ui, gpu, out);
         }
-        if let Some(lesson) = &self.lessons.open {
+        if let (Some(lesson), true) = (&self.lessons.open, presenter) {
             egui::Panel::right("hexevo-lesson")
                 .resizable(true)
-                .default_size(320.0_f32.min(full.x * 0.28))
-                .max_size((full.x * 0.4).max(160.0))
-                .show(ui, |ui| panels::lesson::ui(ui, lesson, presenter, out));
+                .default_size(380.0_f32.min(full.x * 0.3))
+                .max_size((full.x * 0.45).max(160.0))
+                .show(ui, |ui| {
+                    egui::ScrollArea::vertical()
+                        .auto_shrink([false, false])
+                        .show(ui, |ui| panels::lesson::ui(ui, lesson, presenter, out))
+                });
         }
         if !presenter {
             let bounds = egui::Panel::bottom("hexevo-plot")
@@ -789,6 +793,11 @@ impl Studio {
                         } else {
                             None
                         };
+                        if let Some(lesson) = &self.lessons.open {
+                            egui::CollapsingHeader::new("Lesson")
+                                .default_open(true)
+                                .show(ui, |ui| panels::lesson::ui(ui, lesson, false, out));
+                        }
                         egui::CollapsingHeader::new("Experiment")
                             .default_open(true)
                             .show(ui, |ui| {

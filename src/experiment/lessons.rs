@@ -243,11 +243,15 @@ impl Lesson {
         if let Some(p) = &self.profile {
             s.push_str(&format!("Noise profile: {p}\n"));
         }
+        // `evolve ... --out DIR` writes the design to DIR/best.txt; `encode` prints it.
+        let made_where = if self.made_by.contains("--out DIR") {
+            " (the design: DIR/best.txt)"
+        } else {
+            ""
+        };
         s.push_str(&format!(
-            "Preset design ({}): {}\nMade by: {}\n",
-            self.design_file,
-            self.design,
-            self.made_by
+            "Preset design ({}): {}\nMade by: {}{made_where}\n",
+            self.design_file, self.design, self.made_by
         ));
         s
     }

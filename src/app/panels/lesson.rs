@@ -1,5 +1,6 @@
 //! The lesson panel beside the colony view: the open lesson's text, what to try, what to
-//! watch, and its preset (world and design).
+//! watch, and its preset (world and design). It is the first section of the left panel,
+//! or, in presenter mode (the side panels hidden), a panel of its own.
 
 use egui::{RichText, Ui};
 
@@ -9,7 +10,10 @@ use crate::experiment::lessons::Lesson;
 /// Draws the open lesson (read-only; closing it and presenter mode are actions).
 pub fn ui(ui: &mut Ui, lesson: &Lesson, presenter: bool, out: &mut Vec<Action>) {
     ui.horizontal(|ui| {
-        ui.strong("Lesson");
+        if presenter {
+            // Beside the view on its own (outside the left panel's "Lesson" section).
+            ui.strong("Lesson");
+        }
         if ui
             .button("Close")
             .on_hover_text("close the lesson's text; its world and design stay on show")
@@ -31,31 +35,27 @@ pub fn ui(ui: &mut Ui, lesson: &Lesson, presenter: bool, out: &mut Vec<Action>) 
         }
     });
     ui.separator();
-    egui::ScrollArea::vertical()
-        .auto_shrink([false, false])
-        .show(ui, |ui| {
-            ui.heading(&lesson.title);
-            ui.add_space(4.0);
-            for para in lesson.text.split("\n\n") {
-                // The file wraps its lines; the panel wraps them at its own width.
-                ui.label(para.split_whitespace().collect::<Vec<_>>().join(" "));
-                ui.add_space(4.0);
-            }
-            ui.strong("Try");
-            for t in &lesson.try_ {
-                ui.label(format!("\u{2022} {t}"));
-            }
-            ui.add_space(4.0);
-            ui.strong("Watch");
-            for w in &lesson.watch {
-                ui.label(format!("\u{2022} {w}"));
-            }
-            ui.add_space(8.0);
-            let mut preset = format!("World: {}", lesson.env);
-            if let Some(p) = &lesson.profile {
-                preset.push_str(&format!(" \u{b7} noise: {p}"));
-            }
-            ui.label(RichText::new(preset).weak());
-            ui.label(RichText::new(format!("Design made by: {}", lesson.made_by)).weak());
-        });
+    ui.heading(&lesson.title);
+    ui.add_space(4.0);
+    for para in lesson.text.split("\n\n") {
+        // The file wraps its lines; the panel wraps them at its own width.
+        ui.label(para.split_whitespace().collect::<Vec<_>>().join(" "));
+        ui.add_space(4.0);
+    }
+    ui.strong("Try");
+    for t in &lesson.try_ {
+        ui.label(format!("\u{2022} {t}"));
+    }
+    ui.add_space(4.0);
+    ui.strong("Watch");
+    for w in &lesson.watch {
+        ui.label(format!("\u{2022} {w}"));
+    }
+    ui.add_space(8.0);
+    let mut preset = format!("World: {}", lesson.env);
+    if let Some(p) = &lesson.profile {
+        preset.push_str(&format!(" \u{b7} noise: {p}"));
+    }
+    ui.label(RichText::new(preset).weak());
+    ui.label(RichText::new(format!("Design made by: {}", lesson.made_by)).weak());
 }

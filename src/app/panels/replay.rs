@@ -105,15 +105,18 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
         // Half the row for the slider; the step's rule and gait, truncated to one line,
         // in the rest (so the row's height never changes during replay).
         ui.spacing_mut().slider_width = (ui.available_width() * 0.45 - 60.0).clamp(40.0, 600.0);
-        if ui
-            .add(
-                egui::Slider::new(&mut f, 0..=len.saturating_sub(1))
-                    .prefix("t = ")
-                    .text("step"),
-            )
+        // The slider's own value box would carry no hover text: a drag value of ours does.
+        let range = 0..=len.saturating_sub(1);
+        let slid = ui
+            .add(egui::Slider::new(&mut f, range.clone()).show_value(false))
             .on_hover_text("scrub through the trial's steps (Left / Right, Home / End)")
-            .changed()
-        {
+            .changed();
+        let typed = ui
+            .add(egui::DragValue::new(&mut f).range(range).prefix("t = "))
+            .on_hover_text("the step shown (drag, or click and type)")
+            .changed();
+        ui.label("step");
+        if slid || typed {
             replay.frame = f as f32;
             replay.playing = false;
         }

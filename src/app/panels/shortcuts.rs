@@ -8,9 +8,11 @@ use crate::app::shortcuts::ui_text;
 
 /// Draws the shortcuts window while it is open.
 pub fn ui(ctx: &Context, open: bool, out: &mut Vec<Action>) {
-    let mut still_open = open;
+    if !open {
+        return;
+    }
+    // A Close button of ours rather than the title bar's cross, which has no hover text.
     egui::Window::new("Keyboard shortcuts")
-        .open(&mut still_open)
         .collapsible(false)
         .resizable(false)
         .show(ctx, |ui| {
@@ -26,8 +28,12 @@ pub fn ui(ctx: &Context, open: bool, out: &mut Vec<Action>) {
                 });
             ui.add_space(4.0);
             ui.weak("Keys typed into a text field stay in the field.");
+            if ui
+                .button("Close")
+                .on_hover_text("close this list (Esc or ?)")
+                .clicked()
+            {
+                out.push(Action::ShowShortcuts(false));
+            }
         });
-    if open && !still_open {
-        out.push(Action::ShowShortcuts(false));
-    }
 }
