@@ -59,7 +59,7 @@ pub struct AutomationState {
 }
 
 impl AutomationState {
-    /// The automation for `options` (nothing happens without `exit_after`).
+    /// The automation for `options` (nothing happens without `exit_after` or `screenshot`).
     pub fn new(options: Automation) -> Self {
         Self {
             options,
@@ -70,13 +70,17 @@ impl AutomationState {
 
     /// One frame's step.
     pub fn step(&mut self, ctx: &egui::Context, i: &AutomationInputs) -> AutomationStep {
-        let Some(n) = self.options.exit_after else {
-            return AutomationStep::None;
+        // A screenshot alone (`--screenshot` without `--exit-after-generations`) is of the
+        // window as it first settles, whatever the run is doing (e.g. a `--lesson` opened).
+        let (n, waits_for_rest) = match (self.options.exit_after, &self.options.screenshot) {
+            (Some(n), _) => (n, true),
+            (None, Some(_)) => (0, false),
+            (None, None) => return AutomationStep::None,
         };
         let mut out = AutomationStep::None;
         match self.exit {
             ExitPhase::Waiting => {
-                if i.generations >= n && i.at_rest {
+                if i.generations >= n && (i.at_rest || !waits_for_rest) {
                     // Show the whole path of the last best design in the screenshot.
                     out = AutomationStep::HoldReplay;
                     self.exit = ExitPhase::Settling(3);

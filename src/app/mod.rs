@@ -67,7 +67,8 @@ pub struct StudioArgs {
     /// Exit after this many generations have been evaluated.
     #[arg(long, value_name = "N")]
     pub exit_after_generations: Option<u32>,
-    /// Save a screenshot of the window to this PNG before exiting.
+    /// Save a screenshot of the window to this PNG before exiting (after
+    /// --exit-after-generations; without it, as soon as the window has settled).
     #[arg(long, value_name = "FILE")]
     pub screenshot: Option<PathBuf>,
     /// Print frame-time statistics (p50/p99) to stderr on exit.

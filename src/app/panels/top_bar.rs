@@ -10,8 +10,12 @@ use crate::app::Studio;
 /// Draws the top bar.
 pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
     ui.horizontal_wrapped(|ui| {
-        ui.heading("hexevo studio");
-        ui.separator();
+        // The window's title names the studio; a narrow window keeps the room for controls
+        // (so the bar wraps to no more lines and the colony view keeps its height).
+        if ui.available_width() > 900.0 {
+            ui.heading("hexevo studio");
+            ui.separator();
+        }
         match s.browsing() {
             Some(b) => browse_bar_ui(ui, s, b, out),
             None => live_bar_ui(ui, s, out),
