@@ -16,7 +16,11 @@ fn hexevo() -> Command {
 
 fn stdout(c: &mut Command) -> String {
     let out = c.assert().success().get_output().clone();
-    assert!(out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8(out.stdout).expect("utf-8")
 }
 
@@ -96,7 +100,11 @@ fn lessons_a_bad_file_is_a_one_line_error() {
         .expect("run");
     assert_eq!(ok.status.code(), Some(2), "a missing file");
     std::fs::write(tmp.path().join("good.toml"), &good).expect("write");
-    let text = stdout(hexevo().args(["lessons", "show"]).arg(tmp.path().join("good.toml")));
+    let text = stdout(
+        hexevo()
+            .args(["lessons", "show"])
+            .arg(tmp.path().join("good.toml")),
+    );
     assert!(text.contains(bits.trim()));
 
     std::fs::write(tmp.path().join("short.txt"), "0101\n").expect("write");
@@ -116,11 +124,7 @@ fn lessons_a_bad_file_is_a_one_line_error() {
             good.replace("\"d.txt\"", "\"short.txt\""),
             "field `design`",
         ),
-        (
-            "extra.toml",
-            format!("colour = \"red\"\n{good}"),
-            "colour",
-        ),
+        ("extra.toml", format!("colour = \"red\"\n{good}"), "colour"),
         (
             "notry.toml",
             good.replace("try = [", "try = [] \nignored = ["),
@@ -140,7 +144,11 @@ fn lessons_a_bad_file_is_a_one_line_error() {
             good.replace("env = \"open\"", "env = \"open\"\nprofile = \"lunar\""),
             "field `profile`",
         ),
-        ("syntax.toml", good.replace("title = ", "title "), "syntax.toml:2:"),
+        (
+            "syntax.toml",
+            good.replace("title = ", "title "),
+            "syntax.toml:2:",
+        ),
     ];
     for (name, toml, needle) in cases {
         let (code, err) = show_file(tmp.path(), name, &toml);
@@ -158,7 +166,10 @@ fn lessons_a_bad_file_is_a_one_line_error() {
         .expect("run");
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("uv-homing") && err.lines().count() == 1, "{err}");
+    assert!(
+        err.contains("uv-homing") && err.lines().count() == 1,
+        "{err}"
+    );
 }
 
 /// Every shipped design is what its lesson's `made_by` command makes: `hexevo encode FILE`
@@ -190,7 +201,10 @@ fn lessons_designs_are_made_by_their_commands() {
                     assert!(words.contains(&"DIR"), "{}: --out DIR", l.made_by);
                     std::fs::read_to_string(out_dir.join("best.txt")).expect("best.txt")
                 }
-                other => panic!("{}: a design is made by encode or evolve, not {other}", l.name),
+                other => panic!(
+                    "{}: a design is made by encode or evolve, not {other}",
+                    l.name
+                ),
             }
         });
         assert_eq!(
@@ -227,19 +241,31 @@ fn lessons_what_the_texts_say_holds() {
         assert!(l.text.replace('\n', " ").contains(what), "{name}: {what:?}");
     };
     let uv = bits("uv-homing");
-    assert!(successes(&uv, "open", None) >= 90, "uv-homing homes in the open");
+    assert!(
+        successes(&uv, "open", None) >= 90,
+        "uv-homing homes in the open"
+    );
     assert_eq!(successes(&uv, "single-left-ridge", None), 0);
-    say("feeler-at-ridge", "reaches the goal in none of 100 fresh trials here");
+    say(
+        "feeler-at-ridge",
+        "reaches the goal in none of 100 fresh trials here",
+    );
 
     let feeler = bits("feeler-at-ridge");
     assert_eq!(successes(&feeler, "single-left-ridge", None), 90);
     let mut d = lesson("feeler-at-ridge").expect("lesson").design.decode();
-    assert_eq!(hexevo::sim::SensorKind::of_slot(1), hexevo::sim::SensorKind::Tactile);
+    assert_eq!(
+        hexevo::sim::SensorKind::of_slot(1),
+        hexevo::sim::SensorKind::Tactile
+    );
     assert!(d.sensors[1].enabled, "slot 1 (front-right feeler) is on");
     d.sensors[1].enabled = false;
     let off = hexevo::ga::Chromosome::encode(&d).to_string();
     assert_eq!(successes(&off, "single-left-ridge", None), 0);
-    say("feeler-at-ridge", "in none of 100 fresh trials; with it, in 90 of 100");
+    say(
+        "feeler-at-ridge",
+        "in none of 100 fresh trials; with it, in 90 of 100",
+    );
 
     let cm = bits("wrong-world");
     assert_eq!(successes(&cm, "central-mountain", None), 100);
@@ -253,7 +279,14 @@ fn lessons_what_the_texts_say_holds() {
     assert_eq!(successes(&dr, "double-ridge", None), 60);
     say("double-ridge-evolved", "60 of 100");
     let on: Vec<usize> = (0..12)
-        .filter(|&s| lesson("double-ridge-evolved").expect("l").design.decode().sensors[s].enabled)
+        .filter(|&s| {
+            lesson("double-ridge-evolved")
+                .expect("l")
+                .design
+                .decode()
+                .sensors[s]
+                .enabled
+        })
         .collect();
     assert_eq!(on.len(), 5, "{on:?}");
     say("double-ridge-evolved", "switched on 5");

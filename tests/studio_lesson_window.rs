@@ -117,7 +117,10 @@ fn studio_window_opens_a_lesson_and_screenshots_it() {
         .map(|v| v.as_f64().expect("number") as f32)
         .collect();
     let (x0, y0, x1, y1) = (r[0], r[1], r[2], r[3]);
-    assert!(x1 - x0 > 200.0 && y1 - y0 > 200.0, "colony too small: {r:?}");
+    assert!(
+        x1 - x0 > 200.0 && y1 - y0 > 200.0,
+        "colony too small: {r:?}"
+    );
     // The lesson's world: single-left-ridge's ridge at x = 120 (blocks at y = 45..195
     // never move more than 10 from their centres), floor far from it.
     let px = |cx: f32, cy: f32| (x0 + cx / 300.0 * (x1 - x0), y0 + cy / 300.0 * (y1 - y0));
@@ -129,7 +132,10 @@ fn studio_window_opens_a_lesson_and_screenshots_it() {
             near(&img, x, y, block_fill, 3) <= 14
         })
         .count();
-    assert!(ridge >= 5, "only {ridge} of 6 ridge blocks have the block colour");
+    assert!(
+        ridge >= 5,
+        "only {ridge} of 6 ridge blocks have the block colour"
+    );
     let (fx, fy) = px(220.0, 60.0);
     assert!(
         near(&img, fx, fy, block_fill, 3) > 30,
@@ -155,5 +161,8 @@ fn studio_window_opens_a_lesson_and_screenshots_it() {
         })
         .count();
     // About 15,000 with the lesson open, under 4,000 with the Experiment panel alone there.
-    assert!(text_px > 9000, "no lesson text beside the view ({text_px} text pixels)");
+    assert!(
+        text_px > 9000,
+        "no lesson text beside the view ({text_px} text pixels)"
+    );
 }

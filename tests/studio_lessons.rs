@@ -130,7 +130,10 @@ fn studio_lesson_flag_opens_it_and_a_bad_name_is_an_error() {
     );
     a.lesson = Some("no-such-lesson".into());
     let e = studio_from_args(&a).err().expect("an error").to_string();
-    assert!(e.contains("unknown lesson \"no-such-lesson\"") && e.contains("uv-homing"), "{e}");
+    assert!(
+        e.contains("unknown lesson \"no-such-lesson\"") && e.contains("uv-homing"),
+        "{e}"
+    );
 }
 
 /// Space plays and holds the replay, the arrows step it, Home and End jump, `?` opens the
@@ -167,7 +170,10 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     assert_eq!(h.state().replay.frame, 2.0, "Left steps back");
     h.key_press(egui::Key::End);
     h.step();
-    let last = h.state().shown.as_ref().expect("shown").trials[0].frames.len() - 1;
+    let last = h.state().shown.as_ref().expect("shown").trials[0]
+        .frames
+        .len()
+        - 1;
     assert_eq!(h.state().replay.frame, last as f32);
     h.key_press(egui::Key::ArrowRight);
     h.step();
@@ -180,7 +186,12 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     h.step();
     h.step();
     assert!(h.state().lessons.shortcuts_open);
-    for t in ["Space", "play / hold the replay", "replay one step back", "Ctrl +"] {
+    for t in [
+        "Space",
+        "play / hold the replay",
+        "replay one step back",
+        "Ctrl +",
+    ] {
         assert!(has_text(&h, t), "the shortcuts window lists {t:?}");
     }
     h.key_press(egui::Key::Escape);
@@ -209,7 +220,10 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     assert!(!has_text(&h, "Experiment"), "the side panels are hidden");
     assert!(!has_text(&h, "Colony view legend"));
     assert!(has_text(&h, "One UV sensor homing"), "the lesson stays");
-    assert!((size(&h) - body * PRESENTER_FONT_SCALE).abs() < 1e-3, "large text");
+    assert!(
+        (size(&h) - body * PRESENTER_FONT_SCALE).abs() < 1e-3,
+        "large text"
+    );
     h.key_press(egui::Key::Escape);
     h.step();
     h.step();
@@ -226,7 +240,11 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     h.step();
     h.key_press(egui::Key::Space);
     h.step();
-    assert_eq!(h.state().replay.playing, playing, "Space went to the text field");
+    assert_eq!(
+        h.state().replay.playing,
+        playing,
+        "Space went to the text field"
+    );
 }
 
 /// The roles of the controls a user operates.
@@ -252,10 +270,17 @@ fn controls_without_tooltip(h: &Harness<'static, Studio>) -> Vec<String> {
         }
         n += 1;
         if a.description().is_none_or(|d| d.trim().is_empty()) {
-            bad.push(format!("{:?} {:?}", a.role(), a.label().unwrap_or_default()));
+            bad.push(format!(
+                "{:?} {:?}",
+                a.role(),
+                a.label().unwrap_or_default()
+            ));
         }
     }
-    assert!(n > 5, "only {n} controls found: the walk is not seeing the UI");
+    assert!(
+        n > 5,
+        "only {n} controls found: the walk is not seeing the UI"
+    );
     bad
 }
 
@@ -275,7 +300,10 @@ fn studio_every_control_has_a_tooltip() {
         h.step();
         h.step();
         let bad = controls_without_tooltip(h);
-        assert!(bad.is_empty(), "{state}: controls without hover text: {bad:?}");
+        assert!(
+            bad.is_empty(),
+            "{state}: controls without hover text: {bad:?}"
+        );
     };
     check(&mut h, "idle");
     // An edited setting shows Apply and Revert.
@@ -291,7 +319,8 @@ fn studio_every_control_has_a_tooltip() {
         h.step();
     }
     check(&mut h, "a generation shown");
-    h.state_mut().set_pace(hexevo::app::worker::Pace::PerSecond(2.0));
+    h.state_mut()
+        .set_pace(hexevo::app::worker::Pace::PerSecond(2.0));
     check(&mut h, "a pace rate");
     h.state_mut().open_run(&cli).expect("open");
     check(&mut h, "browsing");
@@ -341,9 +370,16 @@ fn studio_remembers_the_last_folder() {
     a.set_presenter(true);
     let mut storage = MemStorage::default();
     remembered::save(&mut storage, &a.remembered);
-    let text = storage.0.get(remembered::STORAGE_KEY).expect("saved").clone();
+    let text = storage
+        .0
+        .get(remembered::STORAGE_KEY)
+        .expect("saved")
+        .clone();
     assert!(text.contains(&cli.display().to_string()), "{text}");
-    assert!(!text.contains("uv-homing") && !text.contains("presenter"), "{text}");
+    assert!(
+        !text.contains("uv-homing") && !text.contains("presenter"),
+        "{text}"
+    );
 
     let mut b = studio_from_args(&args(&tmp.path().join("b"))).expect("studio");
     assert_ne!(b.browser.path, cli.display().to_string());
@@ -358,6 +394,20 @@ fn studio_remembers_the_last_folder() {
     h.get_by_label("Open").click();
     h.step();
     assert!(h.state().browsing().is_some(), "{:?}", h.state().message);
+
+    // A folder opened in this session (`--run`) wins over the remembered one, and is what
+    // this session remembers.
+    let other = tmp.path().join("other");
+    common::run::evolve(
+        &other,
+        &["--env", "open", "--seed", "4", "--generations", "1"],
+    );
+    let mut c_args = args(&tmp.path().join("c"));
+    c_args.run = Some(other.clone());
+    let mut c = studio_from_args(&c_args).expect("studio");
+    c.restore(r);
+    assert_eq!(c.browser.path, other.display().to_string());
+    assert_eq!(c.remembered.last_folder, Some(other.display().to_string()));
 
     // An unreadable value is ignored, not a failure.
     let mut junk = MemStorage::default();

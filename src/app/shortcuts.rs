@@ -29,14 +29,54 @@ pub enum Shortcut {
 /// Every shortcut: the key as the window names it, the key, and what it does. `Ctrl +`,
 /// `Ctrl -` and `Ctrl 0` (UI zoom) are egui's own and listed by [`ui_text`] beside these.
 pub const SHORTCUTS: [(&str, Key, Shortcut, &str); 8] = [
-    ("Space", Key::Space, Shortcut::PlayPause, "play / hold the replay"),
-    ("Left", Key::ArrowLeft, Shortcut::StepBack, "replay one step back"),
-    ("Right", Key::ArrowRight, Shortcut::StepForward, "replay one step forward"),
-    ("Home", Key::Home, Shortcut::First, "replay from the first step"),
-    ("End", Key::End, Shortcut::Last, "jump to the last step (the whole path)"),
-    ("F5", Key::F5, Shortcut::Presenter, "presenter mode on / off"),
-    ("?", Key::Questionmark, Shortcut::Help, "this list of shortcuts"),
-    ("Esc", Key::Escape, Shortcut::Escape, "close this list, or leave presenter mode"),
+    (
+        "Space",
+        Key::Space,
+        Shortcut::PlayPause,
+        "play / hold the replay",
+    ),
+    (
+        "Left",
+        Key::ArrowLeft,
+        Shortcut::StepBack,
+        "replay one step back",
+    ),
+    (
+        "Right",
+        Key::ArrowRight,
+        Shortcut::StepForward,
+        "replay one step forward",
+    ),
+    (
+        "Home",
+        Key::Home,
+        Shortcut::First,
+        "replay from the first step",
+    ),
+    (
+        "End",
+        Key::End,
+        Shortcut::Last,
+        "jump to the last step (the whole path)",
+    ),
+    (
+        "F5",
+        Key::F5,
+        Shortcut::Presenter,
+        "presenter mode on / off",
+    ),
+    (
+        "?",
+        Key::Questionmark,
+        Shortcut::Help,
+        "this list of shortcuts",
+    ),
+    (
+        "Esc",
+        Key::Escape,
+        Shortcut::Escape,
+        "close this list, or leave presenter mode",
+    ),
 ];
 
 /// egui's own shortcuts, listed in the window beside [`SHORTCUTS`].

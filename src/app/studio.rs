@@ -33,7 +33,7 @@ use crate::render::figures::{design_figure, DesignView};
 use crate::render::scene::Scene;
 use crate::render::Figure;
 use crate::sim::trial::{record_fresh, Frame};
-use crate::sim::{Environment, TrialOptions, Trajectory, World};
+use crate::sim::{Environment, Trajectory, TrialOptions, World};
 
 pub use super::automation::{save_screenshot, Automation};
 pub use super::panels::colony_view::ViewGeometry;
@@ -562,10 +562,12 @@ impl Studio {
     /// Puts back what an earlier session remembered: the last folder in the run browser's
     /// field (unless this session was given a run to open).
     pub fn restore(&mut self, r: Remembered) {
-        if self.browsed.is_none() {
-            if let Some(f) = &r.last_folder {
-                self.browser.path = f.clone();
-            }
+        // What this session already did (a `--run` opened) is newer than what was saved.
+        if self.remembered.last_folder.is_some() {
+            return;
+        }
+        if let Some(f) = &r.last_folder {
+            self.browser.path = f.clone();
         }
         self.remembered = r;
     }
@@ -762,8 +764,10 @@ impl Studio {
         let sizes = egui::style::default_text_styles();
         ctx.all_styles_mut(|st| {
             for (k, f) in &sizes {
-                st.text_styles
-                    .insert(k.clone(), egui::FontId::new(f.size * scale, f.family.clone()));
+                st.text_styles.insert(
+                    k.clone(),
+                    egui::FontId::new(f.size * scale, f.family.clone()),
+                );
             }
         });
         self.lessons.applied_font_scale = Some(scale);

@@ -37,7 +37,9 @@ pub fn run(a: LessonsArgs) -> Result<()> {
             for l in &all {
                 outln!("{:<w$}  {:<e$}  {}", l.name, l.env, l.title);
             }
-            outln!("(`hexevo lessons show NAME` prints one; `hexevo studio --lesson NAME` opens it)");
+            outln!(
+                "(`hexevo lessons show NAME` prints one; `hexevo studio --lesson NAME` opens it)"
+            );
         }
         Some(LessonsCommand::Show { name }) => out!("{}", lesson(&name)?.show_text()),
     }

@@ -144,13 +144,18 @@ pub fn lesson(arg: &str) -> Result<Lesson> {
                     shipped_lesson_names()
                 ))
             })?;
-        parse_lesson(name, &format!("assets/lessons/{name}.toml"), text, &|file| {
-            SHIPPED_DESIGNS
-                .iter()
-                .find(|(f, _)| *f == file)
-                .map(|(_, t)| t.to_string())
-                .ok_or_else(|| format!("no shipped design {file:?} in assets/lessons/"))
-        })
+        parse_lesson(
+            name,
+            &format!("assets/lessons/{name}.toml"),
+            text,
+            &|file| {
+                SHIPPED_DESIGNS
+                    .iter()
+                    .find(|(f, _)| *f == file)
+                    .map(|(_, t)| t.to_string())
+                    .ok_or_else(|| format!("no shipped design {file:?} in assets/lessons/"))
+            },
+        )
     }
 }
 
@@ -191,8 +196,8 @@ pub fn parse_lesson(
             .map_err(|e| field("profile", &e.to_string()))?;
     }
     let bits = read_design(&f.design).map_err(|e| field("design", &e))?;
-    let design = Chromosome::parse(&bits)
-        .map_err(|e| field("design", &format!("{}: {e}", f.design)))?;
+    let design =
+        Chromosome::parse(&bits).map_err(|e| field("design", &format!("{}: {e}", f.design)))?;
     Ok(Lesson {
         name: name.to_string(),
         title: f.title.trim().to_string(),
@@ -211,8 +216,7 @@ pub fn parse_lesson(
 /// An environment file named by a lesson file is relative to the lesson's folder; a
 /// shipped name (or a shipped lesson's world) is kept as it is.
 fn resolve_beside(origin: &str, env: &str) -> String {
-    if !is_file_arg(env) || origin.starts_with("assets/lessons/") || Path::new(env).is_absolute()
-    {
+    if !is_file_arg(env) || origin.starts_with("assets/lessons/") || Path::new(env).is_absolute() {
         return env.to_string();
     }
     match Path::new(origin).parent() {

@@ -63,10 +63,18 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
         {
             replay.playing = !replay.playing;
         }
-        if ui.button(" < ").on_hover_text("back one step (Left)").clicked() {
+        if ui
+            .button(" < ")
+            .on_hover_text("back one step (Left)")
+            .clicked()
+        {
             replay.step_by(Some(shown), -1);
         }
-        if ui.button(" > ").on_hover_text("forward one step (Right)").clicked() {
+        if ui
+            .button(" > ")
+            .on_hover_text("forward one step (Right)")
+            .clicked()
+        {
             replay.step_by(Some(shown), 1);
         }
         ui.add(
