@@ -128,6 +128,11 @@ fn studio_lesson_flag_opens_it_and_a_bad_name_is_an_error() {
         s.shown.as_ref().map(|d| d.chromosome),
         Some(lesson("feeler-at-ridge").expect("lesson").design)
     );
+    assert!(!s.lessons.presenter);
+    a.presenter = true;
+    let s = studio_from_args(&a).expect("studio");
+    assert!(s.lessons.presenter, "--presenter starts in presenter mode");
+    assert_eq!(s.replay.speed, PRESENTER_REPLAY_SPEED, "in slow motion");
     a.lesson = Some("no-such-lesson".into());
     let e = studio_from_args(&a).err().expect("an error").to_string();
     assert!(
