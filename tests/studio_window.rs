@@ -227,7 +227,9 @@ fn studio_window_evolves_screenshots_and_exits() {
         .arg(&run)
         .arg("--screenshot")
         .arg(&png)
-        .env("XDG_RUNTIME_DIR", &xdg);
+        .env("XDG_RUNTIME_DIR", &xdg)
+        // eframe's remembered state (window, panels, zoom) in a fresh folder, not the user's.
+        .env("XDG_DATA_HOME", tmp.path());
     let (code, output) = run_with_timeout(cmd, Duration::from_secs(180));
     assert_eq!(code, Some(0), "the studio failed:\n{output}");
     assert!(
