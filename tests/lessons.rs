@@ -57,7 +57,12 @@ fn lessons_show_prints_the_text_and_the_preset() {
             text.contains(&format!("): {}\n", bits.trim())),
             "{name}: the design's bits are not the shipped file's"
         );
-        assert!(text.contains(&format!("Made by: {}\n", l.made_by)));
+        let where_ = if l.made_by.contains("--out DIR") {
+            " (the design: DIR/best.txt)"
+        } else {
+            ""
+        };
+        assert!(text.contains(&format!("Made by: {}{where_}\n", l.made_by)));
     }
     // A closed pipe ends it quietly.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
