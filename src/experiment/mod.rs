@@ -5,6 +5,7 @@ pub mod claims;
 pub mod config;
 pub mod design_file;
 pub mod fsutil;
+pub mod lessons;
 pub mod paper;
 pub mod report;
 pub mod run;

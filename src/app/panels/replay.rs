@@ -53,22 +53,29 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
                 }
             })
             .response
-            .labelled_by(l.id);
+            .labelled_by(l.id)
+            .on_hover_text("which of the design's trials the view replays");
         let label = if replay.playing { "Hold" } else { "Play" };
         if ui
             .add(egui::Button::new(label).min_size(egui::vec2(40.0, 0.0)))
-            .on_hover_text("play / pause")
+            .on_hover_text("play / hold the replay (Space)")
             .clicked()
         {
             replay.playing = !replay.playing;
         }
-        if ui.button(" < ").on_hover_text("back one step").clicked() {
-            replay.playing = false;
-            replay.frame = (replay.frame.floor() - 1.0).max(0.0);
+        if ui
+            .button(" < ")
+            .on_hover_text("back one step (Left)")
+            .clicked()
+        {
+            replay.step_by(Some(shown), -1);
         }
-        if ui.button(" > ").on_hover_text("forward one step").clicked() {
-            replay.playing = false;
-            replay.frame = (replay.frame.floor() + 1.0).min((len - 1) as f32);
+        if ui
+            .button(" > ")
+            .on_hover_text("forward one step (Right)")
+            .clicked()
+        {
+            replay.step_by(Some(shown), 1);
         }
         ui.add(
             egui::DragValue::new(&mut replay.speed)
@@ -106,14 +113,18 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
         // Half the row for the slider; the step's rule and gait, truncated to one line,
         // in the rest (so the row's height never changes during replay).
         ui.spacing_mut().slider_width = (ui.available_width() * 0.45 - 60.0).clamp(40.0, 600.0);
-        if ui
-            .add(
-                egui::Slider::new(&mut f, 0..=len.saturating_sub(1))
-                    .prefix("t = ")
-                    .text("step"),
-            )
-            .changed()
-        {
+        // The slider's own value box would carry no hover text: a drag value of ours does.
+        let range = 0..=len.saturating_sub(1);
+        let slid = ui
+            .add(egui::Slider::new(&mut f, range.clone()).show_value(false))
+            .on_hover_text("scrub through the trial's steps (Left / Right, Home / End)")
+            .changed();
+        let typed = ui
+            .add(egui::DragValue::new(&mut f).range(range).prefix("t = "))
+            .on_hover_text("the step shown (drag, or click and type)")
+            .changed();
+        ui.label("step");
+        if slid || typed {
             replay.frame = f as f32;
             replay.playing = false;
         }
