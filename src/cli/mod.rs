@@ -14,6 +14,7 @@ macro_rules! errln {
     ($($t:tt)*) => { $crate::cli::out::stderr(format_args!("{}\n", format_args!($($t)*))) };
 }
 
+mod animate;
 mod args;
 mod encode;
 mod evolve;
@@ -67,7 +68,8 @@ pub enum Command {
     Study(study::StudyArgs),
     /// Many runs from one plan: run it on every core or on Slurm, status, collect.
     Sweep(sweep::SweepArgs),
-    /// Render a design's paths, or the paper's Fig. 6 / Fig. 7, to PNG (headless GPU).
+    /// Render a design's paths, or the paper's Fig. 6 / Fig. 7, to PNG; or animate a replay
+    /// or a run's time-lapse to GIF or APNG (headless GPU).
     Render(render::RenderArgs),
     /// Plot learning curves (mean and best per generation) to PNG (CPU).
     Plot(render::PlotArgs),

@@ -25,6 +25,7 @@ pub const DESIGN_NEEDS: &str = "give --run DIR or --chromosome BITS --env NAME t
 
 /// `hexevo render`.
 #[derive(Debug, Args)]
+#[command(after_help = super::animate::ANIMATE_HELP)]
 pub struct RenderArgs {
     /// `6`: a grid of every environment's best design from `--paper DIR` (a `hexevo paper`
     /// output folder); `7`: one design (--run or --chromosome) in the training world beside
@@ -67,9 +68,12 @@ pub struct RenderArgs {
     /// side-by-side panels fill the width: about 590 at the default width).
     #[arg(long)]
     pub height: Option<u32>,
-    /// The PNG to write (atomically).
+    /// The PNG to write (atomically); with --animate, FILE.gif or FILE.png (animated).
     #[arg(long, value_name = "FILE.png")]
     pub out: PathBuf,
+    /// Animations.
+    #[command(flatten, next_help_heading = "Animation")]
+    pub anim: super::animate::AnimateArgs,
 }
 
 /// `hexevo plot`.
@@ -141,6 +145,9 @@ fn resolve(a: &RenderArgs) -> Result<ResolvedDesign> {
 }
 
 pub fn render(a: RenderArgs) -> Result<()> {
+    if let Some(kind) = a.anim.kind() {
+        return super::animate::run(&a, kind);
+    }
     check_png(&a.out, a.width, a.height.unwrap_or(DEFAULT_HEIGHT))?;
     if let Some(k) = a.trials {
         if k == 0 || k > 1000 {

@@ -10,6 +10,8 @@
 //! * [`figure`]: grids of panels with titles and a legend.
 //! * [`gpu`]: [`GpuContext::headless`], preferring a real GPU, falling back to lavapipe.
 
+pub mod anim_encode;
+pub mod animation;
 pub mod build;
 pub mod demo;
 pub mod figure;

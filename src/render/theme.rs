@@ -30,6 +30,16 @@ pub fn surround(dark: bool) -> Color {
     }
 }
 
+/// Text drawn on the surround (an animation's caption): the figures' near-black on the
+/// light page, a light grey on the dark surround.
+pub fn text(dark: bool) -> Color {
+    if dark {
+        Color::hex(0xd8dde3)
+    } else {
+        Color::hex(0x202124)
+    }
+}
+
 /// The floor, wall and grid colours of a theme.
 pub fn floor_for(dark: bool, grid: f32) -> Floor {
     if dark {
