@@ -4,7 +4,7 @@ use rayon::prelude::*;
 
 use super::chromosome::Chromosome;
 use super::fitness::trial_fitness;
-use super::operators::{crossover, mutate, Roulette};
+use super::operators::{crossover_cuts, mask_of_cuts, mutate_traced, Roulette};
 use super::params::{ElitePolicy, FitnessParams, GaParams};
 use crate::sim::batch::{self, Evaluator, Job, Unsupported};
 use crate::sim::rng::{Purpose, Stream};
@@ -241,6 +241,18 @@ impl Problem {
         }
     }
 
+    /// Generation `g` of this problem's run, evolved again from generation 0 on the current
+    /// rayon pool: the same generation, bit for bit, as the run's (every draw is keyed by
+    /// seed, generation and index, and evaluation does not depend on threads), for a view
+    /// of a generation the run folder keeps no population of.
+    pub fn regenerate(&self, g: u32) -> Generation {
+        let mut gen = self.first_generation();
+        while gen.index < g {
+            gen = self.next_generation(&gen);
+        }
+        gen
+    }
+
     /// The non-gait mutation rate `g` sets for the next generation.
     pub fn mutation_rate_after(&self, g: &Generation) -> f64 {
         if g.evaluations.iter().any(|e| e.successes > 0) {
@@ -253,33 +265,49 @@ impl Problem {
     /// The population of generation `index` bred from `prev`: the elite at 0, then children
     /// of roulette-selected parents by per-field crossover and mutation.
     pub fn breed(&self, prev: &Generation, index: u32) -> Vec<Chromosome> {
-        let fitness: Vec<f64> = prev.evaluations.iter().map(|e| e.fitness).collect();
-        let wheel = Roulette::new(&fitness);
-        let elite = best_index(&fitness);
-        let other_rate = self.mutation_rate_after(prev);
-        let g = index as u64;
-        let sel = Stream::new(self.seed, Purpose::Selection).child(g);
-        let cross = Stream::new(self.seed, Purpose::Crossover).child(g);
-        let mutation = Stream::new(self.seed, Purpose::Mutation).child(g);
-        let n = self.ga.population;
-        let mut next = Vec::with_capacity(n);
-        next.push(prev.population[elite]);
-        next.par_extend((1..n).into_par_iter().map(|child| {
-            let s = sel.child(child as u64);
-            let a = &prev.population[wheel.pick(s.unit(0))];
-            let b = &prev.population[wheel.pick(s.unit(1))];
-            let mut c = crossover(a, b, cross.child(child as u64));
-            mutate(
-                &mut c,
-                self.ga.gait_mutation,
-                other_rate,
-                mutation.child(child as u64),
-            );
-            c
-        }));
+        let b = Breeding::new(self, prev, index);
+        let mut next = Vec::with_capacity(b.n);
+        next.push(prev.population[b.elite]);
+        next.par_extend(
+            (1..b.n)
+                .into_par_iter()
+                .map(|child| b.child(self, prev, child, None)),
+        );
         next
     }
 
+    /// How generation `index` was bred from `prev`, for the children asked for (indices
+    /// 1.. of the new population; others are left out): the same code as
+    /// [`Problem::breed`], run again with its draws recorded, so every child of the trace
+    /// is the child of the run, bit for bit.
+    pub fn breed_traced(&self, prev: &Generation, index: u32, children: &[usize]) -> BreedTrace {
+        let b = Breeding::new(self, prev, index);
+        let children = children
+            .iter()
+            .filter(|&&c| (1..b.n).contains(&c))
+            .map(|&child| {
+                let mut t = ChildTrace {
+                    child,
+                    draws: [0.0; 2],
+                    parents: [0; 2],
+                    cuts: [0; 34],
+                    crossed: Chromosome::default(),
+                    mutated: Vec::new(),
+                    result: Chromosome::default(),
+                };
+                t.result = b.child(self, prev, child, Some(&mut t));
+                t
+            })
+            .collect();
+        BreedTrace {
+            generation: index,
+            elite: b.elite,
+            wheel_total: b.wheel.total(),
+            gait_rate: self.ga.gait_mutation,
+            other_rate: b.other_rate,
+            children,
+        }
+    }
     /// The report line of an evaluated generation.
     pub fn summarize(&self, g: &Generation) -> Summary {
         let fitness: Vec<f64> = g.evaluations.iter().map(|e| e.fitness).collect();
@@ -300,6 +328,108 @@ impl Problem {
             robot_steps: g.evaluations.iter().map(|e| e.robot_steps).sum(),
         }
     }
+}
+
+/// What breeding one generation needs besides the problem: the wheel, the elite, the
+/// mutation rate and the generation's keyed streams.
+struct Breeding {
+    wheel: Roulette,
+    elite: usize,
+    other_rate: f64,
+    sel: Stream,
+    cross: Stream,
+    mutation: Stream,
+    n: usize,
+}
+
+impl Breeding {
+    fn new(p: &Problem, prev: &Generation, index: u32) -> Self {
+        let fitness: Vec<f64> = prev.evaluations.iter().map(|e| e.fitness).collect();
+        let g = index as u64;
+        Self {
+            wheel: Roulette::new(&fitness),
+            elite: best_index(&fitness),
+            other_rate: p.mutation_rate_after(prev),
+            sel: Stream::new(p.seed, Purpose::Selection).child(g),
+            cross: Stream::new(p.seed, Purpose::Crossover).child(g),
+            mutation: Stream::new(p.seed, Purpose::Mutation).child(g),
+            n: p.ga.population,
+        }
+    }
+
+    /// Child `child` of the new population (1..): two roulette picks, a crossover cut in
+    /// every field, bit-flip mutation; every draw written into `trace` when given.
+    fn child(
+        &self,
+        p: &Problem,
+        prev: &Generation,
+        child: usize,
+        mut trace: Option<&mut ChildTrace>,
+    ) -> Chromosome {
+        let s = self.sel.child(child as u64);
+        let draws = [s.unit(0), s.unit(1)];
+        let parents = [self.wheel.pick(draws[0]), self.wheel.pick(draws[1])];
+        let cuts = crossover_cuts(self.cross.child(child as u64));
+        let mut c = Chromosome::splice(
+            &prev.population[parents[0]],
+            &prev.population[parents[1]],
+            &mask_of_cuts(&cuts),
+        );
+        if let Some(t) = trace.as_deref_mut() {
+            t.draws = draws;
+            t.parents = parents;
+            t.cuts = cuts;
+            t.crossed = c;
+        }
+        mutate_traced(
+            &mut c,
+            p.ga.gait_mutation,
+            self.other_rate,
+            self.mutation.child(child as u64),
+            trace.map(|t| &mut t.mutated),
+        );
+        c
+    }
+}
+
+/// How one child was bred: what the generation view shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ChildTrace {
+    /// Its index in the new population (1..; 0 is the elite).
+    pub child: usize,
+    /// The two roulette draws, uniform in `[0, 1)`: each picks the individual whose slice
+    /// of the wheel holds `draw * total`.
+    pub draws: [f64; 2],
+    /// The parents the draws picked (indices into the previous population).
+    pub parents: [usize; 2],
+    /// The crossover cut of each of the 34 fields: the child has the first parent's bits
+    /// before it, the second's from it.
+    pub cuts: [usize; 34],
+    /// The child after crossover, before mutation.
+    pub crossed: Chromosome,
+    /// The bits mutation flipped, in order.
+    pub mutated: Vec<usize>,
+    /// The child.
+    pub result: Chromosome,
+}
+
+/// How one generation was bred from the one before.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BreedTrace {
+    /// The generation bred.
+    pub generation: u32,
+    /// The previous generation's best (lowest index on a tie), carried over as index 0.
+    pub elite: usize,
+    /// The roulette wheel's size: the sum of the previous generation's fitness, each
+    /// clamped at 0.
+    pub wheel_total: f64,
+    /// Mutation rate of the gait bits.
+    pub gait_rate: f64,
+    /// Mutation rate of the other bits (set by whether the previous generation had a
+    /// success).
+    pub other_rate: f64,
+    /// The children asked for, in the order asked.
+    pub children: Vec<ChildTrace>,
 }
 
 /// Index of the highest fitness, lowest index on a tie.
