@@ -16,6 +16,7 @@ macro_rules! errln {
 
 mod animate;
 mod args;
+mod compare;
 mod encode;
 mod evolve;
 pub mod out;
@@ -71,6 +72,9 @@ pub enum Command {
     /// Render a design's paths, or the paper's Fig. 6 / Fig. 7, to PNG; or animate a replay
     /// or a run's time-lapse to GIF or APNG (headless GPU).
     Render(render::RenderArgs),
+    /// Compare designs: one design in every environment (success rates and paths), or two
+    /// designs side by side in one environment on the same trials.
+    Compare(compare::CompareArgs),
     /// Plot learning curves (mean and best per generation) to PNG (CPU).
     Plot(render::PlotArgs),
     /// Open the desktop evolution studio (the default with no subcommand; needs a display).
@@ -114,6 +118,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Studio(a)) => crate::app::run(a),
         Some(Command::Render(a)) => render::render(a),
         Some(Command::Plot(a)) => render::plot(a),
+        Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Evolve(a)) => evolve::run(a),
         Some(Command::Decode(a)) => sim_cmds::decode(a),
         Some(Command::Encode(a)) => encode::run(a),

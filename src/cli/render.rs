@@ -101,7 +101,8 @@ pub struct PlotArgs {
     pub out: PathBuf,
 }
 
-fn check_png(out: &Path, width: u32, height: u32) -> Result<()> {
+/// Checks a PNG `--out` name and its size before anything is drawn.
+pub(super) fn check_png(out: &Path, width: u32, height: u32) -> Result<()> {
     let ok = out
         .extension()
         .and_then(|e| e.to_str())

@@ -2,6 +2,7 @@
 //! and the paper (a sweep of its own).
 
 pub mod claims;
+pub mod compare;
 pub mod config;
 pub mod fsutil;
 pub mod paper;

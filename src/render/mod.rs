@@ -13,6 +13,7 @@
 pub mod anim_encode;
 pub mod animation;
 pub mod build;
+pub mod compare;
 pub mod demo;
 pub mod figure;
 pub mod figures;
