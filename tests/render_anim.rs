@@ -42,13 +42,18 @@ fn run_dir() -> &'static Path {
     RUN.get_or_init(|| {
         let p = Path::new(env!("CARGO_TARGET_TMPDIR")).join("render_anim-run");
         let _ = std::fs::remove_dir_all(&p);
-        hexevo()
-            .args(["evolve", "--env", "central-mountain", "--config"])
-            .arg("tests/fixtures/small.toml")
-            .args(["--generations", &GENERATIONS.to_string(), "--out"])
-            .arg(&p)
-            .assert()
-            .success();
+        let generations = GENERATIONS.to_string();
+        common::run::evolve(
+            &p,
+            &[
+                "--env",
+                "central-mountain",
+                "--config",
+                "tests/fixtures/small.toml",
+                "--generations",
+                &generations,
+            ],
+        );
         p
     })
 }

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::args::resolve_design;
-use super::render::{render_err, RenderArgs};
+use super::render::RenderArgs;
 use crate::error::{Error, Result};
 use crate::experiment::RunDir;
 use crate::render::anim_encode::{save_animation_atomic, AnimEncoder, AnimFormat, FPS_RANGE};
@@ -192,11 +192,11 @@ pub fn run(a: &RenderArgs, kind: AnimationKind) -> Result<()> {
             frames.len()
         )));
     }
-    let ctx = GpuContext::headless().map_err(render_err)?;
+    let ctx = GpuContext::headless()?;
     let mut off = Offscreen::new(&ctx);
     let mut enc = AnimEncoder::new(format, style.size, style.size, frames.len() as u32, fps)?;
     for f in &frames {
-        enc.push(&render_frame(&mut off, f, &style).map_err(render_err)?)?;
+        enc.push(&render_frame(&mut off, f, &style)?)?;
     }
     let bytes = enc.finish()?;
     save_animation_atomic(&bytes, &a.out)?;

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::args::{load_config, parse_chromosome, print_json, resolve_design};
-use super::render::{check_png, render_err};
+use super::render::check_png;
 use crate::error::{Error, Result};
 use crate::experiment::compare::{everywhere, matrix_environments, side_by_side, Outcome};
 use crate::ga::Chromosome;
@@ -192,11 +192,9 @@ pub fn run(a: CompareArgs) -> Result<()> {
     };
     let height = a.height.unwrap_or(default_height);
     check_png(out, a.width, height)?;
-    let ctx = GpuContext::headless().map_err(render_err)?;
-    let img = Offscreen::new(&ctx)
-        .render_figure(&figure, a.width, height)
-        .map_err(render_err)?;
-    save_png_atomic(&img, out).map_err(render_err)?;
+    let ctx = GpuContext::headless()?;
+    let img = Offscreen::new(&ctx).render_figure(&figure, a.width, height)?;
+    save_png_atomic(&img, out)?;
     errln!(
         "wrote {} ({}x{height}, {})",
         out.display(),

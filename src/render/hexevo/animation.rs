@@ -10,10 +10,10 @@ use image::RgbaImage;
 use super::build::{build_scene, PathColoring, SceneInput};
 use super::figure::fit_text;
 use super::figures::{record_trials, DesignView};
-use super::renderer::Layer;
-use super::scene::{Anchor, Label, Rect, Scene, Space, Viewport};
-use super::{Offscreen, RenderError};
 use crate::experiment::run::CurveRow;
+use crate::render::renderer::Layer;
+use crate::render::scene::{auto_px_scale, Anchor, Label, Rect, Scene, Space, Viewport};
+use crate::render::{theme, Offscreen, RenderError};
 use crate::sim::{NoiseProfile, Trajectory};
 
 /// What an animation shows.
@@ -188,8 +188,8 @@ pub fn render_frame(
 ) -> Result<RgbaImage, RenderError> {
     let n = style.size;
     let size = n as f32;
-    let s = super::scene::auto_px_scale(n, n);
-    let surround = super::theme::surround(style.dark);
+    let s = auto_px_scale(n, n);
+    let surround = theme::surround(style.dark);
     let mut overlay = Scene::blank(Rect::new(0.0, 0.0, size, size));
     overlay.background = Some(surround);
     let pad = 4.0 * s;
@@ -214,7 +214,7 @@ pub fn render_frame(
                     f.size_px / s,
                 )
                 .anchored(Anchor::TopCenter)
-                .colored(super::theme::text(style.dark)),
+                .colored(theme::text(style.dark)),
             );
         }
     }

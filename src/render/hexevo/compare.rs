@@ -4,7 +4,7 @@
 //! layout every multi-panel figure shares.
 
 use super::build::PathColoring;
-use super::figure::Figure;
+use super::figure::{Figure, Panel};
 use super::figures::{design_panel, figure6, sensors_text, DesignView};
 use crate::experiment::compare::Outcome;
 use crate::experiment::ExperimentConfig;
@@ -19,12 +19,7 @@ pub fn success_text(o: &Outcome) -> String {
     )
 }
 
-fn panel(
-    cfg: &ExperimentConfig,
-    o: &Outcome,
-    coloring: PathColoring,
-    title: String,
-) -> super::Panel {
+fn panel(cfg: &ExperimentConfig, o: &Outcome, coloring: PathColoring, title: String) -> Panel {
     let v = DesignView {
         config: cfg,
         env: &o.env,
