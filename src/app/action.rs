@@ -38,4 +38,10 @@ pub enum Action {
     ToggleTheme,
     /// Save the shown design as a PNG figure.
     SavePng(PathBuf),
+    /// Export the Export animation panel's animation (on a background thread).
+    ExportAnimation,
+    /// Compare the shown design (on a background thread).
+    Compare(super::workbench::CompareMode),
+    /// Trace how generation `g` of the shown run was bred (on a background thread).
+    TraceGeneration(u32),
 }

@@ -8,6 +8,9 @@
 //!   [`panels`], then apply the [`Action`]s they pushed.
 //! * [`panels`]: one file per panel (top bar, status bar, experiment, run browser,
 //!   export, legend, genome inspector, fitness plot, replay controls, colony view).
+//! * [`workbench`]: export an animation, compare designs, trace a generation's breeding:
+//!   jobs on background threads, with the panels `export_animation`, `compare` and
+//!   `generation`.
 //! * [`view`]: the colony view, drawn by the wgpu renderer through an egui-wgpu paint
 //!   callback.
 //!
@@ -24,6 +27,7 @@ pub mod replay;
 pub mod settings;
 pub mod studio;
 pub mod view;
+pub mod workbench;
 pub mod worker;
 
 use std::path::PathBuf;

@@ -20,9 +20,12 @@ use super::panels::{
 };
 use super::replay::{Replay, Shown};
 use super::view::ViewCamera;
+use super::workbench::{
+    run_animation_job, run_compare_job, trace_generation, AnimationJob, CompareJob, Job, Workbench,
+};
 use super::worker::{Command, Event, Pace, RunSpec, RunState, WorkerHandle};
 use crate::error::{Error, Result};
-use crate::experiment::run::{problem as problem_of, RunDir};
+use crate::experiment::run::{problem as problem_of, CurveRow, RunDir};
 use crate::experiment::ExperimentConfig;
 use crate::ga::fitness::max_fitness;
 use crate::ga::Chromosome;
@@ -83,6 +86,10 @@ pub struct Studio {
     /// The robot's position in colony units in the last frame (for the screenshot's JSON).
     robot: Option<[f32; 2]>,
     plot_bounds: Option<[f64; 4]>,
+    /// The workbench: animation export, comparisons, the generation view.
+    pub bench: Workbench,
+    /// The UI's context, for the background jobs to wake it when they finish.
+    repaint: Option<egui::Context>,
 }
 
 impl Studio {
@@ -123,6 +130,8 @@ impl Studio {
             view_geometry: None,
             robot: None,
             plot_bounds: None,
+            bench: Workbench::default(),
+            repaint: None,
         })
     }
 
@@ -614,6 +623,13 @@ impl Studio {
     pub fn ui(&mut self, ui: &mut Ui, gpu: Option<&egui_wgpu::RenderState>) {
         let ctx = ui.ctx().clone();
         self.drain_events();
+        self.repaint = Some(ctx.clone());
+        for m in self.bench.poll() {
+            self.message = Some(m);
+        }
+        if self.bench.busy() {
+            ctx.request_repaint_after(Duration::from_millis(100));
+        }
         let dt = self.frames.tick();
         if self.replay.advance(self.shown.as_ref(), dt) {
             ctx.request_repaint_after(Duration::from_millis(16));
@@ -679,6 +695,31 @@ impl Studio {
                                     out,
                                 )
                             });
+                        egui::CollapsingHeader::new("Workbench")
+                            .default_open(true)
+                            .show(ui, |ui| {
+                                panels::export_animation::ui(
+                                    ui,
+                                    &mut self.bench.animation,
+                                    self.live.run_dir.as_deref(),
+                                    self.shown.is_some(),
+                                    self.bench.export_job.is_some(),
+                                    out,
+                                );
+                                ui.horizontal(|ui| {
+                                    ui.toggle_value(&mut self.bench.compare_open, "Compare")
+                                        .on_hover_text(
+                                            "the shown design in every environment, or beside                                              another on the same trials",
+                                        );
+                                    ui.toggle_value(
+                                        &mut self.bench.generation_open,
+                                        "Generation view",
+                                    )
+                                    .on_hover_text(
+                                        "how the shown generation was bred: selection,                                          crossover, mutation, the elite",
+                                    );
+                                });
+                            });
                     });
             });
         egui::Panel::right("hexevo-right")
@@ -703,6 +744,9 @@ impl Studio {
             .inner;
         self.plot_bounds = Some(bounds);
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, gpu, out));
+        panels::compare::window(&ctx, &mut self.bench, self.shown.is_some(), out);
+        let g = self.shown.as_ref().and_then(|s| s.generation);
+        panels::generation::window(&ctx, &mut self.bench, g, out);
         for a in actions {
             self.apply(a, gpu);
         }
@@ -777,7 +821,142 @@ impl Studio {
                     });
                 }
             }
+            Action::ExportAnimation => self.start_export(gpu),
+            Action::Compare(mode) => self.start_compare(mode, gpu),
+            Action::TraceGeneration(g) => self.start_trace(g),
         }
+    }
+
+    /// A closure that wakes the UI (a background job's result is in).
+    fn waker(&self) -> impl Fn() + Send + 'static {
+        let ctx = self.repaint.clone();
+        move || {
+            if let Some(c) = &ctx {
+                c.request_repaint();
+            }
+        }
+    }
+
+    /// The configuration of the shown design's run: the browsed run's, else the live one's.
+    fn shown_config(&self) -> &ExperimentConfig {
+        match self.browsing() {
+            Some(b) => &b.inputs.config,
+            None => &self.live.config,
+        }
+    }
+
+    /// The generations of the run on show, as `generations.csv` rows (the time-lapse's).
+    fn run_rows(&self) -> Vec<CurveRow> {
+        if let Some(b) = self.browsing() {
+            return b.curves.clone();
+        }
+        let first = self
+            .live
+            .summaries
+            .first()
+            .map_or(u32::MAX, |s| s.generation);
+        self.live
+            .prior_rows
+            .iter()
+            .filter(|r| r.generation < first)
+            .cloned()
+            .chain(self.live.summaries.iter().map(|s| CurveRow {
+                generation: s.generation,
+                best: s.best,
+                mean: s.mean,
+                min: s.min,
+                successes: s.successes,
+                chromosome: s.best_chromosome,
+            }))
+            .collect()
+    }
+
+    /// What the Export animation panel asks for, with the shown design and its run.
+    pub fn animation_job(&self) -> Option<AnimationJob> {
+        let shown = self.shown.as_ref()?;
+        let f = &self.bench.animation;
+        Some(AnimationJob {
+            kind: f.kind,
+            path: PathBuf::from(f.path.trim()),
+            fps: f.fps,
+            frames: f.frames,
+            style: crate::render::animation::AnimationStyle {
+                size: f.size,
+                dark: self.dark,
+                coloring: Default::default(),
+            },
+            config: self.shown_config().clone(),
+            env: self.env.clone(),
+            chromosome: shown.chromosome,
+            trials: shown.trials.clone(),
+            trial: self.replay.trial,
+            rows: self.run_rows(),
+        })
+    }
+
+    /// The GPU a background job draws with: the window's, else a headless one made on the
+    /// job's thread.
+    fn job_gpu(
+        gpu: Option<&egui_wgpu::RenderState>,
+    ) -> impl FnOnce() -> Result<crate::render::GpuContext> + Send + 'static {
+        let ctx = gpu.map(panels::export::gpu_context);
+        move || match ctx {
+            Some(c) => Ok(c),
+            None => Ok(crate::render::GpuContext::headless()?),
+        }
+    }
+
+    fn start_export(&mut self, gpu: Option<&egui_wgpu::RenderState>) {
+        let Some(job) = self.animation_job() else {
+            self.message = Some("Export animation: no design is shown yet".into());
+            return;
+        };
+        let gpu = Self::job_gpu(gpu);
+        self.message = Some(format!("exporting {}...", job.path.display()));
+        self.bench.export_job = Some(Job::spawn(
+            "animation",
+            move || run_animation_job(&gpu()?, &job),
+            self.waker(),
+        ));
+    }
+
+    fn start_compare(
+        &mut self,
+        mode: super::workbench::CompareMode,
+        gpu: Option<&egui_wgpu::RenderState>,
+    ) {
+        let Some(shown) = &self.shown else { return };
+        let job = CompareJob {
+            mode,
+            config: self.shown_config().clone(),
+            env: self.env.clone(),
+            chromosome: shown.chromosome,
+            size: [1500, 1100],
+        };
+        let gpu = Self::job_gpu(gpu);
+        self.message = Some("comparing...".into());
+        self.bench.compare_job = Some(Job::spawn(
+            "comparison",
+            move || run_compare_job(gpu().ok().as_ref(), &job),
+            self.waker(),
+        ));
+    }
+
+    fn start_trace(&mut self, g: u32) {
+        let problem = match self.browsing() {
+            Some(b) => Some(b.problem.clone()),
+            None => self.live.problem.clone(),
+        };
+        let Some(problem) = problem else {
+            self.message = Some("Generation view: no run yet".into());
+            return;
+        };
+        self.message = Some(format!("tracing generation {g}..."));
+        self.bench.trace_job = Some(Job::spawn(
+            "trace",
+            move || trace_generation(&problem, g),
+            self.waker(),
+        ));
     }
 
     fn export_png(&self, gpu: &egui_wgpu::RenderState, path: &Path) -> Result<()> {

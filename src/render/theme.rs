@@ -195,6 +195,15 @@ pub fn study_heat_rgb(t: f64) -> [u8; 3] {
     ]
 }
 
+/// The generation view: the first parent (bits before each crossover cut).
+pub const PARENT_A: Color = Color::hex(0x3b82f6);
+/// The generation view: the second parent (bits from each cut on).
+pub const PARENT_B: Color = Color::hex(0xf59e0b);
+/// The generation view: the elite carried over unchanged.
+pub const ELITE: Color = Color::hex(0x22c55e);
+/// The generation view: a bit mutation flipped.
+pub const MUTATED: Color = Color::hex(0xef4444);
+
 /// Chromosome bits in the genome inspector: enable, angle, range and gait fields.
 pub const BITS_ENABLE: Color = Color::hex(0x4cc96a);
 /// Angle fields.

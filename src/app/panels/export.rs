@@ -57,8 +57,13 @@ pub fn export_png(
     path: &Path,
     size: u32,
 ) -> Result<()> {
+    render_figure_png(&gpu_context(gpu), fig, path, size)
+}
+
+/// The window's GPU as a render context (its device and queue, shared).
+pub fn gpu_context(gpu: &egui_wgpu::RenderState) -> crate::render::GpuContext {
     let info = gpu.adapter.get_info();
-    let ctx = crate::render::GpuContext {
+    crate::render::GpuContext {
         instance: gpu.instance.clone(),
         adapter: gpu.adapter.clone(),
         device: gpu.device.clone(),
@@ -69,8 +74,7 @@ pub fn export_png(
             backend: info.backend,
             driver: info.driver_info.clone(),
         },
-    };
-    render_figure_png(&ctx, fig, path, size)
+    }
 }
 
 /// Renders `fig` offscreen on `ctx` at `size` x `size` and saves it atomically: the Save

@@ -7,9 +7,12 @@
 //! in `Studio::apply`), and one call in the layout of `Studio::ui`.
 
 pub mod colony_view;
+pub mod compare;
 pub mod experiment;
 pub mod export;
+pub mod export_animation;
 pub mod fitness_plot;
+pub mod generation;
 pub mod genome;
 pub mod legend;
 pub mod replay;
