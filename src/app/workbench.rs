@@ -15,7 +15,8 @@ use crate::error::{Error, Result};
 use crate::experiment::compare::{everywhere, matrix_environments, side_by_side, Outcome};
 use crate::experiment::run::CurveRow;
 use crate::experiment::ExperimentConfig;
-use crate::ga::{BreedTrace, Chromosome, Generation, Problem};
+pub use crate::ga::GenerationTrace;
+use crate::ga::{Chromosome, Problem};
 use crate::render::anim_encode::{save_animation_atomic, AnimEncoder, AnimFormat};
 use crate::render::animation::{
     render_frame, replay_frames, timelapse_frames, AnimationKind, AnimationStyle, TimelapseTrials,
@@ -222,27 +223,12 @@ pub fn second_design(text: &str) -> Result<Chromosome> {
         .ok_or_else(|| Error::input(format!("{text}: the run has no generation done yet")))
 }
 
-/// A generation of a run and how it was bred: what the generation view shows.
-#[derive(Clone, Debug)]
-pub struct GenerationTrace {
-    /// The generation before (its population, fitness and the wheel over it).
-    pub prev: Generation,
-    /// How the generation was bred from it, every child traced.
-    pub trace: BreedTrace,
-}
-
 /// Evolves `problem` again to generation `g - 1` and traces the breeding of generation
-/// `g` (every child): the run's own draws, since every draw is keyed.
+/// `g` (every child): [`Problem::trace_generation`], with generation 0 refused in words.
 pub fn trace_generation(problem: &Problem, g: u32) -> Result<GenerationTrace> {
-    if g == 0 {
-        return Err(Error::input(
-            "generation 0 is random, not bred: pick a later generation",
-        ));
-    }
-    let prev = problem.regenerate(g - 1);
-    let children: Vec<usize> = (1..problem.ga.population).collect();
-    let trace = problem.breed_traced(&prev, g, &children);
-    Ok(GenerationTrace { prev, trace })
+    problem
+        .trace_generation(g)
+        .ok_or_else(|| Error::input("generation 0 is random, not bred: pick a later generation"))
 }
 
 /// The Export animation fields.

@@ -25,6 +25,7 @@ mod render;
 mod sim_cmds;
 mod study;
 mod sweep;
+mod trace;
 
 use std::process::ExitCode;
 
@@ -75,6 +76,9 @@ pub enum Command {
     /// Compare designs: one design in every environment (success rates and paths), or two
     /// designs side by side in one environment on the same trials.
     Compare(compare::CompareArgs),
+    /// How a generation of a run was bred: parents and roulette draws, crossover cuts,
+    /// mutated bits and the elite of each child (the studio's generation view, headless).
+    Trace(trace::TraceArgs),
     /// Plot learning curves (mean and best per generation) to PNG (CPU).
     Plot(render::PlotArgs),
     /// Open the desktop evolution studio (the default with no subcommand; needs a display).
@@ -119,6 +123,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Render(a)) => render::render(a),
         Some(Command::Plot(a)) => render::plot(a),
         Some(Command::Compare(a)) => compare::run(a),
+        Some(Command::Trace(a)) => trace::run(a),
         Some(Command::Evolve(a)) => evolve::run(a),
         Some(Command::Decode(a)) => sim_cmds::decode(a),
         Some(Command::Encode(a)) => encode::run(a),

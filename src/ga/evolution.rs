@@ -270,6 +270,17 @@ impl Problem {
         gen
     }
 
+    /// How generation `g` was bred, every child traced, with the generation before (evolved
+    /// again from generation 0: the run's own draws); `None` for generation 0, which is
+    /// random, not bred.
+    pub fn trace_generation(&self, g: u32) -> Option<GenerationTrace> {
+        let before = g.checked_sub(1)?;
+        let prev = self.regenerate(before);
+        let children: Vec<usize> = (1..self.ga.population).collect();
+        let trace = self.breed_traced(&prev, g, &children);
+        Some(GenerationTrace { prev, trace })
+    }
+
     /// The non-gait mutation rate `g` sets for the next generation.
     pub fn mutation_rate_after(&self, g: &Generation) -> f64 {
         if g.evaluations.iter().any(|e| e.successes > 0) {
@@ -428,6 +439,16 @@ pub struct ChildTrace {
     pub mutated: Vec<usize>,
     /// The child.
     pub result: Chromosome,
+}
+
+/// A generation's breeding with the generation it was bred from: what the generation view
+/// shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GenerationTrace {
+    /// The generation before (its population, fitness and the wheel over it).
+    pub prev: Generation,
+    /// How the generation was bred from it.
+    pub trace: BreedTrace,
 }
 
 /// How one generation was bred from the one before.

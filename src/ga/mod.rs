@@ -10,6 +10,7 @@ pub mod params;
 
 pub use chromosome::{Chromosome, ParseError, BITS};
 pub use evolution::{
-    evaluate_fresh, BreedTrace, ChildTrace, FreshEvaluation, Generation, Problem, Summary,
+    evaluate_fresh, BreedTrace, ChildTrace, FreshEvaluation, Generation, GenerationTrace, Problem,
+    Summary,
 };
 pub use params::{ElitePolicy, FitnessParams, GaParams, TrialCombine};

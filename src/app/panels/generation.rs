@@ -251,7 +251,7 @@ fn bit_rows(ui: &mut Ui, t: &GenerationTrace, c: &ChildTrace) {
     let p = ui.painter_at(rect);
     let faint = Color32::from_gray(110);
     let font = egui::FontId::monospace(9.0);
-    for bit in 0..BITS {
+    for (bit, &first) in from_a.iter().enumerate() {
         let (line, col) = (bit / per_line, bit % per_line);
         let x = rect.min.x + 40.0 + col as f32 * w;
         let y0 = rect.min.y + line as f32 * line_h;
@@ -276,14 +276,14 @@ fn bit_rows(ui: &mut Ui, t: &GenerationTrace, c: &ChildTrace) {
                 );
             }
             let taken = match r {
-                0 => from_a[bit],
-                1 => !from_a[bit],
+                0 => first,
+                1 => !first,
                 _ => true,
             };
             let color = match r {
                 2 if c.mutated.contains(&bit) => color32_of(theme::MUTATED),
-                2 | 0 if from_a[bit] => color32_of(theme::PARENT_A),
-                2 | 1 if !from_a[bit] => color32_of(theme::PARENT_B),
+                2 | 0 if first => color32_of(theme::PARENT_A),
+                2 | 1 if !first => color32_of(theme::PARENT_B),
                 _ => faint,
             };
             let color = if taken {

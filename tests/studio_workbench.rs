@@ -1,0 +1,278 @@
+//! The studio's workbench driven headlessly with egui_kittest (issue 10: animations out,
+//! compare, the GA made visible): each button runs its job on a background thread and
+//! gives what the headless command gives (`hexevo render --animate`, `hexevo compare`,
+//! `hexevo trace`). Without a window the jobs draw on a headless GPU (lavapipe in CI) and
+//! fail, not skip, without one.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use image::AnimationDecoder;
+
+mod common;
+
+use hexevo::app::{studio_from_args, Studio, StudioArgs};
+use hexevo::experiment::RunDir;
+use hexevo::render::animation::AnimationKind;
+
+fn harness(out: &Path) -> Harness<'static, Studio> {
+    let args = StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some(out.to_path_buf()),
+        ..Default::default()
+    };
+    let mut studio = studio_from_args(&args).expect("studio");
+    studio.connect(|| {}).expect("worker");
+    Harness::builder()
+        .with_size([1400.0, 900.0])
+        .build_ui_state(|ui, s: &mut Studio| s.ui(ui, None), studio)
+}
+
+fn step_until(h: &mut Harness<'static, Studio>, what: &str, done: impl Fn(&Studio) -> bool) {
+    let t0 = Instant::now();
+    while !done(h.state()) {
+        assert!(
+            t0.elapsed() < Duration::from_secs(180),
+            "timed out waiting for {what} (status: {:?})",
+            h.state().message
+        );
+        std::thread::sleep(Duration::from_millis(20));
+        h.step();
+    }
+}
+
+/// A 5-generation CLI run of the small config, in `dir`.
+fn cli_run(dir: &Path) -> PathBuf {
+    let run = dir.join("cli");
+    common::run::evolve(
+        &run,
+        &[
+            "--env",
+            "central-mountain",
+            "--config",
+            "tests/fixtures/small.toml",
+            "--generations",
+            "5",
+        ],
+    );
+    run
+}
+
+/// Every label and value in the accessibility tree, one a line.
+fn texts(h: &Harness<'static, Studio>) -> String {
+    let texts = std::cell::RefCell::new(Vec::new());
+    let _ = h
+        .query_all_by(|n| {
+            if let Some(l) = n.label() {
+                texts.borrow_mut().push(l.to_string());
+            }
+            if let Some(v) = n.value() {
+                texts.borrow_mut().push(v.to_string());
+            }
+            false
+        })
+        .count();
+    texts.into_inner().join("\n")
+}
+
+fn apng(path: &Path) -> Vec<image::RgbaImage> {
+    let f = std::io::BufReader::new(std::fs::File::open(path).unwrap());
+    let d = image::codecs::png::PngDecoder::new(f).unwrap();
+    d.apng()
+        .unwrap()
+        .into_frames()
+        .collect_frames()
+        .unwrap()
+        .into_iter()
+        .map(|f| f.into_buffer())
+        .collect()
+}
+
+/// Export animation: the replay the studio shows is the replay `hexevo render --animate`
+/// writes for the same run (pixel for pixel, APNG), and the time-lapse has a frame per
+/// generation.
+#[test]
+fn workbench_exports_the_replay_and_the_timelapse() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = cli_run(tmp.path());
+    let mut h = harness(&tmp.path().join("live"));
+    h.state_mut().open_run(&run).expect("open run");
+    h.step();
+    let studio_png = tmp.path().join("studio.png");
+    {
+        let f = &mut h.state_mut().bench.animation;
+        f.path = studio_png.display().to_string();
+        f.frames = 8;
+        f.size = 160;
+    }
+    h.get_by_label("Export animation").click();
+    h.step();
+    step_until(&mut h, "the replay export", |s| {
+        s.bench.export_job.is_none()
+    });
+    let msg = h.state().message.clone().unwrap_or_default();
+    assert!(msg.starts_with("saved"), "{msg}");
+    let cli_png = tmp.path().join("cli.png");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
+        .args([
+            "render",
+            "--animate",
+            "replay",
+            "--frames",
+            "8",
+            "--size",
+            "160",
+        ])
+        .args(["--theme", "dark", "--run"])
+        .arg(&run)
+        .arg("--out")
+        .arg(&cli_png)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (a, b) = (apng(&studio_png), apng(&cli_png));
+    assert_eq!(a.len(), 8);
+    assert_eq!(a[0].dimensions(), (160, 160));
+    assert!(
+        a == b,
+        "the studio's replay differs from `hexevo render --animate`"
+    );
+
+    h.get_by_label("Time-lapse").click();
+    h.step();
+    assert_eq!(h.state().bench.animation.kind, AnimationKind::Timelapse);
+    let gif = tmp.path().join("tl.gif");
+    h.state_mut().bench.animation.path = gif.display().to_string();
+    h.get_by_label("Export animation").click();
+    h.step();
+    step_until(&mut h, "the time-lapse export", |s| {
+        s.bench.export_job.is_none()
+    });
+    let f = std::io::BufReader::new(std::fs::File::open(&gif).unwrap());
+    let frames = image::codecs::gif::GifDecoder::new(f)
+        .unwrap()
+        .into_frames()
+        .collect_frames()
+        .unwrap();
+    assert_eq!(frames.len(), 5, "one frame per generation");
+}
+
+/// Compare: every environment gives the specialisation matrix's row with its figure;
+/// side by side gives both designs' rows; the UI lists them.
+#[test]
+fn workbench_compares_everywhere_and_side_by_side() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = cli_run(tmp.path());
+    let mut h = harness(&tmp.path().join("live"));
+    h.state_mut().open_run(&run).expect("open run");
+    h.step();
+    h.get_by_label("Compare").click();
+    // A window is laid out on its first frame and shown from the next.
+    h.step();
+    h.step();
+    h.step();
+    assert!(h.state().bench.compare_open);
+    h.get_by_label("Every environment").click();
+    h.step();
+    step_until(&mut h, "the comparison", |s| s.bench.compare.is_some());
+    let c = h.state().bench.compare.clone().unwrap();
+    let cfg = RunDir::open(&run).unwrap().inputs().unwrap().config;
+    assert_eq!(c.rows.len(), cfg.paper_experiment.environments.len());
+    let best = RunDir::open(&run).unwrap().best().unwrap();
+    let envs = hexevo::experiment::compare::matrix_environments(&cfg).unwrap();
+    let want = hexevo::experiment::compare::everywhere(&cfg, &envs, &best, 0).unwrap();
+    for ((_, got), want) in c.rows.iter().zip(&want) {
+        assert_eq!(got.env.name, want.env.name);
+        assert_eq!(got.fresh, want.fresh, "{}", want.env.name);
+    }
+    let img = c.image.expect("the figure, drawn on the headless GPU");
+    assert_eq!(img.dimensions(), (1500, 1100));
+    h.step();
+    let t = texts(&h);
+    assert!(t.contains("single-left-ridge"), "{t}");
+
+    // Side by side with a design given as bits.
+    let other = common::designs::seeker().to_string();
+    h.state_mut().bench.compare_with = other;
+    h.step();
+    h.get_by_label("Side by side").click();
+    h.step();
+    step_until(&mut h, "the side-by-side comparison", |s| {
+        s.bench.compare.as_ref().is_some_and(|c| c.rows.len() == 2)
+    });
+    let c = h.state().bench.compare.clone().unwrap();
+    assert_eq!(c.rows[0].1.env.name, "central-mountain");
+    assert_eq!(c.rows[0].1.shown[0].blocks, c.rows[1].1.shown[0].blocks);
+}
+
+/// The generation view traces the run's own breeding: the elite it shows is generation
+/// g-1's best of the run's `generations.csv`, and generation g's best is the elite or one
+/// of the traced children, bit for bit.
+#[test]
+fn workbench_generation_view_traces_the_runs_breeding() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = cli_run(tmp.path());
+    let rows = RunDir::open(&run).unwrap().curves().unwrap();
+    let mut h = harness(&tmp.path().join("live"));
+    h.state_mut().open_run(&run).expect("open run");
+    h.state_mut().show_generation(3);
+    h.step();
+    h.get_by_label("Generation view").click();
+    h.step();
+    h.step();
+    h.step();
+    h.get_by_label("Trace generation 3").click();
+    h.step();
+    step_until(&mut h, "the trace", |s| s.bench.trace.is_some());
+    let t = h.state().bench.trace.clone().unwrap();
+    assert_eq!(t.trace.generation, 3);
+    assert_eq!(
+        t.prev.population[t.trace.elite], rows[2].chromosome,
+        "the elite"
+    );
+    let best3 = rows[3].chromosome;
+    let bred: Vec<_> = t.trace.children.iter().map(|c| c.result).collect();
+    assert!(
+        best3 == rows[2].chromosome || bred.contains(&best3),
+        "generation 3's best is not among the traced children"
+    );
+    h.step();
+    let text = texts(&h);
+    assert!(text.contains("elite #"), "{text}");
+    assert!(text.contains("child #1: parents #"), "{text}");
+    // The headless form says the same.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
+        .args([
+            "trace",
+            "--generation",
+            "3",
+            "--child",
+            "1",
+            "--json",
+            "--run",
+        ])
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines[0]["elite"], t.trace.elite);
+    let c1 = &t.trace.children[0];
+    assert_eq!(lines[1]["parents"][0], c1.parents[0]);
+    assert_eq!(lines[1]["parents"][1], c1.parents[1]);
+    assert_eq!(lines[1]["chromosome"], c1.result.to_string());
+}
