@@ -276,3 +276,64 @@ fn workbench_generation_view_traces_the_runs_breeding() {
     assert_eq!(lines[1]["parents"][1], c1.parents[1]);
     assert_eq!(lines[1]["chromosome"], c1.result.to_string());
 }
+
+/// The workbench's windows drawn by the wgpu renderer, as the window draws them, in both
+/// themes: the generation view's grid, wheel and bit rows and the Compare figure are on
+/// screen (many colours where they are). The frames are saved under Cargo's temporary
+/// folder for a look (`workbench-dark.png`, `workbench-light.png`).
+#[test]
+fn workbench_windows_render_in_both_themes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = cli_run(tmp.path());
+    let args = StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some(tmp.path().join("live")),
+        ..Default::default()
+    };
+    let mut studio = studio_from_args(&args).expect("studio");
+    studio.open_run(&run).expect("open run");
+    studio.show_generation(3);
+    studio.replay.playing = false;
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    hexevo::app::view::ColonyGpu::install(&rs);
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
+    let mut h = Harness::builder()
+        .with_size([1600.0, 1000.0])
+        .renderer(renderer)
+        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), studio);
+    h.step();
+    h.state_mut().bench.generation_open = true;
+    h.state_mut().bench.compare_open = true;
+    h.step();
+    h.step();
+    h.get_by_label("Trace generation 3").click();
+    h.step();
+    h.get_by_label("Every environment").click();
+    h.step();
+    step_until(&mut h, "trace and comparison", |s| {
+        s.bench.trace.is_some() && s.bench.compare.is_some()
+    });
+    for dark in [true, false] {
+        h.state_mut().dark = dark;
+        for _ in 0..4 {
+            h.step();
+        }
+        let img = h.render().expect("render");
+        let name = if dark { "dark" } else { "light" };
+        let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("workbench-{name}.png"));
+        img.save(&path).unwrap();
+        let mut colours = std::collections::HashSet::new();
+        for p in img.pixels() {
+            colours.insert(p.0);
+        }
+        assert!(
+            colours.len() > 500,
+            "{name}: only {} colours",
+            colours.len()
+        );
+    }
+}

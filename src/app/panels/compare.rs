@@ -14,6 +14,7 @@ pub fn window(ctx: &Context, bench: &mut Workbench, can: bool, out: &mut Vec<Act
     egui::Window::new("Compare")
         .open(&mut open)
         .default_size([760.0, 600.0])
+        .default_pos([10.0, 40.0])
         .show(ctx, |ui| {
             let busy = bench.compare_job.is_some();
             ui.horizontal(|ui| {

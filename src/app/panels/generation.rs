@@ -25,6 +25,7 @@ pub fn window(
     egui::Window::new("Generation view")
         .open(&mut open)
         .default_size([720.0, 560.0])
+        .default_pos([790.0, 40.0])
         .show(ctx, |ui| {
             let busy = bench.trace_job.is_some();
             ui.horizontal(|ui| {
@@ -161,7 +162,7 @@ fn population_grid(ui: &mut Ui, t: &GenerationTrace, c: &ChildTrace) {
         (c.parents[1], theme::PARENT_B),
     ] {
         p.rect_stroke(
-            at(i).expand(1.0),
+            at(i).expand(if col == theme::ELITE { 3.0 } else { 1.0 }),
             2.0,
             Stroke::new(2.0, color32_of(col)),
             egui::StrokeKind::Outside,
