@@ -12,7 +12,9 @@ use std::sync::Arc;
 use image::RgbaImage;
 
 use crate::error::{Error, Result};
-use crate::experiment::compare::{everywhere, matrix_environments, side_by_side, Outcome};
+use crate::experiment::compare::{
+    design_from, everywhere, matrix_environments, side_by_side, Outcome,
+};
 use crate::experiment::run::CurveRow;
 use crate::experiment::ExperimentConfig;
 pub use crate::ga::GenerationTrace;
@@ -188,7 +190,7 @@ pub fn run_compare_job(gpu: Option<&GpuContext>, job: &CompareJob) -> Result<Com
         }
         CompareMode::SideBySide(other) => {
             let text = other.trim();
-            let second = second_design(text)?;
+            let second = design_from(text)?;
             let pair = side_by_side(&job.config, &job.env, [&job.chromosome, &second], 3)?;
             let f = side_by_side_figure(&job.config, &pair, ["shown", text], PathColoring::Time);
             let [a, b] = pair;
@@ -203,24 +205,6 @@ pub fn run_compare_job(gpu: Option<&GpuContext>, job: &CompareJob) -> Result<Com
         None => (None, Some("no GPU: the table only".to_string())),
     };
     Ok(CompareResult { rows, image, note })
-}
-
-/// A second design as the Compare window takes it: 212 bits, or a run folder's final best.
-pub fn second_design(text: &str) -> Result<Chromosome> {
-    if text.len() == crate::ga::BITS {
-        if let Ok(c) = Chromosome::parse(text) {
-            return Ok(c);
-        }
-    }
-    let rd = crate::experiment::RunDir::open(std::path::Path::new(text)).map_err(|e| {
-        Error::input(format!(
-            "{text}: expected a run folder or 212 characters of 0/1 ({e})"
-        ))
-    })?;
-    let rows = rd.curves()?;
-    rows.last()
-        .map(|r| r.chromosome)
-        .ok_or_else(|| Error::input(format!("{text}: the run has no generation done yet")))
 }
 
 /// Evolves `problem` again to generation `g - 1` and traces the breeding of generation

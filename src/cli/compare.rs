@@ -1,14 +1,16 @@
 //! `hexevo compare`: one design in every environment (the specialisation matrix's row, with
 //! its paths), or two designs side by side in one environment on the same trials.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::Args;
 
 use super::args::{load_config, parse_chromosome, print_json, resolve_design};
 use super::render::check_png;
 use crate::error::{Error, Result};
-use crate::experiment::compare::{everywhere, matrix_environments, side_by_side, Outcome};
+use crate::experiment::compare::{
+    design_from, everywhere, matrix_environments, side_by_side, Outcome,
+};
 use crate::ga::Chromosome;
 use crate::render::build::PathColoring;
 use crate::render::compare::{everywhere_figure, side_by_side_figure};
@@ -65,18 +67,18 @@ pub struct CompareArgs {
     pub json: bool,
 }
 
-/// A design given as a run folder (its final best) or as bits, and its name in titles.
+/// The second design and its name in titles.
 fn second_design(text: &str) -> Result<(Chromosome, String)> {
-    let bits = text.len() == crate::ga::BITS && text.bytes().all(|b| b == b'0' || b == b'1');
-    if bits {
-        return Ok((parse_chromosome("--with", text)?, "chromosome".into()));
-    }
-    let d = resolve_design(None, Some(Path::new(text)), None, None, None).map_err(|e| {
-        Error::input(format!(
-            "--with {text}: expected a run folder or 212 characters of 0/1 ({e})"
-        ))
-    })?;
-    Ok((d.chromosome, text.to_string()))
+    let c = design_from(text).map_err(|e| Error::input(format!("--with {e}")))?;
+    let bits = text.len() == crate::ga::BITS && c.to_string() == text;
+    Ok((
+        c,
+        if bits {
+            "chromosome".into()
+        } else {
+            text.to_string()
+        },
+    ))
 }
 
 #[derive(serde::Serialize)]

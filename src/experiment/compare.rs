@@ -5,7 +5,7 @@
 
 use super::claims::fresh_in;
 use super::config::ExperimentConfig;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::ga::{Chromosome, FreshEvaluation};
 use crate::sim::trial::record_fresh;
 use crate::sim::{Environment, Trajectory, TrialOptions};
@@ -80,4 +80,24 @@ pub fn matrix_environments(cfg: &ExperimentConfig) -> Result<Vec<Environment>> {
         .iter()
         .map(|n| super::config::load_environment(n, cfg))
         .collect()
+}
+
+/// A design as a comparison takes it: 212 characters of 0/1, or a run folder (its last
+/// generation's best: the final best once the run is finished, as `--run DIR` reads it).
+pub fn design_from(text: &str) -> Result<Chromosome> {
+    let bits = text.len() == crate::ga::BITS && text.bytes().all(|b| b == b'0' || b == b'1');
+    if bits {
+        return Chromosome::parse(text).map_err(|e| Error::input(e.to_string()));
+    }
+    let expected = |e: Error| {
+        Error::input(format!(
+            "{text}: expected a run folder or 212 characters of 0/1 ({e})"
+        ))
+    };
+    let rows = super::RunDir::open(std::path::Path::new(text))
+        .and_then(|d| d.curves())
+        .map_err(expected)?;
+    rows.last()
+        .map(|r| r.chromosome)
+        .ok_or_else(|| Error::input(format!("{text}: the run has no generation done yet")))
 }
