@@ -70,4 +70,10 @@ pub enum Action {
     ReplayStep(i32),
     /// Hold the replay at its first step (false) or its last (true).
     ReplaySeek(bool),
+    /// Export the Export animation panel's animation (on a background thread).
+    ExportAnimation,
+    /// Compare the shown design (on a background thread).
+    Compare(super::workbench::CompareMode),
+    /// Trace how generation `g` of the shown run was bred (on a background thread).
+    TraceGeneration(u32),
 }

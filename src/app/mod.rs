@@ -10,6 +10,9 @@
 //!   export, legend, genome inspector, fitness plot, replay controls, colony view).
 //! * [`lessons`], [`shortcuts`], [`remembered`]: the open lesson and presenter mode, the
 //!   keyboard shortcuts, what is remembered between sessions.
+//! * [`workbench`]: export an animation, compare designs, trace a generation's breeding:
+//!   jobs on background threads, with the panels `export_animation`, `compare` and
+//!   `generation`.
 //! * [`view`]: the colony view, drawn by the wgpu renderer through an egui-wgpu paint
 //!   callback.
 //!
@@ -31,6 +34,7 @@ pub mod settings;
 pub mod shortcuts;
 pub mod studio;
 pub mod view;
+pub mod workbench;
 pub mod worker;
 
 use std::path::PathBuf;

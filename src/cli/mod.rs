@@ -14,7 +14,9 @@ macro_rules! errln {
     ($($t:tt)*) => { $crate::cli::out::stderr(format_args!("{}\n", format_args!($($t)*))) };
 }
 
+mod animate;
 mod args;
+mod compare;
 mod encode;
 mod evolve;
 mod lessons;
@@ -24,6 +26,7 @@ mod render;
 mod sim_cmds;
 mod study;
 mod sweep;
+mod trace;
 
 use std::process::ExitCode;
 
@@ -71,8 +74,15 @@ pub enum Command {
     Study(study::StudyArgs),
     /// Many runs from one plan: run it on every core or on Slurm, status, collect.
     Sweep(sweep::SweepArgs),
-    /// Render a design's paths, or the paper's Fig. 6 / Fig. 7, to PNG (headless GPU).
+    /// Render a design's paths, or the paper's Fig. 6 / Fig. 7, to PNG; or animate a replay
+    /// or a run's time-lapse to GIF or APNG (headless GPU).
     Render(render::RenderArgs),
+    /// Compare designs: one design in every environment (success rates and paths), or two
+    /// designs side by side in one environment on the same trials.
+    Compare(compare::CompareArgs),
+    /// How a generation of a run was bred: parents and roulette draws, crossover cuts,
+    /// mutated bits and the elite of each child (the studio's generation view, headless).
+    Trace(trace::TraceArgs),
     /// Plot learning curves (mean and best per generation) to PNG (CPU).
     Plot(render::PlotArgs),
     /// Open the desktop evolution studio (the default with no subcommand; needs a display).
@@ -116,6 +126,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Studio(a)) => crate::app::run(a),
         Some(Command::Render(a)) => render::render(a),
         Some(Command::Plot(a)) => render::plot(a),
+        Some(Command::Compare(a)) => compare::run(a),
+        Some(Command::Trace(a)) => trace::run(a),
         Some(Command::Evolve(a)) => evolve::run(a),
         Some(Command::Decode(a)) => sim_cmds::decode(a),
         Some(Command::Encode(a)) => encode::run(a),

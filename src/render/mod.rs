@@ -5,8 +5,9 @@
 //!   (`prepare` uploads a frame, `render` draws into an existing render pass, usable from
 //!   an egui-wgpu paint callback), text, [`Offscreen`] rendering with readback and
 //!   [`save_png_atomic`], and [`GpuContext::headless`] (a real GPU, else lavapipe).
-//! * [`hexevo`]: the colony scene builder, figure layout, the paper's figures and the
-//!   study's plots.
+//! * [`hexevo`]: the colony scene builder, figure layout, the paper's figures, the
+//!   study's plots, comparison figures and animations (frames and their GIF/APNG
+//!   encoders).
 //! * [`theme`]: every colour the renderer and the studio draw with.
 
 pub mod engine;
@@ -17,7 +18,7 @@ pub mod theme;
 pub use engine::{
     emit, frame, gpu, instance, offscreen, readback, renderer, scene, simplify, text,
 };
-pub use hexevo::{build, demo, figure, figures, study_plots};
+pub use hexevo::{anim_encode, animation, build, compare, demo, figure, figures, study_plots};
 
 // The few names used across the crate. Names that would collide with `sim`, `std` or
 // `egui` (Scene, Style, Panel, Rect, Path, Pose, Block, SensorKind) stay in their modules.

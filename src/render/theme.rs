@@ -95,6 +95,16 @@ pub fn surround(dark: bool) -> Color {
     }
 }
 
+/// Text drawn on the surround (an animation's caption): the figures' [`INK`] on the
+/// light page, a light grey on the dark surround.
+pub fn text(dark: bool) -> Color {
+    if dark {
+        Color::hex(0xd8dde3)
+    } else {
+        INK
+    }
+}
+
 /// The floor, wall and grid colours of a theme.
 pub fn floor_for(dark: bool, grid: f32) -> Floor {
     if dark {
@@ -213,6 +223,15 @@ pub fn study_heat_rgb(t: f64) -> [u8; 3] {
         (255.0 - 148.0 * t) as u8,
     ]
 }
+
+/// The generation view: the first parent (bits before each crossover cut).
+pub const PARENT_A: Color = Color::hex(0x3b82f6);
+/// The generation view: the second parent (bits from each cut on).
+pub const PARENT_B: Color = Color::hex(0xf59e0b);
+/// The generation view: the elite carried over unchanged.
+pub const ELITE: Color = Color::hex(0x22c55e);
+/// The generation view: a bit mutation flipped.
+pub const MUTATED: Color = Color::hex(0xef4444);
 
 /// Chromosome bits in the genome inspector: enable, angle, range and gait fields.
 pub const BITS_ENABLE: Color = Color::hex(0x4cc96a);
