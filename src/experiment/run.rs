@@ -1,6 +1,7 @@
 //! Run folders: the resolved config, the environment, `generations.csv`, the best design
 //! and an atomic checkpoint, so any run can be resumed bit-identically.
 
+use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -11,7 +12,7 @@ use super::fsutil::{check_out_dir, write_atomic};
 use super::report::DesignReport;
 use crate::error::{Error, Result};
 use crate::ga::evolution::Evaluation;
-use crate::ga::{Chromosome, Generation, Problem, Summary};
+use crate::ga::{Chromosome, Generation, PartialGeneration, Problem, Summary};
 use crate::sim::Environment;
 
 /// Header of `generations.csv`.
@@ -351,16 +352,99 @@ pub fn problem(inputs: &RunInputs) -> Result<Problem> {
     })
 }
 
+/// A run folder's files held in memory, by file name: what a [`RunDir`] of the same run
+/// holds on disk, byte for byte (a run in a browser page, which has no file system).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RunFiles {
+    files: BTreeMap<String, String>,
+}
+
+impl RunFiles {
+    /// The contents of file `name` (`generations.csv`, `best.json`, ...), if written.
+    pub fn get(&self, name: &str) -> Option<&str> {
+        self.files.get(name).map(String::as_str)
+    }
+
+    /// The names of the files written so far, sorted.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.files.keys().map(String::as_str)
+    }
+
+    fn put(&mut self, name: &str, text: String) {
+        self.files.insert(name.to_string(), text);
+    }
+}
+
+/// Where a [`Runner`] writes its run folder.
+enum Store {
+    /// On disk, with `generations.csv` open for appending.
+    Dir { dir: RunDir, csv: std::fs::File },
+    /// In memory.
+    Memory(RunFiles),
+}
+
+impl Store {
+    /// Appends one row to `generations.csv`.
+    fn append_row(&mut self, row: &str) -> Result<()> {
+        match self {
+            Store::Dir { dir, csv } => {
+                let csv_path = dir.file("generations.csv");
+                writeln!(csv, "{row}").map_err(|e| Error::io(&csv_path, e))?;
+                csv.flush().map_err(|e| Error::io(&csv_path, e))
+            }
+            Store::Memory(files) => {
+                let csv = files.files.entry("generations.csv".into()).or_default();
+                csv.push_str(row);
+                csv.push('\n');
+                Ok(())
+            }
+        }
+    }
+
+    /// Writes (replaces) a whole file, atomically on disk.
+    fn write(&mut self, name: &str, text: String) -> Result<()> {
+        match self {
+            Store::Dir { dir, .. } => write_atomic(&dir.file(name), text.as_bytes()),
+            Store::Memory(files) => {
+                files.put(name, text);
+                Ok(())
+            }
+        }
+    }
+}
+
 /// A run being evolved one generation at a time, writing its folder as it goes. The CLI
-/// drives it to the end; the studio's worker steps, pauses and stops it.
+/// drives it to the end; the studio's worker steps, pauses and stops it; a browser page,
+/// which has neither threads nor files, evolves it in memory ([`Runner::in_memory`]) a
+/// slice of a generation per frame ([`Runner::step_slice`]).
 pub struct Runner {
-    dir: RunDir,
+    store: Store,
     inputs: RunInputs,
     problem: Problem,
-    csv: std::fs::File,
     current: Option<Generation>,
+    /// The next generation while it is evaluated in slices.
+    partial: Option<PartialGeneration>,
     robot_steps: u64,
     last: Option<Summary>,
+}
+
+/// How far [`Runner::step_slice`] got.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SliceProgress {
+    /// The generation being evaluated has `evaluated` of `population` individuals done.
+    Partial {
+        /// Generation number.
+        generation: u32,
+        /// Individuals evaluated so far.
+        evaluated: usize,
+        /// Population size.
+        population: usize,
+    },
+    /// The slice completed generation `.0`: its row and files are written
+    /// ([`Runner::last`] is its summary).
+    Generation(u32),
+    /// The run has all its configured generations; nothing was done.
+    Finished,
 }
 
 impl Runner {
@@ -392,14 +476,52 @@ impl Runner {
             .map_err(|e| Error::io(&csv_path, e))?;
         let last = current.as_ref().map(|g| p.summarize(g));
         Ok(Self {
-            dir: dir.clone(),
+            store: Store::Dir {
+                dir: dir.clone(),
+                csv,
+            },
             inputs,
             problem: p,
-            csv,
             current,
+            partial: None,
             robot_steps,
             last,
         })
+    }
+
+    /// A new run of `config` in `env` held in memory: the files [`RunDir::create`] would
+    /// write, read back as [`Runner::open`] reads them, so the run is the one `hexevo
+    /// evolve` makes of the same settings, bit for bit.
+    pub fn in_memory(config: &ExperimentConfig, env: &Environment) -> Result<Self> {
+        let mut files = RunFiles::default();
+        files.put("config.toml", config.to_toml());
+        files.put("environment.toml", environment_toml(env));
+        files.put("generations.csv", format!("{CSV_HEADER}\n"));
+        let config = ExperimentConfig::from_resolved(&files.files["config.toml"], "config.toml")?;
+        let env = parse_environment(
+            &files.files["environment.toml"],
+            "environment.toml",
+            &config,
+        )?;
+        let inputs = RunInputs { config, env };
+        let problem = problem(&inputs)?;
+        Ok(Self {
+            store: Store::Memory(files),
+            inputs,
+            problem,
+            current: None,
+            partial: None,
+            robot_steps: 0,
+            last: None,
+        })
+    }
+
+    /// The run folder's files, for a run held in memory; `None` for one on disk.
+    pub fn files(&self) -> Option<&RunFiles> {
+        match &self.store {
+            Store::Memory(files) => Some(files),
+            Store::Dir { .. } => None,
+        }
     }
 
     /// The run's problem (world, environment, GA settings).
@@ -444,40 +566,94 @@ impl Runner {
         if self.finished() {
             return Ok(None);
         }
+        // A generation half evaluated in slices is finished in slices: its bred population
+        // is the same either way.
+        if self.partial.is_some() {
+            self.step_slice(usize::MAX)?;
+            return Ok(self.last.as_ref());
+        }
         let p = &self.problem;
         let g = match &self.current {
             None => p.first_generation(),
             Some(prev) => p.next_generation(prev),
         };
+        self.record(g)?;
+        Ok(self.last.as_ref())
+    }
+
+    /// Evaluates up to `individuals` more individuals of the next generation on the calling
+    /// thread (no thread pool), breeding it first if it is not begun; when that completes
+    /// the generation, writes its row and files exactly as [`Runner::step`] does. A page
+    /// calls it with a few individuals at a time until its frame budget is spent; the run
+    /// equals the CLI's bit for bit however it is sliced.
+    pub fn step_slice(&mut self, individuals: usize) -> Result<SliceProgress> {
+        if self.finished() {
+            return Ok(SliceProgress::Finished);
+        }
+        let p = &self.problem;
+        let mut partial = match self.partial.take() {
+            Some(g) => g,
+            None => p.begin_generation(self.current.as_ref()),
+        };
+        p.evaluate_slice(&mut partial, individuals);
+        match partial.into_generation() {
+            Ok(g) => {
+                let index = g.index;
+                self.record(g)?;
+                Ok(SliceProgress::Generation(index))
+            }
+            Err(partial) => {
+                let progress = SliceProgress::Partial {
+                    generation: partial.index(),
+                    evaluated: partial.evaluated(),
+                    population: partial.population_size(),
+                };
+                self.partial = Some(partial);
+                Ok(progress)
+            }
+        }
+    }
+
+    /// Records an evaluated generation: its CSV row, the checkpoint when due, and after the
+    /// last one `best.txt` and `best.json`.
+    fn record(&mut self, g: Generation) -> Result<()> {
+        let p = &self.problem;
         let s = p.summarize(&g);
         self.robot_steps += s.robot_steps;
-        let csv_path = self.dir.file("generations.csv");
-        writeln!(self.csv, "{}", csv_row(&s)).map_err(|e| Error::io(&csv_path, e))?;
-        self.csv.flush().map_err(|e| Error::io(&csv_path, e))?;
+        self.store.append_row(&csv_row(&s))?;
         let is_last = g.index + 1 >= p.ga.generations;
         if is_last || g.index % p.ga.checkpoint_every == 0 {
             self.write_checkpoint(&g)?;
         }
         if is_last {
-            write_best(&self.dir, &self.inputs, &s)?;
+            for (name, text) in best_files(&self.inputs, &s) {
+                self.store.write(name, text)?;
+            }
         }
         self.current = Some(g);
         self.last = Some(s);
-        Ok(self.last.as_ref())
+        Ok(())
     }
 
-    /// Writes the checkpoint of the current generation now (before stopping early).
+    /// Writes the checkpoint of the current generation now (before stopping early), so
+    /// the folder resumes from it. A run in memory is never resumed from its files (they
+    /// go with the page), so for it this does nothing.
     pub fn checkpoint_now(&self) -> Result<()> {
-        match &self.current {
-            Some(g) => self.write_checkpoint(g),
-            None => Ok(()),
+        match (&self.store, &self.current) {
+            (Store::Dir { dir, .. }, Some(g)) => {
+                write_atomic(&dir.file(CHECKPOINT), self.checkpoint_json(g).as_bytes())
+            }
+            _ => Ok(()),
         }
     }
 
-    fn write_checkpoint(&self, g: &Generation) -> Result<()> {
-        let json = serde_json::to_string(&Checkpoint::of(g, self.robot_steps))
-            .expect("checkpoint serialises");
-        write_atomic(&self.dir.file(CHECKPOINT), json.as_bytes())
+    fn write_checkpoint(&mut self, g: &Generation) -> Result<()> {
+        let json = self.checkpoint_json(g);
+        self.store.write(CHECKPOINT, json)
+    }
+
+    fn checkpoint_json(&self, g: &Generation) -> String {
+        serde_json::to_string(&Checkpoint::of(g, self.robot_steps)).expect("checkpoint serialises")
     }
 }
 
@@ -506,12 +682,138 @@ pub fn run_evolution(dir: &RunDir, progress: &mut dyn Progress) -> Result<RunRes
 
 /// Writes `best.txt` and `best.json` for the last generation's best.
 pub fn write_best(dir: &RunDir, inputs: &RunInputs, s: &Summary) -> Result<()> {
-    write_atomic(
-        &dir.file("best.txt"),
-        format!("{}\n", s.best_chromosome).as_bytes(),
-    )?;
+    for (name, text) in best_files(inputs, s) {
+        write_atomic(&dir.file(name), text.as_bytes())?;
+    }
+    Ok(())
+}
+
+/// The names and contents of `best.txt` and `best.json` for the last generation's best.
+pub fn best_files(inputs: &RunInputs, s: &Summary) -> [(&'static str, String); 2] {
     let mut report = DesignReport::new(&s.best_chromosome, &inputs.config);
     report.fitness = Some(s.best);
     let json = serde_json::to_string_pretty(&report).expect("design serialises");
-    write_atomic(&dir.file("best.json"), format!("{json}\n").as_bytes())
+    [
+        ("best.txt", format!("{}\n", s.best_chromosome)),
+        ("best.json", format!("{json}\n")),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::experiment::config::load_environment;
+    use crate::ga::ElitePolicy;
+
+    /// The shipped settings in central-mountain, seed 1, `generations` generations.
+    fn settings(generations: u32, elite: ElitePolicy) -> (ExperimentConfig, Environment) {
+        let mut cfg = ExperimentConfig::shipped();
+        cfg.seed = 1;
+        cfg.ga.generations = generations;
+        cfg.ga.elite = elite;
+        let env = load_environment("central-mountain", &cfg).unwrap();
+        (cfg, env)
+    }
+
+    /// Every file of a run folder, by name.
+    fn folder_files(dir: &Path) -> BTreeMap<String, String> {
+        std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                let name = e.file_name().into_string().unwrap();
+                (name, std::fs::read_to_string(e.path()).unwrap())
+            })
+            .collect()
+    }
+
+    /// Steps `r` in slices of `n` individuals to its end; returns the generations it
+    /// reported completed.
+    fn run_sliced(r: &mut Runner, n: usize) -> Vec<u32> {
+        let mut completed = Vec::new();
+        loop {
+            match r.step_slice(n).unwrap() {
+                SliceProgress::Finished => return completed,
+                SliceProgress::Generation(g) => completed.push(g),
+                SliceProgress::Partial {
+                    evaluated,
+                    population,
+                    ..
+                } => assert!(evaluated < population),
+            }
+        }
+    }
+
+    /// A run evolved in slices (on disk or in memory) writes the very files of the same
+    /// run evolved a whole generation at a time on the thread pool, as `hexevo evolve` does:
+    /// generations.csv, checkpoint, best.txt and best.json, byte for byte, whichever slice
+    /// size, elite policy, and however slices and whole steps are mixed.
+    #[test]
+    fn a_run_in_slices_writes_the_files_of_the_whole_run() {
+        let tmp = tempfile::tempdir().unwrap();
+        for (elite, generations) in [(ElitePolicy::Reevaluate, 5), (ElitePolicy::Keep, 3)] {
+            let (cfg, env) = settings(generations, elite);
+            let tag = format!("{elite:?}");
+            let whole = tmp.path().join(format!("whole-{tag}"));
+            let dir = RunDir::create(&whole, &cfg, &env).unwrap();
+            let done = run_evolution(&dir, &mut Quiet).unwrap();
+            assert_eq!(done.generations, generations);
+            let expected = folder_files(&whole);
+            assert_eq!(
+                expected.keys().collect::<Vec<_>>(),
+                [
+                    "best.json",
+                    "best.txt",
+                    "checkpoint.json",
+                    "config.toml",
+                    "environment.toml",
+                    "generations.csv"
+                ]
+            );
+            assert_eq!(
+                expected["generations.csv"].lines().count(),
+                generations as usize + 1
+            );
+
+            // On disk, in slices of 7 (256 is not a multiple of 7).
+            let sliced = tmp.path().join(format!("sliced-{tag}"));
+            let mut r = Runner::open(&RunDir::create(&sliced, &cfg, &env).unwrap()).unwrap();
+            assert!(r.files().is_none());
+            let completed = run_sliced(&mut r, 7);
+            assert_eq!(completed, (0..generations).collect::<Vec<_>>());
+            assert_eq!(folder_files(&sliced), expected, "{tag}: sliced on disk");
+
+            // In memory, in slices of 100, then of one individual.
+            for n in [100, 1] {
+                let mut r = Runner::in_memory(&cfg, &env).unwrap();
+                run_sliced(&mut r, n);
+                let files = r.files().unwrap();
+                let got: BTreeMap<String, String> = files
+                    .names()
+                    .map(|k| (k.to_string(), files.get(k).unwrap().to_string()))
+                    .collect();
+                assert_eq!(got, expected, "{tag}: in memory, slices of {n}");
+            }
+
+            // Part of a generation in slices, the rest whole. A kept elite needs no
+            // evaluation, so it counts as evaluated from the start.
+            let mut r = Runner::in_memory(&cfg, &env).unwrap();
+            r.step().unwrap();
+            let kept = (elite == ElitePolicy::Keep) as usize;
+            assert_eq!(
+                r.step_slice(50).unwrap(),
+                SliceProgress::Partial {
+                    generation: 1,
+                    evaluated: 50 + kept,
+                    population: 256
+                }
+            );
+            while r.step().unwrap().is_some() {}
+            assert_eq!(
+                r.files().unwrap().get("generations.csv"),
+                Some(expected["generations.csv"].as_str())
+            );
+            assert_eq!(r.step_slice(5).unwrap(), SliceProgress::Finished);
+        }
+    }
 }

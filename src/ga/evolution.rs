@@ -155,14 +155,29 @@ impl Problem {
         first: usize,
         evaluator: Evaluator,
     ) -> Result<Vec<Evaluation>, Unsupported> {
+        self.evaluate_on(generation, population, first, evaluator, Threads::Pool)
+    }
+
+    /// [`Problem::evaluate_individuals`] on the current rayon pool ([`Threads::Pool`]) or
+    /// on the calling thread alone ([`Threads::Caller`]): the same trials and keys either
+    /// way, so the same evaluations.
+    fn evaluate_on(
+        &self,
+        generation: u32,
+        population: &[Chromosome],
+        first: usize,
+        evaluator: Evaluator,
+        threads: Threads,
+    ) -> Result<Vec<Evaluation>, Unsupported> {
         let path = match evaluator {
             Evaluator::Batch(path) => path,
             Evaluator::Scalar => {
-                return Ok(population
-                    .par_iter()
-                    .enumerate()
-                    .map(|(i, c)| self.evaluate_one(generation, first + i, c))
-                    .collect())
+                let one =
+                    |(i, c): (usize, &Chromosome)| self.evaluate_one(generation, first + i, c);
+                return Ok(match threads {
+                    Threads::Pool => population.par_iter().enumerate().map(one).collect(),
+                    Threads::Caller => population.iter().enumerate().map(one).collect(),
+                });
             }
         };
         let designs: Vec<Design> = population.iter().map(Chromosome::decode).collect();
@@ -177,7 +192,10 @@ impl Problem {
             })
             .collect();
         let opts = self.trial_options();
-        let outcomes = batch::run_batch_par(&self.world, &self.env, &opts, &jobs, path)?;
+        let outcomes = match threads {
+            Threads::Pool => batch::run_batch_par(&self.world, &self.env, &opts, &jobs, path)?,
+            Threads::Caller => batch::run_batch(&self.world, &self.env, &opts, &jobs, path)?,
+        };
         let n = self.trials as usize;
         Ok(designs
             .iter()
@@ -223,11 +241,7 @@ impl Problem {
         match self.ga.elite {
             ElitePolicy::Reevaluate => self.evaluate(index, population),
             ElitePolicy::Keep => {
-                let fitness: Vec<f64> = prev.evaluations.iter().map(|e| e.fitness).collect();
-                let kept = Evaluation {
-                    robot_steps: 0,
-                    ..prev.evaluations[best_index(&fitness)]
-                };
+                let kept = kept_elite(prev);
                 let rest = self.evaluate_all(index, &population[1..], 1);
                 let mut evaluations = Vec::with_capacity(population.len());
                 evaluations.push(kept);
@@ -253,6 +267,12 @@ impl Problem {
     /// The population of generation `index` bred from `prev`: the elite at 0, then children
     /// of roulette-selected parents by per-field crossover and mutation.
     pub fn breed(&self, prev: &Generation, index: u32) -> Vec<Chromosome> {
+        self.breed_on(prev, index, Threads::Pool)
+    }
+
+    /// [`Problem::breed`] on the current rayon pool or on the calling thread: each child
+    /// reads only its own keyed draws, so both give the same population.
+    fn breed_on(&self, prev: &Generation, index: u32, threads: Threads) -> Vec<Chromosome> {
         let fitness: Vec<f64> = prev.evaluations.iter().map(|e| e.fitness).collect();
         let wheel = Roulette::new(&fitness);
         let elite = best_index(&fitness);
@@ -262,9 +282,7 @@ impl Problem {
         let cross = Stream::new(self.seed, Purpose::Crossover).child(g);
         let mutation = Stream::new(self.seed, Purpose::Mutation).child(g);
         let n = self.ga.population;
-        let mut next = Vec::with_capacity(n);
-        next.push(prev.population[elite]);
-        next.par_extend((1..n).into_par_iter().map(|child| {
+        let child = |child: usize| {
             let s = sel.child(child as u64);
             let a = &prev.population[wheel.pick(s.unit(0))];
             let b = &prev.population[wheel.pick(s.unit(1))];
@@ -276,8 +294,57 @@ impl Problem {
                 mutation.child(child as u64),
             );
             c
-        }));
+        };
+        let mut next = Vec::with_capacity(n);
+        next.push(prev.population[elite]);
+        match threads {
+            Threads::Pool => next.par_extend((1..n).into_par_iter().map(child)),
+            Threads::Caller => next.extend((1..n).map(child)),
+        }
         next
+    }
+
+    /// The generation after `prev` (generation 0 when `None`), bred on the calling thread,
+    /// with nothing evaluated yet but, under [`ElitePolicy::Keep`], the kept elite. Evaluated
+    /// to the end with [`Problem::evaluate_slice`] it is [`Problem::next_generation`]'s (or
+    /// [`Problem::first_generation`]'s) generation, bit for bit.
+    pub fn begin_generation(&self, prev: Option<&Generation>) -> PartialGeneration {
+        let Some(prev) = prev else {
+            return PartialGeneration {
+                index: 0,
+                population: self.initial_population(),
+                evaluations: Vec::new(),
+            };
+        };
+        let index = prev.index + 1;
+        let evaluations = match self.ga.elite {
+            ElitePolicy::Reevaluate => Vec::new(),
+            ElitePolicy::Keep => vec![kept_elite(prev)],
+        };
+        PartialGeneration {
+            index,
+            population: self.breed_on(prev, index, Threads::Caller),
+            evaluations,
+        }
+    }
+
+    /// Evaluates the next `n` individuals of `g` (fewer at its end) on the calling thread
+    /// alone, with [`batch::evaluator`]'s path, and returns how many it evaluated. This is
+    /// how a page without threads keeps its frames short: a few individuals per frame.
+    pub fn evaluate_slice(&self, g: &mut PartialGeneration, n: usize) -> usize {
+        let first = g.evaluations.len();
+        let end = first.saturating_add(n).min(g.population.len());
+        let done = self
+            .evaluate_on(
+                g.index,
+                &g.population[first..end],
+                first,
+                batch::evaluator(),
+                Threads::Caller,
+            )
+            .expect("batch::evaluator picks an available path");
+        g.evaluations.extend(done);
+        end - first
     }
 
     /// The report line of an evaluated generation.
@@ -299,6 +366,63 @@ impl Problem {
             rules_used: sensors_on + 1,
             robot_steps: g.evaluations.iter().map(|e| e.robot_steps).sum(),
         }
+    }
+}
+
+/// Where evaluation and breeding run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Threads {
+    /// Every thread of the current rayon pool (the CLI, the desktop studio's worker).
+    Pool,
+    /// The calling thread only (a generation in slices, e.g. in a browser page).
+    Caller,
+}
+
+/// A generation bred but not yet wholly evaluated ([`Problem::begin_generation`]),
+/// evaluated a slice at a time ([`Problem::evaluate_slice`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PartialGeneration {
+    index: u32,
+    population: Vec<Chromosome>,
+    evaluations: Vec<Evaluation>,
+}
+
+impl PartialGeneration {
+    /// Its generation number.
+    pub fn index(&self) -> u32 {
+        self.index
+    }
+
+    /// Individuals evaluated so far (they are the first ones).
+    pub fn evaluated(&self) -> usize {
+        self.evaluations.len()
+    }
+
+    /// The population size.
+    pub fn population_size(&self) -> usize {
+        self.population.len()
+    }
+
+    /// The evaluated generation, once every individual is evaluated; otherwise `self`.
+    pub fn into_generation(self) -> Result<Generation, Self> {
+        if self.evaluations.len() < self.population.len() {
+            return Err(self);
+        }
+        Ok(Generation {
+            index: self.index,
+            population: self.population,
+            evaluations: self.evaluations,
+        })
+    }
+}
+
+/// The evaluation [`ElitePolicy::Keep`] carries over for `prev`'s elite: what it earned
+/// there, with no robot-steps (none are simulated for it).
+fn kept_elite(prev: &Generation) -> Evaluation {
+    let fitness: Vec<f64> = prev.evaluations.iter().map(|e| e.fitness).collect();
+    Evaluation {
+        robot_steps: 0,
+        ..prev.evaluations[best_index(&fitness)]
     }
 }
 

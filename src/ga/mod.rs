@@ -9,5 +9,7 @@ pub mod operators;
 pub mod params;
 
 pub use chromosome::{Chromosome, ParseError, BITS};
-pub use evolution::{evaluate_fresh, FreshEvaluation, Generation, Problem, Summary};
+pub use evolution::{
+    evaluate_fresh, FreshEvaluation, Generation, PartialGeneration, Problem, Summary,
+};
 pub use params::{ElitePolicy, FitnessParams, GaParams, TrialCombine};

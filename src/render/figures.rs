@@ -408,9 +408,12 @@ pub fn plot_curves_with_bands(
 }
 
 /// Registers hexevo's font as plotters' "sans-serif" (once per process), so that charts
-/// look the same on every machine.
+/// look the same on every machine. In a browser (wasm32) plotters measures and draws text
+/// with the page's canvas fonts and has no font registry, so there is nothing to register.
 pub(crate) fn register_plot_font() {
+    #[cfg(not(target_arch = "wasm32"))]
     static FONT: std::sync::Once = std::sync::Once::new();
+    #[cfg(not(target_arch = "wasm32"))]
     FONT.call_once(|| {
         let _ = plotters::style::register_font(
             "sans-serif",
