@@ -35,3 +35,5 @@ pub mod experiment;
 pub mod ga;
 pub mod render;
 pub mod sim;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
