@@ -24,10 +24,8 @@
 //! ```
 #![warn(missing_docs)]
 
-// The studio's desktop window and the command line exist only natively; the browser build
-// (wasm32) shares everything else.
-#[cfg(not(target_arch = "wasm32"))]
 pub mod app;
+// The command line exists only natively; the browser build (wasm32) shares everything else.
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod error;

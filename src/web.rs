@@ -1,18 +1,26 @@
-//! The studio in a browser page (wasm32 only): eframe's web runner on the page's canvas,
-//! the GA evolved in slices on the page's own thread within each frame's budget.
+//! The studio in a browser page (wasm32 only): the desktop studio ([`crate::app`]) on
+//! eframe's web runner, the GA evolved in slices on the page's own thread within each
+//! frame's budget ([`crate::app::worker::FRAME_BUDGET`]), the run held in memory and
+//! downloaded from the Files window.
 //!
 //! The page (`web/index.html`, built into `dist/` by `scripts/build-web.sh`) holds a
 //! `<canvas id="hexevo-canvas">`. Its address may name a run to start at once:
 //! `?env=central-mountain&seed=1&generations=5&autostart`. For tests and for people who
 //! want the raw data, the page keeps the live `generations.csv` in the hidden
 //! `<pre id="hexevo-generations-csv">`, and `<body>` carries `data-backend` (the wgpu
-//! backend in use: `BrowserWebGpu` or `Gl`), `data-generations` (generations done) and
-//! `data-first-frame-ms` (time from the page's start to the first painted frame).
+//! backend in use: `BrowserWebGpu` or `Gl`), `data-generations` (generations done),
+//! `data-frame-stats` (the studio's frame-work percentiles) and `data-first-frame-ms`
+//! (time from the module's start to the first frame).
+
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::sync::{Arc, Mutex};
 
 use wasm_bindgen::JsCast;
 
-use crate::experiment::config::load_environment;
-use crate::experiment::run::{Runner, SliceProgress};
+use crate::app::settings::default_out;
+use crate::app::worker::Command;
+use crate::app::{view, Settings, Studio, StudioApp};
 use crate::experiment::ExperimentConfig;
 
 /// The environment a page starts in (the desktop studio's default too).
@@ -120,11 +128,14 @@ async fn run(started: f64) -> Result<(), String> {
         .map(|w| w.location().search().unwrap_or_default())
         .unwrap_or_default();
     let params = PageParams::parse(&query)?;
+    let mut studio = studio_for(&params).map_err(|e| e.to_string())?;
     let canvas = document()
         .get_element_by_id(CANVAS_ID)
         .ok_or_else(|| format!("the page has no <canvas id=\"{CANVAS_ID}\">"))?
         .dyn_into::<web_sys::HtmlCanvasElement>()
         .map_err(|_| format!("#{CANVAS_ID} is not a canvas"))?;
+    // eframe's wgpu painter asks for WebGPU and falls back to WebGL2 when the browser has
+    // no WebGPU adapter (wgpu::util::new_instance_with_webgpu_detection).
     let options = eframe::WebOptions::default();
     let runner = eframe::WebRunner::new();
     runner
@@ -132,12 +143,27 @@ async fn run(started: f64) -> Result<(), String> {
             canvas,
             options,
             Box::new(move |cc| {
-                let rs = cc
-                    .wgpu_render_state
-                    .as_ref()
-                    .ok_or("no wgpu render state")?;
-                set_body_data("backend", &format!("{:?}", rs.adapter.get_info().backend));
-                Ok(Box::new(PageApp::new(params, started)?))
+                let gpu = cc.wgpu_render_state.clone().ok_or("no wgpu render state")?;
+                set_body_data("backend", &format!("{:?}", gpu.adapter.get_info().backend));
+                view::ColonyGpu::install(&gpu);
+                let ctx = cc.egui_ctx.clone();
+                studio.connect(move || ctx.request_repaint())?;
+                if params.autostart {
+                    studio.command(Command::Start);
+                }
+                Ok(Box::new(PageApp {
+                    app: StudioApp {
+                        studio,
+                        gpu: Some(gpu),
+                    },
+                    started,
+                    first_frame: true,
+                    published: None,
+                    files_open: false,
+                    inbox: Rc::default(),
+                    shot: Arc::default(),
+                    message: None,
+                }))
             }),
         )
         .await
@@ -150,107 +176,231 @@ async fn run(started: f64) -> Result<(), String> {
         })
 }
 
-/// How long a frame may spend evolving, in milliseconds: a 60 Hz frame is 16.7 ms, and
-/// the UI and the browser need the rest.
-pub const FRAME_BUDGET_MS: f64 = 10.0;
+/// The studio for the page's parameters: the shipped configuration, as `hexevo studio`
+/// starts from.
+fn studio_for(p: &PageParams) -> crate::error::Result<Studio> {
+    let base = ExperimentConfig::shipped();
+    let mut settings = Settings::of(&base, &p.env);
+    if let Some(s) = p.seed {
+        settings.seed = s;
+    }
+    if let Some(n) = p.generations {
+        settings.generations = n;
+    }
+    let (_, env) = settings.resolve(&base)?;
+    // The run is held in memory; the folder name only labels it.
+    let out = default_out(&env.name, settings.seed);
+    Studio::new(base, settings, out)
+}
 
-/// Individuals evaluated between two looks at the clock.
-const SLICE: usize = 4;
+/// A file the user picked, read into text: (file name, contents).
+type Picked = Rc<RefCell<Option<(String, String)>>>;
 
-/// The page's app.
+/// The page's app: the studio, plus what only a page has (the Files window, the hidden
+/// CSV, the body's data attributes).
 struct PageApp {
-    runner: Runner,
-    running: bool,
+    app: StudioApp,
     started: f64,
     first_frame: bool,
-    published: usize,
-    /// (time in ms, generations done) at the start of the run, for generations/s.
-    since: Option<(f64, u32)>,
-    rate: f64,
+    /// Length of the `generations.csv` last published to the page.
+    published: Option<usize>,
+    files_open: bool,
+    inbox: Picked,
+    /// A screenshot the Files window asked for, once eframe has taken it.
+    shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
+    message: Option<String>,
 }
 
 impl PageApp {
-    fn new(p: PageParams, started: f64) -> Result<Self, String> {
-        let mut cfg = ExperimentConfig::shipped();
-        let env = load_environment(&p.env, &cfg).map_err(|e| e.to_string())?;
-        if let Some(s) = p.seed {
-            cfg.seed = s;
-        }
-        if let Some(n) = p.generations {
-            cfg.ga.generations = n;
-        }
-        cfg.validate()
-            .map_err(|m| format!("invalid settings: {m}"))?;
-        let runner = Runner::in_memory(&cfg, &env).map_err(|e| e.to_string())?;
-        Ok(Self {
-            runner,
-            running: p.autostart,
-            started,
-            first_frame: true,
-            published: 0,
-            since: None,
-            rate: 0.0,
-        })
-    }
-
-    /// Evolves within the frame budget.
-    fn evolve(&mut self) -> Result<(), String> {
-        let t0 = now_ms();
-        if self.since.is_none() {
-            self.since = Some((t0, self.runner.generations_done()));
-        }
-        while now_ms() - t0 < FRAME_BUDGET_MS {
-            match self.runner.step_slice(SLICE).map_err(|e| e.to_string())? {
-                SliceProgress::Finished => {
-                    self.running = false;
-                    break;
-                }
-                SliceProgress::Generation(_) | SliceProgress::Partial { .. } => {}
-            }
-        }
-        if let Some((t, g)) = self.since {
-            let secs = (now_ms() - t) / 1000.0;
-            if secs > 0.0 {
-                self.rate = (self.runner.generations_done() - g) as f64 / secs;
-            }
-        }
-        Ok(())
-    }
-
+    /// Copies the live run's `generations.csv` into the page when it has grown.
     fn publish(&mut self) {
-        let Some(csv) = self.runner.files().and_then(|f| f.get("generations.csv")) else {
+        let Some(w) = &self.app.studio.live.worker else {
             return;
         };
-        if csv.len() == self.published {
+        let len = w
+            .with_files(|f| f.get("generations.csv").map(str::len))
+            .flatten();
+        if len == self.published {
             return;
         }
-        self.published = csv.len();
+        self.published = len;
+        let csv = w
+            .with_files(|f| f.get("generations.csv").map(str::to_owned))
+            .flatten()
+            .unwrap_or_default();
         if let Some(pre) = document().get_element_by_id(CSV_ID) {
-            pre.set_text_content(Some(csv));
+            pre.set_text_content(Some(&csv));
         }
-        set_body_data("generations", &self.runner.generations_done().to_string());
+        set_body_data(
+            "generations",
+            &self.app.studio.live.generations_done().to_string(),
+        );
+        set_body_data("frame-stats", &self.app.studio.frame_stats_line());
+    }
+
+    /// A file of the live run, if it has been written.
+    fn run_file(&self, name: &str) -> Option<String> {
+        let w = self.app.studio.live.worker.as_ref()?;
+        w.with_files(|f| f.get(name).map(str::to_owned)).flatten()
+    }
+
+    fn files_ui(&mut self, ctx: &egui::Context) {
+        let mut open = self.files_open;
+        egui::Window::new("Files")
+            .open(&mut open)
+            .resizable(false)
+            .show(ctx, |ui| {
+                ui.label("The run lives in this page: download its files to keep them.");
+                ui.horizontal(|ui| {
+                    for name in ["generations.csv", "best.json"] {
+                        let file = self.run_file(name);
+                        let b = ui
+                            .add_enabled(file.is_some(), egui::Button::new(format!("⬇ {name}")))
+                            .on_hover_text(match name {
+                                "best.json" => {
+                                    "the final best design (written after the last generation)"
+                                }
+                                _ => "one row per generation, as `hexevo evolve` writes it",
+                            });
+                        if b.clicked() {
+                            if let Some(text) = file {
+                                self.message = download(name, text.as_bytes(), "text/plain").err();
+                            }
+                        }
+                    }
+                    if ui
+                        .button("⬇ view.png")
+                        .on_hover_text("a PNG of the studio as it is shown now")
+                        .clicked()
+                    {
+                        let slot = self.shot.clone();
+                        let wake = ctx.clone();
+                        ctx.request_screenshot(move |img| {
+                            *slot.lock().expect("screenshot slot") = Some(img);
+                            wake.request_repaint();
+                        });
+                    }
+                });
+                ui.separator();
+                if ui
+                    .button("Open environment TOML…")
+                    .on_hover_text("an environment file, as `hexevo envs show FILE` reads it")
+                    .clicked()
+                {
+                    pick_file(".toml", self.inbox.clone());
+                }
+                if let Some(m) = &self.message {
+                    ui.label(egui::RichText::new(m).weak());
+                }
+            });
+        self.files_open = open;
+    }
+
+    /// Saves a screenshot the Files window asked for as `view.png`.
+    fn take_screenshot(&mut self) {
+        let Some(image) = self.shot.lock().expect("screenshot slot").take() else {
+            return;
+        };
+        let [w, h] = image.size;
+        let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+        let mut png = Vec::new();
+        let encoded = image::RgbaImage::from_raw(w as u32, h as u32, rgba)
+            .ok_or_else(|| "screenshot size".to_string())
+            .and_then(|img| {
+                img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+                    .map_err(|e| e.to_string())
+            });
+        self.message = match encoded {
+            Ok(()) => download("view.png", &png, "image/png").err(),
+            Err(e) => Some(format!("view.png: {e}")),
+        };
+    }
+
+    /// Applies a picked environment file: a new run in it.
+    fn take_picked(&mut self) {
+        let Some((name, text)) = self.inbox.borrow_mut().take() else {
+            return;
+        };
+        self.message = Some(match self.app.studio.use_environment_text(&name, &text) {
+            Ok(()) => format!("{name}: loaded; Start evolves in it"),
+            Err(e) => e.to_string(),
+        });
     }
 }
 
 impl eframe::App for PageApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
         if self.first_frame {
             self.first_frame = false;
             set_body_data("first-frame-ms", &format!("{:.0}", now_ms() - self.started));
         }
-        if self.running {
-            if let Err(e) = self.evolve() {
-                self.running = false;
-                ui.label(e);
-            }
-            ui.ctx().request_repaint();
-        }
+        self.take_screenshot();
+        self.take_picked();
+        egui::Panel::top("hexevo-page").show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.toggle_value(&mut self.files_open, "📁 Files")
+                    .on_hover_text(
+                        "download the run (generations.csv, best.json, a PNG), open an environment",
+                    );
+                ui.label(
+                    egui::RichText::new(
+                        "hexevo in your browser: the same GA as the command line, bit for bit",
+                    )
+                    .weak(),
+                );
+            });
+        });
+        self.app.ui(ui, frame);
+        self.files_ui(&ctx);
         self.publish();
-        ui.label(format!(
-            "{} of {} generations, {:.1} generations/s",
-            self.runner.generations_done(),
-            self.runner.problem().ga.generations,
-            self.rate
-        ));
     }
+}
+
+/// Offers `bytes` to the user as a download named `name`.
+fn download(name: &str, bytes: &[u8], mime: &str) -> Result<(), String> {
+    let fail = |e: wasm_bindgen::JsValue| format!("{name}: download failed ({e:?})");
+    let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
+    let opts = web_sys::BlobPropertyBag::new();
+    opts.set_type(mime);
+    let blob =
+        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &opts).map_err(fail)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(fail)?;
+    let a = document()
+        .create_element("a")
+        .map_err(fail)?
+        .dyn_into::<web_sys::HtmlAnchorElement>()
+        .map_err(|_| format!("{name}: no <a>"))?;
+    a.set_href(&url);
+    a.set_download(name);
+    a.click();
+    web_sys::Url::revoke_object_url(&url).map_err(fail)
+}
+
+/// Opens the browser's file picker for `accept` (e.g. ".toml") and puts the picked file's
+/// name and text into `inbox` once read.
+fn pick_file(accept: &str, inbox: Picked) {
+    let Ok(input) = document()
+        .create_element("input")
+        .map(|e| e.unchecked_into::<web_sys::HtmlInputElement>())
+    else {
+        return;
+    };
+    input.set_type("file");
+    input.set_accept(accept);
+    let picked = input.clone();
+    let on_change = wasm_bindgen::closure::Closure::once_into_js(move || {
+        let Some(file) = picked.files().and_then(|l| l.get(0)) else {
+            return;
+        };
+        let name = file.name();
+        wasm_bindgen_futures::spawn_local(async move {
+            let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
+            if let Some(text) = text.ok().and_then(|t| t.as_string()) {
+                *inbox.borrow_mut() = Some((name, text));
+            }
+        });
+    });
+    input.set_onchange(Some(on_change.unchecked_ref()));
+    input.click();
 }

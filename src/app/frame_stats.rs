@@ -1,6 +1,7 @@
 //! Frame timing for `--stats`: frame work and the intervals between frames.
 
-use std::time::Instant;
+// std's clock does not exist in a browser; web_time's is std's on native.
+use web_time::Instant;
 
 /// Frame times and intervals of the studio's frames.
 #[derive(Debug, Default)]

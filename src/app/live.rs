@@ -35,7 +35,12 @@ pub struct LiveRun {
     pub pace_rate: f32,
     /// Threads of the GA pool (0 = one per core).
     pub threads: usize,
+    /// When the last few generations arrived, for the status bar's generations per second.
+    arrivals: std::collections::VecDeque<web_time::Instant>,
 }
+
+/// Generations the speed shown in the status bar is averaged over.
+const RATE_WINDOW: usize = 10;
 
 impl LiveRun {
     /// A live run of `config` with no worker and nothing evaluated.
@@ -54,7 +59,25 @@ impl LiveRun {
             pace: Pace::Fastest,
             pace_rate: 2.0,
             threads: 0,
+            arrivals: Default::default(),
         }
+    }
+
+    /// Takes a new generation's summary (and the time it arrived, for the speed).
+    pub fn push(&mut self, s: Summary) {
+        if self.arrivals.len() == RATE_WINDOW {
+            self.arrivals.pop_front();
+        }
+        self.arrivals.push_back(web_time::Instant::now());
+        self.summaries.push(s);
+    }
+
+    /// Generations per second over the last few generations of this session (`None`
+    /// before two have arrived).
+    pub fn generations_per_second(&self) -> Option<f64> {
+        let (first, last) = (self.arrivals.front()?, self.arrivals.back()?);
+        let secs = last.duration_since(*first).as_secs_f64();
+        (self.arrivals.len() >= 2 && secs > 0.0).then(|| (self.arrivals.len() - 1) as f64 / secs)
     }
 
     /// Generations evaluated so far (generation numbers are 0..done).
@@ -68,6 +91,7 @@ impl LiveRun {
         self.follow_live = true;
         self.prior_rows.clear();
         self.summaries.clear();
+        self.arrivals.clear();
         self.latest_best = None;
         self.population = None;
         self.run_dir = None;

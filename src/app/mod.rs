@@ -26,13 +26,14 @@ pub mod studio;
 pub mod view;
 pub mod worker;
 
-use std::path::PathBuf;
+// The desktop window and its command-line arguments; in a browser `crate::web` opens the
+// same studio on the page's canvas.
+#[cfg(not(target_arch = "wasm32"))]
+mod desktop;
 
-use clap::Args;
-
-use crate::error::{Error, Result};
-use crate::experiment::ExperimentConfig;
 pub use action::Action;
+#[cfg(not(target_arch = "wasm32"))]
+pub use desktop::{has_display, run, studio_from_args, StudioArgs};
 pub use studio::{Automation, Settings, Studio};
 
 /// The message for a machine without a display.
@@ -41,78 +42,13 @@ pub const NO_DISPLAY: &str = "no display found (DISPLAY/WAYLAND_DISPLAY unset): 
 /// Default environment of the studio.
 pub const DEFAULT_ENV: &str = "central-mountain";
 
-/// `hexevo studio` (also `hexevo` with no subcommand).
-#[derive(Debug, Clone, Default, Args)]
-pub struct StudioArgs {
-    /// Environment: a shipped name or a .toml file.
-    #[arg(long, value_name = "NAME|FILE")]
-    pub env: Option<String>,
-    /// Run seed.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Open this run folder: browse it read-only; its Continue / Extend button evolves it on.
-    #[arg(long, value_name = "DIR")]
-    pub run: Option<PathBuf>,
-    /// Run folder for the new evolution (absent or empty).
-    #[arg(long, value_name = "DIR")]
-    pub out: Option<PathBuf>,
-    /// Start evolving at once.
-    #[arg(long)]
-    pub autostart: bool,
-    /// Exit after this many generations have been evaluated.
-    #[arg(long, value_name = "N")]
-    pub exit_after_generations: Option<u32>,
-    /// Save a screenshot of the window to this PNG before exiting.
-    #[arg(long, value_name = "FILE")]
-    pub screenshot: Option<PathBuf>,
-    /// Print frame-time statistics (p50/p99) to stderr on exit.
-    #[arg(long)]
-    pub stats: bool,
-    /// Colour theme at start (the top bar's button switches it).
-    #[arg(long, value_name = "dark|light", value_parser = ["dark", "light"])]
-    pub theme: Option<String>,
-    /// UI zoom at start, e.g. 1.5 on a projector (Ctrl + and Ctrl - change it).
-    #[arg(long, value_name = "FACTOR")]
-    pub zoom: Option<f32>,
-}
-
-/// Whether a display server is named in the environment.
-pub fn has_display() -> bool {
-    let set = |k: &str| std::env::var_os(k).is_some_and(|v| !v.is_empty());
-    set("DISPLAY") || set("WAYLAND_DISPLAY")
-}
-
-/// Builds the studio's state from the command line (no window, no worker yet).
-pub fn studio_from_args(args: &StudioArgs) -> Result<Studio> {
-    let base = ExperimentConfig::load(None)?;
-    let env = args.env.clone().unwrap_or_else(|| DEFAULT_ENV.to_string());
-    let mut settings = Settings::of(&base, &env);
-    if let Some(s) = args.seed {
-        settings.seed = s;
-    }
-    let out = match &args.out {
-        Some(o) => o.clone(),
-        None => {
-            let (_, e) = settings.resolve(&base)?;
-            settings::default_out(&e.name, settings.seed)
-        }
-    };
-    let mut studio = Studio::new(base, settings, out)?;
-    studio.set_out_is_default(args.out.is_none());
-    studio.dark = args.theme.as_deref() != Some("light");
-    studio.set_automation(Automation {
-        exit_after: args.exit_after_generations,
-        screenshot: args.screenshot.clone(),
-    });
-    if let Some(run) = &args.run {
-        studio.open_run(run)?;
-    }
-    Ok(studio)
-}
-
-struct StudioApp {
-    studio: Studio,
-    gpu: Option<egui_wgpu::RenderState>,
+/// The studio as an eframe app (the desktop window's and the page's).
+pub struct StudioApp {
+    /// The studio.
+    pub studio: Studio,
+    /// The GPU eframe draws with (the colony view's renderer lives in its callback
+    /// resources).
+    pub gpu: Option<egui_wgpu::RenderState>,
 }
 
 impl eframe::App for StudioApp {
@@ -121,107 +57,5 @@ impl eframe::App for StudioApp {
             self.studio.record_frame_time(t);
         }
         self.studio.ui(ui, self.gpu.as_ref());
-    }
-}
-
-/// Opens the studio window and runs it until it is closed.
-pub fn run(args: StudioArgs) -> Result<()> {
-    if !has_display() {
-        return Err(Error::input(NO_DISPLAY));
-    }
-    if let Some(n) = args.exit_after_generations {
-        if n == 0 {
-            return Err(Error::input(
-                "--exit-after-generations: expected at least 1",
-            ));
-        }
-    }
-    if let Some(z) = args.zoom {
-        if !(0.5..=3.0).contains(&z) {
-            return Err(Error::input(format!("--zoom {z}: expected 0.5..=3")));
-        }
-    }
-    let mut studio = studio_from_args(&args)?;
-    let zoom = args.zoom;
-    let stats = args.stats;
-    let autostart = args.autostart && args.run.is_none();
-    let result = std::rc::Rc::new(std::cell::RefCell::new(None::<String>));
-    let result2 = result.clone();
-    let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default()
-            .with_title("hexevo studio")
-            .with_inner_size([1280.0, 800.0])
-            .with_min_inner_size([800.0, 560.0])
-            .with_resizable(true),
-        renderer: eframe::Renderer::Wgpu,
-        multisampling: 0,
-        wgpu_options: wgpu_options(),
-        ..Default::default()
-    };
-    let run = eframe::run_native(
-        "hexevo studio",
-        options,
-        Box::new(move |cc| {
-            let gpu = cc.wgpu_render_state.clone();
-            if let Some(rs) = &gpu {
-                view::ColonyGpu::install(rs);
-            }
-            if let Some(z) = zoom {
-                cc.egui_ctx.set_zoom_factor(z);
-            }
-            let ctx = cc.egui_ctx.clone();
-            studio.connect(move || ctx.request_repaint())?;
-            if autostart {
-                studio.command(worker::Command::Start);
-            }
-            Ok(Box::new(StatsOnDrop {
-                app: StudioApp { studio, gpu },
-                stats,
-                out: result2,
-            }))
-        }),
-    );
-    if let Some(line) = result.borrow_mut().take() {
-        eprintln!("{line}");
-    }
-    run.map_err(|e| {
-        Error::Render(format!(
-            "the studio window failed: {}",
-            one_line(&e.to_string())
-        ))
-    })
-}
-
-/// eframe's wgpu settings; `HEXEVO_PRESENT_MODE=novsync` turns vsync off.
-fn wgpu_options() -> egui_wgpu::WgpuConfiguration {
-    let mut o = egui_wgpu::WgpuConfiguration::default();
-    if std::env::var("HEXEVO_PRESENT_MODE").is_ok_and(|v| v == "novsync") {
-        o.surface.present_mode = wgpu::PresentMode::AutoNoVsync;
-    }
-    o
-}
-
-fn one_line(s: &str) -> String {
-    s.split_whitespace().collect::<Vec<_>>().join(" ")
-}
-
-/// Prints the frame statistics when the app is dropped (eframe drops it on exit).
-struct StatsOnDrop {
-    app: StudioApp,
-    stats: bool,
-    out: std::rc::Rc<std::cell::RefCell<Option<String>>>,
-}
-
-impl eframe::App for StatsOnDrop {
-    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        self.app.ui(ui, frame);
-    }
-}
-
-impl Drop for StatsOnDrop {
-    fn drop(&mut self) {
-        if self.stats {
-            *self.out.borrow_mut() = Some(self.app.studio.frame_stats_line());
-        }
     }
 }

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use crate::error::{Error, Result};
-use crate::experiment::config::load_environment;
+use crate::experiment::config::{load_environment, parse_environment};
 use crate::experiment::run::RunInputs;
 use crate::experiment::ExperimentConfig;
 use crate::sim::Environment;
@@ -29,6 +29,9 @@ pub struct Settings {
     pub goal_bonus: f64,
     /// Noise profile of training.
     pub profile: String,
+    /// The TOML text of an environment opened without a path (a browser's file picker):
+    /// used instead of looking `env` up; `env` is then its file name, for messages.
+    pub env_text: Option<String>,
 }
 
 impl Settings {
@@ -44,6 +47,7 @@ impl Settings {
             mutation_no_success: cfg.ga.mutation_no_success,
             goal_bonus: cfg.fitness.goal_bonus,
             profile: cfg.profile.clone(),
+            env_text: None,
         }
     }
 
@@ -61,7 +65,10 @@ impl Settings {
         cfg.profile = self.profile.clone();
         cfg.validate()
             .map_err(|m| Error::input(format!("invalid settings: {m}")))?;
-        let env = load_environment(self.env.trim(), &cfg)?;
+        let env = match &self.env_text {
+            Some(text) => parse_environment(text, self.env.trim(), &cfg)?,
+            None => load_environment(self.env.trim(), &cfg)?,
+        };
         Ok((cfg, env))
     }
 }
@@ -69,8 +76,9 @@ impl Settings {
 /// A fresh default run folder: `runs/studio-<env>-seed-<seed>-<unix time>` (with a suffix
 /// if that exists already).
 pub fn default_out(env: &str, seed: u64) -> PathBuf {
-    let t = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
+    // web_time: std's clock panics in a browser.
+    let t = web_time::SystemTime::now()
+        .duration_since(web_time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs());
     let base = format!("runs/studio-{env}-seed-{seed}-{t}");
     let mut p = PathBuf::from(&base);

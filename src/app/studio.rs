@@ -287,6 +287,19 @@ impl Studio {
         }
     }
 
+    /// Uses the environment in TOML `text` (from a file named `name`, picked in a
+    /// browser) for a new run, as if its path were typed in the Experiment panel. Invalid
+    /// text leaves the settings as they were and says why (file, field, what is expected).
+    pub fn use_environment_text(&mut self, name: &str, text: &str) -> Result<()> {
+        let mut s = self.plan.settings.clone();
+        s.env = name.to_string();
+        s.env_text = Some(text.to_string());
+        s.resolve(&self.plan.base)?;
+        self.plan.settings = s;
+        self.apply_settings();
+        Ok(())
+    }
+
     /// Makes the browsed run the live run and continues it (to `extend_to` generations in
     /// all, or to its own count): the same folder, resumed from its checkpoint, exactly
     /// as `hexevo evolve --resume DIR [--generations N]`.
@@ -370,7 +383,7 @@ impl Studio {
                 self.live.problem = Some(problem);
                 self.refresh_world();
             }
-            Event::Generation(s) => self.live.summaries.push(s),
+            Event::Generation(s) => self.live.push(s),
             Event::Best(b) => {
                 if self.live.follow_live && self.source == Source::Live {
                     let keep = self.replay;

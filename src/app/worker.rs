@@ -8,14 +8,20 @@
 //! through an [`Arc`].
 
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::{channel, Receiver, RecvTimeoutError, Sender, TryRecvError};
+use std::sync::mpsc::{channel, Receiver, Sender};
+#[cfg(not(target_arch = "wasm32"))]
+use std::sync::mpsc::{RecvTimeoutError, TryRecvError};
 use std::sync::Arc;
+#[cfg(not(target_arch = "wasm32"))]
 use std::thread::JoinHandle;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+// std's clock does not exist in a browser; web_time's is std's on native.
+use web_time::Instant;
 
 use rayon::prelude::*;
 
-use crate::experiment::run::{RunDir, Runner};
+use crate::experiment::run::{RunDir, Runner, SliceProgress};
 use crate::experiment::ExperimentConfig;
 use crate::ga::{Chromosome, Problem, Summary};
 use crate::sim::{record_trial, Design, Environment, Trajectory};
@@ -165,16 +171,32 @@ pub enum Event {
     Error(String),
 }
 
-/// The handle the UI keeps: a command sender, an event receiver and the thread.
+/// The handle the UI keeps: a command sender, an event receiver and the thread. In a
+/// browser (wasm32, no threads) the worker lives in the handle instead and works during
+/// [`WorkerHandle::drain`], within [`FRAME_BUDGET`] per frame: a generation is evaluated
+/// in slices ([`Runner::step_slice`]) over as many frames as it takes, so the page stays
+/// responsive and the run is still `hexevo evolve`'s, bit for bit.
 pub struct WorkerHandle {
     commands: Sender<Command>,
     events: Receiver<Event>,
+    #[cfg(not(target_arch = "wasm32"))]
     thread: Option<JoinHandle<()>>,
+    #[cfg(target_arch = "wasm32")]
+    inline: std::cell::RefCell<(Worker, Receiver<Command>)>,
 }
+
+/// How long one frame of a page may spend evolving: a 60 Hz frame is 16.7 ms, and the UI
+/// and the browser need the rest.
+pub const FRAME_BUDGET: Duration = Duration::from_millis(10);
+
+/// Individuals evaluated between two looks at the clock in a sliced generation (the
+/// portable batch path steps 4 trials at once; 4 individuals are a few milliseconds).
+pub const SLICE: usize = 4;
 
 impl WorkerHandle {
     /// Spawns the worker with a rayon pool of `threads` threads (0 = one per core).
     /// `wake` is called after every batch of events (the UI passes `ctx.request_repaint`).
+    /// In a browser there is no thread: the worker runs inside [`WorkerHandle::drain`].
     pub fn spawn(
         spec: RunSpec,
         threads: usize,
@@ -182,37 +204,52 @@ impl WorkerHandle {
     ) -> std::io::Result<Self> {
         let (ctx, crx) = channel();
         let (etx, erx) = channel();
-        let thread = std::thread::Builder::new()
-            .name("hexevo-evolution".into())
-            .spawn(move || {
-                let pool = rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .thread_name(|i| format!("hexevo-ga-{i}"))
-                    .build();
-                let mut w = Worker {
-                    spec,
-                    runner: None,
-                    state: RunState::Idle,
-                    want_population: false,
-                    pace: Pace::Fastest,
-                    next_due: None,
-                    events: etx,
-                    wake: Box::new(wake),
-                    pool: None,
-                };
-                match pool {
-                    Ok(pool) => {
-                        w.pool = Some(pool);
-                        w.main_loop(&crx);
+        let worker = Worker {
+            spec,
+            runner: None,
+            state: RunState::Idle,
+            want_population: false,
+            pace: Pace::Fastest,
+            next_due: None,
+            step_pending: false,
+            generation_started: None,
+            events: etx,
+            wake: Box::new(wake),
+            pool: None,
+        };
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = threads;
+            Ok(Self {
+                commands: ctx,
+                events: erx,
+                inline: std::cell::RefCell::new((worker, crx)),
+            })
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let thread = std::thread::Builder::new()
+                .name("hexevo-evolution".into())
+                .spawn(move || {
+                    let mut w = worker;
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(threads)
+                        .thread_name(|i| format!("hexevo-ga-{i}"))
+                        .build();
+                    match pool {
+                        Ok(pool) => {
+                            w.pool = Some(pool);
+                            w.main_loop(&crx);
+                        }
+                        Err(e) => w.send(Event::Error(format!("cannot start the GA threads: {e}"))),
                     }
-                    Err(e) => w.send(Event::Error(format!("cannot start the GA threads: {e}"))),
-                }
-            })?;
-        Ok(Self {
-            commands: ctx,
-            events: erx,
-            thread: Some(thread),
-        })
+                })?;
+            Ok(Self {
+                commands: ctx,
+                events: erx,
+                thread: Some(thread),
+            })
+        }
     }
 
     /// Sends a command (ignored if the worker has ended).
@@ -220,8 +257,12 @@ impl WorkerHandle {
         let _ = self.commands.send(c);
     }
 
-    /// Every event received since the last call, without waiting.
+    /// Every event received since the last call, without waiting. In a browser this is
+    /// where the worker works: it applies the commands sent since the last frame and
+    /// evolves for up to [`FRAME_BUDGET`].
     pub fn drain(&self) -> Vec<Event> {
+        #[cfg(target_arch = "wasm32")]
+        self.pump();
         let mut out = Vec::new();
         while let Ok(e) = self.events.try_recv() {
             out.push(e);
@@ -232,10 +273,52 @@ impl WorkerHandle {
     /// Waits up to `timeout` for the next event (for tests and headless drivers; the UI
     /// uses [`WorkerHandle::drain`]).
     pub fn recv_timeout(&self, timeout: Duration) -> Option<Event> {
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = timeout;
+            self.pump();
+            self.events.try_recv().ok()
+        }
+        #[cfg(not(target_arch = "wasm32"))]
         self.events.recv_timeout(timeout).ok()
+    }
+
+    /// The run's files while it is held in memory (in a browser); `None` on the desktop,
+    /// where they are in the run folder.
+    pub fn with_files<R>(
+        &self,
+        f: impl FnOnce(&crate::experiment::run::RunFiles) -> R,
+    ) -> Option<R> {
+        #[cfg(target_arch = "wasm32")]
+        {
+            let inline = self.inline.borrow();
+            inline.0.runner.as_ref().and_then(|r| r.files()).map(f)
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let _ = f;
+            None
+        }
+    }
+
+    /// One frame's work of the worker living in the page.
+    #[cfg(target_arch = "wasm32")]
+    fn pump(&self) {
+        let mut inline = self.inline.borrow_mut();
+        let (w, commands) = &mut *inline;
+        while let Ok(c) = commands.try_recv() {
+            w.handle(c);
+        }
+        w.advance(Some(FRAME_BUDGET));
+        // A generation spread over frames sends nothing until it completes: ask for the
+        // next frame so that it goes on.
+        if w.state == RunState::Running || w.step_pending {
+            (w.wake)();
+        }
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl Drop for WorkerHandle {
     fn drop(&mut self) {
         let _ = self.commands.send(Command::Shutdown);
@@ -243,6 +326,14 @@ impl Drop for WorkerHandle {
             let _ = t.join();
         }
     }
+}
+
+/// What applying a command asks of the loop.
+enum Handled {
+    /// Go on.
+    Continue,
+    /// End the worker.
+    Shutdown,
 }
 
 struct Worker {
@@ -253,6 +344,10 @@ struct Worker {
     pace: Pace,
     /// When the next generation may start (set by [`Pace::PerSecond`]).
     next_due: Option<Instant>,
+    /// A single step was asked for and its generation is not complete yet.
+    step_pending: bool,
+    /// When the generation being evaluated began (it may take several slices).
+    generation_started: Option<Instant>,
     events: Sender<Event>,
     wake: Box<dyn Fn() + Send>,
     pool: Option<rayon::ThreadPool>,
@@ -261,6 +356,10 @@ struct Worker {
 /// Opens `path` if it is a run folder (extending it to `spec.extend_to` generations),
 /// otherwise creates one there.
 fn open_or_create(spec: &RunSpec) -> crate::error::Result<Runner> {
+    // A page has no file system: its run is held in memory (the same files, downloadable).
+    if cfg!(target_arch = "wasm32") {
+        return Runner::in_memory(&spec.config, &spec.env);
+    }
     let path: &Path = &spec.out;
     let dir = if path.join("config.toml").is_file() {
         let dir = RunDir::open(path)?;
@@ -287,6 +386,7 @@ impl Worker {
         }
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     fn main_loop(&mut self, commands: &Receiver<Command>) {
         loop {
             // Block while idle; while running, wait only as long as the pace asks.
@@ -314,71 +414,91 @@ impl Worker {
                     Err(RecvTimeoutError::Disconnected) => return,
                 }
             };
-            let mut step_once = false;
             if let Some(cmd) = cmd {
-                match cmd {
-                    Command::Shutdown => {
-                        self.checkpoint();
-                        return;
-                    }
-                    Command::Start | Command::Resume => {
-                        if self.ensure_runner() && !self.at_end() {
-                            self.set_state(RunState::Running);
-                        }
-                    }
-                    Command::Step => {
-                        if self.ensure_runner() && !self.at_end() {
-                            step_once = true;
-                        }
-                    }
-                    Command::Pause => {
-                        if self.state == RunState::Running {
-                            self.checkpoint();
-                            self.set_state(RunState::Paused);
-                        }
-                    }
-                    Command::Stop => {
-                        if self.runner.is_some() && self.state != RunState::Finished {
-                            self.checkpoint();
-                            self.set_state(RunState::Stopped);
-                        }
-                    }
-                    Command::Reset(spec) => {
-                        self.checkpoint();
-                        self.runner = None;
-                        self.spec = *spec;
-                        self.next_due = None;
-                        self.state = RunState::Stopped;
-                        self.set_state(RunState::Idle);
-                    }
-                    Command::SetPace(p) => {
-                        self.pace = p;
-                        // A new rate counts from now; the fastest pace waits for nothing.
-                        self.next_due = p.interval().map(|d| Instant::now() + d);
-                    }
-                    Command::WantPopulation(on) => {
-                        self.want_population = on;
-                        if on {
-                            self.send_population();
-                        }
-                    }
+                if let Handled::Shutdown = self.handle(cmd) {
+                    return;
                 }
             }
-            let due = self.next_due.is_none_or(|t| Instant::now() >= t);
-            if (self.state == RunState::Running && due) || step_once {
-                let started = Instant::now();
-                self.step();
-                self.next_due = self.pace.interval().map(|d| started + d);
-                let pause_now = step_once || self.pace == Pace::Step;
-                let live = matches!(
-                    self.state,
-                    RunState::Running | RunState::Idle | RunState::Paused
-                );
-                if pause_now && live {
+            self.advance(None);
+        }
+    }
+
+    /// Applies one command from the UI.
+    fn handle(&mut self, cmd: Command) -> Handled {
+        match cmd {
+            Command::Shutdown => {
+                self.checkpoint();
+                return Handled::Shutdown;
+            }
+            Command::Start | Command::Resume => {
+                if self.ensure_runner() && !self.at_end() {
+                    self.set_state(RunState::Running);
+                }
+            }
+            Command::Step => {
+                if self.ensure_runner() && !self.at_end() {
+                    self.step_pending = true;
+                }
+            }
+            Command::Pause => {
+                if self.state == RunState::Running {
                     self.checkpoint();
                     self.set_state(RunState::Paused);
                 }
             }
+            Command::Stop => {
+                if self.runner.is_some() && self.state != RunState::Finished {
+                    self.checkpoint();
+                    self.set_state(RunState::Stopped);
+                }
+            }
+            Command::Reset(spec) => {
+                self.checkpoint();
+                self.runner = None;
+                self.spec = *spec;
+                self.next_due = None;
+                self.step_pending = false;
+                self.generation_started = None;
+                self.state = RunState::Stopped;
+                self.set_state(RunState::Idle);
+            }
+            Command::SetPace(p) => {
+                self.pace = p;
+                // A new rate counts from now; the fastest pace waits for nothing.
+                self.next_due = p.interval().map(|d| Instant::now() + d);
+            }
+            Command::WantPopulation(on) => {
+                self.want_population = on;
+                if on {
+                    self.send_population();
+                }
+            }
+        }
+        Handled::Continue
+    }
+
+    /// Evaluates the next generation if one is due (running, and the pace allows) or a
+    /// single step is pending. With a `budget` (a page's frame) it evaluates slices of it
+    /// until the budget is spent, going on where it stopped at the next call.
+    fn advance(&mut self, budget: Option<Duration>) {
+        let due = self.next_due.is_none_or(|t| Instant::now() >= t);
+        if !((self.state == RunState::Running && due) || self.step_pending) {
+            return;
+        }
+        let started = *self.generation_started.get_or_insert_with(Instant::now);
+        if !self.step(budget) {
+            return;
+        }
+        self.generation_started = None;
+        self.next_due = self.pace.interval().map(|d| started + d);
+        let pause_now = std::mem::take(&mut self.step_pending) || self.pace == Pace::Step;
+        let live = matches!(
+            self.state,
+            RunState::Running | RunState::Idle | RunState::Paused
+        );
+        if pause_now && live {
+            self.checkpoint();
+            self.set_state(RunState::Paused);
         }
     }
 
@@ -450,24 +570,40 @@ impl Worker {
         })
     }
 
-    fn step(&mut self) {
+    /// Evaluates the next generation (within `budget`, in slices, if given) and sends what
+    /// it gave; returns false when the budget ran out before the generation completed.
+    fn step(&mut self, budget: Option<Duration>) -> bool {
         let Some(r) = self.runner.as_mut() else {
-            return;
+            return true;
         };
-        let stepped = match &self.pool {
-            Some(pool) => pool.install(|| r.step().map(|s| s.cloned())),
-            None => r.step().map(|s| s.cloned()),
+        let stepped = match (budget, &self.pool) {
+            (Some(budget), _) => {
+                let t0 = Instant::now();
+                loop {
+                    match r.step_slice(SLICE) {
+                        Err(e) => break Err(e),
+                        Ok(SliceProgress::Finished) => break Ok(None),
+                        Ok(SliceProgress::Generation(_)) => break Ok(r.last().cloned()),
+                        Ok(SliceProgress::Partial { .. }) if t0.elapsed() >= budget => {
+                            return false
+                        }
+                        Ok(SliceProgress::Partial { .. }) => {}
+                    }
+                }
+            }
+            (None, Some(pool)) => pool.install(|| r.step().map(|s| s.cloned())),
+            (None, None) => r.step().map(|s| s.cloned()),
         };
         let summary = match stepped {
             Ok(Some(s)) => s,
             Ok(None) => {
                 self.set_state(RunState::Finished);
-                return;
+                return true;
             }
             Err(e) => {
                 self.send(Event::Error(e.to_string()));
                 self.set_state(RunState::Stopped);
-                return;
+                return true;
             }
         };
         let limit_reached = matches!(self.spec.pause_at, Some(n) if r.generations_done() >= n);
@@ -479,7 +615,7 @@ impl Worker {
         }
         let best = match &self.runner {
             Some(r) => self.best_of(r, &summary),
-            None => return,
+            None => return true,
         };
         self.send(Event::Generation(summary));
         self.send(Event::Best(best));
@@ -491,6 +627,7 @@ impl Worker {
         } else if limit_reached {
             self.set_state(RunState::Paused);
         }
+        true
     }
 
     fn send_population(&self) {

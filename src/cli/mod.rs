@@ -20,6 +20,7 @@ mod evolve;
 pub mod out;
 mod paper;
 mod render;
+mod serve;
 mod sim_cmds;
 mod study;
 mod sweep;
@@ -73,6 +74,8 @@ pub enum Command {
     Plot(render::PlotArgs),
     /// Open the desktop evolution studio (the default with no subcommand; needs a display).
     Studio(crate::app::StudioArgs),
+    /// Serve the studio's web site (dist/, built by scripts/build-web.sh) on 127.0.0.1.
+    ServeWeb(serve::ServeWebArgs),
 }
 
 /// Runs the CLI on the process arguments and returns the exit code.
@@ -122,5 +125,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Paper(a)) => paper::run(a),
         Some(Command::Study(a)) => study::run(a),
         Some(Command::Sweep(a)) => sweep::run(a),
+        Some(Command::ServeWeb(a)) => serve::run(a),
     }
 }

@@ -65,7 +65,13 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
                 })
                 .show_ui(ui, |ui| {
                     for (n, _) in SHIPPED_ENVIRONMENTS {
-                        ui.selectable_value(&mut settings.env, n.to_string(), n);
+                        if ui
+                            .selectable_value(&mut settings.env, n.to_string(), n)
+                            .changed()
+                        {
+                            // A shipped name replaces an environment opened as text.
+                            settings.env_text = None;
+                        }
                     }
                 })
                 .response
@@ -84,6 +90,7 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
                 && !file.trim().is_empty()
             {
                 settings.env = file;
+                settings.env_text = None;
             }
             ui.end_row();
             let l = ui.label("Seed");

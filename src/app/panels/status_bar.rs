@@ -16,6 +16,13 @@ pub fn ui(ui: &mut Ui, s: &Studio) {
                     progress_text(b.curves.len() as u32, b.inputs.config.ga.generations)
                 ));
             }
+            // A page has no folders: its run is held in memory, and downloaded from it.
+            (None, Some(_)) if cfg!(target_arch = "wasm32") => {
+                ui.label(format!(
+                    "run in this page (Files downloads it): {}",
+                    progress_text(s.live.generations_done(), s.total_generations())
+                ));
+            }
             (None, Some(d)) => {
                 ui.label(format!(
                     "run folder: {} (saved every generation): {}",
@@ -23,12 +30,19 @@ pub fn ui(ui: &mut Ui, s: &Studio) {
                     progress_text(s.live.generations_done(), s.total_generations())
                 ));
             }
+            _ if cfg!(target_arch = "wasm32") => {
+                ui.label("run in this page (kept in memory; Files downloads it)");
+            }
             _ => {
                 ui.label(format!(
                     "run folder: {} (created on start)",
                     s.plan.out.display()
                 ));
             }
+        }
+        if let Some(rate) = s.live.generations_per_second() {
+            ui.separator();
+            ui.label(format!("{rate:.1} generations/s"));
         }
         if let Some(m) = &s.message {
             ui.separator();

@@ -1,0 +1,192 @@
+//! The studio in a real browser: Debian's chromium, headless, driven by playwright-core
+//! (`tests/web/drive.cjs`), on the site `scripts/build-web.sh` built into `dist/`, served
+//! by `hexevo serve-web` on 127.0.0.1. In both renderer modes (WebGPU, and WebGL2 where
+//! the browser has no WebGPU adapter) the page must show the colony and evolve
+//! central-mountain seed 1 for 5 generations into the very `generations.csv` that `hexevo
+//! evolve` writes. Nothing is skipped: a missing browser, node, playwright-core or site is
+//! a failure that says how to get it (`bash scripts/web-setup.sh`, the README's test
+//! command runs it).
+
+use std::io::{BufRead, BufReader};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::SystemTime;
+
+use assert_cmd::cargo::CommandCargoExt;
+
+const SETUP: &str = "run `bash scripts/web-setup.sh` (the README's test command does)";
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Newest modification time of the files under `dir`.
+fn newest(dir: &Path) -> SystemTime {
+    let mut t = SystemTime::UNIX_EPOCH;
+    for e in std::fs::read_dir(dir).unwrap().flatten() {
+        let p = e.path();
+        let m = if p.is_dir() {
+            newest(&p)
+        } else {
+            e.metadata().unwrap().modified().unwrap()
+        };
+        t = t.max(m);
+    }
+    t
+}
+
+/// The server, stopped when the test ends (also when it fails).
+struct Server(Child);
+
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+/// Starts `hexevo serve-web --port 0` on the site and returns it with its address.
+fn serve(dist: &Path) -> (Server, String) {
+    let mut child = Command::cargo_bin("hexevo")
+        .unwrap()
+        .args(["serve-web", "--port", "0", "--dir"])
+        .arg(dist)
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("start hexevo serve-web");
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let url = line
+        .split_whitespace()
+        .find(|w| w.starts_with("http://127.0.0.1:"))
+        .unwrap_or_else(|| panic!("serve-web printed no address: {line:?}"))
+        .to_string();
+    (Server(child), url)
+}
+
+/// Pixels of `img` within `tol` of `want` in every channel.
+fn count_near(img: &image::RgbaImage, want: [u8; 3], tol: i32) -> usize {
+    img.pixels()
+        .filter(|p| (0..3).all(|i| (p.0[i] as i32 - want[i] as i32).abs() <= tol))
+        .count()
+}
+
+#[test]
+fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2() {
+    let root = root();
+    let dist = root.join("dist");
+    for f in ["index.html", "hexevo.js", "hexevo_bg.wasm"] {
+        assert!(
+            dist.join(f).is_file(),
+            "dist/{f} is missing: the site is not built; {SETUP}"
+        );
+    }
+    // A site older than the sources would test old code.
+    let built = std::fs::metadata(dist.join("hexevo_bg.wasm"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    for src in ["src", "web", "assets", "shaders"] {
+        assert!(
+            newest(&root.join(src)) <= built,
+            "dist/ is older than {src}/: rebuild it with `bash scripts/build-web.sh`"
+        );
+    }
+    let chromium = PathBuf::from("/usr/bin/chromium");
+    assert!(
+        chromium.is_file(),
+        "{} is missing (Debian: apt-get install chromium); {SETUP}",
+        chromium.display()
+    );
+    let playwright = root.join("target/web-node/node_modules/playwright-core");
+    assert!(
+        playwright.join("package.json").is_file(),
+        "playwright-core is not installed under target/web-node; {SETUP}"
+    );
+    let node = Command::new("node").arg("--version").output();
+    assert!(
+        node.as_ref().is_ok_and(|o| o.status.success()),
+        "node does not run ({node:?}); Debian: apt-get install nodejs"
+    );
+
+    // What the command line writes for the same run.
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    let evolve = Command::cargo_bin("hexevo")
+        .unwrap()
+        .args([
+            "evolve",
+            "--env",
+            "central-mountain",
+            "--seed",
+            "1",
+            "--generations",
+            "5",
+            "--out",
+        ])
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert!(evolve.status.success(), "{evolve:?}");
+    let cli_csv = std::fs::read_to_string(run.join("generations.csv")).unwrap();
+    assert_eq!(cli_csv.lines().count(), 6, "{cli_csv}");
+
+    let (_server, url) = serve(&dist);
+    let out = root.join("target/web-test");
+    std::fs::create_dir_all(&out).unwrap();
+    for (mode, backend) in [("webgpu", "BrowserWebGpu"), ("webgl", "Gl")] {
+        let _ = std::fs::remove_file(out.join(format!("{mode}.png")));
+        let _ = std::fs::remove_file(out.join(format!("{mode}.csv")));
+        let drive = Command::new("node")
+            .arg(root.join("tests/web/drive.cjs"))
+            .args([url.as_str(), mode])
+            .arg(&out)
+            .env("PLAYWRIGHT_CORE", &playwright)
+            .env("CHROMIUM", &chromium)
+            .output()
+            .expect("run node");
+        let stdout = String::from_utf8_lossy(&drive.stdout);
+        let report = stdout.lines().last().unwrap_or("");
+        assert!(
+            drive.status.success(),
+            "{mode}: the page failed: {report}\n{}",
+            String::from_utf8_lossy(&drive.stderr)
+        );
+        let seen: serde_json::Value = serde_json::from_str(report).unwrap();
+        // Printed for the record (the README quotes it); never a timed assertion.
+        eprintln!(
+            "{mode}: backend {}, first frame {} ms after start, 5 generations {} ms after load; frame work: {}",
+            seen["backend"], seen["first_frame_ms"], seen["five_generations_ms"], seen["frame_stats"]
+        );
+        assert_eq!(seen["backend"], backend, "{mode}: wrong backend: {report}");
+
+        let page_csv = std::fs::read_to_string(out.join(format!("{mode}.csv"))).unwrap();
+        assert!(
+            page_csv == cli_csv,
+            "{mode}: the page's generations.csv differs from hexevo evolve's:\npage:\n{page_csv}\ncli:\n{cli_csv}"
+        );
+
+        let shot = image::open(out.join(format!("{mode}.png")))
+            .unwrap()
+            .to_rgba8();
+        assert!(
+            shot.width() >= 800 && shot.height() >= 500,
+            "{mode}: canvas {}x{}",
+            shot.width(),
+            shot.height()
+        );
+        // The colony's blocks in the dark theme's block colour (8 blocks of several
+        // hundred pixels each), and not one flat colour.
+        let blocks = count_near(&shot, [0x6b, 0x72, 0x80], 14);
+        assert!(blocks > 3000, "{mode}: only {blocks} block-coloured pixels");
+        let colours: std::collections::HashSet<[u8; 4]> =
+            shot.pixels().step_by(53).map(|p| p.0).collect();
+        assert!(
+            colours.len() > 50,
+            "{mode}: {} colours: blank?",
+            colours.len()
+        );
+    }
+}

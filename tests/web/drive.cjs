@@ -1,0 +1,90 @@
+// Drives Debian's chromium (headless) through playwright-core for tests/web.rs:
+//
+//   node tests/web/drive.cjs URL MODE OUT_DIR
+//
+// MODE is `webgpu` (WebGPU on SwiftShader's Vulkan) or `webgl` (WebGPU off: only WebGL2 on
+// SwiftShader). Loads URL?env=central-mountain&seed=1&generations=5&autostart, waits for
+// the five generations, writes OUT_DIR/MODE.png (the canvas) and OUT_DIR/MODE.csv (the
+// page's generations.csv), and prints one JSON line of what it saw. PLAYWRIGHT_CORE names
+// the playwright-core package folder (scripts/web-setup.sh installs it under target/).
+"use strict";
+const fs = require("fs");
+const path = require("path");
+const { chromium } = require(process.env.PLAYWRIGHT_CORE);
+
+const [url, mode, outDir] = process.argv.slice(2);
+// The machine has no network: nothing may try to reach one.
+const common = [
+  "--no-sandbox",
+  "--disable-background-networking",
+  "--disable-component-update",
+  "--disable-sync",
+  "--no-first-run",
+  "--disable-quic",
+  "--enable-unsafe-swiftshader",
+];
+const flags = {
+  webgpu: [
+    "--enable-unsafe-webgpu",
+    "--enable-features=Vulkan",
+    "--use-vulkan=swiftshader",
+    "--use-angle=swiftshader",
+    "--ignore-gpu-blocklist",
+    "--enable-gpu",
+  ],
+  // navigator.gpu exists but gives no adapter: the page must fall back to WebGL2.
+  webgl: [],
+};
+if (!(mode in flags)) {
+  console.error(`drive.cjs: mode ${mode}: expected webgpu or webgl`);
+  process.exit(2);
+}
+
+(async () => {
+  fs.mkdirSync(outDir, { recursive: true });
+  const profile = fs.mkdtempSync(path.join(outDir, `profile-${mode}-`));
+  const ctx = await chromium.launchPersistentContext(profile, {
+    executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+    headless: true,
+    args: [...common, ...flags[mode]],
+    viewport: { width: 1280, height: 800 },
+  });
+  const logs = [];
+  let result = { mode };
+  try {
+    const page = ctx.pages()[0] || (await ctx.newPage());
+    page.on("console", (m) => logs.push(`${m.type()}: ${m.text()}`));
+    page.on("pageerror", (e) => logs.push(`pageerror: ${e}`));
+    const t0 = Date.now();
+    await page.goto(`${url}?env=central-mountain&seed=1&generations=5&autostart`);
+    await page.waitForFunction(() => document.body.dataset.backend, null, { timeout: 120000 });
+    result.backend = await page.evaluate(() => document.body.dataset.backend);
+    if (result.backend === "none") {
+      result.no_gpu = await page.evaluate(() => document.getElementById("hexevo-no-gpu")?.textContent);
+      throw new Error(`the page got no GPU context: ${result.no_gpu}`);
+    }
+    await page.waitForFunction(() => document.body.dataset.firstFrameMs, null, { timeout: 120000 });
+    result.first_frame_ms = Number(await page.evaluate(() => document.body.dataset.firstFrameMs));
+    await page.waitForFunction(() => document.body.dataset.generations === "5", null, {
+      timeout: 400000,
+      polling: 200,
+    });
+    result.five_generations_ms = Date.now() - t0;
+    // Let the view settle on the last generation's best before the screenshot.
+    await page.waitForTimeout(1500);
+    await page.locator("#hexevo-canvas").screenshot({ path: path.join(outDir, `${mode}.png`) });
+    const csv = await page.evaluate(() => document.getElementById("hexevo-generations-csv").textContent);
+    fs.writeFileSync(path.join(outDir, `${mode}.csv`), csv);
+    result.frame_stats = await page.evaluate(() => document.body.dataset.frameStats || null);
+    result.ok = true;
+  } catch (e) {
+    result.ok = false;
+    result.error = String(e);
+  } finally {
+    result.logs = logs.slice(-40);
+    await ctx.close();
+    fs.rmSync(profile, { recursive: true, force: true });
+  }
+  console.log(JSON.stringify(result));
+  process.exit(result.ok ? 0 : 1);
+})();
