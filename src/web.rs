@@ -255,7 +255,7 @@ impl PageApp {
                     for name in ["generations.csv", "best.json"] {
                         let file = self.run_file(name);
                         let b = ui
-                            .add_enabled(file.is_some(), egui::Button::new(format!("⬇ {name}")))
+                            .add_enabled(file.is_some(), egui::Button::new(format!("Download {name}")))
                             .on_hover_text(match name {
                                 "best.json" => {
                                     "the final best design (written after the last generation)"
@@ -269,7 +269,7 @@ impl PageApp {
                         }
                     }
                     if ui
-                        .button("⬇ view.png")
+                        .button("Download view.png")
                         .on_hover_text("a PNG of the studio as it is shown now")
                         .clicked()
                     {
@@ -284,10 +284,17 @@ impl PageApp {
                 ui.separator();
                 if ui
                     .button("Open environment TOML…")
-                    .on_hover_text("an environment file, as `hexevo envs show FILE` reads it")
+                    .on_hover_text("an environment file, as `hexevo envs show FILE` reads it: a new run in it")
                     .clicked()
                 {
                     pick_file(".toml", self.inbox.clone());
+                }
+                if ui
+                    .button("Open generations.csv or best.json…")
+                    .on_hover_text("a run's files (from `hexevo evolve` or a download): browse its designs, read-only")
+                    .clicked()
+                {
+                    pick_file(".csv,.json", self.inbox.clone());
                 }
                 if let Some(m) = &self.message {
                     ui.label(egui::RichText::new(m).weak());
@@ -321,9 +328,17 @@ impl PageApp {
         let Some((name, text)) = self.inbox.borrow_mut().take() else {
             return;
         };
-        self.message = Some(match self.app.studio.use_environment_text(&name, &text) {
-            Ok(()) => format!("{name}: loaded; Start evolves in it"),
-            Err(e) => e.to_string(),
+        let studio = &mut self.app.studio;
+        self.message = Some(if name.ends_with(".toml") {
+            match studio.use_environment_text(&name, &text) {
+                Ok(()) => format!("{name}: loaded; Start evolves in it"),
+                Err(e) => e.to_string(),
+            }
+        } else {
+            match studio.open_run_text(&name, &text) {
+                Ok(()) => format!("{name}: opened read-only (Run browser: back to the live run)"),
+                Err(e) => e.to_string(),
+            }
         });
     }
 }
@@ -339,7 +354,7 @@ impl eframe::App for PageApp {
         self.take_picked();
         egui::Panel::top("hexevo-page").show(ui, |ui| {
             ui.horizontal(|ui| {
-                ui.toggle_value(&mut self.files_open, "📁 Files")
+                ui.toggle_value(&mut self.files_open, "Files")
                     .on_hover_text(
                         "download the run (generations.csv, best.json, a PNG), open an environment",
                     );

@@ -22,7 +22,7 @@ use super::replay::{Replay, Shown};
 use super::view::ViewCamera;
 use super::worker::{Command, Event, Pace, RunSpec, RunState, WorkerHandle};
 use crate::error::{Error, Result};
-use crate::experiment::run::{problem as problem_of, RunDir};
+use crate::experiment::run::{parse_curves, problem as problem_of, CurveRow, RunDir, RunInputs};
 use crate::experiment::ExperimentConfig;
 use crate::ga::fitness::max_fitness;
 use crate::ga::Chromosome;
@@ -75,6 +75,8 @@ pub struct Studio {
     pub dark: bool,
     /// The last message for the status bar.
     pub message: Option<String>,
+    // The Export panel is the desktop's (a page downloads from its Files window).
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     export: ExportFields,
     /// Frame timing (for `--stats`).
     pub frames: FrameStats,
@@ -436,9 +438,44 @@ impl Studio {
     pub fn open_run(&mut self, path: &Path) -> Result<()> {
         let dir = RunDir::open(path)?;
         let inputs = dir.inputs()?;
-        let problem = Arc::new(problem_of(&inputs)?);
         let curves = dir.curves()?;
         let best = dir.best().ok();
+        self.browse(path, inputs, curves, best)
+    }
+
+    /// Opens a run's file read-only without its folder (a browser's file picker): its
+    /// `generations.csv` (every generation's best) or its `best.json` (the final best),
+    /// named `name`, shown in the Experiment panel's applied world. Bad text is an error
+    /// naming the file, line or field.
+    pub fn open_run_text(&mut self, name: &str, text: &str) -> Result<()> {
+        let (config, env) = self.plan.applied.resolve(&self.plan.base)?;
+        let inputs = RunInputs { config, env };
+        let (curves, best) = if name.ends_with(".json") {
+            let report: serde_json::Value =
+                serde_json::from_str(text).map_err(|e| Error::input(format!("{name}: {e}")))?;
+            let bits = report["chromosome"].as_str().ok_or_else(|| {
+                Error::input(format!(
+                    "{name}: no \"chromosome\" field (expected a run's best.json)"
+                ))
+            })?;
+            let c = Chromosome::parse(bits)
+                .map_err(|e| Error::input(format!("{name}: chromosome: {e}")))?;
+            (Vec::new(), Some(c))
+        } else {
+            (parse_curves(text, name)?, None)
+        };
+        self.browse(Path::new(name), inputs, curves, best)
+    }
+
+    /// Shows a run read-only: its inputs, curve rows and final best, as opened from `path`.
+    fn browse(
+        &mut self,
+        path: &Path,
+        inputs: RunInputs,
+        curves: Vec<CurveRow>,
+        best: Option<Chromosome>,
+    ) -> Result<()> {
+        let problem = Arc::new(problem_of(&inputs)?);
         // Continue to the run's own count; a finished run offers to double it.
         let total = inputs.config.ga.generations;
         let done = curves.len() as u32;
@@ -459,8 +496,8 @@ impl Studio {
         });
         self.set_source(Source::Browse);
         self.live.follow_live = false;
-        match last {
-            Some((r, is_best_txt)) => {
+        match (last, best) {
+            (Some((r, is_best_txt)), _) => {
                 let label = if is_best_txt {
                     format!("generation {} best (best.txt)", r.generation)
                 } else {
@@ -468,7 +505,9 @@ impl Studio {
                 };
                 self.show_browsed(r.chromosome, label, Some(r.generation), Some(r.best));
             }
-            None => self.shown = None,
+            // A best design alone (best.json).
+            (None, Some(c)) => self.show_browsed(c, "the run's best".into(), None, None),
+            (None, None) => self.shown = None,
         }
         Ok(())
     }
@@ -681,6 +720,8 @@ impl Studio {
                                     out,
                                 )
                             });
+                        // A page has no folders: the page's Files window downloads a PNG.
+                        #[cfg(not(target_arch = "wasm32"))]
                         egui::CollapsingHeader::new("Export")
                             .default_open(true)
                             .show(ui, |ui| {

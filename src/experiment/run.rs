@@ -273,25 +273,30 @@ impl RunDir {
     /// Reads `generations.csv` back as rows of (generation, best, mean, min, successes).
     pub fn curves(&self) -> Result<Vec<CurveRow>> {
         let p = self.file("generations.csv");
-        let text = self.read("generations.csv")?;
-        let mut rows = Vec::new();
-        for (i, line) in text.lines().enumerate().skip(1) {
-            let f: Vec<&str> = line.split(',').collect();
-            let bad = || Error::input(format!("{}:{}: malformed row", p.display(), i + 1));
-            if f.len() != 9 {
-                return Err(bad());
-            }
-            rows.push(CurveRow {
-                generation: f[0].parse().map_err(|_| bad())?,
-                best: f[1].parse().map_err(|_| bad())?,
-                mean: f[2].parse().map_err(|_| bad())?,
-                min: f[3].parse().map_err(|_| bad())?,
-                successes: f[4].parse().map_err(|_| bad())?,
-                chromosome: Chromosome::parse(f[8]).map_err(|_| bad())?,
-            });
-        }
-        Ok(rows)
+        parse_curves(&self.read("generations.csv")?, &p.display().to_string())
     }
+}
+
+/// Parses the text of a `generations.csv` (from `origin`, named in errors) into rows of
+/// (generation, best, mean, min, successes).
+pub fn parse_curves(text: &str, origin: &str) -> Result<Vec<CurveRow>> {
+    let mut rows = Vec::new();
+    for (i, line) in text.lines().enumerate().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let bad = || Error::input(format!("{origin}:{}: malformed row", i + 1));
+        if f.len() != 9 {
+            return Err(bad());
+        }
+        rows.push(CurveRow {
+            generation: f[0].parse().map_err(|_| bad())?,
+            best: f[1].parse().map_err(|_| bad())?,
+            mean: f[2].parse().map_err(|_| bad())?,
+            min: f[3].parse().map_err(|_| bad())?,
+            successes: f[4].parse().map_err(|_| bad())?,
+            chromosome: Chromosome::parse(f[8]).map_err(|_| bad())?,
+        });
+    }
+    Ok(rows)
 }
 
 /// One generation of a run's learning curve.

@@ -1,6 +1,7 @@
 //! The run browser: open a run folder made by `hexevo evolve` or `hexevo paper`, and
 //! continue or extend it.
 
+#[cfg(not(target_arch = "wasm32"))]
 use std::path::PathBuf;
 
 use egui::Ui;
@@ -18,6 +19,13 @@ pub fn ui(
     browsing: bool,
     out: &mut Vec<Action>,
 ) {
+    // A page has no folders: the page's Files window opens a run's files instead.
+    #[cfg(target_arch = "wasm32")]
+    ui.label(
+        egui::RichText::new("Files > Open a run's generations.csv or best.json to browse it")
+            .weak(),
+    );
+    #[cfg(not(target_arch = "wasm32"))]
     ui.horizontal(|ui| {
         let l = ui.label("Folder");
         ui.add(
