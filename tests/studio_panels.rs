@@ -913,3 +913,92 @@ fn studio_wgpu_view_draws_goal_blocks_and_robot() {
         );
     }
 }
+
+/// What a page's file picker hands the studio (text, no folder): a run's generations.csv
+/// and best.json are browsed read-only as the folder would be; an environment TOML makes
+/// a new run in it; bad text is a one-line error naming the file and leaves the studio as
+/// it was.
+#[test]
+fn studio_opens_picked_run_files_and_environment_text() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let cli = tmp.path().join("cli");
+    common::run::evolve(
+        &cli,
+        &[
+            "--env",
+            "central-mountain",
+            "--seed",
+            "1",
+            "--generations",
+            "2",
+        ],
+    );
+    let read = |n: &str| std::fs::read_to_string(cli.join(n)).expect(n);
+    let live = tmp.path().join("run");
+    let mut h = harness(&live);
+    h.step();
+
+    h.state_mut()
+        .open_run_text("generations.csv", &read("generations.csv"))
+        .expect("open generations.csv");
+    h.step();
+    let b = h.state().browsing().expect("browsing the picked csv");
+    assert_eq!(b.curves.len(), 2);
+    let shown = h.state().shown.as_ref().expect("its last best shown");
+    assert_eq!(shown.generation, Some(1));
+    assert_eq!(shown.chromosome, b.curves[1].chromosome);
+
+    h.state_mut()
+        .open_run_text("best.json", &read("best.json"))
+        .expect("open best.json");
+    h.step();
+    let best = Chromosome::parse(read("best.txt").trim()).expect("best.txt");
+    assert_eq!(h.state().shown.as_ref().map(|s| s.chromosome), Some(best));
+
+    for (name, text, says) in [
+        (
+            "best.json",
+            "{\"sensors\": []}",
+            "best.json: no \"chromosome\" field",
+        ),
+        ("best.json", "not json", "best.json: "),
+        (
+            "generations.csv",
+            "generation,best\n0,1\n",
+            "generations.csv:2: malformed row",
+        ),
+    ] {
+        let e = h
+            .state_mut()
+            .open_run_text(name, text)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with(says) && !e.contains('\n'), "{e}");
+    }
+
+    let mut toml = hexevo::experiment::config::environment_toml(
+        &load_environment("double-ridge", &ExperimentConfig::shipped()).expect("env"),
+    );
+    toml = toml.replace("double-ridge", "my-ridge");
+    h.state_mut()
+        .use_environment_text("my-ridge.toml", &toml)
+        .expect("environment text");
+    h.step();
+    assert_eq!(h.state().env().name, "my-ridge");
+    assert_eq!(
+        h.state().plan.applied.env_text.as_deref(),
+        Some(toml.as_str())
+    );
+    let e = h
+        .state_mut()
+        .use_environment_text("bad.toml", "blocks = 3")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bad.toml") && !e.contains('\n'), "{e}");
+    assert_eq!(
+        h.state().env().name,
+        "my-ridge",
+        "a bad file changed nothing"
+    );
+    assert!(!live.exists(), "nothing was written");
+}
