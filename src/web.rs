@@ -5,7 +5,8 @@
 //!
 //! The page (`web/index.html`, built into `dist/` by `scripts/build-web.sh`) holds a
 //! `<canvas id="hexevo-canvas">`. Its address may name a run to start at once:
-//! `?env=central-mountain&seed=1&generations=5&autostart`. For tests and for people who
+//! `?env=central-mountain&seed=1&generations=5&autostart&theme=light` (a teacher can
+//! share a link that starts the run to show). For tests and for people who
 //! want the raw data, the page keeps the live `generations.csv` in the hidden
 //! `<pre id="hexevo-generations-csv">`, and `<body>` carries `data-backend` (the wgpu
 //! backend in use: `BrowserWebGpu` or `Gl`), `data-generations` (generations done),
@@ -44,6 +45,8 @@ pub struct PageParams {
     pub generations: Option<u32>,
     /// Start evolving as soon as the page is up.
     pub autostart: bool,
+    /// The light theme (`theme=light`; the default is dark, as on the desktop).
+    pub light: bool,
 }
 
 impl PageParams {
@@ -68,6 +71,15 @@ impl PageParams {
             seed: num("seed")?,
             generations,
             autostart: q.has("autostart"),
+            light: match q.get("theme").as_deref() {
+                None | Some("dark") => false,
+                Some("light") => true,
+                Some(t) => {
+                    return Err(format!(
+                        "address parameter theme={t}: expected dark or light"
+                    ))
+                }
+            },
         })
     }
 }
@@ -190,7 +202,9 @@ fn studio_for(p: &PageParams) -> crate::error::Result<Studio> {
     let (_, env) = settings.resolve(&base)?;
     // The run is held in memory; the folder name only labels it.
     let out = default_out(&env.name, settings.seed);
-    Studio::new(base, settings, out)
+    let mut studio = Studio::new(base, settings, out)?;
+    studio.dark = !p.light;
+    Ok(studio)
 }
 
 /// A file the user picked, read into text: (file name, contents).
