@@ -262,6 +262,8 @@ impl PageApp {
         let mut open = self.files_open;
         egui::Window::new("Files")
             .open(&mut open)
+            // Over the colony view's top, clear of the Experiment panel.
+            .default_pos(egui::pos2(330.0, 70.0))
             .resizable(false)
             .show(ctx, |ui| {
                 ui.label("The run lives in this page: download its files to keep them.");
