@@ -3,7 +3,7 @@
 //! by `hexevo serve-web` on 127.0.0.1. In both renderer modes (WebGPU, and WebGL2 where
 //! the browser has no WebGPU adapter) the page must show the colony and evolve
 //! central-mountain seed 1 for 5 generations into the very `generations.csv` that `hexevo
-//! evolve` writes. Nothing is skipped: a missing browser, node, playwright-core or site is
+//! evolve` writes; without either, it must say so in a paragraph. Nothing is skipped: a missing browser, node, playwright-core or site is
 //! a failure that says how to get it (`bash scripts/web-setup.sh`, the README's test
 //! command runs it).
 
@@ -74,7 +74,7 @@ fn count_near(img: &image::RgbaImage, want: [u8; 3], tol: i32) -> usize {
 }
 
 #[test]
-fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2() {
+fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_explains_without() {
     let root = root();
     let dist = root.join("dist");
     for f in ["index.html", "hexevo.js", "hexevo_bg.wasm"] {
@@ -136,7 +136,8 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2() {
     let (_server, url) = serve(&dist);
     let out = root.join("target/web-test");
     std::fs::create_dir_all(&out).unwrap();
-    for (mode, backend) in [("webgpu", "BrowserWebGpu"), ("webgl", "Gl")] {
+    // Loads the page in chromium in `mode` and returns what the driver saw.
+    let drive = |mode: &str| -> serde_json::Value {
         let _ = std::fs::remove_file(out.join(format!("{mode}.png")));
         let _ = std::fs::remove_file(out.join(format!("{mode}.csv")));
         let drive = Command::new("node")
@@ -154,7 +155,19 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2() {
             "{mode}: the page failed: {report}\n{}",
             String::from_utf8_lossy(&drive.stderr)
         );
-        let seen: serde_json::Value = serde_json::from_str(report).unwrap();
+        serde_json::from_str(report).unwrap()
+    };
+
+    // A browser without WebGPU and WebGL2 gets one paragraph saying why, not a blank page.
+    let seen = drive("nogpu");
+    assert_eq!(seen["backend"], "none", "{seen}");
+    let why = seen["no_gpu"].as_str().unwrap_or("");
+    assert!(why.contains("through WebGPU or WebGL2"), "{seen}");
+    assert_eq!(seen["canvas_left"], false, "{seen}");
+
+    for (mode, backend) in [("webgpu", "BrowserWebGpu"), ("webgl", "Gl")] {
+        let seen = drive(mode);
+        let report = seen.to_string();
         // Printed for the record (the README quotes it); never a timed assertion.
         eprintln!(
             "{mode}: backend {}, first frame {} ms after start, 5 generations {} ms after load; frame work: {}",

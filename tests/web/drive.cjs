@@ -2,8 +2,9 @@
 //
 //   node tests/web/drive.cjs URL MODE OUT_DIR
 //
-// MODE is `webgpu` (WebGPU on SwiftShader's Vulkan) or `webgl` (WebGPU off: only WebGL2 on
-// SwiftShader). Loads URL?env=central-mountain&seed=1&generations=5&autostart, waits for
+// MODE is `webgpu` (WebGPU on SwiftShader's Vulkan), `webgl` (WebGPU off: only WebGL2 on
+// SwiftShader) or `nogpu` (no 3D APIs at all: only the page's explanation, then it stops).
+// Loads URL?env=central-mountain&seed=1&generations=5&autostart, waits for
 // the five generations, writes OUT_DIR/MODE.png (the canvas) and OUT_DIR/MODE.csv (the
 // page's generations.csv), and prints one JSON line of what it saw. PLAYWRIGHT_CORE names
 // the playwright-core package folder (scripts/web-setup.sh installs it under target/).
@@ -34,9 +35,11 @@ const flags = {
   ],
   // navigator.gpu exists but gives no adapter: the page must fall back to WebGL2.
   webgl: [],
+  // Neither WebGPU nor WebGL: the page must explain, not stay blank.
+  nogpu: ["--disable-3d-apis"],
 };
 if (!(mode in flags)) {
-  console.error(`drive.cjs: mode ${mode}: expected webgpu or webgl`);
+  console.error(`drive.cjs: mode ${mode}: expected webgpu, webgl or nogpu`);
   process.exit(2);
 }
 
@@ -61,8 +64,27 @@ if (!(mode in flags)) {
     result.backend = await page.evaluate(() => document.body.dataset.backend);
     if (result.backend === "none") {
       result.no_gpu = await page.evaluate(() => document.getElementById("hexevo-no-gpu")?.textContent);
-      throw new Error(`the page got no GPU context: ${result.no_gpu}`);
+      if (mode !== "nogpu") throw new Error(`the page got no GPU context: ${result.no_gpu}`);
+      result.canvas_left = await page.evaluate(() => !!document.getElementById("hexevo-canvas"));
+    } else if (mode === "nogpu") {
+      throw new Error(`without 3D APIs the page still got ${result.backend}`);
+    } else {
+      await evolve(page, t0);
     }
+    result.ok = true;
+  } catch (e) {
+    result.ok = false;
+    result.error = String(e);
+  } finally {
+    result.logs = logs.slice(-40);
+    await ctx.close();
+    fs.rmSync(profile, { recursive: true, force: true });
+  }
+  console.log(JSON.stringify(result));
+  process.exit(result.ok ? 0 : 1);
+
+  // Waits for the five generations, then writes the screenshot and the CSV.
+  async function evolve(page, t0) {
     await page.waitForFunction(() => document.body.dataset.firstFrameMs, null, { timeout: 120000 });
     result.first_frame_ms = Number(await page.evaluate(() => document.body.dataset.firstFrameMs));
     await page.waitForFunction(() => document.body.dataset.generations === "5", null, {
@@ -76,15 +98,5 @@ if (!(mode in flags)) {
     const csv = await page.evaluate(() => document.getElementById("hexevo-generations-csv").textContent);
     fs.writeFileSync(path.join(outDir, `${mode}.csv`), csv);
     result.frame_stats = await page.evaluate(() => document.body.dataset.frameStats || null);
-    result.ok = true;
-  } catch (e) {
-    result.ok = false;
-    result.error = String(e);
-  } finally {
-    result.logs = logs.slice(-40);
-    await ctx.close();
-    fs.rmSync(profile, { recursive: true, force: true });
   }
-  console.log(JSON.stringify(result));
-  process.exit(result.ok ? 0 : 1);
 })();
