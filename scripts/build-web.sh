@@ -44,4 +44,5 @@ cp web/index.html dist.tmp/index.html
 rm -rf dist
 mv dist.tmp dist
 size=$(stat -c %s dist/hexevo_bg.wasm)
-echo "dist/: hexevo_bg.wasm $size bytes ($((size / 1024 / 1024)) MiB, $opt); serve it with: hexevo serve-web"
+gz=$(gzip -9 -c dist/hexevo_bg.wasm | wc -c)
+echo "dist/: hexevo_bg.wasm $(awk -v b="$size" 'BEGIN { printf "%.1f", b / 1e6 }') MB ($opt; $(awk -v b="$gz" 'BEGIN { printf "%.1f", b / 1e6 }') MB gzipped); serve it with: hexevo serve-web"

@@ -203,3 +203,37 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
         );
     }
 }
+
+/// `serve-web` without a built site, or on a port it cannot have, is one line and exit 2.
+#[test]
+fn serve_web_refuses_a_missing_site_and_a_taken_port() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = Command::cargo_bin("hexevo")
+        .unwrap()
+        .args(["serve-web", "--port", "0", "--dir"])
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("no index.html") && err.lines().count() == 1,
+        "{err}"
+    );
+
+    std::fs::write(tmp.path().join("index.html"), "<p>hi</p>").unwrap();
+    let taken = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
+    let port = taken.local_addr().unwrap().port().to_string();
+    let out = Command::cargo_bin("hexevo")
+        .unwrap()
+        .args(["serve-web", "--port", &port, "--dir"])
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains(&format!("--port {port}")) && err.lines().count() == 1,
+        "{err}"
+    );
+}
