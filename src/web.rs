@@ -10,8 +10,9 @@
 //! want the raw data, the page keeps the live `generations.csv` in the hidden
 //! `<pre id="hexevo-generations-csv">`, and `<body>` carries `data-backend` (the wgpu
 //! backend in use: `BrowserWebGpu` or `Gl`), `data-generations` (generations done),
-//! `data-frame-stats` (the studio's frame-work percentiles) and `data-first-frame-ms`
-//! (time from the module's start to the first frame).
+//! `data-frame-stats` (the studio's frame-work percentiles), `data-first-frame-ms` (from
+//! the module's start to the first frame) and `data-first-frame-since-load-ms` (from the
+//! navigation to the first frame).
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -364,7 +365,11 @@ impl eframe::App for PageApp {
         let ctx = ui.ctx().clone();
         if self.first_frame {
             self.first_frame = false;
-            set_body_data("first-frame-ms", &format!("{:.0}", now_ms() - self.started));
+            // performance.now() counts from the navigation: the page's time to its first
+            // frame, download and compilation of the module included.
+            let now = now_ms();
+            set_body_data("first-frame-ms", &format!("{:.0}", now - self.started));
+            set_body_data("first-frame-since-load-ms", &format!("{now:.0}"));
         }
         self.take_screenshot();
         self.take_picked();

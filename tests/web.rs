@@ -170,8 +170,8 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
         let report = seen.to_string();
         // Printed for the record (the README quotes it); never a timed assertion.
         eprintln!(
-            "{mode}: backend {}, first frame {} ms after start, 5 generations {} ms after load; frame work: {}",
-            seen["backend"], seen["first_frame_ms"], seen["five_generations_ms"], seen["frame_stats"]
+            "{mode}: backend {}, first frame {} ms after the page's navigation ({} ms after the module started), 5 generations {} ms after navigation; frame work: {}",
+            seen["backend"], seen["first_frame_since_load_ms"], seen["first_frame_ms"], seen["five_generations_ms"], seen["frame_stats"]
         );
         assert_eq!(seen["backend"], backend, "{mode}: wrong backend: {report}");
 

@@ -87,6 +87,9 @@ if (!(mode in flags)) {
   async function evolve(page, t0) {
     await page.waitForFunction(() => document.body.dataset.firstFrameMs, null, { timeout: 120000 });
     result.first_frame_ms = Number(await page.evaluate(() => document.body.dataset.firstFrameMs));
+    result.first_frame_since_load_ms = Number(
+      await page.evaluate(() => document.body.dataset.firstFrameSinceLoadMs),
+    );
     await page.waitForFunction(() => document.body.dataset.generations === "5", null, {
       timeout: 400000,
       polling: 200,
