@@ -25,9 +25,13 @@
 #![warn(missing_docs)]
 
 pub mod app;
+// The command line exists only natively; the browser build (wasm32) shares everything else.
+#[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod error;
 pub mod experiment;
 pub mod ga;
 pub mod render;
 pub mod sim;
+#[cfg(target_arch = "wasm32")]
+pub mod web;

@@ -13,8 +13,10 @@
 //! the configuration's `evaluation.seed`), and the success rate and mean fitness are
 //! [`FreshEvaluation::of_outcomes`], the formula `evaluate` prints.
 
+#[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::Arc;
+#[cfg(not(target_arch = "wasm32"))]
 use std::thread::JoinHandle;
 
 use super::replay::Shown;
@@ -185,13 +187,44 @@ pub fn compute(job: &LabJob, mut superseded: impl FnMut() -> bool) -> Option<Lab
     })
 }
 
+/// The lab's worker in a page, which has no threads: each job is computed when it is
+/// sent (30 trials take a few milliseconds), so the newest job still wins.
+#[cfg(target_arch = "wasm32")]
+pub struct LabWorker {
+    newest: std::cell::RefCell<Option<LabResult>>,
+}
+
+#[cfg(target_arch = "wasm32")]
+impl LabWorker {
+    /// The page's worker; `wake` is not needed (the result is there when `send` returns).
+    pub fn spawn(_wake: impl Fn() + Send + 'static) -> std::io::Result<Self> {
+        Ok(Self {
+            newest: std::cell::RefCell::new(None),
+        })
+    }
+
+    /// Computes the job at once.
+    pub fn send(&self, job: LabJob) {
+        if let Some(r) = compute(&job, || false) {
+            *self.newest.borrow_mut() = Some(r);
+        }
+    }
+
+    /// The newest result computed since the last call.
+    pub fn newest(&self) -> Option<LabResult> {
+        self.newest.borrow_mut().take()
+    }
+}
+
 /// The lab's worker thread: the newest job wins.
+#[cfg(not(target_arch = "wasm32"))]
 pub struct LabWorker {
     jobs: Option<Sender<LabJob>>,
     results: Receiver<LabResult>,
     thread: Option<JoinHandle<()>>,
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl LabWorker {
     /// Spawns the thread; `wake` is called after each result (the UI passes
     /// `ctx.request_repaint`).
@@ -249,6 +282,7 @@ impl LabWorker {
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl Drop for LabWorker {
     fn drop(&mut self) {
         // Closing the channel ends the thread after its current trial.

@@ -31,7 +31,7 @@ use super::worker::{Command, Event, Pace, RunSpec, RunState, WorkerHandle};
 use crate::error::{Error, Result};
 use crate::experiment::design_file::{design_json, read_design_file};
 use crate::experiment::fsutil::write_atomic;
-use crate::experiment::run::{problem as problem_of, CurveRow, RunDir};
+use crate::experiment::run::{parse_curves, problem as problem_of, CurveRow, RunDir, RunInputs};
 use crate::experiment::ExperimentConfig;
 use crate::ga::fitness::max_fitness;
 use crate::ga::Chromosome;
@@ -88,6 +88,8 @@ pub struct Studio {
     pub dark: bool,
     /// The last message for the status bar.
     pub message: Option<String>,
+    // The Export panel is the desktop's (a page downloads from its Files window).
+    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
     export: ExportFields,
     /// Frame timing (for `--stats`).
     pub frames: FrameStats,
@@ -333,6 +335,19 @@ impl Studio {
         }
     }
 
+    /// Uses the environment in TOML `text` (from a file named `name`, picked in a
+    /// browser) for a new run, as if its path were typed in the Experiment panel. Invalid
+    /// text leaves the settings as they were and says why (file, field, what is expected).
+    pub fn use_environment_text(&mut self, name: &str, text: &str) -> Result<()> {
+        let mut s = self.plan.settings.clone();
+        s.env = name.to_string();
+        s.env_text = Some(text.to_string());
+        s.resolve(&self.plan.base)?;
+        self.plan.settings = s;
+        self.apply_settings();
+        Ok(())
+    }
+
     /// Makes the browsed run the live run and continues it (to `extend_to` generations in
     /// all, or to its own count): the same folder, resumed from its checkpoint, exactly
     /// as `hexevo evolve --resume DIR [--generations N]`.
@@ -416,7 +431,7 @@ impl Studio {
                 self.live.problem = Some(problem);
                 self.refresh_world();
             }
-            Event::Generation(s) => self.live.summaries.push(s),
+            Event::Generation(s) => self.live.push(s),
             Event::Best(b) => {
                 if self.live.follow_live && self.source == Source::Live && !self.lab.open {
                     let keep = self.replay;
@@ -469,9 +484,44 @@ impl Studio {
     pub fn open_run(&mut self, path: &Path) -> Result<()> {
         let dir = RunDir::open(path)?;
         let inputs = dir.inputs()?;
-        let problem = Arc::new(problem_of(&inputs)?);
         let curves = dir.curves()?;
         let best = dir.best().ok();
+        self.browse(path, inputs, curves, best)
+    }
+
+    /// Opens a run's file read-only without its folder (a browser's file picker): its
+    /// `generations.csv` (every generation's best) or its `best.json` (the final best),
+    /// named `name`, shown in the Experiment panel's applied world. Bad text is an error
+    /// naming the file, line or field.
+    pub fn open_run_text(&mut self, name: &str, text: &str) -> Result<()> {
+        let (config, env) = self.plan.applied.resolve(&self.plan.base)?;
+        let inputs = RunInputs { config, env };
+        let (curves, best) = if name.ends_with(".json") {
+            let report: serde_json::Value =
+                serde_json::from_str(text).map_err(|e| Error::input(format!("{name}: {e}")))?;
+            let bits = report["chromosome"].as_str().ok_or_else(|| {
+                Error::input(format!(
+                    "{name}: no \"chromosome\" field (expected a run's best.json)"
+                ))
+            })?;
+            let c = Chromosome::parse(bits)
+                .map_err(|e| Error::input(format!("{name}: chromosome: {e}")))?;
+            (Vec::new(), Some(c))
+        } else {
+            (parse_curves(text, name)?, None)
+        };
+        self.browse(Path::new(name), inputs, curves, best)
+    }
+
+    /// Shows a run read-only: its inputs, curve rows and final best, as opened from `path`.
+    fn browse(
+        &mut self,
+        path: &Path,
+        inputs: RunInputs,
+        curves: Vec<CurveRow>,
+        best: Option<Chromosome>,
+    ) -> Result<()> {
+        let problem = Arc::new(problem_of(&inputs)?);
         // Continue to the run's own count; a finished run offers to double it.
         let total = inputs.config.ga.generations;
         let done = curves.len() as u32;
@@ -493,8 +543,8 @@ impl Studio {
         self.set_source(Source::Browse);
         self.remembered.last_folder = Some(path.display().to_string());
         self.live.follow_live = false;
-        match last {
-            Some((r, is_best_txt)) => {
+        match (last, best) {
+            (Some((r, is_best_txt)), _) => {
                 let label = if is_best_txt {
                     format!("generation {} best (best.txt)", r.generation)
                 } else {
@@ -502,7 +552,9 @@ impl Studio {
                 };
                 self.show_browsed(r.chromosome, label, Some(r.generation), Some(r.best));
             }
-            None => self.shown = None,
+            // A best design alone (best.json).
+            (None, Some(c)) => self.show_browsed(c, "the run's best".into(), None, None),
+            (None, None) => self.shown = None,
         }
         Ok(())
     }
@@ -843,6 +895,9 @@ impl Studio {
         gpu: Option<&egui_wgpu::RenderState>,
         out: &mut Vec<Action>,
     ) {
+        // The page has no Export panel (its Files window downloads a PNG).
+        #[cfg(target_arch = "wasm32")]
+        let _ = gpu;
         let full = ui.ctx().content_rect().size();
         egui::Panel::bottom("hexevo-status").show(ui, |ui| panels::status_bar::ui(ui, self));
         egui::Panel::left("hexevo-left")
@@ -887,6 +942,8 @@ impl Studio {
                                     out,
                                 )
                             });
+                        // A page has no folders: the page's Files window downloads a PNG.
+                        #[cfg(not(target_arch = "wasm32"))]
                         egui::CollapsingHeader::new("Export")
                             .default_open(true)
                             .show(ui, |ui| {
@@ -906,6 +963,9 @@ impl Studio {
                         egui::CollapsingHeader::new("Workbench")
                             .default_open(true)
                             .show(ui, |ui| {
+                                // A page can neither block on a GPU readback nor write a
+                                // file: animations are exported by the desktop and the CLI.
+                                #[cfg(not(target_arch = "wasm32"))]
                                 panels::export_animation::ui(
                                     ui,
                                     &mut self.bench.animation,
@@ -1103,6 +1163,27 @@ impl Studio {
     /// Experiment panel's settings: the run's `environment.toml` and `config.toml` record
     /// the edited world, as every run's do. A draft that fails the check starts nothing.
     fn run_in_edited_world(&mut self) {
+        // A page has no file system: the draft's TOML is the run's environment text, as a
+        // picked file's is.
+        #[cfg(target_arch = "wasm32")]
+        {
+            if let Err(m) = self.editor.check() {
+                self.editor.message = Some(format!("not started: {m}"));
+                return;
+            }
+            let name = self
+                .editor
+                .save_path()
+                .map_or_else(|_| "edited.toml".to_string(), |p| p.display().to_string());
+            let text = crate::experiment::config::environment_toml(&self.editor.environment());
+            self.editor.active = false;
+            match self.use_environment_text(&name, &text) {
+                Ok(()) => self.command(Command::Start),
+                Err(e) => self.editor.message = Some(e.to_string()),
+            }
+            return;
+        }
+        #[allow(unreachable_code)]
         let saved = self
             .editor
             .save_path()
@@ -1314,13 +1395,19 @@ impl Studio {
             chromosome: shown.chromosome,
             size: [1500, 1100],
         };
-        let gpu = Self::job_gpu(gpu);
+        // A page cannot block on a GPU readback: it shows the table without the figure.
+        #[cfg(target_arch = "wasm32")]
+        let compute = {
+            let _ = gpu;
+            move || run_compare_job(None, &job)
+        };
+        #[cfg(not(target_arch = "wasm32"))]
+        let compute = {
+            let gpu = Self::job_gpu(gpu);
+            move || run_compare_job(gpu().ok().as_ref(), &job)
+        };
         self.message = Some("comparing...".into());
-        self.bench.compare_job = Some(Job::spawn(
-            "comparison",
-            move || run_compare_job(gpu().ok().as_ref(), &job),
-            self.waker(),
-        ));
+        self.bench.compare_job = Some(Job::spawn("comparison", compute, self.waker()));
     }
 
     fn start_trace(&mut self, g: u32) {

@@ -44,6 +44,13 @@ impl<T: Send + 'static> Job<T> {
         wake: impl Fn() + Send + 'static,
     ) -> Job<T> {
         let (tx, rx) = channel();
+        // A page has no threads: the job runs at once, on the calling thread.
+        #[cfg(target_arch = "wasm32")]
+        {
+            let _ = tx.send(f());
+            wake();
+        }
+        #[cfg(not(target_arch = "wasm32"))]
         std::thread::spawn(move || {
             let _ = tx.send(f());
             wake();

@@ -177,14 +177,29 @@ impl Problem {
         first: usize,
         evaluator: Evaluator,
     ) -> Result<Vec<Evaluation>, Unsupported> {
+        self.evaluate_on(generation, population, first, evaluator, Threads::Pool)
+    }
+
+    /// [`Problem::evaluate_individuals`] on the current rayon pool ([`Threads::Pool`]) or
+    /// on the calling thread alone ([`Threads::Caller`]): the same trials and keys either
+    /// way, so the same evaluations.
+    fn evaluate_on(
+        &self,
+        generation: u32,
+        population: &[Chromosome],
+        first: usize,
+        evaluator: Evaluator,
+        threads: Threads,
+    ) -> Result<Vec<Evaluation>, Unsupported> {
         let path = match evaluator {
             Evaluator::Batch(path) => path,
             Evaluator::Scalar => {
-                return Ok(population
-                    .par_iter()
-                    .enumerate()
-                    .map(|(i, c)| self.evaluate_one(generation, first + i, c))
-                    .collect())
+                let one =
+                    |(i, c): (usize, &Chromosome)| self.evaluate_one(generation, first + i, c);
+                return Ok(match threads {
+                    Threads::Pool => population.par_iter().enumerate().map(one).collect(),
+                    Threads::Caller => population.iter().enumerate().map(one).collect(),
+                });
             }
         };
         let designs: Vec<Design> = population.iter().map(Chromosome::decode).collect();
@@ -199,7 +214,10 @@ impl Problem {
             })
             .collect();
         let opts = self.trial_options();
-        let outcomes = batch::run_batch_par(&self.world, &self.env, &opts, &jobs, path)?;
+        let outcomes = match threads {
+            Threads::Pool => batch::run_batch_par(&self.world, &self.env, &opts, &jobs, path)?,
+            Threads::Caller => batch::run_batch(&self.world, &self.env, &opts, &jobs, path)?,
+        };
         let n = self.trials as usize;
         Ok(designs
             .iter()
@@ -245,11 +263,7 @@ impl Problem {
         match self.ga.elite {
             ElitePolicy::Reevaluate => self.evaluate(index, population),
             ElitePolicy::Keep => {
-                let fitness: Vec<f64> = prev.evaluations.iter().map(|e| e.fitness).collect();
-                let kept = Evaluation {
-                    robot_steps: 0,
-                    ..prev.evaluations[best_index(&fitness)]
-                };
+                let kept = kept_elite(prev);
                 let rest = self.evaluate_all(index, &population[1..], 1);
                 let mut evaluations = Vec::with_capacity(population.len());
                 evaluations.push(kept);
@@ -298,14 +312,20 @@ impl Problem {
     /// The population of generation `index` bred from `prev`: the elite at 0, then children
     /// of roulette-selected parents by per-field crossover and mutation.
     pub fn breed(&self, prev: &Generation, index: u32) -> Vec<Chromosome> {
+        self.breed_on(prev, index, Threads::Pool)
+    }
+
+    /// [`Problem::breed`] on the current rayon pool or on the calling thread: each child
+    /// reads only its own keyed draws, so both give the same population.
+    fn breed_on(&self, prev: &Generation, index: u32, threads: Threads) -> Vec<Chromosome> {
         let b = Breeding::new(self, prev, index);
+        let child = |child: usize| b.child(self, prev, child, None);
         let mut next = Vec::with_capacity(b.n);
         next.push(prev.population[b.elite]);
-        next.par_extend(
-            (1..b.n)
-                .into_par_iter()
-                .map(|child| b.child(self, prev, child, None)),
-        );
+        match threads {
+            Threads::Pool => next.par_extend((1..b.n).into_par_iter().map(child)),
+            Threads::Caller => next.extend((1..b.n).map(child)),
+        }
         next
     }
 
@@ -341,6 +361,50 @@ impl Problem {
             children,
         }
     }
+
+    /// The generation after `prev` (generation 0 when `None`), bred on the calling thread,
+    /// with nothing evaluated yet but, under [`ElitePolicy::Keep`], the kept elite. Evaluated
+    /// to the end with [`Problem::evaluate_slice`] it is [`Problem::next_generation`]'s (or
+    /// [`Problem::first_generation`]'s) generation, bit for bit.
+    pub fn begin_generation(&self, prev: Option<&Generation>) -> PartialGeneration {
+        let Some(prev) = prev else {
+            return PartialGeneration {
+                index: 0,
+                population: self.initial_population(),
+                evaluations: Vec::new(),
+            };
+        };
+        let index = prev.index + 1;
+        let evaluations = match self.ga.elite {
+            ElitePolicy::Reevaluate => Vec::new(),
+            ElitePolicy::Keep => vec![kept_elite(prev)],
+        };
+        PartialGeneration {
+            index,
+            population: self.breed_on(prev, index, Threads::Caller),
+            evaluations,
+        }
+    }
+
+    /// Evaluates the next `n` individuals of `g` (fewer at its end) on the calling thread
+    /// alone, with [`batch::evaluator`]'s path, and returns how many it evaluated. This is
+    /// how a page without threads keeps its frames short: a few individuals per frame.
+    pub fn evaluate_slice(&self, g: &mut PartialGeneration, n: usize) -> usize {
+        let first = g.evaluations.len();
+        let end = first.saturating_add(n).min(g.population.len());
+        let done = self
+            .evaluate_on(
+                g.index,
+                &g.population[first..end],
+                first,
+                batch::evaluator(),
+                Threads::Caller,
+            )
+            .expect("batch::evaluator picks an available path");
+        g.evaluations.extend(done);
+        end - first
+    }
+
     /// The report line of an evaluated generation.
     pub fn summarize(&self, g: &Generation) -> Summary {
         let fitness: Vec<f64> = g.evaluations.iter().map(|e| e.fitness).collect();
@@ -473,6 +537,63 @@ pub struct BreedTrace {
     pub other_rate: f64,
     /// The children asked for, in the order asked.
     pub children: Vec<ChildTrace>,
+}
+
+/// Where evaluation and breeding run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Threads {
+    /// Every thread of the current rayon pool (the CLI, the desktop studio's worker).
+    Pool,
+    /// The calling thread only (a generation in slices, e.g. in a browser page).
+    Caller,
+}
+
+/// A generation bred but not yet wholly evaluated ([`Problem::begin_generation`]),
+/// evaluated a slice at a time ([`Problem::evaluate_slice`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PartialGeneration {
+    index: u32,
+    population: Vec<Chromosome>,
+    evaluations: Vec<Evaluation>,
+}
+
+impl PartialGeneration {
+    /// Its generation number.
+    pub fn index(&self) -> u32 {
+        self.index
+    }
+
+    /// Individuals evaluated so far (they are the first ones).
+    pub fn evaluated(&self) -> usize {
+        self.evaluations.len()
+    }
+
+    /// The population size.
+    pub fn population_size(&self) -> usize {
+        self.population.len()
+    }
+
+    /// The evaluated generation, once every individual is evaluated; otherwise `self`.
+    pub fn into_generation(self) -> Result<Generation, Self> {
+        if self.evaluations.len() < self.population.len() {
+            return Err(self);
+        }
+        Ok(Generation {
+            index: self.index,
+            population: self.population,
+            evaluations: self.evaluations,
+        })
+    }
+}
+
+/// The evaluation [`ElitePolicy::Keep`] carries over for `prev`'s elite: what it earned
+/// there, with no robot-steps (none are simulated for it).
+fn kept_elite(prev: &Generation) -> Evaluation {
+    let fitness: Vec<f64> = prev.evaluations.iter().map(|e| e.fitness).collect();
+    Evaluation {
+        robot_steps: 0,
+        ..prev.evaluations[best_index(&fitness)]
+    }
 }
 
 /// Index of the highest fitness, lowest index on a tie.

@@ -1,0 +1,442 @@
+//! The studio in a browser page (wasm32 only): the desktop studio ([`crate::app`]) on
+//! eframe's web runner, the GA evolved in slices on the page's own thread within each
+//! frame's budget ([`crate::app::worker::FRAME_BUDGET`]), the run held in memory and
+//! downloaded from the Files window.
+//!
+//! The page (`web/index.html`, built into `dist/` by `scripts/build-web.sh`) holds a
+//! `<canvas id="hexevo-canvas">`. Its address may name a run to start at once:
+//! `?env=central-mountain&seed=1&generations=5&autostart&theme=light` (a teacher can
+//! share a link that starts the run to show). For tests and for people who
+//! want the raw data, the page keeps the live `generations.csv` in the hidden
+//! `<pre id="hexevo-generations-csv">`, and `<body>` carries `data-backend` (the wgpu
+//! backend in use: `BrowserWebGpu` or `Gl`), `data-generations` (generations done),
+//! `data-frame-stats` (the studio's frame-work percentiles), `data-first-frame-ms` (from
+//! the module's start to the first frame) and `data-first-frame-since-load-ms` (from the
+//! navigation to the first frame).
+
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::sync::{Arc, Mutex};
+
+use wasm_bindgen::JsCast;
+
+use crate::app::settings::default_out;
+use crate::app::worker::Command;
+use crate::app::{view, Settings, Studio, StudioApp};
+use crate::experiment::ExperimentConfig;
+
+/// The environment a page starts in (the desktop studio's default too).
+pub const DEFAULT_ENV: &str = "central-mountain";
+
+/// The id of the page's canvas.
+pub const CANVAS_ID: &str = "hexevo-canvas";
+/// The id of the hidden element holding the live `generations.csv`.
+pub const CSV_ID: &str = "hexevo-generations-csv";
+/// The id of the paragraph shown instead of the studio when no GPU context can be had.
+pub const NO_GPU_ID: &str = "hexevo-no-gpu";
+
+/// What a page can be asked for in its address.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PageParams {
+    /// Environment (a shipped name).
+    pub env: String,
+    /// Run seed.
+    pub seed: Option<u64>,
+    /// Generations of the run.
+    pub generations: Option<u32>,
+    /// Start evolving as soon as the page is up.
+    pub autostart: bool,
+    /// The light theme (`theme=light`; the default is dark, as on the desktop).
+    pub light: bool,
+}
+
+impl PageParams {
+    /// Reads the parameters from a query string (`?env=...&seed=...`); a value that does
+    /// not parse is an error naming the parameter.
+    pub fn parse(query: &str) -> Result<Self, String> {
+        let q = web_sys::UrlSearchParams::new_with_str(query)
+            .map_err(|_| format!("address {query:?}: not a query string"))?;
+        let num = |k: &str| -> Result<Option<u64>, String> {
+            q.get(k)
+                .map(|v| {
+                    v.parse()
+                        .map_err(|_| format!("address parameter {k}={v}: expected a whole number"))
+                })
+                .transpose()
+        };
+        let generations = num("generations")?
+            .map(|n| u32::try_from(n).map_err(|_| format!("generations={n}: too large")))
+            .transpose()?;
+        Ok(Self {
+            env: q.get("env").unwrap_or_else(|| DEFAULT_ENV.to_string()),
+            seed: num("seed")?,
+            generations,
+            autostart: q.has("autostart"),
+            light: match q.get("theme").as_deref() {
+                None | Some("dark") => false,
+                Some("light") => true,
+                Some(t) => {
+                    return Err(format!(
+                        "address parameter theme={t}: expected dark or light"
+                    ))
+                }
+            },
+        })
+    }
+}
+
+fn document() -> web_sys::Document {
+    web_sys::window()
+        .and_then(|w| w.document())
+        .expect("a page has a document")
+}
+
+fn now_ms() -> f64 {
+    web_sys::window()
+        .and_then(|w| w.performance())
+        .map_or(0.0, |p| p.now())
+}
+
+/// Sets `data-<key>` on the page's body.
+fn set_body_data(key: &str, value: &str) {
+    if let Some(body) = document().body() {
+        let _ = body.set_attribute(&format!("data-{key}"), value);
+    }
+}
+
+/// Replaces the canvas with one paragraph saying why the studio cannot run here.
+fn show_no_gpu(why: &str) {
+    let doc = document();
+    if let Some(c) = doc.get_element_by_id(CANVAS_ID) {
+        c.remove();
+    }
+    let p = doc.create_element("p").expect("create <p>");
+    p.set_id(NO_GPU_ID);
+    p.set_text_content(Some(&format!(
+        "The hexevo studio draws with your graphics card through WebGPU or WebGL2, and this \
+         browser gave it neither ({why}). Try a current Chrome, Edge, Firefox or Safari with \
+         hardware acceleration switched on in its settings, or run the same evolution without \
+         a browser: `hexevo evolve --env central-mountain` on the command line gives the very \
+         same results."
+    )));
+    if let Some(body) = doc.body() {
+        let _ = body.append_child(&p);
+    }
+    set_body_data("backend", "none");
+}
+
+/// The page's entry point (the binary's `main` on wasm32): starts the studio on the
+/// page's canvas, or explains why it cannot.
+pub fn start() {
+    let started = now_ms();
+    wasm_bindgen_futures::spawn_local(async move {
+        if let Err(e) = run(started).await {
+            show_no_gpu(&e);
+        }
+    });
+}
+
+async fn run(started: f64) -> Result<(), String> {
+    let query = web_sys::window()
+        .map(|w| w.location().search().unwrap_or_default())
+        .unwrap_or_default();
+    let params = PageParams::parse(&query)?;
+    let mut studio = studio_for(&params).map_err(|e| e.to_string())?;
+    let canvas = document()
+        .get_element_by_id(CANVAS_ID)
+        .ok_or_else(|| format!("the page has no <canvas id=\"{CANVAS_ID}\">"))?
+        .dyn_into::<web_sys::HtmlCanvasElement>()
+        .map_err(|_| format!("#{CANVAS_ID} is not a canvas"))?;
+    // eframe's wgpu painter asks for WebGPU and falls back to WebGL2 when the browser has
+    // no WebGPU adapter (wgpu::util::new_instance_with_webgpu_detection).
+    let options = eframe::WebOptions::default();
+    let runner = eframe::WebRunner::new();
+    runner
+        .start(
+            canvas,
+            options,
+            Box::new(move |cc| {
+                let gpu = cc.wgpu_render_state.clone().ok_or("no wgpu render state")?;
+                set_body_data("backend", &format!("{:?}", gpu.adapter.get_info().backend));
+                view::ColonyGpu::install(&gpu);
+                let ctx = cc.egui_ctx.clone();
+                studio.connect(move || ctx.request_repaint())?;
+                if params.autostart {
+                    studio.command(Command::Start);
+                }
+                Ok(Box::new(PageApp {
+                    app: StudioApp {
+                        studio,
+                        gpu: Some(gpu),
+                    },
+                    started,
+                    first_frame: true,
+                    published: None,
+                    files_open: false,
+                    inbox: Rc::default(),
+                    shot: Arc::default(),
+                    message: None,
+                }))
+            }),
+        )
+        .await
+        .map_err(|e| {
+            e.as_string()
+                .unwrap_or_else(|| format!("{e:?}"))
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" ")
+        })
+}
+
+/// The studio for the page's parameters: the shipped configuration, as `hexevo studio`
+/// starts from.
+fn studio_for(p: &PageParams) -> crate::error::Result<Studio> {
+    let base = ExperimentConfig::shipped();
+    let mut settings = Settings::of(&base, &p.env);
+    if let Some(s) = p.seed {
+        settings.seed = s;
+    }
+    if let Some(n) = p.generations {
+        settings.generations = n;
+    }
+    let (_, env) = settings.resolve(&base)?;
+    // The run is held in memory; the folder name only labels it.
+    let out = default_out(&env.name, settings.seed);
+    let mut studio = Studio::new(base, settings, out)?;
+    studio.dark = !p.light;
+    Ok(studio)
+}
+
+/// A file the user picked, read into text: (file name, contents).
+type Picked = Rc<RefCell<Option<(String, String)>>>;
+
+/// The page's app: the studio, plus what only a page has (the Files window, the hidden
+/// CSV, the body's data attributes).
+struct PageApp {
+    app: StudioApp,
+    started: f64,
+    first_frame: bool,
+    /// Length of the `generations.csv` last published to the page.
+    published: Option<usize>,
+    files_open: bool,
+    inbox: Picked,
+    /// A screenshot the Files window asked for, once eframe has taken it.
+    shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
+    message: Option<String>,
+}
+
+impl PageApp {
+    /// Copies the live run's `generations.csv` into the page when it has grown.
+    fn publish(&mut self) {
+        let Some(w) = &self.app.studio.live.worker else {
+            return;
+        };
+        let len = w
+            .with_files(|f| f.get("generations.csv").map(str::len))
+            .flatten();
+        if len == self.published {
+            return;
+        }
+        self.published = len;
+        let csv = w
+            .with_files(|f| f.get("generations.csv").map(str::to_owned))
+            .flatten()
+            .unwrap_or_default();
+        if let Some(pre) = document().get_element_by_id(CSV_ID) {
+            pre.set_text_content(Some(&csv));
+        }
+        set_body_data(
+            "generations",
+            &self.app.studio.live.generations_done().to_string(),
+        );
+        set_body_data("frame-stats", &self.app.studio.frame_stats_line());
+    }
+
+    /// A file of the live run, if it has been written.
+    fn run_file(&self, name: &str) -> Option<String> {
+        let w = self.app.studio.live.worker.as_ref()?;
+        w.with_files(|f| f.get(name).map(str::to_owned)).flatten()
+    }
+
+    fn files_ui(&mut self, ctx: &egui::Context) {
+        let mut open = self.files_open;
+        egui::Window::new("Files")
+            .open(&mut open)
+            // Over the colony view's top, clear of the Experiment panel.
+            .default_pos(egui::pos2(330.0, 70.0))
+            .resizable(false)
+            .show(ctx, |ui| {
+                ui.label("The run lives in this page: download its files to keep them.");
+                ui.horizontal(|ui| {
+                    for name in ["generations.csv", "best.json"] {
+                        let file = self.run_file(name);
+                        let b = ui
+                            .add_enabled(file.is_some(), egui::Button::new(format!("Download {name}")))
+                            .on_hover_text(match name {
+                                "best.json" => {
+                                    "the final best design (written after the last generation)"
+                                }
+                                _ => "one row per generation, as `hexevo evolve` writes it",
+                            });
+                        if b.clicked() {
+                            if let Some(text) = file {
+                                self.message = download(name, text.as_bytes(), "text/plain").err();
+                            }
+                        }
+                    }
+                    if ui
+                        .button("Download view.png")
+                        .on_hover_text("a PNG of the studio as it is shown now")
+                        .clicked()
+                    {
+                        let slot = self.shot.clone();
+                        let wake = ctx.clone();
+                        ctx.request_screenshot(move |img| {
+                            *slot.lock().expect("screenshot slot") = Some(img);
+                            wake.request_repaint();
+                        });
+                    }
+                });
+                ui.separator();
+                if ui
+                    .button("Open environment TOML…")
+                    .on_hover_text("an environment file, as `hexevo envs show FILE` reads it: a new run in it")
+                    .clicked()
+                {
+                    pick_file(".toml", self.inbox.clone());
+                }
+                if ui
+                    .button("Open generations.csv or best.json…")
+                    .on_hover_text("a run's files (from `hexevo evolve` or a download): browse its designs, read-only")
+                    .clicked()
+                {
+                    pick_file(".csv,.json", self.inbox.clone());
+                }
+                if let Some(m) = &self.message {
+                    ui.label(egui::RichText::new(m).weak());
+                }
+            });
+        self.files_open = open;
+    }
+
+    /// Saves a screenshot the Files window asked for as `view.png`.
+    fn take_screenshot(&mut self) {
+        let Some(image) = self.shot.lock().expect("screenshot slot").take() else {
+            return;
+        };
+        let [w, h] = image.size;
+        let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+        let mut png = Vec::new();
+        let encoded = image::RgbaImage::from_raw(w as u32, h as u32, rgba)
+            .ok_or_else(|| "screenshot size".to_string())
+            .and_then(|img| {
+                img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+                    .map_err(|e| e.to_string())
+            });
+        self.message = match encoded {
+            Ok(()) => download("view.png", &png, "image/png").err(),
+            Err(e) => Some(format!("view.png: {e}")),
+        };
+    }
+
+    /// Applies a picked environment file: a new run in it.
+    fn take_picked(&mut self) {
+        let Some((name, text)) = self.inbox.borrow_mut().take() else {
+            return;
+        };
+        let studio = &mut self.app.studio;
+        self.message = Some(if name.ends_with(".toml") {
+            match studio.use_environment_text(&name, &text) {
+                Ok(()) => format!("{name}: loaded; Start evolves in it"),
+                Err(e) => e.to_string(),
+            }
+        } else {
+            match studio.open_run_text(&name, &text) {
+                Ok(()) => format!("{name}: opened read-only (Run browser: back to the live run)"),
+                Err(e) => e.to_string(),
+            }
+        });
+    }
+}
+
+impl eframe::App for PageApp {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        if self.first_frame {
+            self.first_frame = false;
+            // performance.now() counts from the navigation: the page's time to its first
+            // frame, download and compilation of the module included.
+            let now = now_ms();
+            set_body_data("first-frame-ms", &format!("{:.0}", now - self.started));
+            set_body_data("first-frame-since-load-ms", &format!("{now:.0}"));
+        }
+        self.take_screenshot();
+        self.take_picked();
+        egui::Panel::top("hexevo-page").show(ui, |ui| {
+            ui.horizontal(|ui| {
+                ui.toggle_value(&mut self.files_open, "Files")
+                    .on_hover_text(
+                        "download the run (generations.csv, best.json, a PNG), open an environment",
+                    );
+                ui.label(
+                    egui::RichText::new(
+                        "hexevo in your browser: the same GA as the command line, bit for bit",
+                    )
+                    .weak(),
+                );
+            });
+        });
+        self.app.ui(ui, frame);
+        self.files_ui(&ctx);
+        self.publish();
+    }
+}
+
+/// Offers `bytes` to the user as a download named `name`.
+fn download(name: &str, bytes: &[u8], mime: &str) -> Result<(), String> {
+    let fail = |e: wasm_bindgen::JsValue| format!("{name}: download failed ({e:?})");
+    let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
+    let opts = web_sys::BlobPropertyBag::new();
+    opts.set_type(mime);
+    let blob =
+        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &opts).map_err(fail)?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(fail)?;
+    let a = document()
+        .create_element("a")
+        .map_err(fail)?
+        .dyn_into::<web_sys::HtmlAnchorElement>()
+        .map_err(|_| format!("{name}: no <a>"))?;
+    a.set_href(&url);
+    a.set_download(name);
+    a.click();
+    web_sys::Url::revoke_object_url(&url).map_err(fail)
+}
+
+/// Opens the browser's file picker for `accept` (e.g. ".toml") and puts the picked file's
+/// name and text into `inbox` once read.
+fn pick_file(accept: &str, inbox: Picked) {
+    let Ok(input) = document()
+        .create_element("input")
+        .map(|e| e.unchecked_into::<web_sys::HtmlInputElement>())
+    else {
+        return;
+    };
+    input.set_type("file");
+    input.set_accept(accept);
+    let picked = input.clone();
+    let on_change = wasm_bindgen::closure::Closure::once_into_js(move || {
+        let Some(file) = picked.files().and_then(|l| l.get(0)) else {
+            return;
+        };
+        let name = file.name();
+        wasm_bindgen_futures::spawn_local(async move {
+            let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
+            if let Some(text) = text.ok().and_then(|t| t.as_string()) {
+                *inbox.borrow_mut() = Some((name, text));
+            }
+        });
+    });
+    input.set_onchange(Some(on_change.unchecked_ref()));
+    input.click();
+}
