@@ -13,7 +13,7 @@ rustup target add wasm32-unknown-unknown
 want=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
 have=$(wasm-bindgen --version 2>/dev/null | awk '{ print $2 }' || true)
 if [[ "$have" != "$want" ]]; then
-  cargo install wasm-bindgen-cli --version "$want" --locked --force
+  cargo install wasm-bindgen-cli --version "$want" --force
 fi
 
 for tool in node npm; do
