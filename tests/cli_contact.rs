@@ -397,7 +397,7 @@ fn toml_syntax_errors_say_what_is_wrong_at_which_line() {
         ),
         (
             "name = \"x\"\nblocks = []\nsize = 3\n",
-            "bad.toml:3:1: unknown field `size`, expected `name` or `blocks`",
+            "bad.toml:3:1: unknown field `size`, expected one of `name`, `blocks`, `goal`, `ir_light`, `start`",
         ),
         (
             "name = x\nblocks = []\n",
