@@ -3,7 +3,6 @@
 #
 #   cargo build --target wasm32-unknown-unknown --release   (the hexevo binary's page entry)
 #   wasm-bindgen --target web                                (JS glue; must equal Cargo.lock's)
-#   wasm-opt -O2                                             (only if installed)
 #   web/index.html                                           (the page)
 #
 # Needs: rustup target add wasm32-unknown-unknown; cargo install wasm-bindgen-cli --version
@@ -33,13 +32,9 @@ wasm=target/wasm32-unknown-unknown/release/hexevo.wasm
 rm -rf dist.tmp
 mkdir -p dist.tmp
 wasm-bindgen --target web --no-typescript --out-dir dist.tmp --out-name hexevo "$wasm"
-if command -v wasm-opt >/dev/null; then
-  wasm-opt -O2 dist.tmp/hexevo_bg.wasm -o dist.tmp/hexevo_bg.opt.wasm
-  mv dist.tmp/hexevo_bg.opt.wasm dist.tmp/hexevo_bg.wasm
-  opt="after wasm-opt -O2"
-else
-  opt="no wasm-opt installed, not optimised further"
-fi
+# No wasm-opt: Debian 12's binaryen (108) writes a module that Chromium refuses at start-up
+# ("WebAssembly.Table.set(): Argument 1 is invalid for table"), seen in the browser test.
+opt="no wasm-opt: Debian's binaryen 108 breaks the module"
 cp web/index.html dist.tmp/index.html
 rm -rf dist
 mv dist.tmp dist
