@@ -73,11 +73,12 @@ impl LiveRun {
     }
 
     /// Generations per second over the last few generations of this session (`None`
-    /// before two have arrived).
+    /// before they span half a second). Arrivals are when the UI took the summaries, and
+    /// a fast GA hands over several in one frame, so a shorter window would say nonsense.
     pub fn generations_per_second(&self) -> Option<f64> {
         let (first, last) = (self.arrivals.front()?, self.arrivals.back()?);
         let secs = last.duration_since(*first).as_secs_f64();
-        (self.arrivals.len() >= 2 && secs > 0.0).then(|| (self.arrivals.len() - 1) as f64 / secs)
+        (self.arrivals.len() >= 2 && secs >= 0.5).then(|| (self.arrivals.len() - 1) as f64 / secs)
     }
 
     /// Generations evaluated so far (generation numbers are 0..done).

@@ -41,7 +41,7 @@ pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) -> [f64; 4] {
             swatch_ui(ui, c);
             ui.label(name).on_hover_text(match name {
                 "best" | "mean" | "min" => "fitness of the generation's individuals",
-                _ => "individuals that reached the goal in at least one trial, drawn so                           that all of the population is the top of the axis",
+                _ => "individuals that reached the goal in at least one trial, drawn so that all of the population is the top of the axis",
             });
         }
     });

@@ -10,9 +10,10 @@ use crate::app::Studio;
 /// Draws the top bar.
 pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
     ui.horizontal_wrapped(|ui| {
-        // The window's title names the studio; a narrow window keeps the room for controls
-        // (so the bar wraps to no more lines and the colony view keeps its height).
-        if ui.available_width() > 900.0 {
+        // The window's title names the studio; a narrow window, and a run's longer progress
+        // line, keep the room for controls (so the bar stays one line at 1280 px and the
+        // colony view keeps its height).
+        if ui.available_width() > 900.0 && s.successes_bar_text().is_none() {
             ui.heading("hexevo studio");
             ui.separator();
         }
