@@ -8,12 +8,13 @@
 
 use std::path::Path;
 use std::process::Command;
-use std::time::{Duration, Instant};
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use glam::Vec2;
 mod common;
+
+use common::studio::{all_texts, has_text, step_until};
 
 use hexevo::app::editor::Item;
 use hexevo::app::view::{to_scene, to_screen};
@@ -36,26 +37,6 @@ fn harness(out: &Path) -> Harness<'static, Studio> {
     Harness::builder()
         .with_size([1280.0, 800.0])
         .build_ui_state(|ui, s: &mut Studio| s.ui(ui, None), studio(out))
-}
-
-fn all_texts(h: &Harness<'static, Studio>) -> Vec<String> {
-    let texts = std::cell::RefCell::new(Vec::new());
-    let _ = h
-        .query_all_by(|n| {
-            if let Some(l) = n.label() {
-                texts.borrow_mut().push(l.to_string());
-            }
-            if let Some(v) = n.value() {
-                texts.borrow_mut().push(v.to_string());
-            }
-            false
-        })
-        .count();
-    texts.into_inner()
-}
-
-fn has_text(h: &Harness<'static, Studio>, want: &str) -> bool {
-    all_texts(h).iter().any(|t| t.contains(want))
 }
 
 /// Opens the editor with its button.
@@ -288,18 +269,6 @@ fn editor_invalid_placement_shows_the_message_and_is_not_saved() {
     h.step();
     assert_eq!(h.state().editor.check(), Ok(()));
     assert!(!has_text(&h, "invalid:"));
-}
-
-fn step_until(h: &mut Harness<'static, Studio>, what: &str, done: impl Fn(&Studio) -> bool) {
-    let t0 = Instant::now();
-    while !done(h.state()) {
-        assert!(
-            t0.elapsed() < Duration::from_secs(180),
-            "timed out waiting for {what}"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-        h.step();
-    }
 }
 
 /// "Start a run in it": the live run evolves in the edited world, exactly as `hexevo

@@ -7,11 +7,12 @@
 
 use std::path::Path;
 use std::process::Command;
-use std::time::{Duration, Instant};
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 mod common;
+
+use common::studio::step_until;
 
 use hexevo::app::lab::LabEdit;
 use hexevo::app::{studio_from_args, Action, Automation, Studio, StudioArgs};
@@ -58,19 +59,6 @@ fn harness(out: &Path, env: &str) -> Harness<'static, Studio> {
             |ui, s: &mut Studio| s.ui(ui, None),
             studio(out, env, Automation::default()),
         )
-}
-
-/// Steps the UI until `done` (the lab's results arrive between frames), or panics.
-fn step_until(h: &mut Harness<'static, Studio>, what: &str, done: impl Fn(&Studio) -> bool) {
-    let t0 = Instant::now();
-    while !done(h.state()) {
-        assert!(
-            t0.elapsed() < Duration::from_secs(120),
-            "timed out waiting for {what}"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-        h.step();
-    }
 }
 
 fn hexevo(args: &[&str]) -> std::process::Output {

@@ -10,6 +10,8 @@ use egui_kittest::kittest::{NodeT, Queryable};
 use egui_kittest::Harness;
 mod common;
 
+use common::studio::has_text;
+
 use hexevo::app::lessons::{PRESENTER_FONT_SCALE, PRESENTER_REPLAY_SPEED};
 use hexevo::app::remembered::{self, Remembered};
 use hexevo::app::worker::RunState;
@@ -36,27 +38,6 @@ fn harness(out: &std::path::Path) -> Harness<'static, Studio> {
     let mut studio = studio_from_args(&args(out)).expect("studio");
     studio.connect(|| {}).expect("worker");
     harness_of(studio)
-}
-
-/// Every label and value in the accessibility tree.
-fn all_texts(h: &Harness<'static, Studio>) -> Vec<String> {
-    let texts = std::cell::RefCell::new(Vec::new());
-    let _ = h
-        .query_all_by(|n| {
-            if let Some(l) = n.label() {
-                texts.borrow_mut().push(l.to_string());
-            }
-            if let Some(v) = n.value() {
-                texts.borrow_mut().push(v.to_string());
-            }
-            false
-        })
-        .count();
-    texts.into_inner()
-}
-
-fn has_text(h: &Harness<'static, Studio>, want: &str) -> bool {
-    all_texts(h).iter().any(|t| t.contains(want))
 }
 
 /// The Lessons menu opens a lesson: the world (environment and noise profile) becomes the

@@ -4,11 +4,13 @@
 //! colony view (lavapipe), as the window does.
 
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 mod common;
+
+use common::studio::{all_texts, has_text, step_until};
 
 use hexevo::app::replay::Shown;
 use hexevo::app::worker::RunState;
@@ -29,19 +31,6 @@ fn harness(out: &std::path::Path) -> Harness<'static, Studio> {
     Harness::builder()
         .with_size([1280.0, 800.0])
         .build_ui_state(|ui, s: &mut Studio| s.ui(ui, None), studio)
-}
-
-/// Steps the UI until `done` (drains the worker's events each frame), or panics.
-fn step_until(h: &mut Harness<'static, Studio>, what: &str, done: impl Fn(&Studio) -> bool) {
-    let t0 = Instant::now();
-    while !done(h.state()) {
-        assert!(
-            t0.elapsed() < Duration::from_secs(120),
-            "timed out waiting for {what}"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-        h.step();
-    }
 }
 
 #[test]
@@ -316,27 +305,6 @@ fn snapshot(dir: &std::path::Path) -> Vec<(std::path::PathBuf, usize, u64)> {
     }
     out.sort();
     out
-}
-
-/// Every label and value in the accessibility tree.
-fn all_texts(h: &Harness<'static, Studio>) -> Vec<String> {
-    let texts = std::cell::RefCell::new(Vec::new());
-    let _ = h
-        .query_all_by(|n| {
-            if let Some(l) = n.label() {
-                texts.borrow_mut().push(l.to_string());
-            }
-            if let Some(v) = n.value() {
-                texts.borrow_mut().push(v.to_string());
-            }
-            false
-        })
-        .count();
-    texts.into_inner()
-}
-
-fn has_text(h: &Harness<'static, Studio>, want: &str) -> bool {
-    all_texts(h).iter().any(|t| t.contains(want))
 }
 
 /// Item 1: at the default camera the colony with its walls lies inside the view, centred,

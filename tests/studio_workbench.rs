@@ -5,13 +5,14 @@
 //! fail, not skip, without one.
 
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use image::AnimationDecoder;
 
 mod common;
+
+use common::studio::step_until;
 
 use hexevo::app::{studio_from_args, Studio, StudioArgs};
 use hexevo::experiment::RunDir;
@@ -29,19 +30,6 @@ fn harness(out: &Path) -> Harness<'static, Studio> {
     Harness::builder()
         .with_size([1400.0, 900.0])
         .build_ui_state(|ui, s: &mut Studio| s.ui(ui, None), studio)
-}
-
-fn step_until(h: &mut Harness<'static, Studio>, what: &str, done: impl Fn(&Studio) -> bool) {
-    let t0 = Instant::now();
-    while !done(h.state()) {
-        assert!(
-            t0.elapsed() < Duration::from_secs(180),
-            "timed out waiting for {what} (status: {:?})",
-            h.state().message
-        );
-        std::thread::sleep(Duration::from_millis(20));
-        h.step();
-    }
 }
 
 /// A 5-generation CLI run of the small config, in `dir`.

@@ -469,7 +469,7 @@ mod tests {
             Some(Item::IrLight)
         );
         assert_eq!(
-            hit_test(d, c, DVec2::new(275.6 - 14.0, 150.0), 0.0),
+            hit_test(d, c, DVec2::from(c.goal) - DVec2::new(14.0, 0.0), 0.0),
             Some(Item::Goal)
         );
         // Block 0 of central-mountain is at (150, 105); its square is 30 wide.
@@ -552,7 +552,7 @@ mod tests {
         e.draft.goal = [301.0, 150.0];
         assert!(e.check().unwrap_err().starts_with("goal = [301, 150]"));
         assert_eq!(e.invalid_item(), Some(Item::Goal));
-        e.draft.goal = [275.6, 150.0];
+        e.draft.goal = e.base.colony.goal;
         e.draft.name = "a b".into();
         assert!(e.check().unwrap_err().starts_with("name \"a b\""));
     }

@@ -5,3 +5,4 @@ pub mod designs;
 pub mod golden;
 pub mod pixels;
 pub mod run;
+pub mod studio;
