@@ -4,47 +4,12 @@
 //! (Debian: `apt-get install xvfb xauth`) and a Vulkan driver (Mesa's lavapipe). A missing
 //! `xvfb-run` fails the test.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+mod common;
 
-fn find_in_path(name: &str) -> Option<PathBuf> {
-    std::env::var_os("PATH").and_then(|paths| {
-        std::env::split_paths(&paths)
-            .map(|d| d.join(name))
-            .find(|p| p.is_file())
-    })
-}
-
-fn run_with_timeout(mut cmd: Command, timeout: Duration) -> (Option<i32>, String) {
-    let mut child = cmd
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
-    let t0 = Instant::now();
-    loop {
-        if let Some(status) = child.try_wait().expect("wait") {
-            let out = child.wait_with_output().expect("output");
-            let text = format!(
-                "{}{}",
-                String::from_utf8_lossy(&out.stdout),
-                String::from_utf8_lossy(&out.stderr)
-            );
-            return (status.code(), text);
-        }
-        if t0.elapsed() > timeout {
-            let _ = child.kill();
-            let out = child.wait_with_output().expect("output");
-            panic!(
-                "the studio did not exit within {timeout:?}; output:\n{}{}",
-                String::from_utf8_lossy(&out.stdout),
-                String::from_utf8_lossy(&out.stderr)
-            );
-        }
-        std::thread::sleep(Duration::from_millis(100));
-    }
-}
+use common::process::{find_in_path, run_with_timeout};
+use std::path::Path;
+use std::process::Command;
+use std::time::Duration;
 
 fn private_dir(p: &Path) {
     std::fs::create_dir_all(p).expect("dir");

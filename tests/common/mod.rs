@@ -4,5 +4,6 @@
 pub mod designs;
 pub mod golden;
 pub mod pixels;
+pub mod process;
 pub mod run;
 pub mod studio;
