@@ -97,7 +97,13 @@ fn no_documentation_refers_to_spec_md() {
     // The rustdoc comments and the shipped config's comments are documentation too.
     let mut files = markdown_files();
     files.extend(files_under("src", &[".rs"]));
-    files.extend(files_under("assets", &[".toml"]));
+    // A committed study plan is a record fixed by its SHA-256 (a study folder refuses any
+    // other text), so v2's one mention of the first spec stays as it was committed.
+    files.extend(
+        files_under("assets", &[".toml"])
+            .into_iter()
+            .filter(|f| f != "assets/studies/v2.toml"),
+    );
     files.extend(
         files_under("tests", &[".rs"])
             .into_iter()
@@ -160,6 +166,7 @@ fn tiny_results(cfg: &ExperimentConfig, dir: &Path) -> PaperResults {
         }],
         verdict: Verdict {
             holds: [None; 6],
+            supplementary: [None; 3],
             quantities: Vec::new(),
         },
         wall_s: 1.0,
@@ -634,4 +641,20 @@ fn quick_start_first_command_is_the_committed_studio_script() {
     ] {
         assert!(text.contains(needle), "scripts/studio.sh lacks {needle:?}");
     }
+}
+
+#[test]
+fn claim_table_and_design_rule_equal_the_claim_tests_in_the_code() {
+    use hexevo::experiment::claims::{CLAIM_TESTS, DESIGN_RULE};
+    let model = read(MODEL);
+    let rows = table(&model, "| # | the paper reports | the claim holds when |");
+    assert_eq!(rows.len(), CLAIM_TESTS.len(), "{MODEL}: one row per claim");
+    for (k, ((line, cells), (reports, holds))) in rows.iter().zip(CLAIM_TESTS).enumerate() {
+        let want = [(k + 1).to_string(), reports.replace('`', ""), holds.replace('`', "")];
+        assert_eq!(cells, &want, "{MODEL}:{line}: claim {} differs from CLAIM_TESTS", k + 1);
+    }
+    assert!(
+        model.contains(&format!("**The environment's design** is {DESIGN_RULE}")),
+        "{MODEL}: the environment's design must be said as DESIGN_RULE: {DESIGN_RULE}"
+    );
 }

@@ -1,6 +1,7 @@
-//! `hexevo study --quick`: the replication study's whole pipeline (every stage's sweeps,
-//! the claim tests, the bootstrap, the report, its CSVs and figures), and that every number
-//! of the report comes from the runs: perturbing one run's data changes the tables.
+//! `hexevo study PLAN --quick`: the replication study's whole pipeline for both shipped
+//! plans (every stage's sweeps, the claim tests, the bootstrap, the intervals, the report, its
+//! CSVs and figures), that every number of the report comes from the runs (perturbing one
+//! run's data changes the tables) and that a study folder keeps to its plan.
 
 use std::path::Path;
 
@@ -17,8 +18,12 @@ fn read(p: &Path) -> String {
 }
 
 fn study(out: &Path) -> String {
+    study_of("v1", out)
+}
+
+fn study_of(plan: &str, out: &Path) -> String {
     let o = hexevo()
-        .args(["study", "--quick", "--jobs", "2", "--out"])
+        .args(["study", plan, "--quick", "--jobs", "2", "--out"])
         .arg(out)
         .output()
         .unwrap();
@@ -135,6 +140,11 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
     f[mi] = "-1000000".into();
     lines[1] = f.join(",");
     std::fs::write(&run, lines.join("\n") + "\n").unwrap();
+    // The study reads a finished sweep from its measures ledger: as is, the edit is unseen;
+    // with the ledger removed, the sweep is measured again from its run folders.
+    study(&out);
+    assert_eq!(read(&out.join("quantities.csv")), q0, "a ledgered sweep is not re-read");
+    std::fs::remove_file(out.join("measures/default/s1-6.json")).unwrap();
     study(&out);
     let q1 = read(&out.join("quantities.csv"));
     let after = quantity(&q1, "defaults", "central-mountain", "half_gain_generation");
@@ -154,9 +164,22 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
     );
 
     // Another plan in the same folder is refused, nothing written.
+    let other = tmp.path().join("other.toml");
+    std::fs::write(
+        &other,
+        read(Path::new("assets/studies/v1.toml")).replace("seeds = 20", "seeds = 21"),
+    )
+    .unwrap();
+    let listing = || {
+        let mut v: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().path()).collect();
+        v.sort();
+        v
+    };
+    let before = listing();
     let o = hexevo()
-        .args(["study", "--quick", "--seeds", "7", "--out"])
+        .args(["study", "--quick", "--out"])
         .arg(&out)
+        .arg(&other)
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
@@ -165,4 +188,104 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
         err.contains("another plan") && err.lines().count() == 1,
         "{err}"
     );
+    assert_eq!(listing(), before, "nothing written");
+    assert_eq!(read(&out.join("plan.toml")), read(Path::new("assets/studies/v1.toml")));
+}
+
+/// Reads a CSV with the `csv` crate (strict: every record as long as the header), as
+/// `(header, records)`.
+fn csv_table(p: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut r = csv::Reader::from_path(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let header = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|x| {
+            x.unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+                .iter()
+                .map(String::from)
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn study_v2_quick_runs_every_stage_with_intervals_and_valid_data() {
+    use sha2::Digest;
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("v2");
+    let stdout = study_of("v2", &out);
+    assert!(stdout.contains("confirmation default: "), "{stdout}");
+    assert!(stdout.contains("winner: "), "{stdout}");
+
+    let md = read(&out.join("report.md"));
+    let plan_text = read(Path::new("assets/studies/v2.toml"));
+    let sha = format!("{:x}", sha2::Sha256::digest(plan_text.as_bytes()));
+    assert!(md.contains(&sha), "the report states the plan's SHA-256");
+    assert_eq!(read(&out.join("plan.toml")), plan_text);
+    for section in [
+        "## Findings: the confirmation",
+        "## How each claim is tested",
+        "## The selection",
+        "## The search (screen",
+        "## Sensitivity (screen",
+    ] {
+        assert!(md.contains(section), "report.md lacks {section:?}");
+    }
+
+    // Every table is valid CSV; every confirmation probability in the report is claims.csv's,
+    // with its interval.
+    for f in ["claims.csv", "quantities.csv", "sensitivity.csv", "search.csv"] {
+        let (h, rows) = csv_table(&out.join(f));
+        assert!(!rows.is_empty(), "{f} has rows");
+        assert!(rows.iter().all(|r| r.len() == h.len()), "{f}");
+    }
+    let (h, rows) = csv_table(&out.join("claims.csv"));
+    let col = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let conf: Vec<&Vec<String>> = rows.iter().filter(|r| r[col("stage")] == "confirmation").collect();
+    assert!(conf.len() >= 12, "the default and the origin, six claims each");
+    let findings = &md[md.find("## Findings").unwrap()..md.find("## How each claim").unwrap()];
+    for r in &conf {
+        let p: f64 = r[col("probability")].parse().unwrap();
+        let (lo, hi): (f64, f64) = (r[col("lo95")].parse().unwrap(), r[col("hi95")].parse().unwrap());
+        assert!(lo <= hi, "{r:?}");
+        let text = format!("{:.0}% [{:.0}%, {:.0}%]", 100.0 * p, 100.0 * lo, 100.0 * hi);
+        assert!(findings.contains(&text), "{text} not in the findings");
+    }
+    // Every stage is there, and no seed serves two stages.
+    for stage in ["screen", "rung 0", "rung 1", "selection", "confirmation"] {
+        assert!(rows.iter().any(|r| r[col("stage")] == stage), "{stage}");
+    }
+    let family = |stage: &str| match stage {
+        "selection" | "confirmation" => stage.to_string(),
+        _ => "search".to_string(),
+    };
+    let labels = |f: &str| -> std::collections::BTreeSet<String> {
+        rows.iter().filter(|r| family(&r[col("stage")]) == f).map(|r| r[col("seeds")].clone()).collect()
+    };
+    let (search, selection, confirmation) = (labels("search"), labels("selection"), labels("confirmation"));
+    assert!(search.is_disjoint(&selection) && search.is_disjoint(&confirmation));
+    assert!(selection.is_disjoint(&confirmation));
+
+    // The study is made again from its ledgers alone: without the run folders, the same
+    // report and data.
+    let data: Vec<String> = ["report.md", "claims.csv", "search.csv"].iter().map(|f| read(&out.join(f))).collect();
+    std::fs::remove_dir_all(out.join("sweeps")).unwrap();
+    study_of("v2", &out);
+    for (f, before) in ["report.md", "claims.csv", "search.csv"].iter().zip(&data) {
+        assert_eq!(&read(&out.join(f)), before, "{f} from the ledgers");
+    }
+
+    // A ledger's numbers are what the report reads: every confirmation run of the default
+    // loses its sensors, and claim 4's tables follow.
+    let quantities = read(&out.join("quantities.csv"));
+    let ledger = out.join("measures/default/s301-302.json");
+    let mut l: serde_json::Value = serde_json::from_str(&read(&ledger)).unwrap();
+    for r in l["runs"].as_array_mut().unwrap() {
+        r["sensors_on"] = serde_json::json!(0);
+        r["own_success"] = serde_json::json!(1.0);
+    }
+    std::fs::write(&ledger, l.to_string()).unwrap();
+    study_of("v2", &out);
+    assert_ne!(read(&out.join("quantities.csv")), quantities, "the quantities follow the ledger");
 }

@@ -14,6 +14,7 @@ use glam::DVec2;
 use crate::experiment::config::{environment_toml, ExperimentConfig};
 use crate::experiment::fsutil::write_atomic;
 use crate::render::build::EditItem;
+use crate::sim::difficulty::Difficulty;
 use crate::sim::env::{EnvError, MAX_BLOCKS};
 use crate::sim::params::ColonyParams;
 use crate::sim::{Environment, World};
@@ -187,6 +188,8 @@ pub struct Editor {
     drag: Option<Drag>,
     undo: Vec<Draft>,
     redo: Vec<Draft>,
+    /// The difficulty of the draft it was computed for (see [`Editor::difficulty`]).
+    difficulty: Option<(Draft, Difficulty)>,
 }
 
 impl Editor {
@@ -202,6 +205,7 @@ impl Editor {
             drag: None,
             undo: Vec::new(),
             redo: Vec::new(),
+            difficulty: None,
         }
     }
 
@@ -262,6 +266,36 @@ impl Editor {
     /// The item the check fails on, if any (marked in the view).
     pub fn invalid_item(&self) -> Option<Item> {
         self.check_env().err().and_then(|(_, i)| i)
+    }
+
+    /// The draft's difficulty over its nominal blocks: `hexevo envs difficulty`'s shortest
+    /// path, detour ratio and clearance ([`Difficulty::of`] with no jittered draws, about a
+    /// millisecond for 8 blocks: `cargo bench --bench difficulty`). It is computed on the
+    /// UI thread only when the draft has changed and no drag is in progress, so a drag
+    /// costs nothing per frame and shows the last value until the release.
+    pub fn difficulty(&mut self) -> &Difficulty {
+        let stale = self
+            .difficulty
+            .as_ref()
+            .is_none_or(|(d, _)| *d != self.draft);
+        if stale && (self.drag.is_none() || self.difficulty.is_none()) {
+            let d = Difficulty::of(
+                &self.environment(),
+                &self.base.colony,
+                &self.base.robot,
+                0,
+                self.base.evaluation.seed,
+            );
+            self.difficulty = Some((self.draft.clone(), d));
+        }
+        &self.difficulty.as_ref().expect("computed above").1
+    }
+
+    /// Whether [`Editor::difficulty`] is the current draft's (false during a drag).
+    pub fn difficulty_is_current(&self) -> bool {
+        self.difficulty
+            .as_ref()
+            .is_some_and(|(d, _)| *d == self.draft)
     }
 
     /// Whether a drag of an item is in progress.
@@ -555,6 +589,31 @@ mod tests {
         e.draft.goal = e.base.colony.goal;
         e.draft.name = "a b".into();
         assert!(e.check().unwrap_err().starts_with("name \"a b\""));
+    }
+
+    #[test]
+    fn the_difficulty_follows_the_draft_but_not_during_a_drag() {
+        let mut e = editor();
+        let lib = |e: &Editor| {
+            Difficulty::of(&e.environment(), &e.base.colony, &e.base.robot, 0, 0)
+        };
+        let want = lib(&e);
+        assert_eq!(*e.difficulty(), want);
+        assert!(e.difficulty_is_current());
+        let before = e.difficulty().clone();
+        // Drag block 3 (180, 135) in front of the goal: nothing is recomputed until the
+        // release, then the path must go round it.
+        assert!(e.press(DVec2::new(180.0, 135.0), 0.0));
+        assert!(e.drag_to(DVec2::new(230.0, 150.0)));
+        assert_eq!(*e.difficulty(), before);
+        assert!(!e.difficulty_is_current());
+        e.release();
+        let want = lib(&e);
+        assert_eq!(*e.difficulty(), want);
+        assert!(e.difficulty_is_current());
+        assert_ne!(e.difficulty().path, before.path);
+        assert!(e.undo());
+        assert_eq!(*e.difficulty(), before);
     }
 
     #[test]

@@ -9,37 +9,29 @@ use super::sweep::ExecArgs;
 use crate::error::{Error, Result};
 use crate::experiment::claims::CLAIMS;
 use crate::experiment::fsutil::write_atomic;
-use crate::experiment::study::{run_study, StudyPlan};
+use crate::experiment::study::plan::{self, Design};
+use crate::experiment::study::search::{interval_label, run_search, SearchStudy};
+use crate::experiment::study::{open_folder, run_study, Execute, StudyPlan};
 use crate::render::study_plots::draw_study;
 
 /// `hexevo study`.
 #[derive(Debug, Args)]
 pub struct StudyArgs {
-    /// Few seeds, 20 generations, one value per choice, a 1 x 1 grid: checks the whole
+    /// The plan: a study plan file (TOML), or a shipped plan's name (`v1`, `v2`:
+    /// assets/studies/v1.toml, v2.toml). It fixes the base world, the choices and their
+    /// values, every stage's seeds and the rules; see assets/studies/v2.toml.
+    #[arg(value_name = "PLAN")]
+    pub plan: PathBuf,
+    /// The plan at a few seeds per stage, a few settings, 20 generations: checks the whole
     /// pipeline in about a minute (its numbers are not a result).
     #[arg(long)]
     pub quick: bool,
-    /// Seeds per environment of the defaults and the calibrated world (default 20; 6 with
-    /// --quick); the screen and the grid use the first half.
-    #[arg(long, value_name = "N")]
-    pub seeds: Option<u64>,
-    /// Values screened per choice: 1 (the first of each, in the direction of a harder
-    /// world) or 2 (both values around the default; about twice the screen's runs).
-    #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u8).range(1..=2))]
-    pub values: u8,
-    /// Screen only these choices (comma-separated keys, e.g. `gait_step,goal_radius`;
-    /// default: all eleven).
-    #[arg(long, value_name = "KEYS", value_delimiter = ',')]
-    pub choices: Vec<String>,
-    /// The base world every setting is merged over (a file, or a shipped world:
-    /// `original`, `calibrated`); default: the shipped configuration.
-    #[arg(long, value_name = "FILE|NAME")]
-    pub config: Option<PathBuf>,
     /// Study folder (absent or empty; or a study of the same plan, to continue it).
     #[arg(long, value_name = "DIR", default_value = "study-out")]
     pub out: PathBuf,
     /// Also write the report to FILE, its figures to the folder beside it named after it
-    /// (`--docs docs/replication.md`: `docs/replication/*.png`).
+    /// (`--docs docs/replication.md`: `docs/replication/*.png`), and the search design's
+    /// data tables there too.
     #[arg(long, value_name = "FILE")]
     pub docs: Option<PathBuf>,
     /// Where and how the runs execute.
@@ -50,50 +42,97 @@ pub struct StudyArgs {
 /// Runs `hexevo study`.
 pub fn run(a: StudyArgs) -> Result<()> {
     a.exec.check()?;
-    if let Some(n) = a.seeds {
-        if !(5..=1000).contains(&n) {
-            return Err(Error::input(format!(
-                "--seeds {n}: expected 5..=1000 (an experiment is 5 seeds)"
-            )));
+    let file = plan::load(&a.plan)?;
+    a.exec.check_out(&a.out)?;
+    let exec = a.exec.clone();
+    // A cluster runs a stage's arrays side by side; local cores take one sweep at a time.
+    let all_at_once = exec.executor != super::sweep::Executor::Local;
+    match &file.design {
+        Design::V1(v) => {
+            let plan = StudyPlan::from_plan(&file, v, a.quick)?;
+            open_folder(&a.out, &file, a.quick)?;
+            let results = run_study(
+                &plan,
+                &a.out,
+                &mut Execute {
+                    run: &mut |dir| exec.execute_and_wait(dir),
+                    all_at_once,
+                },
+                &mut |line| errln!("{line}"),
+            )?;
+            let figures = draw_study(&results, &a.out)?;
+            crate::experiment::study::write_report(&results, &a.out, &figures)?;
+            if let Some(doc) = &a.docs {
+                copy_to_docs(&a.out, doc)?;
+            }
+            for (k, claim) in CLAIMS.iter().enumerate() {
+                let p = |w: &crate::experiment::study::WorldResult| {
+                    w.probs.probability[k]
+                        .map_or("n/a".to_string(), |p| format!("{:>4.0}%", 100.0 * p))
+                };
+                outln!(
+                    "claim {}: {claim:<48} defaults {} (fresh {}), calibrated {} (fresh {})",
+                    k + 1,
+                    p(&results.default),
+                    p(&results.default_fresh),
+                    p(&results.calibrated),
+                    p(&results.calibrated_fresh)
+                );
+            }
+            outln!(
+                "calibrated world: {}; report: {}",
+                results.calibrated.setting.id(),
+                a.out.join("report.md").display()
+            );
+        }
+        Design::Search(sp) => {
+            let study = SearchStudy::new(&file, sp, a.quick)?;
+            open_folder(&a.out, &file, a.quick)?;
+            let r = run_search(
+                &study,
+                &a.out,
+                &mut Execute {
+                    run: &mut |dir| exec.execute_and_wait(dir),
+                    all_at_once,
+                },
+                &mut |line| errln!("{line}"),
+            )?;
+            crate::experiment::study::search_report::write_search_report(&r, &a.out, &[])?;
+            if let Some(doc) = &a.docs {
+                copy_to_docs(&a.out, doc)?;
+                let stem = doc.with_extension("");
+                for f in crate::experiment::study::search_report::DATA_FILES {
+                    let bytes = std::fs::read(a.out.join(f)).map_err(|e| Error::io(&a.out.join(f), e))?;
+                    write_atomic(&stem.join(f), &bytes)?;
+                }
+            }
+            for j in &r.confirmation {
+                let w = &j.world;
+                let cells: Vec<String> = (0..6)
+                    .map(|k| {
+                        format!(
+                            "{} {}",
+                            w.probs.probability[k]
+                                .map_or("n/a".to_string(), |p| format!("{:.0}%", 100.0 * p)),
+                            interval_label(&w.intervals, k)
+                        )
+                    })
+                    .collect();
+                outln!(
+                    "confirmation {}: {}; claims reproduced {}",
+                    w.setting.id(),
+                    cells.join(", "),
+                    w.probs.reproduced()
+                );
+            }
+            outln!(
+                "winner: {}; {}: {}",
+                r.winner.id(),
+                if r.adopted { "adopted" } else { "the default stays" },
+                r.adoption
+            );
         }
     }
-    a.exec.check_out(&a.out)?;
-    let base = a
-        .config
-        .as_deref()
-        .map(crate::experiment::config::user_table)
-        .transpose()?;
-    let plan = StudyPlan::new(a.quick, a.seeds, Some(a.values as usize), base)?.only(&a.choices)?;
-    let exec = a.exec.clone();
-    let results = run_study(
-        &plan,
-        &a.out,
-        &mut |dir| exec.execute_and_wait(dir),
-        &mut |line| errln!("{line}"),
-    )?;
-    let figures = draw_study(&results, &a.out)?;
-    crate::experiment::study::write_report(&results, &a.out, &figures)?;
-    if let Some(doc) = &a.docs {
-        copy_to_docs(&a.out, doc)?;
-    }
-    for (k, claim) in CLAIMS.iter().enumerate() {
-        let p = |w: &crate::experiment::study::WorldResult| {
-            w.probs.probability[k].map_or("n/a".to_string(), |p| format!("{:>4.0}%", 100.0 * p))
-        };
-        outln!(
-            "claim {}: {claim:<48} defaults {} (fresh {}), calibrated {} (fresh {})",
-            k + 1,
-            p(&results.default),
-            p(&results.default_fresh),
-            p(&results.calibrated),
-            p(&results.calibrated_fresh)
-        );
-    }
-    outln!(
-        "calibrated world: {}; report: {}",
-        results.calibrated.setting.id(),
-        a.out.join("report.md").display()
-    );
     Ok(())
 }
 
@@ -108,7 +147,12 @@ fn copy_to_docs(out: &Path, doc: &Path) -> Result<()> {
     let fig_dir = doc.with_file_name(&stem);
     std::fs::create_dir_all(&fig_dir).map_err(|e| Error::io(&fig_dir, e))?;
     let src = out.join("figures");
-    for entry in std::fs::read_dir(&src).map_err(|e| Error::io(&src, e))? {
+    let entries = if src.exists() {
+        std::fs::read_dir(&src).map_err(|e| Error::io(&src, e))?.collect()
+    } else {
+        Vec::new()
+    };
+    for entry in entries {
         let p = entry.map_err(|e| Error::io(&src, e))?.path();
         if p.extension().is_some_and(|x| x == "png") {
             let bytes = std::fs::read(&p).map_err(|e| Error::io(&p, e))?;

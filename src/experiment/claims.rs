@@ -13,7 +13,7 @@
 //! settings are not resampling noise) and a result never depends on threads.
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::config::ExperimentConfig;
 use super::sweep::CollectedRun;
@@ -50,22 +50,61 @@ pub const CLAIMS: [&str; 6] = [
     "designs are specialised",
 ];
 
+/// How each claim is tested, fixed before any result was seen: per claim, `(what the paper
+/// reports, when hexevo counts the claim as holding)`. [`judge`] implements exactly
+/// these; every report's "How each claim is tested" and docs/model.md's claim table are these
+/// rows word for word (tests/docs.rs).
+pub const CLAIM_TESTS: [(&str, &str); 6] = [
+    (
+        "learning curves rise quickly and keep improving over 512 generations, in 6 of the 7 environments",
+        "in at least 6 of the 7 environments: `M` reaches half its total gain `M(511) - M(0)` by generation 51 (rises quickly), and the least-squares slope of `B` over generations 256..511 is positive with its 95% bootstrap interval (resampling runs) above 0 (keeps improving)",
+    ),
+    (
+        "Random Two did not converge",
+        "random-two: at most 1 of its 5 runs converged; each of the six: at least 3 of 5 converged",
+    ),
+    (
+        "solutions use few sensors; none used the IR light",
+        "over the six environments' designs: mean sensors on <= 4, and no design uses the IR light: in 100 fresh trials the rule is decided by an IR sensor's detection (the lowest detecting slot is IR) at < 1% of its steps",
+    ),
+    (
+        "Single Left Ridge needed the most: 4 sensors and 5 rules",
+        "single-left-ridge has the highest mean sensors on over its 5 runs' final best designs among the six (strictly)",
+    ),
+    (
+        "on the robot (200 steps, more noise) the designs succeeded in 5 environments and failed in Single Left Ridge",
+        "in the `reality-gap` profile (100 fresh trials), single-left-ridge's design has the lowest success rate of the six and below 50%, and each of the other five has >= 50%",
+    ),
+    (
+        "a design evolved for one environment fails in the others",
+        "over the six designs, the mean success rate in the other five environments is < 20%, while each design succeeds >= 80% in its own",
+    ),
+];
+
+/// Which run is an environment's *design* ([`design_of`]), as the reports and docs/model.md
+/// say it.
+pub const DESIGN_RULE: &str =
+    "its run whose final best has the highest fresh success rate (ties: lowest seed)";
+
 /// What the claim tests need of one finished run: its curves, its final best design and
 /// that design over fresh trials (never the training trials).
-#[derive(Clone, Debug, Serialize)]
+///
+/// A study keeps these per sweep folder (`DIR/measures/`, [`super::study::cache`]), so its
+/// report can be made again, and continued in another session, without the run folders:
+/// every field round-trips through JSON exactly (serde_json writes the shortest `f64` that
+/// reads back to the same bits).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunMeasure {
     /// Environment trained in.
     pub env: String,
     /// Seed.
     pub seed: u64,
     /// Mean fitness per generation.
-    #[serde(skip)]
     pub mean_curve: Vec<f64>,
     /// Best fitness per generation.
-    #[serde(skip)]
     pub best_curve: Vec<f64>,
-    /// The final best design.
-    #[serde(skip)]
+    /// The final best design (its 0/1 text, as in `best.txt`).
+    #[serde(with = "chromosome_text")]
     pub best: Chromosome,
     /// Its sensors on.
     pub sensors_on: u32,
@@ -83,6 +122,31 @@ pub struct RunMeasure {
     /// Fresh success rate in each other robot environment (the six but its own), training
     /// profile, in the order of the study's environments. Empty for random-two's runs.
     pub elsewhere: Vec<(String, f64)>,
+    /// The same in the transfer profile (supplementary claim 6 in `reality-gap`).
+    pub elsewhere_transfer: Vec<(String, f64)>,
+    /// The *true* learning curve (supplementary claim 1): `(generation, fitness)` of every
+    /// [`RESCORE_EVERY`]th generation's best and of the last generation's, re-scored as the
+    /// mean fitness over the configuration's fresh evaluation trials (never the 3 training
+    /// trials that chose it), training profile.
+    pub rescored: Vec<(u32, f64)>,
+}
+
+/// Supplementary claim 1 re-scores every this many generations' best on fresh trials.
+pub const RESCORE_EVERY: usize = 16;
+
+/// A chromosome as its 0/1 text in JSON.
+mod chromosome_text {
+    use crate::ga::Chromosome;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(c: &Chromosome, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(c)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Chromosome, D::Error> {
+        let text = String::deserialize(d)?;
+        Chromosome::parse(&text).map_err(serde::de::Error::custom)
+    }
 }
 
 /// The generation by which the mean curve must reach half its gain (51 of 512) and the
@@ -148,15 +212,26 @@ pub fn measure(
         fresh_in(cfg, &world, env, &design, profile).success_rate
     };
     let (own_success, ir_step_fraction) = (run.fresh_success_rate, run.ir_step_fraction);
-    let elsewhere = if env.name == RANDOM_TWO {
-        Vec::new()
-    } else {
+    let others = |profile| -> Vec<(String, f64)> {
+        if env.name == RANDOM_TWO {
+            return Vec::new();
+        }
         robot_envs
             .iter()
             .filter(|e| e.name != env.name && e.name != RANDOM_TWO)
-            .map(|e| (e.name.clone(), success_in(e, training)))
+            .map(|e| (e.name.clone(), success_in(e, profile)))
             .collect()
     };
+    let (elsewhere, elsewhere_transfer) = (others(training), others(transfer));
+    let world = cfg.in_environment(env).world();
+    let n = run.curve.len();
+    let rescored = (0..n)
+        .filter(|g| g % RESCORE_EVERY == 0 || g + 1 == n)
+        .map(|g| {
+            let d = run.curve[g].chromosome.decode();
+            (g as u32, fresh_in(cfg, &world, env, &d, training).mean_fitness)
+        })
+        .collect();
     let mean_curve: Vec<f64> = run.curve.iter().map(|r| r.mean).collect();
     let best_curve: Vec<f64> = run.curve.iter().map(|r| r.best).collect();
     let (_, from) = windows(best_curve.len());
@@ -179,6 +254,8 @@ pub fn measure(
         ir_step_fraction,
         transfer_success: success_in(env, transfer),
         elsewhere,
+        elsewhere_transfer,
+        rescored,
     })
 }
 
@@ -200,6 +277,8 @@ pub struct EnvQuantities {
     pub best_slope: f64,
     /// Lower end of its 95% bootstrap interval over the runs.
     pub best_slope_lo: f64,
+    /// Whether `M` reaches half its total gain by generation n/10 (claim 1's "rises quickly").
+    pub rises_quickly: bool,
     /// Whether `M` rises quickly and `B` keeps improving (claim 1 in this environment).
     pub rises_and_improves: bool,
     /// Mean sensors on over the runs' final bests.
@@ -217,12 +296,21 @@ pub struct EnvQuantities {
     /// The environment's design: mean success in the other five robot environments
     /// (`None` for random-two).
     pub design_elsewhere: Option<f64>,
+    /// Supplementary claim 1: the slope of the *true* learning curve (each run's rescored
+    /// bests, [`RunMeasure::rescored`]) over the second half, fitness per generation (mean
+    /// of the runs'; `NaN` when not judged).
+    pub true_slope: f64,
+    /// Lower end of its 95% bootstrap interval over the runs.
+    pub true_slope_lo: f64,
+    /// Supplementary claim 6: the design's mean success in the other five robot
+    /// environments in the transfer profile (`None` for random-two).
+    pub design_elsewhere_transfer: Option<f64>,
 }
 
 /// Names of [`EnvQuantities`]' fields as they read in CSVs, with their values.
 impl EnvQuantities {
     /// `(name, value)` pairs in a fixed order (`NaN` for an absent value).
-    pub fn named(&self) -> [(&'static str, f64); 11] {
+    pub fn named(&self) -> [(&'static str, f64); 14] {
         [
             ("converged_of_5", self.converged),
             (
@@ -241,6 +329,12 @@ impl EnvQuantities {
                 "design_success_elsewhere",
                 self.design_elsewhere.unwrap_or(f64::NAN),
             ),
+            ("true_slope", self.true_slope),
+            ("true_slope_lo95", self.true_slope_lo),
+            (
+                "design_transfer_elsewhere",
+                self.design_elsewhere_transfer.unwrap_or(f64::NAN),
+            ),
         ]
     }
 }
@@ -251,6 +345,9 @@ impl EnvQuantities {
 pub struct Verdict {
     /// Claims 1..6.
     pub holds: [Option<bool>; 6],
+    /// The supplementary readings ([`SUPPLEMENTARY`]), beside the verdicts; `None` where not
+    /// judgeable or not asked for.
+    pub supplementary: [Option<bool>; 3],
     /// Per environment, in the experiment's order.
     pub quantities: Vec<(String, EnvQuantities)>,
 }
@@ -290,12 +387,47 @@ pub fn quantile(sorted: &[f64], p: f64) -> f64 {
     sorted[((p * (sorted.len() - 1) as f64).round()) as usize]
 }
 
+/// The mean of `v`'s values resampled with replacement `SLOPE_RESAMPLES` times (keyed by
+/// `s`), sorted.
+fn resampled_means(v: &[f64], s: Stream) -> Vec<f64> {
+    let k = v.len() as u64;
+    let mut boot: Vec<f64> = (0..SLOPE_RESAMPLES as u64)
+        .map(|b| {
+            let s = s.child(b);
+            mean((0..k).map(|j| v[s.below(j, k) as usize]))
+        })
+        .collect();
+    boot.sort_by(f64::total_cmp);
+    boot
+}
+
+/// Least-squares slope of the points `(x, y)` with `x >= from`; `NaN` for fewer than two.
+pub fn slope_of_points(points: &[(u32, f64)], from: u32) -> f64 {
+    let p: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|(x, _)| *x >= from)
+        .map(|&(x, y)| (x as f64, y))
+        .collect();
+    if p.len() < 2 {
+        return f64::NAN;
+    }
+    let n = p.len() as f64;
+    let xm = p.iter().map(|q| q.0).sum::<f64>() / n;
+    let ym = p.iter().map(|q| q.1).sum::<f64>() / n;
+    let (mut sxy, mut sxx) = (0.0, 0.0);
+    for (x, y) in &p {
+        sxy += (x - xm) * (y - ym);
+        sxx += (x - xm) * (x - xm);
+    }
+    sxy / sxx
+}
+
 fn env_quantities(
     runs: &[&RunMeasure],
     converged_rate: f64,
     slope_stream: Stream,
+    supplementary: bool,
 ) -> EnvQuantities {
-    let k = runs.len();
     let g = runs.iter().map(|r| r.mean_curve.len()).min().unwrap_or(0);
     let m: Vec<f64> = (0..g)
         .map(|i| mean(runs.iter().map(|r| r.mean_curve[i])))
@@ -311,14 +443,20 @@ fn env_quantities(
     // in y), so resampling runs resamples their slopes.
     let slopes: Vec<f64> = runs.iter().map(|r| r.best_slope).collect();
     let best_slope = mean(slopes.iter().copied());
-    let mut boot: Vec<f64> = (0..SLOPE_RESAMPLES as u64)
-        .map(|b| {
-            let s = slope_stream.child(b);
-            mean((0..k as u64).map(|j| slopes[s.below(j, k as u64) as usize]))
-        })
-        .collect();
-    boot.sort_by(f64::total_cmp);
-    let best_slope_lo = quantile(&boot, 0.025);
+    let best_slope_lo = quantile(&resampled_means(&slopes, slope_stream), 0.025);
+    // The true curve's slope, resampled with its own stream (the fixed test's draws stay).
+    let (true_slope, true_slope_lo) = if supplementary {
+        let from = windows(g).1 as u32;
+        let t: Vec<f64> = runs.iter().map(|r| slope_of_points(&r.rescored, from)).collect();
+        if t.iter().any(|x| x.is_nan()) {
+            (f64::NAN, f64::NAN)
+        } else {
+            let lo = quantile(&resampled_means(&t, slope_stream.child(u64::MAX)), 0.025);
+            (mean(t.iter().copied()), lo)
+        }
+    } else {
+        (f64::NAN, f64::NAN)
+    };
     let rises = half_gain_generation.is_some_and(|h| h <= by as f64);
     let d = design_of(runs);
     EnvQuantities {
@@ -329,6 +467,7 @@ fn env_quantities(
         half_gain_generation,
         best_slope,
         best_slope_lo,
+        rises_quickly: rises,
         rises_and_improves: rises && best_slope > 0.0 && best_slope_lo > 0.0,
         mean_sensors_on: mean(runs.iter().map(|r| r.sensors_on as f64)),
         design_sensors_on: d.sensors_on as f64,
@@ -337,12 +476,27 @@ fn env_quantities(
         design_success: d.own_success,
         design_transfer: d.transfer_success,
         design_elsewhere: (!d.elsewhere.is_empty()).then(|| mean(d.elsewhere.iter().map(|e| e.1))),
+        true_slope,
+        true_slope_lo,
+        design_elsewhere_transfer: (!d.elsewhere_transfer.is_empty())
+            .then(|| mean(d.elsewhere_transfer.iter().map(|e| e.1))),
     }
 }
 
-/// Judges one experiment (docs/replication.md, "How each claim is tested"). `slope_stream`
+/// Judges one experiment ([`CLAIM_TESTS`]) and its supplementary readings. `slope_stream`
 /// keys the resampling of runs for `B`'s slope interval.
 pub fn judge(x: &Experiment<'_>, cfg: &ExperimentConfig, slope_stream: Stream) -> Verdict {
+    judge_with(x, cfg, slope_stream, true)
+}
+
+/// [`judge`], the supplementary readings only when `supplementary` (they double the cost:
+/// the intervals, which judge 80,000 experiments a world, leave them out).
+pub fn judge_with(
+    x: &Experiment<'_>,
+    cfg: &ExperimentConfig,
+    slope_stream: Stream,
+    supplementary: bool,
+) -> Verdict {
     let conv = cfg.evaluation.converged_success_rate;
     let works = cfg.evaluation.transfer_success_rate;
     let q: Vec<(String, EnvQuantities)> = x
@@ -352,7 +506,7 @@ pub fn judge(x: &Experiment<'_>, cfg: &ExperimentConfig, slope_stream: Stream) -
         .map(|(i, (name, runs))| {
             (
                 name.to_string(),
-                env_quantities(runs, conv, slope_stream.child(i as u64)),
+                env_quantities(runs, conv, slope_stream.child(i as u64), supplementary),
             )
         })
         .collect();
@@ -393,11 +547,47 @@ pub fn judge(x: &Experiment<'_>, cfg: &ExperimentConfig, slope_stream: Stream) -
         mean(six.iter().map(|v| v.design_elsewhere.unwrap_or(f64::NAN))) < SPECIALISED_ELSEWHERE
             && all(&|v| v.design_success >= conv)
     });
+    let s1 = (supplementary && q.len() == 7).then(|| {
+        q.iter()
+            .filter(|(_, v)| {
+                v.rises_quickly && v.true_slope > 0.0 && v.true_slope_lo > 0.0
+            })
+            .count()
+            >= 6
+    });
+    let s4 = have_slr.filter(|_| supplementary).map(|slr| {
+        others(slr)
+            .iter()
+            .all(|v| slr.mean_sensors_on >= v.mean_sensors_on)
+    });
+    let s6 = (supplementary && !six.is_empty()).then(|| {
+        mean(six.iter().map(|v| v.design_elsewhere_transfer.unwrap_or(f64::NAN)))
+            < SPECIALISED_ELSEWHERE
+            && all(&|v| v.design_success >= conv)
+    });
     Verdict {
         holds: [c1, c2, c3, c4, c5, c6],
+        supplementary: [s1, s4, s6],
         quantities: q,
     }
 }
+
+/// The supplementary readings, beside the fixed tests (which stay the verdicts): what each
+/// measures, as the reports say it.
+pub const SUPPLEMENTARY: [(&str, &str); 3] = [
+    (
+        "1 (true curve)",
+        "claim 1 with `B` replaced by the true learning curve: every 16th generation's best (and the last) re-scored on 100 fresh trials, so the slope measures learning, not the luck of a best-of-256 3-trial mean; in at least 6 of the 7 environments `M` rises quickly (as claim 1) and the true curve's least-squares slope over the second half is positive with its 95% interval (resampling runs) above 0",
+    ),
+    (
+        "4 (ties count)",
+        "claim 4 with ties counted: single-left-ridge's mean sensors on is at least every other robot environment's",
+    ),
+    (
+        "6 (reality-gap)",
+        "claim 6 measured in the `reality-gap` profile: over the six designs, the mean success in the other five environments in `reality-gap` is < 20%, while each design succeeds >= 80% in its own (training profile, as claim 6)",
+    ),
+];
 
 /// The runs available per environment (all seeds of a world setting), in seed order.
 pub type Pool<'a> = Vec<(&'a str, Vec<&'a RunMeasure>)>;
@@ -437,6 +627,9 @@ pub struct Probabilities {
     pub probability: [Option<f64>; 6],
     /// Per claim: whether it holds in the plain experiment.
     pub plain: [Option<bool>; 6],
+    /// Per supplementary reading ([`SUPPLEMENTARY`]): the fraction of the same experiments
+    /// in which it holds.
+    pub supplementary: [Option<f64>; 3],
     /// Per environment and quantity (in [`EnvQuantities::named`] order).
     pub quantities: Vec<(String, Vec<(&'static str, Spread)>)>,
 }
@@ -455,6 +648,53 @@ impl Probabilities {
     }
 }
 
+/// Experiment `s` of a bootstrap: [`RUNS_PER_EXPERIMENT`] runs per environment drawn with
+/// replacement from `pool`, draw `j` of environment `i` keyed by `s.child(i)` and `j`.
+pub fn draw_experiment<'a>(pool: &Pool<'a>, s: Stream) -> Experiment<'a> {
+    Experiment {
+        envs: pool
+            .iter()
+            .enumerate()
+            .map(|(i, (e, runs))| {
+                let d = s.child(i as u64);
+                let n = runs.len() as u64;
+                (
+                    *e,
+                    (0..RUNS_PER_EXPERIMENT as u64)
+                        .map(|j| runs[d.below(j, n) as usize])
+                        .collect(),
+                )
+            })
+            .collect(),
+    }
+}
+
+/// Per claim, the fraction of `experiments` experiments drawn from `pool` (experiment `b`
+/// keyed by `root.child(b)`, as [`bootstrap`] draws them) in which it holds; `None` where a
+/// claim cannot be judged. The verdicts only: the quantities are not kept.
+pub fn holds_fraction(
+    pool: &Pool<'_>,
+    cfg: &ExperimentConfig,
+    experiments: usize,
+    root: Stream,
+) -> [Option<f64>; 6] {
+    let holds: Vec<[Option<bool>; 6]> = (0..experiments as u64)
+        .into_par_iter()
+        .map(|b| {
+            let s = root.child(b);
+            judge_with(&draw_experiment(pool, s), cfg, s.child(u64::MAX), false).holds
+        })
+        .collect();
+    let mut out = [None; 6];
+    for (k, p) in out.iter_mut().enumerate() {
+        if holds.first().is_some_and(|h| h[k].is_some()) {
+            let n = holds.iter().filter(|h| h[k] == Some(true)).count();
+            *p = Some(n as f64 / experiments.max(1) as f64);
+        }
+    }
+    out
+}
+
 /// Draws `experiments` experiments of [`RUNS_PER_EXPERIMENT`] seeds per environment (with
 /// replacement) from `pool` and judges each; `seed` keys every draw.
 pub fn bootstrap(
@@ -469,23 +709,7 @@ pub fn bootstrap(
         .into_par_iter()
         .map(|b| {
             let s = root.child(b);
-            let x = Experiment {
-                envs: pool
-                    .iter()
-                    .enumerate()
-                    .map(|(i, (e, runs))| {
-                        let d = s.child(i as u64);
-                        let n = runs.len() as u64;
-                        (
-                            *e,
-                            (0..RUNS_PER_EXPERIMENT as u64)
-                                .map(|j| runs[d.below(j, n) as usize])
-                                .collect(),
-                        )
-                    })
-                    .collect(),
-            };
-            judge(&x, cfg, s.child(u64::MAX))
+            judge(&draw_experiment(pool, s), cfg, s.child(u64::MAX))
         })
         .collect();
     let mut probability = [None; 6];
@@ -495,13 +719,20 @@ pub fn bootstrap(
             *p = Some(n as f64 / experiments.max(1) as f64);
         }
     }
+    let mut supplementary = [None; 3];
+    for (k, p) in supplementary.iter_mut().enumerate() {
+        if plain_v.supplementary[k].is_some() {
+            let n = verdicts.iter().filter(|v| v.supplementary[k] == Some(true)).count();
+            *p = Some(n as f64 / experiments.max(1) as f64);
+        }
+    }
     let quantities = plain_v
         .quantities
         .iter()
         .enumerate()
         .map(|(i, (env, pq))| {
             // Each experiment's named quantities in this environment, built once.
-            let drawn: Vec<[(&str, f64); 11]> =
+            let drawn: Vec<[(&str, f64); 14]> =
                 verdicts.iter().map(|x| x.quantities[i].1.named()).collect();
             let spreads = pq
                 .named()
@@ -533,6 +764,7 @@ pub fn bootstrap(
         experiments,
         probability,
         plain: plain_v.holds,
+        supplementary,
         quantities,
     }
 }
@@ -566,6 +798,16 @@ mod tests {
             } else {
                 vec![("x".into(), 0.05); 5]
             },
+            elsewhere_transfer: if env == RANDOM_TWO {
+                vec![]
+            } else {
+                vec![("x".into(), 0.02); 5]
+            },
+            rescored: (0..g)
+                .step_by(RESCORE_EVERY)
+                .chain([g - 1])
+                .map(|i| (i as u32, 9000.0 + if slope_up { i as f64 } else { -(i as f64) }))
+                .collect(),
         }
     }
 
@@ -600,6 +842,52 @@ mod tests {
         ENVS.iter()
             .map(|e| (*e, v.iter().filter(|r| r.env == *e).collect()))
             .collect()
+    }
+
+    #[test]
+    fn the_supplementary_readings_hold_in_a_paper_like_world_and_each_can_fail() {
+        let cfg = ExperimentConfig::shipped();
+        let st = Stream::new(1, Purpose::Bootstrap);
+        let v = paper_like();
+        assert_eq!(judge(&plain(&pool(&v)), &cfg, st).supplementary, [Some(true); 3]);
+        assert_eq!(bootstrap(&pool(&v), &cfg, 20, 7).supplementary, [Some(1.0); 3]);
+        // The intervals' judgements leave them out.
+        assert_eq!(judge_with(&plain(&pool(&v)), &cfg, st, false).supplementary, [None; 3]);
+        let with = |f: &dyn Fn(&mut RunMeasure)| {
+            let mut w = paper_like();
+            w.iter_mut().for_each(f);
+            let j = judge(&plain(&pool(&w)), &cfg, st);
+            (j.holds, j.supplementary)
+        };
+        // The true curve falls in one more environment: the fixed claim 1 still holds (it
+        // reads B), the true-curve reading does not.
+        let (h, s) = with(&|r| {
+            if r.env == "central-mountain" {
+                r.rescored.iter_mut().for_each(|p| p.1 = 9000.0 - p.0 as f64);
+            }
+        });
+        assert_eq!((h[0], s[0]), (Some(true), Some(false)));
+        // A tie on sensors: claim 4 (strictly) fails, the tie-counting reading holds.
+        let (h, s) = with(&|r| {
+            if r.env == "random-one" {
+                r.sensors_on = 4
+            }
+        });
+        assert_eq!((h[3], s[1]), (Some(false), Some(true)));
+        // Designs that work elsewhere in reality-gap only: claim 6 holds, its reality-gap
+        // reading does not.
+        let (h, s) = with(&|r| r.elsewhere_transfer.iter_mut().for_each(|e| e.1 = 0.5));
+        assert_eq!((h[5], s[2]), (Some(true), Some(false)));
+    }
+
+    #[test]
+    fn a_run_measure_round_trips_through_json_exactly() {
+        let mut r = run("central-mountain", 3, true, 0.95, 2);
+        r.mean_curve[7] = 0.1 + 0.2;
+        r.best = Chromosome::from_words([0x0123_4567_89ab_cdef, 42, 7, 1]);
+        let back: RunMeasure = serde_json::from_str(&serde_json::to_string(&r).unwrap()).unwrap();
+        assert_eq!(back, r);
+        assert_eq!(back.mean_curve[7].to_bits(), (0.1f64 + 0.2).to_bits());
     }
 
     #[test]

@@ -340,7 +340,13 @@ impl ExperimentConfig {
         overrides: &[(String, toml::Value)],
         origin: &str,
     ) -> Result<Self> {
-        let mut base = toml::Table::try_from(self).expect("configuration serialises");
+        // Every key the configuration takes: the shipped file's (the one list of keys, which
+        // also holds those a run's config.toml leaves out at their defaults, such as
+        // `ga.elite`), then this configuration's values over it, then the overrides.
+        let mut base = parse_table(DEFAULT_EXPERIMENT, "assets/experiment.toml")?;
+        base.extend(parse_table(DEFAULT_GAITS, "assets/gaits.toml")?);
+        let own = toml::Table::try_from(self).expect("configuration serialises");
+        merge(&mut base, own, "", origin)?;
         let mut user = toml::Table::new();
         for (key, value) in overrides {
             let parts: Vec<&str> = key.split('.').collect();

@@ -236,6 +236,19 @@ impl SweepPlan {
                                 "{origin}: [grid] `{key}` = []: expected at least one value"
                             )));
                         }
+                        // The plan's own keys set these for every cell; a grid over them
+                        // would be silently overridden (seeds) or mix run lengths.
+                        let own = match key.as_str() {
+                            "seed" => Some("seeds"),
+                            "ga.generations" | "generations" => Some("generations"),
+                            "ga.population" | "population" => Some("population"),
+                            _ => None,
+                        };
+                        if let Some(own) = own {
+                            return Err(Error::input(format!(
+                                "{origin}: [grid] `{key}`: not a grid key; the plan's own `{own}` sets it for every cell (a plan has {PLAN_KEYS})"
+                            )));
+                        }
                         plan.grid.push(GridKey {
                             key: key.clone(),
                             values: values.clone(),
@@ -1436,10 +1449,46 @@ mod tests {
         assert!(err("seeds = [1]\n").contains("`environments`"));
         let many =
             format!(
-            "environments = [\"open\"]\nseeds = \"1..1000\"\n[grid]\n\"ga.generations\" = [{}]\n",
+            "environments = [\"open\"]\nseeds = \"1..1000\"\n[grid]\n\"sensors.light_spread_deg\" = [{}]\n",
             (1..=100).map(|i| i.to_string()).collect::<Vec<_>>().join(",")
         );
         assert!(err(&many).contains("100000 tasks"), "{}", err(&many));
+    }
+
+    #[test]
+    fn a_grid_takes_every_config_key_and_refuses_the_plans_own() {
+        // Keys a run's config.toml leaves at their defaults are grid keys like any other.
+        let p = plan(
+            "environments = [\"open\"]\nseeds = [1]\n[grid]\n\"ga.elite\" = [\"keep\", \"reevaluate\"]\n\"fitness.combine\" = [\"min\"]\n",
+        )
+        .unwrap();
+        let s = p.resolve().unwrap();
+        assert_eq!(s.cells.len(), 2);
+        let elites: Vec<String> = s
+            .cells
+            .iter()
+            .map(|c| toml::Value::try_from(c.config.ga.elite).unwrap().to_string())
+            .collect();
+        assert_eq!(elites, ["\"keep\"", "\"reevaluate\""]);
+        assert!(s.cells.iter().all(|c| c.config.to_toml().contains("combine = \"min\"")));
+        // A plan's own keys are refused in [grid], with one line naming the plan's key.
+        let err = |t: &str| plan(t).and_then(|p| p.resolve()).unwrap_err().to_string();
+        for (key, own) in [
+            ("seed", "seeds"),
+            ("generations", "generations"),
+            ("ga.generations", "generations"),
+            ("population", "population"),
+            ("ga.population", "population"),
+        ] {
+            let e = err(&format!(
+                "environments = [\"open\"]\nseeds = [1]\n[grid]\n\"{key}\" = [4]\n"
+            ));
+            assert!(
+                e.starts_with(&format!("p.toml: [grid] `{key}`: not a grid key; the plan's own `{own}`"))
+                    && !e.contains('\n'),
+                "{key}: {e}"
+            );
+        }
     }
 
     #[test]

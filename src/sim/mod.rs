@@ -3,6 +3,7 @@
 //! Pure Rust: no GPU or UI crate, so evolution runs anywhere.
 
 pub mod batch;
+pub mod difficulty;
 pub mod env;
 pub mod gait;
 pub mod geom;

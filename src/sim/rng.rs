@@ -44,6 +44,10 @@ pub enum Purpose {
     Evaluation = 11,
     /// Resampling of runs in the replication study's bootstrap.
     Bootstrap = 12,
+    /// Resampling of an environment's seeds for a claim probability's interval.
+    Interval = 13,
+    /// The replication study's draw of joint settings from its plan's grid.
+    Search = 14,
 }
 
 /// A keyed stream of random numbers. Cheap to copy; deriving a child costs two mixes.

@@ -118,6 +118,7 @@ pub fn ui(ui: &mut Ui, ed: &mut Editor, dark: bool, out: &mut Vec<Action>) {
             );
         }
     }
+    difficulty_ui(ui, ed);
     ui.horizontal(|ui| {
         ui.label("name");
         ui.add(egui::TextEdit::singleline(&mut ed.draft.name).desired_width(140.0))
@@ -166,6 +167,19 @@ pub fn ui(ui: &mut Ui, ed: &mut Editor, dark: bool, out: &mut Vec<Action>) {
     }
     if changed {
         out.push(Action::WorldEdited);
+    }
+}
+
+/// The draft's difficulty, as `hexevo envs difficulty` words it (nominal blocks).
+fn difficulty_ui(ui: &mut Ui, ed: &mut Editor) {
+    let lines = ed.difficulty().nominal_lines();
+    let current = ed.difficulty_is_current();
+    for (k, v) in lines {
+        ui.label(format!("{k}: {v}"))
+            .on_hover_text("From the start area's centre to the goal circle, for the robot's footprint disc (`hexevo envs difficulty FILE` also gives the spread over jittered blocks)");
+    }
+    if !current {
+        ui.label("(difficulty: updated when the drag ends)");
     }
 }
 

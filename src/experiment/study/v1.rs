@@ -1,7 +1,8 @@
-//! The replication study (`hexevo study`): how likely each of the paper's claims is in
-//! hexevo's world, which unpublished choices decide them, and a calibrated world.
+//! The first study's design (`design = "v1"`, `assets/studies/v1.toml`): how likely each of
+//! the paper's claims is in hexevo's world, which unpublished choices decide them, and a
+//! calibrated world.
 //!
-//! It is a sequence of sweeps (`super::sweep`), each an ordinary resumable folder under
+//! It is a sequence of sweeps (`crate::experiment::sweep`), each an ordinary resumable folder under
 //! `DIR/sweeps/<setting>/s<a>-<b>/` (a world setting, seeds a..b), so a study interrupted at
 //! any point continues where it stopped, on local cores or on Slurm:
 //!
@@ -18,302 +19,19 @@
 //! Which settings stages 2 and 3 run depends on the data of the stages before, never on a
 //! clock or a thread, so the same folder always continues the same study.
 
-use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use rayon::prelude::*;
-
-use super::claims::{bootstrap, Pool, Probabilities, RunMeasure, CLAIMS, RANDOM_TWO, REPRODUCES};
-use super::config::{load_environment, ExperimentConfig};
-use super::fsutil::{check_out_dir, write_atomic};
-use super::sweep::{mean_with_interval, Cell, Layout, Sweep, SweepDir, TaskState};
-use crate::error::{Error, Result};
-use crate::sim::rng::{Purpose, Stream};
+use super::cache::{Cache, Worlds};
+use super::choice::{Choice, Setting};
+use super::plan::{PlanFile, V1Plan};
+use super::{run_stage, Execute};
+use crate::error::Result;
+use crate::experiment::claims::{Probabilities, CLAIMS, REPRODUCES};
+use crate::experiment::config::ExperimentConfig;
+use crate::experiment::fsutil::write_atomic;
+use crate::experiment::sweep::Sweep;
 use crate::sim::Environment;
-
-/// A value of a choice.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Value {
-    /// A number.
-    Num(f64),
-    /// A named option.
-    Word(&'static str),
-}
-
-impl std::fmt::Display for Value {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Value::Num(v) => write!(f, "{v}"),
-            Value::Word(w) => f.write_str(w),
-        }
-    }
-}
-
-/// One unpublished choice of the model, with the values the study tries.
-#[derive(Clone, Debug)]
-pub struct Choice {
-    /// Short key (`gait_step`), used in setting ids.
-    pub key: &'static str,
-    /// What it is, for reports.
-    pub label: &'static str,
-    /// `[chosen]` or `[paper]` (a [paper] value is screened but never calibrated).
-    pub tag: &'static str,
-    /// Today's default.
-    pub default: Value,
-    /// The values screened, in order of priority.
-    pub values: Vec<Value>,
-}
-
-impl Choice {
-    /// Whether the calibrated world may change it.
-    pub fn calibratable(&self) -> bool {
-        self.tag != "[paper]"
-    }
-}
-
-/// The gait table's (straight step, turn increment) in `cfg`: straight's `s` and right-1's
-/// heading change.
-pub fn gait_parameters(cfg: &ExperimentConfig) -> (f64, f64) {
-    let s = cfg
-        .gaits
-        .iter()
-        .find(|g| g.name == "straight")
-        .map_or(f64::NAN, |g| g.s);
-    let turn = cfg
-        .gaits
-        .iter()
-        .find(|g| g.name == "right-1")
-        .map_or(f64::NAN, |g| g.dtheta);
-    (s, turn)
-}
-
-/// The choices the study screens, with their defaults read from the base world `base`
-/// (a value equal to its default is not screened). docs/replication.md says why each value.
-pub fn choices(base: &ExperimentConfig) -> Vec<Choice> {
-    use Value::{Num, Word};
-    let (step, turn) = gait_parameters(base);
-    let paper = base.profiles.get("paper");
-    let c = |key, label, tag, default: Value, values: Vec<Value>| Choice {
-        key,
-        label,
-        tag,
-        default,
-        values: values.into_iter().filter(|v| *v != default).collect(),
-    };
-    let elite = match base.ga.elite {
-        crate::ga::ElitePolicy::Reevaluate => "reevaluate",
-        crate::ga::ElitePolicy::Keep => "keep",
-    };
-    let combine = match base.fitness.combine {
-        crate::ga::TrialCombine::Mean => "mean",
-        crate::ga::TrialCombine::Min => "min",
-    };
-    vec![
-        c(
-            "gait_step",
-            "straight step length s of the gait table (units; left-k, right-k: s (1 - k/8))",
-            "[chosen]",
-            Num(step),
-            vec![Num(3.0), Num(7.0)],
-        ),
-        c(
-            "gait_turn",
-            "turn increment of the gait table (degrees; left-k, right-k: -/+ k x it)",
-            "[chosen]",
-            Num(turn),
-            vec![Num(3.0), Num(9.0)],
-        ),
-        c(
-            "gait_noise_s",
-            "gait noise on s in training (+/- units)",
-            "[paper]",
-            Num(paper.map_or(f64::NAN, |p| p.gait_noise_s)),
-            vec![Num(1.0), Num(0.0)],
-        ),
-        c(
-            "light_spread",
-            "full spread of the light sensors' cones (degrees)",
-            "[chosen]",
-            Num(base.sensors.light_spread_deg),
-            vec![Num(15.0), Num(60.0)],
-        ),
-        c(
-            "goal_radius",
-            "goal radius (units)",
-            "[chosen]",
-            Num(base.colony.goal_radius),
-            vec![Num(10.0), Num(25.0)],
-        ),
-        c(
-            "gait_noise_deg",
-            "gait noise on the turn in training (+/- degrees)",
-            "[chosen]",
-            Num(paper.map_or(f64::NAN, |p| p.gait_noise_deg)),
-            vec![Num(2.0), Num(0.0)],
-        ),
-        c(
-            "random_two_layout",
-            "random-two's layout (`envs generate --seed`)",
-            "[chosen]",
-            Num(2.0),
-            vec![Num(4.0), Num(5.0)],
-        ),
-        c(
-            "start_spread",
-            "start-area spread (+/- units in x and y)",
-            "[paper]",
-            Num(base.robot.start_spread),
-            vec![Num(15.0), Num(0.0)],
-        ),
-        c(
-            "ir_light_x",
-            "IR light's position along the top wall (x, units)",
-            "[chosen]",
-            Num(base.colony.ir_light[0]),
-            vec![Num(50.0), Num(250.0)],
-        ),
-        c(
-            "elite",
-            "the elite's fitness",
-            "[chosen]",
-            Word(elite),
-            vec![Word("keep"), Word("reevaluate")],
-        ),
-        c(
-            "fitness",
-            "an individual's fitness from its 3 trials",
-            "[chosen]",
-            Word(combine),
-            vec![Word("min"), Word("mean")],
-        ),
-    ]
-}
-
-/// A world setting: some choices at non-default values (none: the defaults).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Setting {
-    /// `(choice key, value)`, in [`choices`] order.
-    pub values: Vec<(&'static str, Value)>,
-}
-
-/// The gait table of docs/model.md with straight step `s` and turn increment `turn`.
-pub fn gait_table(s: f64, turn: f64) -> toml::Value {
-    let gait = |name: String, s: f64, dtheta: f64| {
-        let mut t = toml::Table::new();
-        t.insert("name".into(), toml::Value::String(name));
-        t.insert("s".into(), toml::Value::Float(s));
-        t.insert("dtheta".into(), toml::Value::Float(dtheta));
-        toml::Value::Table(t)
-    };
-    let mut v = vec![gait("straight".into(), s, 0.0)];
-    for (side, sign) in [("left", -1.0), ("right", 1.0)] {
-        for k in 1..=7 {
-            v.push(gait(
-                format!("{side}-{k}"),
-                s * (1.0 - k as f64 / 8.0),
-                sign * turn * k as f64,
-            ));
-        }
-    }
-    v.push(gait("reverse".into(), -s, 0.0));
-    toml::Value::Array(v)
-}
-
-fn num(v: Value) -> f64 {
-    match v {
-        Value::Num(x) => x,
-        Value::Word(_) => f64::NAN,
-    }
-}
-
-impl Setting {
-    /// The defaults.
-    pub fn defaults() -> Self {
-        Self { values: Vec::new() }
-    }
-
-    /// Folder name and id (`default`, `gait_step=3`, `gait_step=3+goal_radius=10`).
-    pub fn id(&self) -> String {
-        if self.values.is_empty() {
-            return "default".into();
-        }
-        self.values
-            .iter()
-            .map(|(k, v)| format!("{k}={v}"))
-            .collect::<Vec<_>>()
-            .join("+")
-    }
-
-    fn get(&self, key: &str) -> Option<Value> {
-        self.values.iter().find(|(k, _)| *k == key).map(|(_, v)| *v)
-    }
-
-    /// Whether it changes the configuration (not only random-two's layout).
-    pub fn changes_config(&self) -> bool {
-        self.values.iter().any(|(k, _)| *k != "random_two_layout")
-    }
-
-    /// Its keys as a configuration file would hold them (merged over the base world `base`,
-    /// whose gait table gives the parameter the setting does not change).
-    pub fn table(&self, base: &ExperimentConfig) -> toml::Table {
-        let mut root = toml::Table::new();
-        let mut set = |path: &[&str], v: toml::Value| {
-            let mut t = &mut root;
-            for p in &path[..path.len() - 1] {
-                t = t
-                    .entry(p.to_string())
-                    .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-                    .as_table_mut()
-                    .expect("a table");
-            }
-            t.insert(path[path.len() - 1].to_string(), v);
-        };
-        let f = toml::Value::Float;
-        if self.get("gait_step").is_some() || self.get("gait_turn").is_some() {
-            let (s0, t0) = gait_parameters(base);
-            let s = self.get("gait_step").map_or(s0, num);
-            let turn = self.get("gait_turn").map_or(t0, num);
-            set(&["gaits"], gait_table(s, turn));
-        }
-        for (key, v) in &self.values {
-            match (*key, *v) {
-                ("gait_noise_s", v) => set(&["profiles", "paper", "gait_noise_s"], f(num(v))),
-                ("gait_noise_deg", v) => set(&["profiles", "paper", "gait_noise_deg"], f(num(v))),
-                ("light_spread", v) => {
-                    let v = num(v);
-                    set(&["sensors", "light_spread_deg"], f(v));
-                    set(
-                        &["profiles", "paper", "light_spread_deg"],
-                        toml::Value::Array(vec![f(v), f(v)]),
-                    );
-                    // The robot-test world keeps its +/- 1/6 spread around the nominal one.
-                    set(
-                        &["profiles", "reality-gap", "light_spread_deg"],
-                        toml::Value::Array(vec![f(v * 5.0 / 6.0), f(v * 7.0 / 6.0)]),
-                    );
-                }
-                ("goal_radius", v) => set(&["colony", "goal_radius"], f(num(v))),
-                ("ir_light_x", v) => set(
-                    &["colony", "ir_light"],
-                    toml::Value::Array(vec![f(num(v)), f(0.0)]),
-                ),
-                ("start_spread", v) => set(&["robot", "start_spread"], f(num(v))),
-                ("elite", Value::Word(w)) => set(&["ga", "elite"], toml::Value::String(w.into())),
-                ("fitness", Value::Word(w)) => {
-                    set(&["fitness", "combine"], toml::Value::String(w.into()))
-                }
-                _ => {}
-            }
-        }
-        root
-    }
-
-    /// random-two's layout seed, when the setting changes it.
-    pub fn layout(&self) -> Option<u64> {
-        self.get("random_two_layout").map(|v| num(v) as u64)
-    }
-}
 
 /// The study's sizes.
 #[derive(Clone, Debug)]
@@ -345,71 +63,28 @@ pub struct StudyPlan {
 }
 
 impl StudyPlan {
-    /// Keeps only the choices named (all when `keys` is empty); an unknown key is an error
-    /// naming the known ones.
-    pub fn only(mut self, keys: &[String]) -> Result<Self> {
-        if keys.is_empty() {
-            return Ok(self);
-        }
-        let known: Vec<&str> = self.choices.iter().map(|c| c.key).collect();
-        for k in keys {
-            if !known.contains(&k.as_str()) {
-                return Err(Error::input(format!(
-                    "--choices: unknown choice {k:?}; expected some of {}",
-                    known.join(", ")
-                )));
+    /// The study of a `design = "v1"` plan, or its `--quick` version (6 seeds, one value per
+    /// choice, the sizes of [`super::QUICK`]).
+    pub fn from_plan(file: &PlanFile, v: &V1Plan, quick: bool) -> Result<Self> {
+        let mut choices = v.choices.clone();
+        if quick {
+            for c in &mut choices {
+                c.values.truncate(1);
             }
         }
-        self.choices.retain(|c| keys.iter().any(|k| k == c.key));
-        Ok(self)
-    }
-
-    /// The full study (`seeds` = N, default 20; `values` screened per choice, default 1 of
-    /// the 2 each choice lists) or the `--quick` one (one value per choice).
-    pub fn new(
-        quick: bool,
-        seeds: Option<u64>,
-        values: Option<usize>,
-        base: Option<(toml::Table, String)>,
-    ) -> Result<Self> {
-        let (table, origin) = match base {
-            Some((t, o)) => (t, Some(o)),
-            None => (toml::Table::new(), None),
-        };
-        let base_config = ExperimentConfig::from_table(
-            table.clone(),
-            origin.as_deref().unwrap_or("assets/experiment.toml"),
-        )?;
-        let mut choices = choices(&base_config);
-        let keep = if quick { 1 } else { values.unwrap_or(1) };
-        for c in &mut choices {
-            c.values.truncate(keep.max(1));
-        }
-        let (n, fixed, experiments) = if quick {
-            (
-                seeds.unwrap_or(6),
-                vec![
-                    ("ga.generations".to_string(), toml::Value::Integer(20)),
-                    ("ga.population".to_string(), toml::Value::Integer(32)),
-                    ("evaluation.trials".to_string(), toml::Value::Integer(20)),
-                ],
-                200,
-            )
-        } else {
-            (seeds.unwrap_or(20), Vec::new(), 2000)
-        };
+        let n = if quick { 6 } else { v.seeds };
         Ok(Self {
             quick,
             seeds: n,
             screen: (n / 2).max(1),
-            fresh_from: 101,
-            experiments,
-            grid_choices: 2,
-            candidates: 1,
+            fresh_from: v.fresh_from,
+            experiments: if quick { super::QUICK.experiments } else { v.experiments },
+            grid_choices: v.grid_choices,
+            candidates: v.candidates,
             choices,
-            fixed,
-            base: (table, origin),
-            base_config,
+            fixed: if quick { super::quick_overrides() } else { Vec::new() },
+            base: file.base_table.clone(),
+            base_config: file.base_config.clone(),
         })
     }
 
@@ -435,7 +110,7 @@ impl StudyPlan {
     /// A setting's resolved configuration.
     pub fn config(&self, s: &Setting) -> Result<ExperimentConfig> {
         let mut t = self.base.0.clone();
-        deep_merge(&mut t, s.table(&self.base_config));
+        super::choice::deep_merge(&mut t, s.table(&self.base_config));
         let cfg = ExperimentConfig::from_table(t, &format!("study setting {}", s.id()))?;
         if self.fixed.is_empty() {
             Ok(cfg)
@@ -444,81 +119,21 @@ impl StudyPlan {
         }
     }
 
-    /// The environments a setting's own sweep runs: all seven when it changes the
-    /// configuration (random-two in its layout), else only random-two in its layout.
+    /// The environments a setting's own sweep runs ([`super::choice::environments`]).
     pub fn environments(&self, s: &Setting, cfg: &ExperimentConfig) -> Result<Vec<Environment>> {
-        let layout = |seed: u64| {
-            Environment::generate(
-                RANDOM_TWO,
-                cfg.trial.environment_blocks,
-                &cfg.colony,
-                &cfg.robot,
-                Stream::new(seed, Purpose::Environment),
-            )
-            .map_err(Error::input)
-        };
-        if !s.changes_config() {
-            if let Some(seed) = s.layout() {
-                return Ok(vec![layout(seed)?]);
-            }
-        }
-        cfg.paper_experiment
-            .environments
-            .iter()
-            .map(|n| match (n.as_str(), s.layout()) {
-                (RANDOM_TWO, Some(seed)) => layout(seed),
-                _ => load_environment(n, cfg),
-            })
-            .collect()
+        super::choice::environments(s, cfg)
     }
 
     /// The sweep of setting `s` over seeds `a..=b`.
     pub fn sweep(&self, s: &Setting, a: u64, b: u64) -> Result<Sweep> {
         let cfg = self.config(s)?;
-        let envs = self.environments(s, &cfg)?;
-        let text = format!(
-            "# A sweep of `hexevo study`: world setting {}, seeds {a}..{b}.\nname = {:?}\nseeds = \"{a}..{b}\"\n# configuration: cells/base/config.toml; environments: environments/\n",
-            s.id(),
-            s.id()
-        );
-        Ok(Sweep::new(
-            s.id(),
-            text,
-            Layout::Cells,
-            Vec::new(),
-            vec![Cell {
-                id: "base".into(),
-                values: Vec::new(),
-                config: cfg,
-            }],
-            envs,
-            (a..=b).collect(),
-        ))
+        super::choice::sweep(s, cfg, a, b)
     }
-}
-
-/// `over` merged into `into`, tables key by key, every other value replaced.
-fn deep_merge(into: &mut toml::Table, over: toml::Table) {
-    for (k, v) in over {
-        match (into.get_mut(&k), v) {
-            (Some(toml::Value::Table(a)), toml::Value::Table(b)) => deep_merge(a, b),
-            (_, v) => {
-                into.insert(k, v);
-            }
-        }
-    }
-}
-
-/// Where a setting's seeds `a..=b` live.
-pub fn sweep_path(out: &Path, s: &Setting, a: u64, b: u64) -> PathBuf {
-    out.join("sweeps").join(s.id()).join(format!("s{a}-{b}"))
 }
 
 /// Per generation: (generation, [mean, lo, hi] of the mean curve, the same of the best).
 pub type BandedCurve = Vec<(u32, [f64; 3], [f64; 3])>;
 
-/// What reading one run gave: its measures, robot-steps and (start, end) times.
-type ReadRun = std::result::Result<(RunMeasure, u64, [f64; 2]), String>;
 
 /// A world setting judged on some seeds.
 #[derive(Clone, Debug)]
@@ -535,6 +150,24 @@ pub struct WorldResult {
     /// Specialisation: per robot environment, the mean success of its runs' final bests in
     /// each robot environment (same order).
     pub specialisation: Vec<(String, Vec<f64>)>,
+    /// Per claim, the 95% interval of its probability (the search design; `None` in v1).
+    pub intervals: Option<super::intervals::Intervals>,
+    /// Supplementary claim 1, per environment: the true learning curve (every 16th
+    /// generation's best re-scored on fresh trials, [`crate::experiment::claims::RunMeasure::rescored`]),
+    /// `(generation, [mean, lo, hi])` over the seeds with a 95% bootstrap band, and its
+    /// second-half slope `[mean, lo, hi]` over the seeds' slopes.
+    pub true_curves: Vec<TrueCurve>,
+}
+
+/// One environment's true learning curve over a world's seeds (see [`WorldResult::true_curves`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TrueCurve {
+    /// The environment.
+    pub env: String,
+    /// `(generation, [mean, lo95, hi95])` of the re-scored bests.
+    pub points: Vec<(u32, [f64; 3])>,
+    /// The runs' least-squares slopes over the second half: `[mean, lo95, hi95]`.
+    pub slope: [f64; 3],
 }
 
 /// Everything the report shows.
@@ -589,31 +222,15 @@ fn rank_key(p: &Probabilities) -> (usize, f64) {
     (p.reproduced(), p.total())
 }
 
-/// Runs (or resumes) the whole study in `out`, calling `execute` once per stage with the
+/// Runs (or resumes) the whole study in `out`, calling `exec` once per stage with the
 /// sweeps of that stage that are not finished (a Slurm executor submits them all, then
 /// waits), then reads every run and returns what the report shows.
 pub fn run_study(
     plan: &StudyPlan,
     out: &Path,
-    execute: &mut dyn FnMut(&[SweepDir]) -> Result<()>,
+    exec: &mut Execute<'_>,
     progress: &mut dyn FnMut(&str),
 ) -> Result<StudyResults> {
-    let record = plan_record(plan);
-    let record_path = out.join("study.toml");
-    match std::fs::read_to_string(&record_path) {
-        Ok(old) if old == record => {}
-        Ok(_) => {
-            return Err(Error::input(format!(
-                "--out {}: holds a study of another plan (see its study.toml); give the same --quick and --seeds, or a new --out",
-                out.display()
-            )))
-        }
-        Err(_) => {
-            check_out_dir(out)?;
-            std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-            write_atomic(&record_path, record.as_bytes())?;
-        }
-    }
     let mut cache = Cache::default();
     let (n, s) = (plan.seeds, plan.screen);
     let defaults = Setting::defaults();
@@ -624,7 +241,7 @@ pub fn run_study(
     let screen = plan.screen_settings();
     let mut stage = vec![(defaults.clone(), 1, n)];
     stage.extend(screen.iter().map(|x| (x.clone(), 1, s)));
-    run_stage(plan, out, &stage, execute)?;
+    run_stage(plan, out, &stage, &mut cache, exec)?;
     let default_screen = cache.world(plan, out, &defaults, 1, s)?;
     let screened: Vec<WorldResult> = screen
         .iter()
@@ -669,7 +286,7 @@ pub fn run_study(
         grid_settings.len()
     ));
     let stage: Vec<(Setting, u64, u64)> = grid_settings.iter().map(|g| (g.clone(), 1, s)).collect();
-    run_stage(plan, out, &stage, execute)?;
+    run_stage(plan, out, &stage, &mut cache, exec)?;
     let grid: Vec<WorldResult> = grid_settings
         .iter()
         .map(|x| cache.world(plan, out, x, 1, s))
@@ -710,7 +327,7 @@ pub fn run_study(
     } else {
         Vec::new()
     };
-    run_stage(plan, out, &stage, execute)?;
+    run_stage(plan, out, &stage, &mut cache, exec)?;
     let default = cache.world(plan, out, &defaults, 1, n)?;
     let candidates: Vec<WorldResult> = picked
         .iter()
@@ -732,7 +349,7 @@ pub fn run_study(
     if calibrated.setting != defaults {
         stage.push((calibrated.setting.clone(), f0, f1));
     }
-    run_stage(plan, out, &stage, execute)?;
+    run_stage(plan, out, &stage, &mut cache, exec)?;
     let default_fresh = cache.world(plan, out, &defaults, f0, f1)?;
     let calibrated_fresh = cache.world(plan, out, &calibrated.setting, f0, f1)?;
     Ok(StudyResults {
@@ -749,244 +366,6 @@ pub fn run_study(
         robot_steps: cache.robot_steps.values().sum(),
         wall_s: cache.wall.values().sum(),
     })
-}
-
-fn plan_record(plan: &StudyPlan) -> String {
-    let mut s = format!(
-        "# `hexevo study{}`: the plan (a record; the study's stages decide the grid and the\n# candidates from the data).\nseeds = {}\nscreen_seeds = {}\nfresh_seeds = \"{}..{}\"\nbootstrap_experiments = {}\ngrid_choices = {}\ncandidates = {}\n",
-        if plan.quick { " --quick" } else { "" },
-        plan.seeds,
-        plan.screen,
-        plan.fresh_from,
-        plan.fresh_from + plan.seeds - 1,
-        plan.experiments,
-        plan.grid_choices,
-        plan.candidates
-    );
-    if let Some(o) = &plan.base.1 {
-        let _ = writeln!(s, "base_world = {o:?}");
-    }
-    for (k, v) in &plan.fixed {
-        let _ = writeln!(s, "# fixed: {k} = {v}");
-    }
-    s.push_str("\n[choices]\n");
-    for c in &plan.choices {
-        let vals: Vec<String> = c.values.iter().map(|v| format!("\"{v}\"")).collect();
-        let _ = writeln!(
-            s,
-            "{} = [{}]  # {} {}, default {}",
-            c.key,
-            vals.join(", "),
-            c.tag,
-            c.label,
-            c.default
-        );
-    }
-    s
-}
-
-/// Prepares each `(setting, a, b)` sweep and executes those not finished.
-fn run_stage(
-    plan: &StudyPlan,
-    out: &Path,
-    stage: &[(Setting, u64, u64)],
-    execute: &mut dyn FnMut(&[SweepDir]) -> Result<()>,
-) -> Result<()> {
-    let mut todo = Vec::new();
-    for (s, a, b) in stage {
-        let path = sweep_path(out, s, *a, *b);
-        let sweep = plan.sweep(s, *a, *b)?;
-        sweep.prepare(&path)?;
-        let dir = SweepDir::open(&path)?;
-        if dir.status().iter().any(|t| t.state != TaskState::Done) {
-            todo.push(dir);
-        }
-    }
-    if todo.is_empty() {
-        Ok(())
-    } else {
-        execute(&todo)
-    }
-}
-
-/// Measured runs per sweep folder, read once per study invocation.
-#[derive(Default)]
-struct Cache {
-    runs: BTreeMap<PathBuf, Vec<RunMeasure>>,
-    robot_steps: BTreeMap<PathBuf, u64>,
-    wall: BTreeMap<PathBuf, f64>,
-}
-
-impl Cache {
-    /// The measured runs of one sweep folder (every task must be finished).
-    fn sweep(
-        &mut self,
-        plan: &StudyPlan,
-        out: &Path,
-        s: &Setting,
-        a: u64,
-        b: u64,
-    ) -> Result<&[RunMeasure]> {
-        let path = sweep_path(out, s, a, b);
-        if !self.runs.contains_key(&path) {
-            let sweep = plan.sweep(s, a, b)?;
-            let dir = SweepDir::open(&path)?;
-            if dir.list.plan_hash != sweep.list.plan_hash {
-                return Err(Error::input(format!(
-                    "{}: holds runs of another plan (hash {}, the study's {}); give the same --quick and --seeds, or a new --out",
-                    path.display(),
-                    dir.list.plan_hash,
-                    sweep.list.plan_hash
-                )));
-            }
-            let cfg = dir.cell_config("base")?;
-            let envs = sweep.envs.clone();
-            let read: Vec<ReadRun> = dir
-                .list
-                .tasks
-                .par_iter()
-                .map(|t| {
-                    let run = dir.read_run(t)?;
-                    let env = envs
-                        .iter()
-                        .find(|e| e.name == t.env)
-                        .expect("a sweep environment");
-                    let m = super::claims::measure(&cfg, env, &envs, &run)
-                        .map_err(|e| e.to_string())?;
-                    let rd = super::run::RunDir {
-                        path: dir.run_path(t),
-                    };
-                    let steps = rd
-                        .checkpoint()
-                        .ok()
-                        .flatten()
-                        .map_or(0, |c| c.total_robot_steps);
-                    Ok((m, steps, times(&dir.run_path(t))))
-                })
-                .collect();
-            let mut runs = Vec::new();
-            let (mut steps, mut t0, mut t1) = (0u64, f64::INFINITY, 0.0f64);
-            for (t, r) in dir.list.tasks.iter().zip(read) {
-                let (m, s, [a, b]) =
-                    r.map_err(|why| Error::input(format!("{}: {why}", dir.run_path(t).display())))?;
-                runs.push(m);
-                steps += s;
-                t0 = t0.min(a);
-                t1 = t1.max(b);
-            }
-            self.runs.insert(path.clone(), runs);
-            self.robot_steps.insert(path.clone(), steps);
-            self.wall.insert(path.clone(), (t1 - t0).max(0.0));
-        }
-        Ok(&self.runs[&path])
-    }
-
-    /// The runs of setting `s` on seeds `a..=b` per environment (in the paper's order):
-    /// its own sweeps' runs, and the defaults' for the environments it does not run.
-    fn pool(
-        &mut self,
-        plan: &StudyPlan,
-        out: &Path,
-        s: &Setting,
-        a: u64,
-        b: u64,
-    ) -> Result<Vec<RunMeasure>> {
-        let mut runs: Vec<RunMeasure> = Vec::new();
-        for (x, lo, hi) in sweeps_of(plan, s, a, b) {
-            runs.extend(
-                self.sweep(plan, out, &x, lo, hi)?
-                    .iter()
-                    .filter(|r| (a..=b).contains(&r.seed))
-                    .cloned(),
-            );
-        }
-        Ok(runs)
-    }
-
-    fn world(
-        &mut self,
-        plan: &StudyPlan,
-        out: &Path,
-        s: &Setting,
-        a: u64,
-        b: u64,
-    ) -> Result<WorldResult> {
-        let runs = self.pool(plan, out, s, a, b)?;
-        let cfg = plan.config(s)?;
-        let names = &cfg.paper_experiment.environments;
-        let mut pool: Pool<'_> = Vec::new();
-        for n in names {
-            let mut v: Vec<&RunMeasure> = runs.iter().filter(|r| &r.env == n).collect();
-            v.sort_by_key(|r| r.seed);
-            v.dedup_by_key(|r| r.seed);
-            if v.is_empty() {
-                return Err(Error::input(format!(
-                    "{}: no runs of {n} on seeds {a}..{b}",
-                    out.display()
-                )));
-            }
-            pool.push((n.as_str(), v));
-        }
-        let probs = bootstrap(&pool, &cfg, plan.experiments, cfg.evaluation.seed);
-        let curves = pool
-            .iter()
-            .enumerate()
-            .map(|(i, (e, rs))| {
-                let g = rs.iter().map(|r| r.mean_curve.len()).min().unwrap_or(0);
-                let rows = (0..g)
-                    .map(|k| {
-                        let m: Vec<f64> = rs.iter().map(|r| r.mean_curve[k]).collect();
-                        let b: Vec<f64> = rs.iter().map(|r| r.best_curve[k]).collect();
-                        let key = (i as u64) << 32 | k as u64;
-                        (
-                            k as u32,
-                            mean_with_interval(&m, key),
-                            mean_with_interval(&b, key ^ 1 << 63),
-                        )
-                    })
-                    .collect();
-                (e.to_string(), rows)
-            })
-            .collect();
-        let robot: Vec<&str> = names
-            .iter()
-            .map(String::as_str)
-            .filter(|n| *n != RANDOM_TWO)
-            .collect();
-        let specialisation = pool
-            .iter()
-            .filter(|(e, _)| *e != RANDOM_TWO)
-            .map(|(e, rs)| {
-                let row = robot
-                    .iter()
-                    .map(|t| {
-                        let v: Vec<f64> = rs
-                            .iter()
-                            .map(|r| {
-                                if t == e {
-                                    r.own_success
-                                } else {
-                                    r.elsewhere
-                                        .iter()
-                                        .find(|x| x.0 == *t)
-                                        .map_or(f64::NAN, |x| x.1)
-                                }
-                            })
-                            .collect();
-                        v.iter().sum::<f64>() / v.len() as f64
-                    })
-                    .collect();
-                (e.to_string(), row)
-            })
-            .collect();
-        Ok(WorldResult {
-            setting: s.clone(),
-            seeds: format!("{a}..{b}"),
-            probs,
-            curves,
-            specialisation,
-        })
-    }
 }
 
 /// The sweep folders that hold setting `s`'s seeds `a..=b`: its own (all seeds it was run
@@ -1015,21 +394,28 @@ fn sweeps_of(plan: &StudyPlan, s: &Setting, a: u64, b: u64) -> Vec<(Setting, u64
     v
 }
 
-/// (start, end) of a run folder in seconds since the epoch: its config's write time and
-/// its curve's last write.
-fn times(run: &Path) -> [f64; 2] {
-    let t = |p: &Path| {
-        std::fs::metadata(p)
-            .and_then(|m| m.modified())
-            .ok()
-            .and_then(|t| t.duration_since(std::time::UNIX_EPOCH).ok())
-            .map_or(0.0, |d| d.as_secs_f64())
-    };
-    [t(&run.join("config.toml")), t(&run.join("generations.csv"))]
+
+impl Worlds for StudyPlan {
+    fn sweep(&self, s: &Setting, a: u64, b: u64) -> Result<Sweep> {
+        StudyPlan::sweep(self, s, a, b)
+    }
+
+    fn sweeps_of(&self, s: &Setting, a: u64, b: u64) -> Vec<(Setting, u64, u64)> {
+        sweeps_of(self, s, a, b)
+    }
+
+    fn config(&self, s: &Setting, _a: u64, _b: u64) -> Result<ExperimentConfig> {
+        StudyPlan::config(self, s)
+    }
+
+    /// v1 keyed its bootstrap by the world's evaluation seed.
+    fn bootstrap(&self, s: &Setting, _a: u64, _b: u64) -> Result<(usize, u64)> {
+        Ok((self.experiments, StudyPlan::config(self, s)?.evaluation.seed))
+    }
 }
 
 /// The CPU the report was written on (Linux's `/proc/cpuinfo`), for the compute line.
-fn machine() -> String {
+pub(super) fn machine() -> String {
     std::fs::read_to_string("/proc/cpuinfo")
         .ok()
         .and_then(|t| {
@@ -1041,7 +427,7 @@ fn machine() -> String {
         .unwrap_or_else(|| "an unknown CPU".into())
 }
 
-fn pct(p: Option<f64>) -> String {
+pub(super) fn pct(p: Option<f64>) -> String {
     p.map_or("n/a".into(), |p| format!("{:.0}%", 100.0 * p))
 }
 
@@ -1052,7 +438,7 @@ fn mark(p: Option<f64>) -> String {
     }
 }
 
-fn yes(h: Option<bool>) -> &'static str {
+pub(super) fn yes(h: Option<bool>) -> &'static str {
     match h {
         Some(true) => "holds",
         Some(false) => "fails",
@@ -1244,7 +630,7 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
         machine(),
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
-    md.push_str(HOW_TESTED);
+    md.push_str(&how_tested());
     md.push_str("## The claims in both worlds\n\n");
     let _ = writeln!(
         md,
@@ -1299,7 +685,7 @@ pub fn write_report(r: &StudyResults, out: &Path, figures: &StudyFigures) -> Res
              B slope: fitness per generation over the second half, with the lower end of its interval over runs (claim 1 asks > 0). \
              Design: the environment's best run's final best (highest fresh success, ties to the lowest seed).\n",
             w.seeds,
-            super::claims::windows(w.curves.first().map_or(0, |c| c.1.len())).0
+            crate::experiment::claims::windows(w.curves.first().map_or(0, |c| c.1.len())).0
         );
         md.push_str("| environment | converged | half gain (gen) | B slope | mean sensors on | design sensors (IR) | IR-decided steps | design success | on the robot | success elsewhere |\n|---|---|---|---|---|---|---|---|---|---|\n");
         for (env, qs) in &w.probs.quantities {
@@ -1534,22 +920,26 @@ fn findings(r: &StudyResults) -> String {
 }
 
 /// The claim tests, as every report states them (fixed before any result was seen).
-const HOW_TESTED: &str = "## How each claim is tested\n\n\
+/// The "How each claim is tested" section of a report: the definitions, the claim tests of
+/// [`crate::experiment::claims::CLAIM_TESTS`] and how a probability is read.
+pub(super) fn how_tested() -> String {
+    use crate::experiment::claims::{CLAIM_TESTS, DESIGN_RULE};
+    let mut md = format!("## How each claim is tested\n\n\
 An *experiment* is what the paper ran: the 7 environments x 5 runs (seeds), 512 generations, then 100 fresh trials per evaluation. \
 A run *converged* when its final best design succeeds in >= 80% of 100 fresh trials in its own environment. \
-The *environment's design* is its run whose final best has the highest fresh success rate (ties: lowest seed). \
+The *environment's design* is {DESIGN_RULE}. \
 The *six* are the environments other than random-two (the paper's robot environments). \
 `B(g)`, `M(g)`: best and mean fitness of generation g, averaged over the 5 runs.\n\n\
-| # | the paper reports | the claim holds when |\n|---|---|---|\n\
-| 1 | learning curves rise quickly and keep improving over 512 generations, in 6 of the 7 environments | in at least 6 of the 7 environments: `M` reaches half its total gain `M(511) - M(0)` by generation 51 (rises quickly), and the least-squares slope of `B` over generations 256..511 is positive with its 95% bootstrap interval (resampling runs) above 0 (keeps improving) |\n\
-| 2 | Random Two did not converge | random-two: at most 1 of its 5 runs converged; each of the six: at least 3 of 5 converged |\n\
-| 3 | solutions use few sensors; none used the IR light | over the six environments' designs: mean sensors on <= 4, and no design uses the IR light: in 100 fresh trials the rule is decided by an IR sensor's detection (the lowest detecting slot is IR) at < 1% of its steps |\n\
-| 4 | Single Left Ridge needed the most: 4 sensors and 5 rules | single-left-ridge has the highest mean sensors on over its 5 runs' final best designs among the six (strictly) |\n\
-| 5 | on the robot (200 steps, more noise) the designs succeeded in 5 environments and failed in Single Left Ridge | in the `reality-gap` profile (100 fresh trials), single-left-ridge's design has the lowest success rate of the six and below 50%, and each of the other five has >= 50% |\n\
-| 6 | a design evolved for one environment fails in the others | over the six designs, the mean success rate in the other five environments is < 20%, while each design succeeds >= 80% in its own |\n\n\
+| # | the paper reports | the claim holds when |\n|---|---|---|\n");
+    for (k, (reports, holds)) in CLAIM_TESTS.iter().enumerate() {
+        let _ = writeln!(md, "| {} | {reports} | {holds} |", k + 1);
+    }
+    md.push_str("\n\
 A claim's *probability*: from N seeds per environment, draw experiments of 5 seeds each (with replacement, per environment), judge each, and count the fraction in which the claim holds; \
 the plain seeds-1..5 result is beside it. A claim *reproduces* when its probability is >= 50%. Every world setting is resampled with the same seed indices, so differences between settings are not resampling noise. \
-For fewer than 512 generations (`--quick`) the windows scale: half the gain by generation n/10, the slope over n/2..n-1.\n\n";
+For fewer than 512 generations (`--quick`) the windows scale: half the gain by generation n/10, the slope over n/2..n-1.\n\n");
+    md
+}
 
 /// The figures a report embeds (paths relative to the study folder; `None`: not drawn).
 #[derive(Clone, Debug, Default)]
@@ -1568,11 +958,28 @@ pub struct StudyFigures {
 
 #[cfg(test)]
 mod tests {
+    use super::super::choice::{gait_parameters, Value};
+    use super::super::plan::{self, Design};
     use super::*;
+    use crate::experiment::claims::RANDOM_TWO;
+    use crate::experiment::config::load_environment;
+
+    /// The shipped v1 plan, its base replaced by `base`.
+    fn v1_over(base: &str) -> StudyPlan {
+        let text = plan::SHIPPED_PLANS
+            .iter()
+            .find(|(n, _)| *n == "v1")
+            .expect("v1 is shipped")
+            .1
+            .replace("base = \"original\"", &format!("base = \"{base}\""));
+        let file = plan::parse(&text, "v1.toml").unwrap();
+        let Design::V1(v) = &file.design else { panic!("v1 is a v1 design") };
+        StudyPlan::from_plan(&file, v, false).unwrap()
+    }
 
     #[test]
     fn settings_resolve_to_the_same_configs_as_their_config_files() {
-        let plan = StudyPlan::new(false, None, Some(2), None).unwrap();
+        let plan = v1_over("shipped");
         let d = plan.config(&Setting::defaults()).unwrap();
         assert_eq!(
             d.to_toml(),
@@ -1580,39 +987,22 @@ mod tests {
             "defaults are the shipped world"
         );
         let (s0, t0) = gait_parameters(&d);
-        assert_eq!(
-            (s0, t0),
-            (3.0, 6.0),
-            "the calibrated straight step is the default"
-        );
+        assert_eq!((s0, t0), (3.0, 6.0), "the calibrated straight step is the default");
         let s = Setting {
             values: vec![("gait_step", Value::Num(s0)), ("gait_turn", Value::Num(t0))],
         };
-        assert_eq!(
-            plan.config(&s).unwrap().gaits,
-            d.gaits,
-            "the formula gives the shipped gait table"
-        );
-        // Over the original world (`--config original`), the study's base: step 5, and its
+        assert_eq!(plan.config(&s).unwrap().gaits, d.gaits, "the formula gives the shipped gait table");
+        // Over the original world (`--config original`), v1's base: step 5, and its
         // gait_step=3 setting is today's default table.
-        let original = crate::experiment::config::user_table(Path::new("original")).unwrap();
-        let op = StudyPlan::new(false, None, Some(2), Some(original)).unwrap();
+        let op = v1_over("original");
         assert_eq!(gait_parameters(&op.base_config), (5.0, 6.0));
         let three = Setting {
             values: vec![("gait_step", Value::Num(3.0))],
         };
         assert_eq!(op.config(&three).unwrap().gaits, d.gaits);
-        assert_eq!(op.choices[0].values, vec![Value::Num(3.0), Value::Num(7.0)]);
-        assert_eq!(
-            plan.choices[0].values,
-            vec![Value::Num(7.0)],
-            "the default is not screened"
-        );
+        assert_eq!(op.choices[0].values, vec![Value::Num(3.0)], "v1 screened one value");
         let s = Setting {
-            values: vec![
-                ("light_spread", Value::Num(15.0)),
-                ("elite", Value::Word("keep")),
-            ],
+            values: vec![("light_spread", Value::Num(15.0)), ("elite", Value::Word("keep"))],
         };
         let c = plan.config(&s).unwrap();
         assert_eq!(c.sensors.light_spread_deg, 15.0);
@@ -1626,10 +1016,7 @@ mod tests {
         let envs = plan.environments(&l, &d).unwrap();
         assert_eq!(envs.len(), 1);
         assert_eq!(envs[0].name, RANDOM_TWO);
-        assert_ne!(
-            envs[0].blocks,
-            load_environment(RANDOM_TWO, &d).unwrap().blocks
-        );
+        assert_ne!(envs[0].blocks, load_environment(RANDOM_TWO, &d).unwrap().blocks);
         let two = Setting {
             values: vec![("random_two_layout", Value::Num(2.0))],
         };
