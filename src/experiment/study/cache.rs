@@ -7,8 +7,8 @@
 //! **The measures ledger.** A sweep folder's measures, once all its runs are done, are kept in
 //! `DIR/measures/<setting id>/s<a>-<b>.json` ([`Ledger`]: the sweep's plan hash, its
 //! robot-steps and wall time, and every run's [`RunMeasure`]). The study reads a sweep from
-//! its ledger when there is one, and never runs or re-measures it again; so the ledgers (a
-//! few MB for thousands of runs, against GBs of run folders) are all a study needs to make
+//! its ledger when there is one, and never runs or re-measures it again; so the ledgers (about
+//! 18 kB a run, against 180 kB for its run folder) are all a study needs to make
 //! its report again or to continue in another session, and they are what the repository
 //! keeps of a study (`studies/v2/`). A ledger is written atomically, after its sweep is
 //! measured, and checked against the sweep the plan prepares (its plan hash) when read.
