@@ -123,15 +123,18 @@ fn editor_drag_a_block_and_the_goal_then_save() {
     assert_eq!(saved.ir_light, Some(cfg.colony.ir_light));
     assert_eq!(saved.start, Some(cfg.robot.start));
 
-    // `hexevo envs show FILE` prints the file as it is; `hexevo evolve --env FILE` runs in
-    // it and its run folder records the edited world.
+    // `hexevo envs show FILE` prints the file as it is, then its difficulty as comment
+    // lines; `hexevo evolve --env FILE` runs in it and its run folder records the edited
+    // world.
     let show = hexevo(&["envs", "show", file.to_str().unwrap()]);
     assert!(
         show.status.success(),
         "{}",
         String::from_utf8_lossy(&show.stderr)
     );
-    assert_eq!(String::from_utf8_lossy(&show.stdout), text);
+    let shown = String::from_utf8_lossy(&show.stdout);
+    let rest = shown.strip_prefix(text.as_str()).expect("envs show starts with the file");
+    assert!(rest.starts_with("# difficulty") && rest.lines().all(|l| l.starts_with('#')), "{rest}");
     let run = tmp.path().join("cli-run");
     common::run::evolve(
         &run,
