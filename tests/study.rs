@@ -7,6 +7,9 @@ use std::path::Path;
 
 use assert_cmd::Command;
 
+mod common;
+use common::replication::{csv_table, mismatches};
+
 fn hexevo() -> Command {
     let mut c = Command::cargo_bin("hexevo").unwrap();
     c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
@@ -192,23 +195,6 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
     assert_eq!(read(&out.join("plan.toml")), read(Path::new("assets/studies/v1.toml")));
 }
 
-/// Reads a CSV with the `csv` crate (strict: every record as long as the header), as
-/// `(header, records)`.
-fn csv_table(p: &Path) -> (Vec<String>, Vec<Vec<String>>) {
-    let mut r = csv::Reader::from_path(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-    let header = r.headers().unwrap().iter().map(String::from).collect();
-    let rows = r
-        .records()
-        .map(|x| {
-            x.unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-                .iter()
-                .map(String::from)
-                .collect()
-        })
-        .collect();
-    (header, rows)
-}
-
 #[test]
 fn study_v2_quick_runs_every_stage_with_intervals_and_valid_data() {
     use sha2::Digest;
@@ -288,4 +274,25 @@ fn study_v2_quick_runs_every_stage_with_intervals_and_valid_data() {
     std::fs::write(&ledger, l.to_string()).unwrap();
     study_of("v2", &out);
     assert_ne!(read(&out.join("quantities.csv")), quantities, "the quantities follow the ledger");
+
+    // --docs: the report beside its data, and every number the report quotes is the data's.
+    let docs = tmp.path().join("docs");
+    let o = hexevo()
+        .args(["study", "v2", "--quick", "--out"])
+        .arg(&out)
+        .arg("--docs")
+        .arg(docs.join("replication.md"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = read(&docs.join("replication.md"));
+    for f in hexevo::experiment::study::search_report::DATA_FILES {
+        assert!(docs.join("replication").join(f).is_file(), "docs/replication/{f}");
+    }
+    assert_eq!(mismatches(&md, &docs.join("replication")), Vec::<String>::new());
+    // The check sees a number that is not the data's.
+    let (_, rows) = common::replication::md_table(&md, "## Findings", "| # | claim |");
+    let cell = rows[3][2].replace("**", "").replace(" (robust)", "");
+    let edited = md.replacen(&cell, "99% [98%, 100%]", 1);
+    assert!(!mismatches(&edited, &docs.join("replication")).is_empty(), "an edited cell is caught");
 }

@@ -5,5 +5,6 @@ pub mod designs;
 pub mod golden;
 pub mod pixels;
 pub mod process;
+pub mod replication;
 pub mod run;
 pub mod studio;
