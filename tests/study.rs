@@ -253,6 +253,17 @@ fn study_v2_quick_runs_every_stage_with_intervals_and_valid_data() {
     assert!(search.is_disjoint(&selection) && search.is_disjoint(&confirmation));
     assert!(selection.is_disjoint(&confirmation));
 
+    // The layout the rule picked is kept; a binary that picks another is refused.
+    let layout = out.join("layout.toml");
+    let kept = read(&layout);
+    assert!(kept.contains("random_two_layout = 21"), "{kept}");
+    std::fs::write(&layout, kept.replace("= 21", "= 22")).unwrap();
+    let o = hexevo().args(["study", "v2", "--quick", "--out"]).arg(&out).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("layout rule picks seed 21") && err.trim_end().lines().count() == 1, "{err}");
+    std::fs::write(&layout, kept).unwrap();
+
     // The study is made again from its ledgers alone: without the run folders, the same
     // report and data.
     let data: Vec<String> = ["report.md", "claims.csv", "search.csv"].iter().map(|f| read(&out.join(f))).collect();

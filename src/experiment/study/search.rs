@@ -402,6 +402,7 @@ pub fn run_search(
         .filter(|(c, _)| !c.calibratable())
         .map(|(_, s)| s)
         .collect();
+    check_layout(study, out)?;
     progress(&format!(
         "random-two: `envs generate --seed {}` (detour {:.2}x, the first from seed {} at >= {}x)",
         study.layout, study.layout_detour, p.random_two.from, p.random_two.min_detour
@@ -536,6 +537,35 @@ pub fn run_search(
         robot_steps: cache.robot_steps.values().sum(),
         wall_s: cache.wall.values().sum(),
     })
+}
+
+/// The layout the plan's rule picked is kept in `DIR/layout.toml`; a binary whose shortest
+/// path search picks another (its geometry changed) would continue a different study in the
+/// same folder, so it is refused with one line.
+fn check_layout(study: &SearchStudy, out: &Path) -> Result<()> {
+    let path = out.join("layout.toml");
+    let text = format!(
+        "# random-two's layout by the plan's rule, as resolved when this study started.\nrandom_two_layout = {}\n",
+        study.layout
+    );
+    match std::fs::read_to_string(&path) {
+        Ok(old) => {
+            let seed = old
+                .parse::<toml::Table>()
+                .ok()
+                .and_then(|t| t.get("random_two_layout").and_then(toml::Value::as_integer));
+            if seed != Some(study.layout as i64) {
+                return Err(Error::input(format!(
+                    "{}: this study's random-two is `envs generate --seed {}`, but this binary's layout rule picks seed {}; continue it with the binary that started it",
+                    path.display(),
+                    seed.map_or("?".to_string(), |s| s.to_string()),
+                    study.layout
+                )));
+            }
+            Ok(())
+        }
+        Err(_) => crate::experiment::fsutil::write_atomic(&path, text.as_bytes()),
+    }
 }
 
 /// Settings a rung keeps of `n` ranked.
