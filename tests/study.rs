@@ -219,6 +219,19 @@ fn study_v2_quick_runs_every_stage_with_intervals_and_valid_data() {
         assert!(md.contains(section), "report.md lacks {section:?}");
     }
 
+    // Its figures: the confirmation's claims with intervals, and a true learning curve per
+    // confirmation world.
+    let figures: Vec<String> = md
+        .match_indices("](figures/")
+        .map(|(i, _)| md[i + 2..].split(')').next().unwrap().to_string())
+        .collect();
+    assert!(figures.contains(&"figures/claims.png".to_string()), "{figures:?}");
+    assert!(figures.iter().filter(|f| f.contains("true-curves-")).count() >= 2, "{figures:?}");
+    for f in &figures {
+        let (w, h) = image::image_dimensions(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(w >= 1000 && h >= 700, "{f}: {w}x{h}");
+    }
+
     // Every table is valid CSV; every confirmation probability in the report is claims.csv's,
     // with its interval.
     for f in ["claims.csv", "quantities.csv", "sensitivity.csv", "search.csv"] {

@@ -97,7 +97,8 @@ pub fn run(a: StudyArgs) -> Result<()> {
                 },
                 &mut |line| errln!("{line}"),
             )?;
-            crate::experiment::study::search_report::write_search_report(&r, &a.out, &[])?;
+            let figures = crate::render::study_plots::draw_search_study(&r, &a.out)?;
+            crate::experiment::study::search_report::write_search_report(&r, &a.out, &figures)?;
             if let Some(doc) = &a.docs {
                 copy_to_docs(&a.out, doc)?;
                 let stem = doc.with_extension("");

@@ -362,10 +362,14 @@ pub fn report(r: &SearchResults, figures: &[(String, String)]) -> String {
         if r.adopted { "the winner replaces the default" } else { "the default stays" },
         r.adoption
     );
-    for (caption, path) in figures {
+    let (curves, others): (Vec<_>, Vec<_>) = figures.iter().partition(|f| f.1.contains("true-curves"));
+    for (caption, path) in others {
         let _ = writeln!(md, "![{caption}]({path})\n");
     }
     supplementary_section(&mut md, r, &conf);
+    for (caption, path) in curves {
+        let _ = writeln!(md, "![{caption}]({path})\n");
+    }
     md.push_str(&how_tested());
     let _ = writeln!(
         md,

@@ -301,6 +301,20 @@ pub fn plot_curves_with_bands(
     height: u32,
     path: &Path,
 ) -> Result<(), RenderError> {
+    plot_two_curves(panels, bands, ["mean", "best"], width, height, path)
+}
+
+/// [`plot_curves_with_bands`] with the legend's names of the two curves of every panel:
+/// `labels[0]` for a row's first value (drawn in the mean's colour), `labels[1]` for its
+/// second (the best's colour).
+pub fn plot_two_curves(
+    panels: &[CurvePanel],
+    bands: &[CurveBand],
+    labels: [&str; 2],
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), RenderError> {
     register_plot_font();
     let mut buf = vec![255u8; width as usize * height as usize * 3];
     let err = |e: String| RenderError::Png {
@@ -375,7 +389,7 @@ pub fn plot_curves_with_bands(
                     best.stroke_width(2),
                 ))
                 .map_err(|e| err(e.to_string()))?
-                .label("best")
+                .label(labels[1])
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], best.stroke_width(2))
                 });
@@ -385,7 +399,7 @@ pub fn plot_curves_with_bands(
                     mean.stroke_width(2),
                 ))
                 .map_err(|e| err(e.to_string()))?
-                .label("mean")
+                .label(labels[0])
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], mean.stroke_width(2))
                 });

@@ -67,6 +67,19 @@ pub fn claims_chart(
     height: u32,
     path: &Path,
 ) -> Result<(), RenderError> {
+    claims_chart_with_intervals(claims, worlds, &[], width, height, path)
+}
+
+/// [`claims_chart`] with each bar's 95% interval as a whisker: `intervals[w][c]` for world
+/// `w` and claim `c` (worlds past the end of `intervals`, or `None`: no whisker).
+pub fn claims_chart_with_intervals(
+    claims: &[&str],
+    worlds: &[(String, Vec<Option<f64>>)],
+    intervals: &[Vec<Option<(f64, f64)>>],
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), RenderError> {
     draw_png(width, height, path, |root, fs| {
         let e = |x: DrawingAreaErrorKind<_>| x.to_string();
         let n = claims.len().max(1);
@@ -116,6 +129,13 @@ pub fn claims_chart(
                     )
                 })
             });
+            let whiskers = intervals.get(w).into_iter().flatten().enumerate().filter_map(|(c, iv)| {
+                iv.map(|(lo, hi)| {
+                    let y = (n - 1 - c) as f64 + 0.1 + band * (k - 1 - w) as f64 + band * 0.45;
+                    PathElement::new(vec![(lo, y), (hi, y)], BLACK.mix(0.75).stroke_width(2))
+                })
+            });
+            chart.draw_series(whiskers).map_err(e)?;
             chart.draw_series(values).map_err(e)?;
             chart
                 .draw_series(bars)
@@ -524,4 +544,76 @@ mod tests {
         .unwrap();
         assert!(distinct_colours(&h) > 4);
     }
+}
+
+/// The search study's figures, in `out/figures/`: the confirmation's claim probabilities
+/// with their intervals, and per confirmation world the true learning curve (re-scored on
+/// fresh trials) beside `B` (the best of each generation on its training trials), both
+/// averaged over the seeds with 95% bands. Returns `(caption, path)` pairs for the report.
+pub fn draw_search_study(
+    r: &crate::experiment::study::search::SearchResults,
+    out: &Path,
+) -> Result<Vec<(String, String)>, RenderError> {
+    use crate::experiment::study::search_report::world_name;
+    let dir = out.join("figures");
+    std::fs::create_dir_all(&dir).map_err(|e| RenderError::Png {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let conf: Vec<&WorldResult> = r.confirmation.iter().map(|j| &j.world).collect();
+    let worlds: Vec<(String, Vec<Option<f64>>)> = conf
+        .iter()
+        .map(|w| {
+            (
+                format!("{} ({}), seeds {}", world_name(r, &w.setting), w.setting.id(), w.seeds),
+                w.probs.probability.to_vec(),
+            )
+        })
+        .collect();
+    let intervals: Vec<Vec<Option<(f64, f64)>>> = conf
+        .iter()
+        .map(|w| w.intervals.map_or(vec![None; 6], |i| i.to_vec()))
+        .collect();
+    claims_chart_with_intervals(&CLAIMS, &worlds, &intervals, 1100, 720, &dir.join("claims.png"))?;
+    let mut figs = vec![(
+        "Claim probabilities on the confirmation seeds, with 95% intervals".to_string(),
+        "figures/claims.png".to_string(),
+    )];
+    for w in &conf {
+        let name = format!("true-curves-{}.png", world_name(r, &w.setting));
+        let mut panels: Vec<CurvePanel> = Vec::new();
+        let mut bands: Vec<CurveBand> = Vec::new();
+        for t in &w.true_curves {
+            let b = w.curves.iter().find(|(e, _)| *e == t.env).map(|(_, rows)| rows);
+            let at = |g: u32| b.and_then(|rows| rows.iter().find(|r| r.0 == g)).map(|r| r.2);
+            let rows: Vec<(u32, [f64; 3], [f64; 3])> = t
+                .points
+                .iter()
+                .filter_map(|(g, v)| at(*g).map(|bv| (*g, *v, bv)))
+                .collect();
+            panels.push((
+                format!("{}: true slope {:.1} [{:.1}, {:.1}]", t.env, t.slope[0], t.slope[1], t.slope[2]),
+                rows.iter().map(|(g, v, bv)| (*g, v[0], bv[0])).collect(),
+            ));
+            bands.push(rows.iter().map(|(g, v, bv)| (*g, [v[1], v[2]], [bv[1], bv[2]])).collect());
+        }
+        crate::render::figures::plot_two_curves(
+            &panels,
+            &bands,
+            ["true: the best re-scored on fresh trials", "B: the best on its training trials"],
+            1500,
+            1100,
+            &dir.join(&name),
+        )?;
+        figs.push((
+            format!(
+                "The true learning curve against B, {} world ({}), seeds {}",
+                world_name(r, &w.setting),
+                w.setting.id(),
+                w.seeds
+            ),
+            format!("figures/{name}"),
+        ));
+    }
+    Ok(figs)
 }
