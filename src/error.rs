@@ -20,13 +20,17 @@ pub enum Error {
     /// Interrupted by a signal; the run folder is resumable.
     #[error("{0}")]
     Interrupted(String),
+    /// A folder is being written by another hexevo process (it holds the folder's lock).
+    /// Exit code 2.
+    #[error("{0}")]
+    Busy(String),
 }
 
 impl Error {
     /// The process exit code for this error.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Error::Input(_) => EXIT_BAD_INPUT,
+            Error::Input(_) | Error::Busy(_) => EXIT_BAD_INPUT,
             Error::Io(_) | Error::Render(_) => 1,
             Error::Interrupted(_) => EXIT_INTERRUPTED,
         }

@@ -410,44 +410,37 @@ fn collect_names_missing_truncated_and_foreign_runs_and_status_counts_failures()
     assert_eq!(read(&dir.join("runs.csv")).lines().count(), 1 + 5);
     assert!(read(&dir.join("summary.md")).contains("## Not collected"));
 
-    // A run whose checkpoint is garbage fails; status shows it with its error line.
+    // A run whose checkpoint is garbage is damaged, as is the truncated one; the foreign
+    // run is a failure (never overwritten); status shows each with its line.
     let ck = run(4).join("checkpoint.json");
     std::fs::write(&ck, "garbage").unwrap();
     std::fs::remove_file(run(4).join("best.txt")).unwrap();
-    let e = hexevo()
-        .args(["sweep", "task"])
-        .arg(&dir)
-        .args(["--index", "4"])
-        .assert()
-        .code(2)
-        .get_output()
-        .clone();
-    let e = String::from_utf8_lossy(&e.stderr).to_string();
-    assert!(e.contains("checkpoint.json"), "{e}");
-    let st = json(
-        &hexevo()
-            .args(["sweep", "status", "--json"])
-            .arg(&dir)
-            .assert()
-            .success()
-            .get_output()
-            .stdout,
-    );
-    assert_eq!(
-        (
-            st["done"].as_u64(),
-            st["not_started"].as_u64(),
-            st["failed"].as_u64()
-        ),
-        (Some(6), Some(1), Some(1)),
-        "{st}"
-    );
-    let failed = &st["runs"][4];
-    assert_eq!(failed["state"], "failed");
-    assert!(failed["error"]
+    let status = || {
+        json(
+            &hexevo()
+                .args(["sweep", "status", "--json"])
+                .arg(&dir)
+                .assert()
+                .success()
+                .get_output()
+                .stdout,
+        )
+    };
+    let st = status();
+    let counts = |st: &Value| {
+        ["done", "not_started", "damaged", "failed"].map(|k| st[k].as_u64().unwrap())
+    };
+    assert_eq!(counts(&st), [4, 1, 2, 1], "{st}");
+    assert_eq!(st["runs"][4]["state"], "damaged");
+    assert!(st["runs"][4]["error"]
         .as_str()
         .unwrap()
         .contains("checkpoint.json"));
+    assert_eq!(st["runs"][3]["state"], "failed");
+    assert!(st["runs"][3]["error"]
+        .as_str()
+        .unwrap()
+        .contains("another plan"));
     let text = hexevo()
         .args(["sweep", "status"])
         .arg(&dir)
@@ -458,10 +451,34 @@ fn collect_names_missing_truncated_and_foreign_runs_and_status_counts_failures()
         .clone();
     let text = String::from_utf8_lossy(&text).to_string();
     assert!(
-        text.starts_with("sweep \"t\": 8 runs: 6 done, 0 partial, 1 not started, 1 failed"),
+        text.starts_with(
+            "sweep \"t\": 8 runs: 4 done, 0 partial, 1 not started, 2 damaged, 1 failed"
+        ),
         "{text}"
     );
-    assert!(text.contains("failed   task 4:"), "{text}");
+    assert!(text.contains("damaged  task 4:"), "{text}");
+    assert!(text.contains("failed   task 3:"), "{text}");
+    // A task redoes the damaged run; the foreign one it refuses (exit 2), untouched.
+    let e = hexevo()
+        .args(["sweep", "task"])
+        .arg(&dir)
+        .args(["--index", "4"])
+        .assert()
+        .success()
+        .get_output()
+        .clone();
+    let e = String::from_utf8_lossy(&e.stderr).to_string();
+    assert!(e.contains("was damaged, redone from scratch") && e.contains("checkpoint.json"), "{e}");
+    let foreign = read(&run(3).join("config.toml"));
+    one_line_exit_2(
+        hexevo()
+            .args(["sweep", "task"])
+            .arg(&dir)
+            .args(["--index", "3"]),
+        "another plan",
+    );
+    assert_eq!(read(&run(3).join("config.toml")), foreign);
+    assert_eq!(counts(&status()), [5, 1, 1, 1]);
     one_line_exit_2(
         hexevo().args(["sweep", "status"]).arg(tmp.path()),
         "not a sweep folder",

@@ -529,3 +529,83 @@ fn study_on_slurm_equals_the_local_study() {
         );
     }
 }
+
+/// Two submissions of one sweep's array at once (as a user resubmitting while the first
+/// still runs): each task writes its run only under the run's lock, so the runs equal the
+/// single array's. One run is held by this test, as an earlier task still running would
+/// hold it, so that both arrays certainly meet a held run: both skip it and say so. Once it
+/// is released the array completes it, and a finished sweep submits nothing.
+#[test]
+fn an_array_submitted_twice_at_once_gives_the_single_arrays_results() {
+    require_cluster();
+    let tmp = tempdir();
+    let root = std::fs::canonicalize(tmp.path()).unwrap();
+    let plan = root.join("plan.toml");
+    std::fs::write(&plan, PLAN).unwrap();
+    let local = root.join("local");
+    sweep_run(&plan, &local, &["--executor", "local"]);
+    let want = results(&local);
+
+    let dir = root.join("twice");
+    sweep_run(&plan, &dir, &["--executor", "slurm", "--dry-run"]);
+    let runs = run_dirs(&dir);
+    let held = 5;
+    let held_dir = dir.join(&runs[held]);
+    std::fs::create_dir_all(&held_dir).unwrap();
+    let lock = hexevo::experiment::lock::RunLock::acquire(&held_dir).unwrap();
+    // Both arrays queued on hold, then released together: their tasks run side by side.
+    let hold = ["--executor", "slurm", "--sbatch-arg=--hold"];
+    let a = job_id(&sweep_run(&plan, &dir, &hold));
+    let b = job_id(&sweep_run(&plan, &dir, &hold));
+    slurm(&["scontrol", "release", &a]);
+    slurm(&["scontrol", "release", &b]);
+    wait(&a);
+    wait(&b);
+    for id in [&a, &b] {
+        let log = dir.join(format!("slurm/logs/task-{held}.job-{id}.out"));
+        let text = std::fs::read_to_string(&log).unwrap();
+        assert!(
+            text.contains("skipped, running elsewhere")
+                && text.contains(&format!("(pid {})", std::process::id())),
+            "{}: {text}",
+            log.display()
+        );
+    }
+    let st = states(&dir);
+    for (i, s) in st.iter().enumerate() {
+        let want_state = if i == held { "not_started" } else { "done" };
+        assert_eq!(s, want_state, "task {i}: {st:?}");
+    }
+    let others: Vec<String> = (0..TASKS)
+        .filter(|&i| i != held)
+        .map(|i| runs[i].clone())
+        .collect();
+    for run in &others {
+        for f in RESULT_FILES {
+            let k = format!("{run}/{f}");
+            assert!(
+                std::fs::read(dir.join(run).join(f)).ok().as_ref() == want.get(&k),
+                "{k} differs from the local sweep's"
+            );
+        }
+    }
+    let before = modified(&dir, &others);
+    drop(lock);
+
+    // Released: the array completes the run; the results are the single array's.
+    let c = job_id(&sweep_run(&plan, &dir, &["--executor", "slurm"]));
+    wait(&c);
+    assert_eq!(states(&dir), vec!["done"; TASKS]);
+    assert_eq!(
+        results(&dir),
+        want,
+        "two arrays at once differ from the local sweep"
+    );
+    assert_eq!(modified(&dir, &others), before, "finished runs rewritten");
+    // Everything done: nothing is submitted.
+    let out = sweep_run(&plan, &dir, &["--executor", "slurm"]);
+    assert!(
+        !out.contains("submitted") && out.contains("all 8 runs done"),
+        "{out}"
+    );
+}

@@ -360,17 +360,20 @@ fn open_or_create(spec: &RunSpec) -> crate::error::Result<Runner> {
     if cfg!(target_arch = "wasm32") {
         return Runner::in_memory(&spec.config, &spec.env);
     }
+    // The runner keeps the folder's lock while the run is the studio's live run, so the
+    // CLI cannot write it meanwhile (nor the studio a run the CLI is writing).
     let path: &Path = &spec.out;
-    let dir = if path.join("config.toml").is_file() {
+    let (dir, lock) = if path.join("config.toml").is_file() {
         let dir = RunDir::open(path)?;
+        let lock = dir.lock()?;
         if let Some(n) = spec.extend_to {
-            dir.extend_to(n, &format!("extend to {n} generations"))?;
+            dir.extend_to(&lock, n, &format!("extend to {n} generations"))?;
         }
-        dir
+        (dir, lock)
     } else {
         RunDir::create(path, &spec.config, &spec.env)?
     };
-    Runner::open(&dir)
+    Runner::open(&dir, lock)
 }
 
 impl Worker {

@@ -180,13 +180,15 @@ impl SessionSummary {
 
 pub fn run(a: EvolveArgs) -> Result<()> {
     a.threads.check()?;
-    let dir = match &a.resume {
+    // The run folder's lock is held from before the first write to the end.
+    let (dir, lock) = match &a.resume {
         Some(path) => {
             let dir = RunDir::open(path)?;
+            let lock = dir.lock()?;
             if let Some(n) = a.generations {
-                dir.extend_to(n, &format!("--generations {n}"))?;
+                dir.extend_to(&lock, n, &format!("--generations {n}"))?;
             }
-            dir
+            (dir, lock)
         }
         None => {
             let mut cfg = load_config(a.config.as_deref())?;
@@ -233,7 +235,9 @@ pub fn run(a: EvolveArgs) -> Result<()> {
         population: inputs.config.ga.population,
     };
     let t0 = Instant::now();
-    let result = a.threads.install(|| run_evolution(&dir, &mut progress))??;
+    let result = a
+        .threads
+        .install(|| run_evolution(&dir, lock, &mut progress))??;
     let wall = t0.elapsed().as_secs_f64();
     if let Some(bar) = &progress.bar {
         bar.finish_and_clear();

@@ -11,7 +11,7 @@ use super::args::print_json;
 use crate::error::{Error, Result};
 use crate::experiment::slurm::{check_folder, submit, wait_for_job, SlurmOptions};
 use crate::experiment::sweep::{
-    figure_name, run_local, SweepDir, SweepEvent, SweepPlan, TaskState,
+    figure_name, run_local, SweepDir, SweepEvent, SweepPlan, TaskEntry, TaskState,
 };
 use crate::render::figures::{plot_curves_with_bands, CurveBand, CurvePanel};
 
@@ -30,9 +30,9 @@ pub enum SweepCommand {
     /// every local core or as a Slurm job array; re-running it resumes.
     Run(SweepRunArgs),
     /// Run one task of a sweep folder (what each Slurm array task runs): skipped when
-    /// finished, resumed when partial.
+    /// finished or written by another process, resumed when partial, redone when damaged.
     Task(SweepTaskArgs),
-    /// Count done, partial, not started and failed runs of a sweep folder.
+    /// Count done, partial, not started, damaged and failed runs of a sweep folder.
     Status(SweepStatusArgs),
     /// Write runs.csv, curves.csv, summary.md and one learning-curve figure per cell.
     Collect(SweepCollectArgs),
@@ -108,6 +108,14 @@ impl ExecArgs {
                 Ok(true)
             }
             Executor::Slurm => {
+                if !self.dry_run && all_done(sweep) {
+                    errln!(
+                        "nothing to submit to Slurm: all {} runs of {} are done",
+                        sweep.len(),
+                        sweep.path.display()
+                    );
+                    return Ok(true);
+                }
                 self.submit_array(sweep)?;
                 Ok(false)
             }
@@ -157,8 +165,10 @@ impl ExecArgs {
             ));
         }
         // Every array first, so that the cluster runs them side by side; then wait for each.
+        // A finished sweep submits nothing.
+        let sweeps: Vec<&SweepDir> = sweeps.iter().filter(|s| !all_done(s)).collect();
         let mut ids = Vec::new();
-        for sweep in sweeps {
+        for sweep in &sweeps {
             ids.push(
                 self.submit_array(sweep)?
                     .expect("a submitted array has a job id"),
@@ -181,6 +191,11 @@ impl ExecArgs {
         }
         Ok(())
     }
+}
+
+/// Whether every run of the sweep is done (as `sweep status` reads it).
+fn all_done(sweep: &SweepDir) -> bool {
+    sweep.status().iter().all(|s| s.state == TaskState::Done)
 }
 
 /// `hexevo sweep run`.
@@ -282,8 +297,8 @@ pub fn run_local_with_progress(sweep: &SweepDir, jobs: usize, threads: usize) ->
         bar.reset_eta();
         bar
     });
-    // (done, running)
-    let counts = Mutex::new((0usize, 0usize));
+    // (done or failed, running, running elsewhere)
+    let counts = Mutex::new((0usize, 0usize, 0usize));
     let on_event = |ev: SweepEvent<'_>| {
         let mut c = counts.lock().unwrap();
         let line = match ev {
@@ -294,14 +309,23 @@ pub fn run_local_with_progress(sweep: &SweepDir, jobs: usize, threads: usize) ->
             SweepEvent::Finished(t, o) => {
                 c.0 += 1;
                 c.1 -= 1;
+                let redone = match &o.redone {
+                    Some(why) => format!(" (was damaged, redone from scratch: {why})"),
+                    None => String::new(),
+                };
                 Some(match (&o.last, o.skipped) {
                     (_, true) => format!("{} already done", t.dir),
                     (Some(s), _) => format!(
-                        "{}: final best {:.1} (generation {})",
+                        "{}: final best {:.1} (generation {}){redone}",
                         t.dir, s.best, s.generation
                     ),
-                    (None, _) => t.dir.clone(),
+                    (None, _) => format!("{}{redone}", t.dir),
                 })
+            }
+            SweepEvent::Held(t, e) => {
+                c.1 -= 1;
+                c.2 += 1;
+                Some(format!("{}: skipped, running elsewhere ({e})", t.dir))
             }
             SweepEvent::Failed(t, e) => {
                 c.0 += 1;
@@ -313,9 +337,10 @@ pub fn run_local_with_progress(sweep: &SweepDir, jobs: usize, threads: usize) ->
             Some(bar) => {
                 bar.set_position(c.0.max(already) as u64);
                 bar.set_message(format!(
-                    "{} running, {} left",
+                    "{} running, {} running elsewhere, {} left",
                     c.1,
-                    n.saturating_sub(c.0 + c.1)
+                    c.2,
+                    n.saturating_sub(c.0 + c.1 + c.2)
                 ));
             }
             None => {
@@ -346,7 +371,48 @@ pub fn run_local_with_progress(sweep: &SweepDir, jobs: usize, threads: usize) ->
             sweep.path.display()
         )));
     }
+    // A run another process held may be done by now; the others are still running there.
+    let status = sweep.status();
+    let elsewhere: Vec<&TaskEntry> = summary
+        .held
+        .iter()
+        .filter(|t| status[t.index].state != TaskState::Done)
+        .collect();
+    if !elsewhere.is_empty() {
+        let done = status
+            .iter()
+            .filter(|s| s.state == TaskState::Done)
+            .count();
+        return Err(Error::Busy(format!(
+            "sweep {:?}: {done} of {n} runs done, {} running elsewhere (being written by another hexevo process): {}; run the same command again once it ends",
+            sweep.list.name,
+            elsewhere.len(),
+            list_dirs(&elsewhere)
+        )));
+    }
+    if !summary.held.is_empty() {
+        errln!(
+            "{} run(s) were written by another hexevo process meanwhile: {}",
+            summary.held.len(),
+            list_dirs(&summary.held.iter().collect::<Vec<_>>())
+        );
+    }
     Ok(())
+}
+
+/// The run folders of `tasks`, the first few of them.
+fn list_dirs(tasks: &[&TaskEntry]) -> String {
+    const SHOWN: usize = 5;
+    let mut s = tasks
+        .iter()
+        .take(SHOWN)
+        .map(|t| t.dir.as_str())
+        .collect::<Vec<_>>()
+        .join(", ");
+    if tasks.len() > SHOWN {
+        s += &format!(" and {} more", tasks.len() - SHOWN);
+    }
+    s
 }
 
 fn task(a: SweepTaskArgs) -> Result<()> {
@@ -375,10 +441,28 @@ fn task(a: SweepTaskArgs) -> Result<()> {
             STOP.load(Ordering::Relaxed)
         }
     }
-    let o = pool.install(|| sweep.run_task(a.index, &mut Stop))?;
+    let o = match pool.install(|| sweep.run_task(a.index, &mut Stop)) {
+        // Another process (an earlier submission's task) writes this run: nothing to do.
+        Err(e @ Error::Busy(_)) => {
+            outln!(
+                "task {}: {} skipped, running elsewhere ({e})",
+                a.index,
+                t.dir
+            );
+            return Ok(());
+        }
+        r => r?,
+    };
     if o.skipped {
         outln!("task {}: {} already done", a.index, t.dir);
     } else {
+        if let Some(why) = &o.redone {
+            errln!(
+                "task {}: {} was damaged, redone from scratch: {why}",
+                a.index,
+                t.dir
+            );
+        }
         outln!(
             "task {}: {} done ({} generations; final best {})",
             a.index,
@@ -394,22 +478,23 @@ fn status(a: SweepStatusArgs) -> Result<()> {
     let sweep = SweepDir::open(&a.dir)?;
     let st = sweep.status();
     let count = |s: TaskState| st.iter().filter(|t| t.state == s).count();
-    let (done, partial, not_started, failed) = (
+    let (done, partial, not_started, damaged, failed) = (
         count(TaskState::Done),
         count(TaskState::Partial),
         count(TaskState::NotStarted),
+        count(TaskState::Damaged),
         count(TaskState::Failed),
     );
     if a.json {
         print_json(&serde_json::json!({
             "name": sweep.list.name, "plan_hash": sweep.list.plan_hash,
             "tasks": st.len(), "done": done, "partial": partial,
-            "not_started": not_started, "failed": failed, "runs": st,
+            "not_started": not_started, "damaged": damaged, "failed": failed, "runs": st,
         }));
         return Ok(());
     }
     outln!(
-        "sweep {:?}: {} runs: {done} done, {partial} partial, {not_started} not started, {failed} failed",
+        "sweep {:?}: {} runs: {done} done, {partial} partial, {not_started} not started, {damaged} damaged, {failed} failed",
         sweep.list.name,
         st.len()
     );
@@ -424,6 +509,12 @@ fn status(a: SweepStatusArgs) -> Result<()> {
             ),
             TaskState::Failed => outln!(
                 "failed   task {}: {}: {}",
+                t.index,
+                t.dir,
+                t.error.as_deref().unwrap_or_default()
+            ),
+            TaskState::Damaged => outln!(
+                "damaged  task {}: {}: {} (`sweep run` redoes it)",
                 t.index,
                 t.dir,
                 t.error.as_deref().unwrap_or_default()

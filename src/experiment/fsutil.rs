@@ -28,7 +28,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     })
 }
 
-/// Checks that `dir` is absent or an empty folder (an `--out` target).
+/// Checks that `dir` is absent or an empty folder (an `--out` target). A folder holding
+/// only a writer's lock file ([`super::lock::LOCK_FILE`]: one that was being created when
+/// it was killed, or that is being created now) counts as empty.
 pub fn check_out_dir(dir: &Path) -> Result<()> {
     match std::fs::read_dir(dir) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
@@ -37,7 +39,10 @@ pub fn check_out_dir(dir: &Path) -> Result<()> {
             dir.display()
         ))),
         Err(e) => Err(Error::input(format!("--out {}: {e}", dir.display()))),
-        Ok(mut it) => match it.next() {
+        Ok(mut it) => match it.find(|e| {
+            e.as_ref()
+                .map_or(true, |e| e.file_name() != super::lock::LOCK_FILE)
+        }) {
             None => Ok(()),
             Some(_) => Err(Error::input(format!(
                 "--out {}: folder is not empty, expected an absent or empty folder",

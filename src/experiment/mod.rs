@@ -7,6 +7,7 @@ pub mod config;
 pub mod design_file;
 pub mod fsutil;
 pub mod lessons;
+pub mod lock;
 pub mod paper;
 pub mod report;
 pub mod run;

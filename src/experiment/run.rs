@@ -1,5 +1,11 @@
 //! Run folders: the resolved config, the environment, `generations.csv`, the best design
 //! and an atomic checkpoint, so any run can be resumed bit-identically.
+//!
+//! One writer at a time: whoever writes a folder holds its [`RunLock`] (the functions that
+//! write take it as an argument, so no write can forget it). Readers take no lock, so a
+//! reader may look at a folder while its writer appends to it; [`RunDir::read`] accepts only
+//! what a single uninterrupted writer, stopped at some instant, could have left (rows
+//! 0..n-1 in order, agreeing with the checkpoint), and names the file and line otherwise.
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -10,6 +16,7 @@ use serde::{Deserialize, Serialize};
 use super::config::{environment_toml, parse_environment, ExperimentConfig};
 use super::design_file::design_json;
 use super::fsutil::{check_out_dir, write_atomic};
+use super::lock::{RunLock, LOCK_FILE};
 use crate::error::{Error, Result};
 use crate::ga::evolution::Evaluation;
 use crate::ga::{Chromosome, Generation, PartialGeneration, Problem, Summary};
@@ -125,13 +132,31 @@ pub struct RunInputs {
 }
 
 impl RunDir {
-    /// Creates the folder (absent or empty) and writes `config.toml`, `environment.toml`
-    /// and the CSV header.
-    pub fn create(path: &Path, config: &ExperimentConfig, env: &Environment) -> Result<Self> {
+    /// Creates the folder (absent or empty), takes its lock and writes `config.toml`,
+    /// `environment.toml` and the CSV header. The lock is the caller's to keep while it
+    /// evolves the run.
+    pub fn create(
+        path: &Path,
+        config: &ExperimentConfig,
+        env: &Environment,
+    ) -> Result<(Self, RunLock)> {
         check_out_dir(path)?;
         std::fs::create_dir_all(path).map_err(|e| Error::io(path, e))?;
+        let lock = RunLock::acquire(path)?;
+        // Another process may have written here between the check and the lock.
+        check_out_dir(path)?;
+        let dir = Self::create_locked(&lock, config, env)?;
+        Ok((dir, lock))
+    }
+
+    /// Writes a new run into the folder `lock` holds (empty but for the lock file).
+    pub fn create_locked(
+        lock: &RunLock,
+        config: &ExperimentConfig,
+        env: &Environment,
+    ) -> Result<Self> {
         let dir = Self {
-            path: path.to_path_buf(),
+            path: lock.dir().to_path_buf(),
         };
         write_atomic(&dir.file("config.toml"), config.to_toml().as_bytes())?;
         write_atomic(
@@ -145,7 +170,8 @@ impl RunDir {
         Ok(dir)
     }
 
-    /// Opens an existing run folder.
+    /// Opens an existing run folder for reading, checking what it holds
+    /// ([`RunDir::read`]): a damaged folder is an error naming the file and line.
     pub fn open(path: &Path) -> Result<Self> {
         if !path.join("config.toml").is_file() {
             return Err(Error::input(format!(
@@ -153,9 +179,37 @@ impl RunDir {
                 path.display()
             )));
         }
-        Ok(Self {
+        let dir = Self {
             path: path.to_path_buf(),
-        })
+        };
+        dir.read()?;
+        Ok(dir)
+    }
+
+    /// Takes the folder's writer lock ([`Error::Busy`] when another process writes it).
+    pub fn lock(&self) -> Result<RunLock> {
+        RunLock::acquire(&self.path)
+    }
+
+    /// Removes everything in the folder `lock` holds but the lock file (a run redone from
+    /// scratch).
+    pub fn clear(lock: &RunLock) -> Result<()> {
+        let dir = lock.dir();
+        let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+        for e in entries {
+            let e = e.map_err(|e| Error::io(dir, e))?;
+            if e.file_name() == LOCK_FILE {
+                continue;
+            }
+            let p = e.path();
+            let removed = if e.file_type().is_ok_and(|t| t.is_dir()) {
+                std::fs::remove_dir_all(&p)
+            } else {
+                std::fs::remove_file(&p)
+            };
+            removed.map_err(|e| Error::io(&p, e))?;
+        }
+        Ok(())
     }
 
     /// A file inside the folder.
@@ -163,7 +217,7 @@ impl RunDir {
         self.path.join(name)
     }
 
-    fn read(&self, name: &str) -> Result<String> {
+    fn read_file(&self, name: &str) -> Result<String> {
         let p = self.file(name);
         std::fs::read_to_string(&p).map_err(|e| Error::input(format!("{}: {e}", p.display())))
     }
@@ -172,12 +226,12 @@ impl RunDir {
     pub fn inputs(&self) -> Result<RunInputs> {
         let cfg_path = self.file("config.toml");
         let config = ExperimentConfig::from_resolved(
-            &self.read("config.toml")?,
+            &self.read_file("config.toml")?,
             &cfg_path.display().to_string(),
         )?;
         let env_path = self.file("environment.toml");
         let env = parse_environment(
-            &self.read("environment.toml")?,
+            &self.read_file("environment.toml")?,
             &env_path.display().to_string(),
             &config,
         )?;
@@ -187,7 +241,8 @@ impl RunDir {
     /// Raises the run's generation count to `n`, rewriting `config.toml` atomically, so the
     /// resumed run equals one evolved to `n` at once. Never lowers it below what is done:
     /// that is an input error naming `what` (the flag or button that asked for `n`).
-    pub fn extend_to(&self, n: u32, what: &str) -> Result<()> {
+    pub fn extend_to(&self, lock: &RunLock, n: u32, what: &str) -> Result<()> {
+        debug_assert_eq!(lock.dir(), self.path, "the lock of another folder");
         let mut inputs = self.inputs()?;
         let done = self.checkpoint()?.map_or(0, |c| c.generation + 1);
         if n < done {
@@ -215,7 +270,7 @@ impl RunDir {
         if !p.exists() {
             return Ok(None);
         }
-        let text = self.read(CHECKPOINT)?;
+        let text = self.read_file(CHECKPOINT)?;
         let c: Checkpoint = serde_json::from_str(&text)
             .map_err(|e| Error::input(format!("{}: {e}", p.display())))?;
         if c.format != CHECKPOINT_FORMAT {
@@ -239,7 +294,7 @@ impl RunDir {
     /// The final best design (`best.txt`), if the run wrote one.
     pub fn best(&self) -> Result<Chromosome> {
         let p = self.file("best.txt");
-        let text = self.read("best.txt")?;
+        let text = self.read_file("best.txt")?;
         Chromosome::parse(&text).map_err(|e| Error::input(format!("{}: {e}", p.display())))
     }
 
@@ -248,8 +303,9 @@ impl RunDir {
     /// `generations.csv` is appended one row per generation, not rewritten, so a kill can
     /// cut its last row short; such a row has no newline yet (and may even read as an
     /// earlier generation, "1" of "12,..."), so only newline-terminated rows are kept.
-    pub fn truncate_csv(&self, last: Option<u32>) -> Result<()> {
-        let text = self.read("generations.csv")?;
+    pub fn truncate_csv(&self, lock: &RunLock, last: Option<u32>) -> Result<()> {
+        debug_assert_eq!(lock.dir(), self.path, "the lock of another folder");
+        let text = self.read_file("generations.csv")?;
         let mut out = String::from(CSV_HEADER);
         out.push('\n');
         if let Some(last) = last {
@@ -270,11 +326,215 @@ impl RunDir {
         write_atomic(&self.file("generations.csv"), out.as_bytes())
     }
 
-    /// Reads `generations.csv` back as rows of (generation, best, mean, min, successes).
+    /// Reads `generations.csv` back as rows of (generation, best, mean, min, successes),
+    /// checked as [`RunDir::read`] checks it.
     pub fn curves(&self) -> Result<Vec<CurveRow>> {
-        let p = self.file("generations.csv");
-        parse_curves(&self.read("generations.csv")?, &p.display().to_string())
+        Ok(self.read()?.rows)
     }
+
+    /// Reads the folder as a reader must, without its lock, while a writer may be
+    /// appending to it, and checks that it holds what one uninterrupted writer, stopped at
+    /// some instant, could have left:
+    ///
+    /// - `generations.csv` has the header, then rows of generations 0, 1, 2, ... in order;
+    ///   a last line without its newline is a row still being written (or cut by a kill)
+    ///   and is not read;
+    /// - every checkpointed generation has its row, and the checkpointed generation's row
+    ///   is exactly the summary of the checkpoint's population;
+    /// - no row goes past the generation at which the next checkpoint was due (a run writes
+    ///   a row, then that generation's checkpoint when due; generation 0 always has one);
+    /// - a finished run's `best.txt` is its last generation's best.
+    ///
+    /// Anything else is an input error naming the file, the line and what was expected.
+    /// The checkpoint is read before and after `generations.csv` (a writer only moves it
+    /// forward, and only after the row), so a folder being written is never called damaged.
+    pub fn read(&self) -> Result<RunReading> {
+        let before = self.checkpoint()?;
+        let csv_path = self.file("generations.csv");
+        let origin = csv_path.display().to_string();
+        let text = self.read_file("generations.csv")?;
+        let after = self.checkpoint()?.map(|c| c.generation);
+        // Read last: an extension rewrites config.toml before its first new row.
+        let inputs = self.inputs()?;
+        let (total, every) = (inputs.config.ga.generations, inputs.config.ga.checkpoint_every);
+        let ck_path = self.file(CHECKPOINT);
+        let ck = ck_path.display();
+
+        let complete = text.rfind('\n').map_or("", |i| &text[..=i]);
+        let mut lines = complete.lines();
+        if lines.next() != Some(CSV_HEADER) {
+            return Err(Error::input(format!(
+                "{origin}:1: expected the header `{CSV_HEADER}`"
+            )));
+        }
+        let rows = parse_curves(complete, &origin)?;
+        if let Some((i, r)) = rows
+            .iter()
+            .enumerate()
+            .find(|(i, r)| r.generation != *i as u32)
+        {
+            return Err(Error::input(format!(
+                "{origin}:{}: generation {}, expected generation {i} (rows are generations 0, 1, 2, ... in order, each once)",
+                i + 2,
+                r.generation
+            )));
+        }
+        let n = rows.len() as u32;
+        if let Some(c) = &before {
+            let g = c.generation;
+            if g >= total {
+                return Err(Error::input(format!(
+                    "{ck}: generation {g}, but config.toml has {total} generations (0..{})",
+                    total.saturating_sub(1)
+                )));
+            }
+            if c.population.len() != inputs.config.ga.population {
+                return Err(Error::input(format!(
+                    "{ck}: checkpoint has {} individuals, config.toml says {}",
+                    c.population.len(),
+                    inputs.config.ga.population
+                )));
+            }
+            if n <= g {
+                let has = match n {
+                    0 => "has no rows".to_string(),
+                    n => format!("ends after generation {}", n - 1),
+                };
+                return Err(Error::input(format!(
+                    "{origin}:{}: {has}, expected rows up to generation {g} ({ck} is at generation {g}): generations.csv is truncated",
+                    n + 2
+                )));
+            }
+            let want = csv_row(&problem(&inputs)?.summarize(&c.generation()));
+            let line = complete.lines().nth(g as usize + 1).unwrap_or_default();
+            if line != want {
+                return Err(Error::input(format!(
+                    "{origin}:{}: the row of generation {g} does not match {ck} (expected `{want}`)",
+                    g + 2
+                )));
+            }
+        }
+        let due = next_checkpoint(after, total, every);
+        if n > due + 1 {
+            let at = match after {
+                Some(a) => format!("{ck} is at generation {a}"),
+                None => format!("there is no {ck}"),
+            };
+            return Err(Error::input(format!(
+                "{origin}:{}: a row of generation {}, but {at}: a run writes rows at most up to generation {due} before its next checkpoint",
+                due + 3,
+                due + 1
+            )));
+        }
+        let best_path = self.file("best.txt");
+        let best = if best_path.is_file() {
+            Some(self.best()?)
+        } else {
+            None
+        };
+        let reading = RunReading {
+            config: inputs.config,
+            checkpoint: before.map(|c| c.generation),
+            rows,
+            best,
+        };
+        if let (Some(best), true) = (reading.best, reading.complete()) {
+            let last = reading.rows.last().expect("a complete run has rows");
+            if best != last.chromosome {
+                return Err(Error::input(format!(
+                    "{}: is not the best of the last generation ({}) in generations.csv",
+                    best_path.display(),
+                    last.generation
+                )));
+            }
+        }
+        Ok(reading)
+    }
+
+    /// The folder's state: the one reading of a run folder that `sweep status`, `sweep
+    /// run` and `sweep collect` share.
+    ///
+    /// - not started: no folder, or no checkpoint and at most one row (generation 0's row
+    ///   is written just before its checkpoint: a kill in between keeps nothing);
+    /// - partial: [`RunDir::read`] accepts it, with generations left (or its best files
+    ///   not yet written);
+    /// - done: every generation, its row and checkpoint, and the last one's best in
+    ///   `best.txt`;
+    /// - damaged: anything [`RunDir::read`] refuses, with its line. A folder whose
+    ///   checkpoint was deleted but that has rows of later generations is damaged (not
+    ///   "not started"): it holds results that nothing vouches for.
+    pub fn state(&self) -> FolderState {
+        if !self.path.is_dir() {
+            return FolderState::NotStarted;
+        }
+        if !self.file(CHECKPOINT).exists() {
+            let rows = std::fs::read_to_string(self.file("generations.csv"))
+                .map_or(0, |t| t.matches('\n').count().saturating_sub(1));
+            if rows <= 1 {
+                return FolderState::NotStarted;
+            }
+        }
+        match self.read() {
+            Err(e) => FolderState::Damaged(e.to_string()),
+            Ok(r) if r.finished() => FolderState::Done(r),
+            Ok(r) if r.checkpoint.is_none() => FolderState::NotStarted,
+            Ok(r) => FolderState::Partial(r),
+        }
+    }
+}
+
+/// The generation whose checkpoint is due next after generation `after` was checkpointed
+/// (`None`: none yet): rows never go past it.
+fn next_checkpoint(after: Option<u32>, total: u32, every: u32) -> u32 {
+    match after {
+        None => 0,
+        Some(c) if c + 1 >= total => c,
+        Some(c) => ((c / every.max(1) + 1) * every.max(1)).min(total - 1),
+    }
+}
+
+/// A run folder as [`RunDir::read`] found it.
+#[derive(Clone, Debug)]
+pub struct RunReading {
+    /// Its configuration.
+    pub config: ExperimentConfig,
+    /// The last checkpointed generation, if any.
+    pub checkpoint: Option<u32>,
+    /// The complete rows of `generations.csv` (row k is generation k).
+    pub rows: Vec<CurveRow>,
+    /// `best.txt`, if written.
+    pub best: Option<Chromosome>,
+}
+
+impl RunReading {
+    /// Generations kept (resumable from the checkpoint).
+    pub fn generations_done(&self) -> u32 {
+        self.checkpoint.map_or(0, |c| c + 1)
+    }
+
+    /// Whether every configured generation is checkpointed and has its row.
+    fn complete(&self) -> bool {
+        let total = self.config.ga.generations;
+        self.generations_done() >= total && self.rows.len() as u32 == total
+    }
+
+    /// Whether the run is finished: every generation, and the best files.
+    pub fn finished(&self) -> bool {
+        self.complete() && self.best.is_some()
+    }
+}
+
+/// What a run folder holds ([`RunDir::state`]).
+#[derive(Clone, Debug)]
+pub enum FolderState {
+    /// Nothing evaluated is kept.
+    NotStarted,
+    /// Resumable, with generations (or its best files) left.
+    Partial(RunReading),
+    /// Finished.
+    Done(RunReading),
+    /// Not what a run writes; the line says what and where.
+    Damaged(String),
 }
 
 /// Parses the text of a `generations.csv` (from `origin`, named in errors) into rows of
@@ -382,8 +642,12 @@ impl RunFiles {
 
 /// Where a [`Runner`] writes its run folder.
 enum Store {
-    /// On disk, with `generations.csv` open for appending.
-    Dir { dir: RunDir, csv: std::fs::File },
+    /// On disk, with `generations.csv` open for appending, under the folder's lock.
+    Dir {
+        dir: RunDir,
+        csv: std::fs::File,
+        _lock: RunLock,
+    },
     /// In memory.
     Memory(RunFiles),
 }
@@ -392,9 +656,12 @@ impl Store {
     /// Appends one row to `generations.csv`.
     fn append_row(&mut self, row: &str) -> Result<()> {
         match self {
-            Store::Dir { dir, csv } => {
+            Store::Dir { dir, csv, .. } => {
+                // One write of the whole row and its newline (never the row, then the
+                // newline): a reader sees the row whole or not at all.
                 let csv_path = dir.file("generations.csv");
-                writeln!(csv, "{row}").map_err(|e| Error::io(&csv_path, e))?;
+                csv.write_all(format!("{row}\n").as_bytes())
+                    .map_err(|e| Error::io(&csv_path, e))?;
                 csv.flush().map_err(|e| Error::io(&csv_path, e))
             }
             Store::Memory(files) => {
@@ -453,23 +720,17 @@ pub enum SliceProgress {
 }
 
 impl Runner {
-    /// Opens (or resumes) the run in `dir` from its checkpoint, dropping any CSV rows
-    /// written after it.
-    pub fn open(dir: &RunDir) -> Result<Self> {
+    /// Opens (or resumes) the run in `dir`, whose lock the runner keeps until it is
+    /// dropped, from its checkpoint: a folder [`RunDir::read`] refuses is an error, rows
+    /// written after the checkpoint are dropped, and a finished run whose best files a kill
+    /// left unwritten gets them.
+    pub fn open(dir: &RunDir, lock: RunLock) -> Result<Self> {
+        debug_assert_eq!(lock.dir(), dir.path, "the lock of another folder");
+        dir.read()?;
         let inputs = dir.inputs()?;
         let p = problem(&inputs)?;
         let ck = dir.checkpoint()?;
-        if let Some(c) = &ck {
-            if c.population.len() != p.ga.population {
-                return Err(Error::input(format!(
-                    "{}: checkpoint has {} individuals, config.toml says {}",
-                    dir.file(CHECKPOINT).display(),
-                    c.population.len(),
-                    p.ga.population
-                )));
-            }
-        }
-        dir.truncate_csv(ck.as_ref().map(|c| c.generation))?;
+        dir.truncate_csv(&lock, ck.as_ref().map(|c| c.generation))?;
         let (current, robot_steps) = match ck {
             Some(c) => (Some(c.generation()), c.total_robot_steps),
             None => (None, 0),
@@ -480,10 +741,18 @@ impl Runner {
             .open(&csv_path)
             .map_err(|e| Error::io(&csv_path, e))?;
         let last = current.as_ref().map(|g| p.summarize(g));
+        if let Some(s) = last.as_ref().filter(|s| s.generation + 1 >= p.ga.generations) {
+            for (name, text) in best_files(&inputs, s) {
+                if std::fs::read_to_string(dir.file(name)).ok().as_deref() != Some(&text) {
+                    write_atomic(&dir.file(name), text.as_bytes())?;
+                }
+            }
+        }
         Ok(Self {
             store: Store::Dir {
                 dir: dir.clone(),
                 csv,
+                _lock: lock,
             },
             inputs,
             problem: p,
@@ -662,9 +931,14 @@ impl Runner {
     }
 }
 
-/// Runs (or resumes) the run in `dir` up to its configured generation count.
-pub fn run_evolution(dir: &RunDir, progress: &mut dyn Progress) -> Result<RunResult> {
-    let mut runner = Runner::open(dir)?;
+/// Runs (or resumes) the run in `dir`, under its `lock`, up to its configured generation
+/// count.
+pub fn run_evolution(
+    dir: &RunDir,
+    lock: RunLock,
+    progress: &mut dyn Progress,
+) -> Result<RunResult> {
+    let mut runner = Runner::open(dir, lock)?;
     let total = runner.problem().ga.generations;
     let mut interrupted = false;
     while !runner.finished() {
@@ -720,10 +994,11 @@ mod tests {
         (cfg, env)
     }
 
-    /// Every file of a run folder, by name.
+    /// Every file of a run folder, by name (but the writer's lock file).
     fn folder_files(dir: &Path) -> BTreeMap<String, String> {
         std::fs::read_dir(dir)
             .unwrap()
+            .filter(|e| e.as_ref().unwrap().file_name() != LOCK_FILE)
             .map(|e| {
                 let e = e.unwrap();
                 let name = e.file_name().into_string().unwrap();
@@ -760,8 +1035,8 @@ mod tests {
             let (cfg, env) = settings(generations, elite);
             let tag = format!("{elite:?}");
             let whole = tmp.path().join(format!("whole-{tag}"));
-            let dir = RunDir::create(&whole, &cfg, &env).unwrap();
-            let done = run_evolution(&dir, &mut Quiet).unwrap();
+            let (dir, lock) = RunDir::create(&whole, &cfg, &env).unwrap();
+            let done = run_evolution(&dir, lock, &mut Quiet).unwrap();
             assert_eq!(done.generations, generations);
             let expected = folder_files(&whole);
             assert_eq!(
@@ -782,7 +1057,8 @@ mod tests {
 
             // On disk, in slices of 7 (256 is not a multiple of 7).
             let sliced = tmp.path().join(format!("sliced-{tag}"));
-            let mut r = Runner::open(&RunDir::create(&sliced, &cfg, &env).unwrap()).unwrap();
+            let (dir, lock) = RunDir::create(&sliced, &cfg, &env).unwrap();
+            let mut r = Runner::open(&dir, lock).unwrap();
             assert!(r.files().is_none());
             let completed = run_sliced(&mut r, 7);
             assert_eq!(completed, (0..generations).collect::<Vec<_>>());

@@ -14,6 +14,13 @@
 //!
 //! A run depends only on its configuration, environment and seed: never on the executor,
 //! the number of jobs or the order the tasks run in.
+//!
+//! Every task takes its run folder's lock ([`super::lock`]) before it reads the folder's
+//! state or writes anything, so two executors on one sweep (two `sweep run`s, an array
+//! submitted twice) never write one run together: the second skips a run the first holds
+//! ("running elsewhere"). `status`, `run` and `collect` read a run folder the same way,
+//! [`RunDir::state`]: done, partial, not started or damaged (a damaged run is redone from
+//! scratch by `run`, never counted done or collected).
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -27,7 +34,8 @@ use super::config::{
     environment_toml, kind, load_environment, parse_environment, ExperimentConfig,
 };
 use super::fsutil::{check_out_dir, write_atomic};
-use super::run::{run_evolution, CurveRow, Progress, RunDir, CHECKPOINT};
+use super::lock::RunLock;
+use super::run::{run_evolution, CurveRow, FolderState, Progress, RunDir};
 use crate::error::{Error, Result};
 use crate::ga::{Chromosome, Summary};
 use crate::sim::sensor::DEFAULT_RULE;
@@ -571,6 +579,13 @@ impl Sweep {
     /// sweep, is an error and nothing is written.
     pub fn prepare(&self, dir: &Path) -> Result<()> {
         let list_path = dir.join(SWEEP_FILE);
+        if !list_path.is_file() {
+            check_out_dir(dir)?;
+            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        }
+        // Two `sweep run`s started at once on a new folder prepare it one after the other
+        // (the second finds the first's task list); the lock is held only while preparing.
+        let _preparing = RunLock::acquire_waiting(dir)?;
         if list_path.is_file() {
             let old = read_task_list(dir)?;
             if old.plan_hash != self.list.plan_hash {
@@ -584,7 +599,6 @@ impl Sweep {
             }
         } else {
             check_out_dir(dir)?;
-            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         }
         let mut files: Vec<(PathBuf, String)> =
             vec![(dir.join("plan.toml"), self.plan_text.clone())];
@@ -667,6 +681,9 @@ pub enum TaskState {
     Partial,
     /// No generation evaluated yet.
     NotStarted,
+    /// The run folder is not what a run writes (with the line saying what and where):
+    /// `sweep run` redoes it from scratch.
+    Damaged,
     /// The last attempt failed (with its error line).
     Failed,
 }
@@ -684,7 +701,7 @@ pub struct TaskStatus {
     pub generations_done: u32,
     /// Generations configured.
     pub generations: u32,
-    /// The last error line of a failed task.
+    /// The last error line of a failed task, or what is wrong with a damaged run.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
 }
@@ -694,6 +711,8 @@ pub struct TaskStatus {
 pub struct TaskOutcome {
     /// Whether the run was already finished (nothing was done).
     pub skipped: bool,
+    /// The run folder was damaged (this says how) and was redone from scratch.
+    pub redone: Option<String>,
     /// Whether it was stopped (Ctrl-C) before its end; its folder is resumable.
     pub interrupted: bool,
     /// Generations it has now.
@@ -765,7 +784,7 @@ impl SweepDir {
     }
 
     /// Checks that an existing run folder holds exactly this task's configuration and
-    /// environment (not a run of another plan).
+    /// environment (not a run of another plan); a file not written yet is no evidence.
     fn check_foreign(&self, run: &Path, inputs: &TaskInputs) -> Result<()> {
         for (name, want) in [
             ("config.toml", inputs.config.to_toml()),
@@ -774,6 +793,7 @@ impl SweepDir {
             let p = run.join(name);
             match std::fs::read_to_string(&p) {
                 Ok(t) if t == want => {}
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
                 Ok(_) => {
                     return Err(Error::input(format!(
                     "{}: {name} is not this sweep's (a run of another plan); move the folder away",
@@ -786,16 +806,18 @@ impl SweepDir {
         Ok(())
     }
 
-    /// Runs task `index` to its end on the current rayon pool: skipped when finished,
-    /// resumed from its checkpoint when partial, started when absent. A run folder with no
-    /// checkpoint has no generation to keep and is started afresh. A failure is recorded in
-    /// `failed/<index>.txt` for `status`.
+    /// Runs task `index` to its end on the current rayon pool, holding its run folder's
+    /// lock from before it reads the folder: skipped when finished, resumed from its
+    /// checkpoint when partial, started afresh when not started or damaged (everything in
+    /// the folder but the lock file is removed first). A run another process holds is
+    /// [`Error::Busy`] ("running elsewhere"), and nothing is written. A failure is recorded
+    /// in `failed/<index>.txt` for `status`.
     pub fn run_task(&self, index: usize, progress: &mut dyn Progress) -> Result<TaskOutcome> {
         let t = self.task(index)?.clone();
         let result = self.run_task_inner(&t, progress);
         let fp = self.failed_path(index);
         match &result {
-            Err(Error::Interrupted(_)) => {}
+            Err(Error::Interrupted(_) | Error::Busy(_)) => {}
             Err(e) => {
                 let _ = std::fs::create_dir_all(self.path.join("failed"));
                 let _ = write_atomic(&fp, format!("{e}\n").as_bytes());
@@ -812,30 +834,33 @@ impl SweepDir {
     fn run_task_inner(&self, t: &TaskEntry, progress: &mut dyn Progress) -> Result<TaskOutcome> {
         let inputs = self.task_inputs(t)?;
         let run = self.run_path(t);
-        let rd = if run.join(CHECKPOINT).is_file() {
-            self.check_foreign(&run, &inputs)?;
-            RunDir::open(&run)?
-        } else {
-            if run.join("config.toml").is_file() {
-                self.check_foreign(&run, &inputs)?;
-            }
-            if run.exists() {
-                // Nothing evaluated was kept (killed before its first checkpoint).
-                std::fs::remove_dir_all(&run).map_err(|e| Error::io(&run, e))?;
-            }
-            RunDir::create(&run, &inputs.config, &inputs.env)?
-        };
+        std::fs::create_dir_all(&run).map_err(|e| Error::io(&run, e))?;
+        let lock = RunLock::acquire(&run)?;
         let total = inputs.config.ga.generations;
-        let done = rd.checkpoint()?.map_or(0, |c| c.generation + 1);
-        if done >= total && rd.file("best.txt").is_file() {
-            return Ok(TaskOutcome {
-                skipped: true,
-                interrupted: false,
-                generations: done,
-                last: None,
-            });
-        }
-        let r = run_evolution(&rd, progress)?;
+        let (rd, redone) = match self.run_state(t, &inputs) {
+            RunState::Foreign(e) => return Err(e),
+            RunState::Folder(FolderState::Done(r)) => {
+                return Ok(TaskOutcome {
+                    skipped: true,
+                    redone: None,
+                    interrupted: false,
+                    generations: r.generations_done(),
+                    last: None,
+                })
+            }
+            RunState::Folder(FolderState::Partial(_)) => (RunDir { path: run.clone() }, None),
+            RunState::Folder(state) => {
+                // Nothing to keep (not started), or nothing to trust (damaged).
+                let redone = match state {
+                    FolderState::Damaged(why) => Some(why),
+                    _ => None,
+                };
+                RunDir::clear(&lock)?;
+                let rd = RunDir::create_locked(&lock, &inputs.config, &inputs.env)?;
+                (rd, redone)
+            }
+        };
+        let r = run_evolution(&rd, lock, progress)?;
         if r.interrupted {
             return Err(Error::Interrupted(format!(
                 "{}: interrupted with {} of {total} generations done",
@@ -845,40 +870,50 @@ impl SweepDir {
         }
         Ok(TaskOutcome {
             skipped: false,
+            redone,
             interrupted: false,
             generations: r.generations,
             last: r.last,
         })
     }
 
+    /// The state of task `t`'s run folder ([`RunDir::state`]), or why it is not this
+    /// task's: the one reading that `status`, `run` and `collect` share.
+    fn run_state(&self, t: &TaskEntry, inputs: &TaskInputs) -> RunState {
+        let run = self.run_path(t);
+        match self.check_foreign(&run, inputs) {
+            Err(e) if run.join("config.toml").is_file() => RunState::Foreign(e),
+            _ => RunState::Folder(RunDir { path: run }.state()),
+        }
+    }
+
     /// The state of every task, from the files alone (any executor, any machine).
     pub fn status(&self) -> Vec<TaskStatus> {
         self.list
             .tasks
-            .iter()
+            .par_iter()
             .map(|t| {
-                let run = RunDir {
-                    path: self.run_path(t),
-                };
                 let generations = self.cell_config(&t.cell).map_or(0, |c| c.ga.generations);
-                let done = run
-                    .checkpoint()
-                    .ok()
-                    .flatten()
-                    .map_or(0, |c| c.generation + 1);
-                let error = std::fs::read_to_string(self.failed_path(t.index))
+                let failed = std::fs::read_to_string(self.failed_path(t.index))
                     .ok()
                     .map(|e| e.lines().last().unwrap_or_default().to_string());
-                let finished =
-                    done >= generations && generations > 0 && run.file("best.txt").is_file();
-                let state = if finished {
-                    TaskState::Done
-                } else if error.is_some() {
-                    TaskState::Failed
-                } else if done > 0 {
-                    TaskState::Partial
-                } else {
-                    TaskState::NotStarted
+                let state = match self.task_inputs(t) {
+                    Ok(inputs) => self.run_state(t, &inputs),
+                    Err(e) => RunState::Foreign(e),
+                };
+                let done = match &state {
+                    RunState::Folder(FolderState::Done(r) | FolderState::Partial(r)) => {
+                        r.generations_done()
+                    }
+                    _ => 0,
+                };
+                let (state, error) = match state {
+                    RunState::Folder(FolderState::Done(_)) => (TaskState::Done, None),
+                    _ if failed.is_some() => (TaskState::Failed, failed),
+                    RunState::Foreign(e) => (TaskState::Failed, Some(e.to_string())),
+                    RunState::Folder(FolderState::Damaged(why)) => (TaskState::Damaged, Some(why)),
+                    RunState::Folder(FolderState::Partial(_)) => (TaskState::Partial, None),
+                    RunState::Folder(FolderState::NotStarted) => (TaskState::NotStarted, None),
                 };
                 TaskStatus {
                     index: t.index,
@@ -886,11 +921,20 @@ impl SweepDir {
                     state,
                     generations_done: done,
                     generations,
-                    error: if finished { None } else { error },
+                    error,
                 }
             })
             .collect()
     }
+}
+
+/// A task's run folder as `status`, `run` and `collect` read it.
+enum RunState {
+    /// Its state.
+    Folder(FolderState),
+    /// It holds another plan's run (or the sweep's own files are unreadable): never read,
+    /// never overwritten.
+    Foreign(Error),
 }
 
 /// What the local executor reports as tasks start and end.
@@ -900,6 +944,8 @@ pub enum SweepEvent<'a> {
     Started(&'a TaskEntry),
     /// A task ended (or was already done).
     Finished(&'a TaskEntry, &'a TaskOutcome),
+    /// Another process writes the task's run (the error's line names its pid): skipped.
+    Held(&'a TaskEntry, &'a Error),
     /// A task failed.
     Failed(&'a TaskEntry, &'a Error),
 }
@@ -920,6 +966,9 @@ pub struct LocalSummary {
     pub skipped: usize,
     /// Tasks that failed.
     pub failed: usize,
+    /// Tasks skipped because another process writes their run ("running elsewhere"), in
+    /// index order.
+    pub held: Vec<TaskEntry>,
     /// Whether it was stopped before every task ran.
     pub interrupted: bool,
 }
@@ -942,6 +991,7 @@ pub fn run_local(
     let ran = AtomicUsize::new(0);
     let skipped = AtomicUsize::new(0);
     let failed = AtomicUsize::new(0);
+    let held = std::sync::Mutex::new(Vec::new());
     let jobs = jobs.clamp(1, sweep.len().max(1));
     let n = jobs.saturating_mul(threads.max(1));
     let pool = rayon::ThreadPoolBuilder::new()
@@ -969,6 +1019,10 @@ pub fn run_local(
                         on_event(SweepEvent::Finished(t, &o));
                     }
                     Err(Error::Interrupted(_)) => return,
+                    Err(e @ Error::Busy(_)) => {
+                        held.lock().expect("held list").push(t.clone());
+                        on_event(SweepEvent::Held(t, &e));
+                    }
                     Err(e) => {
                         failed.fetch_add(1, Ordering::Relaxed);
                         on_event(SweepEvent::Failed(t, &e));
@@ -977,10 +1031,13 @@ pub fn run_local(
             });
         }
     });
+    let mut held = held.into_inner().expect("held list");
+    held.sort_by_key(|t| t.index);
     Ok(LocalSummary {
         ran: ran.into_inner(),
         skipped: skipped.into_inner(),
         failed: failed.into_inner(),
+        held,
         interrupted: stop.load(Ordering::Relaxed),
     })
 }
@@ -1126,43 +1183,37 @@ pub fn mean_with_interval(v: &[f64], seed: u64) -> [f64; 3] {
 }
 
 impl SweepDir {
-    /// Reads one task's run folder for `collect`: `Err` names why it is not data (missing,
-    /// unfinished, truncated, of another plan).
+    /// Reads one task's run folder for `collect`, as `status` and `run` read it: `Err`
+    /// names why it is not data (missing, unfinished, damaged, of another plan).
     pub fn read_run(&self, t: &TaskEntry) -> std::result::Result<CollectedRun, String> {
         let path = self.run_path(t);
-        if !path.is_dir() {
-            return Err("missing (not run yet)".into());
-        }
         let inputs = self.task_inputs(t).map_err(|e| e.to_string())?;
-        self.check_foreign(&path, &inputs).map_err(|e| {
-            e.to_string()
-                .strip_prefix(&format!("{}: ", path.display()))
-                .unwrap_or_default()
-                .to_string()
-        })?;
-        let rd = RunDir { path: path.clone() };
-        let total = inputs.config.ga.generations;
-        let curve = rd.curves().map_err(|e| format!("truncated: {e}"))?;
-        let ck = rd
-            .checkpoint()
-            .map_err(|e| format!("unreadable checkpoint: {e}"))?
-            .map_or(0, |c| c.generation + 1);
-        if curve.len() as u32 != total
-            || curve
-                .iter()
-                .enumerate()
-                .any(|(i, r)| r.generation != i as u32)
-        {
-            return Err(format!(
-                "unfinished or truncated: generations.csv has {} of {total} generations (checkpoint: {ck})",
-                curve.len()
-            ));
-        }
-        let best = rd.best().map_err(|e| format!("unfinished: {e}"))?;
-        let last = curve.last().expect("total >= 1");
-        if last.chromosome != best {
-            return Err("best.txt is not the last generation's best".into());
-        }
+        let reading = match self.run_state(t, &inputs) {
+            RunState::Foreign(e) => {
+                return Err(e
+                    .to_string()
+                    .strip_prefix(&format!("{}: ", path.display()))
+                    .unwrap_or_default()
+                    .to_string())
+            }
+            RunState::Folder(FolderState::NotStarted) => {
+                return Err("missing (not run yet)".into())
+            }
+            RunState::Folder(FolderState::Partial(r)) => {
+                return Err(format!(
+                    "unfinished: {} of {} generations done",
+                    r.generations_done(),
+                    inputs.config.ga.generations
+                ))
+            }
+            RunState::Folder(FolderState::Damaged(why)) => {
+                return Err(format!("damaged: {why}"))
+            }
+            RunState::Folder(FolderState::Done(r)) => r,
+        };
+        let curve = reading.rows;
+        let best = reading.best.expect("a finished run has best.txt");
+        let last = curve.last().expect("a finished run has rows");
         let (rate, ir) =
             fresh_with_ir(&inputs.config, &inputs.env, &best).map_err(|e| e.to_string())?;
         Ok(CollectedRun {
