@@ -103,8 +103,7 @@ fn exit_2_one_line(out: &std::process::Output) -> String {
 }
 
 #[test]
-fn a_second_resume_is_refused_while_the_first_writes_and_the_first_ends_as_an_uninterrupted_run()
-{
+fn a_second_resume_is_refused_while_the_first_writes_and_the_first_ends_as_an_uninterrupted_run() {
     let tmp = tempfile::tempdir().unwrap();
     let full = tmp.path().join("full");
     evolve(&full, 60);
@@ -292,12 +291,15 @@ fn two_sweep_runs_on_one_folder_write_each_run_once_and_equal_a_single_sweep() {
 
     let dir = tmp.path().join("twice");
     let p1_args = ["sweep", "run", p.to_str().unwrap(), "--jobs", "1", "--out"];
-    let mut first = spawn(&p1_args, &dir);
+    let first = spawn(&p1_args, &dir);
     // Stop the first while it holds a run (it may be between two runs: then let it go on a
     // moment and look again).
     let t0 = Instant::now();
     let held = loop {
-        assert!(t0.elapsed() < Duration::from_secs(60), "the first never held a run");
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "the first never held a run"
+        );
         std::thread::sleep(Duration::from_millis(3));
         if !dir.join("sweep.json").is_file() {
             continue;
@@ -326,9 +328,10 @@ fn two_sweep_runs_on_one_folder_write_each_run_once_and_equal_a_single_sweep() {
         "the second's summary: {last}"
     );
     assert!(
-        err2.lines().any(|l| l.contains(&format!(
-            "{held}: skipped, running elsewhere ("
-        )) && l.contains(&format!("(pid {})", first.id()))),
+        err2.lines().any(
+            |l| l.contains(&format!("{held}: skipped, running elsewhere ("))
+                && l.contains(&format!("(pid {})", first.id()))
+        ),
         "{err2}"
     );
     let st = status(&dir);
@@ -349,7 +352,11 @@ fn two_sweep_runs_on_one_folder_write_each_run_once_and_equal_a_single_sweep() {
     let mut all = run_dirs(&dir);
     all.sort();
     assert_eq!(a, all, "each run evolved once:\n{err1}\n{err2}");
-    assert_eq!(sweep_files(&dir), want, "runs differ from the single sweep's");
+    assert_eq!(
+        sweep_files(&dir),
+        want,
+        "runs differ from the single sweep's"
+    );
     assert_eq!(status(&dir)["done"], 6);
 }
 
@@ -389,13 +396,21 @@ fn a_run_held_by_another_process_is_skipped_and_a_damaged_run_is_redone() {
     std::fs::remove_file(dir.join(&runs[1]).join("checkpoint.json")).unwrap();
     let t2 = read(&csv(2));
     std::fs::write(csv(2), &t2[..t2.len() / 2]).unwrap();
-    // And hold a fourth, as another hexevo process would.
-    let lock = RunLock::acquire(&dir.join(&runs[3])).unwrap();
+    // And hold a fourth, as another hexevo process starting it afresh would (its folder
+    // empty but for the lock file).
+    let held = dir.join(&runs[3]);
+    std::fs::remove_dir_all(&held).unwrap();
+    std::fs::create_dir(&held).unwrap();
+    let lock = RunLock::acquire(&held).unwrap();
 
     let st = status(&dir);
     assert_eq!(
-        (st["done"].as_u64(), st["damaged"].as_u64()),
-        (Some(3), Some(3)),
+        (
+            st["done"].as_u64(),
+            st["damaged"].as_u64(),
+            st["not_started"].as_u64()
+        ),
+        (Some(2), Some(3), Some(1)),
         "{st}"
     );
     for (k, says) in [
@@ -423,7 +438,7 @@ fn a_run_held_by_another_process_is_skipped_and_a_damaged_run_is_redone() {
             "{err}"
         );
     }
-    assert_eq!(read(&dir.join("runs.csv")).lines().count(), 1 + 3);
+    assert_eq!(read(&dir.join("runs.csv")).lines().count(), 1 + 2);
 
     // sweep run redoes the damaged runs, skips the held one and says so (exit 2).
     let out = sweep();
@@ -455,4 +470,25 @@ fn a_run_held_by_another_process_is_skipped_and_a_damaged_run_is_redone() {
     assert!(sweep().status.success());
     assert_eq!(sweep_files(&dir), want, "redone runs differ");
     assert_eq!(status(&dir)["done"], 6);
+
+    // A finished run held by another process (one reading it under its lock, or about to
+    // extend it) is skipped and named, but it is done: the sweep is complete (exit 0).
+    let lock = RunLock::acquire(&held).unwrap();
+    let out = sweep();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains(&format!("{}: skipped, running elsewhere (", runs[3]))
+            && err.contains(&format!(
+                "1 run(s) were held by another hexevo process and are done: {}",
+                runs[3]
+            )),
+        "{err}"
+    );
+    assert!(
+        String::from_utf8_lossy(&out.stdout).contains("all 6 runs done"),
+        "{err}"
+    );
+    drop(lock);
+    assert_eq!(sweep_files(&dir), want);
 }

@@ -427,9 +427,8 @@ fn collect_names_missing_truncated_and_foreign_runs_and_status_counts_failures()
         )
     };
     let st = status();
-    let counts = |st: &Value| {
-        ["done", "not_started", "damaged", "failed"].map(|k| st[k].as_u64().unwrap())
-    };
+    let counts =
+        |st: &Value| ["done", "not_started", "damaged", "failed"].map(|k| st[k].as_u64().unwrap());
     assert_eq!(counts(&st), [4, 1, 2, 1], "{st}");
     assert_eq!(st["runs"][4]["state"], "damaged");
     assert!(st["runs"][4]["error"]
@@ -468,7 +467,10 @@ fn collect_names_missing_truncated_and_foreign_runs_and_status_counts_failures()
         .get_output()
         .clone();
     let e = String::from_utf8_lossy(&e.stderr).to_string();
-    assert!(e.contains("was damaged, redone from scratch") && e.contains("checkpoint.json"), "{e}");
+    assert!(
+        e.contains("was damaged, redone from scratch") && e.contains("checkpoint.json"),
+        "{e}"
+    );
     let foreign = read(&run(3).join("config.toml"));
     one_line_exit_2(
         hexevo()

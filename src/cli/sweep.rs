@@ -379,10 +379,7 @@ pub fn run_local_with_progress(sweep: &SweepDir, jobs: usize, threads: usize) ->
         .filter(|t| status[t.index].state != TaskState::Done)
         .collect();
     if !elsewhere.is_empty() {
-        let done = status
-            .iter()
-            .filter(|s| s.state == TaskState::Done)
-            .count();
+        let done = status.iter().filter(|s| s.state == TaskState::Done).count();
         return Err(Error::Busy(format!(
             "sweep {:?}: {done} of {n} runs done, {} running elsewhere (being written by another hexevo process): {}; run the same command again once it ends",
             sweep.list.name,
@@ -392,7 +389,7 @@ pub fn run_local_with_progress(sweep: &SweepDir, jobs: usize, threads: usize) ->
     }
     if !summary.held.is_empty() {
         errln!(
-            "{} run(s) were written by another hexevo process meanwhile: {}",
+            "{} run(s) were held by another hexevo process and are done: {}",
             summary.held.len(),
             list_dirs(&summary.held.iter().collect::<Vec<_>>())
         );

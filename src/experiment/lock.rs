@@ -26,7 +26,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 
 /// The lock file's name inside a locked folder.
 pub const LOCK_FILE: &str = ".hexevo.lock";
@@ -41,7 +41,7 @@ pub struct RunLock {
 
 impl RunLock {
     /// Takes the lock of folder `dir` (which must exist) without waiting. When another
-    /// process (or another writer in this one) holds it: [`Error::Busy`], one line naming
+    /// process (or another writer in this one) holds it: [`crate::error::Error::Busy`], one line naming
     /// the folder and the holder's pid.
     pub fn acquire(dir: &Path) -> Result<RunLock> {
         imp::acquire(dir, false)
@@ -150,8 +150,8 @@ mod imp {
     /// A lock the filesystem cannot take (an NFS mount without a lock service, a Lustre
     /// mount with `noflock`): one line saying so, rather than writing unprotected.
     fn unsupported(path: &Path, e: std::io::Error) -> Error {
-        let unsupported = e.kind() == ErrorKind::Unsupported
-            || matches!(e.raw_os_error(), Some(38 | 95)); // ENOSYS, EOPNOTSUPP (Linux)
+        let unsupported =
+            e.kind() == ErrorKind::Unsupported || matches!(e.raw_os_error(), Some(38 | 95)); // ENOSYS, EOPNOTSUPP (Linux)
         match e.raw_os_error() {
             _ if unsupported => Error::Io(format!(
                 "{}: this filesystem does not support file locks ({e}); hexevo writes a run folder only under its lock: use a filesystem with locks (NFSv4, Lustre mounted with -o flock, a local disk)",

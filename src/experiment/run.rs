@@ -241,6 +241,11 @@ impl RunDir {
     /// Raises the run's generation count to `n`, rewriting `config.toml` atomically, so the
     /// resumed run equals one evolved to `n` at once. Never lowers it below what is done:
     /// that is an input error naming `what` (the flag or button that asked for `n`).
+    ///
+    /// A finished run's best files are removed first (the extended run writes its own at its
+    /// end): a `best.txt` of the old last generation beside a config of `n` generations is
+    /// not what an uninterrupted run of `n` ever leaves, so a kill between the extension's
+    /// last checkpoint and its best files would otherwise look damaged to [`RunDir::read`].
     pub fn extend_to(&self, lock: &RunLock, n: u32, what: &str) -> Result<()> {
         debug_assert_eq!(lock.dir(), self.path, "the lock of another folder");
         let mut inputs = self.inputs()?;
@@ -256,6 +261,16 @@ impl RunDir {
                 .config
                 .validate()
                 .map_err(|m| Error::input(format!("{what}: {m}")))?;
+            // best.txt first: it is the file readers check.
+            for name in ["best.txt", "best.json"] {
+                let p = self.file(name);
+                match std::fs::remove_file(&p) {
+                    Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                        return Err(Error::io(&p, e))
+                    }
+                    _ => {}
+                }
+            }
             write_atomic(
                 &self.file("config.toml"),
                 inputs.config.to_toml().as_bytes(),
@@ -356,7 +371,10 @@ impl RunDir {
         let after = self.checkpoint()?.map(|c| c.generation);
         // Read last: an extension rewrites config.toml before its first new row.
         let inputs = self.inputs()?;
-        let (total, every) = (inputs.config.ga.generations, inputs.config.ga.checkpoint_every);
+        let (total, every) = (
+            inputs.config.ga.generations,
+            inputs.config.ga.checkpoint_every,
+        );
         let ck_path = self.file(CHECKPOINT);
         let ck = ck_path.display();
 
@@ -741,7 +759,10 @@ impl Runner {
             .open(&csv_path)
             .map_err(|e| Error::io(&csv_path, e))?;
         let last = current.as_ref().map(|g| p.summarize(g));
-        if let Some(s) = last.as_ref().filter(|s| s.generation + 1 >= p.ga.generations) {
+        if let Some(s) = last
+            .as_ref()
+            .filter(|s| s.generation + 1 >= p.ga.generations)
+        {
             for (name, text) in best_files(&inputs, s) {
                 if std::fs::read_to_string(dir.file(name)).ok().as_deref() != Some(&text) {
                     write_atomic(&dir.file(name), text.as_bytes())?;
@@ -1096,5 +1117,179 @@ mod tests {
             );
             assert_eq!(r.step_slice(5).unwrap(), SliceProgress::Finished);
         }
+    }
+    /// A small, fast run (16 individuals) checkpointed every 3 generations, so a reader
+    /// can meet rows written past the last checkpoint.
+    fn small(generations: u32) -> (ExperimentConfig, Environment) {
+        let (mut cfg, env) = settings(generations, ElitePolicy::Reevaluate);
+        cfg.ga.population = 16;
+        cfg.ga.checkpoint_every = 3;
+        cfg.validate().unwrap();
+        (cfg, env)
+    }
+
+    /// Reads `dir`'s state over and over until `writing` is false; returns how many
+    /// readings it made. Each must be what a writer stopped at that instant leaves (never
+    /// damaged), and the generations kept never go back.
+    fn read_while_written(dir: &RunDir, writing: &std::sync::atomic::AtomicBool) -> usize {
+        use std::sync::atomic::Ordering;
+        let (mut readings, mut kept) = (0, 0);
+        while writing.load(Ordering::Acquire) {
+            let g = match dir.state() {
+                FolderState::Damaged(why) => {
+                    panic!("a folder being written read as damaged: {why}")
+                }
+                FolderState::NotStarted => 0,
+                FolderState::Partial(r) | FolderState::Done(r) => r.generations_done(),
+            };
+            assert!(g >= kept, "generations kept went back from {kept} to {g}");
+            kept = g;
+            readings += 1;
+        }
+        readings
+    }
+
+    /// Readers take no lock: a reader looking at a folder while its writer evolves it (and
+    /// then extends it) never finds it damaged, and at the end reads it done.
+    #[test]
+    fn a_folder_being_written_or_extended_never_reads_as_damaged() {
+        use std::sync::atomic::{AtomicBool, Ordering};
+        let tmp = tempfile::tempdir().unwrap();
+        let (cfg, env) = small(20);
+        let (dir, lock) = RunDir::create(&tmp.path().join("r"), &cfg, &env).unwrap();
+        let writing = AtomicBool::new(true);
+        let readings = std::thread::scope(|s| {
+            s.spawn(|| {
+                run_evolution(&dir, lock, &mut Quiet).unwrap();
+                writing.store(false, Ordering::Release);
+            });
+            read_while_written(&dir, &writing)
+        });
+        assert!(readings > 0);
+        assert!(matches!(dir.state(), FolderState::Done(r) if r.generations_done() == 20));
+
+        // Extended to 31 (not a checkpoint multiple) by a new writer.
+        let writing = AtomicBool::new(true);
+        std::thread::scope(|s| {
+            s.spawn(|| {
+                let lock = dir.lock().unwrap();
+                dir.extend_to(&lock, 31, "test").unwrap();
+                run_evolution(&dir, lock, &mut Quiet).unwrap();
+                writing.store(false, Ordering::Release);
+            });
+            read_while_written(&dir, &writing)
+        });
+        let FolderState::Done(r) = dir.state() else {
+            panic!("not done after the extension")
+        };
+        assert_eq!((r.generations_done(), r.rows.len()), (31, 31));
+    }
+
+    /// A finished run extended but not yet resumed has no best files (they would be the
+    /// old last generation's): it is partial, and resuming it writes the run of 31
+    /// generations evolved at once.
+    #[test]
+    fn an_extended_run_is_partial_until_resumed_and_then_equals_the_longer_run() {
+        let tmp = tempfile::tempdir().unwrap();
+        let (cfg, env) = small(31);
+        let (whole, lock) = RunDir::create(&tmp.path().join("whole"), &cfg, &env).unwrap();
+        run_evolution(&whole, lock, &mut Quiet).unwrap();
+        let (cfg, env) = small(20);
+        let (dir, lock) = RunDir::create(&tmp.path().join("r"), &cfg, &env).unwrap();
+        run_evolution(&dir, lock, &mut Quiet).unwrap();
+        let lock = dir.lock().unwrap();
+        dir.extend_to(&lock, 31, "test").unwrap();
+        assert!(!dir.file("best.txt").exists() && !dir.file("best.json").exists());
+        assert!(matches!(dir.state(), FolderState::Partial(r) if r.generations_done() == 20));
+        run_evolution(&dir, lock, &mut Quiet).unwrap();
+        assert_eq!(folder_files(&dir.path), folder_files(&whole.path));
+    }
+
+    /// What no single writer leaves is damaged, and the line says where and what was
+    /// expected; `RunDir::open` (every reader) refuses it with that line.
+    #[test]
+    fn a_damaged_folder_is_named_with_its_file_line_and_what_was_expected() {
+        let tmp = tempfile::tempdir().unwrap();
+        let (cfg, env) = small(7);
+        let path = tmp.path().join("r");
+        let (dir, lock) = RunDir::create(&path, &cfg, &env).unwrap();
+        run_evolution(&dir, lock, &mut Quiet).unwrap();
+        let read = |name: &str| std::fs::read_to_string(path.join(name)).unwrap();
+        let (csv, best, config) = (
+            read("generations.csv"),
+            read("best.txt"),
+            read("config.toml"),
+        );
+        let csv_name = path.join("generations.csv").display().to_string();
+        let ck_name = path.join(CHECKPOINT).display().to_string();
+        let lines: Vec<&str> = csv.lines().collect();
+        let with = |rows: &[&str]| rows.iter().map(|l| format!("{l}\n")).collect::<String>();
+        // The last row (generation 6, checkpointed) with another mean.
+        let mut fields: Vec<&str> = lines[7].split(',').collect();
+        fields[2] = "1.5";
+        let changed = fields.join(",");
+        let mut rows = lines.clone();
+        rows[7] = &changed;
+        let other_best = best.replace('0', "x").replace('1', "0").replace('x', "1");
+        let cases: Vec<(&str, &str, String, String)> = vec![
+            (
+                "generations.csv",
+                "a changed checkpoint row",
+                with(&rows),
+                format!("{csv_name}:8: the row of generation 6 does not match {ck_name}"),
+            ),
+            (
+                "generations.csv",
+                "no header",
+                with(&lines[1..]),
+                format!("{csv_name}:1: expected the header"),
+            ),
+            (
+                "generations.csv",
+                "rows missing before the checkpoint",
+                with(&lines[..5]),
+                format!("{csv_name}:6: ends after generation 3, expected rows up to generation 6"),
+            ),
+            (
+                "best.txt",
+                "another best",
+                other_best,
+                format!(
+                    "{}: is not the best of the last generation (6)",
+                    path.join("best.txt").display()
+                ),
+            ),
+            (
+                "config.toml",
+                "fewer generations than checkpointed",
+                config.replace("generations = 7", "generations = 5"),
+                format!("{ck_name}: generation 6, but config.toml has 5 generations"),
+            ),
+        ];
+        for (file, what, text, says) in cases {
+            let saved = read(file);
+            assert_ne!(saved, text, "{what}: nothing changed");
+            std::fs::write(path.join(file), &text).unwrap();
+            let e = RunDir::open(&path).unwrap_err();
+            assert_eq!(e.exit_code(), 2);
+            assert!(e.to_string().starts_with(&says), "{what}: {e}");
+            assert!(
+                matches!(dir.state(), FolderState::Damaged(w) if w == e.to_string()),
+                "{what}"
+            );
+            std::fs::write(path.join(file), saved).unwrap();
+        }
+        assert!(matches!(dir.state(), FolderState::Done(_)));
+        RunDir::open(&path).unwrap();
+
+        // Not started: only the header (or generation 0's row, written just before its
+        // checkpoint), or no folder.
+        std::fs::remove_file(path.join(CHECKPOINT)).unwrap();
+        std::fs::write(path.join("generations.csv"), with(&lines[..2])).unwrap();
+        assert!(matches!(dir.state(), FolderState::NotStarted));
+        let absent = RunDir {
+            path: tmp.path().join("absent"),
+        };
+        assert!(matches!(absent.state(), FolderState::NotStarted));
     }
 }

@@ -1196,9 +1196,7 @@ impl SweepDir {
                     .unwrap_or_default()
                     .to_string())
             }
-            RunState::Folder(FolderState::NotStarted) => {
-                return Err("missing (not run yet)".into())
-            }
+            RunState::Folder(FolderState::NotStarted) => return Err("missing (not run yet)".into()),
             RunState::Folder(FolderState::Partial(r)) => {
                 return Err(format!(
                     "unfinished: {} of {} generations done",
@@ -1206,9 +1204,7 @@ impl SweepDir {
                     inputs.config.ga.generations
                 ))
             }
-            RunState::Folder(FolderState::Damaged(why)) => {
-                return Err(format!("damaged: {why}"))
-            }
+            RunState::Folder(FolderState::Damaged(why)) => return Err(format!("damaged: {why}")),
             RunState::Folder(FolderState::Done(r)) => r,
         };
         let curve = reading.rows;
