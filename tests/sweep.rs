@@ -290,8 +290,8 @@ fn malformed_plans_exit_2_with_one_line_and_write_nothing() {
         ),
         (
             format!(
-                "environments = [\"open\", \"double-ridge\"]\nseeds = \"1..500\"\n[grid]\n\"ga.generations\" = [{}]\n",
-                (1..=100).map(|i| i.to_string()).collect::<Vec<_>>().join(", ")
+                "environments = [\"open\", \"double-ridge\"]\nseeds = \"1..500\"\n[grid]\n\"sensors.light_spread_deg\" = [{}]\n",
+                (1..=100).map(|i| format!("{i}.0")).collect::<Vec<_>>().join(", ")
             ),
             "100000 tasks (100 cells x 2 environments x 500 seeds), expected fewer than 100000",
         ),
