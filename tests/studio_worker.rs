@@ -330,3 +330,84 @@ fn studio_worker_extends_a_run_as_if_uninterrupted() {
     let extended = std::fs::read_to_string(short.join("generations.csv")).expect("csv");
     assert_eq!(extended, cli_csv(tmp.path(), 4));
 }
+
+/// One writer per run folder (issue 23): the studio holds its live run's lock from its
+/// first step, so `hexevo evolve --resume` of that folder is refused (exit 2, naming this
+/// process) until the studio lets the run go; and the studio refuses to continue a run
+/// another process writes, in one line, without touching it.
+#[test]
+fn studio_worker_and_the_cli_never_write_one_run_together() {
+    use hexevo::experiment::lock::RunLock;
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let short = tmp.path().join("short");
+    let args = ["--env", "central-mountain", "--seed", "1"];
+    common::run::evolve(&short, &[&args[..], &["--generations", "2"]].concat());
+    let mut s = spec(&short, 1, Some(3));
+    s.extend_to = Some(4);
+    let w = WorkerHandle::spawn(s, 0, || {}).expect("spawn worker");
+    let mut seen = Vec::new();
+    w.send(Command::Start);
+    wait_for(&w, &mut seen, Duration::from_secs(120), |s| {
+        last_state(s) == Some(RunState::Paused)
+    });
+    let resume = || {
+        Proc::new(env!("CARGO_BIN_EXE_hexevo"))
+            .args(["evolve", "--generations", "4", "--resume"])
+            .arg(&short)
+            .output()
+            .expect("run hexevo evolve")
+    };
+    let out = resume();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(
+        err.trim_end(),
+        format!(
+            "error: {} is being written by another hexevo process (pid {}); wait for it or stop it",
+            short.display(),
+            std::process::id()
+        )
+    );
+    // The studio lets the run go when it ends; the CLI then completes it, and the result
+    // is the run evolved to 4 generations at once.
+    drop(w);
+    let out = resume();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(short.join("generations.csv")).expect("csv");
+    assert_eq!(csv, cli_csv(tmp.path(), 4));
+
+    // Another process writes the run: the studio says so and writes nothing.
+    let before = std::fs::read_to_string(short.join("config.toml")).expect("config");
+    let lock = RunLock::acquire(&short).expect("lock");
+    let mut s = spec(&short, 1, None);
+    s.extend_to = Some(6);
+    let w = WorkerHandle::spawn(s, 0, || {}).expect("spawn worker");
+    w.send(Command::Start);
+    let t0 = Instant::now();
+    let error = loop {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "no error from the worker"
+        );
+        match w.recv_timeout(Duration::from_millis(200)) {
+            Some(Event::Error(m)) => break m,
+            Some(Event::Generation(_)) => panic!("the studio evolved a run another process writes"),
+            _ => {}
+        }
+    };
+    assert!(
+        error.contains("is being written by another hexevo process") && !error.contains('\n'),
+        "{error}"
+    );
+    drop(w);
+    drop(lock);
+    assert_eq!(
+        std::fs::read_to_string(short.join("config.toml")).expect("config"),
+        before,
+        "the refused extension rewrote config.toml"
+    );
+}
