@@ -430,8 +430,8 @@ fn a_run_held_by_another_process_is_skipped_and_a_damaged_run_is_redone() {
         .unwrap();
     assert!(out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    for k in 0..3 {
-        let name = dir.join(&runs[k]).display().to_string();
+    for run in &runs[..3] {
+        let name = dir.join(run).display().to_string();
         assert!(
             err.lines()
                 .any(|l| l.contains(&name) && l.contains(": damaged: ")),
@@ -459,10 +459,10 @@ fn a_run_held_by_another_process_is_skipped_and_a_damaged_run_is_redone() {
             .contains("5 of 6 runs done, 1 running elsewhere"),
         "{err}"
     );
-    for k in 0..3 {
+    for run in &runs[..3] {
         assert!(
             err.lines()
-                .any(|l| l.contains(&runs[k]) && l.contains("was damaged, redone from scratch")),
+                .any(|l| l.contains(run.as_str()) && l.contains("was damaged, redone from scratch")),
             "{err}"
         );
     }

@@ -929,6 +929,8 @@ impl SweepDir {
 }
 
 /// A task's run folder as `status`, `run` and `collect` read it.
+// Not boxed: one lives per task while it is read, and every caller matches into it.
+#[allow(clippy::large_enum_variant)]
 enum RunState {
     /// Its state.
     Folder(FolderState),
