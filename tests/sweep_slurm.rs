@@ -491,16 +491,20 @@ fn study_on_slurm_equals_the_local_study() {
     require_cluster();
     let tmp = tempdir();
     let (slurm_dir, local_dir) = (tmp.path().join("slurm"), tmp.path().join("local"));
+    // Study v1's plan (assets/studies/v1.toml) cut to 5 seeds and two choices.
+    let plan = tmp.path().join("v1-small.toml");
+    std::fs::write(
+        &plan,
+        "name = \"v1-small\"\ndesign = \"v1\"\nbase = \"original\"\nseeds = 5\n\
+         fresh_from = 101\nexperiments = 2000\ngrid_choices = 2\ncandidates = 1\n\
+         [choices]\ngait_step = [3]\ngoal_radius = [10]\n",
+    )
+    .unwrap();
     for (dir, exec) in [(&slurm_dir, "slurm"), (&local_dir, "local")] {
         let o = hexevo()
-            .args([
-                "study",
-                "--quick",
-                "--seeds",
-                "5",
-                "--choices",
-                "gait_step,goal_radius",
-            ])
+            .arg("study")
+            .arg(&plan)
+            .arg("--quick")
             .args(["--executor", exec, "--out"])
             .arg(dir)
             .timeout(JOB_TIMEOUT * 2)
