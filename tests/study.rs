@@ -146,7 +146,11 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
     // The study reads a finished sweep from its measures ledger: as is, the edit is unseen;
     // with the ledger removed, the sweep is measured again from its run folders.
     study(&out);
-    assert_eq!(read(&out.join("quantities.csv")), q0, "a ledgered sweep is not re-read");
+    assert_eq!(
+        read(&out.join("quantities.csv")),
+        q0,
+        "a ledgered sweep is not re-read"
+    );
     std::fs::remove_file(out.join("measures/default/s1-6.json")).unwrap();
     study(&out);
     let q1 = read(&out.join("quantities.csv"));
@@ -174,7 +178,10 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
     )
     .unwrap();
     let listing = || {
-        let mut v: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().path()).collect();
+        let mut v: Vec<_> = std::fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
         v.sort();
         v
     };
@@ -192,7 +199,10 @@ fn study_quick_writes_its_report_and_every_number_follows_the_runs() {
         "{err}"
     );
     assert_eq!(listing(), before, "nothing written");
-    assert_eq!(read(&out.join("plan.toml")), read(Path::new("assets/studies/v1.toml")));
+    assert_eq!(
+        read(&out.join("plan.toml")),
+        read(Path::new("assets/studies/v1.toml"))
+    );
 }
 
 #[test]
@@ -225,8 +235,18 @@ fn study_v2_quick_runs_every_stage_with_intervals_and_valid_data() {
         .match_indices("](figures/")
         .map(|(i, _)| md[i + 2..].split(')').next().unwrap().to_string())
         .collect();
-    assert!(figures.contains(&"figures/claims.png".to_string()), "{figures:?}");
-    assert!(figures.iter().filter(|f| f.contains("true-curves-")).count() >= 2, "{figures:?}");
+    assert!(
+        figures.contains(&"figures/claims.png".to_string()),
+        "{figures:?}"
+    );
+    assert!(
+        figures
+            .iter()
+            .filter(|f| f.contains("true-curves-"))
+            .count()
+            >= 2,
+        "{figures:?}"
+    );
     for f in &figures {
         let (w, h) = image::image_dimensions(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert!(w >= 1000 && h >= 700, "{f}: {w}x{h}");
@@ -234,19 +254,33 @@ fn study_v2_quick_runs_every_stage_with_intervals_and_valid_data() {
 
     // Every table is valid CSV; every confirmation probability in the report is claims.csv's,
     // with its interval.
-    for f in ["claims.csv", "quantities.csv", "sensitivity.csv", "search.csv"] {
+    for f in [
+        "claims.csv",
+        "quantities.csv",
+        "sensitivity.csv",
+        "search.csv",
+    ] {
         let (h, rows) = csv_table(&out.join(f));
         assert!(!rows.is_empty(), "{f} has rows");
         assert!(rows.iter().all(|r| r.len() == h.len()), "{f}");
     }
     let (h, rows) = csv_table(&out.join("claims.csv"));
     let col = |n: &str| h.iter().position(|x| x == n).unwrap();
-    let conf: Vec<&Vec<String>> = rows.iter().filter(|r| r[col("stage")] == "confirmation").collect();
-    assert!(conf.len() >= 12, "the default and the origin, six claims each");
+    let conf: Vec<&Vec<String>> = rows
+        .iter()
+        .filter(|r| r[col("stage")] == "confirmation")
+        .collect();
+    assert!(
+        conf.len() >= 12,
+        "the default and the origin, six claims each"
+    );
     let findings = &md[md.find("## Findings").unwrap()..md.find("## How each claim").unwrap()];
     for r in &conf {
         let p: f64 = r[col("probability")].parse().unwrap();
-        let (lo, hi): (f64, f64) = (r[col("lo95")].parse().unwrap(), r[col("hi95")].parse().unwrap());
+        let (lo, hi): (f64, f64) = (
+            r[col("lo95")].parse().unwrap(),
+            r[col("hi95")].parse().unwrap(),
+        );
         assert!(lo <= hi, "{r:?}");
         let text = format!("{:.0}% [{:.0}%, {:.0}%]", 100.0 * p, 100.0 * lo, 100.0 * hi);
         assert!(findings.contains(&text), "{text} not in the findings");
@@ -260,9 +294,16 @@ fn study_v2_quick_runs_every_stage_with_intervals_and_valid_data() {
         _ => "search".to_string(),
     };
     let labels = |f: &str| -> std::collections::BTreeSet<String> {
-        rows.iter().filter(|r| family(&r[col("stage")]) == f).map(|r| r[col("seeds")].clone()).collect()
+        rows.iter()
+            .filter(|r| family(&r[col("stage")]) == f)
+            .map(|r| r[col("seeds")].clone())
+            .collect()
     };
-    let (search, selection, confirmation) = (labels("search"), labels("selection"), labels("confirmation"));
+    let (search, selection, confirmation) = (
+        labels("search"),
+        labels("selection"),
+        labels("confirmation"),
+    );
     assert!(search.is_disjoint(&selection) && search.is_disjoint(&confirmation));
     assert!(selection.is_disjoint(&confirmation));
 
@@ -271,15 +312,25 @@ fn study_v2_quick_runs_every_stage_with_intervals_and_valid_data() {
     let kept = read(&layout);
     assert!(kept.contains("random_two_layout = 21"), "{kept}");
     std::fs::write(&layout, kept.replace("= 21", "= 22")).unwrap();
-    let o = hexevo().args(["study", "v2", "--quick", "--out"]).arg(&out).output().unwrap();
+    let o = hexevo()
+        .args(["study", "v2", "--quick", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("layout rule picks seed 21") && err.trim_end().lines().count() == 1, "{err}");
+    assert!(
+        err.contains("layout rule picks seed 21") && err.trim_end().lines().count() == 1,
+        "{err}"
+    );
     std::fs::write(&layout, kept).unwrap();
 
     // The study is made again from its ledgers alone: without the run folders, the same
     // report and data.
-    let data: Vec<String> = ["report.md", "claims.csv", "search.csv"].iter().map(|f| read(&out.join(f))).collect();
+    let data: Vec<String> = ["report.md", "claims.csv", "search.csv"]
+        .iter()
+        .map(|f| read(&out.join(f)))
+        .collect();
     std::fs::remove_dir_all(out.join("sweeps")).unwrap();
     study_of("v2", &out);
     for (f, before) in ["report.md", "claims.csv", "search.csv"].iter().zip(&data) {
@@ -297,7 +348,11 @@ fn study_v2_quick_runs_every_stage_with_intervals_and_valid_data() {
     }
     std::fs::write(&ledger, l.to_string()).unwrap();
     study_of("v2", &out);
-    assert_ne!(read(&out.join("quantities.csv")), quantities, "the quantities follow the ledger");
+    assert_ne!(
+        read(&out.join("quantities.csv")),
+        quantities,
+        "the quantities follow the ledger"
+    );
 
     // --docs: the report beside its data, and every number the report quotes is the data's.
     let docs = tmp.path().join("docs");
@@ -311,12 +366,21 @@ fn study_v2_quick_runs_every_stage_with_intervals_and_valid_data() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let md = read(&docs.join("replication.md"));
     for f in hexevo::experiment::study::search_report::DATA_FILES {
-        assert!(docs.join("replication").join(f).is_file(), "docs/replication/{f}");
+        assert!(
+            docs.join("replication").join(f).is_file(),
+            "docs/replication/{f}"
+        );
     }
-    assert_eq!(mismatches(&md, &docs.join("replication")), Vec::<String>::new());
+    assert_eq!(
+        mismatches(&md, &docs.join("replication")),
+        Vec::<String>::new()
+    );
     // The check sees a number that is not the data's.
     let (_, rows) = common::replication::md_table(&md, "## Findings", "| # | claim |");
     let cell = rows[3][2].replace("**", "").replace(" (robust)", "");
     let edited = md.replacen(&cell, "99% [98%, 100%]", 1);
-    assert!(!mismatches(&edited, &docs.join("replication")).is_empty(), "an edited cell is caught");
+    assert!(
+        !mismatches(&edited, &docs.join("replication")).is_empty(),
+        "an edited cell is caught"
+    );
 }

@@ -24,14 +24,20 @@ pub fn csv_table(p: &Path) -> (Vec<String>, Vec<Vec<String>>) {
 /// The cells of the markdown table whose header line starts with `header`, after the first
 /// line that starts with `section`: `(header cells, rows of cells)`.
 pub fn md_table(md: &str, section: &str, header: &str) -> (Vec<String>, Vec<Vec<String>>) {
-    let from = md.find(section).unwrap_or_else(|| panic!("no section {section:?}"));
+    let from = md
+        .find(section)
+        .unwrap_or_else(|| panic!("no section {section:?}"));
     let lines: Vec<&str> = md[from..].lines().collect();
     let h = lines
         .iter()
         .position(|l| l.starts_with(header))
         .unwrap_or_else(|| panic!("no table {header:?} in {section:?}"));
     let cells = |l: &str| -> Vec<String> {
-        l.trim().trim_matches('|').split('|').map(|c| c.trim().to_string()).collect()
+        l.trim()
+            .trim_matches('|')
+            .split('|')
+            .map(|c| c.trim().to_string())
+            .collect()
     };
     let rows = lines[h + 2..]
         .iter()
@@ -55,16 +61,24 @@ pub fn mismatches(md: &str, data: &Path) -> Vec<String> {
     let (head, table) = md_table(md, "## Findings", "| # | claim |");
     let mut seen = 0;
     for row in &table {
-        let Ok(k) = row[0].parse::<usize>() else { continue };
+        let Ok(k) = row[0].parse::<usize>() else {
+            continue;
+        };
         for (c, world) in head.iter().enumerate().skip(2) {
             let want = rows
                 .iter()
-                .find(|r| r[col("stage")] == "confirmation" && &r[col("world")] == world && r[col("claim")] == k.to_string())
+                .find(|r| {
+                    r[col("stage")] == "confirmation"
+                        && &r[col("world")] == world
+                        && r[col("claim")] == k.to_string()
+                })
                 .map(|r| cell_text(&r[col("probability")], &r[col("lo95")], &r[col("hi95")]));
             let got = row[c].replace("**", "").replace(" (robust)", "");
             seen += 1;
             if want.as_deref() != Some(got.as_str()) {
-                bad.push(format!("findings, claim {k}, {world}: report {got:?}, claims.csv {want:?}"));
+                bad.push(format!(
+                    "findings, claim {k}, {world}: report {got:?}, claims.csv {want:?}"
+                ));
             }
         }
     }
@@ -74,14 +88,26 @@ pub fn mismatches(md: &str, data: &Path) -> Vec<String> {
     let (h, rows) = csv_table(&data.join("search.csv"));
     let col = |n: &str| h.iter().position(|x| x == n).unwrap();
     let (_, table) = md_table(md, "## The selection", "| setting |");
-    let sel: Vec<&Vec<String>> = rows.iter().filter(|r| r[col("stage")] == "selection").collect();
+    let sel: Vec<&Vec<String>> = rows
+        .iter()
+        .filter(|r| r[col("stage")] == "selection")
+        .collect();
     if sel.len() != table.len() {
-        bad.push(format!("selection: {} rows in the report, {} in search.csv", table.len(), sel.len()));
+        bad.push(format!(
+            "selection: {} rows in the report, {} in search.csv",
+            table.len(),
+            sel.len()
+        ));
     }
     for (row, r) in table.iter().zip(sel) {
         let id = row[0].trim_matches('`');
-        if id != r[col("setting")] || row[2] != r[col("reproduced")] || row[3] != format!("{:.2}", r[col("sum")].parse::<f64>().unwrap()) {
-            bad.push(format!("selection row {id}: report {row:?}, search.csv {r:?}"));
+        if id != r[col("setting")]
+            || row[2] != r[col("reproduced")]
+            || row[3] != format!("{:.2}", r[col("sum")].parse::<f64>().unwrap())
+        {
+            bad.push(format!(
+                "selection row {id}: report {row:?}, search.csv {r:?}"
+            ));
         }
     }
     bad

@@ -293,7 +293,6 @@ impl Setting {
     }
 }
 
-
 /// `over` merged into `into`, tables key by key, every other value replaced.
 pub fn deep_merge(into: &mut toml::Table, over: toml::Table) {
     for (k, v) in over {

@@ -59,7 +59,9 @@ pub fn open_folder(out: &Path, plan: &PlanFile, quick: bool) -> Result<()> {
     match std::fs::read_to_string(&record_path) {
         Ok(old) => {
             let field = |t: &str, k: &str| {
-                t.parse::<toml::Table>().ok().and_then(|t| t.get(k).cloned())
+                t.parse::<toml::Table>()
+                    .ok()
+                    .and_then(|t| t.get(k).cloned())
             };
             let (sha, q) = (field(&old, "plan_sha256"), field(&old, "quick"));
             if sha != Some(toml::Value::String(plan.sha256.clone()))
@@ -85,7 +87,6 @@ pub fn open_folder(out: &Path, plan: &PlanFile, quick: bool) -> Result<()> {
     }
     Ok(())
 }
-
 
 /// The sizes of `hexevo study --quick`, any plan: the whole pipeline in about a minute on
 /// two cores (its numbers are not a result).
@@ -123,9 +124,18 @@ pub const QUICK: Quick = Quick {
 /// `--quick`'s overrides of every run's configuration.
 pub fn quick_overrides() -> Vec<(String, toml::Value)> {
     vec![
-        ("ga.generations".to_string(), toml::Value::Integer(QUICK.generations)),
-        ("ga.population".to_string(), toml::Value::Integer(QUICK.population)),
-        ("evaluation.trials".to_string(), toml::Value::Integer(QUICK.trials)),
+        (
+            "ga.generations".to_string(),
+            toml::Value::Integer(QUICK.generations),
+        ),
+        (
+            "ga.population".to_string(),
+            toml::Value::Integer(QUICK.population),
+        ),
+        (
+            "evaluation.trials".to_string(),
+            toml::Value::Integer(QUICK.trials),
+        ),
     ]
 }
 

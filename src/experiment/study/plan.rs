@@ -172,9 +172,8 @@ pub fn load(arg: &Path) -> Result<PlanFile> {
             })?;
         (text.to_string(), format!("assets/studies/{name}.toml"))
     } else {
-        let text = std::fs::read_to_string(arg).map_err(|e| {
-            Error::input(format!("{}: cannot read the plan: {e}", arg.display()))
-        })?;
+        let text = std::fs::read_to_string(arg)
+            .map_err(|e| Error::input(format!("{}: cannot read the plan: {e}", arg.display())))?;
         (text, arg.display().to_string())
     };
     parse(&text, &origin)
@@ -267,7 +266,10 @@ impl<'a> Fields<'a> {
         let s = match &v {
             toml::Value::String(_) => parse_seeds(&v, &origin)?,
             other => {
-                return Err(self.err(key, format!("is {}, expected a range \"A..B\"", kind(other))))
+                return Err(self.err(
+                    key,
+                    format!("is {}, expected a range \"A..B\"", kind(other)),
+                ))
             }
         };
         Ok((s[0], s[s.len() - 1]))
@@ -308,8 +310,8 @@ pub fn parse(text: &str, origin: &str) -> Result<PlanFile> {
     let base_table = if base == "shipped" {
         (toml::Table::new(), None)
     } else {
-        let (t, o) = user_table(Path::new(&base))
-            .map_err(|e| f.err("base", format!("= {base:?}: {e}")))?;
+        let (t, o) =
+            user_table(Path::new(&base)).map_err(|e| f.err("base", format!("= {base:?}: {e}")))?;
         (t, Some(o))
     };
     let base_config = ExperimentConfig::from_table(
@@ -411,7 +413,11 @@ fn choice_value(c: &Choice, v: &toml::Value) -> std::result::Result<Value, Strin
     }
 }
 
-fn search_plan(f: &mut Fields<'_>, picked: Vec<Choice>, base: &ExperimentConfig) -> Result<SearchPlan> {
+fn search_plan(
+    f: &mut Fields<'_>,
+    picked: Vec<Choice>,
+    base: &ExperimentConfig,
+) -> Result<SearchPlan> {
     let experiments = f.uint("experiments", 1, 1_000_000)? as usize;
     let resamples = f.uint("resamples", 1, 100_000)? as usize;
     let interval_experiments = f.uint("interval_experiments", 1, 1_000_000)? as usize;
@@ -440,7 +446,10 @@ fn search_plan(f: &mut Fields<'_>, picked: Vec<Choice>, base: &ExperimentConfig)
         if c.values.len() < 2 {
             return Err(f.err(
                 "choices",
-                format!("`{}` has only its default: expected at least one other value", c.key),
+                format!(
+                    "`{}` has only its default: expected at least one other value",
+                    c.key
+                ),
             ));
         }
     }
@@ -451,7 +460,10 @@ fn search_plan(f: &mut Fields<'_>, picked: Vec<Choice>, base: &ExperimentConfig)
     let mut s = f.table("search")?;
     let method = s.string("method")?;
     if method != "successive-halving" {
-        return Err(s.err("method", format!("= {method:?}: expected \"successive-halving\"")));
+        return Err(s.err(
+            "method",
+            format!("= {method:?}: expected \"successive-halving\""),
+        ));
     }
     let search_seed = s.uint("seed", 0, u64::MAX >> 1)?;
     let settings = s.uint("settings", 2, 10_000)? as usize;
@@ -463,7 +475,10 @@ fn search_plan(f: &mut Fields<'_>, picked: Vec<Choice>, base: &ExperimentConfig)
     let mut last_keep = settings;
     for (i, it) in items.into_iter().enumerate() {
         let toml::Value::Table(t) = it else {
-            return Err(s.err("rungs", format!("entry {i} is not a table {{ seeds, keep }}")));
+            return Err(s.err(
+                "rungs",
+                format!("entry {i} is not a table {{ seeds, keep }}"),
+            ));
         };
         let mut r = Fields::new(s.origin, &format!("search.rungs[{i}]"), t);
         let (from, to) = r.range("seeds")?;
@@ -497,7 +512,9 @@ fn search_plan(f: &mut Fields<'_>, picked: Vec<Choice>, base: &ExperimentConfig)
         bootstrap_seed: s.uint("bootstrap_seed", 0, u64::MAX >> 1)?,
     };
     s.done()?;
-    if (screen.from, screen.to) != (rungs[0].from, rungs[0].to) || screen.evaluation_seed != search.evaluation_seed {
+    if (screen.from, screen.to) != (rungs[0].from, rungs[0].to)
+        || screen.evaluation_seed != search.evaluation_seed
+    {
         return Err(f.err(
             "screen",
             "must have the first rung's seeds and the search's evaluation_seed (its [chosen] settings are the first rung's)",
@@ -506,13 +523,21 @@ fn search_plan(f: &mut Fields<'_>, picked: Vec<Choice>, base: &ExperimentConfig)
     let selection = f.stage("selection")?;
     let confirmation = f.stage("confirmation")?;
     // Disjoint seeds: no later stage sees a seed an earlier stage chose on.
-    let ranges = [("search", &search), ("selection", &selection), ("confirmation", &confirmation)];
+    let ranges = [
+        ("search", &search),
+        ("selection", &selection),
+        ("confirmation", &confirmation),
+    ];
     for (i, (a, x)) in ranges.iter().enumerate() {
         for (b, y) in &ranges[i + 1..] {
             if x.from <= y.to && y.from <= x.to {
                 return Err(f.err(
                     b,
-                    format!("seeds {} overlap the {a}'s {}: expected disjoint seed ranges", y.label(), x.label()),
+                    format!(
+                        "seeds {} overlap the {a}'s {}: expected disjoint seed ranges",
+                        y.label(),
+                        x.label()
+                    ),
                 ));
             }
         }
@@ -523,13 +548,21 @@ fn search_plan(f: &mut Fields<'_>, picked: Vec<Choice>, base: &ExperimentConfig)
     {
         return Err(f.err("confirmation", "evaluation_seed: expected a different evaluation seed in each of search, selection and confirmation"));
     }
-    if confirmation.bootstrap_seed == selection.bootstrap_seed || confirmation.bootstrap_seed == search.bootstrap_seed {
-        return Err(f.err("confirmation", "bootstrap_seed: expected fresh bootstrap draws (a seed no other stage uses)"));
+    if confirmation.bootstrap_seed == selection.bootstrap_seed
+        || confirmation.bootstrap_seed == search.bootstrap_seed
+    {
+        return Err(f.err(
+            "confirmation",
+            "bootstrap_seed: expected fresh bootstrap draws (a seed no other stage uses)",
+        ));
     }
     let mut ad = f.table("adoption")?;
     let rule = ad.string("rule")?;
     if rule != "more-claims-above-default" {
-        return Err(ad.err("rule", format!("= {rule:?}: expected \"more-claims-above-default\"")));
+        return Err(ad.err(
+            "rule",
+            format!("= {rule:?}: expected \"more-claims-above-default\""),
+        ));
     }
     ad.done()?;
     let mut ob = f.string("objective")?;
@@ -569,7 +602,10 @@ mod tests {
             panic!("v2 is a search")
         };
         assert!(s.settings >= 40, "the issue asks for >= 40 settings");
-        assert!(s.confirmation.len() >= 40, ">= 40 fresh seeds per environment");
+        assert!(
+            s.confirmation.len() >= 40,
+            ">= 40 fresh seeds per environment"
+        );
     }
 
     #[test]
@@ -578,7 +614,10 @@ mod tests {
         let err = |text: &str| parse(text, "p.toml").unwrap_err().to_string();
         let e = err(&v2.replace("experiments = 2000", "experiments = 2000\ncolour = 1"));
         assert!(e.contains("p.toml: `colour` is not a key"), "{e}");
-        let e = err(&v2.replace("elite = [\"reevaluate\", \"keep\"]", "elite = [\"reevaluate\", \"best\"]"));
+        let e = err(&v2.replace(
+            "elite = [\"reevaluate\", \"keep\"]",
+            "elite = [\"reevaluate\", \"best\"]",
+        ));
         assert!(e.contains("[choices] `elite` has \"best\""), "{e}");
         let e = err(&v2.replace("[choices]", "[choices]\nbogus = [1]"));
         assert!(e.contains("`bogus` is not a choice hexevo knows"), "{e}");

@@ -129,7 +129,8 @@ pub fn adoption(default: &WorldResult, winner: &WorldResult) -> (bool, String) {
         let added = w.is_some_and(|w| w >= REPRODUCES) && !d.is_some_and(|d| d >= REPRODUCES);
         if added {
             let (l, d) = (lo(winner, k).unwrap_or(f64::NAN), d.unwrap_or(0.0));
-            if !(l > d) {
+            // A missing interval (NaN) is not above anything.
+            if l.is_nan() || l <= d {
                 return (
                     false,
                     format!(
@@ -247,13 +248,23 @@ impl SearchStudy {
         let mut v = vec![self.origin()];
         // --quick keeps two of them, so that its few settings include random draws too.
         let alone = if self.quick { 2 } else { usize::MAX };
-        for (c, s) in self.alone().into_iter().filter(|(c, _)| c.calibratable()).take(alone) {
+        for (c, s) in self
+            .alone()
+            .into_iter()
+            .filter(|(c, _)| c.calibratable())
+            .take(alone)
+        {
             let _ = c;
             if v.len() < self.plan.settings {
                 v.push(s);
             }
         }
-        let searched: Vec<&Choice> = self.plan.choices.iter().filter(|c| c.calibratable()).collect();
+        let searched: Vec<&Choice> = self
+            .plan
+            .choices
+            .iter()
+            .filter(|c| c.calibratable())
+            .collect();
         let root = Stream::new(self.plan.search_seed, Purpose::Search);
         let mut i = 0u64;
         while v.len() < self.plan.settings {
@@ -415,7 +426,12 @@ pub fn run_search(
         r0.to
     ));
     let mut runs: Vec<(Setting, u64, u64)> = vec![(default.clone(), r0.from, r0.to)];
-    runs.extend(first.iter().chain(&paper_alone).map(|s| (s.clone(), r0.from, r0.to)));
+    runs.extend(
+        first
+            .iter()
+            .chain(&paper_alone)
+            .map(|s| (s.clone(), r0.from, r0.to)),
+    );
     study.stage(out, &runs, &mut cache, exec)?;
 
     let judge = |cache: &mut Cache, s: &Setting, a: u64, b: u64| cache.world(study, out, s, a, b);
@@ -446,8 +462,10 @@ pub fn run_search(
                 rung.from,
                 rung.to
             ));
-            let runs: Vec<(Setting, u64, u64)> =
-                alive.iter().map(|s| (s.clone(), rung.from, rung.to)).collect();
+            let runs: Vec<(Setting, u64, u64)> = alive
+                .iter()
+                .map(|s| (s.clone(), rung.from, rung.to))
+                .collect();
             study.stage(out, &runs, &mut cache, exec)?;
         }
         let mut judged: Vec<WorldResult> = alive
@@ -456,7 +474,11 @@ pub fn run_search(
             .collect::<Result<_>>()?;
         judged.sort_by(rank);
         let keep = rung_keep(rung, judged.len());
-        alive = judged.iter().take(keep).map(|w| w.setting.clone()).collect();
+        alive = judged
+            .iter()
+            .take(keep)
+            .map(|w| w.setting.clone())
+            .collect();
         rungs.push(
             judged
                 .into_iter()
@@ -477,7 +499,10 @@ pub fn run_search(
         alive.len(),
         sel.label()
     ));
-    let runs: Vec<(Setting, u64, u64)> = alive.iter().map(|s| (s.clone(), sel.from, sel.to)).collect();
+    let runs: Vec<(Setting, u64, u64)> = alive
+        .iter()
+        .map(|s| (s.clone(), sel.from, sel.to))
+        .collect();
     study.stage(out, &runs, &mut cache, exec)?;
     let mut selected: Vec<WorldResult> = alive
         .iter()
@@ -496,7 +521,10 @@ pub fn run_search(
         winner.id(),
         conf.label()
     ));
-    let runs: Vec<(Setting, u64, u64)> = confirm.iter().map(|s| (s.clone(), conf.from, conf.to)).collect();
+    let runs: Vec<(Setting, u64, u64)> = confirm
+        .iter()
+        .map(|s| (s.clone(), conf.from, conf.to))
+        .collect();
     study.stage(out, &runs, &mut cache, exec)?;
     let confirmation: Vec<Judged> = confirm
         .iter()
@@ -588,7 +616,9 @@ mod tests {
 
     fn v2(quick: bool) -> SearchStudy {
         let file = plan::load(Path::new("v2")).unwrap();
-        let Design::Search(p) = &file.design else { panic!("v2 is a search design") };
+        let Design::Search(p) = &file.design else {
+            panic!("v2 is a search design")
+        };
         SearchStudy::new(&file, p, quick).unwrap()
     }
 
@@ -598,7 +628,11 @@ mod tests {
     fn the_v2_layout_rule_picks_envs_generate_seed_21() {
         let s = v2(false);
         assert_eq!(s.layout, 21);
-        assert!(s.layout_detour >= 1.5 && s.layout_detour < 1.6, "{}", s.layout_detour);
+        assert!(
+            s.layout_detour >= 1.5 && s.layout_detour < 1.6,
+            "{}",
+            s.layout_detour
+        );
         assert_eq!(s.origin().id(), "random_two_layout=21");
     }
 
@@ -622,9 +656,80 @@ mod tests {
         assert_eq!(ids.len(), first.len(), "no setting twice");
         // [paper] choices are never searched.
         for x in &first {
-            assert!(x.values.iter().all(|(k, _)| *k != "gait_noise_s" && *k != "start_spread"), "{}", x.id());
+            assert!(
+                x.values
+                    .iter()
+                    .all(|(k, _)| *k != "gait_noise_s" && *k != "start_spread"),
+                "{}",
+                x.id()
+            );
         }
-        assert_eq!(s.first_rung(), first, "the draws are keyed: the same every time");
+        assert_eq!(
+            s.first_rung(),
+            first,
+            "the draws are keyed: the same every time"
+        );
+    }
+
+    /// A world whose claim probabilities are `p` with intervals `iv`.
+    fn world(id: &'static str, p: [f64; 6], iv: [(f64, f64); 6]) -> WorldResult {
+        WorldResult {
+            setting: if id.is_empty() {
+                Setting::defaults()
+            } else {
+                Setting {
+                    values: vec![("gait_step", Value::Num(id.len() as f64))],
+                }
+            },
+            seeds: "301..340".into(),
+            probs: crate::experiment::claims::Probabilities {
+                seeds: 40,
+                experiments: 2000,
+                probability: p.map(Some),
+                plain: [None; 6],
+                supplementary: [None; 3],
+                quantities: Vec::new(),
+            },
+            curves: Vec::new(),
+            specialisation: Vec::new(),
+            intervals: Some(iv.map(Some)),
+            true_curves: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_adoption_rule_needs_more_claims_each_added_one_above_the_default() {
+        let z = [(0.0, 0.0); 6];
+        let default = world("", [0.6, 0.1, 0.0, 0.0, 0.3, 0.0], z);
+        // One more claim (5), its interval's lower end 0.35 above the default's 0.3: adopted.
+        let mut iv = z;
+        iv[4] = (0.35, 0.8);
+        let w = world("w", [0.6, 0.1, 0.0, 0.0, 0.55, 0.0], iv);
+        assert!(adoption(&default, &w).0, "{}", adoption(&default, &w).1);
+        // The same claim with a lower end at 0.3: not above the default's probability.
+        iv[4] = (0.3, 0.8);
+        let w = world("w", [0.6, 0.1, 0.0, 0.0, 0.55, 0.0], iv);
+        let (ok, why) = adoption(&default, &w);
+        assert!(!ok && why.contains("claim 5 is added"), "{why}");
+        // As many claims as the default (one lost, one gained): not strictly more.
+        let w = world("w", [0.4, 0.1, 0.0, 0.0, 0.55, 0.0], [(0.4, 0.9); 6]);
+        let (ok, why) = adoption(&default, &w);
+        assert!(!ok && why.contains("not strictly more"), "{why}");
+        // The default itself never replaces the default.
+        assert!(!adoption(&default, &default).0);
+    }
+
+    #[test]
+    fn the_objective_ranks_claims_then_the_sum_then_the_id() {
+        let z = [(0.0, 0.0); 6];
+        let a = world("a", [0.6, 0.6, 0.0, 0.0, 0.0, 0.0], z);
+        let b = world("bb", [0.9, 0.4, 0.4, 0.4, 0.4, 0.4], z);
+        let c = world("ccc", [0.6, 0.7, 0.0, 0.0, 0.0, 0.0], z);
+        let mut v = vec![b.clone(), a.clone(), c.clone()];
+        v.sort_by(rank);
+        // a and c reproduce two claims, b one (despite the larger sum); c's sum is larger.
+        let ids: Vec<String> = v.iter().map(|w| w.setting.id()).collect();
+        assert_eq!(ids, [c.setting.id(), a.setting.id(), b.setting.id()]);
     }
 
     #[test]

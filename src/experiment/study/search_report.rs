@@ -58,7 +58,9 @@ pub fn verdict(p: Option<f64>, i: Option<(f64, f64)>) -> &'static str {
 /// Claims reproduced robustly (interval's lower end >= 0.5).
 pub fn robust(w: &WorldResult) -> usize {
     (0..6)
-        .filter(|&k| verdict(w.probs.probability[k], w.intervals.and_then(|i| i[k])) == "reproduces robustly")
+        .filter(|&k| {
+            verdict(w.probs.probability[k], w.intervals.and_then(|i| i[k])) == "reproduces robustly"
+        })
         .count()
 }
 
@@ -192,7 +194,13 @@ pub fn data(r: &SearchResults) -> Result<Vec<(&'static str, Vec<u8>)>> {
             .iter()
             .find(|c| c.key == choice)
             .map_or("", |c| c.tag);
-        let mut row = vec![choice, value, tag.to_string(), w.setting.id(), w.seeds.clone()];
+        let mut row = vec![
+            choice,
+            value,
+            tag.to_string(),
+            w.setting.id(),
+            w.seeds.clone(),
+        ];
         row.extend((0..6).map(|k| num(w.probs.probability[k])));
         row.push(w.probs.reproduced().to_string());
         row.push(format!("{:.4}", influence(&w.probs, &origin.probs)));
@@ -213,32 +221,89 @@ pub fn data(r: &SearchResults) -> Result<Vec<(&'static str, Vec<u8>)>> {
         search.push(row);
     }
     let claims_csv = csv_bytes(
-        &["stage", "world", "setting", "seeds", "claim", "probability", "lo95", "hi95", "verdict"],
+        &[
+            "stage",
+            "world",
+            "setting",
+            "seeds",
+            "claim",
+            "probability",
+            "lo95",
+            "hi95",
+            "verdict",
+        ],
         &claims,
     )?;
     let sup_csv = csv_bytes(
-        &["stage", "world", "setting", "seeds", "reading", "probability"],
+        &[
+            "stage",
+            "world",
+            "setting",
+            "seeds",
+            "reading",
+            "probability",
+        ],
         &supplementary,
     )?;
     let tc_csv = csv_bytes(
-        &["stage", "setting", "seeds", "environment", "generation", "mean", "lo95", "hi95"],
+        &[
+            "stage",
+            "setting",
+            "seeds",
+            "environment",
+            "generation",
+            "mean",
+            "lo95",
+            "hi95",
+        ],
         &true_curve,
     )?;
     let q_csv = csv_bytes(
-        &["stage", "setting", "seeds", "environment", "quantity", "plain", "mean", "lo95", "hi95"],
+        &[
+            "stage",
+            "setting",
+            "seeds",
+            "environment",
+            "quantity",
+            "plain",
+            "mean",
+            "lo95",
+            "hi95",
+        ],
         &quantities,
     )?;
     let s_csv = csv_bytes(
         &[
-            "choice", "value", "tag", "setting", "seeds", "claim_1", "claim_2", "claim_3", "claim_4",
-            "claim_5", "claim_6", "reproduced", "influence",
+            "choice",
+            "value",
+            "tag",
+            "setting",
+            "seeds",
+            "claim_1",
+            "claim_2",
+            "claim_3",
+            "claim_4",
+            "claim_5",
+            "claim_6",
+            "reproduced",
+            "influence",
         ],
         &sensitivity,
     )?;
     let search_csv = csv_bytes(
         &[
-            "stage", "setting", "seeds", "reproduced", "sum", "claim_1", "claim_2", "claim_3",
-            "claim_4", "claim_5", "claim_6", "kept",
+            "stage",
+            "setting",
+            "seeds",
+            "reproduced",
+            "sum",
+            "claim_1",
+            "claim_2",
+            "claim_3",
+            "claim_4",
+            "claim_5",
+            "claim_6",
+            "kept",
         ],
         &search,
     )?;
@@ -278,7 +343,11 @@ pub fn calibrated_toml(r: &SearchResults) -> String {
 }
 
 /// Writes `report.md` and the data files into `out`.
-pub fn write_search_report(r: &SearchResults, out: &Path, figures: &[(String, String)]) -> Result<()> {
+pub fn write_search_report(
+    r: &SearchResults,
+    out: &Path,
+    figures: &[(String, String)],
+) -> Result<()> {
     for (name, bytes) in data(r)? {
         write_atomic(&out.join(name), &bytes)?;
     }
@@ -294,7 +363,11 @@ pub fn report(r: &SearchResults, figures: &[(String, String)]) -> String {
         md,
         "# hexevo replication study {}{}\n",
         st.file.name,
-        if st.quick { " (--quick: a structure check, not a result)" } else { "" }
+        if st.quick {
+            " (--quick: a structure check, not a result)"
+        } else {
+            ""
+        }
     );
     let _ = writeln!(
         md,
@@ -362,7 +435,8 @@ pub fn report(r: &SearchResults, figures: &[(String, String)]) -> String {
         if r.adopted { "the winner replaces the default" } else { "the default stays" },
         r.adoption
     );
-    let (curves, others): (Vec<_>, Vec<_>) = figures.iter().partition(|f| f.1.contains("true-curves"));
+    let (curves, others): (Vec<_>, Vec<_>) =
+        figures.iter().partition(|f| f.1.contains("true-curves"));
     for (caption, path) in others {
         let _ = writeln!(md, "![{caption}]({path})\n");
     }
@@ -423,12 +497,27 @@ pub fn report(r: &SearchResults, figures: &[(String, String)]) -> String {
     for j in &r.screen {
         let w = &j.world;
         let (choice, tag, value) = match w.setting.values.as_slice() {
-            [] => ("random-two's layout".to_string(), "[chosen]", "shipped (seed 2)".to_string()),
+            [] => (
+                "random-two's layout".to_string(),
+                "[chosen]",
+                "shipped (seed 2)".to_string(),
+            ),
             [_] => ("(origin)".to_string(), "", String::new()),
             v => {
-                let (k, x) = v.iter().find(|(k, _)| *k != "random_two_layout").expect("a choice");
-                let c = p.choices.iter().find(|c| c.key == *k).expect("a plan choice");
-                (c.label.to_string(), c.tag, format!("{x} (default {})", c.default))
+                let (k, x) = v
+                    .iter()
+                    .find(|(k, _)| *k != "random_two_layout")
+                    .expect("a choice");
+                let c = p
+                    .choices
+                    .iter()
+                    .find(|c| c.key == *k)
+                    .expect("a plan choice");
+                (
+                    c.label.to_string(),
+                    c.tag,
+                    format!("{x} (default {})", c.default),
+                )
             }
         };
         let _ = write!(md, "| {choice} | {tag} | {value} |");
@@ -456,7 +545,12 @@ pub fn report(r: &SearchResults, figures: &[(String, String)]) -> String {
                     if s.plain.is_nan() {
                         "-".into()
                     } else if pctg {
-                        format!("{:.0}% [{:.0}%, {:.0}%]", 100.0 * s.plain, 100.0 * s.lo, 100.0 * s.hi)
+                        format!(
+                            "{:.0}% [{:.0}%, {:.0}%]",
+                            100.0 * s.plain,
+                            100.0 * s.lo,
+                            100.0 * s.hi
+                        )
                     } else {
                         format!("{:.2} [{:.2}, {:.2}]", s.plain, s.lo, s.hi)
                     }
@@ -544,11 +638,23 @@ fn supplementary_section(md: &mut String, r: &SearchResults, conf: &[&WorldResul
          Every {RESCORE_EVERY}th generation's best (and the last) re-scored on the stage's fresh evaluation trials: mean over the seeds with its 95% band, per environment, and the second-half slope (fitness per generation, mean of the runs' least-squares slopes, 95% interval). Claim 1's fixed test reads `B`, the best of 256 noisy 3-trial means, whose slope is largely the noise of that maximum.\n"
     );
     for w in conf {
-        let _ = writeln!(md, "**{}** (`{}`), seeds {}:\n", world_name(r, &w.setting), w.setting.id(), w.seeds);
-        let Some(first) = w.true_curves.first() else { continue };
+        let _ = writeln!(
+            md,
+            "**{}** (`{}`), seeds {}:\n",
+            world_name(r, &w.setting),
+            w.setting.id(),
+            w.seeds
+        );
+        let Some(first) = w.true_curves.first() else {
+            continue;
+        };
         let n = first.points.len();
         // Five columns: the first, three between, the last.
-        let cols: Vec<usize> = if n <= 5 { (0..n).collect() } else { (0..5).map(|i| i * (n - 1) / 4).collect() };
+        let cols: Vec<usize> = if n <= 5 {
+            (0..n).collect()
+        } else {
+            (0..5).map(|i| i * (n - 1) / 4).collect()
+        };
         md.push_str("| environment |");
         for &i in &cols {
             let _ = write!(md, " gen {} |", first.points[i].0);
@@ -562,7 +668,11 @@ fn supplementary_section(md: &mut String, r: &SearchResults, conf: &[&WorldResul
                 let v = c.points.get(i).map_or([f64::NAN; 3], |p| p.1);
                 let _ = write!(md, " {:.0} [{:.0}, {:.0}] |", v[0], v[1], v[2]);
             }
-            let _ = writeln!(md, " {:.2} [{:.2}, {:.2}] |", c.slope[0], c.slope[1], c.slope[2]);
+            let _ = writeln!(
+                md,
+                " {:.2} [{:.2}, {:.2}] |",
+                c.slope[0], c.slope[1], c.slope[2]
+            );
         }
         md.push('\n');
     }

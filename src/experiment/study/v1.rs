@@ -78,11 +78,19 @@ impl StudyPlan {
             seeds: n,
             screen: (n / 2).max(1),
             fresh_from: v.fresh_from,
-            experiments: if quick { super::QUICK.experiments } else { v.experiments },
+            experiments: if quick {
+                super::QUICK.experiments
+            } else {
+                v.experiments
+            },
             grid_choices: v.grid_choices,
             candidates: v.candidates,
             choices,
-            fixed: if quick { super::quick_overrides() } else { Vec::new() },
+            fixed: if quick {
+                super::quick_overrides()
+            } else {
+                Vec::new()
+            },
             base: file.base_table.clone(),
             base_config: file.base_config.clone(),
         })
@@ -133,7 +141,6 @@ impl StudyPlan {
 
 /// Per generation: (generation, [mean, lo, hi] of the mean curve, the same of the best).
 pub type BandedCurve = Vec<(u32, [f64; 3], [f64; 3])>;
-
 
 /// A world setting judged on some seeds.
 #[derive(Clone, Debug)]
@@ -394,7 +401,6 @@ fn sweeps_of(plan: &StudyPlan, s: &Setting, a: u64, b: u64) -> Vec<(Setting, u64
     v
 }
 
-
 impl Worlds for StudyPlan {
     fn sweep(&self, s: &Setting, a: u64, b: u64) -> Result<Sweep> {
         StudyPlan::sweep(self, s, a, b)
@@ -410,7 +416,10 @@ impl Worlds for StudyPlan {
 
     /// v1 keyed its bootstrap by the world's evaluation seed.
     fn bootstrap(&self, s: &Setting, _a: u64, _b: u64) -> Result<(usize, u64)> {
-        Ok((self.experiments, StudyPlan::config(self, s)?.evaluation.seed))
+        Ok((
+            self.experiments,
+            StudyPlan::config(self, s)?.evaluation.seed,
+        ))
     }
 }
 
@@ -973,7 +982,9 @@ mod tests {
             .1
             .replace("base = \"original\"", &format!("base = \"{base}\""));
         let file = plan::parse(&text, "v1.toml").unwrap();
-        let Design::V1(v) = &file.design else { panic!("v1 is a v1 design") };
+        let Design::V1(v) = &file.design else {
+            panic!("v1 is a v1 design")
+        };
         StudyPlan::from_plan(&file, v, false).unwrap()
     }
 
@@ -987,11 +998,19 @@ mod tests {
             "defaults are the shipped world"
         );
         let (s0, t0) = gait_parameters(&d);
-        assert_eq!((s0, t0), (3.0, 6.0), "the calibrated straight step is the default");
+        assert_eq!(
+            (s0, t0),
+            (3.0, 6.0),
+            "the calibrated straight step is the default"
+        );
         let s = Setting {
             values: vec![("gait_step", Value::Num(s0)), ("gait_turn", Value::Num(t0))],
         };
-        assert_eq!(plan.config(&s).unwrap().gaits, d.gaits, "the formula gives the shipped gait table");
+        assert_eq!(
+            plan.config(&s).unwrap().gaits,
+            d.gaits,
+            "the formula gives the shipped gait table"
+        );
         // Over the original world (`--config original`), v1's base: step 5, and its
         // gait_step=3 setting is today's default table.
         let op = v1_over("original");
@@ -1000,9 +1019,16 @@ mod tests {
             values: vec![("gait_step", Value::Num(3.0))],
         };
         assert_eq!(op.config(&three).unwrap().gaits, d.gaits);
-        assert_eq!(op.choices[0].values, vec![Value::Num(3.0)], "v1 screened one value");
+        assert_eq!(
+            op.choices[0].values,
+            vec![Value::Num(3.0)],
+            "v1 screened one value"
+        );
         let s = Setting {
-            values: vec![("light_spread", Value::Num(15.0)), ("elite", Value::Word("keep"))],
+            values: vec![
+                ("light_spread", Value::Num(15.0)),
+                ("elite", Value::Word("keep")),
+            ],
         };
         let c = plan.config(&s).unwrap();
         assert_eq!(c.sensors.light_spread_deg, 15.0);
@@ -1016,7 +1042,10 @@ mod tests {
         let envs = plan.environments(&l, &d).unwrap();
         assert_eq!(envs.len(), 1);
         assert_eq!(envs[0].name, RANDOM_TWO);
-        assert_ne!(envs[0].blocks, load_environment(RANDOM_TWO, &d).unwrap().blocks);
+        assert_ne!(
+            envs[0].blocks,
+            load_environment(RANDOM_TWO, &d).unwrap().blocks
+        );
         let two = Setting {
             values: vec![("random_two_layout", Value::Num(2.0))],
         };

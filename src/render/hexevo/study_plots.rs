@@ -129,12 +129,17 @@ pub fn claims_chart_with_intervals(
                     )
                 })
             });
-            let whiskers = intervals.get(w).into_iter().flatten().enumerate().filter_map(|(c, iv)| {
-                iv.map(|(lo, hi)| {
-                    let y = (n - 1 - c) as f64 + 0.1 + band * (k - 1 - w) as f64 + band * 0.45;
-                    PathElement::new(vec![(lo, y), (hi, y)], BLACK.mix(0.75).stroke_width(2))
-                })
-            });
+            let whiskers = intervals
+                .get(w)
+                .into_iter()
+                .flatten()
+                .enumerate()
+                .filter_map(|(c, iv)| {
+                    iv.map(|(lo, hi)| {
+                        let y = (n - 1 - c) as f64 + 0.1 + band * (k - 1 - w) as f64 + band * 0.45;
+                        PathElement::new(vec![(lo, y), (hi, y)], BLACK.mix(0.75).stroke_width(2))
+                    })
+                });
             chart.draw_series(whiskers).map_err(e)?;
             chart.draw_series(values).map_err(e)?;
             chart
@@ -565,7 +570,12 @@ pub fn draw_search_study(
         .iter()
         .map(|w| {
             (
-                format!("{} ({}), seeds {}", world_name(r, &w.setting), w.setting.id(), w.seeds),
+                format!(
+                    "{} ({}), seeds {}",
+                    world_name(r, &w.setting),
+                    w.setting.id(),
+                    w.seeds
+                ),
                 w.probs.probability.to_vec(),
             )
         })
@@ -574,7 +584,14 @@ pub fn draw_search_study(
         .iter()
         .map(|w| w.intervals.map_or(vec![None; 6], |i| i.to_vec()))
         .collect();
-    claims_chart_with_intervals(&CLAIMS, &worlds, &intervals, 1100, 720, &dir.join("claims.png"))?;
+    claims_chart_with_intervals(
+        &CLAIMS,
+        &worlds,
+        &intervals,
+        1100,
+        720,
+        &dir.join("claims.png"),
+    )?;
     let mut figs = vec![(
         "Claim probabilities on the confirmation seeds, with 95% intervals".to_string(),
         "figures/claims.png".to_string(),
@@ -584,23 +601,40 @@ pub fn draw_search_study(
         let mut panels: Vec<CurvePanel> = Vec::new();
         let mut bands: Vec<CurveBand> = Vec::new();
         for t in &w.true_curves {
-            let b = w.curves.iter().find(|(e, _)| *e == t.env).map(|(_, rows)| rows);
-            let at = |g: u32| b.and_then(|rows| rows.iter().find(|r| r.0 == g)).map(|r| r.2);
+            let b = w
+                .curves
+                .iter()
+                .find(|(e, _)| *e == t.env)
+                .map(|(_, rows)| rows);
+            let at = |g: u32| {
+                b.and_then(|rows| rows.iter().find(|r| r.0 == g))
+                    .map(|r| r.2)
+            };
             let rows: Vec<(u32, [f64; 3], [f64; 3])> = t
                 .points
                 .iter()
                 .filter_map(|(g, v)| at(*g).map(|bv| (*g, *v, bv)))
                 .collect();
             panels.push((
-                format!("{}: true slope {:.1} [{:.1}, {:.1}]", t.env, t.slope[0], t.slope[1], t.slope[2]),
+                format!(
+                    "{}: true slope {:.1} [{:.1}, {:.1}]",
+                    t.env, t.slope[0], t.slope[1], t.slope[2]
+                ),
                 rows.iter().map(|(g, v, bv)| (*g, v[0], bv[0])).collect(),
             ));
-            bands.push(rows.iter().map(|(g, v, bv)| (*g, [v[1], v[2]], [bv[1], bv[2]])).collect());
+            bands.push(
+                rows.iter()
+                    .map(|(g, v, bv)| (*g, [v[1], v[2]], [bv[1], bv[2]]))
+                    .collect(),
+            );
         }
         crate::render::figures::plot_two_curves(
             &panels,
             &bands,
-            ["true: the best re-scored on fresh trials", "B: the best on its training trials"],
+            [
+                "true: the best re-scored on fresh trials",
+                "B: the best on its training trials",
+            ],
             1500,
             1100,
             &dir.join(&name),
