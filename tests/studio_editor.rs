@@ -372,3 +372,136 @@ fn editor_snapshots_in_both_themes() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Issue 21 item 4: Done with unsaved edits asks (keep editing, discard, or save and
+/// close); nothing is lost without an answer.
+#[test]
+fn editor_done_with_unsaved_edits_asks_first() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"));
+    open_editor(&mut h);
+    let original = h.state().editor.draft.clone();
+    let from = screen_of(&h, Vec2::new(150.0, 105.0));
+    drag(&mut h, from, from + egui::vec2(0.0, -30.0));
+    let edited = h.state().editor.draft.clone();
+    assert_ne!(edited, original, "block 0 moved");
+    h.get_by_label("Done").click();
+    h.step();
+    h.step();
+    assert!(h.state().editor.active, "Done with unsaved edits does not close");
+    assert!(has_text(&h, "are not saved"), "{:?}", all_texts(&h));
+    h.get_by_label("Keep editing").click();
+    h.step();
+    h.step();
+    assert!(h.state().editor.active);
+    assert_eq!(h.state().editor.draft, edited, "keep editing keeps the edits");
+    assert!(!has_text(&h, "are not saved"));
+    // Save and close writes the edits, then closes.
+    let file = tmp.path().join("kept.toml");
+    h.state_mut().editor.path = file.display().to_string();
+    h.get_by_label("Done").click();
+    h.step();
+    h.step();
+    h.get_by_label("Save and close").click();
+    h.step();
+    h.step();
+    assert!(!h.state().editor.active, "saved, then closed");
+    let cfg = ExperimentConfig::shipped();
+    let saved = load_environment(file.to_str().unwrap(), &cfg).expect("the file loads");
+    assert_eq!(saved.blocks, edited.blocks);
+    // Discard drops them, after asking.
+    open_editor(&mut h);
+    let from = screen_of(&h, Vec2::new(150.0, 105.0));
+    drag(&mut h, from, from + egui::vec2(0.0, 30.0));
+    assert!(h.state().editor.unsaved());
+    h.get_by_label("Done").click();
+    h.step();
+    h.step();
+    h.get_by_label("Discard edits").click();
+    h.step();
+    h.step();
+    assert!(!h.state().editor.active);
+    assert_eq!(h.state().env().blocks, original.blocks, "the run's world again");
+}
+
+/// Issue 21 items 3 and 4: the save field follows the world the editor opens on (not the
+/// last one edited), and Save never overwrites a file the session did not open or write
+/// without asking: the case where the unedited world was saved over an edited one.
+#[test]
+fn editor_save_field_follows_the_world_and_overwriting_asks() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"));
+    open_editor(&mut h);
+    assert_eq!(h.state().editor.path, "central-mountain-edited.toml");
+    // Renaming the world renames the default file; a typed one is kept.
+    h.state_mut().editor.draft.name = "steep".into();
+    h.state_mut().editor.renamed("central-mountain");
+    assert_eq!(h.state().editor.path, "steep.toml");
+    h.state_mut().editor.draft.name = "central-mountain".into();
+    h.state_mut().editor.renamed("steep");
+    assert_eq!(h.state().editor.path, "central-mountain-edited.toml");
+    // Edit, save to X, close.
+    let from = screen_of(&h, Vec2::new(150.0, 105.0));
+    drag(&mut h, from, from + egui::vec2(0.0, -30.0));
+    let file = tmp.path().join("x.toml");
+    h.state_mut().editor.path = file.display().to_string();
+    h.get_by_label("Save").click();
+    h.step();
+    h.step();
+    let edited_text = std::fs::read_to_string(&file).expect("saved");
+    // Saving again in the same session does not ask.
+    h.get_by_label("Save").click();
+    h.step();
+    assert!(!has_text(&h, "already exists"));
+    h.get_by_label("Done").click();
+    h.step();
+    h.step();
+    assert!(!h.state().editor.active, "saved edits close without a question");
+
+    // Another world: its own save name, not the last one.
+    h.state_mut().plan.settings.env = "single-left-ridge".into();
+    assert!(h.state_mut().apply_settings());
+    open_editor(&mut h);
+    assert_eq!(h.state().editor.path, "single-left-ridge-edited.toml");
+    h.get_by_label("Done").click();
+    h.step();
+    // The original world reopened and saved to X: asked, and Cancel keeps the file.
+    h.state_mut().plan.settings.env = "central-mountain".into();
+    assert!(h.state_mut().apply_settings());
+    open_editor(&mut h);
+    assert_eq!(h.state().editor.path, "central-mountain-edited.toml");
+    h.state_mut().editor.path = file.display().to_string();
+    h.get_by_label("Save").click();
+    h.step();
+    h.step();
+    assert!(has_text(&h, "already exists"), "{:?}", all_texts(&h));
+    h.get_by_label("Cancel").click();
+    h.step();
+    h.step();
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), edited_text, "kept");
+    h.get_by_label("Save").click();
+    h.step();
+    h.step();
+    h.get_by_label("Overwrite").click();
+    h.step();
+    h.step();
+    assert_ne!(std::fs::read_to_string(&file).unwrap(), edited_text, "overwritten on request");
+    h.get_by_label("Done").click();
+    h.step();
+
+    // A world read from a file opens with that file as its save field, and saving writes
+    // the edits back without asking.
+    h.state_mut().plan.settings.env = file.display().to_string();
+    assert!(h.state_mut().apply_settings());
+    open_editor(&mut h);
+    assert_eq!(h.state().editor.path, file.display().to_string());
+    let from = screen_of(&h, Vec2::new(150.0, 105.0));
+    drag(&mut h, from, from + egui::vec2(0.0, 30.0));
+    h.get_by_label("Save").click();
+    h.step();
+    h.step();
+    assert!(!has_text(&h, "already exists"));
+    let cfg = ExperimentConfig::shipped();
+    let back = load_environment(file.to_str().unwrap(), &cfg).unwrap();
+    assert_eq!(back.blocks, h.state().editor.draft.blocks);
+}

@@ -45,6 +45,8 @@ pub enum Action {
     WorldEdited,
     /// Save the world editor's draft as an environment file.
     SaveWorld(PathBuf),
+    /// Save the world editor's draft, then close the editor if the save succeeded.
+    SaveWorldAndClose(PathBuf),
     /// Save the world editor's draft and start a new run in it.
     RunInEditedWorld,
     /// Open (true) or close the design lab: the view shows the lab's design while open.

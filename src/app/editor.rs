@@ -162,11 +162,43 @@ pub fn item_of_error(e: &EnvError) -> Option<Item> {
     }
 }
 
+/// The default save field for a world opened as `opened` and now named `name`:
+/// `NAME-edited.toml` while the name is the opened one, else `NAME.toml`.
+fn default_path(opened: &str, name: &str) -> String {
+    if name == opened {
+        format!("{name}-edited.toml")
+    } else {
+        format!("{name}.toml")
+    }
+}
+
 #[derive(Clone, Debug)]
 struct Drag {
     item: Item,
     offset: DVec2,
     before: Draft,
+}
+
+/// A question the editor's panel asks before it goes on (the editor never loses edits or
+/// overwrites a file without one).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Question {
+    /// Done was pressed with edits not yet saved: save them, discard them or keep editing.
+    UnsavedOnClose,
+    /// The save field names a file that exists and that this editor session neither opened
+    /// nor wrote: overwrite it, then do `then`?
+    Overwrite(PathBuf, AfterSave),
+}
+
+/// What follows a save the panel asked about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AfterSave {
+    /// Keep editing.
+    Stay,
+    /// Close the editor.
+    Close,
+    /// Start a run in the saved world.
+    Run,
 }
 
 /// The world editor: the draft, its configuration, the selection, the drag and the history.
@@ -185,6 +217,15 @@ pub struct Editor {
     pub path: String,
     /// The last save's (or refusal's) message.
     pub message: Option<String>,
+    /// The question the panel is asking, if any (see [`Question`]).
+    pub question: Option<Question>,
+    /// The draft as opened or last saved: any other draft has unsaved edits.
+    clean: Draft,
+    /// The file this session may write without asking: the one it was opened from, or
+    /// the last one it saved to (reset when the editor is opened again).
+    own_file: Option<PathBuf>,
+    /// The world's name when opened (the default save field is made from the name).
+    opened_name: String,
     drag: Option<Drag>,
     undo: Vec<Draft>,
     redo: Vec<Draft>,
@@ -195,13 +236,18 @@ pub struct Editor {
 impl Editor {
     /// A closed editor holding `env` in the world of `config`.
     pub fn new(config: &ExperimentConfig, env: &Environment) -> Self {
+        let draft = Draft::of(config, env);
         Self {
             active: false,
             base: config.clone(),
-            draft: Draft::of(config, env),
+            clean: draft.clone(),
+            draft,
             selected: None,
-            path: format!("{}-edited.toml", env.name),
+            path: default_path(&env.name, &env.name),
             message: None,
+            question: None,
+            own_file: None,
+            opened_name: env.name.clone(),
             drag: None,
             undo: Vec::new(),
             redo: Vec::new(),
@@ -209,17 +255,54 @@ impl Editor {
         }
     }
 
-    /// Opens the editor on `env` in the world of `config` (a fresh history).
-    pub fn open(&mut self, config: &ExperimentConfig, env: &Environment) {
+    /// Opens the editor on `env` in the world of `config` (a fresh history). The save field
+    /// follows the world: `source`, the environment file the world on show was read from,
+    /// where there is one (saving writes the edits back to it), else `NAME-edited.toml`
+    /// after the world's name. Any other file that exists is only overwritten after the
+    /// panel has asked ([`Editor::needs_overwrite_ok`]).
+    pub fn open(&mut self, config: &ExperimentConfig, env: &Environment, source: Option<&Path>) {
         *self = Self {
             active: true,
-            path: if self.path.trim().is_empty() {
-                format!("{}-edited.toml", env.name)
-            } else {
-                self.path.clone()
-            },
             ..Self::new(config, env)
         };
+        if let Some(p) = source {
+            self.path = p.display().to_string();
+            self.own_file = Some(p.to_path_buf());
+        }
+    }
+
+    /// The name field changed from `old`: a save field that was still the default made
+    /// from `old` follows the new name (a field typed by hand is kept).
+    pub fn renamed(&mut self, old: &str) {
+        if self.path == default_path(&self.opened_name, old) {
+            self.path = default_path(&self.opened_name, &self.draft.name);
+        }
+    }
+
+    /// Whether the draft differs from the world as opened or last saved.
+    pub fn unsaved(&self) -> bool {
+        self.draft != self.clean
+    }
+
+    /// Whether saving to `path` would overwrite a file this session did not open or write
+    /// (the panel then asks first).
+    pub fn needs_overwrite_ok(&self, path: &Path) -> bool {
+        path.exists() && self.own_file.as_deref() != Some(path)
+    }
+
+    /// Records a successful save of the draft to `path`: the draft is clean, and `path` may
+    /// be written again without asking.
+    pub fn saved_to(&mut self, path: &Path) {
+        self.clean = self.draft.clone();
+        self.own_file = Some(path.to_path_buf());
+        self.question = None;
+    }
+
+    /// Closes the editor (edits not saved are dropped: the panel asks first).
+    pub fn close(&mut self) {
+        self.active = false;
+        self.question = None;
+        self.drag = None;
     }
 
     /// The draft as an environment.

@@ -1139,24 +1139,56 @@ impl Studio {
                         None => self.live.config.clone(),
                     };
                     let env = self.env.clone();
-                    self.editor.open(&config, &env);
+                    let source = self.world_file();
+                    self.editor.open(&config, &env, source.as_deref());
                 } else {
-                    self.editor.active = false;
+                    self.editor.close();
                 }
                 self.refresh_world();
             }
             Action::WorldEdited => self.refresh_world(),
             Action::SaveWorld(p) => {
-                self.editor.message = Some(match self.editor.save(&p) {
-                    Ok(()) => format!("saved {}", p.display()),
-                    Err(m) => m,
-                });
+                self.save_world(&p);
+            }
+            Action::SaveWorldAndClose(p) => {
+                if self.save_world(&p) {
+                    self.editor.close();
+                    self.refresh_world();
+                }
             }
             Action::RunInEditedWorld => self.run_in_edited_world(),
             Action::ExportAnimation => self.start_export(gpu),
             Action::Compare(mode) => self.start_compare(mode, gpu),
             Action::TraceGeneration(g) => self.start_trace(g),
         }
+    }
+
+    /// Saves the editor's draft to `p`, with the outcome as the editor's message. Returns
+    /// whether it was written.
+    fn save_world(&mut self, p: &Path) -> bool {
+        match self.editor.save(p) {
+            Ok(()) => {
+                self.editor.message = Some(format!("saved {}", p.display()));
+                self.editor.saved_to(p);
+                true
+            }
+            Err(m) => {
+                self.editor.message = Some(m);
+                false
+            }
+        }
+    }
+
+    /// The environment file the world on show was read from: the applied settings' `--env`
+    /// when it is a `.toml` file and no run folder is being browsed (a browsed run's world
+    /// is its own record, never a file to write edits into).
+    fn world_file(&self) -> Option<PathBuf> {
+        if self.browsing().is_some() {
+            return None;
+        }
+        let e = self.plan.applied.env.trim();
+        let p = PathBuf::from(e);
+        (e.ends_with(".toml") && p.is_file()).then_some(p)
     }
 
     /// Saves the editor's draft to its save field and starts a new run in it with the
@@ -1196,7 +1228,8 @@ impl Studio {
             }
         };
         self.editor.message = Some(format!("saved {}", path.display()));
-        self.editor.active = false;
+        self.editor.saved_to(&path);
+        self.editor.close();
         self.plan.settings.env = path.display().to_string();
         if self.apply_settings() {
             self.command(Command::Start);

@@ -6,7 +6,7 @@ use egui::{Key, KeyboardShortcut, Modifiers, Ui};
 use glam::DVec2;
 
 use super::super::action::Action;
-use super::super::editor::{Editor, Item};
+use super::super::editor::{AfterSave, Editor, Item, Question};
 use crate::app::view;
 use crate::render::scene::Camera;
 use crate::render::theme;
@@ -121,8 +121,14 @@ pub fn ui(ui: &mut Ui, ed: &mut Editor, dark: bool, out: &mut Vec<Action>) {
     difficulty_ui(ui, ed);
     ui.horizontal(|ui| {
         ui.label("name");
-        ui.add(egui::TextEdit::singleline(&mut ed.draft.name).desired_width(140.0))
-            .on_hover_text("The environment's name (it names the run folder)");
+        let old = ed.draft.name.clone();
+        if ui
+            .add(egui::TextEdit::singleline(&mut ed.draft.name).desired_width(140.0))
+            .on_hover_text("The environment's name (it names the run folder)")
+            .changed()
+        {
+            ed.renamed(&old);
+        }
     });
     ui.horizontal(|ui| {
         ui.label("save as");
@@ -132,41 +138,134 @@ pub fn ui(ui: &mut Ui, ed: &mut Editor, dark: bool, out: &mut Vec<Action>) {
             );
     });
     let valid = ed.check().is_ok();
-    ui.horizontal_wrapped(|ui| {
-        if ui
-            .add_enabled(valid, egui::Button::new("Save"))
-            .on_hover_text("Write the edited world as an environment file")
-            .on_disabled_hover_text("Fix what the message names first")
-            .clicked()
-        {
-            match ed.save_path() {
-                Ok(p) => out.push(Action::SaveWorld(p)),
-                Err(m) => ed.message = Some(m),
-            }
+    match ed.question.clone() {
+        Some(q) => question_ui(ui, ed, &q, valid, out),
+        None => {
+            ui.horizontal_wrapped(|ui| {
+                if ui
+                    .add_enabled(valid, egui::Button::new("Save"))
+                    .on_hover_text("Write the edited world as an environment file")
+                    .on_disabled_hover_text("Fix what the message names first")
+                    .clicked()
+                {
+                    save(ed, AfterSave::Stay, out);
+                }
+                if ui
+                    .add_enabled(valid, egui::Button::new("Start a run in it"))
+                    .on_hover_text(
+                        "Save it, then evolve a new run in it with the Experiment panel's settings",
+                    )
+                    .on_disabled_hover_text("Fix what the message names first")
+                    .clicked()
+                {
+                    save(ed, AfterSave::Run, out);
+                }
+                if ui
+                    .button("Done")
+                    .on_hover_text(
+                        "Close the editor and show the run's world again (asks first if there are unsaved edits)",
+                    )
+                    .clicked()
+                {
+                    if ed.unsaved() {
+                        ed.question = Some(Question::UnsavedOnClose);
+                    } else {
+                        out.push(Action::EditWorld(false));
+                    }
+                }
+            });
         }
-        if ui
-            .add_enabled(valid, egui::Button::new("Start a run in it"))
-            .on_hover_text(
-                "Save it, then evolve a new run in it with the Experiment panel's settings",
-            )
-            .on_disabled_hover_text("Fix what the message names first")
-            .clicked()
-        {
-            out.push(Action::RunInEditedWorld);
-        }
-        if ui
-            .button("Done")
-            .on_hover_text("Close the editor and show the run's world again")
-            .clicked()
-        {
-            out.push(Action::EditWorld(false));
-        }
-    });
+    }
     if let Some(m) = &ed.message {
         ui.label(m.as_str());
     }
     if changed {
         out.push(Action::WorldEdited);
+    }
+}
+
+/// Saves the draft to the save field, then does `after`; a file this session did not open
+/// or write is only overwritten once the panel has asked.
+fn save(ed: &mut Editor, after: AfterSave, out: &mut Vec<Action>) {
+    let p = match ed.save_path() {
+        Ok(p) => p,
+        Err(m) => {
+            ed.message = Some(m);
+            return;
+        }
+    };
+    if ed.needs_overwrite_ok(&p) {
+        ed.question = Some(Question::Overwrite(p, after));
+    } else {
+        save_now(ed, p, after, out);
+    }
+}
+
+fn save_now(ed: &mut Editor, p: std::path::PathBuf, after: AfterSave, out: &mut Vec<Action>) {
+    ed.question = None;
+    out.push(match after {
+        AfterSave::Stay => Action::SaveWorld(p),
+        AfterSave::Close => Action::SaveWorldAndClose(p),
+        AfterSave::Run => Action::RunInEditedWorld,
+    });
+}
+
+/// The question the editor is asking, with its answers in place of the save buttons.
+fn question_ui(ui: &mut Ui, ed: &mut Editor, q: &Question, valid: bool, out: &mut Vec<Action>) {
+    match q {
+        Question::UnsavedOnClose => {
+            ui.label(format!(
+                "The edits to {} are not saved. Save them to {} before closing?",
+                ed.draft.name,
+                ed.path.trim()
+            ));
+            ui.horizontal_wrapped(|ui| {
+                if ui
+                    .add_enabled(valid, egui::Button::new("Save and close"))
+                    .on_hover_text("Save the edits to the save field's file, then close the editor")
+                    .on_disabled_hover_text("Fix what the message names first, or discard the edits")
+                    .clicked()
+                {
+                    save(ed, AfterSave::Close, out);
+                }
+                if ui
+                    .button("Discard edits")
+                    .on_hover_text("Close the editor and drop the edits")
+                    .clicked()
+                {
+                    out.push(Action::EditWorld(false));
+                }
+                if ui
+                    .button("Keep editing")
+                    .on_hover_text("Go back to the editor, nothing lost")
+                    .clicked()
+                {
+                    ed.question = None;
+                }
+            });
+        }
+        Question::Overwrite(p, after) => {
+            ui.label(format!(
+                "{} already exists and this editor did not write it. Overwrite it?",
+                p.display()
+            ));
+            ui.horizontal_wrapped(|ui| {
+                if ui
+                    .button("Overwrite")
+                    .on_hover_text("Replace the file with the edited world")
+                    .clicked()
+                {
+                    save_now(ed, p.clone(), *after, out);
+                }
+                if ui
+                    .button("Cancel")
+                    .on_hover_text("Write nothing; change the save field to keep the file")
+                    .clicked()
+                {
+                    ed.question = None;
+                }
+            });
+        }
     }
 }
 
