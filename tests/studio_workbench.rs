@@ -167,6 +167,12 @@ fn workbench_compares_everywhere_and_side_by_side() {
     h.step();
     h.step();
     assert!(h.state().bench.compare_open);
+    // Issue 21 item 9: the window says what "shown" and "with" mean before anything runs.
+    let t = texts(&h);
+    assert!(
+        t.contains("\"Shown\" is the design on show") && t.contains("named in \"with\""),
+        "{t}"
+    );
     h.get_by_label("Every environment").click();
     h.step();
     step_until(&mut h, "the comparison", |s| s.bench.compare.is_some());
@@ -323,5 +329,111 @@ fn workbench_windows_render_in_both_themes() {
             "{name}: only {} colours",
             colours.len()
         );
+    }
+}
+
+/// Issue 21 item 1: at 1280 x 800, Side by side keeps its table and figure on screen: 212
+/// pasted bits are named "chromosome" (not the string, which pushed success and fitness
+/// off-screen), and with a run folder the window, figure included, stays inside the screen.
+#[test]
+fn workbench_side_by_side_fits_a_1280_by_800_window() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = cli_run(tmp.path());
+    let args = StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some(tmp.path().join("live")),
+        ..Default::default()
+    };
+    let mut studio = studio_from_args(&args).expect("studio");
+    studio.connect(|| {}).expect("worker");
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    hexevo::app::view::ColonyGpu::install(&rs);
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .renderer(renderer)
+        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), studio);
+    h.state_mut().open_run(&run).expect("open run");
+    h.step();
+    h.get_by_label("Compare").click();
+    h.step();
+    h.step();
+    h.step();
+    let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 800.0));
+    for with in [
+        common::designs::seeker().to_string(),
+        run.display().to_string(),
+    ] {
+        h.state_mut().bench.compare = None;
+        h.state_mut().bench.compare_with = with.clone();
+        h.step();
+        h.get_by_label("Side by side").click();
+        h.step();
+        step_until(&mut h, "the side-by-side comparison", |s| {
+            s.bench.compare.as_ref().is_some_and(|c| c.rows.len() == 2)
+        });
+        for _ in 0..4 {
+            h.step();
+        }
+        let c = h.state().bench.compare.clone().unwrap();
+        assert!(c.image.is_some(), "the figure is drawn");
+        let window = h
+            .ctx
+            .memory(|m| m.area_rect(hexevo::app::panels::compare::window_id()))
+            .expect("the Compare window");
+        assert!(
+            screen.contains_rect(window),
+            "{with:.20}: the window {window:?} is inside the screen"
+        );
+        // The figure is fitted inside the window, below the table.
+        let fig = h
+            .state()
+            .bench
+            .compare_figure_rect
+            .expect("the figure drawn");
+        assert!(
+            window.contains_rect(fig),
+            "{with:.20}: the figure {fig:?} inside {window:?}"
+        );
+        for cell in ["mean fitness", "success"] {
+            let r = h.get_by_label(cell).rect();
+            assert!(
+                window.contains_rect(r),
+                "{with:.20}: {cell:?} at {r:?} is inside the window {window:?}"
+            );
+        }
+        let name = &c.rows[1].0;
+        assert!(name.len() < 100, "the second design's name: {name}");
+        let fitness = format!("{:.1}", c.rows[1].1.fresh.mean_fitness);
+        let mut seen = 0;
+        for n in h.query_all_by_label(&fitness) {
+            let r = n.rect();
+            assert!(
+                window.contains_rect(r),
+                "{with:.20}: its fitness {r:?} is shown"
+            );
+            seen += 1;
+        }
+        assert!(
+            seen > 0,
+            "{with:.20}: the fitness {fitness} is in the table"
+        );
+        // Frames for a look, in both themes (Cargo's temporary folder).
+        let kind = if with.len() == 212 { "bits" } else { "run" };
+        for dark in [true, false] {
+            h.state_mut().dark = dark;
+            for _ in 0..3 {
+                h.step();
+            }
+            let theme = if dark { "dark" } else { "light" };
+            let path = Path::new(env!("CARGO_TARGET_TMPDIR"))
+                .join(format!("side-by-side-{kind}-{theme}.png"));
+            h.render().expect("render").save(&path).unwrap();
+        }
+        h.state_mut().dark = true;
     }
 }

@@ -13,7 +13,7 @@ use image::RgbaImage;
 
 use crate::error::{Error, Result};
 use crate::experiment::compare::{
-    design_from, everywhere, matrix_environments, side_by_side, Outcome,
+    design_from, design_name, everywhere, matrix_environments, side_by_side, Outcome,
 };
 use crate::experiment::run::CurveRow;
 use crate::experiment::ExperimentConfig;
@@ -199,9 +199,10 @@ pub fn run_compare_job(gpu: Option<&GpuContext>, job: &CompareJob) -> Result<Com
             let text = other.trim();
             let second = design_from(text)?;
             let pair = side_by_side(&job.config, &job.env, [&job.chromosome, &second], 3)?;
-            let f = side_by_side_figure(&job.config, &pair, ["shown", text], PathColoring::Time);
+            let name = design_name(text);
+            let f = side_by_side_figure(&job.config, &pair, ["shown", &name], PathColoring::Time);
             let [a, b] = pair;
-            (vec![("shown".to_string(), a), (text.to_string(), b)], f)
+            (vec![("shown".to_string(), a), (name, b)], f)
         }
     };
     let (image, note) = match gpu {
@@ -266,6 +267,8 @@ pub struct Workbench {
     pub compare: Option<CompareResult>,
     /// Its figure, uploaded to egui (made by the Compare window when first shown).
     pub compare_texture: Option<egui::TextureHandle>,
+    /// Where the Compare figure was drawn in the last frame (for tests and tools).
+    pub compare_figure_rect: Option<egui::Rect>,
     /// Whether the generation view is open.
     pub generation_open: bool,
     /// The running trace.

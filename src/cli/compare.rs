@@ -9,7 +9,7 @@ use super::args::{load_config, parse_chromosome, print_json, resolve_design};
 use super::render::check_png;
 use crate::error::{Error, Result};
 use crate::experiment::compare::{
-    design_from, everywhere, matrix_environments, side_by_side, Outcome,
+    design_from, design_name, everywhere, matrix_environments, side_by_side, Outcome,
 };
 use crate::ga::Chromosome;
 use crate::render::build::PathColoring;
@@ -70,15 +70,7 @@ pub struct CompareArgs {
 /// The second design and its name in titles.
 fn second_design(text: &str) -> Result<(Chromosome, String)> {
     let c = design_from(text).map_err(|e| Error::input(format!("--with {e}")))?;
-    let bits = text.len() == crate::ga::BITS && c.to_string() == text;
-    Ok((
-        c,
-        if bits {
-            "chromosome".into()
-        } else {
-            text.to_string()
-        },
-    ))
+    Ok((c, design_name(text)))
 }
 
 #[derive(serde::Serialize)]

@@ -82,6 +82,19 @@ pub fn matrix_environments(cfg: &ExperimentConfig) -> Result<Vec<Environment>> {
         .collect()
 }
 
+/// The name a comparison gives a design it was given as `text` ([`design_from`]'s
+/// input): "chromosome" for 212 bits (the string itself is no name: it would fill a table
+/// column or a figure title), else the run folder as given.
+pub fn design_name(text: &str) -> String {
+    let text = text.trim();
+    let bits = text.len() == crate::ga::BITS && text.bytes().all(|b| b == b'0' || b == b'1');
+    if bits {
+        "chromosome".into()
+    } else {
+        text.to_string()
+    }
+}
+
 /// A design as a comparison takes it: 212 characters of 0/1, or a run folder (its last
 /// generation's best: the final best once the run is finished, as `--run DIR` reads it).
 pub fn design_from(text: &str) -> Result<Chromosome> {

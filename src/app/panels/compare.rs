@@ -8,15 +8,52 @@ use egui::{Context, RichText};
 use crate::app::action::Action;
 use crate::app::workbench::{CompareMode, Workbench};
 
+/// Most characters of a design's name in the table.
+const NAME_CHARS: usize = 32;
+
+/// `name` cut to its last [`NAME_CHARS`] characters after an ellipsis if it is longer.
+fn short_name(name: &str) -> String {
+    let n = name.chars().count();
+    if n <= NAME_CHARS {
+        name.to_string()
+    } else {
+        let tail: String = name.chars().skip(n - (NAME_CHARS - 1)).collect();
+        format!("…{tail}")
+    }
+}
+
+/// The Compare window's id (its area's, in egui's memory: where it is on screen).
+pub fn window_id() -> egui::Id {
+    egui::Id::unique("hexevo-compare-window")
+}
+
 /// Draws the window while it is open: `can` whether a design is shown.
 pub fn window(ctx: &Context, bench: &mut Workbench, can: bool, out: &mut Vec<Action>) {
     let mut open = bench.compare_open;
     egui::Window::new("Compare")
+        .id(window_id())
         .open(&mut open)
         .default_size([760.0, 600.0])
         .default_pos([10.0, 40.0])
+        // Never taller than the screen; the figure is fitted to what the window leaves.
+        .max_height(ctx.content_rect().height() - 60.0)
         .show(ctx, |ui| {
             let busy = bench.compare_job.is_some();
+            // What the buttons compare, in words, before anything is run.
+            ui.label(
+                "\"Shown\" is the design on show in the view. Every environment runs it in each \
+                 world of the specialisation matrix; Side by side runs it beside the design \
+                 named in \"with\" (a run folder, for that run's best, or 212 bits of 0/1) \
+                 in the world on show, on the same fresh trials.",
+            );
+            if !can {
+                ui.label(
+                    RichText::new(
+                        "No design is shown yet: start a run, or open a run or a lesson.",
+                    )
+                    .weak(),
+                );
+            }
             ui.horizontal(|ui| {
                 if ui
                     .add_enabled(can && !busy, egui::Button::new("Every environment"))
@@ -66,7 +103,9 @@ pub fn window(ctx: &Context, bench: &mut Workbench, can: bool, out: &mut Vec<Act
                     }
                     ui.end_row();
                     for (name, o) in &c.rows {
-                        ui.label(name);
+                        // A long run folder keeps its end (the run's own name) in the
+                        // column; the whole path is on hover.
+                        ui.label(short_name(name)).on_hover_text(name);
                         ui.label(&o.env.name);
                         ui.label(crate::render::compare::success_text(o));
                         ui.label(format!("{:.1}", o.fresh.mean_fitness));
@@ -82,9 +121,14 @@ pub fn window(ctx: &Context, bench: &mut Workbench, can: bool, out: &mut Vec<Act
                     let ci = egui::ColorImage::from_rgba_unmultiplied(size, img.as_raw());
                     ctx.load_texture("hexevo-compare", ci, egui::TextureOptions::LINEAR)
                 });
-                let w = ui.available_width().max(100.0);
+                // Fitted to the room the window leaves below the table (resize the window
+                // for a larger figure), so the whole figure is seen at once: at full size
+                // it was cut off at the bottom of the screen.
                 let aspect = img.height() as f32 / img.width() as f32;
-                ui.add(egui::Image::new((tex.id(), egui::vec2(w, w * aspect))));
+                let max_h = ui.available_height().max(120.0);
+                let w = ui.available_width().max(100.0).min(max_h / aspect);
+                let r = ui.add(egui::Image::new((tex.id(), egui::vec2(w, w * aspect))));
+                bench.compare_figure_rect = Some(r.rect);
             }
         });
     bench.compare_open = open;
