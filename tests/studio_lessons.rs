@@ -154,6 +154,23 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     h.key_press(egui::Key::ArrowLeft);
     h.step();
     assert_eq!(h.state().replay.frame, 2.0, "Left steps back");
+    // Issue 21 item 5: every press counts, also when a frame holds several (10 presses
+    // 20 ms apart arrive in one or two frames of a busy window).
+    for _ in 0..10 {
+        h.key_press(egui::Key::ArrowRight);
+    }
+    h.step();
+    assert_eq!(h.state().replay.frame, 12.0, "ten presses in one frame, ten steps");
+    for _ in 0..4 {
+        h.key_press(egui::Key::ArrowLeft);
+    }
+    h.key_press(egui::Key::ArrowRight);
+    h.step();
+    assert_eq!(h.state().replay.frame, 9.0, "four back and one forward");
+    h.key_press(egui::Key::Space);
+    h.key_press(egui::Key::Space);
+    h.step();
+    assert!(!h.state().replay.playing, "Space twice in a frame plays and holds");
     h.key_press(egui::Key::End);
     h.step();
     let last = h.state().shown.as_ref().expect("shown").trials[0]
@@ -177,6 +194,9 @@ fn studio_shortcuts_play_step_help_and_presenter() {
         "play / hold the replay",
         "replay one step back",
         "Ctrl +",
+        "Ctrl Z",
+        "Ctrl Shift Z",
+        "undo the last edit of the world",
     ] {
         assert!(has_text(&h, t), "the shortcuts window lists {t:?}");
     }

@@ -26,8 +26,9 @@ pub enum Shortcut {
     Escape,
 }
 
-/// Every shortcut: the key as the window names it, the key, and what it does. `Ctrl +`,
-/// `Ctrl -` and `Ctrl 0` (UI zoom) are egui's own and listed by [`ui_text`] beside these.
+/// Every shortcut: the key as the window names it, the key, and what it does. The
+/// editor's ([`EDITOR_SHORTCUTS`]) and egui's UI zoom (`Ctrl +`, `Ctrl -`, `Ctrl 0`) are
+/// listed by [`ui_text`] beside these.
 pub const SHORTCUTS: [(&str, Key, Shortcut, &str); 8] = [
     (
         "Space",
@@ -86,6 +87,14 @@ pub const EGUI_SHORTCUTS: [(&str, &str); 3] = [
     ("Ctrl 0", "UI zoom back to 100%"),
 ];
 
+/// The world editor's shortcuts ([`crate::app::panels::editor::UNDO`] and `REDO`, and
+/// Delete), listed in the window beside [`SHORTCUTS`]; they act while the editor is open.
+pub const EDITOR_SHORTCUTS: [(&str, &str); 3] = [
+    ("Ctrl Z", "undo the last edit of the world (editor)"),
+    ("Ctrl Shift Z", "redo the undone edit (editor)"),
+    ("Delete", "delete the selected block (editor)"),
+];
+
 /// The actions of the shortcuts pressed this frame. Keys typed into a text field are the
 /// field's: nothing here fires while a text field has the focus.
 pub fn read(ctx: &Context, presenter: bool, help_open: bool) -> Vec<Action> {
@@ -97,20 +106,28 @@ pub fn read(ctx: &Context, presenter: bool, help_open: bool) -> Vec<Action> {
     ctx.input_mut(|i| {
         for (_, key, what, _) in SHORTCUTS {
             // Extra Shift and Alt are ignored (`?` is Shift + / on most layouts); Ctrl is not.
-            if !i.consume_key(Modifiers::NONE, key) {
+            // Every press counts: a frame can hold several (fast typing, a slow frame, key
+            // repeat), and each one steps the replay once more.
+            let n = i.count_and_consume_key(Modifiers::NONE, key);
+            if n == 0 {
                 continue;
             }
+            // A toggle pressed twice in one frame is back where it was.
+            let odd = n % 2 == 1;
+            let steps = i32::try_from(n).unwrap_or(i32::MAX);
             out.push(match what {
-                Shortcut::PlayPause => Action::ReplayPlayPause,
-                Shortcut::StepBack => Action::ReplayStep(-1),
-                Shortcut::StepForward => Action::ReplayStep(1),
+                Shortcut::PlayPause if odd => Action::ReplayPlayPause,
+                Shortcut::StepBack => Action::ReplayStep(-steps),
+                Shortcut::StepForward => Action::ReplayStep(steps),
                 Shortcut::First => Action::ReplaySeek(false),
                 Shortcut::Last => Action::ReplaySeek(true),
-                Shortcut::Presenter => Action::SetPresenter(!presenter),
-                Shortcut::Help => Action::ShowShortcuts(!help_open),
+                Shortcut::Presenter if odd => Action::SetPresenter(!presenter),
+                Shortcut::Help if odd => Action::ShowShortcuts(!help_open),
                 Shortcut::Escape if help_open => Action::ShowShortcuts(false),
                 Shortcut::Escape if presenter => Action::SetPresenter(false),
-                Shortcut::Escape => continue,
+                Shortcut::PlayPause | Shortcut::Presenter | Shortcut::Help | Shortcut::Escape => {
+                    continue
+                }
             });
         }
     });
@@ -122,6 +139,7 @@ pub fn ui_text() -> Vec<(&'static str, &'static str)> {
     SHORTCUTS
         .iter()
         .map(|(k, _, _, what)| (*k, *what))
+        .chain(EDITOR_SHORTCUTS)
         .chain(EGUI_SHORTCUTS)
         .collect()
 }
