@@ -437,3 +437,59 @@ fn workbench_side_by_side_fits_a_1280_by_800_window() {
         h.state_mut().dark = true;
     }
 }
+
+/// Issue 21 item 6: the top bar's buttons stay where they are when a run starts, runs and
+/// finishes (the title does not come and go, Pause and Resume are one width, the progress
+/// text comes last), and the bar stays one line at 1280 px.
+#[test]
+fn workbench_top_bar_buttons_do_not_move_when_a_run_starts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let args = StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some(tmp.path().join("live")),
+        ..Default::default()
+    };
+    let mut studio = studio_from_args(&args).expect("studio");
+    studio.plan.settings.population = 16;
+    studio.plan.settings.generations = 3;
+    assert!(studio.apply_settings());
+    studio.connect(|| {}).expect("worker");
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui_state(|ui, s: &mut Studio| s.ui(ui, None), studio);
+    h.step();
+    h.step();
+    let controls = ["Start", "Step", "Stop", "Reset", "Lessons", "?"];
+    let rects = |h: &Harness<'static, Studio>| -> Vec<egui::Rect> {
+        controls.iter().map(|c| h.get_by_label(c).rect()).collect()
+    };
+    let idle = rects(&h);
+    assert!(
+        h.query_by_label("hexevo studio").is_some(),
+        "the title at 1280 px"
+    );
+    // Issue 21 item 15: before Start nothing says a generation is coming.
+    let t = texts(&h);
+    assert!(t.contains("press Start to evolve"), "{t}");
+    assert!(!t.contains("Waiting for the first generation"), "{t}");
+    h.get_by_label("Start").click();
+    h.step();
+    step_until(&mut h, "a generation done", |s| {
+        !s.live.summaries.is_empty()
+    });
+    h.step();
+    h.step();
+    assert!(texts(&h).contains("successes"), "{}", texts(&h));
+    assert_eq!(rects(&h), idle, "{controls:?} while running");
+    step_until(&mut h, "the run to finish", |s| {
+        s.live.state == hexevo::app::worker::RunState::Finished
+    });
+    h.step();
+    h.step();
+    assert_eq!(rects(&h), idle, "{controls:?} once finished");
+    assert!(
+        h.query_by_label("hexevo studio").is_some(),
+        "the title stays"
+    );
+}

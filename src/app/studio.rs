@@ -1040,6 +1040,7 @@ impl Studio {
             population: self.live.population.as_deref(),
             population_matches: self.population_matches_shown(),
             show_population: self.show_population,
+            evolving: matches!(self.live.state, RunState::Running | RunState::Paused),
         };
         panels::replay::ui(ui, &mut self.replay, &inputs, out);
         let fitted = self.fitted_scene();

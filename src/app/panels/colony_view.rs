@@ -144,7 +144,8 @@ pub fn ui(
         goal + egui::vec2(0.0, 20.0 * scene.camera.zoom.min(2.0)),
         egui::Align2::CENTER_TOP,
         "UV goal",
-        egui::FontId::proportional(12.0),
+        // The body text's size, a little smaller: it grows with presenter mode's text.
+        egui::FontId::proportional(egui::TextStyle::Body.resolve(ui.style()).size * 0.85),
         text,
     );
     let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);

@@ -24,12 +24,19 @@ pub struct ReplayInputs<'a> {
     pub population_matches: bool,
     /// Whether the cloud is drawn.
     pub show_population: bool,
+    /// Whether a live run is under way (with nothing shown, its first generation is due).
+    pub evolving: bool,
 }
 
 /// Draws the controls; `replay` is their own state.
 pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Action>) {
     let Some(shown) = i.shown else {
-        ui.label("Waiting for the first generation…");
+        // Before Start nothing is coming: say what brings a design on show.
+        ui.label(if i.evolving {
+            "Waiting for the first generation…"
+        } else {
+            "Nothing to replay yet: press Start to evolve, or open a run, a lesson or the design lab."
+        });
         return;
     };
     let n_trials = shown.trials.len();
@@ -108,26 +115,9 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
             out.push(Action::ShowPopulation(show));
         }
     });
-    ui.horizontal(|ui| {
-        let mut f = replay.frame.floor() as usize;
-        // Half the row for the slider; the step's rule and gait, truncated to one line,
-        // in the rest (so the row's height never changes during replay).
-        ui.spacing_mut().slider_width = (ui.available_width() * 0.45 - 60.0).clamp(40.0, 600.0);
-        // The slider's own value box would carry no hover text: a drag value of ours does.
-        let range = 0..=len.saturating_sub(1);
-        let slid = ui
-            .add(egui::Slider::new(&mut f, range.clone()).show_value(false))
-            .on_hover_text("scrub through the trial's steps (Left / Right, Home / End)")
-            .changed();
-        let typed = ui
-            .add(egui::DragValue::new(&mut f).range(range).prefix("t = "))
-            .on_hover_text("the step shown (drag, or click and type)")
-            .changed();
-        ui.label("step");
-        if slid || typed {
-            replay.frame = f as f32;
-            replay.playing = false;
-        }
+    // The step's rule and gait and the trial's outcome: measured first, so the slider
+    // leaves it the room it needs (presenter mode's large text was cut at the panel edge).
+    let info_of = |replay: &Replay| {
         let mut info = String::new();
         if let Some(fr) = replay.frame_of(Some(shown)) {
             let rule = match fr.rule {
@@ -149,6 +139,50 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
         }
         if info.is_empty() {
             info.push(' ');
+        }
+        info
+    };
+    let mut info = info_of(replay);
+    ui.horizontal(|ui| {
+        let mut f = replay.frame.floor() as usize;
+        // The slider takes what the step box, the word "step" and the text leave (the
+        // text truncated to one line only where even a short slider leaves too little),
+        // so the row's height never changes during replay.
+        let font = egui::TextStyle::Body.resolve(ui.style());
+        let width = |t: &str| {
+            ui.painter()
+                .layout_no_wrap(t.to_string(), font.clone(), egui::Color32::WHITE)
+                .size()
+                .x
+        };
+        let pad = ui.spacing().item_spacing.x * 4.0 + ui.spacing().button_padding.x * 2.0;
+        // The widest text of this trial (its outcome, the longest rule and gait), so the
+        // slider keeps one width while the trial plays.
+        let widest_gait = i
+            .gaits
+            .gaits
+            .iter()
+            .map(|g| width(&g.name))
+            .fold(0.0, f32::max);
+        let outcome = info.rsplit_once(" \u{b7} ").map_or("", |(_, o)| o);
+        let widest = width(&format!("default rule \u{b7}  \u{b7} {outcome}")) + widest_gait;
+        let reserved = widest + width("t = 0000") + width("step") + pad + 8.0;
+        ui.spacing_mut().slider_width = (ui.available_width() - reserved).clamp(40.0, 600.0);
+        // The slider's own value box would carry no hover text: a drag value of ours does.
+        let range = 0..=len.saturating_sub(1);
+        let slid = ui
+            .add(egui::Slider::new(&mut f, range.clone()).show_value(false))
+            .on_hover_text("scrub through the trial's steps (Left / Right, Home / End)")
+            .changed();
+        let typed = ui
+            .add(egui::DragValue::new(&mut f).range(range).prefix("t = "))
+            .on_hover_text("the step shown (drag, or click and type)")
+            .changed();
+        ui.label("step");
+        if slid || typed {
+            replay.frame = f as f32;
+            replay.playing = false;
+            info = info_of(replay);
         }
         ui.add(egui::Label::new(info).truncate());
     });

@@ -10,17 +10,20 @@ use crate::app::Studio;
 /// Draws the top bar.
 pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
     ui.horizontal_wrapped(|ui| {
-        // The window's title names the studio; a narrow window, and a run's longer progress
-        // line, keep the room for controls (so the bar stays one line at 1280 px and the
-        // colony view keeps its height).
-        if ui.available_width() > 900.0 && s.successes_bar_text().is_none() {
+        // The window's title names the studio; a narrow window keeps the room for the
+        // controls. Nothing before a button depends on the run's state, so no button moves
+        // when a run starts (a second click lands where the first did); the progress text,
+        // whose length changes, comes last and is cut to the bar's line (whole on hover), so
+        // the bar stays one line and the colony view keeps its height.
+        // (Presenter mode's large text needs the room: no title there.)
+        if ui.available_width() > 1100.0 && !s.lessons.presenter {
             ui.heading("hexevo studio");
             ui.separator();
         }
-        match s.browsing() {
+        let status = match s.browsing() {
             Some(b) => browse_bar_ui(ui, s, b, out),
             None => live_bar_ui(ui, s, out),
-        }
+        };
         ui.separator();
         lessons_menu_ui(ui, s, out);
         let label = if s.dark { "Light theme" } else { "Dark theme" };
@@ -38,7 +41,30 @@ pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
         {
             out.push(Action::ShowShortcuts(!s.lessons.shortcuts_open));
         }
+        ui.separator();
+        let (text, hover) = status;
+        let r = ui.add(egui::Label::new(text).truncate());
+        if let Some(h) = hover {
+            r.on_hover_text(h);
+        }
     });
+}
+
+/// The width of the widest of `labels` as a button, so a button whose label changes with
+/// the run's state (Pause / Resume) keeps one width.
+fn button_width(ui: &Ui, labels: &[&str]) -> f32 {
+    let font = egui::TextStyle::Button.resolve(ui.style());
+    let text = ui.visuals().text_color();
+    let widest = labels
+        .iter()
+        .map(|l| {
+            ui.painter()
+                .layout_no_wrap(l.to_string(), font.clone(), text)
+                .size()
+                .x
+        })
+        .fold(0.0, f32::max);
+    widest + 2.0 * ui.spacing().button_padding.x
 }
 
 /// The Lessons menu: each shipped lesson, presenter mode, closing the open lesson.
@@ -85,11 +111,16 @@ fn lessons_menu_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
     .on_hover_text("guided lessons: a world, a design and what to try");
 }
 
-/// The top bar while browsing: the browsed run, not the live one.
-fn browse_bar_ui(ui: &mut Ui, s: &Studio, b: &Browsed, out: &mut Vec<Action>) {
+/// The top bar while browsing: the browsed run, not the live one. Returns the status
+/// text (and its hover), drawn at the end of the bar.
+fn browse_bar_ui(
+    ui: &mut Ui,
+    s: &Studio,
+    b: &Browsed,
+    out: &mut Vec<Action>,
+) -> (String, Option<String>) {
     let done = b.curves.len() as u32;
     let total = b.inputs.config.ga.generations;
-    ui.label(s.browse_bar_text());
     let n = s.browser.extend_field.max(done);
     let label = if n > total || done >= total {
         format!("Extend to {n}")
@@ -113,9 +144,12 @@ fn browse_bar_ui(ui: &mut Ui, s: &Studio, b: &Browsed, out: &mut Vec<Action>) {
     {
         out.push(Action::BackToLive);
     }
+    (s.browse_bar_text(), None)
 }
 
-fn live_bar_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
+/// The live run's controls; returns the status text (and its hover), drawn at the end of
+/// the bar.
+fn live_bar_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) -> (String, Option<String>) {
     let st = s.live.state;
     if ui
         .add_enabled(st == RunState::Idle, egui::Button::new("Start"))
@@ -124,16 +158,20 @@ fn live_bar_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
     {
         out.push(Action::Command(Command::Start));
     }
+    let w = button_width(ui, &["Pause", "Resume"]);
     if st == RunState::Running {
         if ui
-            .button("Pause")
+            .add(egui::Button::new("Pause").min_size(egui::vec2(w, 0.0)))
             .on_hover_text("pause the evolution after the generation being evaluated")
             .clicked()
         {
             out.push(Action::Command(Command::Pause));
         }
     } else if ui
-        .add_enabled(st == RunState::Paused, egui::Button::new("Resume"))
+        .add_enabled(
+            st == RunState::Paused,
+            egui::Button::new("Resume").min_size(egui::vec2(w, 0.0)),
+        )
         .on_hover_text("go on evolving")
         .clicked()
     {
@@ -167,14 +205,17 @@ fn live_bar_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
         out.push(Action::Reset);
     }
     pace_ui(ui, s.live.pace, s.live.pace_rate, out);
-    ui.separator();
-    ui.label(s.live_bar_text());
-    if let Some(text) = s.successes_bar_text() {
-        let trials = s.live.problem.as_ref().map_or(3, |p| p.trials);
-        ui.label(text).on_hover_text(format!(
-            "individuals of the last generation that reached the goal in at least one of \
-             their {trials} trials"
-        ));
+    let text = s.live_bar_text();
+    match s.successes_bar_text() {
+        Some(more) => {
+            let trials = s.live.problem.as_ref().map_or(3, |p| p.trials);
+            let hover = format!(
+                "{text} {more}\n\nsuccesses: individuals of the last generation that reached \
+                 the goal in at least one of their {trials} trials"
+            );
+            (format!("{text} {more}"), Some(hover))
+        }
+        None => (text, None),
     }
 }
 
