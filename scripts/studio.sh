@@ -49,12 +49,8 @@ fi
 generations=${HEXEVO_GENERATIONS:-30}
 screenshot=${HEXEVO_SCREENSHOT:-runs/studio-screenshot.png}
 mkdir -p "$(dirname "$screenshot")"
-# Mesa and winit want a private runtime directory; a fresh root shell has none.
-if [[ -z "${XDG_RUNTIME_DIR:-}" ]]; then
-  XDG_RUNTIME_DIR=$(mktemp -d) # mktemp -d makes it 0700
-  export XDG_RUNTIME_DIR
-  trap 'rm -rf "$XDG_RUNTIME_DIR"' EXIT
-fi
+# Where XDG_RUNTIME_DIR is unset (a fresh root shell), the studio makes a private one
+# itself (hexevo::app::RuntimeDir), so nothing prints an "error" on a good start.
 echo "no display: running the studio under xvfb-run for $generations generations" >&2
 xvfb-run -a -s "-screen 0 1280x800x24" cargo run --profile "$profile" -- studio \
   --autostart --exit-after-generations "$generations" --screenshot "$screenshot" "$@"

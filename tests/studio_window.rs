@@ -176,13 +176,6 @@ fn studio_window_evolves_screenshots_and_exits() {
     let run = tmp.path().join("studio-run");
     let cli = tmp.path().join("cli-run");
     let png = tmp.path().join("studio.png");
-    let xdg = tmp.path().join("xdg");
-    std::fs::create_dir_all(&xdg).expect("xdg dir");
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&xdg, std::fs::Permissions::from_mode(0o700)).expect("chmod");
-    }
     let bin = env!("CARGO_BIN_EXE_hexevo");
 
     let mut cmd = Command::new(xvfb);
@@ -192,7 +185,10 @@ fn studio_window_evolves_screenshots_and_exits() {
         .arg(&run)
         .arg("--screenshot")
         .arg(&png)
-        .env("XDG_RUNTIME_DIR", &xdg)
+        // No runtime directory, as in a fresh root shell: the studio makes its own, so
+        // nothing prints "error" (issue 21 item 16).
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
         // eframe's remembered state (window, panels, zoom) in a fresh folder, not the user's.
         .env("XDG_DATA_HOME", tmp.path());
     let (code, output) = run_with_timeout(cmd, Duration::from_secs(180));
@@ -200,6 +196,10 @@ fn studio_window_evolves_screenshots_and_exits() {
     assert!(
         output.contains("frames: "),
         "--stats printed nothing:\n{output}"
+    );
+    assert!(
+        !output.to_lowercase().contains("error"),
+        "a successful start prints no error:\n{output}"
     );
 
     let out = Command::new(bin)

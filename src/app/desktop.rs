@@ -53,6 +53,48 @@ pub struct StudioArgs {
     pub presenter: bool,
 }
 
+/// A private runtime directory made for the studio where `XDG_RUNTIME_DIR` is unset or
+/// names no directory (a fresh root shell, ssh, a container): without one, libwayland's
+/// `wl_display_connect`, which Mesa's Vulkan device-select layer and winit call even on
+/// X11, prints "error: XDG_RUNTIME_DIR is invalid or not set in the environment." on every
+/// start, though nothing is wrong. With an empty private directory (mode 0700, as the XDG
+/// spec's fallback asks) the probe finds no Wayland socket and says nothing, and the layer
+/// still picks the display's GPU. The directory is removed when this is dropped.
+#[derive(Debug)]
+pub struct RuntimeDir(PathBuf);
+
+impl RuntimeDir {
+    /// Makes and exports the directory if `XDG_RUNTIME_DIR` does not name one; `None` if
+    /// it does (the user's is kept) or the directory cannot be made (then the message
+    /// shows, as before).
+    ///
+    /// Call it before any thread starts: changing the environment is only sound while the
+    /// process has a single thread.
+    pub fn ensure() -> Option<Self> {
+        let usable = std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|d| {
+            // libwayland wants an absolute path.
+            let p = std::path::Path::new(&d);
+            p.is_absolute() && p.is_dir()
+        });
+        if usable {
+            return None;
+        }
+        let dir = std::env::temp_dir().join(format!("hexevo-runtime-{}", std::process::id()));
+        let mut b = std::fs::DirBuilder::new();
+        #[cfg(unix)]
+        std::os::unix::fs::DirBuilderExt::mode(&mut b, 0o700);
+        b.create(&dir).ok()?;
+        std::env::set_var("XDG_RUNTIME_DIR", &dir);
+        Some(Self(dir))
+    }
+}
+
+impl Drop for RuntimeDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
 /// Whether a display server is named in the environment.
 pub fn has_display() -> bool {
     let set = |k: &str| std::env::var_os(k).is_some_and(|v| !v.is_empty());

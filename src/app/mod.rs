@@ -44,7 +44,7 @@ mod desktop;
 
 pub use action::Action;
 #[cfg(not(target_arch = "wasm32"))]
-pub use desktop::{has_display, run, studio_from_args, StudioArgs};
+pub use desktop::{has_display, run, studio_from_args, RuntimeDir, StudioArgs};
 pub use studio::{Automation, Settings, Studio};
 
 /// The message for a machine without a display.

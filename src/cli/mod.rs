@@ -108,11 +108,15 @@ pub fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
     };
-    if !matches!(cli.command, None | Some(Command::Studio(_))) {
-        // Headless commands only: before any thread starts (setting the environment is
-        // only sound while the process has one thread).
+    // Before any thread starts (setting the environment is only sound while the process
+    // has one thread): the headless commands switch the Wayland probe off, the studio gets
+    // a runtime directory where there is none; neither prints an "error" on success.
+    let _runtime = if matches!(cli.command, None | Some(Command::Studio(_))) {
+        crate::app::RuntimeDir::ensure()
+    } else {
         crate::render::gpu::quiet_headless_probe();
-    }
+        None
+    };
     match run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
