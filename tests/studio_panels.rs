@@ -657,6 +657,33 @@ fn studio_text_has_glyphs_and_the_plot_a_fixed_frame() {
     step_until(&mut h, "one generation", |s| s.live.summaries.len() == 1);
     h.step();
     check_plot(h.state().plot_bounds().expect("plot drawn"), "after a step");
+    // Issue 21 item 10: the successes, a count, on their own axis: 0 to the population
+    // (not drawn on the fitness axis), over the same generations.
+    let c = h.state().success_plot_bounds().expect("the successes chart drawn");
+    let pop = h.state().live.problem.as_ref().expect("prepared").ga.population as f64;
+    let f = h.state().plot_bounds().unwrap();
+    assert!(
+        c[2] <= 0.0 && c[3] >= pop && c[3] < 1.1 * pop,
+        "successes axis {:?} for a population of {pop}",
+        &c[2..]
+    );
+    assert!((c[0] - f[0]).abs() < 1e-6 && (c[1] - f[1]).abs() < 1e-6, "x axes {c:?} {f:?}");
+    assert!(has_text(&h, "successes (right chart)"));
+    // Issue 21 item 12: a block's tooltip says which centre is this trial's (jittered) and
+    // which is the environment's.
+    let scene = h.state().scene();
+    let b = scene.blocks[0].center;
+    let [nx, ny] = h.state().env().blocks[0];
+    assert!(
+        (f64::from(b.x) - nx).abs() > 0.05,
+        "the trial shown is jittered"
+    );
+    let tip = h.state().hover_text(&scene, b).expect("a block's tooltip");
+    assert!(
+        tip.starts_with(&format!("block 0 in this trial: centre ({:.1}, {:.1}) cm", b.x, b.y))
+            && tip.contains(&format!("the environment places it at ({nx:.1}, {ny:.1})")),
+        "{tip}"
+    );
 
     // A design at a step where a rule fired, the robot hovered.
     let mut shown = far_reaching_shown_steps("central-mountain", 40);
@@ -678,6 +705,11 @@ fn studio_text_has_glyphs_and_the_plot_a_fixed_frame() {
     .collect();
     assert_eq!(tips.len(), 4, "{tips:?}");
     assert!(tips[0].contains("fired"), "{}", tips[0]);
+    assert!(
+        tips[1].contains(", where the environment places it"),
+        "jitter off: the nominal place, said so: {}",
+        tips[1]
+    );
     let g = h.state().view_geometry().expect("drawn");
     let at = hexevo::app::view::to_screen(&g.camera, g.view, robot);
     h.hover_at(at);

@@ -98,6 +98,7 @@ pub struct Studio {
     /// The robot's position in colony units in the last frame (for the screenshot's JSON).
     robot: Option<[f32; 2]>,
     plot_bounds: Option<[f64; 4]>,
+    success_plot_bounds: Option<[f64; 4]>,
     /// The open lesson, presenter mode and the shortcuts window.
     pub lessons: LessonState,
     /// The Lessons menu: (name, title, summary) of each shipped lesson, read once, or why
@@ -152,6 +153,7 @@ impl Studio {
             view_geometry: None,
             robot: None,
             plot_bounds: None,
+            success_plot_bounds: None,
             lessons: LessonState::default(),
             catalogue: crate::experiment::lessons::shipped_lessons()
                 .map(|all| {
@@ -687,6 +689,12 @@ impl Studio {
         self.plot_bounds
     }
 
+    /// The successes chart's axis ranges in the last frame (below the fitness plot, on its
+    /// own axis: 0 to the population), as [`Studio::plot_bounds`].
+    pub fn success_plot_bounds(&self) -> Option<[f64; 4]> {
+        self.success_plot_bounds
+    }
+
     /// The shown design as a figure: the same function and layout as `hexevo render --run`
     /// (title, legend, tick labels), independent of the view's pan and zoom.
     pub fn export_figure(&self) -> Option<Figure> {
@@ -850,13 +858,14 @@ impl Studio {
                 });
         }
         if !presenter {
-            let bounds = egui::Panel::bottom("hexevo-plot")
+            let (fitness, successes) = egui::Panel::bottom("hexevo-plot")
                 .resizable(true)
                 .default_size(200.0_f32.min(full.y * 0.2))
                 .max_size((full.y * 0.33).max(80.0))
                 .show(ui, |ui| panels::fitness_plot::ui(ui, self, out))
                 .inner;
-            self.plot_bounds = Some(bounds);
+            self.plot_bounds = Some(fitness);
+            self.success_plot_bounds = Some(successes);
         }
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, gpu, out));
         panels::shortcuts::ui(&ctx, self.lessons.shortcuts_open, out);

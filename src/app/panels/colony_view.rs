@@ -211,16 +211,28 @@ pub fn hover_text(scene: &Scene, q: glam::Vec2, hv: &Hover) -> Option<String> {
         let h = b.side * 0.5;
         let d = (q - b.center).abs();
         if d.x <= h && d.y <= h {
-            let nominal = hv.env.blocks.get(i);
-            let mut s = format!(
-                "block {i}: centre ({:.1}, {:.1}) cm, {:.0} x {:.0} cm",
-                b.center.x, b.center.y, b.side, b.side
-            );
-            if let Some([x, y]) = nominal {
-                s.push_str(&format!(
-                    "\nnominal ({x:.0}, {y:.0}), jittered in this trial"
-                ));
-            }
+            let (cx, cy, side) = (b.center.x, b.center.y, b.side);
+            let jitter = hv.world.colony.block_jitter;
+            // Say which position is which: the one drawn (this trial's, jittered) and the
+            // environment's own (nominal), or that they are the same.
+            let s = match hv.env.blocks.get(i) {
+                Some(&[x, y])
+                    if (f64::from(cx) - x).abs() > 0.05 || (f64::from(cy) - y).abs() > 0.05 =>
+                {
+                    format!(
+                        "block {i} in this trial: centre ({cx:.1}, {cy:.1}) cm, {side:.0} x \
+                         {side:.0} cm\nthe environment places it at ({x:.1}, {y:.1}); each \
+                         trial moves it by up to \u{b1}{jitter:.0} cm"
+                    )
+                }
+                Some(_) => format!(
+                    "block {i}: centre ({cx:.1}, {cy:.1}) cm, {side:.0} x {side:.0} cm, where \
+                     the environment places it\n(each trial moves it by up to \u{b1}{jitter:.0} cm)"
+                ),
+                None => {
+                    format!("block {i}: centre ({cx:.1}, {cy:.1}) cm, {side:.0} x {side:.0} cm")
+                }
+            };
             return Some(s);
         }
     }
