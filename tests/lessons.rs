@@ -150,6 +150,11 @@ fn lessons_a_bad_file_is_a_one_line_error() {
             "field `profile`",
         ),
         (
+            "trial.toml",
+            good.replace("env = \"open\"", "env = \"open\"\ntrial = 3"),
+            "field `trial`",
+        ),
+        (
             "syntax.toml",
             good.replace("title = ", "title "),
             "syntax.toml:2:",

@@ -463,3 +463,30 @@ fn studio_snapshots_of_the_main_panels_in_both_themes() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Issue 21 items 7 and 13: a lesson opens on the trial its text is about (the feeler
+/// lesson's trial 1 gets past the ridge to the goal; its trial 0 does not), and a sensor
+/// slot selected before does not stay highlighted in the next lesson's design.
+#[test]
+fn studio_lesson_opens_on_its_trial_and_clears_the_selected_slot() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut s = studio_from_args(&args(&tmp.path().join("run"))).expect("studio");
+    s.open_lesson("feeler-at-ridge").expect("lesson");
+    let l = lesson("feeler-at-ridge").expect("lesson");
+    assert_eq!(l.trial, 1);
+    assert_eq!(s.replay.trial, 1, "the replay opens on the lesson's trial");
+    let shown = s.shown.as_ref().expect("shown");
+    assert!(
+        shown.trials[1].outcome.reached_at.is_some(),
+        "trial 1 reaches the goal, as the text says"
+    );
+    assert!(
+        shown.trials[0].outcome.reached_at.is_none(),
+        "trial 0 misses (the reason the lesson names trial 1)"
+    );
+    s.apply(hexevo::app::Action::SelectSlot(Some(1)), None);
+    assert_eq!(s.selected_slot, Some(1));
+    s.open_lesson("uv-homing").expect("lesson");
+    assert_eq!(s.selected_slot, None, "no slot highlighted in the new design");
+    assert_eq!(s.replay.trial, 0, "uv-homing names no trial: trial 0");
+}

@@ -617,10 +617,15 @@ impl Studio {
             None,
             Arc::new(trials),
         ));
-        self.replay = Replay::default();
+        self.replay = Replay {
+            trial: lesson.trial,
+            ..Replay::default()
+        };
         if self.lessons.presenter {
             self.replay.speed = PRESENTER_REPLAY_SPEED;
         }
+        // A slot picked in the last design says nothing about this one (it may be off).
+        self.selected_slot = None;
         self.message = Some(format!("lesson: {}", lesson.title));
         self.lessons.open = Some(lesson);
         Ok(())

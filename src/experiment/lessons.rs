@@ -79,6 +79,8 @@ struct LessonFile {
     #[serde(rename = "try")]
     try_: Vec<String>,
     watch: Vec<String>,
+    #[serde(default)]
+    trial: Option<usize>,
 }
 
 /// A loaded lesson: its text, world and design, checked.
@@ -106,6 +108,9 @@ pub struct Lesson {
     pub try_: Vec<String>,
     /// What to watch.
     pub watch: Vec<String>,
+    /// The trial the replay opens on: the one the text is about (the file's `trial`,
+    /// else 0). Checked to be one of the configuration's trials.
+    pub trial: usize,
 }
 
 /// The shipped lessons' names, comma-separated, for messages.
@@ -195,6 +200,16 @@ pub fn parse_lesson(
         cfg.noise_profile(p)
             .map_err(|e| field("profile", &e.to_string()))?;
     }
+    let trial = f.trial.unwrap_or(0);
+    if trial >= cfg.trial.trials.max(1) as usize {
+        return Err(field(
+            "trial",
+            &format!(
+                "{trial}: expected a trial the view replays, 0..{}",
+                cfg.trial.trials.max(1)
+            ),
+        ));
+    }
     let bits = read_design(&f.design).map_err(|e| field("design", &e))?;
     let design =
         Chromosome::parse(&bits).map_err(|e| field("design", &format!("{}: {e}", f.design)))?;
@@ -210,6 +225,7 @@ pub fn parse_lesson(
         text: f.text.trim().to_string(),
         try_: f.try_,
         watch: f.watch,
+        trial,
     })
 }
 
