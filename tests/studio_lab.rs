@@ -92,7 +92,7 @@ fn cli_evaluation(c: &Chromosome, env: &str, trials: u32) -> serde_json::Value {
 
 fn open_lab(h: &mut Harness<'static, Studio>) {
     h.step();
-    h.get_by_label("Design lab").click();
+    h.get_by_label("Open the design lab").click();
     h.step();
     assert!(h.state().lab.open, "the lab opened");
 }
@@ -224,14 +224,14 @@ fn lab_evolve_from_design_holds_it_at_index_0_of_generation_0() {
         s.shown.as_ref().and_then(|s| s.generation) == Some(0)
     });
     let best = h.state().shown.clone().unwrap().chromosome;
-    h.get_by_label("Design lab").click();
+    h.get_by_label("Open the design lab").click();
     h.step();
     step_until(&mut h, "the lab's result", |s| s.lab.is_current());
     assert_eq!(h.state().shown.as_ref().unwrap().generation, None);
     h.get_by_label("Take the shown design").click_accesskit();
     h.step();
     assert_eq!(h.state().lab.chromosome, best);
-    h.get_by_label("Design lab").click();
+    h.get_by_label("Close the design lab").click();
     h.step();
     assert!(!h.state().lab.open);
     assert_eq!(h.state().shown.as_ref().unwrap().generation, Some(0));
@@ -557,4 +557,34 @@ fn lab_drag_a_cone_tip_and_a_knob_on_the_robot() {
         h.state().lab.result.as_ref().unwrap().chromosome,
         h.state().lab.chromosome
     );
+}
+
+/// Issue 21 item 2: the lab opens on the design on show (here the feeler lesson's, so "switch
+/// that feeler off" is one click in its table), with "Take the shown design" at its top,
+/// above the robot; reopened on the same design it keeps its own edits.
+#[test]
+fn lab_opens_on_the_shown_design_and_keeps_its_edits() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"), "central-mountain");
+    h.state_mut().open_lesson("feeler-at-ridge").expect("lesson");
+    let design = hexevo::experiment::lessons::lesson("feeler-at-ridge")
+        .expect("lesson")
+        .design;
+    open_lab(&mut h);
+    h.step();
+    assert_eq!(h.state().lab.chromosome, design, "the lab opens on the design on show");
+    let take = h.get_by_label("Take the shown design").rect();
+    let canvas = h.state().lab.canvas_rect.expect("the robot drawn");
+    assert!(take.max.y <= canvas.min.y, "{take:?} above the robot {canvas:?}");
+    let mut d = design.decode();
+    d.sensors[1].enabled = false;
+    let edited = Chromosome::encode(&d);
+    h.state_mut().lab.chromosome = edited;
+    h.get_by_label("Close the design lab").click();
+    h.step();
+    h.step();
+    assert!(!h.state().lab.open);
+    h.get_by_label("Open the design lab").click();
+    h.step();
+    assert_eq!(h.state().lab.chromosome, edited, "the edits are kept");
 }

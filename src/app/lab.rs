@@ -322,6 +322,8 @@ pub struct Lab {
     sent: Option<(Chromosome, u32, Arc<LabContext>)>,
     /// Why the worker could not start, if it could not.
     pub error: Option<String>,
+    /// The design on show the lab last took when it opened ([`Lab::take`]).
+    taken: Option<Chromosome>,
 }
 
 impl Default for Lab {
@@ -341,11 +343,21 @@ impl Default for Lab {
             requested: None,
             sent: None,
             error: None,
+            taken: None,
         }
     }
 }
 
 impl Lab {
+    /// The lab opens on `shown`, the design on show, unless that is the design it took
+    /// when it last opened (then its own edits since are kept).
+    pub fn take(&mut self, shown: Chromosome) {
+        if self.taken != Some(shown) {
+            self.chromosome = shown;
+            self.taken = Some(shown);
+        }
+    }
+
     /// Applies an edit to the design (through the codec, [`LabEdit::apply`]).
     pub fn edit(&mut self, e: LabEdit) {
         e.apply(&mut self.chromosome);

@@ -1012,15 +1012,22 @@ impl Studio {
                 egui::ScrollArea::vertical()
                     .auto_shrink([false, false])
                     .show(ui, |ui| {
-                        let mut open = self.lab.open;
+                        // A button that says what it does (a toggle read as a heading).
+                        let open = self.lab.open;
+                        let label = if open {
+                            "Close the design lab"
+                        } else {
+                            "Open the design lab"
+                        };
                         if ui
-                            .toggle_value(&mut open, "Design lab")
+                            .button(label)
                             .on_hover_text(
-                                "edit a design by hand and see its paths in fresh trials",
+                                "edit a design by hand and see its paths in fresh trials; it \
+                                 opens on the design on show",
                             )
-                            .changed()
+                            .clicked()
                         {
-                            out.push(Action::OpenLab(open));
+                            out.push(Action::OpenLab(!open));
                         }
                         if self.lab.open {
                             let inputs = panels::lab::LabInputs {
@@ -1304,6 +1311,11 @@ impl Studio {
         self.lab.open = open;
         if open {
             self.lab.outside = self.shown.clone();
+            // It opens on the design on show (a blank all-off design helped no one), but
+            // keeps its own edits while the design on show is the one it took last.
+            if let Some(s) = &self.shown {
+                self.lab.take(s.chromosome);
+            }
             if let (true, Some(r)) = (self.lab.is_current(), &self.lab.result) {
                 self.shown = Some(Lab::shown_of(r));
             }

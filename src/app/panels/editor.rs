@@ -223,7 +223,9 @@ fn question_ui(ui: &mut Ui, ed: &mut Editor, q: &Question, valid: bool, out: &mu
                 if ui
                     .add_enabled(valid, egui::Button::new("Save and close"))
                     .on_hover_text("Save the edits to the save field's file, then close the editor")
-                    .on_disabled_hover_text("Fix what the message names first, or discard the edits")
+                    .on_disabled_hover_text(
+                        "Fix what the message names first, or discard the edits",
+                    )
                     .clicked()
                 {
                     save(ed, AfterSave::Close, out);

@@ -100,6 +100,19 @@ pub fn handles(cv: &RobotCanvas, world: &World, design: &Design, slot: usize) ->
 /// Draws the lab.
 pub fn ui(ui: &mut Ui, lab: &mut Lab, inputs: &LabInputs, out: &mut Vec<Action>) {
     let world = inputs.world;
+    // First, where it is seen: the design the view showed before the lab opened.
+    let take = lab.outside.as_ref().map(|s| s.chromosome);
+    if ui
+        .add_enabled(take.is_some(), egui::Button::new("Take the shown design"))
+        .on_hover_text(
+            "edit the design the view showed before the lab opened (the lab opens on it)",
+        )
+        .clicked()
+    {
+        if let Some(c) = take {
+            lab.chromosome = c;
+        }
+    }
     ui.label(status_text(lab));
     if let Some(e) = &lab.error {
         ui.colored_label(ui.visuals().error_fg_color, e);
@@ -130,16 +143,6 @@ pub fn ui(ui: &mut Ui, lab: &mut Lab, inputs: &LabInputs, out: &mut Vec<Action>)
             );
     });
     ui.horizontal_wrapped(|ui| {
-        let take = lab.outside.as_ref().map(|s| s.chromosome);
-        if ui
-            .add_enabled(take.is_some(), egui::Button::new("Take the shown design"))
-            .on_hover_text("edit the design the view showed before the lab opened")
-            .clicked()
-        {
-            if let Some(c) = take {
-                lab.chromosome = c;
-            }
-        }
         if ui
             .button("Evolve from this design")
             .on_hover_text(
