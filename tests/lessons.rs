@@ -63,6 +63,17 @@ fn lessons_show_prints_the_text_and_the_preset() {
             ""
         };
         assert!(text.contains(&format!("Made by: {}{where_}\n", l.made_by)));
+        // A recipe that encodes a design in words prints that design (issue 21 item 28).
+        if let Some(file) = l.made_by.strip_prefix("hexevo encode ") {
+            let words = std::fs::read_to_string(format!("assets/lessons/{file}"))
+                .expect("the design in words, beside the lesson");
+            for line in words.lines().filter(|w| !w.trim().is_empty()) {
+                assert!(
+                    text.contains(&format!("    {line}\n")),
+                    "{name}: {line:?} of {file} is not printed"
+                );
+            }
+        }
     }
     // A closed pipe ends it quietly.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
@@ -203,7 +214,15 @@ fn lessons_designs_are_made_by_their_commands() {
                 })
                 .collect();
             // `evolve` reports its progress on stderr; only the exit status matters here.
-            let out = hexevo().args(&args).assert().success().get_output().clone();
+            // Run outside the checkout: a recipe must work from any folder (issue 21 item
+            // 28: the shipped design in words is embedded).
+            let out = hexevo()
+                .current_dir(tmp.path())
+                .args(&args)
+                .assert()
+                .success()
+                .get_output()
+                .clone();
             let text = String::from_utf8(out.stdout).expect("utf-8");
             match words[1] {
                 "encode" => text,

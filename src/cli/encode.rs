@@ -39,7 +39,9 @@ gives back BITS exactly. Range steps and gait names come from the experiment con
 #[derive(Debug, Args)]
 #[command(after_help = FORMAT_HELP)]
 pub struct EncodeArgs {
-    /// A design file (TOML, or the JSON of `decode --json`); `-` reads standard input.
+    /// A design file (TOML, or the JSON of `decode --json`); `-` reads standard input. A
+    /// shipped lesson's design in words (`uv-homing.design.toml`) is found by its name
+    /// from any folder where no such file exists.
     #[arg(value_name = "FILE|-")]
     pub file: PathBuf,
     /// Sensor ranges and gait names from this experiment config.
@@ -57,13 +59,28 @@ pub fn run(a: EncodeArgs) -> Result<()> {
             .map_err(|e| Error::input(format!("standard input: {e}")))?;
         (s, "<stdin>".to_string())
     } else {
-        let s = std::fs::read_to_string(&a.file).map_err(|e| {
-            Error::input(format!(
-                "{}: cannot read design file: {e}",
-                a.file.display()
-            ))
-        })?;
-        (s, a.file.display().to_string())
+        match std::fs::read_to_string(&a.file) {
+            Ok(s) => (s, a.file.display().to_string()),
+            // A shipped lesson's design in words, by its name, from any folder (the
+            // lessons' `made_by` recipes), where no such file is on disk.
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                match crate::experiment::lessons::shipped_design_source(&a.file) {
+                    Some((name, text)) => (text.to_string(), format!("{name} (shipped)")),
+                    None => {
+                        return Err(Error::input(format!(
+                            "{}: cannot read design file: {e}",
+                            a.file.display()
+                        )))
+                    }
+                }
+            }
+            Err(e) => {
+                return Err(Error::input(format!(
+                    "{}: cannot read design file: {e}",
+                    a.file.display()
+                )))
+            }
+        }
     };
     let c = encode_text(&text, &origin, &cfg)?;
     outln!("{c}");

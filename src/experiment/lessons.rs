@@ -64,6 +64,25 @@ pub const SHIPPED_DESIGNS: [(&str, &str); 4] = [
     ),
 ];
 
+/// The shipped designs written in words (the design file format `hexevo encode` reads),
+/// whose bits a lesson's `made_by` makes with `hexevo encode NAME`: (file name in
+/// `assets/lessons/`, its text). Embedded, so the recipe works from any folder
+/// ([`shipped_design_source`]).
+pub const SHIPPED_DESIGN_SOURCES: [(&str, &str); 1] = [(
+    "uv-homing.design.toml",
+    include_str!("../../assets/lessons/uv-homing.design.toml"),
+)];
+
+/// The text of the shipped design in words named `path`'s file name (`uv-homing.design.toml`,
+/// or `assets/lessons/uv-homing.design.toml`), if there is one.
+pub fn shipped_design_source(path: &Path) -> Option<(&'static str, &'static str)> {
+    let name = path.file_name()?.to_str()?;
+    SHIPPED_DESIGN_SOURCES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .copied()
+}
+
 /// A lesson file as written (`assets/lessons/NAME.toml`).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -273,6 +292,16 @@ impl Lesson {
             "Preset design ({}): {}\nMade by: {}{made_where}\n",
             self.design_file, self.design, self.made_by
         ));
+        // The design in words the recipe encodes, so the recipe can be read and re-made
+        // without the source tree (`hexevo encode NAME` finds the shipped file anywhere).
+        if let Some(w) = self.made_by.strip_prefix("hexevo encode ") {
+            if let Some((name, text)) = shipped_design_source(Path::new(w.trim())) {
+                s.push_str(&format!("\nThe design in words ({name}, shipped):\n\n"));
+                for l in text.lines() {
+                    s.push_str(&format!("    {l}\n"));
+                }
+            }
+        }
         s
     }
 }
