@@ -64,6 +64,7 @@ fn scene_from_a_trial_has_its_blocks_cones_and_path() {
         population: None,
         dark: false,
         coloring: Default::default(),
+        split_at_frame: false,
     });
     // The blocks as placed in that trial (jittered), not the nominal ones.
     assert_eq!(scene.blocks.len(), 8);

@@ -756,6 +756,7 @@ impl Studio {
                 population: None,
                 dark: self.dark,
                 coloring: Default::default(),
+                split_at_frame: false,
             });
             add_edit_marks(
                 &mut scene,
@@ -791,6 +792,7 @@ impl Studio {
             population: pop,
             dark: self.dark,
             coloring: Default::default(),
+            split_at_frame: false,
         })
     }
 

@@ -102,6 +102,8 @@ pub fn replay_frames(
                 population: None,
                 dark: style.dark,
                 coloring: style.coloring,
+                // The travelled part and the part to come look different.
+                split_at_frame: true,
             }),
             caption: format!(
                 "{}: trial {trial}, step {}/{last} ({ending})",
@@ -162,6 +164,7 @@ pub fn timelapse_frames(
                     population: None,
                     dark: style.dark,
                     coloring: style.coloring,
+                    split_at_frame: false,
                 }),
                 caption: format!(
                     "{}: generation {}/{last}, fitness {:.1}, {on} sensor{}, {ok}/{} reached",

@@ -57,6 +57,10 @@ pub struct SceneInput<'a> {
     pub dark: bool,
     /// How the shown trial's path is coloured.
     pub coloring: PathColoring,
+    /// Whether the selected trial's path is split at `frame`: the part travelled drawn as
+    /// usual, the part to come thin and faint (a replay animation's frames; a figure and
+    /// the studio's view draw the whole path alike).
+    pub split_at_frame: bool,
 }
 
 fn v2(p: glam::DVec2) -> Vec2 {
@@ -180,7 +184,7 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
     }
     if let (Some(t), Some(design)) = (trial, input.design) {
         let points: Vec<Vec2> = t.path().map(v2).collect();
-        s.paths.push(match input.coloring {
+        let path = match input.coloring {
             PathColoring::Time => Path::colored_by_time(points, Width::Px(2.5)),
             PathColoring::Gait => {
                 // Point k ends step k, walked with frame k's gait (the start takes step 1's).
@@ -192,8 +196,27 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
                     width: Width::Px(2.5),
                 }
             }
-        });
+        };
         let k = input.frame.min(t.frames.len().saturating_sub(1));
+        if input.split_at_frame && k + 1 < path.points.len() {
+            // The part to come: the same colours, faint and thin, from the robot on.
+            let colors: Vec<Color> = (k..path.points.len())
+                .map(|i| path.color_at(i).with_alpha(0.3))
+                .collect();
+            s.paths.push(Path {
+                points: path.points[k..].to_vec(),
+                colors,
+                width: Width::Px(1.0),
+            });
+            let colors = (0..=k).map(|i| path.color_at(i)).collect();
+            s.paths.push(Path {
+                points: path.points[..=k].to_vec(),
+                colors,
+                width: path.width,
+            });
+        } else {
+            s.paths.push(path);
+        }
         if let Some(f) = t.frames.get(k) {
             let sensors = sensors_of(w, design, &t.sensor_geometry, Some(f));
             let mut robot = Robot::new(pose_of(&f.pose));

@@ -86,6 +86,7 @@ pub fn design_panel(
         population: None,
         dark: false,
         coloring: v.coloring,
+        split_at_frame: false,
     });
     add_axes(&mut scene, world.colony.size as f32);
     if let (Some(every), Some(t)) = (ghosts_every, trials.first()) {
@@ -194,6 +195,7 @@ pub fn arena_figure(config: &ExperimentConfig, env: &Environment) -> Figure {
         population: None,
         dark: false,
         coloring: PathColoring::Time,
+        split_at_frame: false,
     });
     add_axes(&mut scene, world.colony.size as f32);
     let style = scene.style.clone();
