@@ -212,6 +212,10 @@ pub fn sensitivity_chart(
             )))
             .map_err(e)?;
         let dot = rgb(theme::STUDY_WORLDS_RGB[2]);
+        // Chart units per pixel across, to place each value's label by its measured width.
+        let unit_per_px = 1.04 / f64::from(chart.plotting_area().dim_in_pixel().0.max(1));
+        let font = ("sans-serif", fs * 0.7).into_font();
+        let measure: TextStyle = font.clone().into();
         for (i, (label, values)) in rows.iter().enumerate() {
             let _ = label;
             let y = (n - 1 - i) as f64 + 0.5;
@@ -230,19 +234,14 @@ pub fn sensitivity_chart(
                         dot.filled(),
                     )))
                     .map_err(e)?;
+                let w = root
+                    .estimate_text_size(value, &measure)
+                    .map_or(0.08, |(w, _)| f64::from(w) * unit_per_px);
                 chart
                     .draw_series(std::iter::once(Text::new(
                         value.clone(),
-                        // On the side away from the defaults' line, so it stays readable.
-                        (
-                            if *p < default {
-                                p - 0.014 - 0.008 * value.len() as f64
-                            } else {
-                                p + 0.014
-                            },
-                            yy + 0.1,
-                        ),
-                        ("sans-serif", fs * 0.7).into_font().color(&dot),
+                        (label_x(*p, default, w), yy + 0.1),
+                        font.clone().color(&dot),
                     )))
                     .map_err(e)?;
             }
@@ -257,6 +256,24 @@ pub fn sensitivity_chart(
             .map_err(e)?;
         Ok(())
     })
+}
+
+/// Where a sensitivity chart's value label of width `w` (chart units) starts, for a dot at
+/// `p` with the defaults at `default`, on the chart's x range -0.02..1.02: beside the dot
+/// on the side away from the defaults' line, so it stays readable, unless that side has
+/// no room for it (a dot at 0% or 100%: the label went under the dot or off the chart);
+/// then on the other side.
+fn label_x(p: f64, default: f64, w: f64) -> f64 {
+    let gap = 0.016;
+    let left = p - gap - w;
+    let right = p + gap;
+    let left_fits = left >= -0.02;
+    let right_fits = right + w <= 1.02;
+    if (p < default && left_fits) || !right_fits {
+        left.max(-0.02)
+    } else {
+        right
+    }
 }
 
 /// A heatmap panel: its title, the row and column names and the values in 0..1 (NaN:
@@ -470,6 +487,25 @@ mod tests {
             seen.insert(p.0);
         }
         seen.len()
+    }
+
+    /// Issue 21 item 29: a value label beside a dot at 0% or 100% goes on the side with
+    /// room (it was drawn under the dot); elsewhere on the side away from the defaults.
+    #[test]
+    fn sensitivity_labels_go_where_there_is_room() {
+        let w = 0.05;
+        assert!(label_x(0.0, 0.5, w) > 0.0, "at 0%: right of the dot");
+        assert!(
+            (label_x(0.3, 0.5, w) - (0.3 - 0.016 - w)).abs() < 1e-12,
+            "left, away"
+        );
+        assert!(label_x(0.8, 0.5, w) > 0.8, "right, away");
+        let x = label_x(1.0, 0.5, w);
+        assert!(
+            x + w < 1.0 && x >= -0.02,
+            "at 100%: left of the dot, inside the chart"
+        );
+        assert!(label_x(0.0, 0.0, w) > 0.0, "at the defaults' 0%: right");
     }
 
     #[test]
