@@ -33,7 +33,8 @@ pub fn window(ctx: &Context, bench: &mut Workbench, can: bool, out: &mut Vec<Act
     egui::Window::new("Compare")
         .id(window_id())
         .open(&mut open)
-        .default_size([760.0, 600.0])
+        // As tall as the screen allows at first, so the fitted figure is large.
+        .default_size([760.0, (ctx.content_rect().height() - 80.0).max(400.0)])
         .default_pos([10.0, 40.0])
         // Never taller than the screen; the figure is fitted to what the window leaves.
         .max_height(ctx.content_rect().height() - 60.0)
