@@ -239,8 +239,27 @@ fn workbench_generation_view_traces_the_runs_breeding() {
     );
     h.step();
     let text = texts(&h);
-    assert!(text.contains("elite #"), "{text}");
-    assert!(text.contains("child #1: parents #"), "{text}");
+    // Issue 21 item 8: the view says in plain words what happened to the child, with the
+    // run's numbers.
+    let c1 = &t.trace.children[0];
+    let [a, b] = c1.parents;
+    let from_a: usize = c1.cuts.iter().sum();
+    for want in [
+        "How the generation on show was bred from the one before".to_string(),
+        format!("Its best, #{}", t.trace.elite),
+        "is copied unchanged as #0 (the elite)".to_string(),
+        format!(
+            "Selection: a roulette wheel on which each individual's slice is its share"
+        ),
+        format!("on #{a} (fitness"),
+        format!("{from_a} of its 212 bits are #{a}'s, {} are #{b}'s", 212 - from_a),
+        "Mutation: each bit then flips with a small chance".to_string(),
+        "by fitness".to_string(),
+        "fitness".to_string(),
+    ] {
+        assert!(text.contains(&want), "{want:?} not in {text}");
+    }
+    assert!(!text.contains("wheel total"), "no jargon: {text}");
     // The headless form says the same.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
         .args([

@@ -25,9 +25,17 @@ pub fn window(
     egui::Window::new("Generation view")
         .open(&mut open)
         .default_size([720.0, 560.0])
+        // The words, the grid, the wheel and the bit rows may not fit: they scroll.
+        .max_height(ctx.content_rect().height() - 60.0)
+        .vscroll(true)
         .default_pos([790.0, 40.0])
         .show(ctx, |ui| {
             let busy = bench.trace_job.is_some();
+            ui.label(
+                "How the generation on show was bred from the one before: which parents \
+                 selection picked, which bits crossover took from each, which bits mutation \
+                 flipped, from the run's own draws. Pick a generation with the fitness plot.",
+            );
             ui.horizontal(|ui| {
                 let g = shown_generation.filter(|&g| g > 0);
                 let label = match g {
@@ -48,7 +56,11 @@ pub fn window(
                     }
                 }
                 if busy {
-                    ui.label("tracing...");
+                    ui.spinner();
+                    ui.label(
+                        "tracing: the run is evolved again from generation 0 up to this one \
+                         (a late generation takes a while)",
+                    );
                 }
             });
             if let Some(t) = &bench.trace {
@@ -65,36 +77,63 @@ pub fn window(
     bench.generation_open = open;
 }
 
-/// The texts of the view for child `k`: what it says in words.
+/// The texts of the view for child `k`: what selection, crossover and mutation did, in
+/// plain words (the numbers are the run's own: `hexevo trace` prints them raw).
 pub fn trace_lines(t: &GenerationTrace, k: usize) -> Vec<String> {
     let tr = &t.trace;
+    let n = t.prev.population.len();
     let fit = |i: usize| t.prev.evaluations[i].fitness;
+    // An individual's slice of the wheel: its share of the total (negative fitness: none).
+    let share = |i: usize| {
+        if tr.wheel_total > 0.0 {
+            100.0 * fit(i).max(0.0) / tr.wheel_total
+        } else {
+            100.0 / n.max(1) as f64
+        }
+    };
     let mut v = vec![format!(
-        "generation {} bred from generation {}: elite #{} (fitness {:.1}) carried over as #0; \
-         wheel total {:.1}; mutation rates: gait bits {}, other bits {}",
+        "Generation {} was bred from generation {} ({n} individuals). Its best, #{} \
+         (fitness {:.1}), is copied unchanged as #0 (the elite); every other child is bred \
+         from two parents as follows.",
         tr.generation,
         tr.generation - 1,
         tr.elite,
         fit(tr.elite),
-        tr.wheel_total,
-        tr.gait_rate,
-        tr.other_rate
     )];
     if let Some(c) = tr.children.iter().find(|c| c.child == k) {
+        let [a, b] = c.parents;
         v.push(format!(
-            "child #{k}: parents #{} (draw {:.4}, fitness {:.1}) and #{} (draw {:.4}, fitness {:.1})",
-            c.parents[0],
-            c.draws[0],
-            fit(c.parents[0]),
-            c.parents[1],
-            c.draws[1],
-            fit(c.parents[1])
+            "Selection: a roulette wheel on which each individual's slice is its share of the \
+             generation's total fitness (the fitter, the larger) was spun twice. It stopped \
+             {:.0}% and {:.0}% of the way round, on #{a} (fitness {:.1}, {:.2}% of the wheel) \
+             and #{b} (fitness {:.1}, {:.2}%): the child's parents.",
+            100.0 * c.draws[0],
+            100.0 * c.draws[1],
+            fit(a),
+            share(a),
+            fit(b),
+            share(b),
+        ));
+        let from_a: usize = c.cuts.iter().sum();
+        v.push(format!(
+            "Crossover: in each of the 34 fields (a sensor's switch, angle and range, a \
+             rule's gait) the child took #{a}'s bits before a cut and #{b}'s from it: \
+             {from_a} of its {BITS} bits are #{a}'s, {} are #{b}'s.",
+            BITS - from_a
         ));
         let flips: Vec<String> = c.mutated.iter().map(usize::to_string).collect();
+        let rates = format!(
+            "each bit then flips with a small chance ({} for a gait bit, {} for any other)",
+            tr.gait_rate, tr.other_rate
+        );
         v.push(if flips.is_empty() {
-            "mutated bits: none".to_string()
+            format!("Mutation: {rates}; none flipped in this child.")
         } else {
-            format!("mutated bits: {}", flips.join(", "))
+            format!(
+                "Mutation: {rates}; in this child bit{} {} flipped.",
+                if flips.len() == 1 { "" } else { "s" },
+                flips.join(", ")
+            )
         });
     }
     v
@@ -108,8 +147,15 @@ fn trace_ui(ui: &mut Ui, t: &GenerationTrace, k: usize) {
         return;
     };
     ui.horizontal(|ui| {
-        population_grid(ui, t, c);
-        wheel(ui, t, c);
+        ui.vertical(|ui| {
+            ui.label(format!("generation {}, by fitness", t.trace.generation - 1));
+            population_grid(ui, t, c);
+            colour_scale(ui, max_fitness(t));
+        });
+        ui.vertical(|ui| {
+            ui.label("the wheel: each slice one individual's share");
+            wheel(ui, t, c);
+        });
     });
     bit_rows(ui, t, c);
     ui.horizontal_wrapped(|ui| {
@@ -122,6 +168,26 @@ fn trace_ui(ui: &mut Ui, t: &GenerationTrace, k: usize) {
             super::swatch_ui(ui, color32_of(c));
             ui.label(what);
         }
+    });
+}
+
+/// The grid's colour scale: fitness 0 to the generation's best.
+fn colour_scale(ui: &mut Ui, max: f64) {
+    ui.horizontal(|ui| {
+        ui.label("0");
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(120.0, 10.0), Sense::hover());
+        let p = ui.painter_at(rect);
+        let steps = 24;
+        for s in 0..steps {
+            let x0 = rect.min.x + rect.width() * s as f32 / steps as f32;
+            let x1 = rect.min.x + rect.width() * (s + 1) as f32 / steps as f32;
+            p.rect_filled(
+                Rect::from_min_max(Pos2::new(x0, rect.min.y), Pos2::new(x1, rect.max.y)),
+                0.0,
+                heat((s as f64 + 0.5) / steps as f64),
+            );
+        }
+        ui.label(format!("{max:.0} fitness"));
     });
 }
 
@@ -243,18 +309,19 @@ fn bit_rows(ui: &mut Ui, t: &GenerationTrace, c: &ChildTrace) {
     }
     let field_start: Vec<usize> = fields().iter().map(|f| f.from).collect();
     let per_line = 53;
-    let (w, h) = (8.0, 10.0);
+    // Readable type (9-point digits were too small to read).
+    let (w, h) = (10.0, 14.0);
     let rows: [(&str, &Chromosome); 3] = [("A", &a), ("B", &b), ("child", &c.result)];
     let line_h = rows.len() as f32 * h + 6.0;
     let lines = BITS.div_ceil(per_line);
-    let size = egui::vec2(40.0 + per_line as f32 * w, lines as f32 * line_h);
+    let size = egui::vec2(44.0 + per_line as f32 * w, lines as f32 * line_h);
     let (rect, resp) = ui.allocate_exact_size(size, Sense::hover());
     let p = ui.painter_at(rect);
     let faint = Color32::from_gray(110);
-    let font = egui::FontId::monospace(9.0);
+    let font = egui::FontId::monospace(12.0);
     for (bit, &first) in from_a.iter().enumerate() {
         let (line, col) = (bit / per_line, bit % per_line);
-        let x = rect.min.x + 40.0 + col as f32 * w;
+        let x = rect.min.x + 44.0 + col as f32 * w;
         let y0 = rect.min.y + line as f32 * line_h;
         if field_start.contains(&bit) {
             p.line_segment(
