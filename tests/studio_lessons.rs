@@ -154,6 +154,23 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     h.key_press(egui::Key::ArrowLeft);
     h.step();
     assert_eq!(h.state().replay.frame, 2.0, "Left steps back");
+    // Issue 21 item 5: every press counts, also when a frame holds several (10 presses
+    // 20 ms apart arrive in one or two frames of a busy window).
+    for _ in 0..10 {
+        h.key_press(egui::Key::ArrowRight);
+    }
+    h.step();
+    assert_eq!(h.state().replay.frame, 12.0, "ten presses in one frame, ten steps");
+    for _ in 0..4 {
+        h.key_press(egui::Key::ArrowLeft);
+    }
+    h.key_press(egui::Key::ArrowRight);
+    h.step();
+    assert_eq!(h.state().replay.frame, 9.0, "four back and one forward");
+    h.key_press(egui::Key::Space);
+    h.key_press(egui::Key::Space);
+    h.step();
+    assert!(!h.state().replay.playing, "Space twice in a frame plays and holds");
     h.key_press(egui::Key::End);
     h.step();
     let last = h.state().shown.as_ref().expect("shown").trials[0]
@@ -177,6 +194,9 @@ fn studio_shortcuts_play_step_help_and_presenter() {
         "play / hold the replay",
         "replay one step back",
         "Ctrl +",
+        "Ctrl Z",
+        "Ctrl Shift Z",
+        "undo the last edit of the world",
     ] {
         assert!(has_text(&h, t), "the shortcuts window lists {t:?}");
     }
@@ -442,4 +462,31 @@ fn studio_snapshots_of_the_main_panels_in_both_themes() {
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Issue 21 items 7 and 13: a lesson opens on the trial its text is about (the feeler
+/// lesson's trial 1 gets past the ridge to the goal; its trial 0 does not), and a sensor
+/// slot selected before does not stay highlighted in the next lesson's design.
+#[test]
+fn studio_lesson_opens_on_its_trial_and_clears_the_selected_slot() {
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut s = studio_from_args(&args(&tmp.path().join("run"))).expect("studio");
+    s.open_lesson("feeler-at-ridge").expect("lesson");
+    let l = lesson("feeler-at-ridge").expect("lesson");
+    assert_eq!(l.trial, 1);
+    assert_eq!(s.replay.trial, 1, "the replay opens on the lesson's trial");
+    let shown = s.shown.as_ref().expect("shown");
+    assert!(
+        shown.trials[1].outcome.reached_at.is_some(),
+        "trial 1 reaches the goal, as the text says"
+    );
+    assert!(
+        shown.trials[0].outcome.reached_at.is_none(),
+        "trial 0 misses (the reason the lesson names trial 1)"
+    );
+    s.apply(hexevo::app::Action::SelectSlot(Some(1)), None);
+    assert_eq!(s.selected_slot, Some(1));
+    s.open_lesson("uv-homing").expect("lesson");
+    assert_eq!(s.selected_slot, None, "no slot highlighted in the new design");
+    assert_eq!(s.replay.trial, 0, "uv-homing names no trial: trial 0");
 }

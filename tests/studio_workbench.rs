@@ -167,6 +167,12 @@ fn workbench_compares_everywhere_and_side_by_side() {
     h.step();
     h.step();
     assert!(h.state().bench.compare_open);
+    // Issue 21 item 9: the window says what "shown" and "with" mean before anything runs.
+    let t = texts(&h);
+    assert!(
+        t.contains("\"Shown\" is the design on show") && t.contains("named in \"with\""),
+        "{t}"
+    );
     h.get_by_label("Every environment").click();
     h.step();
     step_until(&mut h, "the comparison", |s| s.bench.compare.is_some());
@@ -233,8 +239,27 @@ fn workbench_generation_view_traces_the_runs_breeding() {
     );
     h.step();
     let text = texts(&h);
-    assert!(text.contains("elite #"), "{text}");
-    assert!(text.contains("child #1: parents #"), "{text}");
+    // Issue 21 item 8: the view says in plain words what happened to the child, with the
+    // run's numbers.
+    let c1 = &t.trace.children[0];
+    let [a, b] = c1.parents;
+    let from_a: usize = c1.cuts.iter().sum();
+    for want in [
+        "How the generation on show was bred from the one before".to_string(),
+        format!("Its best, #{}", t.trace.elite),
+        "is copied unchanged as #0 (the elite)".to_string(),
+        format!(
+            "Selection: a roulette wheel on which each individual's slice is its share"
+        ),
+        format!("on #{a} (fitness"),
+        format!("{from_a} of its 212 bits are #{a}'s, {} are #{b}'s", 212 - from_a),
+        "Mutation: each bit then flips with a small chance".to_string(),
+        "by fitness".to_string(),
+        "fitness".to_string(),
+    ] {
+        assert!(text.contains(&want), "{want:?} not in {text}");
+    }
+    assert!(!text.contains("wheel total"), "no jargon: {text}");
     // The headless form says the same.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
         .args([
@@ -324,4 +349,166 @@ fn workbench_windows_render_in_both_themes() {
             colours.len()
         );
     }
+}
+
+/// Issue 21 item 1: at 1280 x 800, Side by side keeps its table and figure on screen: 212
+/// pasted bits are named "chromosome" (not the string, which pushed success and fitness
+/// off-screen), and with a run folder the window, figure included, stays inside the screen.
+#[test]
+fn workbench_side_by_side_fits_a_1280_by_800_window() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = cli_run(tmp.path());
+    let args = StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some(tmp.path().join("live")),
+        ..Default::default()
+    };
+    let mut studio = studio_from_args(&args).expect("studio");
+    studio.connect(|| {}).expect("worker");
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    hexevo::app::view::ColonyGpu::install(&rs);
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .renderer(renderer)
+        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), studio);
+    h.state_mut().open_run(&run).expect("open run");
+    h.step();
+    h.get_by_label("Compare").click();
+    h.step();
+    h.step();
+    h.step();
+    let screen = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1280.0, 800.0));
+    for with in [
+        common::designs::seeker().to_string(),
+        run.display().to_string(),
+    ] {
+        h.state_mut().bench.compare = None;
+        h.state_mut().bench.compare_with = with.clone();
+        h.step();
+        h.get_by_label("Side by side").click();
+        h.step();
+        step_until(&mut h, "the side-by-side comparison", |s| {
+            s.bench.compare.as_ref().is_some_and(|c| c.rows.len() == 2)
+        });
+        for _ in 0..4 {
+            h.step();
+        }
+        let c = h.state().bench.compare.clone().unwrap();
+        assert!(c.image.is_some(), "the figure is drawn");
+        let window = h
+            .ctx
+            .memory(|m| m.area_rect(hexevo::app::panels::compare::window_id()))
+            .expect("the Compare window");
+        assert!(
+            screen.contains_rect(window),
+            "{with:.20}: the window {window:?} is inside the screen"
+        );
+        // The figure is fitted inside the window, below the table.
+        let fig = h
+            .state()
+            .bench
+            .compare_figure_rect
+            .expect("the figure drawn");
+        assert!(
+            window.contains_rect(fig),
+            "{with:.20}: the figure {fig:?} inside {window:?}"
+        );
+        for cell in ["mean fitness", "success"] {
+            let r = h.get_by_label(cell).rect();
+            assert!(
+                window.contains_rect(r),
+                "{with:.20}: {cell:?} at {r:?} is inside the window {window:?}"
+            );
+        }
+        let name = &c.rows[1].0;
+        assert!(name.len() < 100, "the second design's name: {name}");
+        let fitness = format!("{:.1}", c.rows[1].1.fresh.mean_fitness);
+        let mut seen = 0;
+        for n in h.query_all_by_label(&fitness) {
+            let r = n.rect();
+            assert!(
+                window.contains_rect(r),
+                "{with:.20}: its fitness {r:?} is shown"
+            );
+            seen += 1;
+        }
+        assert!(
+            seen > 0,
+            "{with:.20}: the fitness {fitness} is in the table"
+        );
+        // Frames for a look, in both themes (Cargo's temporary folder).
+        let kind = if with.len() == 212 { "bits" } else { "run" };
+        for dark in [true, false] {
+            h.state_mut().dark = dark;
+            for _ in 0..3 {
+                h.step();
+            }
+            let theme = if dark { "dark" } else { "light" };
+            let path = Path::new(env!("CARGO_TARGET_TMPDIR"))
+                .join(format!("side-by-side-{kind}-{theme}.png"));
+            h.render().expect("render").save(&path).unwrap();
+        }
+        h.state_mut().dark = true;
+    }
+}
+
+/// Issue 21 item 6: the top bar's buttons stay where they are when a run starts, runs and
+/// finishes (the title does not come and go, Pause and Resume are one width, the progress
+/// text comes last), and the bar stays one line at 1280 px.
+#[test]
+fn workbench_top_bar_buttons_do_not_move_when_a_run_starts() {
+    let tmp = tempfile::tempdir().unwrap();
+    let args = StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some(tmp.path().join("live")),
+        ..Default::default()
+    };
+    let mut studio = studio_from_args(&args).expect("studio");
+    studio.plan.settings.population = 16;
+    studio.plan.settings.generations = 3;
+    assert!(studio.apply_settings());
+    studio.connect(|| {}).expect("worker");
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .build_ui_state(|ui, s: &mut Studio| s.ui(ui, None), studio);
+    h.step();
+    h.step();
+    let controls = ["Start", "Step", "Stop", "Reset", "Lessons", "?"];
+    let rects = |h: &Harness<'static, Studio>| -> Vec<egui::Rect> {
+        controls.iter().map(|c| h.get_by_label(c).rect()).collect()
+    };
+    let idle = rects(&h);
+    assert!(
+        h.query_by_label("hexevo studio").is_some(),
+        "the title at 1280 px"
+    );
+    // Issue 21 item 15: before Start nothing says a generation is coming.
+    let t = texts(&h);
+    assert!(t.contains("press Start to evolve"), "{t}");
+    assert!(!t.contains("Waiting for the first generation"), "{t}");
+    h.get_by_label("Start").click();
+    h.step();
+    step_until(&mut h, "a generation done", |s| {
+        !s.live.summaries.is_empty()
+    });
+    h.step();
+    h.step();
+    assert!(texts(&h).contains("successes"), "{}", texts(&h));
+    assert_eq!(rects(&h), idle, "{controls:?} while running");
+    step_until(&mut h, "the run to finish", |s| {
+        s.live.state == hexevo::app::worker::RunState::Finished
+    });
+    h.step();
+    h.step();
+    assert_eq!(rects(&h), idle, "{controls:?} once finished");
+    assert!(
+        h.query_by_label("hexevo studio").is_some(),
+        "the title stays"
+    );
 }

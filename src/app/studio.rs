@@ -98,6 +98,7 @@ pub struct Studio {
     /// The robot's position in colony units in the last frame (for the screenshot's JSON).
     robot: Option<[f32; 2]>,
     plot_bounds: Option<[f64; 4]>,
+    success_plot_bounds: Option<[f64; 4]>,
     /// The open lesson, presenter mode and the shortcuts window.
     pub lessons: LessonState,
     /// The Lessons menu: (name, title, summary) of each shipped lesson, read once, or why
@@ -152,6 +153,7 @@ impl Studio {
             view_geometry: None,
             robot: None,
             plot_bounds: None,
+            success_plot_bounds: None,
             lessons: LessonState::default(),
             catalogue: crate::experiment::lessons::shipped_lessons()
                 .map(|all| {
@@ -615,10 +617,15 @@ impl Studio {
             None,
             Arc::new(trials),
         ));
-        self.replay = Replay::default();
+        self.replay = Replay {
+            trial: lesson.trial,
+            ..Replay::default()
+        };
         if self.lessons.presenter {
             self.replay.speed = PRESENTER_REPLAY_SPEED;
         }
+        // A slot picked in the last design says nothing about this one (it may be off).
+        self.selected_slot = None;
         self.message = Some(format!("lesson: {}", lesson.title));
         self.lessons.open = Some(lesson);
         Ok(())
@@ -687,6 +694,12 @@ impl Studio {
         self.plot_bounds
     }
 
+    /// The successes chart's axis ranges in the last frame (below the fitness plot, on its
+    /// own axis: 0 to the population), as [`Studio::plot_bounds`].
+    pub fn success_plot_bounds(&self) -> Option<[f64; 4]> {
+        self.success_plot_bounds
+    }
+
     /// The shown design as a figure: the same function and layout as `hexevo render --run`
     /// (title, legend, tick labels), independent of the view's pan and zoom.
     pub fn export_figure(&self) -> Option<Figure> {
@@ -743,6 +756,7 @@ impl Studio {
                 population: None,
                 dark: self.dark,
                 coloring: Default::default(),
+                split_at_frame: false,
             });
             add_edit_marks(
                 &mut scene,
@@ -778,6 +792,7 @@ impl Studio {
             population: pop,
             dark: self.dark,
             coloring: Default::default(),
+            split_at_frame: false,
         })
     }
 
@@ -850,13 +865,14 @@ impl Studio {
                 });
         }
         if !presenter {
-            let bounds = egui::Panel::bottom("hexevo-plot")
+            let (fitness, successes) = egui::Panel::bottom("hexevo-plot")
                 .resizable(true)
                 .default_size(200.0_f32.min(full.y * 0.2))
                 .max_size((full.y * 0.33).max(80.0))
                 .show(ui, |ui| panels::fitness_plot::ui(ui, self, out))
                 .inner;
-            self.plot_bounds = Some(bounds);
+            self.plot_bounds = Some(fitness);
+            self.success_plot_bounds = Some(successes);
         }
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, gpu, out));
         panels::shortcuts::ui(&ctx, self.lessons.shortcuts_open, out);
@@ -998,15 +1014,22 @@ impl Studio {
                 egui::ScrollArea::vertical()
                     .auto_shrink([false, false])
                     .show(ui, |ui| {
-                        let mut open = self.lab.open;
+                        // A button that says what it does (a toggle read as a heading).
+                        let open = self.lab.open;
+                        let label = if open {
+                            "Close the design lab"
+                        } else {
+                            "Open the design lab"
+                        };
                         if ui
-                            .toggle_value(&mut open, "Design lab")
+                            .button(label)
                             .on_hover_text(
-                                "edit a design by hand and see its paths in fresh trials",
+                                "edit a design by hand and see its paths in fresh trials; it \
+                                 opens on the design on show",
                             )
-                            .changed()
+                            .clicked()
                         {
-                            out.push(Action::OpenLab(open));
+                            out.push(Action::OpenLab(!open));
                         }
                         if self.lab.open {
                             let inputs = panels::lab::LabInputs {
@@ -1040,6 +1063,7 @@ impl Studio {
             population: self.live.population.as_deref(),
             population_matches: self.population_matches_shown(),
             show_population: self.show_population,
+            evolving: matches!(self.live.state, RunState::Running | RunState::Paused),
         };
         panels::replay::ui(ui, &mut self.replay, &inputs, out);
         let fitted = self.fitted_scene();
@@ -1139,24 +1163,56 @@ impl Studio {
                         None => self.live.config.clone(),
                     };
                     let env = self.env.clone();
-                    self.editor.open(&config, &env);
+                    let source = self.world_file();
+                    self.editor.open(&config, &env, source.as_deref());
                 } else {
-                    self.editor.active = false;
+                    self.editor.close();
                 }
                 self.refresh_world();
             }
             Action::WorldEdited => self.refresh_world(),
             Action::SaveWorld(p) => {
-                self.editor.message = Some(match self.editor.save(&p) {
-                    Ok(()) => format!("saved {}", p.display()),
-                    Err(m) => m,
-                });
+                self.save_world(&p);
+            }
+            Action::SaveWorldAndClose(p) => {
+                if self.save_world(&p) {
+                    self.editor.close();
+                    self.refresh_world();
+                }
             }
             Action::RunInEditedWorld => self.run_in_edited_world(),
             Action::ExportAnimation => self.start_export(gpu),
             Action::Compare(mode) => self.start_compare(mode, gpu),
             Action::TraceGeneration(g) => self.start_trace(g),
         }
+    }
+
+    /// Saves the editor's draft to `p`, with the outcome as the editor's message. Returns
+    /// whether it was written.
+    fn save_world(&mut self, p: &Path) -> bool {
+        match self.editor.save(p) {
+            Ok(()) => {
+                self.editor.message = Some(format!("saved {}", p.display()));
+                self.editor.saved_to(p);
+                true
+            }
+            Err(m) => {
+                self.editor.message = Some(m);
+                false
+            }
+        }
+    }
+
+    /// The environment file the world on show was read from: the applied settings' `--env`
+    /// when it is a `.toml` file and no run folder is being browsed (a browsed run's world
+    /// is its own record, never a file to write edits into).
+    fn world_file(&self) -> Option<PathBuf> {
+        if self.browsing().is_some() {
+            return None;
+        }
+        let e = self.plan.applied.env.trim();
+        let p = PathBuf::from(e);
+        (e.ends_with(".toml") && p.is_file()).then_some(p)
     }
 
     /// Saves the editor's draft to its save field and starts a new run in it with the
@@ -1196,7 +1252,8 @@ impl Studio {
             }
         };
         self.editor.message = Some(format!("saved {}", path.display()));
-        self.editor.active = false;
+        self.editor.saved_to(&path);
+        self.editor.close();
         self.plan.settings.env = path.display().to_string();
         if self.apply_settings() {
             self.command(Command::Start);
@@ -1256,6 +1313,11 @@ impl Studio {
         self.lab.open = open;
         if open {
             self.lab.outside = self.shown.clone();
+            // It opens on the design on show (a blank all-off design helped no one), but
+            // keeps its own edits while the design on show is the one it took last.
+            if let Some(s) = &self.shown {
+                self.lab.take(s.chromosome);
+            }
             if let (true, Some(r)) = (self.lab.is_current(), &self.lab.result) {
                 self.shown = Some(Lab::shown_of(r));
             }

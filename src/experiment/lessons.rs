@@ -64,6 +64,25 @@ pub const SHIPPED_DESIGNS: [(&str, &str); 4] = [
     ),
 ];
 
+/// The shipped designs written in words (the design file format `hexevo encode` reads),
+/// whose bits a lesson's `made_by` makes with `hexevo encode NAME`: (file name in
+/// `assets/lessons/`, its text). Embedded, so the recipe works from any folder
+/// ([`shipped_design_source`]).
+pub const SHIPPED_DESIGN_SOURCES: [(&str, &str); 1] = [(
+    "uv-homing.design.toml",
+    include_str!("../../assets/lessons/uv-homing.design.toml"),
+)];
+
+/// The text of the shipped design in words named `path`'s file name (`uv-homing.design.toml`,
+/// or `assets/lessons/uv-homing.design.toml`), if there is one.
+pub fn shipped_design_source(path: &Path) -> Option<(&'static str, &'static str)> {
+    let name = path.file_name()?.to_str()?;
+    SHIPPED_DESIGN_SOURCES
+        .iter()
+        .find(|(n, _)| *n == name)
+        .copied()
+}
+
 /// A lesson file as written (`assets/lessons/NAME.toml`).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -79,6 +98,8 @@ struct LessonFile {
     #[serde(rename = "try")]
     try_: Vec<String>,
     watch: Vec<String>,
+    #[serde(default)]
+    trial: Option<usize>,
 }
 
 /// A loaded lesson: its text, world and design, checked.
@@ -106,6 +127,9 @@ pub struct Lesson {
     pub try_: Vec<String>,
     /// What to watch.
     pub watch: Vec<String>,
+    /// The trial the replay opens on: the one the text is about (the file's `trial`,
+    /// else 0). Checked to be one of the configuration's trials.
+    pub trial: usize,
 }
 
 /// The shipped lessons' names, comma-separated, for messages.
@@ -195,6 +219,16 @@ pub fn parse_lesson(
         cfg.noise_profile(p)
             .map_err(|e| field("profile", &e.to_string()))?;
     }
+    let trial = f.trial.unwrap_or(0);
+    if trial >= cfg.trial.trials.max(1) as usize {
+        return Err(field(
+            "trial",
+            &format!(
+                "{trial}: expected a trial the view replays, 0..{}",
+                cfg.trial.trials.max(1)
+            ),
+        ));
+    }
     let bits = read_design(&f.design).map_err(|e| field("design", &e))?;
     let design =
         Chromosome::parse(&bits).map_err(|e| field("design", &format!("{}: {e}", f.design)))?;
@@ -210,6 +244,7 @@ pub fn parse_lesson(
         text: f.text.trim().to_string(),
         try_: f.try_,
         watch: f.watch,
+        trial,
     })
 }
 
@@ -257,6 +292,16 @@ impl Lesson {
             "Preset design ({}): {}\nMade by: {}{made_where}\n",
             self.design_file, self.design, self.made_by
         ));
+        // The design in words the recipe encodes, so the recipe can be read and re-made
+        // without the source tree (`hexevo encode NAME` finds the shipped file anywhere).
+        if let Some(w) = self.made_by.strip_prefix("hexevo encode ") {
+            if let Some((name, text)) = shipped_design_source(Path::new(w.trim())) {
+                s.push_str(&format!("\nThe design in words ({name}, shipped):\n\n"));
+                for l in text.lines() {
+                    s.push_str(&format!("    {l}\n"));
+                }
+            }
+        }
         s
     }
 }
