@@ -3,8 +3,14 @@
 //! 512-generation `central-mountain` run.
 //!
 //! `cargo bench --bench sim`; `cargo bench --bench sim -- robot-step` for the per-step group
-//! alone. The bench ends with the batch/scalar ratio from interleaved repetitions (on a loaded
-//! machine the ratio is the figure that counts).
+//! alone. The bench starts by naming the CPU it runs on (model, the kernel chosen and its
+//! vector width, the paths this CPU lacks) and ends with the batch/scalar ratio from
+//! interleaved repetitions (on a loaded machine the ratio is the figure that counts).
+//!
+//! `HEXEVO_BENCH=ratios` skips the criterion groups and prints only the CPU and the ratios;
+//! `HEXEVO_BENCH=profile:NAME` (NAME `scalar`, `avx512`, `avx2` or `portable`) evaluates the
+//! population with that evaluator 40 times on one thread and nothing else, for a profiler
+//! (`perf record`, `valgrind --tool=callgrind`).
 
 use std::time::{Duration, Instant};
 
@@ -44,7 +50,40 @@ fn steps_of(g: &hexevo::ga::Generation) -> u64 {
     g.evaluations.iter().map(|e| e.robot_steps).sum()
 }
 
+/// The CPU's model name as the OS reports it (Linux: /proc/cpuinfo).
+fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|m| m.trim().to_string())
+        })
+        .unwrap_or_else(|| format!("unknown {} CPU", std::env::consts::ARCH))
+}
+
+/// Names the CPU, the kernel the GA picks on it and the paths it lacks (not measured here).
+fn describe_cpu() {
+    let best = Path::best();
+    eprintln!(
+        "cpu: {}, {} logical cores; batch kernel chosen: {} ({}-bit vectors, {} trials in lanes)",
+        cpu_model(),
+        std::thread::available_parallelism().map_or(1, |n| n.get()),
+        best,
+        best.vector_bits(),
+        best.lanes()
+    );
+    for p in Path::ALL.into_iter().filter(|p| !p.available()) {
+        eprintln!(
+            "note: this CPU lacks the {p} path (needs {:?}); it is not benchmarked here",
+            p.features()
+        );
+    }
+}
+
 fn bench(c: &mut Criterion) {
+    describe_cpu();
     let p = problem(1);
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
@@ -53,6 +92,21 @@ fn bench(c: &mut Criterion) {
     let all = rayon::ThreadPoolBuilder::new().build().expect("pool");
     let g = one.install(|| evolved_population(&p));
     let steps = steps_of(&p.evaluate(65, g.population.clone()));
+    let mode = std::env::var("HEXEVO_BENCH").unwrap_or_default();
+    if let Some(name) = mode.strip_prefix("profile:") {
+        let e = match name {
+            "scalar" => Evaluator::Scalar,
+            n => Evaluator::Batch(Path::parse(n).expect("scalar, avx512, avx2 or portable")),
+        };
+        for _ in 0..40 {
+            std::hint::black_box(
+                one.install(|| p.evaluate_individuals(65, &g.population, 0, e))
+                    .expect("an available evaluator"),
+            );
+        }
+        eprintln!("profiled {name}: 40 x {steps} robot-steps");
+        return;
+    }
 
     // The same population through each evaluator on one thread: elements are robot-steps,
     // so criterion's time per element is the ns per robot-step.
@@ -65,8 +119,9 @@ fn bench(c: &mut Criterion) {
                 )
             }))
             .collect();
-    for p in Path::ALL.into_iter().filter(|p| !p.available()) {
-        eprintln!("note: this CPU lacks the {p} path; not benchmarked");
+    if mode == "ratios" {
+        ratios(&p, &g, &one, &evaluators, steps);
+        return;
     }
     let mut group = c.benchmark_group("robot-step");
     group.throughput(Throughput::Elements(steps));
@@ -143,7 +198,10 @@ fn ratios(
         v[v.len() / 2]
     };
     let ns: Vec<f64> = times.iter_mut().map(median).collect();
-    eprintln!("robot-step, 1 thread, median of 15 interleaved repetitions ({steps} steps each):");
+    eprintln!(
+        "robot-step on {}, 1 thread, median of 15 interleaved repetitions ({steps} steps each):",
+        cpu_model()
+    );
     for ((name, _), &t) in evaluators.iter().zip(&ns) {
         eprintln!(
             "  {name:<28} {t:7.2} ns/step  {:6.2} M steps/s  x{:.2} vs scalar",

@@ -85,6 +85,18 @@ impl Path {
         }
     }
 
+    /// The width of the vector registers its kernel is compiled for: 512 (AVX-512), 256
+    /// (AVX2), 128 for the portable path on x86-64 (SSE2) and aarch64 (NEON), else 64 (no
+    /// vector registers assumed).
+    pub fn vector_bits(self) -> u32 {
+        match self {
+            Path::Avx512 => 512,
+            Path::Avx2 => 256,
+            Path::Portable if cfg!(any(target_arch = "x86_64", target_arch = "aarch64")) => 128,
+            Path::Portable => 64,
+        }
+    }
+
     /// The CPU features the path needs, as `is_x86_feature_detected!` names them.
     pub fn features(self) -> &'static [&'static str] {
         match self {
@@ -675,6 +687,7 @@ impl<const W: usize> Lanes<W> {
         let [mx, my] = c.mounts[slot];
         let (mut ax, mut ay, mut dx, mut dy) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
         let (mut inv_x, mut inv_y) = ([0.0; W], [0.0; W]);
+        let mut inverted = false;
         let mut hit = [false; W];
         for l in 0..W {
             let (hx, hy) = (self.fx[l], self.fy[l]);
@@ -683,8 +696,6 @@ impl<const W: usize> Lanes<W> {
             ay[l] = self.py[l] + (hy * mx + hx * my);
             dx[l] = (hx * vx - hy * vy) * c.feeler_length;
             dy[l] = (hy * vx + hx * vy) * c.feeler_length;
-            inv_x[l] = 1.0 / dx[l];
-            inv_y[l] = 1.0 / dy[l];
             let (bx, by) = (ax[l] + dx[l], ay[l] + dy[l]);
             hit[l] = (ax[l].min(bx) <= 0.0)
                 | (ay[l].min(by) <= 0.0)
@@ -704,6 +715,15 @@ impl<const W: usize> Lanes<W> {
             }
             if !any(&reach) {
                 continue;
+            }
+            // The divisions only once a block is within reach (most steps none is): a
+            // vector divide is the costliest instruction of the step.
+            if !inverted {
+                for l in 0..W {
+                    inv_x[l] = 1.0 / dx[l];
+                    inv_y[l] = 1.0 / dy[l];
+                }
+                inverted = true;
             }
             for l in 0..W {
                 let (mut t0, mut t1, mut ok) = (0.0f64, 1.0f64, true);
