@@ -3,20 +3,29 @@
 //! One step of one trial is a dependency chain (sense, decide, move), so a lone trial leaves
 //! most of the core idle; one generation is hundreds of independent trials. The batch
 //! evaluator keeps W of them in lanes, structure-of-arrays: each lane its own design,
-//! placed blocks, pose and random streams. Every stage of a step (the near-block test, each
-//! sensor slot, the gait draw, the trig, the collision and slide tests, the goal test) is a
+//! placed blocks, pose and random streams. The work every lane does alike (the near-block
+//! test against every block, each feeler's segment and wall test, each light cone some lane
+//! still needs, the gait draw, the trig, the full step's wall test, the goal test) is a
 //! straight-line loop over the lanes in which every branch of the scalar code is a select,
-//! so the compiler turns it into vector instructions. A lane whose trial ends is refilled
-//! with the next pending trial, so lanes stay busy until the work runs out.
+//! so the compiler turns it into vector instructions; the results are bit masks per lane
+//! (bit `slot`, bit `block`), and the rule is the lowest set bit. The work that depends on
+//! a lane's own near blocks (a feeler against a block, the footprint against a block, the
+//! slides) runs lane by lane over that lane's near blocks alone, with the scalar path's own
+//! functions: a lane pays for its own blocks, not for the union of all lanes' (most lanes
+//! have no block near in most steps). A lane whose trial ends is refilled with the next
+//! pending trial, so lanes stay busy until the work runs out.
 //!
 //! Why the results are the scalar path's, bit for bit: each lane computes the same IEEE 754
 //! operations in the same order as [`TrialRun::step`] (Rust never contracts `a * b + c`
 //! into a fused multiply-add, and every vector add, multiply, divide, compare, min and max
 //! is exactly rounded like its scalar form); the shared pieces are the scalar functions
-//! themselves ([`Stream`] draws, the trig kernel of `sin_cos_wrapped`, [`mount`], [`TrialRun::start`] for the
-//! whole setup of a trial). Where the scalar step stops early (the first detecting slot,
-//! the first free slide), the lanes evaluate more and select, which reads the same bits:
-//! every random draw is a pure function of its key, not of how many were drawn before.
+//! themselves ([`Stream`] draws, the trig kernel of `sin_cos_wrapped`, [`mount`],
+//! [`Block::touches_segment`] for a feeler against a block, [`TrialRun::start`] for the whole
+//! setup of a trial). Where the scalar step stops early (the first detecting slot, the
+//! first free slide), the lanes may evaluate more and take the lowest bit or select, which
+//! reads the same bits: every random draw is a pure function of its key, not of how many
+//! were drawn before. Which blocks a lane tests is a conservative filter in both paths
+//! (a block outside the near radius can touch neither a feeler nor the footprint).
 //!
 //! Dispatch: the kernel is one generic function compiled three times, for AVX-512 (16
 //! trials, two 8-lane registers per value), AVX2 (16 trials, four 4-lane registers) and
@@ -331,22 +340,23 @@ struct Ctx<'a> {
     world: &'a World,
     env: &'a Environment,
     opts: &'a TrialOptions<'a>,
-    /// Mount point of each slot in the robot frame ([`mount`], as the rig has it).
-    mounts: [[f64; 2]; SLOT_COUNT],
+    /// Mount point of each slot in the robot frame ([`mount`], as the rig has it), x and y
+    /// apart so that a group of four slots is one vector.
+    mount_x: [f64; SLOT_COUNT],
+    mount_y: [f64; SLOT_COUNT],
     feeler_length: f64,
-    /// Half the block side, as [`Block::new`] computes it.
-    half_block: f64,
     size: f64,
     r: f64,
     size_minus_r: f64,
     r_sq: f64,
     feeler_reach_sq: f64,
     near_sq: f64,
+    /// The block side, and half of it as [`Block::new`] computes it.
+    block_size: f64,
+    half_block: f64,
     goal: [f64; 2],
     goal_radius_sq: f64,
     ir: [f64; 2],
-    gait_s: [f64; 16],
-    gait_dtheta: [f64; 16],
     noise_s: f64,
     noise_deg: f64,
     noisy: bool,
@@ -358,33 +368,29 @@ struct Ctx<'a> {
 impl<'a> Ctx<'a> {
     fn new(world: &'a World, env: &'a Environment, opts: &'a TrialOptions<'a>) -> Self {
         let profile = opts.profile;
-        let mut mounts = [[0.0; 2]; SLOT_COUNT];
-        for (slot, m) in mounts.iter_mut().enumerate() {
-            *m = mount(slot, world.robot.base_size).to_array();
-        }
-        let (mut gait_s, mut gait_dtheta) = ([0.0; 16], [0.0; 16]);
-        for (i, g) in world.gaits.gaits.iter().take(16).enumerate() {
-            (gait_s[i], gait_dtheta[i]) = (g.s, g.dtheta);
+        let (mut mount_x, mut mount_y) = ([0.0; SLOT_COUNT], [0.0; SLOT_COUNT]);
+        for slot in 0..SLOT_COUNT {
+            [mount_x[slot], mount_y[slot]] = mount(slot, world.robot.base_size).to_array();
         }
         let r = world.footprint_r;
         Self {
             world,
             env,
             opts,
-            mounts,
+            mount_x,
+            mount_y,
             feeler_length: world.sensors.tactile_length,
-            half_block: world.colony.block_size * 0.5,
             size: world.colony.size,
             r,
             size_minus_r: world.colony.size - r,
             r_sq: world.robot.footprint_radius_sq,
             feeler_reach_sq: world.feeler_reach_sq,
             near_sq: world.near_radius_sq(profile.gait_noise_s),
+            block_size: world.colony.block_size,
+            half_block: world.colony.block_size * 0.5,
             goal: world.goal.to_array(),
             goal_radius_sq: world.goal_radius_sq,
             ir: world.ir_light.to_array(),
-            gait_s,
-            gait_dtheta,
             noise_s: profile.gait_noise_s,
             noise_deg: profile.gait_noise_deg,
             noisy: profile.has_sensor_noise(),
@@ -395,21 +401,17 @@ impl<'a> Ctx<'a> {
     }
 }
 
-/// One block of every lane (each lane's trial has its own jitter).
-#[derive(Clone, Copy)]
-struct LaneBlock<const W: usize> {
-    cx: [f64; W],
-    cy: [f64; W],
-    min_x: [f64; W],
-    min_y: [f64; W],
-    max_x: [f64; W],
-    max_y: [f64; W],
-}
+/// Bits of the feeler slots (0..3) in a slot mask.
+const FEELER_BITS: u64 = 0xF;
+/// Bits of the light slots (IR 4..7, UV 8..11) in a slot mask.
+const LIGHT_BITS: u64 = 0xFF0;
 
-/// Most near blocks per lane for which a step packs each lane's own into rows.
-const PACKED_ROWS: usize = 4;
-
-/// W trials in progress, structure-of-arrays.
+/// W trials in progress. What every lane does alike each step (the near-block test, the
+/// feelers' wall test, the light cones, the gait draw, the trig, the move, the wall and
+/// goal tests) is structure-of-arrays, one lane per vector element; the work that depends
+/// on a lane's own near blocks (a feeler against a block, a footprint against a block, a
+/// slide) runs lane by lane over that lane's near blocks alone, so its cost follows each
+/// lane's work rather than the union of all lanes'.
 struct Lanes<const W: usize> {
     /// Whether the lane holds a running trial (an idle lane computes but is never read).
     live: [bool; W],
@@ -424,28 +426,23 @@ struct Lanes<const W: usize> {
     reached: [bool; W],
     gait_noise: [Stream; W],
     sensor_noise: [Stream; W],
-    /// Per slot, whether the lane's rig has it active (enabled and able to detect).
-    on: [[bool; W]; SLOT_COUNT],
+    /// Per lane, bit `slot` set where the rig has the slot active (enabled and able to
+    /// detect). Lane masks are u64 throughout, as wide as the f64 lanes they are
+    /// computed beside, so that a test's result is merged with a select and no repacking.
+    on: [u64; W],
     dir_x: [[f64; W]; SLOT_COUNT],
     dir_y: [[f64; W]; SLOT_COUNT],
     range_sq: [[f64; W]; SLOT_COUNT],
     cos_half_sq: [[f64; W]; SLOT_COUNT],
-    /// Per lane, the gait of each rule (index 12 the default; 13..15 unused), looked up
-    /// once per step by the rule that fired.
-    gaits: [[u32; 16]; W],
-    blocks: Vec<LaneBlock<W>>,
-    /// Per block, which lanes have it within this step's near radius.
-    near: Vec<[bool; W]>,
-    /// Blocks near at least one live lane this step.
-    cand: Vec<usize>,
-    /// This step's block rows: row `k` holds in lane `l` a block that the lane tests where
-    /// `row_mask[k][l]`. Either each lane's own near blocks packed into the first rows
-    /// (when no lane has more than [`PACKED_ROWS`]), or one row per block near any lane.
-    /// Sensing and collisions loop over the rows, so their work follows the lanes' near
-    /// lists rather than the union of them.
-    rows: Vec<LaneBlock<W>>,
-    row_mask: Vec<[bool; W]>,
-    row_count: usize,
+    /// Per lane, the displacement and turn of each rule's gait (index 12 the default rule;
+    /// 13..15 unused), looked up once per step by the rule that fired.
+    rule_s: [[f64; 16]; W],
+    rule_dtheta: [[f64; 16]; W],
+    /// Block centres, per block one value per lane (each lane's trial has its own jitter).
+    cx: Vec<[f64; W]>,
+    cy: Vec<[f64; W]>,
+    /// This step's near blocks per lane, bit `b` for block `b` (TrialRun's near list).
+    near: [u64; W],
     scratch: Vec<Block>,
 }
 
@@ -496,24 +493,6 @@ fn sin_cos_lanes<const W: usize>(h: &[f64; W]) -> ([f64; W], [f64; W]) {
     (sin, cos)
 }
 
-/// One axis of [`Block::touches_segment`]'s slab test, without its early return: `ok`
-/// turns false where the scalar test returns false.
-/// `inv` is `1 / v` (the same for every block, so computed once per feeler).
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn slab(o: f64, v: f64, inv: f64, lo: f64, hi: f64, t0: &mut f64, t1: &mut f64, ok: &mut bool) {
-    let zero = v == 0.0;
-    let (ta, tb) = ((lo - o) * inv, (hi - o) * inv);
-    let swap = ta > tb;
-    let (ta, tb) = (if swap { tb } else { ta }, if swap { ta } else { tb });
-    let n0 = t0.max(ta);
-    let n1 = t1.min(tb);
-    let fail = if zero { (o < lo) | (o > hi) } else { n0 > n1 };
-    *t0 = if zero { *t0 } else { n0 };
-    *t1 = if zero { *t1 } else { n1 };
-    *ok &= !fail;
-}
-
 /// glam's `DVec2::max` on one component.
 #[inline(always)]
 fn gmax(a: f64, b: f64) -> f64 {
@@ -526,6 +505,8 @@ fn gmax(a: f64, b: f64) -> f64 {
 
 impl<const W: usize> Lanes<W> {
     fn new(blocks: usize) -> Self {
+        // Lane sets are bits of a u64.
+        const { assert!(W <= 64) };
         let idle = Stream::new(0, Purpose::GaitNoise);
         let zero = [0.0; W];
         Self {
@@ -541,38 +522,16 @@ impl<const W: usize> Lanes<W> {
             reached: [false; W],
             gait_noise: [idle; W],
             sensor_noise: [idle; W],
-            on: [[false; W]; SLOT_COUNT],
+            on: [0; W],
             dir_x: [zero; SLOT_COUNT],
             dir_y: [zero; SLOT_COUNT],
             range_sq: [zero; SLOT_COUNT],
             cos_half_sq: [zero; SLOT_COUNT],
-            gaits: [[0; 16]; W],
-            blocks: vec![
-                LaneBlock {
-                    cx: zero,
-                    cy: zero,
-                    min_x: zero,
-                    min_y: zero,
-                    max_x: zero,
-                    max_y: zero,
-                };
-                blocks
-            ],
-            near: vec![[false; W]; blocks],
-            cand: Vec::with_capacity(blocks),
-            rows: vec![
-                LaneBlock {
-                    cx: zero,
-                    cy: zero,
-                    min_x: zero,
-                    min_y: zero,
-                    max_x: zero,
-                    max_y: zero,
-                };
-                blocks
-            ],
-            row_mask: vec![[false; W]; blocks],
-            row_count: 0,
+            rule_s: [[0.0; 16]; W],
+            rule_dtheta: [[0.0; 16]; W],
+            cx: vec![zero; blocks],
+            cy: vec![zero; blocks],
+            near: [0; W],
             scratch: Vec::with_capacity(blocks),
         }
     }
@@ -598,6 +557,7 @@ impl<const W: usize> Lanes<W> {
     #[inline(never)]
     fn fill(&mut self, l: usize, c: &Ctx, jobs: &[Job], feed: &mut dyn Feed) {
         self.live[l] = false;
+        self.on[l] = 0;
         while let Some(j) = feed.next(jobs.len()) {
             let job = &jobs[j];
             let blocks = std::mem::take(&mut self.scratch);
@@ -619,31 +579,25 @@ impl<const W: usize> Lanes<W> {
             self.reached[l] = false;
             self.gait_noise[l] = run.gait_noise;
             self.sensor_noise[l] = run.sensor_noise;
-            for slot in 0..SLOT_COUNT {
-                self.on[slot][l] = false;
-            }
+            let gait = |g: u8| c.world.gaits.step(g);
             for s in run.rig.active() {
                 let k = s.slot as usize;
-                self.on[k][l] = true;
+                self.on[l] |= 1 << k;
                 self.dir_x[k][l] = s.dir.x;
                 self.dir_y[k][l] = s.dir.y;
                 self.range_sq[k][l] = s.range_sq;
                 self.cos_half_sq[k][l] = s.cos_half_sq;
-                self.gaits[l][k] = s.gait as u32;
-                debug_assert_eq!(s.mount.to_array(), c.mounts[k]);
+                (self.rule_s[l][k], self.rule_dtheta[l][k]) = gait(s.gait);
+                debug_assert_eq!(s.mount.to_array(), [c.mount_x[k], c.mount_y[k]]);
                 debug_assert_eq!(s.length, c.feeler_length);
             }
-            self.gaits[l][DEFAULT_RULE as usize] = run.rig.default_gait() as u32;
+            let d = DEFAULT_RULE as usize;
+            (self.rule_s[l][d], self.rule_dtheta[l][d]) = gait(run.rig.default_gait());
             // Environments place one block per nominal centre, so every trial has as many.
             for (b, blk) in run.blocks.iter().enumerate() {
-                let lb = &mut self.blocks[b];
-                lb.cx[l] = blk.center.x;
-                lb.cy[l] = blk.center.y;
-                lb.min_x[l] = blk.min.x;
-                lb.min_y[l] = blk.min.y;
-                lb.max_x[l] = blk.max.x;
-                lb.max_y[l] = blk.max.y;
-                // The packed rows rebuild the corners from the centre.
+                self.cx[b][l] = blk.center.x;
+                self.cy[b][l] = blk.center.y;
+                // The per-lane tests rebuild the corners from the centre.
                 let h = c.half_block;
                 assert!(
                     blk.min.x == blk.center.x - h
@@ -658,117 +612,28 @@ impl<const W: usize> Lanes<W> {
         }
     }
 
-    /// [`World::collides`] for every lane at `(x, y)`, over this step's near blocks.
+    /// [`World::collides`] for lane `l` at `(x, y)`, over its near blocks.
     #[inline(always)]
-    fn collides(&self, c: &Ctx, x: &[f64; W], y: &[f64; W]) -> [bool; W] {
-        let mut hit = [false; W];
-        for l in 0..W {
-            hit[l] =
-                (x[l] < c.r) | (y[l] < c.r) | (x[l] > c.size_minus_r) | (y[l] > c.size_minus_r);
+    fn collides(&self, c: &Ctx, l: usize, x: f64, y: f64) -> bool {
+        if (x < c.r) | (y < c.r) | (x > c.size_minus_r) | (y > c.size_minus_r) {
+            return true;
         }
-        for (blk, near) in self.rows[..self.row_count]
-            .iter()
-            .zip(&self.row_mask[..self.row_count])
-        {
-            for l in 0..W {
-                // Block::dist_sq: (min - p).max(p - max).max(0), squared length.
-                let dx = gmax(gmax(blk.min_x[l] - x[l], x[l] - blk.max_x[l]), 0.0);
-                let dy = gmax(gmax(blk.min_y[l] - y[l], y[l] - blk.max_y[l]), 0.0);
-                hit[l] |= near[l] & (dx * dx + dy * dy < c.r_sq);
+        let mut m = self.near[l];
+        while m != 0 {
+            let b = m.trailing_zeros() as usize;
+            m &= m - 1;
+            // Block::dist_sq: (min - p).max(p - max).max(0), squared length, with the
+            // corners as Block::new makes them from the centre (checked in `fill`).
+            let (cx, cy) = (self.cx[b][l], self.cy[b][l]);
+            let (min_x, max_x) = (cx - c.half_block, cx + c.half_block);
+            let (min_y, max_y) = (cy - c.half_block, cy + c.half_block);
+            let dx = gmax(gmax(min_x - x, x - max_x), 0.0);
+            let dy = gmax(gmax(min_y - y, y - max_y), 0.0);
+            if dx * dx + dy * dy < c.r_sq {
+                return true;
             }
         }
-        hit
-    }
-
-    /// The exact geometry of feeler `slot` in the lanes `act` (Rig::geometric, tactile arm;
-    /// other lanes may read false).
-    #[inline(always)]
-    fn feeler(&self, c: &Ctx, slot: usize, act: &[bool; W]) -> [bool; W] {
-        let [mx, my] = c.mounts[slot];
-        let (mut ax, mut ay, mut dx, mut dy) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
-        let (mut inv_x, mut inv_y) = ([0.0; W], [0.0; W]);
-        let mut inverted = false;
-        let mut hit = [false; W];
-        for l in 0..W {
-            let (hx, hy) = (self.fx[l], self.fy[l]);
-            let (vx, vy) = (self.dir_x[slot][l], self.dir_y[slot][l]);
-            ax[l] = self.px[l] + (hx * mx - hy * my);
-            ay[l] = self.py[l] + (hy * mx + hx * my);
-            dx[l] = (hx * vx - hy * vy) * c.feeler_length;
-            dy[l] = (hy * vx + hx * vy) * c.feeler_length;
-            let (bx, by) = (ax[l] + dx[l], ay[l] + dy[l]);
-            hit[l] = (ax[l].min(bx) <= 0.0)
-                | (ay[l].min(by) <= 0.0)
-                | (ax[l].max(bx) >= c.size)
-                | (ay[l].max(by) >= c.size);
-        }
-        for (blk, near) in self.rows[..self.row_count]
-            .iter()
-            .zip(&self.row_mask[..self.row_count])
-        {
-            // The scalar test's centre-distance check first, for the lanes that read this
-            // slot: where it fails in all of them, the slab test is skipped.
-            let mut reach = [false; W];
-            for l in 0..W {
-                let (ex, ey) = (blk.cx[l] - ax[l], blk.cy[l] - ay[l]);
-                reach[l] = act[l] & near[l] & (ex * ex + ey * ey <= c.feeler_reach_sq);
-            }
-            if !any(&reach) {
-                continue;
-            }
-            // The divisions only once a block is within reach (most steps none is): a
-            // vector divide is the costliest instruction of the step.
-            if !inverted {
-                for l in 0..W {
-                    inv_x[l] = 1.0 / dx[l];
-                    inv_y[l] = 1.0 / dy[l];
-                }
-                inverted = true;
-            }
-            for l in 0..W {
-                let (mut t0, mut t1, mut ok) = (0.0f64, 1.0f64, true);
-                slab(
-                    ax[l],
-                    dx[l],
-                    inv_x[l],
-                    blk.min_x[l],
-                    blk.max_x[l],
-                    &mut t0,
-                    &mut t1,
-                    &mut ok,
-                );
-                slab(
-                    ay[l],
-                    dy[l],
-                    inv_y[l],
-                    blk.min_y[l],
-                    blk.max_y[l],
-                    &mut t0,
-                    &mut t1,
-                    &mut ok,
-                );
-                hit[l] |= reach[l] & ok;
-            }
-        }
-        hit
-    }
-
-    /// Whether light sensor `slot` of every lane sees its light at `(sx, sy)` in the robot
-    /// frame (Rig::light_detects).
-    #[inline(always)]
-    fn light(&self, c: &Ctx, slot: usize, sx: &[f64; W], sy: &[f64; W]) -> [bool; W] {
-        let [mx, my] = c.mounts[slot];
-        let mut g = [false; W];
-        for l in 0..W {
-            let (vx, vy) = (sx[l] - mx, sy[l] - my);
-            let dsq = vx * vx + vy * vy;
-            let dot = vx * self.dir_x[slot][l] + vy * self.dir_y[slot][l];
-            // `!(a > b)`, not `a <= b`: the scalar test's early return, NaN included.
-            #[allow(clippy::neg_cmp_op_on_partial_ord)]
-            let in_range = !(dsq > self.range_sq[slot][l]);
-            g[l] = in_range & (dot >= 0.0) & (dot * dot >= dsq * self.cos_half_sq[slot][l]);
-        }
-        g
+        false
     }
 
     /// One step of every lane ([`TrialRun::step`]); returns which live lanes finished.
@@ -778,172 +643,247 @@ impl<const W: usize> Lanes<W> {
             self.t[l] += 1;
         }
         let t = self.t;
-        // The blocks within reach of this step, per lane (TrialRun's near list).
-        self.cand.clear();
-        let mut count = [0u32; W];
-        let mut packed = [[0u32; W]; PACKED_ROWS];
-        for (b, blk) in self.blocks.iter().enumerate() {
-            let mut m = [false; W];
-            for l in 0..W {
-                let (dx, dy) = (blk.cx[l] - self.px[l], blk.cy[l] - self.py[l]);
-                m[l] = self.live[l] & (dx * dx + dy * dy <= c.near_sq);
-            }
-            if any(&m) {
-                self.near[b] = m;
-                self.cand.push(b);
-                for (k, row) in packed.iter_mut().enumerate() {
-                    for l in 0..W {
-                        row[l] = if m[l] & (count[l] == k as u32) {
-                            b as u32
-                        } else {
-                            row[l]
-                        };
-                    }
-                }
-                for l in 0..W {
-                    count[l] += m[l] as u32;
-                }
-            }
-        }
-        let most = count.iter().copied().max().unwrap_or(0) as usize;
-        if most <= PACKED_ROWS && most < self.cand.len() {
-            for k in 0..most {
-                let (row, mask) = (&mut self.rows[k], &mut self.row_mask[k]);
-                for l in 0..W {
-                    let blk = &self.blocks[packed[k][l] as usize];
-                    row.cx[l] = blk.cx[l];
-                    row.cy[l] = blk.cy[l];
-                    mask[l] = count[l] > k as u32;
-                }
-                // The corners as Block::new makes them from the centre (checked in `fill`):
-                // two gathers instead of six.
-                for l in 0..W {
-                    row.min_x[l] = row.cx[l] - c.half_block;
-                    row.min_y[l] = row.cy[l] - c.half_block;
-                    row.max_x[l] = row.cx[l] + c.half_block;
-                    row.max_y[l] = row.cy[l] + c.half_block;
-                }
-            }
-            self.row_count = most;
-        } else {
-            for (k, &b) in self.cand.iter().enumerate() {
-                self.rows[k] = self.blocks[b];
-                self.row_mask[k] = self.near[b];
-            }
-            self.row_count = self.cand.len();
-        }
+        let (px, py, hx, hy) = (self.px, self.py, self.fx, self.fy);
 
-        // Sense and decide: the lights in the robot frame (Rig::frame), then slot by slot
-        // until every lane has its lowest detecting slot.
-        let (mut irx, mut iry, mut uvx, mut uvy) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
-        for l in 0..W {
-            let (hx, hy) = (self.fx[l], self.fy[l]);
-            let (dx, dy) = (c.ir[0] - self.px[l], c.ir[1] - self.py[l]);
-            irx[l] = hx * dx + hy * dy;
-            iry[l] = hx * dy - hy * dx;
-            let (dx, dy) = (c.goal[0] - self.px[l], c.goal[1] - self.py[l]);
-            uvx[l] = hx * dx + hy * dy;
-            uvy[l] = hx * dy - hy * dx;
-        }
-        let mut noise = self.sensor_noise;
-        if c.noisy {
+        // The blocks within reach of this step, per lane (TrialRun's near list).
+        let mut near = [0u64; W];
+        for (b, (bx, by)) in self.cx.iter().zip(&self.cy).enumerate() {
+            let bit = 1u64 << b;
+            let mut m = [0u64; W];
             for l in 0..W {
-                noise[l] = self.sensor_noise[l].child(t[l]);
+                let (dx, dy) = (bx[l] - px[l], by[l] - py[l]);
+                m[l] = if dx * dx + dy * dy <= c.near_sq {
+                    bit
+                } else {
+                    0
+                };
             }
-        }
-        let mut pending = self.live;
-        let mut rule = [DEFAULT_RULE as u32; W];
-        for slot in 0..SLOT_COUNT {
-            let mut act = [false; W];
-            for l in 0..W {
-                act[l] = pending[l] & self.on[slot][l];
-            }
-            if !any(&act) {
+            // A block near no lane (often) skips the merge; the test also keeps the
+            // block loop scalar, so that the lane loop is the one that vectorizes.
+            if m.iter().fold(0, |a, &b| a | b) == 0 {
                 continue;
             }
-            let mut g = if slot < 4 {
-                self.feeler(c, slot, &act)
-            } else if slot < 8 {
-                self.light(c, slot, &irx, &iry)
+            for l in 0..W {
+                near[l] |= m[l];
+            }
+        }
+        for l in 0..W {
+            near[l] = if self.live[l] { near[l] } else { 0 };
+        }
+        self.near = near;
+        let mut on_any = 0;
+        for l in 0..W {
+            on_any |= self.on[l];
+        }
+
+        // The feelers (Rig::geometric, tactile arm): each active slot's segment and its
+        // wall test in every lane, then the near blocks lane by lane.
+        let mut ax = [[0.0; W]; 4];
+        let mut ay = [[0.0; W]; 4];
+        let mut fdx = [[0.0; W]; 4];
+        let mut fdy = [[0.0; W]; 4];
+        let mut feel = [0u64; W];
+        for s in 0..4 {
+            if on_any & (1 << s) == 0 {
+                continue;
+            }
+            let (mx, my) = (c.mount_x[s], c.mount_y[s]);
+            for l in 0..W {
+                let (vx, vy) = (self.dir_x[s][l], self.dir_y[s][l]);
+                let (a_x, a_y) = (
+                    px[l] + (hx[l] * mx - hy[l] * my),
+                    py[l] + (hy[l] * mx + hx[l] * my),
+                );
+                let (d_x, d_y) = (
+                    (hx[l] * vx - hy[l] * vy) * c.feeler_length,
+                    (hy[l] * vx + hx[l] * vy) * c.feeler_length,
+                );
+                let (b_x, b_y) = (a_x + d_x, a_y + d_y);
+                // `a.min(b) <= 0` is `a <= 0 | b <= 0` for every input, NaN included (min
+                // returns the other operand of a NaN); likewise for max: no min/max needed.
+                let wall = (a_x <= 0.0)
+                    | (b_x <= 0.0)
+                    | (a_y <= 0.0)
+                    | (b_y <= 0.0)
+                    | (a_x >= c.size)
+                    | (b_x >= c.size)
+                    | (a_y >= c.size)
+                    | (b_y >= c.size);
+                feel[l] |= if wall { 1 << s } else { 0 };
+                (ax[s][l], ay[s][l], fdx[s][l], fdy[s][l]) = (a_x, a_y, d_x, d_y);
+            }
+        }
+        // Lanes with a near block and a feeler, as bits (W <= 64).
+        let mut todo = 0u64;
+        for l in 0..W {
+            let open = (near[l] != 0) & (self.on[l] & FEELER_BITS != 0);
+            todo |= if open { 1 << l } else { 0 };
+        }
+        while todo != 0 {
+            let l = todo.trailing_zeros() as usize;
+            todo &= todo - 1;
+            let on = self.on[l] & FEELER_BITS;
+            let wall = feel[l] & on;
+            // Only the slots below the lowest wall hit can still change the decision (the
+            // lowest detecting slot wins); with noisy readings every active slot counts.
+            let below = if c.noisy || wall == 0 {
+                FEELER_BITS
             } else {
-                self.light(c, slot, &uvx, &uvy)
+                (wall & wall.wrapping_neg()) - 1
             };
-            if c.noisy {
-                let light = slot >= 4;
-                for l in 0..W {
-                    let u = noise[l].unit(slot as u64);
-                    g[l] = if light {
-                        g[l] & (u >= c.light_miss)
-                    } else {
-                        u < if g[l] { c.tactile_hit } else { c.tactile_false }
-                    };
+            let mut need = on & below & !wall;
+            let mut m = near[l];
+            while (m != 0) & (need != 0) {
+                let b = m.trailing_zeros() as usize;
+                m &= m - 1;
+                let blk = Block::new(DVec2::new(self.cx[b][l], self.cy[b][l]), c.block_size);
+                let mut n = need;
+                while n != 0 {
+                    let s = n.trailing_zeros() as usize;
+                    n &= n - 1;
+                    let a = DVec2::new(ax[s][l], ay[s][l]);
+                    // Rig::geometric: the centre-distance check, then the slab test.
+                    if (blk.center - a).length_squared() <= c.feeler_reach_sq
+                        && blk.touches_segment(a, DVec2::new(fdx[s][l], fdy[s][l]))
+                    {
+                        feel[l] |= 1 << s;
+                        need &= if c.noisy { !(1 << s) } else { (1 << s) - 1 };
+                    }
                 }
             }
+        }
+        for l in 0..W {
+            feel[l] &= self.on[l];
+        }
+
+        // The light cones (Rig::light_detects) in every lane, for the slots some lane whose
+        // feelers read nothing still needs (all active ones with noisy readings).
+        let mut light_need = 0;
+        for l in 0..W {
+            let open = c.noisy | (feel[l] == 0);
+            light_need |= if open { self.on[l] } else { 0 };
+        }
+        let mut seen = [0u64; W];
+        if light_need & LIGHT_BITS != 0 {
+            // Rig::frame: each light in the robot frame.
+            let (mut irx, mut iry, mut uvx, mut uvy) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
             for l in 0..W {
-                let fire = act[l] & g[l];
-                rule[l] = if fire { slot as u32 } else { rule[l] };
-                pending[l] &= !fire;
+                let (dx, dy) = (c.ir[0] - px[l], c.ir[1] - py[l]);
+                irx[l] = hx[l] * dx + hy[l] * dy;
+                iry[l] = hx[l] * dy - hy[l] * dx;
+                let (dx, dy) = (c.goal[0] - px[l], c.goal[1] - py[l]);
+                uvx[l] = hx[l] * dx + hy[l] * dy;
+                uvy[l] = hx[l] * dy - hy[l] * dx;
             }
-            if !any(&pending) {
-                break;
+            for slot in 4..SLOT_COUNT {
+                if light_need & (1 << slot) == 0 {
+                    continue;
+                }
+                let (mx, my) = (c.mount_x[slot], c.mount_y[slot]);
+                let (sx, sy) = if slot < 8 { (&irx, &iry) } else { (&uvx, &uvy) };
+                for l in 0..W {
+                    let (vx, vy) = (sx[l] - mx, sy[l] - my);
+                    let dsq = vx * vx + vy * vy;
+                    let dot = vx * self.dir_x[slot][l] + vy * self.dir_y[slot][l];
+                    // `!(a > b)`, not `a <= b`: the scalar test's early return, NaN included.
+                    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                    let in_range = !(dsq > self.range_sq[slot][l]);
+                    let g =
+                        in_range & (dot >= 0.0) & (dot * dot >= dsq * self.cos_half_sq[slot][l]);
+                    seen[l] |= if g { 1 << slot } else { 0 };
+                }
             }
         }
 
-        // Move (World::step_from): the gait with its noise, the new heading and the
-        // mid-step direction, then the full step or a slide.
+        // Decide (Rig::decide): the lowest active slot that reads true, or the default
+        // rule; with noisy readings, draw `slot` of this step's stream decides each
+        // (Rig::read), slot by slot as far as the scalar loop goes.
+        let (mut base_s, mut base_dtheta) = ([0.0; W], [0.0; W]);
+        for l in 0..W {
+            let on = self.on[l];
+            let geometric = feel[l] | (seen[l] & on);
+            let rule = if !c.noisy {
+                if geometric != 0 {
+                    geometric.trailing_zeros() as usize
+                } else {
+                    DEFAULT_RULE as usize
+                }
+            } else if !self.live[l] {
+                DEFAULT_RULE as usize
+            } else {
+                let noise = self.sensor_noise[l].child(t[l]);
+                let mut rule = DEFAULT_RULE as usize;
+                let mut m = on;
+                while m != 0 {
+                    let slot = m.trailing_zeros() as usize;
+                    m &= m - 1;
+                    let u = noise.unit(slot as u64);
+                    let g = geometric >> slot & 1 != 0;
+                    let read = if slot < 4 {
+                        u < if g { c.tactile_hit } else { c.tactile_false }
+                    } else {
+                        g & (u >= c.light_miss)
+                    };
+                    if read {
+                        rule = slot;
+                        break;
+                    }
+                }
+                rule
+            };
+            base_s[l] = self.rule_s[l][rule];
+            base_dtheta[l] = self.rule_dtheta[l][rule];
+        }
+
+        // Move (World::step_from), every lane alike: the gait with its noise, the new
+        // heading and the mid-step direction, the full step and its wall test.
         let (mut hraw, mut mraw, mut sv) = ([0.0; W], [0.0; W], [0.0; W]);
         for l in 0..W {
-            let gi = (self.gaits[l][(rule[l] & 15) as usize] & 15) as usize;
             let (u1, u2) = self.gait_noise[l].unit_pair(t[l]);
-            let s = c.gait_s[gi] + c.noise_s * (2.0 * u1 - 1.0);
-            let dtheta = c.gait_dtheta[gi] + c.noise_deg * (2.0 * u2 - 1.0);
+            let s = base_s[l] + c.noise_s * (2.0 * u1 - 1.0);
+            let dtheta = base_dtheta[l] + c.noise_deg * (2.0 * u2 - 1.0);
             sv[l] = s;
             hraw[l] = self.heading[l] + dtheta;
             mraw[l] = self.heading[l] + dtheta * 0.5;
         }
         let heading = wrap_lanes(&hraw);
         let mid = wrap_lanes(&mraw);
-        let (mut fx, mut fy, mut dx, mut dy) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
-        let (mut full_x, mut full_y) = ([0.0; W], [0.0; W]);
         let (hs, hc) = sin_cos_lanes(&heading);
         let (ms, mc) = sin_cos_lanes(&mid);
+        let (mut dx, mut dy) = ([0.0; W], [0.0; W]);
+        let (mut nx, mut ny) = ([0.0; W], [0.0; W]);
+        let mut todo = 0u64;
         for l in 0..W {
-            (fx[l], fy[l]) = (hc[l], hs[l]);
-            let (sm, cm) = (ms[l], mc[l]);
-            dx[l] = sv[l] * cm;
-            dy[l] = sv[l] * sm;
-            full_x[l] = self.px[l] + dx[l];
-            full_y[l] = self.py[l] + dy[l];
+            dx[l] = sv[l] * mc[l];
+            dy[l] = sv[l] * ms[l];
+            nx[l] = px[l] + dx[l];
+            ny[l] = py[l] + dy[l];
+            let wall =
+                (nx[l] < c.r) | (ny[l] < c.r) | (nx[l] > c.size_minus_r) | (ny[l] > c.size_minus_r);
+            let open = self.live[l] & (wall | (near[l] != 0));
+            todo |= if open { 1 << l } else { 0 };
         }
-        let blocked = self.collides(c, &full_x, &full_y);
-        let mut slide = [false; W];
-        for l in 0..W {
-            slide[l] = blocked[l] & self.live[l];
-        }
-        let (mut nx, mut ny) = (full_x, full_y);
-        if any(&slide) {
-            let (mut ax, mut ay, mut bx, mut by) = ([0.0; W], [0.0; W], [0.0; W], [0.0; W]);
-            for l in 0..W {
-                let x_first = dx[l].abs() >= dy[l].abs();
-                let (px, py) = (self.px[l], self.py[l]);
-                let (xs, ys) = (px + dx[l], py + dy[l]);
-                (ax[l], ay[l]) = if x_first { (xs, py) } else { (px, ys) };
-                (bx[l], by[l]) = if x_first { (px, ys) } else { (xs, py) };
+        // The block collisions and the slides, lane by lane where a wall or a block is near.
+        while todo != 0 {
+            let l = todo.trailing_zeros() as usize;
+            todo &= todo - 1;
+            if !self.collides(c, l, nx[l], ny[l]) {
+                continue;
             }
-            let first = self.collides(c, &ax, &ay);
-            let second = self.collides(c, &bx, &by);
-            for l in 0..W {
-                let (px, py) = (self.px[l], self.py[l]);
-                (nx[l], ny[l]) = if !blocked[l] {
-                    (full_x[l], full_y[l])
-                } else if !first[l] {
-                    (ax[l], ay[l])
-                } else if !second[l] {
-                    (bx[l], by[l])
-                } else {
-                    (px, py)
-                };
-            }
+            let (x, y) = (px[l], py[l]);
+            let (xs, ys) = (nx[l], ny[l]);
+            let (first, second) = if dx[l].abs() >= dy[l].abs() {
+                ((xs, y), (x, ys))
+            } else {
+                ((x, ys), (xs, y))
+            };
+            (nx[l], ny[l]) = if !self.collides(c, l, first.0, first.1) {
+                first
+            } else if !self.collides(c, l, second.0, second.1) {
+                second
+            } else {
+                (x, y)
+            };
         }
 
         let mut finished = [false; W];
@@ -951,8 +891,8 @@ impl<const W: usize> Lanes<W> {
             self.px[l] = nx[l];
             self.py[l] = ny[l];
             self.heading[l] = heading[l];
-            self.fx[l] = fx[l];
-            self.fy[l] = fy[l];
+            self.fx[l] = hc[l];
+            self.fy[l] = hs[l];
             let (gx, gy) = (nx[l] - c.goal[0], ny[l] - c.goal[1]);
             let reached = gx * gx + gy * gy <= c.goal_radius_sq;
             self.reached[l] = reached;

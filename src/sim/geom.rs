@@ -122,9 +122,16 @@ pub fn sin_cos_wrapped(h: f64) -> (f64, f64) {
 /// (`crate::sim::batch`) runs in SIMD lanes, mapping the quadrant with selects.
 #[inline(always)]
 pub(crate) fn sin_cos_reduced(h: f64) -> (i32, f64, f64) {
-    // h >= 0, so truncation rounds to the nearest quadrant (and compiles to one instruction,
-    // where `f64::round` is a libm call on baseline x86-64).
-    let q = (h * (1.0 / 90.0) + 0.5) as i32;
+    // h >= 0, so truncation rounds to the nearest quadrant (one instruction, where
+    // `f64::round` is a libm call on baseline x86-64). For h in [0, 360), or NaN, v is in
+    // [0.5, 4.5) or NaN: the clamp into [0, 8] changes no such v and takes NaN to 0, as
+    // `v as i32` does, so q is `v as i32`; the unchecked conversion then vectorizes, where
+    // the saturating `as` is one scalar conversion per lane.
+    let v = h * (1.0 / 90.0) + 0.5;
+    let v = if v > 0.0 { v } else { 0.0 };
+    let v = if v < 8.0 { v } else { 8.0 };
+    // SAFETY: v is in [0, 8] (not NaN), so its truncation fits an i32.
+    let q = unsafe { v.to_int_unchecked::<i32>() };
     let x = (h - 90.0 * q as f64) * (std::f64::consts::PI / 180.0);
     let z = x * x;
     const S: [f64; 6] = [

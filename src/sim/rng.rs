@@ -16,6 +16,16 @@ pub fn mix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// `x as f64` for `x < 2^32`, exactly: `x` in the low mantissa bits of 2^52, minus 2^52.
+/// An OR and a subtraction, so it vectorizes (the batch evaluator draws every lane's gait
+/// noise at once), where a u64 conversion is one scalar instruction per lane before AVX-512.
+#[inline(always)]
+fn u32_to_f64(x: u64) -> f64 {
+    debug_assert!(x < 1 << 32);
+    const TWO_52: u64 = 0x4330_0000_0000_0000;
+    f64::from_bits(TWO_52 | x) - f64::from_bits(TWO_52)
+}
+
 /// What a random draw is for. Each purpose gets its own independent family of streams.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u64)]
@@ -91,7 +101,10 @@ impl Stream {
     pub fn unit_pair(self, n: u64) -> (f64, f64) {
         let b = self.bits(n);
         const SCALE: f64 = 1.0 / (1u64 << 32) as f64;
-        ((b >> 32) as f64 * SCALE, (b & 0xFFFF_FFFF) as f64 * SCALE)
+        (
+            u32_to_f64(b >> 32) * SCALE,
+            u32_to_f64(b & 0xFFFF_FFFF) * SCALE,
+        )
     }
 
     /// Draw `n` as a uniform `f64` in `[lo, hi)`; `lo` when `lo == hi`.
@@ -172,6 +185,23 @@ mod tests {
     fn splitmix_reference_values() {
         // SplitMix64 with state 0 (reference implementation by Vigna): first output.
         assert_eq!(mix64(GAMMA), 0xE220_A839_7B1D_CDAF);
+    }
+
+    #[test]
+    fn u32_to_f64_is_the_conversion() {
+        let s = Stream::new(2, Purpose::Evaluation);
+        let edges = [
+            0,
+            1,
+            2,
+            (1 << 31) - 1,
+            1 << 31,
+            (1 << 32) - 2,
+            (1 << 32) - 1,
+        ];
+        for x in (0..100_000).map(|i| s.bits(i) >> 32).chain(edges) {
+            assert_eq!(u32_to_f64(x).to_bits(), (x as f64).to_bits(), "{x}");
+        }
     }
 
     #[test]
