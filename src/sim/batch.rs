@@ -54,14 +54,13 @@ use super::world::{Pose, World};
 /// A code path of the batch evaluator: which instruction set its kernel is compiled for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Path {
-    /// AVX-512 (F, DQ, VL, BW): 16 trials, two 8-lane f64 registers per value (one
-    /// register of 8 left the per-step control work, which does not scale with the lanes,
-    /// dominating: 1.16x scalar at 8, 1.45x at 16, 1.17x at 32 while tuning); 64-bit
-    /// multiplies and conversions in one instruction each (the random draws need both).
+    /// AVX-512 (F, DQ, VL, BW): 16 trials, two 8-lane f64 registers per value (with the
+    /// previous kernel, on an Intel Xeon: 1.16x scalar at 8, 1.45x at 16, 1.17x at 32; this
+    /// kernel is not measured on AVX-512); 64-bit multiplies in one instruction.
     Avx512,
-    /// AVX2: 16 trials, four 4-lane f64 registers per value (measured here: 1.03x scalar
-    /// at 4 trials, 1.11x at 8, 1.16x at 16; its 64-bit multiplies and conversions for the
-    /// random draws are emulated).
+    /// AVX2: 16 trials, four 4-lane f64 registers per value (measured on an AMD EPYC,
+    /// Zen 3: 1.51x scalar at 8 trials, 1.71x at 16, 1.47x at 32; its 64-bit multiplies for
+    /// the random draws are emulated).
     Avx2,
     /// No instruction set beyond the target's baseline (SSE2 on x86-64): 4 trials (8 ran
     /// slower).
