@@ -142,6 +142,54 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// The most blocks an environment may hold (64, so block 63 is the top bit of a lane's
+    /// near-block mask), jittered per trial over the whole colony, so that feelers and
+    /// footprints meet several near blocks at once: every path equals `run_trial`, on each
+    /// profile (noisy readings read every active slot).
+    #[test]
+    fn batch_equals_scalar_with_the_most_blocks(
+        which_profile in 0usize..3,
+        seed in any::<u64>(),
+        designs in 1usize..20,
+        start in prop::option::weighted(0.3, (20.0f64..280.0, 20.0f64..280.0, 0.0f64..360.0)),
+    ) {
+        let cfg = ExperimentConfig::shipped();
+        let world = cfg.world();
+        assert_eq!(hexevo::sim::env::MAX_BLOCKS, 64);
+        let blocks: Vec<[f64; 2]> = (0..64)
+            .map(|i| [18.0 + 37.0 * (i % 8) as f64, 18.0 + 37.0 * (i / 8) as f64])
+            .collect();
+        let env = hexevo::sim::Environment::new("grid-64", blocks);
+        let prof = profile(&cfg, which_profile);
+        let opts = TrialOptions {
+            start: start.map(|(x, y, h)| Pose::new(x, y, h)),
+            steps: Some(120),
+            ..TrialOptions::training(&prof)
+        };
+        let ds: Vec<Design> = (0..designs as u64).map(|i| design(seed, i)).collect();
+        let jobs: Vec<Job> = ds
+            .iter()
+            .enumerate()
+            .map(|(i, d)| Job { design: d, key: TrialKey { seed, generation: 1, individual: i as u64, trial: 0 } })
+            .collect();
+        let scalar: Vec<_> = jobs
+            .iter()
+            .map(|j| {
+                bits(&run_trial(&world, &env, j.design, &j.key, &opts, &mut Vec::new(), &mut NoObserver))
+            })
+            .collect();
+        for p in Path::ALL {
+            if let Some(out) = check_or_refused(p, run_batch(&world, &env, &opts, &jobs, p)) {
+                let got: Vec<_> = out.iter().map(bits).collect();
+                prop_assert_eq!(&got, &scalar, "path {}", p);
+            }
+        }
+    }
+}
+
 fn problem(env: &str, profile: &str, combine: TrialCombine, seed: u64) -> Problem {
     let cfg = ExperimentConfig::shipped();
     let mut fitness = cfg.fitness.clone();

@@ -188,6 +188,23 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_clamped_quadrant_is_the_saturating_conversion() {
+        // sin_cos_reduced's unchecked conversion equals `as i32` on its whole domain.
+        let s = crate::sim::rng::Stream::new(4, crate::sim::rng::Purpose::Evaluation);
+        let edges = (0..=4).flat_map(|k| {
+            let e = 90.0 * k as f64 - 45.0;
+            [e, e.next_up(), e.next_down()]
+        });
+        let hs = (0..200_000).map(|i| s.uniform(i, 0.0, 360.0));
+        for h in hs.chain(edges).chain([0.0, 360f64.next_down(), f64::NAN]) {
+            if !(h.is_nan() || (0.0..360.0).contains(&h)) {
+                continue;
+            }
+            assert_eq!(sin_cos_reduced(h).0, (h * (1.0 / 90.0) + 0.5) as i32, "{h}");
+        }
+    }
+
+    #[test]
     fn fast_wrap_equals_rem_euclid() {
         let s = crate::sim::rng::Stream::new(3, crate::sim::rng::Purpose::Evaluation);
         for i in 0..200_000 {
