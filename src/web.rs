@@ -20,8 +20,10 @@ use std::sync::{Arc, Mutex};
 
 use wasm_bindgen::JsCast;
 
+use crate::app::files::{Mode as FileMode, Pick};
 use crate::app::settings::default_out;
 use crate::app::worker::Command;
+use crate::app::Action;
 use crate::app::{view, Settings, Studio, StudioApp};
 use crate::experiment::ExperimentConfig;
 
@@ -104,6 +106,15 @@ fn set_body_data(key: &str, value: &str) {
     }
 }
 
+/// Takes the body's `data-act` attribute (what a test or a host page asks the studio to
+/// do, see [`PageApp::take_act`]), removing it.
+fn take_body_act() -> Option<String> {
+    let body = document().body()?;
+    let act = body.get_attribute("data-act")?;
+    let _ = body.remove_attribute("data-act");
+    Some(act)
+}
+
 /// Replaces the canvas with one paragraph saying why the studio cannot run here.
 fn show_no_gpu(why: &str) {
     let doc = document();
@@ -174,6 +185,8 @@ async fn run(started: f64) -> Result<(), String> {
                     published: None,
                     files_open: false,
                     inbox: Rc::default(),
+                    design_inbox: Rc::default(),
+                    acted: 0,
                     shot: Arc::default(),
                     message: None,
                 }))
@@ -205,6 +218,8 @@ fn studio_for(p: &PageParams) -> crate::error::Result<Studio> {
     let out = default_out(&env.name, settings.seed);
     let mut studio = Studio::new(base, settings, out)?;
     studio.dark = !p.light;
+    // A page has no file system: saves are downloads, loads the file picker.
+    studio.set_file_mode(FileMode::Downloads);
     Ok(studio)
 }
 
@@ -221,6 +236,10 @@ struct PageApp {
     published: Option<usize>,
     files_open: bool,
     inbox: Picked,
+    /// A design file picked for the design lab's Load.
+    design_inbox: Picked,
+    /// How many `data-act`s were done.
+    acted: u64,
     /// A screenshot the Files window asked for, once eframe has taken it.
     shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
     message: Option<String>,
@@ -259,6 +278,35 @@ impl PageApp {
         w.with_files(|f| f.get(name).map(str::to_owned)).flatten()
     }
 
+    /// The run's file `name` with what its button says: `best.json` before the run ends is
+    /// the best design so far (the latest generation's best, in best.json's form), so a
+    /// class can keep it without waiting for generation 511.
+    fn run_file_or_so_far(&self, name: &str) -> (Option<String>, String) {
+        if let Some(f) = self.run_file(name) {
+            let hover = match name {
+                "best.json" => "the run's final best design",
+                _ => "one row per generation, as `hexevo evolve` writes it",
+            };
+            return (Some(f), hover.to_string());
+        }
+        let live = &self.app.studio.live;
+        match (name, live.latest_best.as_deref()) {
+            ("best.json", Some(b)) => (
+                Some(crate::experiment::design_file::design_json(
+                    &b.chromosome,
+                    &live.config,
+                    Some(b.fitness),
+                )),
+                format!(
+                    "the best design so far (generation {}'s best, fitness {:.1}); the final \
+                     best once the run ends",
+                    b.generation, b.fitness
+                ),
+            ),
+            _ => (None, String::new()),
+        }
+    }
+
     fn files_ui(&mut self, ctx: &egui::Context) {
         let mut open = self.files_open;
         egui::Window::new("Files")
@@ -270,15 +318,11 @@ impl PageApp {
                 ui.label("The run lives in this page: download its files to keep them.");
                 ui.horizontal(|ui| {
                     for name in ["generations.csv", "best.json"] {
-                        let file = self.run_file(name);
+                        let (file, hover) = self.run_file_or_so_far(name);
                         let b = ui
                             .add_enabled(file.is_some(), egui::Button::new(format!("Download {name}")))
-                            .on_hover_text(match name {
-                                "best.json" => {
-                                    "the final best design (written after the last generation)"
-                                }
-                                _ => "one row per generation, as `hexevo evolve` writes it",
-                            });
+                            .on_hover_text(hover)
+                            .on_disabled_hover_text("nothing to download before the first generation");
                         if b.clicked() {
                             if let Some(text) = file {
                                 self.message = download(name, text.as_bytes(), "text/plain").err();
@@ -340,6 +384,65 @@ impl PageApp {
         };
     }
 
+    /// Does what the body's `data-act` asks, as the studio's own buttons would (the browser
+    /// test drives the page's saves this way; the canvas has no DOM buttons to click):
+    /// `open-lab`, `save-design:NAME` (the lab's Download design under NAME),
+    /// `edit-world`, `save-world:NAME` (the editor's Save to NAME). Each act done counts up
+    /// the body's `data-acted`, so a caller sees the page go on after it.
+    fn take_act(&mut self) {
+        let Some(act) = take_body_act() else {
+            return;
+        };
+        let (what, arg) = act.split_once(':').unwrap_or((act.as_str(), ""));
+        let gpu = self.app.gpu.clone();
+        let studio = &mut self.app.studio;
+        let action = match what {
+            "open-lab" => Action::OpenLab(true),
+            "save-design" => {
+                studio.lab.path_field = arg.to_string();
+                Action::SaveDesign(arg.into())
+            }
+            "edit-world" => Action::EditWorld(true),
+            "save-world" => {
+                studio.editor.path = arg.to_string();
+                Action::SaveWorld(arg.into())
+            }
+            _ => {
+                studio.message = Some(format!(
+                    "data-act {act:?}: expected open-lab, save-design:NAME, edit-world or save-world:NAME"
+                ));
+                return;
+            }
+        };
+        studio.apply(action, gpu.as_ref());
+        self.acted += 1;
+        set_body_data("acted", &self.acted.to_string());
+    }
+
+    /// Offers the studio's saves as downloads and opens the file picker its loads asked
+    /// for ([`crate::app::files`]).
+    fn serve_files(&mut self) {
+        let files = self.app.studio.files_mut();
+        let (downloads, picks) = (files.take_downloads(), files.take_picks());
+        for d in downloads {
+            if let Err(e) = download(&d.name, &d.bytes, d.mime) {
+                self.app.studio.message = Some(e);
+            }
+        }
+        for p in picks {
+            match p {
+                Pick::Design => pick_file(".json,.txt,.toml", self.design_inbox.clone()),
+            }
+        }
+        if let Some((name, text)) = self.design_inbox.borrow_mut().take() {
+            let studio = &mut self.app.studio;
+            studio.message = Some(match studio.load_design_text(&name, &text) {
+                Ok(()) => format!("loaded the design from {name}"),
+                Err(e) => e.to_string(),
+            });
+        }
+    }
+
     /// Applies a picked environment file: a new run in it.
     fn take_picked(&mut self) {
         let Some((name, text)) = self.inbox.borrow_mut().take() else {
@@ -373,6 +476,7 @@ impl eframe::App for PageApp {
         }
         self.take_screenshot();
         self.take_picked();
+        self.take_act();
         egui::Panel::top("hexevo-page").show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.toggle_value(&mut self.files_open, "Files")
@@ -389,6 +493,7 @@ impl eframe::App for PageApp {
         });
         self.app.ui(ui, frame);
         self.files_ui(&ctx);
+        self.serve_files();
         self.publish();
     }
 }

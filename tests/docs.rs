@@ -650,8 +650,17 @@ fn claim_table_and_design_rule_equal_the_claim_tests_in_the_code() {
     let rows = table(&model, "| # | the paper reports | the claim holds when |");
     assert_eq!(rows.len(), CLAIM_TESTS.len(), "{MODEL}: one row per claim");
     for (k, ((line, cells), (reports, holds))) in rows.iter().zip(CLAIM_TESTS).enumerate() {
-        let want = [(k + 1).to_string(), reports.replace('`', ""), holds.replace('`', "")];
-        assert_eq!(cells, &want, "{MODEL}:{line}: claim {} differs from CLAIM_TESTS", k + 1);
+        let want = [
+            (k + 1).to_string(),
+            reports.replace('`', ""),
+            holds.replace('`', ""),
+        ];
+        assert_eq!(
+            cells,
+            &want,
+            "{MODEL}:{line}: claim {} differs from CLAIM_TESTS",
+            k + 1
+        );
     }
     assert!(
         model.contains(&format!("**The environment's design** is {DESIGN_RULE}")),

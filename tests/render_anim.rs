@@ -245,15 +245,30 @@ fn replay_frames_follow_the_trial_step_by_step() {
     let first = &frames[0].scene;
     let n = first.paths.len();
     let (future, done) = (&first.paths[n - 2], &first.paths[n - 1]);
-    assert_eq!(future.points.len(), t.frames.len(), "all of it to come at step 0");
+    assert_eq!(
+        future.points.len(),
+        t.frames.len(),
+        "all of it to come at step 0"
+    );
     assert_eq!(done.points.len(), 1);
-    assert!(future.colors.iter().all(|c| c.a <= 0.31), "the part to come is faint");
+    assert!(
+        future.colors.iter().all(|c| c.a <= 0.31),
+        "the part to come is faint"
+    );
     assert!(done.colors.iter().all(|c| c.a > 0.99));
     let mid = &frames[4].scene;
     let k = steps[4];
     let m = mid.paths.len();
-    assert_eq!(mid.paths[m - 1].points.len(), k + 1, "travelled to step {k}");
-    assert_eq!(mid.paths[m - 2].points[0], mid.paths[m - 1].points[k], "joined at the robot");
+    assert_eq!(
+        mid.paths[m - 1].points.len(),
+        k + 1,
+        "travelled to step {k}"
+    );
+    assert_eq!(
+        mid.paths[m - 2].points[0],
+        mid.paths[m - 1].points[k],
+        "joined at the robot"
+    );
     let last = &frames.last().unwrap().scene;
     assert_eq!(last.paths.len(), n - 1, "nothing to come at the end");
     // The middle frame drawn, for a look (Cargo's temporary folder).

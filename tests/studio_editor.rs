@@ -133,8 +133,13 @@ fn editor_drag_a_block_and_the_goal_then_save() {
         String::from_utf8_lossy(&show.stderr)
     );
     let shown = String::from_utf8_lossy(&show.stdout);
-    let rest = shown.strip_prefix(text.as_str()).expect("envs show starts with the file");
-    assert!(rest.starts_with("# difficulty") && rest.lines().all(|l| l.starts_with('#')), "{rest}");
+    let rest = shown
+        .strip_prefix(text.as_str())
+        .expect("envs show starts with the file");
+    assert!(
+        rest.starts_with("# difficulty") && rest.lines().all(|l| l.starts_with('#')),
+        "{rest}"
+    );
     let run = tmp.path().join("cli-run");
     common::run::evolve(
         &run,
@@ -388,13 +393,20 @@ fn editor_done_with_unsaved_edits_asks_first() {
     h.get_by_label("Done").click();
     h.step();
     h.step();
-    assert!(h.state().editor.active, "Done with unsaved edits does not close");
+    assert!(
+        h.state().editor.active,
+        "Done with unsaved edits does not close"
+    );
     assert!(has_text(&h, "are not saved"), "{:?}", all_texts(&h));
     h.get_by_label("Keep editing").click();
     h.step();
     h.step();
     assert!(h.state().editor.active);
-    assert_eq!(h.state().editor.draft, edited, "keep editing keeps the edits");
+    assert_eq!(
+        h.state().editor.draft,
+        edited,
+        "keep editing keeps the edits"
+    );
     assert!(!has_text(&h, "are not saved"));
     // Save and close writes the edits, then closes.
     let file = tmp.path().join("kept.toml");
@@ -421,7 +433,11 @@ fn editor_done_with_unsaved_edits_asks_first() {
     h.step();
     h.step();
     assert!(!h.state().editor.active);
-    assert_eq!(h.state().env().blocks, original.blocks, "the run's world again");
+    assert_eq!(
+        h.state().env().blocks,
+        original.blocks,
+        "the run's world again"
+    );
 }
 
 /// Issue 21 items 3 and 4: the save field follows the world the editor opens on (not the
@@ -456,7 +472,10 @@ fn editor_save_field_follows_the_world_and_overwriting_asks() {
     h.get_by_label("Done").click();
     h.step();
     h.step();
-    assert!(!h.state().editor.active, "saved edits close without a question");
+    assert!(
+        !h.state().editor.active,
+        "saved edits close without a question"
+    );
 
     // Another world: its own save name, not the last one.
     h.state_mut().plan.settings.env = "single-left-ridge".into();
@@ -485,7 +504,11 @@ fn editor_save_field_follows_the_world_and_overwriting_asks() {
     h.get_by_label("Overwrite").click();
     h.step();
     h.step();
-    assert_ne!(std::fs::read_to_string(&file).unwrap(), edited_text, "overwritten on request");
+    assert_ne!(
+        std::fs::read_to_string(&file).unwrap(),
+        edited_text,
+        "overwritten on request"
+    );
     h.get_by_label("Done").click();
     h.step();
 
@@ -504,4 +527,43 @@ fn editor_save_field_follows_the_world_and_overwriting_asks() {
     let cfg = ExperimentConfig::shipped();
     let back = load_environment(file.to_str().unwrap(), &cfg).unwrap();
     assert_eq!(back.blocks, h.state().editor.draft.blocks);
+}
+
+/// In the page (issue 24 item 1) the editor's Save offers the world as a download of the
+/// TOML the desktop would write (it loads back as the same world), and the page keeps going.
+#[test]
+fn editor_in_the_page_saves_the_world_as_a_download() {
+    use hexevo::app::files::Mode;
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"));
+    h.state_mut().set_file_mode(Mode::Downloads);
+    open_editor(&mut h);
+    let cfg = ExperimentConfig::shipped();
+    let before = load_environment("central-mountain", &cfg).unwrap();
+    let [bx, by] = before.blocks[3];
+    let from = screen_of(&h, Vec2::new(bx as f32 + 4.0, by as f32 - 3.0));
+    let d = drag(&mut h, from, from + egui::vec2(40.0, 25.0));
+    assert!(d.length() > 10.0);
+    h.state_mut().editor.path = "class-world.toml".into();
+    h.get_by_label("Save").click();
+    h.step();
+    assert_eq!(
+        h.state().editor.message.as_deref(),
+        Some("downloaded the world as class-world.toml")
+    );
+    let got = h.state_mut().files_mut().take_downloads();
+    assert_eq!(got.len(), 1);
+    assert_eq!(got[0].name, "class-world.toml");
+    let text = String::from_utf8(got[0].bytes.clone()).unwrap();
+    let file = tmp.path().join("class-world.toml");
+    std::fs::write(&file, &text).unwrap();
+    let saved = load_environment(file.to_str().unwrap(), &cfg).expect("the download loads");
+    assert_eq!(
+        saved,
+        h.state().editor.environment(),
+        "the download is the draft"
+    );
+    assert_ne!(saved.blocks[3], before.blocks[3], "with the dragged block");
+    assert!(!Path::new("class-world.toml").exists(), "nothing written");
+    h.step();
 }

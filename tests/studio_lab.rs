@@ -566,16 +566,25 @@ fn lab_drag_a_cone_tip_and_a_knob_on_the_robot() {
 fn lab_opens_on_the_shown_design_and_keeps_its_edits() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let mut h = harness(&tmp.path().join("run"), "central-mountain");
-    h.state_mut().open_lesson("feeler-at-ridge").expect("lesson");
+    h.state_mut()
+        .open_lesson("feeler-at-ridge")
+        .expect("lesson");
     let design = hexevo::experiment::lessons::lesson("feeler-at-ridge")
         .expect("lesson")
         .design;
     open_lab(&mut h);
     h.step();
-    assert_eq!(h.state().lab.chromosome, design, "the lab opens on the design on show");
+    assert_eq!(
+        h.state().lab.chromosome,
+        design,
+        "the lab opens on the design on show"
+    );
     let take = h.get_by_label("Take the shown design").rect();
     let canvas = h.state().lab.canvas_rect.expect("the robot drawn");
-    assert!(take.max.y <= canvas.min.y, "{take:?} above the robot {canvas:?}");
+    assert!(
+        take.max.y <= canvas.min.y,
+        "{take:?} above the robot {canvas:?}"
+    );
     let mut d = design.decode();
     d.sensors[1].enabled = false;
     let edited = Chromosome::encode(&d);
@@ -587,4 +596,72 @@ fn lab_opens_on_the_shown_design_and_keeps_its_edits() {
     h.get_by_label("Open the design lab").click();
     h.step();
     assert_eq!(h.state().lab.chromosome, edited, "the edits are kept");
+}
+
+/// In the page (issue 24 item 1) Save design is a download of the same bytes the desktop
+/// writes, never a file write (which panicked there), and Load design opens the file picker;
+/// the picked file's text loads as the file would. Driven natively: the studio in the
+/// page's file mode, its outbox read as the page reads it.
+#[test]
+fn lab_in_the_page_saves_as_a_download_and_loads_from_the_picker() {
+    use hexevo::app::files::{Mode, Pick};
+    let tmp = tempfile::tempdir().expect("tempdir");
+    // Tall enough that the lab's file row is on screen (a click needs it there).
+    let mut h = Harness::builder()
+        .with_size([1280.0, 2400.0])
+        .build_ui_state(
+            |ui, s: &mut Studio| s.ui(ui, None),
+            studio(
+                &tmp.path().join("run"),
+                "central-mountain",
+                Automation::default(),
+            ),
+        );
+    h.state_mut().set_file_mode(Mode::Downloads);
+    open_lab(&mut h);
+    let c = homing(true);
+    let cfg = ExperimentConfig::load(None).unwrap();
+    h.state_mut().lab.chromosome = c;
+    h.state_mut().lab.path_field = "designs/mine.json".into();
+    h.step();
+    h.get_by_label("Download design").click();
+    h.run();
+    assert_eq!(
+        h.state().message.as_deref(),
+        Some("downloaded the design as mine.json")
+    );
+    let d = h.state_mut().files_mut().take_downloads();
+    assert_eq!(d.len(), 1, "one download");
+    assert_eq!(
+        (d[0].name.as_str(), d[0].mime),
+        ("mine.json", "application/json")
+    );
+    let text = String::from_utf8(d[0].bytes.clone()).unwrap();
+    assert_eq!(
+        text,
+        hexevo::experiment::design_file::design_json(&c, &cfg, None)
+    );
+    assert_eq!(
+        encode_text(&text, "mine.json", &cfg).unwrap(),
+        c,
+        "parses back"
+    );
+    assert!(!tmp.path().join("designs").exists(), "nothing written");
+    // Load: the picker, then the picked text.
+    h.state_mut().lab.chromosome = Chromosome::default();
+    h.state_mut().lab.path_field.clear();
+    h.step();
+    h.get_by_label("Load design…").click();
+    h.run();
+    assert_eq!(h.state_mut().files_mut().take_picks(), vec![Pick::Design]);
+    assert_eq!(
+        h.state().message.as_deref(),
+        Some("choose the design file to load")
+    );
+    h.state_mut().load_design_text("mine.json", &text).unwrap();
+    assert_eq!(h.state().lab.chromosome, c);
+    let e = h.state_mut().load_design_text("x.txt", "0101").unwrap_err();
+    assert!(e.to_string().contains("x.txt"), "{e}");
+    // The studio keeps running: a frame after all this draws.
+    h.step();
 }

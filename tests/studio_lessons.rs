@@ -123,7 +123,7 @@ fn studio_lesson_flag_opens_it_and_a_bad_name_is_an_error() {
 }
 
 /// Space plays and holds the replay, the arrows step it, Home and End jump, `?` opens the
-/// shortcuts window and Esc closes it, F5 is presenter mode: large text, slow motion,
+/// shortcuts window and Esc closes it, P is presenter mode: large text, slow motion,
 /// the side panels hidden; a text field keeps its keys.
 #[test]
 fn studio_shortcuts_play_step_help_and_presenter() {
@@ -160,7 +160,11 @@ fn studio_shortcuts_play_step_help_and_presenter() {
         h.key_press(egui::Key::ArrowRight);
     }
     h.step();
-    assert_eq!(h.state().replay.frame, 12.0, "ten presses in one frame, ten steps");
+    assert_eq!(
+        h.state().replay.frame,
+        12.0,
+        "ten presses in one frame, ten steps"
+    );
     for _ in 0..4 {
         h.key_press(egui::Key::ArrowLeft);
     }
@@ -170,7 +174,10 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     h.key_press(egui::Key::Space);
     h.key_press(egui::Key::Space);
     h.step();
-    assert!(!h.state().replay.playing, "Space twice in a frame plays and holds");
+    assert!(
+        !h.state().replay.playing,
+        "Space twice in a frame plays and holds"
+    );
     h.key_press(egui::Key::End);
     h.step();
     let last = h.state().shown.as_ref().expect("shown").trials[0]
@@ -206,7 +213,7 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     assert!(!h.state().lessons.shortcuts_open);
     assert!(!has_text(&h, "replay one step back"));
 
-    // F5: presenter mode.
+    // P: presenter mode.
     let speed = h.state().replay.speed;
     assert!(has_text(&h, "Experiment"));
     let size = |h: &Harness<'static, Studio>| {
@@ -218,7 +225,7 @@ fn studio_shortcuts_play_step_help_and_presenter() {
             .size
     };
     let body = size(&h);
-    h.key_press(egui::Key::F5);
+    h.key_press(egui::Key::P);
     h.step();
     h.step();
     assert!(h.state().lessons.presenter);
@@ -487,6 +494,9 @@ fn studio_lesson_opens_on_its_trial_and_clears_the_selected_slot() {
     s.apply(hexevo::app::Action::SelectSlot(Some(1)), None);
     assert_eq!(s.selected_slot, Some(1));
     s.open_lesson("uv-homing").expect("lesson");
-    assert_eq!(s.selected_slot, None, "no slot highlighted in the new design");
+    assert_eq!(
+        s.selected_slot, None,
+        "no slot highlighted in the new design"
+    );
     assert_eq!(s.replay.trial, 0, "uv-homing names no trial: trial 0");
 }

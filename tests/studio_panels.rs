@@ -659,15 +659,28 @@ fn studio_text_has_glyphs_and_the_plot_a_fixed_frame() {
     check_plot(h.state().plot_bounds().expect("plot drawn"), "after a step");
     // Issue 21 item 10: the successes, a count, on their own axis: 0 to the population
     // (not drawn on the fitness axis), over the same generations.
-    let c = h.state().success_plot_bounds().expect("the successes chart drawn");
-    let pop = h.state().live.problem.as_ref().expect("prepared").ga.population as f64;
+    let c = h
+        .state()
+        .success_plot_bounds()
+        .expect("the successes chart drawn");
+    let pop = h
+        .state()
+        .live
+        .problem
+        .as_ref()
+        .expect("prepared")
+        .ga
+        .population as f64;
     let f = h.state().plot_bounds().unwrap();
     assert!(
         c[2] <= 0.0 && c[3] >= pop && c[3] < 1.1 * pop,
         "successes axis {:?} for a population of {pop}",
         &c[2..]
     );
-    assert!((c[0] - f[0]).abs() < 1e-6 && (c[1] - f[1]).abs() < 1e-6, "x axes {c:?} {f:?}");
+    assert!(
+        (c[0] - f[0]).abs() < 1e-6 && (c[1] - f[1]).abs() < 1e-6,
+        "x axes {c:?} {f:?}"
+    );
     assert!(has_text(&h, "successes (right chart)"));
     // Issue 21 item 12: a block's tooltip says which centre is this trial's (jittered) and
     // which is the environment's.
@@ -680,8 +693,10 @@ fn studio_text_has_glyphs_and_the_plot_a_fixed_frame() {
     );
     let tip = h.state().hover_text(&scene, b).expect("a block's tooltip");
     assert!(
-        tip.starts_with(&format!("block 0 in this trial: centre ({:.1}, {:.1}) cm", b.x, b.y))
-            && tip.contains(&format!("the environment places it at ({nx:.1}, {ny:.1})")),
+        tip.starts_with(&format!(
+            "block 0 in this trial: centre ({:.1}, {:.1}) cm",
+            b.x, b.y
+        )) && tip.contains(&format!("the environment places it at ({nx:.1}, {ny:.1})")),
         "{tip}"
     );
 

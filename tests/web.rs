@@ -181,6 +181,40 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
             "{mode}: the page's generations.csv differs from hexevo evolve's:\npage:\n{page_csv}\ncli:\n{cli_csv}"
         );
 
+        if mode == "webgpu" {
+            // Save in the design lab and in the world editor: downloads (issue 24 item 1:
+            // they crashed the page), which parse back, and the page went on after them.
+            assert_eq!(
+                seen["saved-design.json_name"], "class-design.json",
+                "{report}"
+            );
+            assert_eq!(
+                seen["saved-world.toml_name"], "class-world.toml",
+                "{report}"
+            );
+            let design = std::fs::read_to_string(out.join("saved-design.json")).unwrap();
+            let cfg = hexevo::experiment::ExperimentConfig::shipped();
+            hexevo::experiment::design_file::design_from_text(&design, "saved-design.json", &cfg)
+                .unwrap_or_else(|e| panic!("the downloaded design does not load: {e}\n{design}"));
+            let world = out.join("saved-world.toml");
+            let env = hexevo::experiment::load_environment(world.to_str().unwrap(), &cfg)
+                .unwrap_or_else(|e| panic!("the downloaded world does not load: {e}"));
+            let shipped = hexevo::experiment::load_environment("central-mountain", &cfg).unwrap();
+            assert_eq!(env.blocks, shipped.blocks, "the unedited world, saved");
+            let errors: Vec<&serde_json::Value> = seen["logs"]
+                .as_array()
+                .map(|l| {
+                    l.iter()
+                        .filter(|m| {
+                            m.as_str()
+                                .is_some_and(|m| m.contains("pageerror") || m.contains("panicked"))
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            assert!(errors.is_empty(), "{mode}: page errors: {errors:?}");
+        }
+
         let shot = image::open(out.join(format!("{mode}.png")))
             .unwrap()
             .to_rgba8();

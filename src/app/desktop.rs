@@ -48,7 +48,7 @@ pub struct StudioArgs {
     /// .toml file.
     #[arg(long, value_name = "NAME|FILE", conflicts_with = "run")]
     pub lesson: Option<String>,
-    /// Start in presenter mode (large text, slow-motion replay, side panels hidden; F5).
+    /// Start in presenter mode (large text, slow-motion replay, side panels hidden; the P key).
     #[arg(long)]
     pub presenter: bool,
 }

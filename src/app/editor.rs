@@ -554,12 +554,17 @@ impl Editor {
         Ok(PathBuf::from(p))
     }
 
+    /// The draft as an environment file's text, if it passes the check; else the check's
+    /// message (the studio saves the text through its [`crate::app::files::Files`]).
+    pub fn file_text(&self) -> Result<String, String> {
+        self.check().map_err(|m| format!("not saved: {m}"))?;
+        Ok(environment_toml(&self.environment()))
+    }
+
     /// Writes the draft to `path` (atomically) as an environment file, if it passes the
     /// check; else nothing is written and the check's message is returned.
     pub fn save(&self, path: &Path) -> Result<(), String> {
-        self.check().map_err(|m| format!("not saved: {m}"))?;
-        write_atomic(path, environment_toml(&self.environment()).as_bytes())
-            .map_err(|e| e.to_string())
+        write_atomic(path, self.file_text()?.as_bytes()).map_err(|e| e.to_string())
     }
 }
 
@@ -677,9 +682,8 @@ mod tests {
     #[test]
     fn the_difficulty_follows_the_draft_but_not_during_a_drag() {
         let mut e = editor();
-        let lib = |e: &Editor| {
-            Difficulty::of(&e.environment(), &e.base.colony, &e.base.robot, 0, 0)
-        };
+        let lib =
+            |e: &Editor| Difficulty::of(&e.environment(), &e.base.colony, &e.base.robot, 0, 0);
         let want = lib(&e);
         assert_eq!(*e.difficulty(), want);
         assert!(e.difficulty_is_current());

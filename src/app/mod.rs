@@ -23,6 +23,7 @@ pub mod action;
 pub mod automation;
 pub mod browse;
 pub mod editor;
+pub mod files;
 pub mod frame_stats;
 pub mod lab;
 pub mod lessons;

@@ -61,8 +61,8 @@ pub const SHORTCUTS: [(&str, Key, Shortcut, &str); 8] = [
         "jump to the last step (the whole path)",
     ),
     (
-        "F5",
-        Key::F5,
+        PRESENTER_KEY,
+        Key::P,
         Shortcut::Presenter,
         "presenter mode on / off",
     ),
@@ -79,6 +79,11 @@ pub const SHORTCUTS: [(&str, Key, Shortcut, &str); 8] = [
         "close this list, or leave presenter mode",
     ),
 ];
+
+/// Presenter mode's key, as the menus name it. Not F5, which a browser owns (it reloads the
+/// page and the run in it is lost) and which a page cannot always cancel: one key that
+/// works the same on the desktop and in the page.
+pub const PRESENTER_KEY: &str = "P";
 
 /// egui's own shortcuts, listed in the window beside [`SHORTCUTS`].
 pub const EGUI_SHORTCUTS: [(&str, &str); 3] = [

@@ -14,6 +14,7 @@ use super::action::Action;
 use super::automation::{AutomationInputs, AutomationState, AutomationStep};
 use super::browse::{Browsed, BrowserFields};
 use super::editor::Editor;
+use super::files::{Files, Mode as FileMode, Pick, Saved};
 use super::frame_stats::FrameStats;
 use super::lab::Lab;
 use super::lessons::{LessonState, PRESENTER_REPLAY_SPEED};
@@ -29,8 +30,7 @@ use super::workbench::{
 };
 use super::worker::{Command, Event, Pace, RunSpec, RunState, WorkerHandle};
 use crate::error::{Error, Result};
-use crate::experiment::design_file::{design_json, read_design_file};
-use crate::experiment::fsutil::write_atomic;
+use crate::experiment::design_file::{design_from_text, design_json};
 use crate::experiment::run::{parse_curves, problem as problem_of, CurveRow, RunDir, RunInputs};
 use crate::experiment::ExperimentConfig;
 use crate::ga::fitness::max_fitness;
@@ -110,6 +110,8 @@ pub struct Studio {
     pub bench: Workbench,
     /// The UI's context, for the background jobs to wake it when they finish.
     repaint: Option<egui::Context>,
+    /// Where saves go and loads come from: the disk, or the page's downloads.
+    files: Files,
 }
 
 impl Studio {
@@ -165,6 +167,7 @@ impl Studio {
             remembered: Remembered::default(),
             bench: Workbench::default(),
             repaint: None,
+            files: Files::default(),
         })
     }
 
@@ -1035,6 +1038,7 @@ impl Studio {
                             let inputs = panels::lab::LabInputs {
                                 world: &self.world,
                                 dark: self.dark,
+                                files: self.files.mode(),
                             };
                             panels::lab::ui(ui, &mut self.lab, &inputs, out);
                             ui.separator();
@@ -1122,13 +1126,14 @@ impl Studio {
             Action::EvolveFromDesign(c) => self.evolve_from_design(c),
             Action::SaveDesign(p) => {
                 self.message = Some(match self.save_design(&p) {
-                    Ok(()) => format!("saved the design to {}", p.display()),
+                    Ok(saved) => saved.describe("the design"),
                     Err(e) => e.to_string(),
                 });
             }
             Action::LoadDesign(p) => {
                 self.message = Some(match self.load_design(&p) {
-                    Ok(()) => format!("loaded the design from {}", p.display()),
+                    Ok(true) => format!("loaded the design from {}", p.display()),
+                    Ok(false) => "choose the design file to load".to_string(),
                     Err(e) => e.to_string(),
                 });
             }
@@ -1190,9 +1195,14 @@ impl Studio {
     /// Saves the editor's draft to `p`, with the outcome as the editor's message. Returns
     /// whether it was written.
     fn save_world(&mut self, p: &Path) -> bool {
-        match self.editor.save(p) {
-            Ok(()) => {
-                self.editor.message = Some(format!("saved {}", p.display()));
+        let saved = self.editor.file_text().and_then(|text| {
+            self.files
+                .save(p, text.as_bytes())
+                .map_err(|e| e.to_string())
+        });
+        match saved {
+            Ok(saved) => {
+                self.editor.message = Some(saved.describe("the world"));
                 self.editor.saved_to(p);
                 true
             }
@@ -1220,18 +1230,19 @@ impl Studio {
     /// the edited world, as every run's do. A draft that fails the check starts nothing.
     fn run_in_edited_world(&mut self) {
         // A page has no file system: the draft's TOML is the run's environment text, as a
-        // picked file's is.
-        #[cfg(target_arch = "wasm32")]
-        {
-            if let Err(m) = self.editor.check() {
-                self.editor.message = Some(format!("not started: {m}"));
-                return;
-            }
+        // picked file's is (nothing is downloaded: Save does that).
+        if self.files.mode() == FileMode::Downloads {
+            let text = match self.editor.file_text() {
+                Ok(t) => t,
+                Err(m) => {
+                    self.editor.message = Some(m.replacen("not saved", "not started", 1));
+                    return;
+                }
+            };
             let name = self
                 .editor
                 .save_path()
                 .map_or_else(|_| "edited.toml".to_string(), |p| p.display().to_string());
-            let text = crate::experiment::config::environment_toml(&self.editor.environment());
             self.editor.active = false;
             match self.use_environment_text(&name, &text) {
                 Ok(()) => self.command(Command::Start),
@@ -1239,7 +1250,6 @@ impl Studio {
             }
             return;
         }
-        #[allow(unreachable_code)]
         let saved = self
             .editor
             .save_path()
@@ -1349,8 +1359,9 @@ impl Studio {
         ));
     }
 
-    /// Saves the lab's design: `best.json`'s form for a `.json` path, else the 212 bits.
-    pub fn save_design(&self, path: &Path) -> Result<()> {
+    /// Saves the lab's design: `best.json`'s form for a `.json` path, else the 212 bits;
+    /// written to `path`, or in the page downloaded under its file name ([`Files`]).
+    pub fn save_design(&mut self, path: &Path) -> Result<Saved> {
         let c = self.lab.chromosome;
         let json = path
             .extension()
@@ -1360,13 +1371,41 @@ impl Studio {
         } else {
             format!("{c}\n")
         };
-        write_atomic(path, text.as_bytes())
+        self.files.save(path, text.as_bytes())
     }
 
-    /// Loads the lab's design from a chromosome file, `best.json` or a design file.
-    pub fn load_design(&mut self, path: &Path) -> Result<()> {
-        self.lab.chromosome = read_design_file(path, self.config_on_show())?;
+    /// Loads the lab's design from a chromosome file, `best.json` or a design file at
+    /// `path`: `true` once loaded, `false` where the page's file picker was asked for
+    /// instead (its file arrives through [`Studio::load_design_text`]).
+    pub fn load_design(&mut self, path: &Path) -> Result<bool> {
+        match self.files.load(path, Pick::Design)? {
+            Some(text) => {
+                self.load_design_text(&path.display().to_string(), &text)?;
+                Ok(true)
+            }
+            None => Ok(false),
+        }
+    }
+
+    /// Loads the lab's design from `text`, a file's contents (`name` labels it in errors).
+    pub fn load_design_text(&mut self, name: &str, text: &str) -> Result<()> {
+        self.lab.chromosome = design_from_text(text, name, self.config_on_show())?;
         Ok(())
+    }
+
+    /// The studio's file access: where saves go and loads come from ([`Files`]).
+    pub fn files_mut(&mut self) -> &mut Files {
+        &mut self.files
+    }
+
+    /// Makes saves downloads and loads file picks (the page), or disk files (the default).
+    pub fn set_file_mode(&mut self, mode: FileMode) {
+        self.files = Files::new(mode);
+    }
+
+    /// How saves and loads reach the user.
+    pub fn file_mode(&self) -> FileMode {
+        self.files.mode()
     }
 
     /// The generations of the run on show, as `generations.csv` rows (the time-lapse's).

@@ -399,7 +399,12 @@ pub enum EnvsCommand {
         #[arg(long, value_name = "RATIO")]
         min_detour: Option<f64>,
         /// With --min-detour: how many seeds to try (--seed, --seed + 1, ...).
-        #[arg(long, value_name = "N", default_value_t = 1000, requires = "min_detour")]
+        #[arg(
+            long,
+            value_name = "N",
+            default_value_t = 1000,
+            requires = "min_detour"
+        )]
         tries: u64,
     },
     /// How hard an environment is to cross: the shortest path of the robot's footprint

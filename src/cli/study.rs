@@ -103,7 +103,8 @@ pub fn run(a: StudyArgs) -> Result<()> {
                 copy_to_docs(&a.out, doc)?;
                 let stem = doc.with_extension("");
                 for f in crate::experiment::study::search_report::DATA_FILES {
-                    let bytes = std::fs::read(a.out.join(f)).map_err(|e| Error::io(&a.out.join(f), e))?;
+                    let bytes =
+                        std::fs::read(a.out.join(f)).map_err(|e| Error::io(&a.out.join(f), e))?;
                     write_atomic(&stem.join(f), &bytes)?;
                 }
             }
@@ -129,7 +130,11 @@ pub fn run(a: StudyArgs) -> Result<()> {
             outln!(
                 "winner: {}; {}: {}",
                 r.winner.id(),
-                if r.adopted { "adopted" } else { "the default stays" },
+                if r.adopted {
+                    "adopted"
+                } else {
+                    "the default stays"
+                },
                 r.adoption
             );
         }
@@ -149,7 +154,9 @@ fn copy_to_docs(out: &Path, doc: &Path) -> Result<()> {
     std::fs::create_dir_all(&fig_dir).map_err(|e| Error::io(&fig_dir, e))?;
     let src = out.join("figures");
     let entries = if src.exists() {
-        std::fs::read_dir(&src).map_err(|e| Error::io(&src, e))?.collect()
+        std::fs::read_dir(&src)
+            .map_err(|e| Error::io(&src, e))?
+            .collect()
     } else {
         Vec::new()
     };

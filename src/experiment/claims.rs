@@ -229,7 +229,10 @@ pub fn measure(
         .filter(|g| g % RESCORE_EVERY == 0 || g + 1 == n)
         .map(|g| {
             let d = run.curve[g].chromosome.decode();
-            (g as u32, fresh_in(cfg, &world, env, &d, training).mean_fitness)
+            (
+                g as u32,
+                fresh_in(cfg, &world, env, &d, training).mean_fitness,
+            )
         })
         .collect();
     let mean_curve: Vec<f64> = run.curve.iter().map(|r| r.mean).collect();
@@ -447,7 +450,10 @@ fn env_quantities(
     // The true curve's slope, resampled with its own stream (the fixed test's draws stay).
     let (true_slope, true_slope_lo) = if supplementary {
         let from = windows(g).1 as u32;
-        let t: Vec<f64> = runs.iter().map(|r| slope_of_points(&r.rescored, from)).collect();
+        let t: Vec<f64> = runs
+            .iter()
+            .map(|r| slope_of_points(&r.rescored, from))
+            .collect();
         if t.iter().any(|x| x.is_nan()) {
             (f64::NAN, f64::NAN)
         } else {
@@ -549,9 +555,7 @@ pub fn judge_with(
     });
     let s1 = (supplementary && q.len() == 7).then(|| {
         q.iter()
-            .filter(|(_, v)| {
-                v.rises_quickly && v.true_slope > 0.0 && v.true_slope_lo > 0.0
-            })
+            .filter(|(_, v)| v.rises_quickly && v.true_slope > 0.0 && v.true_slope_lo > 0.0)
             .count()
             >= 6
     });
@@ -561,8 +565,10 @@ pub fn judge_with(
             .all(|v| slr.mean_sensors_on >= v.mean_sensors_on)
     });
     let s6 = (supplementary && !six.is_empty()).then(|| {
-        mean(six.iter().map(|v| v.design_elsewhere_transfer.unwrap_or(f64::NAN)))
-            < SPECIALISED_ELSEWHERE
+        mean(
+            six.iter()
+                .map(|v| v.design_elsewhere_transfer.unwrap_or(f64::NAN)),
+        ) < SPECIALISED_ELSEWHERE
             && all(&|v| v.design_success >= conv)
     });
     Verdict {
@@ -722,7 +728,10 @@ pub fn bootstrap(
     let mut supplementary = [None; 3];
     for (k, p) in supplementary.iter_mut().enumerate() {
         if plain_v.supplementary[k].is_some() {
-            let n = verdicts.iter().filter(|v| v.supplementary[k] == Some(true)).count();
+            let n = verdicts
+                .iter()
+                .filter(|v| v.supplementary[k] == Some(true))
+                .count();
             *p = Some(n as f64 / experiments.max(1) as f64);
         }
     }
@@ -806,7 +815,12 @@ mod tests {
             rescored: (0..g)
                 .step_by(RESCORE_EVERY)
                 .chain([g - 1])
-                .map(|i| (i as u32, 9000.0 + if slope_up { i as f64 } else { -(i as f64) }))
+                .map(|i| {
+                    (
+                        i as u32,
+                        9000.0 + if slope_up { i as f64 } else { -(i as f64) },
+                    )
+                })
                 .collect(),
         }
     }
@@ -849,10 +863,19 @@ mod tests {
         let cfg = ExperimentConfig::shipped();
         let st = Stream::new(1, Purpose::Bootstrap);
         let v = paper_like();
-        assert_eq!(judge(&plain(&pool(&v)), &cfg, st).supplementary, [Some(true); 3]);
-        assert_eq!(bootstrap(&pool(&v), &cfg, 20, 7).supplementary, [Some(1.0); 3]);
+        assert_eq!(
+            judge(&plain(&pool(&v)), &cfg, st).supplementary,
+            [Some(true); 3]
+        );
+        assert_eq!(
+            bootstrap(&pool(&v), &cfg, 20, 7).supplementary,
+            [Some(1.0); 3]
+        );
         // The intervals' judgements leave them out.
-        assert_eq!(judge_with(&plain(&pool(&v)), &cfg, st, false).supplementary, [None; 3]);
+        assert_eq!(
+            judge_with(&plain(&pool(&v)), &cfg, st, false).supplementary,
+            [None; 3]
+        );
         let with = |f: &dyn Fn(&mut RunMeasure)| {
             let mut w = paper_like();
             w.iter_mut().for_each(f);
@@ -863,7 +886,9 @@ mod tests {
         // reads B), the true-curve reading does not.
         let (h, s) = with(&|r| {
             if r.env == "central-mountain" {
-                r.rescored.iter_mut().for_each(|p| p.1 = 9000.0 - p.0 as f64);
+                r.rescored
+                    .iter_mut()
+                    .for_each(|p| p.1 = 9000.0 - p.0 as f64);
             }
         });
         assert_eq!((h[0], s[0]), (Some(true), Some(false)));

@@ -1516,10 +1516,17 @@ mod tests {
         let elites: Vec<String> = s
             .cells
             .iter()
-            .map(|c| toml::Value::try_from(c.config.ga.elite).unwrap().to_string())
+            .map(|c| {
+                toml::Value::try_from(c.config.ga.elite)
+                    .unwrap()
+                    .to_string()
+            })
             .collect();
         assert_eq!(elites, ["\"keep\"", "\"reevaluate\""]);
-        assert!(s.cells.iter().all(|c| c.config.to_toml().contains("combine = \"min\"")));
+        assert!(s
+            .cells
+            .iter()
+            .all(|c| c.config.to_toml().contains("combine = \"min\"")));
         // A plan's own keys are refused in [grid], with one line naming the plan's key.
         let err = |t: &str| plan(t).and_then(|p| p.resolve()).unwrap_err().to_string();
         for (key, own) in [
@@ -1533,8 +1540,9 @@ mod tests {
                 "environments = [\"open\"]\nseeds = [1]\n[grid]\n\"{key}\" = [4]\n"
             ));
             assert!(
-                e.starts_with(&format!("p.toml: [grid] `{key}`: not a grid key; the plan's own `{own}`"))
-                    && !e.contains('\n'),
+                e.starts_with(&format!(
+                    "p.toml: [grid] `{key}`: not a grid key; the plan's own `{own}`"
+                )) && !e.contains('\n'),
                 "{key}: {e}"
             );
         }

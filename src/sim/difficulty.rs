@@ -945,7 +945,12 @@ mod tests {
     #[test]
     fn paths_are_free_and_results_repeat() {
         let cfg = ExperimentConfig::shipped();
-        for name in ["central-mountain", "double-ridge", "random-two", "single-left-ridge"] {
+        for name in [
+            "central-mountain",
+            "double-ridge",
+            "random-two",
+            "single-left-ridge",
+        ] {
             let env = crate::experiment::load_environment(name, &cfg).unwrap();
             let a = Difficulty::of(&env, &cfg.colony, &cfg.robot, 6, 1000003);
             let b = Difficulty::of(&env, &cfg.colony, &cfg.robot, 6, 1000003);
@@ -1005,8 +1010,8 @@ mod tests {
         assert!(found.difficulty.detour.unwrap() >= 1.3);
         assert_eq!(found.env.name, format!("random-{}", found.seed));
         for s in 1..found.seed {
-            let e = Environment::generate("x", 8, c, r, Stream::new(s, Purpose::Environment))
-                .unwrap();
+            let e =
+                Environment::generate("x", 8, c, r, Stream::new(s, Purpose::Environment)).unwrap();
             let d = Difficulty::of(&e, c, r, 0, 5);
             assert!(d.detour.unwrap() < 1.3, "seed {s}");
         }

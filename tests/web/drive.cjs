@@ -6,7 +6,10 @@
 // SwiftShader) or `nogpu` (no 3D APIs at all: only the page's explanation, then it stops).
 // Loads URL?env=central-mountain&seed=1&generations=5&autostart, waits for
 // the five generations, writes OUT_DIR/MODE.png (the canvas) and OUT_DIR/MODE.csv (the
-// page's generations.csv), and prints one JSON line of what it saw. PLAYWRIGHT_CORE names
+// page's generations.csv), then (webgpu) saves a design from the lab and the world from the
+// editor, each of which must arrive as a download (OUT_DIR/saved-design.json,
+// OUT_DIR/saved-world.toml) with the page still drawing after; prints one JSON line of
+// what it saw. PLAYWRIGHT_CORE names
 // the playwright-core package folder (scripts/web-setup.sh installs it under target/).
 "use strict";
 const fs = require("fs");
@@ -70,6 +73,7 @@ if (!(mode in flags)) {
       throw new Error(`without 3D APIs the page still got ${result.backend}`);
     } else {
       await evolve(page, t0);
+      if (mode === "webgpu") await saves(page);
     }
     result.ok = true;
   } catch (e) {
@@ -82,6 +86,42 @@ if (!(mode in flags)) {
   }
   console.log(JSON.stringify(result));
   process.exit(result.ok ? 0 : 1);
+
+  // Asks the page (its body's data-act, as its buttons would) to do `act`, which must
+  // produce a download saved as OUT_DIR/`file`; then the page must still draw frames.
+  async function saveVia(page, act, file) {
+    const before = Number((await page.evaluate(() => document.body.dataset.acted)) || 0);
+    const download = page.waitForEvent("download", { timeout: 60000 });
+    await page.evaluate((a) => { document.body.dataset.act = a; }, act);
+    // A frame does the act; pointer moves make frames when the run is idle.
+    const nudge = setInterval(() => page.mouse.move(600 + Math.random() * 50, 400).catch(() => {}), 100);
+    try {
+      const d = await download;
+      await d.saveAs(path.join(outDir, file));
+      result[`${file}_name`] = d.suggestedFilename();
+      await page.waitForFunction((n) => Number(document.body.dataset.acted || 0) > n, before, { timeout: 30000 });
+    } finally {
+      clearInterval(nudge);
+    }
+  }
+
+  async function saves(page) {
+    for (const f of ["saved-design.json", "saved-world.toml"]) fs.rmSync(path.join(outDir, f), { force: true });
+    await page.evaluate(() => { document.body.dataset.act = "open-lab"; });
+    await page.mouse.move(610, 410);
+    await page.waitForFunction(() => Number(document.body.dataset.acted || 0) >= 1, null, { timeout: 30000 });
+    await saveVia(page, "save-design:class-design.json", "saved-design.json");
+    await page.evaluate(() => { document.body.dataset.act = "edit-world"; });
+    await page.mouse.move(620, 420);
+    await page.waitForFunction(() => Number(document.body.dataset.acted || 0) >= 3, null, { timeout: 30000 });
+    await saveVia(page, "save-world:class-world.toml", "saved-world.toml");
+    // Still alive: a frame after the saves (a panic stops eframe's frames for good).
+    const shown = await page.evaluate(() => document.body.dataset.frameStats || "");
+    await page.evaluate(() => { document.body.dataset.act = "open-lab"; });
+    await page.mouse.move(640, 440);
+    await page.waitForFunction(() => Number(document.body.dataset.acted || 0) >= 5, null, { timeout: 30000 });
+    result.after_saves_frame_stats = shown;
+  }
 
   // Waits for the five generations, then writes the screenshot and the CSV.
   async function evolve(page, t0) {

@@ -22,6 +22,9 @@ pub struct LabInputs<'a> {
     pub world: &'a World,
     /// Dark theme.
     pub dark: bool,
+    /// Whether Save writes the file or downloads it (the page), and Load reads the named
+    /// file or opens the file picker.
+    pub files: crate::app::files::Mode,
 }
 
 /// The robot canvas's mapping: robot frame (+x forward, +y right, units) to screen.
@@ -156,7 +159,8 @@ pub fn ui(ui: &mut Ui, lab: &mut Lab, inputs: &LabInputs, out: &mut Vec<Action>)
         }
     });
     ui.horizontal_wrapped(|ui| {
-        let l = ui.label("File");
+        let page = inputs.files == crate::app::files::Mode::Downloads;
+        let l = ui.label(if page { "File name" } else { "File" });
         ui.add(egui::TextEdit::singleline(&mut lab.path_field).desired_width(150.0))
             .labelled_by(l.id)
             .on_hover_text(
@@ -166,14 +170,30 @@ pub fn ui(ui: &mut Ui, lab: &mut Lab, inputs: &LabInputs, out: &mut Vec<Action>)
             );
         let path = std::path::PathBuf::from(lab.path_field.trim());
         let named = !lab.path_field.trim().is_empty();
+        let (save, load) = if page {
+            ("Download design", "Load design…")
+        } else {
+            ("Save design", "Load design")
+        };
         if ui
-            .add_enabled(named, egui::Button::new("Save design"))
+            .add_enabled(named, egui::Button::new(save))
+            .on_hover_text(if page {
+                "download the design under the file name (your browser's downloads)"
+            } else {
+                "write the design to the file"
+            })
             .clicked()
         {
             out.push(Action::SaveDesign(path.clone()));
         }
+        // In the page Load opens the file picker: no name needed.
         if ui
-            .add_enabled(named, egui::Button::new("Load design"))
+            .add_enabled(named || page, egui::Button::new(load))
+            .on_hover_text(if page {
+                "choose a design file on this computer"
+            } else {
+                "read the design from the file"
+            })
             .clicked()
         {
             out.push(Action::LoadDesign(path));

@@ -28,7 +28,10 @@ pub fn ui(ui: &mut Ui, lesson: &Lesson, presenter: bool, out: &mut Vec<Action>) 
         };
         if ui
             .button(label)
-            .on_hover_text("large text, slow-motion replay, the other panels hidden (F5)")
+            .on_hover_text(format!(
+                "large text, slow-motion replay, the other panels hidden ({})",
+                crate::app::shortcuts::PRESENTER_KEY
+            ))
             .clicked()
         {
             out.push(Action::SetPresenter(!presenter));

@@ -91,7 +91,10 @@ fn lessons_menu_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
         ui.separator();
         let mut on = s.lessons.presenter;
         if ui
-            .checkbox(&mut on, "Presenter mode (F5)")
+            .checkbox(
+                &mut on,
+                format!("Presenter mode ({})", crate::app::shortcuts::PRESENTER_KEY),
+            )
             .on_hover_text("large text, slow-motion replay, the side panels hidden")
             .changed()
         {
