@@ -448,18 +448,14 @@ impl PageApp {
         let Some((name, text)) = self.inbox.borrow_mut().take() else {
             return;
         };
-        let studio = &mut self.app.studio;
-        self.message = Some(if name.ends_with(".toml") {
-            match studio.use_environment_text(&name, &text) {
-                Ok(()) => format!("{name}: loaded; Start evolves in it"),
-                Err(e) => e.to_string(),
-            }
+        // Through the studio's actions, so it asks before the live run is left behind.
+        let action = if name.ends_with(".toml") {
+            Action::OpenEnvironmentText { name, text }
         } else {
-            match studio.open_run_text(&name, &text) {
-                Ok(()) => format!("{name}: opened read-only (Run browser: back to the live run)"),
-                Err(e) => e.to_string(),
-            }
-        });
+            Action::OpenRunText { name, text }
+        };
+        let gpu = self.app.gpu.clone();
+        self.app.studio.apply(action, gpu.as_ref());
     }
 }
 

@@ -500,3 +500,130 @@ fn studio_lesson_opens_on_its_trial_and_clears_the_selected_slot() {
     );
     assert_eq!(s.replay.trial, 0, "uv-homing names no trial: trial 0");
 }
+
+/// A lesson started while a run evolves asks first (issue 24 item 4): "Keep the run"
+/// leaves the run as it was, "Start the lesson" opens it. In the page (downloads mode) it
+/// asks once the run has any generation, running or not, and the page's picked files
+/// (an environment, a run's file) ask the same; with no generation nothing is asked.
+#[test]
+fn starting_a_lesson_during_a_run_asks_before_leaving_it() {
+    use hexevo::app::files::Mode;
+    use hexevo::app::worker::Command;
+    use hexevo::app::Action;
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"));
+    h.step();
+    let l = lesson("feeler-at-ridge").expect("lesson");
+    // Nothing evolved: no question.
+    assert!(h
+        .state()
+        .discard_question(&Action::OpenLesson(l.name.clone()))
+        .is_none());
+    h.state_mut().apply(Action::Command(Command::Start), None);
+    common::studio::step_until(&mut h, "a generation", |s| s.live.generations_done() >= 1);
+    h.state_mut()
+        .apply(Action::OpenLesson(l.name.clone()), None);
+    h.step();
+    h.step();
+    let q = h.state().pending_discard().expect("asked").text.clone();
+    assert!(
+        q.starts_with("Starting the lesson stops the run evolving (generation "),
+        "{q}"
+    );
+    assert!(has_text(&h, "Leave the run?"), "the question is on screen");
+    assert!(h.state().lessons.open.is_none(), "not opened yet");
+    h.get_by_label("Keep the run").click();
+    h.run();
+    assert!(h.state().pending_discard().is_none());
+    assert!(h.state().lessons.open.is_none(), "kept the run, no lesson");
+    assert_eq!(h.state().env().name, "central-mountain");
+    h.state_mut()
+        .apply(Action::OpenLesson(l.name.clone()), None);
+    h.step();
+    h.step();
+    h.get_by_label("Start the lesson").click();
+    h.run();
+    assert!(h.state().lessons.open.is_some(), "the lesson opened");
+    assert_eq!(h.state().env().name, l.env);
+
+    // The page: a run with a generation, paused, still asks; so do picked files.
+    let mut studio = studio_from_args(&args(&tmp.path().join("page"))).expect("studio");
+    studio.set_file_mode(Mode::Downloads);
+    studio.connect(|| {}).expect("worker");
+    let mut h = harness_of(studio);
+    h.step();
+    h.state_mut().apply(Action::Command(Command::Step), None);
+    common::studio::step_until(&mut h, "one generation", |s| {
+        s.live.generations_done() >= 1 && s.live.state != RunState::Running
+    });
+    for a in [
+        Action::OpenLesson(l.name.clone()),
+        Action::OpenEnvironmentText {
+            name: "w.toml".into(),
+            text: String::new(),
+        },
+        Action::OpenRunText {
+            name: "generations.csv".into(),
+            text: String::new(),
+        },
+    ] {
+        let q = h.state().discard_question(&a).expect("the page asks").text;
+        assert!(
+            q.contains("ends the run in this page") && q.contains("downloaded"),
+            "{q}"
+        );
+    }
+}
+
+/// The question before a run is left behind, in the page after one generation, drawn in
+/// both themes (`tests/golden/studio_discard_{dark,light}.png`).
+#[test]
+fn the_discard_question_in_both_themes() {
+    use hexevo::app::files::Mode;
+    use hexevo::app::worker::Command;
+    use hexevo::app::Action;
+    let a = StudioArgs {
+        // A fixed name (shown in the status bar).
+        out: Some("runs/studio-discard-snapshot".into()),
+        ..args(std::path::Path::new("unused"))
+    };
+    let mut s = studio_from_args(&a).expect("studio");
+    s.set_file_mode(Mode::Downloads);
+    s.connect(|| {}).expect("worker");
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    hexevo::app::view::ColonyGpu::install(&rs);
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .renderer(renderer)
+        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), s);
+    h.step();
+    h.state_mut().apply(Action::Command(Command::Step), None);
+    common::studio::step_until(&mut h, "one generation", |s| {
+        s.live.generations_done() == 1 && s.live.state != RunState::Running && s.shown.is_some()
+    });
+    let shown = h.state().shown.clone();
+    h.state_mut().replay.playing = false;
+    h.state_mut().replay.hold_at_end(shown.as_ref());
+    h.state_mut()
+        .apply(Action::OpenLesson("feeler-at-ridge".into()), None);
+    h.remove_cursor();
+    for dark in [true, false] {
+        h.state_mut().dark = dark;
+        for _ in 0..3 {
+            h.step();
+        }
+        let img = h.render().expect("render");
+        let name = if dark {
+            "studio_discard_dark"
+        } else {
+            "studio_discard_light"
+        };
+        if let Err(m) = common::golden::check(name, &img) {
+            panic!("{m}");
+        }
+    }
+}

@@ -60,6 +60,23 @@ pub enum Action {
     LoadDesign(PathBuf),
     /// Open a lesson (a shipped name or a lesson file): its world, its design, its text.
     OpenLesson(String),
+    /// Use an environment file's text (read by the page's file picker) for a new run.
+    OpenEnvironmentText {
+        /// The file's name (labels the world and messages).
+        name: String,
+        /// Its contents.
+        text: String,
+    },
+    /// Browse a run's `generations.csv` or `best.json` from its text (the page's picker).
+    OpenRunText {
+        /// The file's name (`.json` is read as best.json).
+        name: String,
+        /// Its contents.
+        text: String,
+    },
+    /// The answer to the question asked before the live run would be left behind: go on
+    /// with what was asked (true), or keep the run (false).
+    AnswerDiscard(bool),
     /// Close the lesson's text (the world and the design stay on show).
     CloseLesson,
     /// Presenter mode on or off: large text, slow-motion replay, the side panels hidden.

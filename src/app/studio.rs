@@ -19,6 +19,7 @@ use super::frame_stats::FrameStats;
 use super::lab::Lab;
 use super::lessons::{LessonState, PRESENTER_REPLAY_SPEED};
 use super::live::LiveRun;
+use super::panels::discard::DiscardQuestion;
 use super::panels::{
     self, colony_view::Hover, export::ExportFields, progress_text, successes_text,
 };
@@ -112,6 +113,8 @@ pub struct Studio {
     repaint: Option<egui::Context>,
     /// Where saves go and loads come from: the disk, or the page's downloads.
     files: Files,
+    /// The question asked before the live run would be left behind.
+    discard: Option<DiscardQuestion>,
 }
 
 impl Studio {
@@ -168,6 +171,7 @@ impl Studio {
             bench: Workbench::default(),
             repaint: None,
             files: Files::default(),
+            discard: None,
         })
     }
 
@@ -882,6 +886,7 @@ impl Studio {
         panels::compare::window(&ctx, &mut self.bench, self.shown.is_some(), out);
         let g = self.shown.as_ref().and_then(|s| s.generation);
         panels::generation::window(&ctx, &mut self.bench, g, out);
+        panels::discard::ui(&ctx, self.discard.as_ref(), out);
         for a in actions {
             self.apply(a, gpu);
         }
@@ -1093,8 +1098,80 @@ impl Studio {
     }
 
     /// Applies one panel's action: the one place that changes runs, modes and the world.
+    /// An action that would leave the live run behind is asked about first
+    /// ([`Studio::discard_question`]); the answer ([`Action::AnswerDiscard`]) does it or not.
     pub fn apply(&mut self, a: Action, gpu: Option<&egui_wgpu::RenderState>) {
+        if let Some(q) = self.discard_question(&a) {
+            self.discard = Some(q);
+            return;
+        }
+        self.apply_now(a, gpu);
+    }
+
+    /// The question to ask before `a`, if `a` would leave a run behind that the user may
+    /// want: a lesson or a file opened while the run evolves, or in the page (where the run
+    /// lives only in memory) once it has a generation.
+    pub fn discard_question(&self, a: &Action) -> Option<DiscardQuestion> {
+        let (what, go) = match a {
+            Action::OpenLesson(_) => ("Starting the lesson".to_string(), "Start the lesson"),
+            Action::OpenEnvironmentText { name, .. } | Action::OpenRunText { name, .. } => {
+                (format!("Opening {name}"), "Open it")
+            }
+            _ => return None,
+        };
+        let done = self.live.generations_done();
+        let page = self.files.mode() == FileMode::Downloads;
+        if done == 0 || !(page || self.live.state == RunState::Running) {
+            return None;
+        }
+        let of = self.live.config.ga.generations;
+        let text = if page {
+            format!(
+                "{what} ends the run in this page (generation {done} of {of}); what it found \
+                 is lost unless its files were downloaded first (Files)."
+            )
+        } else {
+            format!(
+                "{what} stops the run evolving (generation {done} of {of}); its folder {} \
+                 keeps what it wrote (the Run browser opens it to continue).",
+                self.plan.out.display()
+            )
+        };
+        Some(DiscardQuestion {
+            text,
+            go: go.to_string(),
+            then: Box::new(a.clone()),
+        })
+    }
+
+    /// The question being asked before the live run is left behind, if any.
+    pub fn pending_discard(&self) -> Option<&DiscardQuestion> {
+        self.discard.as_ref()
+    }
+
+    fn apply_now(&mut self, a: Action, gpu: Option<&egui_wgpu::RenderState>) {
         match a {
+            Action::AnswerDiscard(go) => {
+                if let Some(q) = self.discard.take() {
+                    if go {
+                        self.apply_now(*q.then, gpu);
+                    }
+                }
+            }
+            Action::OpenEnvironmentText { name, text } => {
+                self.message = Some(match self.use_environment_text(&name, &text) {
+                    Ok(()) => format!("{name}: loaded; Start evolves in it"),
+                    Err(e) => e.to_string(),
+                });
+            }
+            Action::OpenRunText { name, text } => {
+                self.message = Some(match self.open_run_text(&name, &text) {
+                    Ok(()) => {
+                        format!("{name}: opened read-only (Run browser: back to the live run)")
+                    }
+                    Err(e) => e.to_string(),
+                });
+            }
             Action::Command(c) => self.command(c),
             Action::SetPace(p) => self.set_pace(p),
             Action::Reset => self.reset(),

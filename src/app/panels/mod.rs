@@ -8,6 +8,7 @@
 
 pub mod colony_view;
 pub mod compare;
+pub mod discard;
 pub mod editor;
 pub mod experiment;
 pub mod export;
