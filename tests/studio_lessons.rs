@@ -582,8 +582,11 @@ fn the_discard_question_in_both_themes() {
     use hexevo::app::files::Mode;
     use hexevo::app::worker::Command;
     use hexevo::app::Action;
+    // A fixed name (shown in the panels), so the images do not depend on a temporary
+    // folder; the step writes it, so it is removed before and after.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("runs/studio-discard-snapshot");
+    let _ = std::fs::remove_dir_all(&dir);
     let a = StudioArgs {
-        // A fixed name (shown in the status bar).
         out: Some("runs/studio-discard-snapshot".into()),
         ..args(std::path::Path::new("unused"))
     };
@@ -623,7 +626,10 @@ fn the_discard_question_in_both_themes() {
             "studio_discard_light"
         };
         if let Err(m) = common::golden::check(name, &img) {
+            let _ = std::fs::remove_dir_all(&dir);
             panic!("{m}");
         }
     }
+    drop(h);
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -329,12 +329,16 @@ impl Studio {
                     plan.out_is_default = true;
                 }
                 self.reset_live();
-                self.message = Some(format!(
-                    "new run: {} seed {} into {}",
-                    env.name,
-                    cfg.seed,
-                    self.plan.out.display()
-                ));
+                self.message = Some(if self.files.mode() == FileMode::Downloads {
+                    format!("new run: {} seed {} (in this page)", env.name, cfg.seed)
+                } else {
+                    format!(
+                        "new run: {} seed {} into {}",
+                        env.name,
+                        cfg.seed,
+                        self.plan.out.display()
+                    )
+                });
                 true
             }
             Err(e) => {
@@ -883,7 +887,8 @@ impl Studio {
         }
         egui::CentralPanel::default().show(ui, |ui| self.central_ui(ui, gpu, out));
         panels::shortcuts::ui(&ctx, self.lessons.shortcuts_open, out);
-        panels::compare::window(&ctx, &mut self.bench, self.shown.is_some(), out);
+        let page = self.files.mode() == FileMode::Downloads;
+        panels::compare::window(&ctx, &mut self.bench, self.shown.is_some(), page, out);
         let g = self.shown.as_ref().and_then(|s| s.generation);
         panels::generation::window(&ctx, &mut self.bench, g, out);
         panels::discard::ui(&ctx, self.discard.as_ref(), out);
@@ -952,6 +957,7 @@ impl Studio {
                                     &mut self.plan,
                                     shown_browsed,
                                     self.live.state,
+                                    self.files.mode(),
                                     out,
                                 )
                             });
@@ -1577,7 +1583,17 @@ impl Studio {
         #[cfg(target_arch = "wasm32")]
         let compute = {
             let _ = gpu;
-            move || run_compare_job(None, &job)
+            move || {
+                let mut r = run_compare_job(None, &job);
+                if let Ok(r) = &mut r {
+                    r.note = Some(
+                        "the page shows the table; the desktop studio and `hexevo compare` \
+                         draw the figure"
+                            .into(),
+                    );
+                }
+                r
+            }
         };
         #[cfg(not(target_arch = "wasm32"))]
         let compute = {

@@ -27,8 +27,9 @@ pub fn window_id() -> egui::Id {
     egui::Id::unique("hexevo-compare-window")
 }
 
-/// Draws the window while it is open: `can` whether a design is shown.
-pub fn window(ctx: &Context, bench: &mut Workbench, can: bool, out: &mut Vec<Action>) {
+/// Draws the window while it is open: `can` whether a design is shown, `page` whether it is
+/// the page's (which reads no folders: the other design is given as its 212 bits).
+pub fn window(ctx: &Context, bench: &mut Workbench, can: bool, page: bool, out: &mut Vec<Action>) {
     let mut open = bench.compare_open;
     egui::Window::new("Compare")
         .id(window_id())
@@ -71,7 +72,11 @@ pub fn window(ctx: &Context, bench: &mut Workbench, can: bool, out: &mut Vec<Act
                 ui.add(
                     egui::TextEdit::singleline(&mut bench.compare_with)
                         .desired_width(220.0)
-                        .hint_text("a run folder or 212 bits"),
+                        .hint_text(if page {
+                            "212 bits"
+                        } else {
+                            "a run folder or 212 bits"
+                        }),
                 )
                 .labelled_by(l.id);
                 if ui

@@ -24,7 +24,7 @@ pub fn ui(ctx: &Context, q: Option<&DiscardQuestion>, out: &mut Vec<Action>) {
     let Some(q) = q else {
         return;
     };
-    egui::Modal::new(egui::Id::new("hexevo-discard-question")).show(ctx, |ui| {
+    egui::Modal::new(egui::Id::unique("hexevo-discard-question")).show(ctx, |ui| {
         ui.set_max_width(420.0);
         ui.heading("Leave the run?");
         ui.label(&q.text);

@@ -5,6 +5,7 @@ use egui::{RichText, Ui};
 
 use crate::app::action::Action;
 use crate::app::browse::Browsed;
+use crate::app::files::Mode as FileMode;
 use crate::app::settings::{RunPlan, Settings};
 use crate::app::worker::RunState;
 use crate::experiment::config::SHIPPED_ENVIRONMENTS;
@@ -15,6 +16,7 @@ pub fn ui(
     plan: &mut RunPlan,
     browsing: Option<&Browsed>,
     state: RunState,
+    files: FileMode,
     out: &mut Vec<Action>,
 ) {
     if let Some(b) = browsing {
@@ -26,7 +28,7 @@ pub fn ui(
     if plan.continuing.is_some() {
         ui.label(RichText::new("The continued run's settings (from its folder):").weak());
     }
-    settings_grid_edit(ui, plan);
+    settings_grid_edit(ui, plan, files);
     let edited = plan.edited();
     if edited {
         let note = if state == RunState::Idle {
@@ -55,7 +57,7 @@ pub fn ui(
     });
 }
 
-fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
+fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan, files: FileMode) {
     let RunPlan { base, settings, .. } = plan;
     egui::Grid::new("experiment-grid")
         .num_columns(2)
@@ -84,6 +86,13 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
                 .labelled_by(l.id)
                 .on_hover_text("the world of the next run: a shipped environment");
             ui.end_row();
+            if files == FileMode::Downloads {
+                // A page cannot read a path: its files come from the file picker.
+                ui.label("or TOML file");
+                ui.label(RichText::new("open one in Files").weak())
+                    .on_hover_text("Files, then Open environment TOML…: a file on this computer");
+                ui.end_row();
+            } else {
             let l = ui.label("or TOML file");
             let mut file = if shipped {
                 String::new()
@@ -101,6 +110,7 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan) {
                 settings.env_text = None;
             }
             ui.end_row();
+            }
             let l = ui.label("Seed");
             ui.add(egui::DragValue::new(&mut settings.seed))
                 .labelled_by(l.id)

@@ -7,6 +7,8 @@ use crate::app::Studio;
 
 /// Draws the status bar (read-only).
 pub fn ui(ui: &mut Ui, s: &Studio) {
+    // A page has no folders: its run is held in memory, and downloaded from it.
+    let page = s.file_mode() == crate::app::files::Mode::Downloads;
     ui.horizontal(|ui| {
         match (s.browsing(), &s.live.run_dir) {
             (Some(b), _) => {
@@ -16,8 +18,7 @@ pub fn ui(ui: &mut Ui, s: &Studio) {
                     progress_text(b.curves.len() as u32, b.inputs.config.ga.generations)
                 ));
             }
-            // A page has no folders: its run is held in memory, and downloaded from it.
-            (None, Some(_)) if cfg!(target_arch = "wasm32") => {
+            (None, Some(_)) if page => {
                 ui.label(format!(
                     "run in this page (Files downloads it): {}",
                     progress_text(s.live.generations_done(), s.total_generations())
@@ -30,7 +31,7 @@ pub fn ui(ui: &mut Ui, s: &Studio) {
                     progress_text(s.live.generations_done(), s.total_generations())
                 ));
             }
-            _ if cfg!(target_arch = "wasm32") => {
+            _ if page => {
                 ui.label("run in this page (kept in memory; Files downloads it)");
             }
             _ => {
