@@ -111,13 +111,16 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
         "node does not run ({node:?}); Debian: apt-get install nodejs"
     );
 
-    // What the command line writes for the same run.
+    // What the command line writes for the same run (on one thread: the page has one).
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("run");
+    let cli_started = std::time::Instant::now();
     let evolve = Command::cargo_bin("hexevo")
         .unwrap()
         .args([
             "evolve",
+            "--threads",
+            "1",
             "--env",
             "central-mountain",
             "--seed",
@@ -130,6 +133,7 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
         .output()
         .unwrap();
     assert!(evolve.status.success(), "{evolve:?}");
+    let cli_generations_per_s = 5.0 / cli_started.elapsed().as_secs_f64();
     let cli_csv = std::fs::read_to_string(run.join("generations.csv")).unwrap();
     assert_eq!(cli_csv.lines().count(), 6, "{cli_csv}");
 
@@ -172,6 +176,13 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
         eprintln!(
             "{mode}: backend {}, first frame {} ms after the page's navigation ({} ms after the module started), 5 generations {} ms after navigation; frame work: {}",
             seen["backend"], seen["first_frame_since_load_ms"], seen["first_frame_ms"], seen["five_generations_ms"], seen["frame_stats"]
+        );
+        // The page's GA throughput beside the command line's on one thread (issue 24 item
+        // 2's target is >= 1/3); printed, never asserted (the machine's load decides it).
+        let page_rate = seen["page_generations_per_s"].as_f64().unwrap_or(0.0);
+        eprintln!(
+            "{mode}: page {page_rate:.2} generations/s (generations 1..5), `hexevo evolve --threads 1` {cli_generations_per_s:.2} generations/s (5 generations, start-up included): {:.2} of it",
+            page_rate / cli_generations_per_s
         );
         assert_eq!(seen["backend"], backend, "{mode}: wrong backend: {report}");
 

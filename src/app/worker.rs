@@ -172,21 +172,28 @@ pub enum Event {
 }
 
 /// The handle the UI keeps: a command sender, an event receiver and the thread. In a
-/// browser (wasm32, no threads) the worker lives in the handle instead and works during
-/// [`WorkerHandle::drain`], within [`FRAME_BUDGET`] per frame: a generation is evaluated
-/// in slices ([`Runner::step_slice`]) over as many frames as it takes, so the page stays
-/// responsive and the run is still `hexevo evolve`'s, bit for bit.
+/// browser (wasm32, no threads) the worker lives in the handle instead and works in
+/// slices of [`SLICE_BUDGET`] scheduled on the page's event loop *between* frames
+/// (`setTimeout`), not inside them: a generation is evaluated in slices
+/// ([`Runner::step_slice`]) over as many turns as it takes, so the page stays responsive,
+/// the GA gets the time the browser leaves (when a CPU-drawn frame takes 0.4 s in the GPU
+/// process, the page's own thread is idle for most of it), and the run is still `hexevo
+/// evolve`'s, bit for bit.
 pub struct WorkerHandle {
     commands: Sender<Command>,
     events: Receiver<Event>,
     #[cfg(not(target_arch = "wasm32"))]
     thread: Option<JoinHandle<()>>,
     #[cfg(target_arch = "wasm32")]
-    inline: std::cell::RefCell<(Worker, Receiver<Command>)>,
+    inline: std::rc::Rc<page_loop::Inline>,
 }
 
-/// How long one frame of a page may spend evolving: a 60 Hz frame is 16.7 ms, and the UI
-/// and the browser need the rest.
+/// How long one slice of the page's GA may run before it yields to the browser (input,
+/// frames): a frame that comes due waits at most this long.
+pub const SLICE_BUDGET: Duration = Duration::from_millis(25);
+
+/// How long [`WorkerHandle::recv_timeout`] evolves in a page (tests and headless drivers;
+/// the page itself evolves in [`SLICE_BUDGET`] slices between frames).
 pub const FRAME_BUDGET: Duration = Duration::from_millis(10);
 
 /// Individuals evaluated between two looks at the clock in a sliced generation (the
@@ -223,7 +230,7 @@ impl WorkerHandle {
             Ok(Self {
                 commands: ctx,
                 events: erx,
-                inline: std::cell::RefCell::new((worker, crx)),
+                inline: std::rc::Rc::new(page_loop::Inline::new(worker, crx)),
             })
         }
         #[cfg(not(target_arch = "wasm32"))]
@@ -252,17 +259,16 @@ impl WorkerHandle {
         }
     }
 
-    /// Sends a command (ignored if the worker has ended).
+    /// Sends a command (ignored if the worker has ended). In a browser it also starts the
+    /// page's GA loop if it is not going.
     pub fn send(&self, c: Command) {
         let _ = self.commands.send(c);
+        #[cfg(target_arch = "wasm32")]
+        page_loop::kick(&self.inline);
     }
 
-    /// Every event received since the last call, without waiting. In a browser this is
-    /// where the worker works: it applies the commands sent since the last frame and
-    /// evolves for up to [`FRAME_BUDGET`].
+    /// Every event received since the last call, without waiting.
     pub fn drain(&self) -> Vec<Event> {
-        #[cfg(target_arch = "wasm32")]
-        self.pump();
         let mut out = Vec::new();
         while let Ok(e) = self.events.try_recv() {
             out.push(e);
@@ -276,7 +282,7 @@ impl WorkerHandle {
         #[cfg(target_arch = "wasm32")]
         {
             let _ = timeout;
-            self.pump();
+            self.inline.pump(FRAME_BUDGET);
             self.events.try_recv().ok()
         }
         #[cfg(not(target_arch = "wasm32"))]
@@ -291,7 +297,7 @@ impl WorkerHandle {
     ) -> Option<R> {
         #[cfg(target_arch = "wasm32")]
         {
-            let inline = self.inline.borrow();
+            let inline = self.inline.state.borrow();
             inline.0.runner.as_ref().and_then(|r| r.files()).map(f)
         }
         #[cfg(not(target_arch = "wasm32"))]
@@ -300,20 +306,92 @@ impl WorkerHandle {
             None
         }
     }
+}
 
-    /// One frame's work of the worker living in the page.
-    #[cfg(target_arch = "wasm32")]
-    fn pump(&self) {
-        let mut inline = self.inline.borrow_mut();
-        let (w, commands) = &mut *inline;
-        while let Ok(c) = commands.try_recv() {
-            w.handle(c);
+/// The page's GA loop: the worker, living in the page, evolves in [`SLICE_BUDGET`] slices,
+/// each a `setTimeout(0)` turn of the page's event loop, for as long as it has work (a
+/// running run, a pending step); it stops when idle and [`kick`] starts it again on the next
+/// command. A slice that finds the worker borrowed (a frame reading the run's files) tries
+/// again next turn. The loop holds only a weak reference, so dropping the handle ends it.
+#[cfg(target_arch = "wasm32")]
+mod page_loop {
+    use std::cell::{Cell, RefCell};
+    use std::rc::{Rc, Weak};
+    use std::sync::mpsc::Receiver;
+    use std::time::Duration;
+
+    use wasm_bindgen::JsCast;
+
+    use super::{Command, RunState, Worker, SLICE_BUDGET};
+
+    /// The worker and its commands, and whether a slice is scheduled.
+    pub struct Inline {
+        pub state: RefCell<(Worker, Receiver<Command>)>,
+        scheduled: Cell<bool>,
+    }
+
+    impl Inline {
+        pub fn new(worker: Worker, commands: Receiver<Command>) -> Self {
+            Self {
+                state: RefCell::new((worker, commands)),
+                scheduled: Cell::new(false),
+            }
         }
-        w.advance(Some(FRAME_BUDGET));
-        // A generation spread over frames sends nothing until it completes: ask for the
-        // next frame so that it goes on.
-        if w.state == RunState::Running || w.step_pending {
-            (w.wake)();
+
+        /// Applies the commands sent so far and evolves for up to `budget`; returns the
+        /// time to wait before the next slice (zero: at once), or `None` when there is
+        /// nothing to do until the next command. `Some(0)` also when the worker was busy.
+        pub fn pump(&self, budget: Duration) -> Option<Duration> {
+            let Ok(mut inline) = self.state.try_borrow_mut() else {
+                return Some(Duration::ZERO);
+            };
+            let (w, commands) = &mut *inline;
+            while let Ok(c) = commands.try_recv() {
+                w.handle(c);
+            }
+            w.advance(Some(budget));
+            if w.step_pending {
+                return Some(Duration::ZERO);
+            }
+            if w.state != RunState::Running {
+                return None;
+            }
+            // A slower pace: wait for the next generation's time.
+            let wait = w.next_due.map_or(Duration::ZERO, |t| {
+                t.saturating_duration_since(web_time::Instant::now())
+            });
+            Some(wait)
+        }
+    }
+
+    /// Starts the loop if no slice is scheduled.
+    pub fn kick(inline: &Rc<Inline>) {
+        if !inline.scheduled.get() {
+            schedule(Rc::downgrade(inline), Duration::ZERO);
+        }
+    }
+
+    fn schedule(inline: Weak<Inline>, after: Duration) {
+        let Some(strong) = inline.upgrade() else {
+            return;
+        };
+        let Some(window) = web_sys::window() else {
+            return;
+        };
+        strong.scheduled.set(true);
+        let slice = wasm_bindgen::closure::Closure::once_into_js(move || {
+            let Some(i) = inline.upgrade() else { return };
+            i.scheduled.set(false);
+            if let Some(wait) = i.pump(SLICE_BUDGET) {
+                schedule(inline, wait);
+            }
+        });
+        let ms = i32::try_from(after.as_millis()).unwrap_or(i32::MAX);
+        if window
+            .set_timeout_with_callback_and_timeout_and_arguments_0(slice.unchecked_ref(), ms)
+            .is_err()
+        {
+            strong.scheduled.set(false);
         }
     }
 }

@@ -130,11 +130,19 @@ if (!(mode in flags)) {
     result.first_frame_since_load_ms = Number(
       await page.evaluate(() => document.body.dataset.firstFrameSinceLoadMs),
     );
+    // Throughput: generations 1..5 (generation 0 also holds the start-up), timed by the
+    // page's own counter.
+    await page.waitForFunction(() => Number(document.body.dataset.generations || 0) >= 1, null, {
+      timeout: 400000,
+      polling: 20,
+    });
+    const t1 = Date.now();
     await page.waitForFunction(() => document.body.dataset.generations === "5", null, {
       timeout: 400000,
-      polling: 200,
+      polling: 20,
     });
     result.five_generations_ms = Date.now() - t0;
+    result.page_generations_per_s = 4000 / Math.max(1, Date.now() - t1);
     // Let the view settle on the last generation's best before the screenshot.
     await page.waitForTimeout(1500);
     await page.locator("#hexevo-canvas").screenshot({ path: path.join(outDir, `${mode}.png`) });
