@@ -48,8 +48,9 @@ pub struct PageParams {
     pub generations: Option<u32>,
     /// Start evolving as soon as the page is up.
     pub autostart: bool,
-    /// The light theme (`theme=light`; the default is dark, as on the desktop).
-    pub light: bool,
+    /// The theme the address asks for (`theme=light` or `theme=dark`); without one, the
+    /// theme last chosen in this browser, else dark, as on the desktop.
+    pub light: Option<bool>,
 }
 
 impl PageParams {
@@ -75,8 +76,9 @@ impl PageParams {
             generations,
             autostart: q.has("autostart"),
             light: match q.get("theme").as_deref() {
-                None | Some("dark") => false,
-                Some("light") => true,
+                None => None,
+                Some("dark") => Some(false),
+                Some("light") => Some(true),
                 Some(t) => {
                     return Err(format!(
                         "address parameter theme={t}: expected dark or light"
@@ -170,6 +172,16 @@ async fn run(started: f64) -> Result<(), String> {
                 let gpu = cc.wgpu_render_state.clone().ok_or("no wgpu render state")?;
                 set_body_data("backend", &format!("{:?}", gpu.adapter.get_info().backend));
                 view::ColonyGpu::install(&gpu);
+                // The theme chosen last time in this browser (its local storage), unless
+                // the address names one.
+                if let Some(r) = cc.storage.and_then(crate::app::remembered::load) {
+                    if params.light.is_none() {
+                        if let Some(dark) = r.dark {
+                            studio.dark = dark;
+                        }
+                    }
+                    studio.restore(r);
+                }
                 let ctx = cc.egui_ctx.clone();
                 studio.connect(move || ctx.request_repaint())?;
                 if params.autostart {
@@ -217,7 +229,7 @@ fn studio_for(p: &PageParams) -> crate::error::Result<Studio> {
     // The run is held in memory; the folder name only labels it.
     let out = default_out(&env.name, settings.seed);
     let mut studio = Studio::new(base, settings, out)?;
-    studio.dark = !p.light;
+    studio.dark = !p.light.unwrap_or(false);
     // A page has no file system: saves are downloads, loads the file picker.
     studio.set_file_mode(FileMode::Downloads);
     Ok(studio)
@@ -460,6 +472,11 @@ impl PageApp {
 }
 
 impl eframe::App for PageApp {
+    /// What the studio remembers (the theme among it) goes to the browser's local storage.
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        eframe::App::save(&mut self.app, storage);
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         if self.first_frame {

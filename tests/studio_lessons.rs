@@ -633,3 +633,62 @@ fn the_discard_question_in_both_themes() {
     drop(h);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Stale text (issue 24 item 9): closing a lesson clears the status line that named it, and
+/// once the world is edited the replay line no longer quotes the trial's outcome from the
+/// world before the edit ("goal at step N"), it says the trials were recorded before it.
+#[test]
+fn closing_a_lesson_and_editing_the_world_leave_no_stale_text() {
+    use hexevo::app::Action;
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"));
+    h.step();
+    let l = lesson("uv-homing").expect("lesson");
+    h.state_mut()
+        .apply(Action::OpenLesson(l.name.clone()), None);
+    h.step();
+    assert_eq!(
+        h.state().message.as_deref(),
+        Some(format!("lesson: {}", l.title).as_str())
+    );
+    h.state_mut().apply(Action::CloseLesson, None);
+    h.step();
+    assert_eq!(h.state().message, None, "the lesson's line is gone");
+    assert!(h.state().shown.is_some(), "its design stays on show");
+    let outcome =
+        |h: &Harness<'static, Studio>| has_text(h, "goal at step") || has_text(h, "missed (");
+    h.step();
+    assert!(outcome(&h), "the replay line quotes the trial's outcome");
+    h.state_mut().apply(Action::EditWorld(true), None);
+    h.step();
+    assert!(outcome(&h), "opening the editor changes nothing yet");
+    h.state_mut().editor.draft.goal[1] -= 30.0;
+    h.state_mut().apply(Action::WorldEdited, None);
+    h.step();
+    h.step();
+    assert!(!outcome(&h), "no outcome from the world before the edit");
+    assert!(has_text(&h, "recorded before the edit"));
+}
+
+/// The theme chosen is remembered (issue 24 item 9: the page forgot it on a reload): the
+/// toggle records it, and it survives eframe's storage round trip.
+#[test]
+fn the_chosen_theme_is_remembered() {
+    use hexevo::app::Action;
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut h = harness(&tmp.path().join("run"));
+    h.step();
+    assert!(h.state().dark);
+    assert_eq!(h.state().remembered.dark, None, "nothing chosen yet");
+    h.state_mut().apply(Action::ToggleTheme, None);
+    assert_eq!(h.state().remembered.dark, Some(false));
+    let text = serde_json::to_string(&h.state().remembered).unwrap();
+    let back: Remembered = serde_json::from_str(&text).unwrap();
+    assert_eq!(back.dark, Some(false));
+    // A value saved before the theme was remembered still loads.
+    let old: Remembered = serde_json::from_str(r#"{"last_folder":"runs/x"}"#).unwrap();
+    assert_eq!(
+        (old.last_folder.as_deref(), old.dark),
+        (Some("runs/x"), None)
+    );
+}

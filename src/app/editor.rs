@@ -221,6 +221,8 @@ pub struct Editor {
     pub question: Option<Question>,
     /// The draft as opened or last saved: any other draft has unsaved edits.
     clean: Draft,
+    /// The draft as opened: the world the shown design's trials were recorded in.
+    opened: Draft,
     /// The file this session may write without asking: the one it was opened from, or
     /// the last one it saved to (reset when the editor is opened again).
     own_file: Option<PathBuf>,
@@ -241,6 +243,7 @@ impl Editor {
             active: false,
             base: config.clone(),
             clean: draft.clone(),
+            opened: draft.clone(),
             draft,
             selected: None,
             path: default_path(&env.name, &env.name),
@@ -277,6 +280,12 @@ impl Editor {
         if self.path == default_path(&self.opened_name, old) {
             self.path = default_path(&self.opened_name, &self.draft.name);
         }
+    }
+
+    /// Whether the open editor's draft differs from the world it was opened on (the shown
+    /// design's trials were recorded there, so their outcome is not this world's).
+    pub fn changed_since_open(&self) -> bool {
+        self.active && self.draft != self.opened
     }
 
     /// Whether the draft differs from the world as opened or last saved.

@@ -14,6 +14,9 @@ pub const STORAGE_KEY: &str = "hexevo-studio";
 pub struct Remembered {
     /// The run folder last opened in the run browser (put back in its folder field).
     pub last_folder: Option<String>,
+    /// The theme last chosen (true: dark); the page starts in it unless its address names
+    /// one.
+    pub dark: Option<bool>,
 }
 
 /// The remembered state in `storage`, if any was saved (an unreadable value is ignored:

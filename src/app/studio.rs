@@ -1079,6 +1079,7 @@ impl Studio {
             population_matches: self.population_matches_shown(),
             show_population: self.show_population,
             evolving: matches!(self.live.state, RunState::Running | RunState::Paused),
+            world_edited: self.editor.changed_since_open(),
         };
         panels::replay::ui(ui, &mut self.replay, &inputs, out);
         let fitted = self.fitted_scene();
@@ -1204,7 +1205,10 @@ impl Studio {
                 self.command(Command::WantPopulation(on));
             }
             Action::SelectSlot(s) => self.selected_slot = s,
-            Action::ToggleTheme => self.dark = !self.dark,
+            Action::ToggleTheme => {
+                self.dark = !self.dark;
+                self.remembered.dark = Some(self.dark);
+            }
             Action::OpenLab(open) => self.open_lab(open),
             Action::EvolveFromDesign(c) => self.evolve_from_design(c),
             Action::SaveDesign(p) => {
@@ -1225,7 +1229,14 @@ impl Studio {
                     self.message = Some(e.to_string());
                 }
             }
-            Action::CloseLesson => self.lessons.open = None,
+            Action::CloseLesson => {
+                // The status line named the lesson: it is over.
+                if let Some(l) = self.lessons.open.take() {
+                    if self.message.as_deref() == Some(format!("lesson: {}", l.title).as_str()) {
+                        self.message = None;
+                    }
+                }
+            }
             Action::SetPresenter(on) => self.set_presenter(on),
             Action::ShowShortcuts(on) => self.lessons.shortcuts_open = on,
             Action::ReplayPlayPause => {

@@ -24,6 +24,9 @@ pub struct ReplayInputs<'a> {
     pub population_matches: bool,
     /// Whether the cloud is drawn.
     pub show_population: bool,
+    /// Whether the world on show was edited after the shown trials were recorded (their
+    /// outcome is then not this world's, and the line says so instead).
+    pub world_edited: bool,
     /// Whether a live run is under way (with nothing shown, its first generation is due).
     pub evolving: bool,
 }
@@ -128,7 +131,9 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
             let gait = fr.gait.map_or("-", |g| i.gaits.name(g));
             info.push_str(&format!("{rule} \u{b7} {gait}"));
         }
-        if let Some(t) = shown.trials.get(replay.trial) {
+        if i.world_edited {
+            info.push_str(" \u{b7} recorded before the edit");
+        } else if let Some(t) = shown.trials.get(replay.trial) {
             info.push_str(&match t.outcome.reached_at {
                 Some(s) => format!(" \u{b7} goal at step {s}"),
                 None => format!(
