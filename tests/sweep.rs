@@ -373,10 +373,18 @@ fn collect_names_missing_truncated_and_foreign_runs_and_status_counts_failures()
         md.contains("| light_spread_deg=45 | double-ridge | 2 |"),
         "{md}"
     );
-    for cell in ["light_spread_deg-15", "light_spread_deg-45"] {
-        assert!(md.contains(&format!("(figures/{cell}.png)")));
+    for cell in ["light_spread_deg-15", "light_spread_deg-45", "cells"] {
+        assert!(md.contains(&format!("(figures/{cell}.png)")), "{md}");
         let png = std::fs::read(dir.join("figures").join(format!("{cell}.png"))).unwrap();
         assert!(png.starts_with(b"\x89PNG"));
+    }
+    // The figures as drawn (issue 21 item 22), kept for a look.
+    for f in ["light_spread_deg-15.png", "cells.png"] {
+        std::fs::copy(
+            dir.join("figures").join(f),
+            std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("sweep-{f}")),
+        )
+        .unwrap();
     }
 
     let ts = tasks(&dir);

@@ -13,7 +13,9 @@ use crate::experiment::slurm::{check_folder, submit, wait_for_job, SlurmOptions}
 use crate::experiment::sweep::{
     figure_name, run_local, SweepDir, SweepEvent, SweepPlan, TaskEntry, TaskState,
 };
-use crate::render::figures::{plot_curves_with_bands, CurveBand, CurvePanel};
+use crate::render::figures::{
+    plot_curves_figure, plot_named_curves, CurveBand, CurvePanel, CurvesOptions, NamedCurve,
+};
 
 /// `hexevo sweep`.
 #[derive(Debug, Args)]
@@ -523,7 +525,10 @@ fn status(a: SweepStatusArgs) -> Result<()> {
 }
 
 /// Draws one learning-curve figure per cell (a panel per environment: best and mean
-/// averaged over the seeds, each with its 95% bootstrap band) under `DIR/figures/`.
+/// averaged over the seeds, each with its 95% bootstrap band, every panel on the same y
+/// range, the cell named in the title) under `DIR/figures/<cell>.png`, and, with two cells
+/// or more, `figures/cells.png`: every cell's best curve and band in one panel per
+/// environment. Returns how many figures it drew.
 fn cell_figures(dir: &Path, c: &crate::experiment::sweep::Collected) -> Result<usize> {
     let figs = dir.join("figures");
     let mut cells: Vec<&str> = Vec::new();
@@ -561,9 +566,54 @@ fn cell_figures(dir: &Path, c: &crate::experiment::sweep::Collected) -> Result<u
             (1000, 700)
         };
         let path = figs.join(format!("{}.png", figure_name(cell)));
-        plot_curves_with_bands(&panels, &bands, w, h, &path)?;
+        let seeds = groups.iter().map(|g| g.runs).max().unwrap_or(0);
+        let title = format!("cell {cell}: fitness per generation over {seeds} seeds");
+        let options = CurvesOptions {
+            title: Some(&title),
+            shared_y: true,
+            ..CurvesOptions::default()
+        };
+        plot_curves_figure(&panels, &bands, &options, w, h, &path)?;
     }
-    Ok(cells.len())
+    if cells.len() < 2 {
+        return Ok(cells.len());
+    }
+    // Every cell in one figure, a panel per environment (in the order they first appear).
+    let mut envs: Vec<&str> = Vec::new();
+    for g in &c.curves {
+        if !envs.contains(&g.env.as_str()) {
+            envs.push(&g.env);
+        }
+    }
+    let panels: Vec<(String, Vec<NamedCurve>)> = envs
+        .iter()
+        .map(|env| {
+            let curves = c
+                .curves
+                .iter()
+                .filter(|g| g.env == *env)
+                .map(|g| {
+                    let rows = g.rows.iter().map(|(gen, v)| (*gen, v[0], [v[1], v[2]]));
+                    (g.cell.clone(), rows.collect())
+                })
+                .collect();
+            (env.to_string(), curves)
+        })
+        .collect();
+    let (w, h) = if panels.len() > 1 {
+        (1500, 1000)
+    } else {
+        (1000, 700)
+    };
+    plot_named_curves(
+        "every cell: best fitness per generation, mean over seeds with 95% bands",
+        "best fitness",
+        &panels,
+        w,
+        h,
+        &figs.join("cells.png"),
+    )?;
+    Ok(cells.len() + 1)
 }
 
 fn collect(a: SweepCollectArgs) -> Result<()> {

@@ -1376,7 +1376,16 @@ impl SweepDir {
                 let _ = writeln!(md, "- `{}`: {}", rel.display(), s.reason);
             }
         }
-        md.push_str("\n## Learning curves\n\nPer cell, one panel per environment: best and mean fitness per generation, averaged over the seeds, each with its 95% bootstrap band.\n\n");
+        md.push_str("\n## Learning curves\n\nPer cell, one panel per environment: best and mean fitness per generation, averaged over the seeds, each with its 95% bootstrap band; the panels share their y range.\n\n");
+        let drawn = self
+            .list
+            .cells
+            .iter()
+            .filter(|c| curves.iter().any(|g| g.cell == c.id))
+            .count();
+        if drawn > 1 {
+            md.push_str("Every cell's best curve in one figure, a panel per environment:\n\n![every cell](figures/cells.png)\n\n");
+        }
         for c in &self.list.cells {
             if curves.iter().any(|g| g.cell == c.id) {
                 let _ = writeln!(

@@ -210,6 +210,20 @@ pub const CURVES_BEST_RGB: [u8; 3] = [200, 40, 40];
 /// The curve plots' mean-fitness line.
 pub const CURVES_MEAN_RGB: [u8; 3] = [40, 90, 200];
 
+/// A sweep's comparison figure (`figures/cells.png`): one colour per cell, in the cells'
+/// order, cycled past eight (Okabe-Ito: distinguishable with colour blindness; its yellow
+/// darkened to read on white).
+pub const SWEEP_CELLS_RGB: [[u8; 3]; 8] = [
+    [0, 114, 178],
+    [213, 94, 0],
+    [0, 158, 115],
+    [204, 121, 167],
+    [230, 159, 0],
+    [86, 180, 233],
+    [0, 0, 0],
+    [170, 150, 20],
+];
+
 /// The study plots' colour per world setting (Okabe-Ito blue, sky blue, vermillion,
 /// orange: distinguishable with colour blindness).
 pub const STUDY_WORLDS_RGB: [[u8; 3]; 4] =

@@ -317,6 +317,63 @@ pub fn plot_two_curves(
     height: u32,
     path: &Path,
 ) -> Result<(), RenderError> {
+    let options = CurvesOptions {
+        labels,
+        ..CurvesOptions::default()
+    };
+    plot_curves_figure(panels, bands, &options, width, height, path)
+}
+
+/// How a curves figure is drawn beyond its panels ([`plot_curves_figure`]).
+#[derive(Clone, Debug)]
+pub struct CurvesOptions<'a> {
+    /// The legend's names of a row's two values (default `["mean", "best"]`).
+    pub labels: [&'a str; 2],
+    /// A title over all the panels (default none).
+    pub title: Option<&'a str>,
+    /// Whether every panel has the same y range (default false: each fits its own), so that
+    /// panels compare at a glance.
+    pub shared_y: bool,
+}
+
+impl Default for CurvesOptions<'_> {
+    fn default() -> Self {
+        Self {
+            labels: ["mean", "best"],
+            title: None,
+            shared_y: false,
+        }
+    }
+}
+
+/// The y range `(low, high)` that fits a panel's curves and bands.
+fn curve_y_range(rows: &[(u32, f64, f64)], band: Option<&CurveBand>) -> (f64, f64) {
+    let band_hi = band.map_or(0.0, |b| {
+        b.iter().map(|r| r.1[1].max(r.2[1])).fold(0.0, f64::max)
+    });
+    let band_lo = band.map_or(0.0, |b| {
+        b.iter().map(|r| r.1[0].min(r.2[0])).fold(0.0, f64::min)
+    });
+    let ymax = rows.iter().map(|r| r.2).fold(band_hi, f64::max).max(1.0) * 1.05;
+    let ymin = rows
+        .iter()
+        .map(|r| r.1)
+        .fold(f64::INFINITY, f64::min)
+        .min(band_lo)
+        .min(0.0);
+    (ymin, ymax)
+}
+
+/// Panels of two curves each, with bands, a title and shared axes as `options` says.
+pub fn plot_curves_figure(
+    panels: &[CurvePanel],
+    bands: &[CurveBand],
+    options: &CurvesOptions,
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), RenderError> {
+    let labels = options.labels;
     register_plot_font();
     let mut buf = vec![255u8; width as usize * height as usize * 3];
     let err = |e: String| RenderError::Png {
@@ -326,6 +383,24 @@ pub fn plot_two_curves(
     {
         let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        let root = match options.title {
+            Some(t) => {
+                let size = (height as f64 / 32.0).clamp(14.0, 30.0);
+                root.margin(size * 0.5, 0.0, 0.0, 0.0)
+                    .titled(t, ("sans-serif", size))
+                    .map_err(|e| err(e.to_string()))?
+            }
+            None => root,
+        };
+        let shared = options.shared_y.then(|| {
+            panels
+                .iter()
+                .enumerate()
+                .map(|(i, (_, rows))| curve_y_range(rows, bands.get(i)))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |a, b| {
+                    (a.0.min(b.0), a.1.max(b.1))
+                })
+        });
         let n = panels.len().max(1);
         let cols = if n > 4 {
             3
@@ -339,20 +414,8 @@ pub fn plot_two_curves(
         let fs = (height as f64 / rows as f64 / 18.0).clamp(11.0, 28.0);
         for (i, ((title, rows), area)) in panels.iter().zip(areas).enumerate() {
             let band = bands.get(i);
-            let band_hi = band.map_or(0.0, |b| {
-                b.iter().map(|r| r.1[1].max(r.2[1])).fold(0.0, f64::max)
-            });
-            let band_lo = band.map_or(0.0, |b| {
-                b.iter().map(|r| r.1[0].min(r.2[0])).fold(0.0, f64::min)
-            });
             let gmax = rows.iter().map(|r| r.0).max().unwrap_or(1).max(1);
-            let ymax = rows.iter().map(|r| r.2).fold(band_hi, f64::max).max(1.0) * 1.05;
-            let ymin = rows
-                .iter()
-                .map(|r| r.1)
-                .fold(f64::INFINITY, f64::min)
-                .min(band_lo)
-                .min(0.0);
+            let (ymin, ymax) = shared.unwrap_or_else(|| curve_y_range(rows, band));
             let mut chart = ChartBuilder::on(&area)
                 .caption(title, ("sans-serif", fs * 1.2))
                 .margin(fs * 0.6)
@@ -405,6 +468,127 @@ pub fn plot_two_curves(
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], mean.stroke_width(2))
                 });
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .label_font(("sans-serif", fs * 0.8))
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.3))
+                .draw()
+                .map_err(|e| err(e.to_string()))?;
+        }
+        root.present().map_err(|e| err(e.to_string()))?;
+    }
+    let rgb =
+        image::RgbImage::from_raw(width, height, buf).ok_or_else(|| err("buffer size".into()))?;
+    let rgba: RgbaImage = image::DynamicImage::ImageRgb8(rgb).to_rgba8();
+    crate::render::save_png_atomic(&rgba, path)
+}
+
+/// One curve of a comparison figure: its name (a sweep cell's id) and `(generation, value,
+/// [low, high])` rows (a mean over seeds and its interval).
+pub type NamedCurve = (String, Vec<(u32, f64, [f64; 2])>);
+
+/// Panels (one per environment: a title and its curves) of several named curves each, one
+/// colour per name across panels ([`theme::SWEEP_CELLS_RGB`], cycled), each with its band;
+/// every panel on the same y range, under `title`. A sweep's `figures/cells.png`: what a
+/// researcher compares first.
+pub fn plot_named_curves(
+    title: &str,
+    y_desc: &str,
+    panels: &[(String, Vec<NamedCurve>)],
+    width: u32,
+    height: u32,
+    path: &Path,
+) -> Result<(), RenderError> {
+    register_plot_font();
+    let mut buf = vec![255u8; width as usize * height as usize * 3];
+    let err = |e: String| RenderError::Png {
+        path: path.display().to_string(),
+        message: e,
+    };
+    let names: Vec<&str> = {
+        let mut v: Vec<&str> = Vec::new();
+        for (_, curves) in panels {
+            for (n, _) in curves {
+                if !v.contains(&n.as_str()) {
+                    v.push(n);
+                }
+            }
+        }
+        v
+    };
+    let colour = |name: &str| {
+        let k = names.iter().position(|n| *n == name).unwrap_or(0);
+        rgb(theme::SWEEP_CELLS_RGB[k % theme::SWEEP_CELLS_RGB.len()])
+    };
+    let all = || {
+        panels
+            .iter()
+            .flat_map(|(_, c)| c)
+            .flat_map(|(_, rows)| rows)
+    };
+    let ymax = all().map(|r| r.1.max(r.2[1])).fold(1.0, f64::max) * 1.05;
+    let ymin = all().map(|r| r.1.min(r.2[0])).fold(0.0, f64::min);
+    let gmax = all().map(|r| r.0).max().unwrap_or(1).max(1);
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        let size = (height as f64 / 32.0).clamp(14.0, 30.0);
+        let root = root
+            .margin(size * 0.5, 0.0, 0.0, 0.0)
+            .titled(title, ("sans-serif", size))
+            .map_err(|e| err(e.to_string()))?;
+        let n = panels.len().max(1);
+        let cols = if n > 4 {
+            3
+        } else if n > 1 {
+            2
+        } else {
+            1
+        };
+        let rows = n.div_ceil(cols);
+        let areas = root.split_evenly((rows, cols));
+        let fs = (height as f64 / rows as f64 / 18.0).clamp(11.0, 28.0);
+        for ((panel_title, curves), area) in panels.iter().zip(areas) {
+            let mut chart = ChartBuilder::on(&area)
+                .caption(panel_title, ("sans-serif", fs * 1.2))
+                .margin(fs * 0.6)
+                .x_label_area_size(fs * 2.4)
+                .y_label_area_size(fs * 4.0)
+                .build_cartesian_2d(0u32..gmax, ymin..ymax)
+                .map_err(|e| err(e.to_string()))?;
+            chart
+                .configure_mesh()
+                .x_desc("generation")
+                .y_desc(y_desc)
+                .y_label_formatter(&|v| format!("{v:.0}"))
+                .label_style(("sans-serif", fs * 0.8))
+                .axis_desc_style(("sans-serif", fs * 0.9))
+                .light_line_style(rgb(theme::CURVES_GRID_RGB))
+                .draw()
+                .map_err(|e| err(e.to_string()))?;
+            for (name, rows) in curves {
+                let c = colour(name);
+                let mut outline: Vec<(u32, f64)> = rows.iter().map(|r| (r.0, r.2[1])).collect();
+                outline.extend(rows.iter().rev().map(|r| (r.0, r.2[0])));
+                chart
+                    .draw_series(std::iter::once(Polygon::new(outline, c.mix(0.15).filled())))
+                    .map_err(|e| err(e.to_string()))?;
+            }
+            for (name, rows) in curves {
+                let c = colour(name);
+                chart
+                    .draw_series(LineSeries::new(
+                        rows.iter().map(|r| (r.0, r.1)),
+                        c.stroke_width(2),
+                    ))
+                    .map_err(|e| err(e.to_string()))?
+                    .label(name.as_str())
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                    });
+            }
             chart
                 .configure_series_labels()
                 .position(SeriesLabelPosition::LowerRight)
