@@ -681,7 +681,7 @@ fn studio_text_has_glyphs_and_the_plot_a_fixed_frame() {
         (c[0] - f[0]).abs() < 1e-6 && (c[1] - f[1]).abs() < 1e-6,
         "x axes {c:?} {f:?}"
     );
-    assert!(has_text(&h, "successes (right chart)"));
+    assert!(has_text(&h, "successes"));
     // Issue 21 item 12: a block's tooltip says which centre is this trial's (jittered) and
     // which is the environment's.
     let scene = h.state().scene();
@@ -1016,4 +1016,65 @@ fn studio_opens_picked_run_files_and_environment_text() {
         "a bad file changed nothing"
     );
     assert!(!live.exists(), "nothing was written");
+}
+
+/// A small screen (issue 24 item 8: at 1024 x 600 the genome inspector's angle and range
+/// columns, the Experiment panel's fields and the chart legend were cut off for good): the
+/// grids and the legend scroll sideways where they do not fit. The page's studio after one
+/// generation at 1024 x 600 in both themes (`tests/golden/studio_small_{dark,light}.png`).
+#[test]
+fn a_small_screen_in_both_themes() {
+    use hexevo::app::files::Mode;
+    use hexevo::app::worker::Command;
+    use hexevo::app::Action;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("runs/studio-small-snapshot");
+    let _ = std::fs::remove_dir_all(&dir);
+    let a = StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some("runs/studio-small-snapshot".into()),
+        ..Default::default()
+    };
+    let mut s = studio_from_args(&a).expect("studio");
+    s.set_file_mode(Mode::Downloads);
+    s.connect(|| {}).expect("worker");
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    hexevo::app::view::ColonyGpu::install(&rs);
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
+    let mut h = Harness::builder()
+        .with_size([1024.0, 600.0])
+        .renderer(renderer)
+        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), s);
+    h.step();
+    h.state_mut().apply(Action::Command(Command::Step), None);
+    common::studio::step_until(&mut h, "one generation", |s| {
+        s.live.generations_done() == 1 && s.live.state != RunState::Running && s.shown.is_some()
+    });
+    let shown = h.state().shown.clone();
+    h.state_mut().replay.playing = false;
+    h.state_mut().replay.hold_at_end(shown.as_ref());
+    h.remove_cursor();
+    // The cut-off columns are there to scroll to.
+    assert!(has_text(&h, "range (cm)") && has_text(&h, "successes"));
+    for dark in [true, false] {
+        h.state_mut().dark = dark;
+        for _ in 0..3 {
+            h.step();
+        }
+        let img = h.render().expect("render");
+        let name = if dark {
+            "studio_small_dark"
+        } else {
+            "studio_small_light"
+        };
+        if let Err(m) = common::golden::check(name, &img) {
+            let _ = std::fs::remove_dir_all(&dir);
+            panic!("{m}");
+        }
+    }
+    drop(h);
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -59,120 +59,125 @@ pub fn ui(
 
 fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan, files: FileMode) {
     let RunPlan { base, settings, .. } = plan;
-    egui::Grid::new("experiment-grid")
-        .num_columns(2)
-        .spacing([8.0, 4.0])
+    // Sideways scrolling where the panel is narrower than the grid (a small screen).
+    egui::ScrollArea::horizontal()
+        .id_salt("experiment-grid-scroll")
         .show(ui, |ui| {
-            let l = ui.label("Environment");
-            let shipped = SHIPPED_ENVIRONMENTS.iter().any(|(n, _)| *n == settings.env);
-            egui::ComboBox::from_id_salt("env-combo")
-                .selected_text(if shipped {
-                    settings.env.as_str()
-                } else {
-                    "file…"
-                })
-                .show_ui(ui, |ui| {
-                    for (n, _) in SHIPPED_ENVIRONMENTS {
-                        if ui
-                            .selectable_value(&mut settings.env, n.to_string(), n)
-                            .changed()
-                        {
-                            // A shipped name replaces an environment opened as text.
-                            settings.env_text = None;
-                        }
+            egui::Grid::new("experiment-grid")
+                .num_columns(2)
+                .spacing([8.0, 4.0])
+                .show(ui, |ui| {
+                    let l = ui.label("Environment");
+                    let shipped = SHIPPED_ENVIRONMENTS.iter().any(|(n, _)| *n == settings.env);
+                    egui::ComboBox::from_id_salt("env-combo")
+                        .selected_text(if shipped {
+                            settings.env.as_str()
+                        } else {
+                            "file…"
+                        })
+                        .show_ui(ui, |ui| {
+                            for (n, _) in SHIPPED_ENVIRONMENTS {
+                                if ui
+                                    .selectable_value(&mut settings.env, n.to_string(), n)
+                                    .changed()
+                                {
+                                    // A shipped name replaces an environment opened as text.
+                                    settings.env_text = None;
+                                }
+                            }
+                        })
+                        .response
+                        .labelled_by(l.id)
+                        .on_hover_text("the world of the next run: a shipped environment");
+                    ui.end_row();
+                    if files == FileMode::Downloads {
+                        // A page cannot read a path: its files come from the file picker.
+                        ui.label("or TOML file");
+                        ui.label(RichText::new("open one in Files").weak())
+                            .on_hover_text("Files, then Open environment TOML…: a file on this computer");
+                        ui.end_row();
+                    } else {
+                    let l = ui.label("or TOML file");
+                    let mut file = if shipped {
+                        String::new()
+                    } else {
+                        settings.env.clone()
+                    };
+                    if ui
+                        .add(egui::TextEdit::singleline(&mut file).hint_text("path/to/env.toml"))
+                        .labelled_by(l.id)
+                        .on_hover_text("or an environment TOML file (as `hexevo envs show FILE` reads)")
+                        .changed()
+                        && !file.trim().is_empty()
+                    {
+                        settings.env = file;
+                        settings.env_text = None;
                     }
-                })
-                .response
-                .labelled_by(l.id)
-                .on_hover_text("the world of the next run: a shipped environment");
-            ui.end_row();
-            if files == FileMode::Downloads {
-                // A page cannot read a path: its files come from the file picker.
-                ui.label("or TOML file");
-                ui.label(RichText::new("open one in Files").weak())
-                    .on_hover_text("Files, then Open environment TOML…: a file on this computer");
-                ui.end_row();
-            } else {
-            let l = ui.label("or TOML file");
-            let mut file = if shipped {
-                String::new()
-            } else {
-                settings.env.clone()
-            };
-            if ui
-                .add(egui::TextEdit::singleline(&mut file).hint_text("path/to/env.toml"))
-                .labelled_by(l.id)
-                .on_hover_text("or an environment TOML file (as `hexevo envs show FILE` reads)")
-                .changed()
-                && !file.trim().is_empty()
-            {
-                settings.env = file;
-                settings.env_text = None;
-            }
-            ui.end_row();
-            }
-            let l = ui.label("Seed");
-            ui.add(egui::DragValue::new(&mut settings.seed))
-                .labelled_by(l.id)
-                .on_hover_text("the run's seed: the same seed and settings give the same run");
-            ui.end_row();
-            let l = ui.label("Population");
-            ui.add(egui::DragValue::new(&mut settings.population).range(2..=100_000))
-                .labelled_by(l.id)
-                .on_hover_text("individuals per generation");
-            ui.end_row();
-            let l = ui.label("Generations");
-            ui.add(egui::DragValue::new(&mut settings.generations).range(1..=1_000_000))
-                .labelled_by(l.id)
-                .on_hover_text("generations to evaluate");
-            ui.end_row();
-            let l = ui.label("Gait mutation");
-            ui.add(
-                egui::DragValue::new(&mut settings.gait_mutation)
-                    .range(0.0..=1.0)
-                    .speed(0.001)
-                    .max_decimals(4),
-            )
-            .labelled_by(l.id)
-                .on_hover_text("per-bit mutation rate of the gait bits");
-            ui.end_row();
-            let l = ui.label("Mutation (success)");
-            ui.add(
-                egui::DragValue::new(&mut settings.mutation_after_success)
-                    .range(0.0..=1.0)
-                    .speed(0.001)
-                    .max_decimals(4),
-            )
-            .labelled_by(l.id)
-                .on_hover_text("per-bit rate of the other bits after a generation in which an individual reached the goal");
-            ui.end_row();
-            let l = ui.label("Mutation (no success)");
-            ui.add(
-                egui::DragValue::new(&mut settings.mutation_no_success)
-                    .range(0.0..=1.0)
-                    .speed(0.001)
-                    .max_decimals(4),
-            )
-            .labelled_by(l.id)
-                .on_hover_text("per-bit rate of the other bits after a generation without a success");
-            ui.end_row();
-            let l = ui.label("Goal bonus");
-            ui.add(egui::DragValue::new(&mut settings.goal_bonus).speed(10.0))
-                .labelled_by(l.id)
-                .on_hover_text("fitness added when a trial reaches the goal");
-            ui.end_row();
-            let l = ui.label("Noise profile");
-            egui::ComboBox::from_id_salt("profile-combo")
-                .selected_text(settings.profile.as_str())
-                .show_ui(ui, |ui| {
-                    for n in base.profiles.keys() {
-                        ui.selectable_value(&mut settings.profile, n.clone(), n);
+                    ui.end_row();
                     }
-                })
-                .response
-                .labelled_by(l.id)
-                .on_hover_text("the noise of training's trials: `paper` or the noisier `reality-gap`");
-            ui.end_row();
+                    let l = ui.label("Seed");
+                    ui.add(egui::DragValue::new(&mut settings.seed))
+                        .labelled_by(l.id)
+                        .on_hover_text("the run's seed: the same seed and settings give the same run");
+                    ui.end_row();
+                    let l = ui.label("Population");
+                    ui.add(egui::DragValue::new(&mut settings.population).range(2..=100_000))
+                        .labelled_by(l.id)
+                        .on_hover_text("individuals per generation");
+                    ui.end_row();
+                    let l = ui.label("Generations");
+                    ui.add(egui::DragValue::new(&mut settings.generations).range(1..=1_000_000))
+                        .labelled_by(l.id)
+                        .on_hover_text("generations to evaluate");
+                    ui.end_row();
+                    let l = ui.label("Gait mutation");
+                    ui.add(
+                        egui::DragValue::new(&mut settings.gait_mutation)
+                            .range(0.0..=1.0)
+                            .speed(0.001)
+                            .max_decimals(4),
+                    )
+                    .labelled_by(l.id)
+                        .on_hover_text("per-bit mutation rate of the gait bits");
+                    ui.end_row();
+                    let l = ui.label("Mutation (success)");
+                    ui.add(
+                        egui::DragValue::new(&mut settings.mutation_after_success)
+                            .range(0.0..=1.0)
+                            .speed(0.001)
+                            .max_decimals(4),
+                    )
+                    .labelled_by(l.id)
+                        .on_hover_text("per-bit rate of the other bits after a generation in which an individual reached the goal");
+                    ui.end_row();
+                    let l = ui.label("Mutation (no success)");
+                    ui.add(
+                        egui::DragValue::new(&mut settings.mutation_no_success)
+                            .range(0.0..=1.0)
+                            .speed(0.001)
+                            .max_decimals(4),
+                    )
+                    .labelled_by(l.id)
+                        .on_hover_text("per-bit rate of the other bits after a generation without a success");
+                    ui.end_row();
+                    let l = ui.label("Goal bonus");
+                    ui.add(egui::DragValue::new(&mut settings.goal_bonus).speed(10.0))
+                        .labelled_by(l.id)
+                        .on_hover_text("fitness added when a trial reaches the goal");
+                    ui.end_row();
+                    let l = ui.label("Noise profile");
+                    egui::ComboBox::from_id_salt("profile-combo")
+                        .selected_text(settings.profile.as_str())
+                        .show_ui(ui, |ui| {
+                            for n in base.profiles.keys() {
+                                ui.selectable_value(&mut settings.profile, n.clone(), n);
+                            }
+                        })
+                        .response
+                        .labelled_by(l.id)
+                        .on_hover_text("the noise of training's trials: `paper` or the noisier `reality-gap`");
+                    ui.end_row();
+                });
         });
 }
 

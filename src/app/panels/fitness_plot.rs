@@ -22,8 +22,11 @@ pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) -> ([f64; 4], [f64; 4]
         view::color32_of(theme::PLOT_MIN),
         view::color32_of(theme::PLOT_SUCCESS),
     );
-    // One row (clipped when narrow), so the plot keeps its height.
-    ui.horizontal(|ui| {
+    // One row, so the plot keeps its height; on a narrow screen it scrolls sideways rather
+    // than cutting the legend off.
+    egui::ScrollArea::horizontal()
+        .id_salt("fitness-legend-scroll")
+        .show(ui, |ui| ui.horizontal(|ui| {
         let mut follow = s.live.follow_live;
         if s.browsing().is_none()
             && ui
@@ -38,15 +41,15 @@ pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) -> ([f64; 4], [f64; 4]
             ("best", best_c),
             ("mean", mean_c),
             ("min", min_c),
-            ("successes (right chart)", succ_c),
+            ("successes", succ_c),
         ] {
             swatch_ui(ui, c);
             ui.label(name).on_hover_text(match name {
                 "best" | "mean" | "min" => "fitness of the generation's individuals",
-                _ => "individuals that reached the goal in at least one trial: a count on its own axis, 0 to the population",
+                _ => "individuals that reached the goal in at least one trial: the right chart, a count from 0 to the population",
             });
         }
-    });
+    }));
     let (total, fmax) = s.plot_axes();
     let pts = |f: fn(&(u32, f64, f64, f64, u32)) -> f64| -> PlotPoints<'static> {
         rows.iter().map(|r| [r.0 as f64, f(r)]).collect()

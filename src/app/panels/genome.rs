@@ -65,61 +65,66 @@ fn genome_grid_ui(
     let fired = frame.and_then(|f| f.rule);
     let world = s.world();
     let gaits = &world.gaits;
-    egui::Grid::new("genome-grid")
-        .striped(true)
-        .num_columns(7)
-        .spacing([8.0, 3.0])
+    // Sideways scrolling where the panel is narrower than the grid (a small screen).
+    egui::ScrollArea::horizontal()
+        .id_salt("genome-grid-scroll")
         .show(ui, |ui| {
-            for (h, tip) in GENOME_COLUMNS {
-                ui.strong(h).on_hover_text(tip);
-            }
-            ui.end_row();
-            for slot in 0..SLOT_COUNT {
-                let g = shown.design.sensors[slot];
-                let kind = SensorKind::of_slot(slot);
-                let selected = s.selected_slot == Some(slot);
-                let detecting = frame.is_some_and(|f| f.detections[slot]);
-                let is_fired = fired == Some(slot as u8);
-                let mut num = RichText::new(format!("{slot}"));
-                if detecting {
-                    num = num.color(hl).strong();
-                }
-                if ui
-                    .selectable_label(selected, num)
-                    .on_hover_text("select: highlight this sensor in the view")
-                    .clicked()
-                {
-                    out.push(Action::SelectSlot(if selected { None } else { Some(slot) }));
-                }
-                ui.label(kind.name());
-                ui.label(mount_name(slot));
-                ui.label(if g.enabled { "on" } else { "off" });
-                ui.label(format!("{}°", g.angle_deg));
-                ui.label(match kind {
-                    SensorKind::Tactile => format!("{:.0}", world.sensors.tactile_length),
-                    _ => format!("{:.0}", shown.design.range(slot, &world.sensors)),
+            egui::Grid::new("genome-grid")
+                .striped(true)
+                .num_columns(7)
+                .spacing([8.0, 3.0])
+                .show(ui, |ui| {
+                    for (h, tip) in GENOME_COLUMNS {
+                        ui.strong(h).on_hover_text(tip);
+                    }
+                    ui.end_row();
+                    for slot in 0..SLOT_COUNT {
+                        let g = shown.design.sensors[slot];
+                        let kind = SensorKind::of_slot(slot);
+                        let selected = s.selected_slot == Some(slot);
+                        let detecting = frame.is_some_and(|f| f.detections[slot]);
+                        let is_fired = fired == Some(slot as u8);
+                        let mut num = RichText::new(format!("{slot}"));
+                        if detecting {
+                            num = num.color(hl).strong();
+                        }
+                        if ui
+                            .selectable_label(selected, num)
+                            .on_hover_text("select: highlight this sensor in the view")
+                            .clicked()
+                        {
+                            out.push(Action::SelectSlot(if selected { None } else { Some(slot) }));
+                        }
+                        ui.label(kind.name());
+                        ui.label(mount_name(slot));
+                        ui.label(if g.enabled { "on" } else { "off" });
+                        ui.label(format!("{}°", g.angle_deg));
+                        ui.label(match kind {
+                            SensorKind::Tactile => format!("{:.0}", world.sensors.tactile_length),
+                            _ => format!("{:.0}", shown.design.range(slot, &world.sensors)),
+                        });
+                        let mut gait = RichText::new(gaits.name(g.gait));
+                        if is_fired {
+                            gait = gait.color(hl).strong();
+                        } else if !g.enabled {
+                            gait = gait.weak();
+                        }
+                        ui.label(gait);
+                        ui.end_row();
+                    }
+                    ui.label("12");
+                    ui.label("default");
+                    ui.label("-");
+                    ui.label("-");
+                    ui.label("-");
+                    ui.label("-");
+                    let mut gait = RichText::new(gaits.name(shown.design.default_gait));
+                    if fired == Some(DEFAULT_RULE) {
+                        gait = gait.color(hl).strong();
+                    }
+                    ui.label(gait);
+                    ui.end_row();
                 });
-                let mut gait = RichText::new(gaits.name(g.gait));
-                if is_fired {
-                    gait = gait.color(hl).strong();
-                } else if !g.enabled {
-                    gait = gait.weak();
-                }
-                ui.label(gait);
-                ui.end_row();
-            }
-            ui.label("12");
-            ui.label("default");
-            ui.label("-");
-            ui.label("-");
-            ui.label("-");
-            ui.label("-");
-            let mut gait = RichText::new(gaits.name(shown.design.default_gait));
-            if fired == Some(DEFAULT_RULE) {
-                gait = gait.color(hl).strong();
-            }
-            ui.label(gait);
-            ui.end_row();
         });
 }
 
