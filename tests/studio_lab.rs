@@ -665,3 +665,40 @@ fn lab_in_the_page_saves_as_a_download_and_loads_from_the_picker() {
     // The studio keeps running: a frame after all this draws.
     h.step();
 }
+
+/// A run's `generations.csv` opened alone (the page's picker; issue 24 item 5) is shown in
+/// the applied world and says so, and it cannot be continued (the file holds neither its
+/// world nor a checkpoint): Continue is refused in words, nothing restarts from generation 0.
+#[test]
+fn a_run_file_opened_alone_says_its_world_is_unknown_and_cannot_be_continued() {
+    use hexevo::app::studio::CANNOT_CONTINUE_A_FILE;
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let run = tmp.path().join("cli");
+    common::run::evolve(
+        &run,
+        &["--env", "open", "--seed", "2", "--generations", "3"],
+    );
+    let csv = std::fs::read_to_string(run.join("generations.csv")).unwrap();
+    let mut h = harness(&tmp.path().join("run"), "double-ridge");
+    h.step();
+    h.state_mut().apply(
+        Action::OpenRunText {
+            name: "generations.csv".into(),
+            text: csv,
+        },
+        None,
+    );
+    h.step();
+    let b = h.state().browsing().expect("browsing");
+    assert!(b.from_file && b.curves.len() == 3);
+    assert!(
+        common::studio::has_text(&h, "its world is not in the file: shown in double-ridge"),
+        "{:?}",
+        common::studio::all_texts(&h)
+    );
+    h.state_mut().apply(Action::ContinueBrowsed(None), None);
+    h.step();
+    assert_eq!(h.state().message.as_deref(), Some(CANNOT_CONTINUE_A_FILE));
+    assert!(h.state().browsing().is_some(), "still browsing the file");
+    assert_eq!(h.state().live.generations_done(), 0, "nothing restarted");
+}

@@ -21,6 +21,10 @@ pub struct Browsed {
     pub eval_seed: u64,
     /// Its configuration and environment (what the Experiment panel shows while browsing).
     pub inputs: RunInputs,
+    /// Opened from a lone file (the page's picker) rather than a run folder: the file holds
+    /// neither the run's world and settings nor a checkpoint, so it is shown in the applied
+    /// world and cannot be continued.
+    pub from_file: bool,
 }
 
 impl Browsed {

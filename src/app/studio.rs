@@ -47,6 +47,11 @@ pub use super::automation::{save_screenshot, Automation};
 pub use super::panels::colony_view::ViewGeometry;
 pub use super::settings::{default_out, RunPlan, Settings};
 
+/// Why a run opened from a lone file cannot be continued.
+pub const CANNOT_CONTINUE_A_FILE: &str = "a run opened from its file alone cannot be \
+    continued: the file holds neither its world and settings nor its checkpoint (continue \
+    it where its folder is, with the desktop studio or hexevo evolve --resume)";
+
 /// Where the studio's data comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Source {
@@ -365,6 +370,10 @@ impl Studio {
     /// all, or to its own count): the same folder, resumed from its checkpoint, exactly
     /// as `hexevo evolve --resume DIR [--generations N]`.
     pub fn continue_browsed(&mut self, extend_to: Option<u32>) {
+        if self.browsed.as_ref().is_some_and(|b| b.from_file) {
+            self.message = Some(CANNOT_CONTINUE_A_FILE.to_string());
+            return;
+        }
         let Some(b) = self.browsed.take() else {
             return;
         };
@@ -499,7 +508,7 @@ impl Studio {
         let inputs = dir.inputs()?;
         let curves = dir.curves()?;
         let best = dir.best().ok();
-        self.browse(path, inputs, curves, best)
+        self.browse(path, inputs, curves, best, false)
     }
 
     /// Opens a run's file read-only without its folder (a browser's file picker): its
@@ -523,7 +532,7 @@ impl Studio {
         } else {
             (parse_curves(text, name)?, None)
         };
-        self.browse(Path::new(name), inputs, curves, best)
+        self.browse(Path::new(name), inputs, curves, best, true)
     }
 
     /// Shows a run read-only: its inputs, curve rows and final best, as opened from `path`.
@@ -533,6 +542,7 @@ impl Studio {
         inputs: RunInputs,
         curves: Vec<CurveRow>,
         best: Option<Chromosome>,
+        from_file: bool,
     ) -> Result<()> {
         let problem = Arc::new(problem_of(&inputs)?);
         // Continue to the run's own count; a finished run offers to double it.
@@ -552,6 +562,7 @@ impl Studio {
             best,
             eval_seed: inputs.config.evaluation.seed,
             inputs,
+            from_file,
         });
         self.set_source(Source::Browse);
         self.remembered.last_folder = Some(path.display().to_string());

@@ -21,7 +21,14 @@ pub fn ui(
 ) {
     if let Some(b) = browsing {
         let shown = Settings::of(&b.inputs.config, &b.inputs.env.name);
-        ui.label(RichText::new("The browsed run's settings (read-only):").weak());
+        ui.label(
+            RichText::new(if b.from_file {
+                "A run's file holds no settings: it is shown with these (read-only):"
+            } else {
+                "The browsed run's settings (read-only):"
+            })
+            .weak(),
+        );
         settings_grid_ro(ui, &shown);
         return;
     }

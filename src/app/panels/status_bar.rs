@@ -11,6 +11,14 @@ pub fn ui(ui: &mut Ui, s: &Studio) {
     let page = s.file_mode() == crate::app::files::Mode::Downloads;
     ui.horizontal(|ui| {
         match (s.browsing(), &s.live.run_dir) {
+            (Some(b), _) if b.from_file => {
+                ui.label(format!(
+                    "browsing {} (read-only; its world is not in the file: shown in {}): {} generations",
+                    b.dir.display(),
+                    b.inputs.env.name,
+                    b.curves.len()
+                ));
+            }
             (Some(b), _) => {
                 ui.label(format!(
                     "browsing {} (read-only): {}",

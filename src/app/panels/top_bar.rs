@@ -131,11 +131,16 @@ fn browse_bar_ui(
         "Continue".to_string()
     };
     if ui
-        .add_enabled(n > done, egui::Button::new(label))
+        .add_enabled(n > done && !b.from_file, egui::Button::new(label))
         .on_hover_text(
             "make this run the live run and evolve it on in its own folder, resumed from \
              its checkpoint (set the count in the Run browser)",
         )
+        .on_disabled_hover_text(if b.from_file {
+            crate::app::studio::CANNOT_CONTINUE_A_FILE
+        } else {
+            "the run already has that many generations: raise the count in the Run browser"
+        })
         .clicked()
     {
         out.push(Action::ContinueBrowsed((n != total).then_some(n)));
