@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds the studio's static site into dist/ (hexevo.js, hexevo_bg.wasm, index.html):
+# Builds the studio's static site into dist/ (hexevo.js, hexevo_bg.wasm, index.html,
+# worker.js: the page's GA worker, the same module):
 #
 #   cargo build --target wasm32-unknown-unknown --release   (the hexevo binary's page entry)
 #   wasm-bindgen --target web                                (JS glue; must equal Cargo.lock's)
@@ -36,6 +37,7 @@ wasm-bindgen --target web --no-typescript --out-dir dist.tmp --out-name hexevo "
 # ("WebAssembly.Table.set(): Argument 1 is invalid for table"), seen in the browser test.
 opt="no wasm-opt: Debian's binaryen 108 breaks the module"
 cp web/index.html dist.tmp/index.html
+cp web/worker.js dist.tmp/worker.js
 rm -rf dist
 mv dist.tmp dist
 size=$(stat -c %s dist/hexevo_bg.wasm)

@@ -141,6 +141,11 @@ fn show_no_gpu(why: &str) {
 /// The page's entry point (the binary's `main` on wasm32): starts the studio on the
 /// page's canvas, or explains why it cannot.
 pub fn start() {
+    // The same module runs the page's GA worker (`worker.js`): a worker has no window.
+    if web_sys::window().is_none() {
+        crate::app::page_worker::run_worker_scope();
+        return;
+    }
     let started = now_ms();
     wasm_bindgen_futures::spawn_local(async move {
         if let Err(e) = run(started).await {
@@ -282,6 +287,7 @@ impl PageApp {
             &self.app.studio.live.generations_done().to_string(),
         );
         set_body_data("frame-stats", &self.app.studio.frame_stats_line());
+        set_body_data("ga", w.runs_in());
     }
 
     /// A file of the live run, if it has been written.

@@ -21,6 +21,7 @@ fn spec(out: &Path, seed: u64, pause_at: Option<u32>) -> RunSpec {
         out: out.to_path_buf(),
         pause_at,
         extend_to: None,
+        in_memory: false,
     }
 }
 

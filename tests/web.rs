@@ -77,7 +77,7 @@ fn count_near(img: &image::RgbaImage, want: [u8; 3], tol: i32) -> usize {
 fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_explains_without() {
     let root = root();
     let dist = root.join("dist");
-    for f in ["index.html", "hexevo.js", "hexevo_bg.wasm"] {
+    for f in ["index.html", "hexevo.js", "hexevo_bg.wasm", "worker.js"] {
         assert!(
             dist.join(f).is_file(),
             "dist/{f} is missing: the site is not built; {SETUP}"
@@ -114,7 +114,6 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
     // What the command line writes for the same run (on one thread: the page has one).
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("run");
-    let cli_started = std::time::Instant::now();
     let evolve = Command::cargo_bin("hexevo")
         .unwrap()
         .args([
@@ -133,7 +132,6 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
         .output()
         .unwrap();
     assert!(evolve.status.success(), "{evolve:?}");
-    let cli_generations_per_s = 5.0 / cli_started.elapsed().as_secs_f64();
     let cli_csv = std::fs::read_to_string(run.join("generations.csv")).unwrap();
     assert_eq!(cli_csv.lines().count(), 6, "{cli_csv}");
 
@@ -169,6 +167,44 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
     assert!(why.contains("through WebGPU or WebGL2"), "{seen}");
     assert_eq!(seen["canvas_left"], false, "{seen}");
 
+    // The page's GA throughput over 40 generations, beside the command line's on one
+    // thread (issue 24 item 2's target is >= 1/3); printed, never asserted (the machine's
+    // load decides it). The 40 generations must still be the command line's, byte for byte.
+    let run40 = tmp.path().join("run40");
+    let t40 = std::time::Instant::now();
+    let evolve40 = Command::cargo_bin("hexevo")
+        .unwrap()
+        .args([
+            "evolve",
+            "--threads",
+            "1",
+            "--env",
+            "central-mountain",
+            "--seed",
+            "1",
+        ])
+        .args(["--generations", "40", "--out"])
+        .arg(&run40)
+        .output()
+        .unwrap();
+    assert!(evolve40.status.success(), "{evolve40:?}");
+    let cli40 = 40.0 / t40.elapsed().as_secs_f64();
+    let seen = drive("speed");
+    assert_eq!(
+        seen["ga"], "web-worker",
+        "the GA runs in a Web Worker: {seen}"
+    );
+    let page40 = seen["page_generations_per_s"].as_f64().unwrap_or(0.0);
+    eprintln!(
+        "speed: the page (its Web Worker) {page40:.1} generations/s over generations 1..40, `hexevo evolve --threads 1` {cli40:.1} generations/s (40 generations, start-up included): {:.2} of it",
+        page40 / cli40
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("speed.csv")).unwrap(),
+        std::fs::read_to_string(run40.join("generations.csv")).unwrap(),
+        "the page's 40 generations differ from hexevo evolve's"
+    );
+
     for (mode, backend) in [("webgpu", "BrowserWebGpu"), ("webgl", "Gl")] {
         let seen = drive(mode);
         let report = seen.to_string();
@@ -177,12 +213,9 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
             "{mode}: backend {}, first frame {} ms after the page's navigation ({} ms after the module started), 5 generations {} ms after navigation; frame work: {}",
             seen["backend"], seen["first_frame_since_load_ms"], seen["first_frame_ms"], seen["five_generations_ms"], seen["frame_stats"]
         );
-        // The page's GA throughput beside the command line's on one thread (issue 24 item
-        // 2's target is >= 1/3); printed, never asserted (the machine's load decides it).
-        let page_rate = seen["page_generations_per_s"].as_f64().unwrap_or(0.0);
-        eprintln!(
-            "{mode}: page {page_rate:.2} generations/s (generations 1..5), `hexevo evolve --threads 1` {cli_generations_per_s:.2} generations/s (5 generations, start-up included): {:.2} of it",
-            page_rate / cli_generations_per_s
+        assert_eq!(
+            seen["ga"], "web-worker",
+            "{mode}: the GA runs in a Web Worker: {report}"
         );
         assert_eq!(seen["backend"], backend, "{mode}: wrong backend: {report}");
 

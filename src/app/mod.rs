@@ -28,6 +28,7 @@ pub mod frame_stats;
 pub mod lab;
 pub mod lessons;
 pub mod live;
+pub mod page_worker;
 pub mod panels;
 pub mod remembered;
 pub mod replay;

@@ -257,6 +257,7 @@ impl Studio {
             out: self.plan.out.clone(),
             pause_at: self.automation.options.exit_after,
             extend_to: self.plan.continue_to,
+            in_memory: self.files.mode() == FileMode::Downloads,
         })
     }
 

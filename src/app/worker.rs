@@ -20,6 +20,7 @@ use std::time::Duration;
 use web_time::Instant;
 
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use crate::experiment::run::{RunDir, Runner, SliceProgress};
 use crate::experiment::ExperimentConfig;
@@ -27,7 +28,7 @@ use crate::ga::{Chromosome, Problem, Summary};
 use crate::sim::{record_trial, Design, Environment, Trajectory};
 
 /// What a new run is made of.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RunSpec {
     /// The resolved configuration (seed, GA settings, profile, ...).
     pub config: ExperimentConfig,
@@ -41,11 +42,15 @@ pub struct RunSpec {
     /// (its `config.toml` is rewritten, as `hexevo evolve --resume DIR --generations N`
     /// does). `None` keeps the folder's own count.
     pub extend_to: Option<u32>,
+    /// Hold the run in memory instead of a folder (a page, which has no file system; its
+    /// files are downloadable): `out` then only names it.
+    #[serde(default)]
+    pub in_memory: bool,
 }
 
 /// How fast a running evolution goes. Pacing only waits between generations in the
 /// worker; the GA computes exactly the same generations at any pace.
-#[derive(Clone, Copy, Debug, PartialEq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
 pub enum Pace {
     /// One generation after the other, as fast as the machine can.
     #[default]
@@ -69,7 +74,7 @@ impl Pace {
 }
 
 /// A command from the UI to the worker.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub enum Command {
     /// Evolve continuously (creating the run folder first if needed).
     Start,
@@ -94,7 +99,7 @@ pub enum Command {
 }
 
 /// The worker's state, as the UI shows it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum RunState {
     /// A run is prepared but nothing was evaluated since it was set up or paused.
     Idle,
@@ -139,7 +144,7 @@ pub struct BestDesign {
 }
 
 /// Every individual's path in its first training trial of one generation.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PopulationPaths {
     /// Generation index.
     pub generation: u32,
@@ -185,7 +190,9 @@ pub struct WorkerHandle {
     #[cfg(not(target_arch = "wasm32"))]
     thread: Option<JoinHandle<()>>,
     #[cfg(target_arch = "wasm32")]
-    inline: std::rc::Rc<page_loop::Inline>,
+    inline: Option<std::rc::Rc<page_loop::Inline>>,
+    #[cfg(target_arch = "wasm32")]
+    remote: Option<super::page_worker::Remote>,
 }
 
 /// How long one slice of the page's GA may run before it yields to the browser (input,
@@ -211,30 +218,32 @@ impl WorkerHandle {
     ) -> std::io::Result<Self> {
         let (ctx, crx) = channel();
         let (etx, erx) = channel();
-        let worker = Worker {
-            spec,
-            runner: None,
-            state: RunState::Idle,
-            want_population: false,
-            pace: Pace::Fastest,
-            next_due: None,
-            step_pending: false,
-            generation_started: None,
-            events: etx,
-            wake: Box::new(wake),
-            pool: None,
-        };
         #[cfg(target_arch = "wasm32")]
         {
             let _ = threads;
-            Ok(Self {
-                commands: ctx,
-                events: erx,
-                inline: std::rc::Rc::new(page_loop::Inline::new(worker, crx)),
-            })
+            // A Web Worker of its own where the browser has module workers; else the
+            // page's thread, between frames.
+            match super::page_worker::Remote::start() {
+                Ok(w) => Ok(Self {
+                    commands: ctx,
+                    events: erx,
+                    inline: None,
+                    remote: Some(super::page_worker::Remote::new(w, spec, wake)),
+                }),
+                Err(_) => {
+                    let worker = Worker::new(spec, etx, Box::new(wake));
+                    Ok(Self {
+                        commands: ctx,
+                        events: erx,
+                        inline: Some(std::rc::Rc::new(page_loop::Inline::new(worker, crx))),
+                        remote: None,
+                    })
+                }
+            }
         }
         #[cfg(not(target_arch = "wasm32"))]
         {
+            let worker = Worker::new(spec, etx, Box::new(wake));
             let thread = std::thread::Builder::new()
                 .name("hexevo-evolution".into())
                 .spawn(move || {
@@ -259,16 +268,40 @@ impl WorkerHandle {
         }
     }
 
+    /// Where the GA runs: "thread" (the desktop's worker thread), "web-worker" (a page's
+    /// Web Worker) or "page-thread" (a page without module workers, between frames).
+    pub fn runs_in(&self) -> &'static str {
+        #[cfg(target_arch = "wasm32")]
+        return if self.remote.is_some() {
+            "web-worker"
+        } else {
+            "page-thread"
+        };
+        #[cfg(not(target_arch = "wasm32"))]
+        "thread"
+    }
+
     /// Sends a command (ignored if the worker has ended). In a browser it also starts the
     /// page's GA loop if it is not going.
     pub fn send(&self, c: Command) {
+        #[cfg(target_arch = "wasm32")]
+        if let Some(r) = &self.remote {
+            r.send(c);
+            return;
+        }
         let _ = self.commands.send(c);
         #[cfg(target_arch = "wasm32")]
-        page_loop::kick(&self.inline);
+        if let Some(i) = &self.inline {
+            page_loop::kick(i);
+        }
     }
 
     /// Every event received since the last call, without waiting.
     pub fn drain(&self) -> Vec<Event> {
+        #[cfg(target_arch = "wasm32")]
+        if let Some(r) = &self.remote {
+            return r.drain();
+        }
         let mut out = Vec::new();
         while let Ok(e) = self.events.try_recv() {
             out.push(e);
@@ -282,7 +315,12 @@ impl WorkerHandle {
         #[cfg(target_arch = "wasm32")]
         {
             let _ = timeout;
-            self.inline.pump(FRAME_BUDGET);
+            if let Some(r) = &self.remote {
+                return r.next_event();
+            }
+            if let Some(i) = &self.inline {
+                i.pump(FRAME_BUDGET);
+            }
             self.events.try_recv().ok()
         }
         #[cfg(not(target_arch = "wasm32"))]
@@ -297,7 +335,10 @@ impl WorkerHandle {
     ) -> Option<R> {
         #[cfg(target_arch = "wasm32")]
         {
-            let inline = self.inline.state.borrow();
+            if let Some(r) = &self.remote {
+                return r.with_files(f);
+            }
+            let inline = self.inline.as_ref()?.state.borrow();
             inline.0.runner.as_ref().and_then(|r| r.files()).map(f)
         }
         #[cfg(not(target_arch = "wasm32"))]
@@ -414,7 +455,7 @@ enum Handled {
     Shutdown,
 }
 
-struct Worker {
+pub(crate) struct Worker {
     spec: RunSpec,
     runner: Option<Runner>,
     state: RunState,
@@ -435,7 +476,7 @@ struct Worker {
 /// otherwise creates one there.
 fn open_or_create(spec: &RunSpec) -> crate::error::Result<Runner> {
     // A page has no file system: its run is held in memory (the same files, downloadable).
-    if cfg!(target_arch = "wasm32") {
+    if spec.in_memory || cfg!(target_arch = "wasm32") {
         return Runner::in_memory(&spec.config, &spec.env);
     }
     // The runner keeps the folder's lock while the run is the studio's live run, so the
@@ -455,6 +496,58 @@ fn open_or_create(spec: &RunSpec) -> crate::error::Result<Runner> {
 }
 
 impl Worker {
+    /// A worker for `spec` with no run yet, sending its events to `events` and calling
+    /// `wake` after each.
+    pub(crate) fn new(spec: RunSpec, events: Sender<Event>, wake: Box<dyn Fn() + Send>) -> Self {
+        Worker {
+            spec,
+            runner: None,
+            state: RunState::Idle,
+            want_population: false,
+            pace: Pace::Fastest,
+            next_due: None,
+            step_pending: false,
+            generation_started: None,
+            events,
+            wake,
+            pool: None,
+        }
+    }
+
+    /// Applies a command from the UI (a page's worker scope; the thread's loop uses
+    /// `handle`).
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    pub(crate) fn handle_command(&mut self, c: Command) {
+        let _ = self.handle(c);
+    }
+
+    /// The run's files while it is held in memory.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    pub(crate) fn files(&self) -> Option<&crate::experiment::run::RunFiles> {
+        self.runner.as_ref().and_then(|r| r.files())
+    }
+
+    /// When the worker next has work: at once (a pending step, or a running run that is
+    /// due), after a wait (a slower pace), or `None` until the next command.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    pub(crate) fn wants_time(&self) -> Option<Duration> {
+        if self.step_pending {
+            return Some(Duration::ZERO);
+        }
+        if self.state != RunState::Running {
+            return None;
+        }
+        Some(self.next_due.map_or(Duration::ZERO, |t| {
+            t.saturating_duration_since(Instant::now())
+        }))
+    }
+
+    /// Evolves for up to `budget` (in slices of a generation), sending what it gives.
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    pub(crate) fn evolve_for(&mut self, budget: Duration) {
+        self.advance(Some(budget));
+    }
+
     fn send(&self, e: Event) {
         let _ = self.events.send(e);
         (self.wake)();

@@ -637,7 +637,7 @@ pub fn problem(inputs: &RunInputs) -> Result<Problem> {
 
 /// A run folder's files held in memory, by file name: what a [`RunDir`] of the same run
 /// holds on disk, byte for byte (a run in a browser page, which has no file system).
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunFiles {
     files: BTreeMap<String, String>,
 }
@@ -655,6 +655,20 @@ impl RunFiles {
 
     fn put(&mut self, name: &str, text: String) {
         self.files.insert(name.to_string(), text);
+    }
+
+    /// The run's configuration and environment, read from its `config.toml` and
+    /// `environment.toml` exactly as [`Runner::in_memory`] reads them back (so a copy of the
+    /// files, such as the page's, gives the run's own problem).
+    pub fn inputs(&self) -> Result<RunInputs> {
+        let text = |name: &str| {
+            self.files.get(name).ok_or_else(|| {
+                crate::error::Error::input(format!("{name}: not among the run's files"))
+            })
+        };
+        let config = ExperimentConfig::from_resolved(text("config.toml")?, "config.toml")?;
+        let env = parse_environment(text("environment.toml")?, "environment.toml", &config)?;
+        Ok(RunInputs { config, env })
     }
 }
 
@@ -792,13 +806,7 @@ impl Runner {
         files.put("config.toml", config.to_toml());
         files.put("environment.toml", environment_toml(env));
         files.put("generations.csv", format!("{CSV_HEADER}\n"));
-        let config = ExperimentConfig::from_resolved(&files.files["config.toml"], "config.toml")?;
-        let env = parse_environment(
-            &files.files["environment.toml"],
-            "environment.toml",
-            &config,
-        )?;
-        let inputs = RunInputs { config, env };
+        let inputs = files.inputs()?;
         let problem = problem(&inputs)?;
         Ok(Self {
             store: Store::Memory(files),

@@ -56,7 +56,7 @@ pub struct Generation {
 }
 
 /// A generation's report line (one row of `generations.csv`).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Summary {
     /// Generation number.
     pub generation: u32,

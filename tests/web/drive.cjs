@@ -28,6 +28,15 @@ const common = [
   "--enable-unsafe-swiftshader",
 ];
 const flags = {
+  // WebGPU, a 40-generation run: the page's GA throughput.
+  speed: [
+    "--enable-unsafe-webgpu",
+    "--enable-features=Vulkan",
+    "--use-vulkan=swiftshader",
+    "--use-angle=swiftshader",
+    "--ignore-gpu-blocklist",
+    "--enable-gpu",
+  ],
   webgpu: [
     "--enable-unsafe-webgpu",
     "--enable-features=Vulkan",
@@ -56,13 +65,14 @@ if (!(mode in flags)) {
     viewport: { width: 1280, height: 800 },
   });
   const logs = [];
+  const gens = mode === "speed" ? 40 : 5;
   let result = { mode };
   try {
     const page = ctx.pages()[0] || (await ctx.newPage());
     page.on("console", (m) => logs.push(`${m.type()}: ${m.text()}`));
     page.on("pageerror", (e) => logs.push(`pageerror: ${e}`));
     const t0 = Date.now();
-    await page.goto(`${url}?env=central-mountain&seed=1&generations=5&autostart`);
+    await page.goto(`${url}?env=central-mountain&seed=1&generations=${gens}&autostart`);
     await page.waitForFunction(() => document.body.dataset.backend, null, { timeout: 120000 });
     result.backend = await page.evaluate(() => document.body.dataset.backend);
     if (result.backend === "none") {
@@ -137,12 +147,13 @@ if (!(mode in flags)) {
       polling: 20,
     });
     const t1 = Date.now();
-    await page.waitForFunction(() => document.body.dataset.generations === "5", null, {
+    await page.waitForFunction((n) => document.body.dataset.generations === String(n), gens, {
       timeout: 400000,
       polling: 20,
     });
     result.five_generations_ms = Date.now() - t0;
-    result.page_generations_per_s = 4000 / Math.max(1, Date.now() - t1);
+    result.page_generations_per_s = (1000 * (gens - 1)) / Math.max(1, Date.now() - t1);
+    result.ga = await page.evaluate(() => document.body.dataset.ga || null);
     // Let the view settle on the last generation's best before the screenshot.
     await page.waitForTimeout(1500);
     await page.locator("#hexevo-canvas").screenshot({ path: path.join(outDir, `${mode}.png`) });
