@@ -16,7 +16,6 @@
 
 use std::cell::RefCell;
 use std::rc::Rc;
-use std::sync::{Arc, Mutex};
 
 use wasm_bindgen::JsCast;
 
@@ -204,7 +203,7 @@ async fn run(started: f64) -> Result<(), String> {
                     inbox: Rc::default(),
                     design_inbox: Rc::default(),
                     acted: 0,
-                    shot: Arc::default(),
+                    figure: None,
                     message: None,
                 }))
             }),
@@ -257,8 +256,8 @@ struct PageApp {
     design_inbox: Picked,
     /// How many `data-act`s were done.
     acted: u64,
-    /// A screenshot the Files window asked for, once eframe has taken it.
-    shot: Arc<Mutex<Option<Arc<egui::ColorImage>>>>,
+    /// The shown design's figure being drawn for "Download view.png".
+    figure: Option<crate::render::PendingImage>,
     message: Option<String>,
 }
 
@@ -347,17 +346,17 @@ impl PageApp {
                             }
                         }
                     }
+                    let shown = self.app.studio.shown.is_some();
                     if ui
-                        .button("Download view.png")
-                        .on_hover_text("a PNG of the studio as it is shown now")
+                        .add_enabled(shown && self.figure.is_none(), egui::Button::new("Download view.png"))
+                        .on_hover_text(
+                            "the shown design's figure, as the desktop's Save PNG writes it \
+                             (1024 px: its trials' paths in its world, with the legend)",
+                        )
+                        .on_disabled_hover_text("nothing is shown yet (or the figure is being drawn)")
                         .clicked()
                     {
-                        let slot = self.shot.clone();
-                        let wake = ctx.clone();
-                        ctx.request_screenshot(move |img| {
-                            *slot.lock().expect("screenshot slot") = Some(img);
-                            wake.request_repaint();
-                        });
+                        self.start_figure(&ctx);
                     }
                 });
                 ui.separator();
@@ -382,20 +381,38 @@ impl PageApp {
         self.files_open = open;
     }
 
-    /// Saves a screenshot the Files window asked for as `view.png`.
-    fn take_screenshot(&mut self) {
-        let Some(image) = self.shot.lock().expect("screenshot slot").take() else {
+    /// Starts drawing the shown design's figure (the desktop's Save PNG) on the page's GPU;
+    /// [`PageApp::take_figure`] downloads it once the GPU hands it back.
+    fn start_figure(&mut self, ctx: &egui::Context) {
+        let (Some(gpu), Some(fig)) = (&self.app.gpu, self.app.studio.export_figure()) else {
             return;
         };
-        let [w, h] = image.size;
-        let rgba: Vec<u8> = image.pixels.iter().flat_map(|c| c.to_array()).collect();
+        let gc = crate::app::panels::export::gpu_context(gpu);
+        self.message =
+            match crate::render::Offscreen::new(&gc).start_render_figure(&fig, 1024, 1024) {
+                Ok(p) => {
+                    self.figure = Some(p);
+                    ctx.request_repaint();
+                    Some("drawing view.png…".into())
+                }
+                Err(e) => Some(format!("view.png: {e}")),
+            };
+    }
+
+    /// Downloads the figure as `view.png` once its readback is in (looked at every frame
+    /// until then: a page cannot wait for the GPU).
+    fn take_figure(&mut self, ctx: &egui::Context) {
+        let Some(p) = &mut self.figure else { return };
+        let Some(done) = p.try_take() else {
+            ctx.request_repaint();
+            return;
+        };
+        self.figure = None;
         let mut png = Vec::new();
-        let encoded = image::RgbaImage::from_raw(w as u32, h as u32, rgba)
-            .ok_or_else(|| "screenshot size".to_string())
-            .and_then(|img| {
-                img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-                    .map_err(|e| e.to_string())
-            });
+        let encoded = done.map_err(|e| e.to_string()).and_then(|img| {
+            img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+                .map_err(|e| e.to_string())
+        });
         self.message = match encoded {
             Ok(()) => download("view.png", &png, "image/png").err(),
             Err(e) => Some(format!("view.png: {e}")),
@@ -405,13 +422,20 @@ impl PageApp {
     /// Does what the body's `data-act` asks, as the studio's own buttons would (the browser
     /// test drives the page's saves this way; the canvas has no DOM buttons to click):
     /// `open-lab`, `save-design:NAME` (the lab's Download design under NAME),
-    /// `edit-world`, `save-world:NAME` (the editor's Save to NAME). Each act done counts up
-    /// the body's `data-acted`, so a caller sees the page go on after it.
-    fn take_act(&mut self) {
+    /// `edit-world`, `save-world:NAME` (the editor's Save to NAME), `view-png` (Files'
+    /// Download view.png). Each act done counts up the body's `data-acted`, so a caller sees
+    /// the page go on after it.
+    fn take_act(&mut self, ctx: &egui::Context) {
         let Some(act) = take_body_act() else {
             return;
         };
         let (what, arg) = act.split_once(':').unwrap_or((act.as_str(), ""));
+        if what == "view-png" {
+            self.start_figure(ctx);
+            self.acted += 1;
+            set_body_data("acted", &self.acted.to_string());
+            return;
+        }
         let gpu = self.app.gpu.clone();
         let studio = &mut self.app.studio;
         let action = match what {
@@ -427,7 +451,7 @@ impl PageApp {
             }
             _ => {
                 studio.message = Some(format!(
-                    "data-act {act:?}: expected open-lab, save-design:NAME, edit-world or save-world:NAME"
+                    "data-act {act:?}: expected open-lab, save-design:NAME, edit-world, save-world:NAME or view-png"
                 ));
                 return;
             }
@@ -493,9 +517,9 @@ impl eframe::App for PageApp {
             set_body_data("first-frame-ms", &format!("{:.0}", now - self.started));
             set_body_data("first-frame-since-load-ms", &format!("{now:.0}"));
         }
-        self.take_screenshot();
+        self.take_figure(&ctx);
         self.take_picked();
-        self.take_act();
+        self.take_act(&ctx);
         egui::Panel::top("hexevo-page").show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.toggle_value(&mut self.files_open, "Files")

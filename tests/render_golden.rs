@@ -370,3 +370,25 @@ fn no_adapter_message_is_one_clear_line() {
     assert!(!msg.contains('\n'));
     assert!(msg.contains("apt-get install mesa-vulkan-drivers libvulkan1"));
 }
+
+/// The readback a page uses (it cannot block on the GPU): the figure started with
+/// `start_render_figure` and taken when the GPU hands it back is the very image
+/// `render_figure` returns, pixel for pixel; asking again before then never blocks.
+#[test]
+fn a_figure_read_back_without_waiting_equals_the_waited_one() {
+    let Subject::Figure(f, w, h) = fig7() else {
+        panic!("a figure")
+    };
+    let mut off = gpu().lock().unwrap_or_else(|e| e.into_inner());
+    let waited = off.render_figure(&f, w, h).expect("render figure");
+    let mut pending = off.start_render_figure(&f, w, h).expect("start");
+    let t0 = std::time::Instant::now();
+    let got = loop {
+        if let Some(r) = pending.try_take() {
+            break r.expect("readback");
+        }
+        assert!(t0.elapsed().as_secs() < 60, "the readback never came");
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    };
+    assert!(got == waited, "the two readbacks differ");
+}

@@ -245,13 +245,28 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
                 .unwrap_or_else(|e| panic!("the downloaded world does not load: {e}"));
             let shipped = hexevo::experiment::load_environment("central-mountain", &cfg).unwrap();
             assert_eq!(env.blocks, shipped.blocks, "the unedited world, saved");
+            // view.png is the figure the desktop's Save PNG writes (1024 px square), not a
+            // screenshot of the window (issue 24 item 10).
+            assert_eq!(seen["view.png_name"], "view.png", "{report}");
+            let fig = image::open(out.join("view.png")).unwrap().to_rgba8();
+            assert_eq!((fig.width(), fig.height()), (1024, 1024), "view.png's size");
+            let colours: std::collections::HashSet<[u8; 4]> =
+                fig.pixels().step_by(37).map(|p| p.0).collect();
+            assert!(
+                colours.len() > 30,
+                "view.png: {} colours: blank?",
+                colours.len()
+            );
             let errors: Vec<&serde_json::Value> = seen["logs"]
                 .as_array()
                 .map(|l| {
                     l.iter()
                         .filter(|m| {
-                            m.as_str()
-                                .is_some_and(|m| m.contains("pageerror") || m.contains("panicked"))
+                            m.as_str().is_some_and(|m| {
+                                m.contains("pageerror")
+                                    || m.contains("panicked")
+                                    || m.contains("Failed to load resource")
+                            })
                         })
                         .collect()
                 })

@@ -24,7 +24,7 @@ pub use hexevo::{anim_encode, animation, build, compare, demo, figure, figures, 
 // `egui` (Scene, Style, Panel, Rect, Path, Pose, Block, SensorKind) stay in their modules.
 pub use figure::{Figure, LegendEntry, Swatch};
 pub use gpu::{AdapterSummary, GpuContext, TARGET_FORMAT};
-pub use offscreen::{save_png_atomic, Offscreen, DEFAULT_SAMPLE_COUNT};
+pub use offscreen::{save_png_atomic, Offscreen, PendingImage, DEFAULT_SAMPLE_COUNT};
 pub use renderer::{FrameStats, Layer, Renderer};
 pub use scene::{Camera, Color, Viewport};
 

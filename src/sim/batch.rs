@@ -94,13 +94,21 @@ impl Path {
     }
 
     /// The width of the vector registers its kernel is compiled for: 512 (AVX-512), 256
-    /// (AVX2), 128 for the portable path on x86-64 (SSE2) and aarch64 (NEON), else 64 (no
-    /// vector registers assumed).
+    /// (AVX2), 128 for the portable path on x86-64 (SSE2), aarch64 (NEON) and WebAssembly
+    /// with SIMD128 (the page's build), else 64 (no vector registers assumed).
     pub fn vector_bits(self) -> u32 {
         match self {
             Path::Avx512 => 512,
             Path::Avx2 => 256,
-            Path::Portable if cfg!(any(target_arch = "x86_64", target_arch = "aarch64")) => 128,
+            Path::Portable
+                if cfg!(any(
+                    target_arch = "x86_64",
+                    target_arch = "aarch64",
+                    all(target_arch = "wasm32", target_feature = "simd128")
+                )) =>
+            {
+                128
+            }
             Path::Portable => 64,
         }
     }

@@ -125,11 +125,14 @@ if (!(mode in flags)) {
     await page.mouse.move(620, 420);
     await page.waitForFunction(() => Number(document.body.dataset.acted || 0) >= 3, null, { timeout: 30000 });
     await saveVia(page, "save-world:class-world.toml", "saved-world.toml");
+    // Files' Download view.png: the shown design's figure, drawn on the page's GPU.
+    fs.rmSync(path.join(outDir, "view.png"), { force: true });
+    await saveVia(page, "view-png", "view.png");
     // Still alive: a frame after the saves (a panic stops eframe's frames for good).
     const shown = await page.evaluate(() => document.body.dataset.frameStats || "");
     await page.evaluate(() => { document.body.dataset.act = "open-lab"; });
     await page.mouse.move(640, 440);
-    await page.waitForFunction(() => Number(document.body.dataset.acted || 0) >= 5, null, { timeout: 30000 });
+    await page.waitForFunction(() => Number(document.body.dataset.acted || 0) >= 6, null, { timeout: 30000 });
     result.after_saves_frame_stats = shown;
   }
 

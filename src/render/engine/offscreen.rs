@@ -158,6 +158,20 @@ impl Offscreen {
 
     /// Draw whatever the renderer has prepared into a fresh image of this size.
     pub fn draw_and_read(&mut self, width: u32, height: u32) -> Result<RgbaImage, RenderError> {
+        let pending = self.draw_and_start_read(width, height)?;
+        let pixels = read_buffer(&self.device, &pending.buffer, width, height)?;
+        RgbaImage::from_raw(width, height, pixels)
+            .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong size".into()))
+    }
+
+    /// [`Offscreen::draw_and_read`] without waiting: draws, starts the readback and
+    /// returns it in flight. A page cannot block on the GPU (its readback completes on the
+    /// browser's event loop), so it asks [`PendingImage::try_take`] again each frame.
+    pub fn draw_and_start_read(
+        &mut self,
+        width: u32,
+        height: u32,
+    ) -> Result<PendingImage, RenderError> {
         self.check_size(width, height)?;
         let sample_count = self.renderer.sample_count();
         if !matches!(&self.target, Some(t) if t.width == width && t.height == height) {
@@ -198,10 +212,64 @@ impl Offscreen {
             },
         );
         self.queue.submit([encoder.finish()]);
-        let pixels = read_buffer(&self.device, &t.readback, width, height)?;
         self.renderer.trim();
-        RgbaImage::from_raw(width, height, pixels)
-            .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong size".into()))
+        Ok(PendingImage {
+            device: self.device.clone(),
+            buffer: t.readback.clone(),
+            width,
+            height,
+            mapped: None,
+        })
+    }
+}
+
+/// An image drawn on the GPU whose readback may not have completed yet
+/// ([`Offscreen::draw_and_start_read`]). It holds the readback buffer, so the
+/// [`Offscreen`] that drew it may be dropped meanwhile.
+pub struct PendingImage {
+    device: wgpu::Device,
+    buffer: wgpu::Buffer,
+    width: u32,
+    height: u32,
+    /// The map's outcome once asked for ([`PendingImage::try_take`]).
+    mapped: Option<std::sync::Arc<std::sync::Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>>,
+}
+
+impl PendingImage {
+    /// The image once the GPU has handed it back, else `None` (ask again later; the first
+    /// call starts the map). Never blocks.
+    pub fn try_take(&mut self) -> Option<Result<RgbaImage, RenderError>> {
+        let slot = self.mapped.get_or_insert_with(|| {
+            let slot = std::sync::Arc::new(std::sync::Mutex::new(None));
+            let s = slot.clone();
+            self.buffer
+                .slice(..)
+                .map_async(wgpu::MapMode::Read, move |r| {
+                    *s.lock().expect("readback slot") = Some(r);
+                });
+            slot
+        });
+        let slot = slot.clone();
+        let _ = self.device.poll(wgpu::PollType::Poll);
+        let done = slot.lock().expect("readback slot").take()?;
+        Some(match done {
+            Err(e) => Err(RenderError::Readback(e.to_string())),
+            Ok(()) => {
+                let pixels = {
+                    let slice = self.buffer.slice(..);
+                    match slice.get_mapped_range() {
+                        Ok(data) => Ok(unpad_rows(&data, self.width, self.height)),
+                        Err(e) => Err(RenderError::Readback(e.to_string())),
+                    }
+                };
+                self.buffer.unmap();
+                pixels.and_then(|p| {
+                    RgbaImage::from_raw(self.width, self.height, p).ok_or_else(|| {
+                        RenderError::Readback("pixel buffer has the wrong size".into())
+                    })
+                })
+            }
+        })
     }
 }
 

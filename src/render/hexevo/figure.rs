@@ -4,7 +4,7 @@
 use glam::Vec2;
 use image::RgbaImage;
 
-use crate::render::offscreen::Offscreen;
+use crate::render::offscreen::{Offscreen, PendingImage};
 use crate::render::renderer::{Layer, Renderer};
 use crate::render::scene::*;
 use crate::render::RenderError;
@@ -641,6 +641,19 @@ impl Offscreen {
         self.renderer()
             .prepare_figure(&device, &queue, figure, width, height)?;
         self.draw_and_read(width, height)
+    }
+
+    /// [`Offscreen::render_figure`] without waiting for the readback (a page).
+    pub fn start_render_figure(
+        &mut self,
+        figure: &Figure,
+        width: u32,
+        height: u32,
+    ) -> Result<PendingImage, RenderError> {
+        let (device, queue) = self.device_queue();
+        self.renderer()
+            .prepare_figure(&device, &queue, figure, width, height)?;
+        self.draw_and_start_read(width, height)
     }
 }
 
