@@ -1021,9 +1021,21 @@ fn studio_opens_picked_run_files_and_environment_text() {
 /// A small screen (issue 24 item 8: at 1024 x 600 the genome inspector's angle and range
 /// columns, the Experiment panel's fields and the chart legend were cut off for good): the
 /// grids and the legend scroll sideways where they do not fit. The page's studio after one
-/// generation at 1024 x 600 in both themes (`tests/golden/studio_small_{dark,light}.png`).
+/// generation at 1024 x 600 in both themes (`tests/golden/studio_small_{dark,light}.png`),
+/// and on a tablet in portrait, 800 x 1100, where the design lab, legend and genome
+/// inspector go below the view so that it keeps the width
+/// (`tests/golden/studio_portrait_{dark,light}.png`).
 #[test]
 fn a_small_screen_in_both_themes() {
+    for (size, name) in [
+        ([1024.0, 600.0], "studio_small"),
+        ([800.0, 1100.0], "studio_portrait"),
+    ] {
+        small_screen(size, name);
+    }
+}
+
+fn small_screen(size: [f32; 2], golden: &str) {
     use hexevo::app::files::Mode;
     use hexevo::app::worker::Command;
     use hexevo::app::Action;
@@ -1045,7 +1057,7 @@ fn a_small_screen_in_both_themes() {
     hexevo::app::view::ColonyGpu::install(&rs);
     let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
     let mut h = Harness::builder()
-        .with_size([1024.0, 600.0])
+        .with_size(size)
         .renderer(renderer)
         .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), s);
     h.step();
@@ -1065,12 +1077,8 @@ fn a_small_screen_in_both_themes() {
             h.step();
         }
         let img = h.render().expect("render");
-        let name = if dark {
-            "studio_small_dark"
-        } else {
-            "studio_small_light"
-        };
-        if let Err(m) = common::golden::check(name, &img) {
+        let name = format!("{golden}_{}", if dark { "dark" } else { "light" });
+        if let Err(m) = common::golden::check(&name, &img) {
             let _ = std::fs::remove_dir_all(&dir);
             panic!("{m}");
         }

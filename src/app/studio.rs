@@ -1032,46 +1032,54 @@ impl Studio {
                             });
                     });
             });
-        egui::Panel::right("hexevo-right")
-            .resizable(true)
-            .default_size(400.0_f32.min(full.x * 0.31))
-            .max_size((full.x * 0.31).max(140.0))
-            .show(ui, |ui| {
-                egui::ScrollArea::vertical()
-                    .auto_shrink([false, false])
-                    .show(ui, |ui| {
-                        // A button that says what it does (a toggle read as a heading).
-                        let open = self.lab.open;
-                        let label = if open {
-                            "Close the design lab"
-                        } else {
-                            "Open the design lab"
-                        };
-                        if ui
-                            .button(label)
-                            .on_hover_text(
-                                "edit a design by hand and see its paths in fresh trials; it \
+        // On a screen taller than wide (a tablet in portrait) the design lab, legend and
+        // genome inspector go below the view, so the colony view keeps the width.
+        let portrait = full.y > full.x * 1.1;
+        let right = if portrait {
+            egui::Panel::bottom("hexevo-right-below")
+                .default_size(340.0_f32.min(full.y * 0.32))
+                .max_size((full.y * 0.45).max(140.0))
+        } else {
+            egui::Panel::right("hexevo-right")
+                .default_size(400.0_f32.min(full.x * 0.31))
+                .max_size((full.x * 0.31).max(140.0))
+        };
+        right.resizable(true).show(ui, |ui| {
+            egui::ScrollArea::vertical()
+                .auto_shrink([false, false])
+                .show(ui, |ui| {
+                    // A button that says what it does (a toggle read as a heading).
+                    let open = self.lab.open;
+                    let label = if open {
+                        "Close the design lab"
+                    } else {
+                        "Open the design lab"
+                    };
+                    if ui
+                        .button(label)
+                        .on_hover_text(
+                            "edit a design by hand and see its paths in fresh trials; it \
                                  opens on the design on show",
-                            )
-                            .clicked()
-                        {
-                            out.push(Action::OpenLab(!open));
-                        }
-                        if self.lab.open {
-                            let inputs = panels::lab::LabInputs {
-                                world: &self.world,
-                                dark: self.dark,
-                                files: self.files.mode(),
-                            };
-                            panels::lab::ui(ui, &mut self.lab, &inputs, out);
-                            ui.separator();
-                        }
-                        egui::CollapsingHeader::new("Colony view legend")
-                            .default_open(true)
-                            .show(ui, |ui| panels::legend::ui(ui, self.dark));
-                        panels::genome::ui(ui, self, out);
-                    });
-            });
+                        )
+                        .clicked()
+                    {
+                        out.push(Action::OpenLab(!open));
+                    }
+                    if self.lab.open {
+                        let inputs = panels::lab::LabInputs {
+                            world: &self.world,
+                            dark: self.dark,
+                            files: self.files.mode(),
+                        };
+                        panels::lab::ui(ui, &mut self.lab, &inputs, out);
+                        ui.separator();
+                    }
+                    egui::CollapsingHeader::new("Colony view legend")
+                        .default_open(true)
+                        .show(ui, |ui| panels::legend::ui(ui, self.dark));
+                    panels::genome::ui(ui, self, out);
+                });
+        });
     }
 
     /// The central panel: the replay controls above the colony view.
