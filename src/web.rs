@@ -423,7 +423,8 @@ impl PageApp {
     /// test drives the page's saves this way; the canvas has no DOM buttons to click):
     /// `open-lab`, `save-design:NAME` (the lab's Download design under NAME),
     /// `edit-world`, `save-world:NAME` (the editor's Save to NAME), `view-png` (Files'
-    /// Download view.png). Each act done counts up the body's `data-acted`, so a caller sees
+    /// Download view.png), `toggle-theme`, `open-lesson:NAME` (the Lessons menu; the body's
+    /// `data-asking` says `discard` while the studio asks before leaving the run). Each act done counts up the body's `data-acted`, so a caller sees
     /// the page go on after it.
     fn take_act(&mut self, ctx: &egui::Context) {
         let Some(act) = take_body_act() else {
@@ -445,18 +446,26 @@ impl PageApp {
                 Action::SaveDesign(arg.into())
             }
             "edit-world" => Action::EditWorld(true),
+            "toggle-theme" => Action::ToggleTheme,
+            "open-lesson" => Action::OpenLesson(arg.to_string()),
             "save-world" => {
                 studio.editor.path = arg.to_string();
                 Action::SaveWorld(arg.into())
             }
             _ => {
                 studio.message = Some(format!(
-                    "data-act {act:?}: expected open-lab, save-design:NAME, edit-world, save-world:NAME or view-png"
+                    "data-act {act:?}: expected open-lab, save-design:NAME, edit-world, save-world:NAME, view-png, toggle-theme or open-lesson:NAME"
                 ));
                 return;
             }
         };
         studio.apply(action, gpu.as_ref());
+        let asking = if studio.pending_discard().is_some() {
+            "discard"
+        } else {
+            ""
+        };
+        set_body_data("asking", asking);
         self.acted += 1;
         set_body_data("acted", &self.acted.to_string());
     }

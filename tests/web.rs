@@ -245,6 +245,29 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
                 .unwrap_or_else(|e| panic!("the downloaded world does not load: {e}"));
             let shipped = hexevo::experiment::load_environment("central-mountain", &cfg).unwrap();
             assert_eq!(env.blocks, shipped.blocks, "the unedited world, saved");
+            // A lesson opened while the run has generations asks first (issue 24 item 4).
+            assert_eq!(seen["asking"], "discard", "{report}");
+            // Fresh screenshots in both themes at 1280 x 800 and 1024 x 600.
+            for f in [
+                "dark-1280x800",
+                "light-1280x800",
+                "dark-1024x600",
+                "light-1024x600",
+            ] {
+                let img = image::open(out.join(format!("page-{f}.png"))).unwrap();
+                let want: Vec<u32> = f
+                    .rsplit('-')
+                    .next()
+                    .unwrap()
+                    .split('x')
+                    .map(|v| v.parse().unwrap())
+                    .collect();
+                assert_eq!(
+                    [img.width(), img.height()],
+                    [want[0], want[1]],
+                    "page-{f}.png"
+                );
+            }
             // view.png is the figure the desktop's Save PNG writes (1024 px square), not a
             // screenshot of the window (issue 24 item 10).
             assert_eq!(seen["view.png_name"], "view.png", "{report}");

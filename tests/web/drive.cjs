@@ -115,6 +115,17 @@ if (!(mode in flags)) {
     }
   }
 
+  // Asks the page for `what` and waits until it has done `n` acts in all.
+  async function act(page, what, n) {
+    await page.evaluate((a) => { document.body.dataset.act = a; }, what);
+    const nudge = setInterval(() => page.mouse.move(600 + Math.random() * 50, 400).catch(() => {}), 100);
+    try {
+      await page.waitForFunction((k) => Number(document.body.dataset.acted || 0) >= k, n, { timeout: 30000 });
+    } finally {
+      clearInterval(nudge);
+    }
+  }
+
   async function saves(page) {
     for (const f of ["saved-design.json", "saved-world.toml"]) fs.rmSync(path.join(outDir, f), { force: true });
     await page.evaluate(() => { document.body.dataset.act = "open-lab"; });
@@ -130,10 +141,22 @@ if (!(mode in flags)) {
     await saveVia(page, "view-png", "view.png");
     // Still alive: a frame after the saves (a panic stops eframe's frames for good).
     const shown = await page.evaluate(() => document.body.dataset.frameStats || "");
-    await page.evaluate(() => { document.body.dataset.act = "open-lab"; });
-    await page.mouse.move(640, 440);
-    await page.waitForFunction(() => Number(document.body.dataset.acted || 0) >= 6, null, { timeout: 30000 });
+    await act(page, "open-lab", 6);
     result.after_saves_frame_stats = shown;
+    // A lesson started after the run has generations asks before leaving the run.
+    await act(page, "open-lesson:uv-homing", 7);
+    result.asking = await page.evaluate(() => document.body.dataset.asking || "");
+    // Screenshots to look at: both themes at 1280 x 800 and at 1024 x 600, with that
+    // question open over the studio (its buttons are drawn on the canvas).
+    const canvas = page.locator("#hexevo-canvas");
+    for (const [w, h] of [[1280, 800], [1024, 600]]) {
+      await page.setViewportSize({ width: w, height: h });
+      for (const theme of ["dark", "light"]) {
+        await page.waitForTimeout(800);
+        await canvas.screenshot({ path: path.join(outDir, `page-${theme}-${w}x${h}.png`) });
+        await act(page, "toggle-theme", Number(await page.evaluate(() => document.body.dataset.acted)) + 1);
+      }
+    }
   }
 
   // Waits for the five generations, then writes the screenshot and the CSV.
