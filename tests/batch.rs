@@ -266,3 +266,71 @@ fn ga_evaluation_equals_scalar_on_every_path() {
         }
     }
 }
+
+/// Not a random draw: every shipped environment under every profile, on every path this CPU
+/// has, the pose after each of a ladder of step limits (1, 2, 3, 5, ... 377, then the whole
+/// trial) equals the scalar step's, bit for bit, so a lane that drifts from the reference is
+/// caught at the step it drifts, not only at the trial's end (issue 19's guards). A path the
+/// CPU lacks is named in the output.
+#[test]
+fn batch_equals_scalar_step_by_step_in_every_environment_and_profile() {
+    let cfg = ExperimentConfig::shipped();
+    let world = cfg.world();
+    let ladder = [1u32, 2, 3, 5, 8, 13, 21, 34, 55, 89, 144, 233, 377];
+    let ds: Vec<Design> = (0..12u64).map(|i| design(20_261_224, i)).collect();
+    let mut compared = 0usize;
+    for (name, _) in SHIPPED_ENVIRONMENTS {
+        let env = load_environment(name, &cfg).unwrap();
+        for which in 0..3 {
+            let prof = profile(&cfg, which);
+            let jobs: Vec<Job> = ds
+                .iter()
+                .enumerate()
+                .map(|(i, d)| Job {
+                    design: d,
+                    key: TrialKey {
+                        seed: 77,
+                        generation: which as u64,
+                        individual: i as u64,
+                        trial: 0,
+                    },
+                })
+                .collect();
+            for steps in ladder.iter().map(|&k| Some(k)).chain([None]) {
+                let opts = TrialOptions {
+                    steps,
+                    ..TrialOptions::training(&prof)
+                };
+                let scalar: Vec<_> = jobs
+                    .iter()
+                    .map(|j| {
+                        bits(&run_trial(
+                            &world,
+                            &env,
+                            j.design,
+                            &j.key,
+                            &opts,
+                            &mut Vec::new(),
+                            &mut NoObserver,
+                        ))
+                    })
+                    .collect();
+                for p in Path::ALL {
+                    if let Some(out) = check_or_refused(p, run_batch(&world, &env, &opts, &jobs, p))
+                    {
+                        let got: Vec<_> = out.iter().map(bits).collect();
+                        for (i, (g, s)) in got.iter().zip(&scalar).enumerate() {
+                            assert_eq!(
+                                g, s,
+                                "{name}, profile {which}, design {i}, {steps:?} steps: path {p} differs from the scalar step"
+                            );
+                        }
+                        compared += got.len();
+                    }
+                }
+            }
+        }
+    }
+    eprintln!("compared {compared} trial prefixes with the scalar step");
+    assert!(compared > 0);
+}
