@@ -1086,3 +1086,46 @@ fn small_screen(size: [f32; 2], golden: &str) {
     drop(h);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Where the frames are drawn on the CPU (lavapipe here), a run evolving as fast as
+/// possible throttles the studio's frames so the GA keeps the cores (issue 19 item 4); a
+/// paced run, or one that is not running, draws as usual.
+#[test]
+fn frames_are_throttled_only_while_evolving_flat_out_on_a_cpu_renderer() {
+    use hexevo::app::worker::{Command, Pace};
+    use hexevo::app::Action;
+    let dir = tempfile::tempdir().unwrap();
+    let a = StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some(dir.path().join("run")),
+        ..Default::default()
+    };
+    let mut s = studio_from_args(&a).expect("studio");
+    s.connect(|| {}).expect("worker");
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    hexevo::app::view::ColonyGpu::install(&rs);
+    let cpu = rs.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .renderer(renderer)
+        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), s);
+    h.step();
+    assert!(!h.state().frames_throttled(), "nothing runs yet");
+    h.state_mut().apply(Action::Command(Command::Start), None);
+    step_until(&mut h, "running", |s| s.live.state == RunState::Running);
+    assert_eq!(
+        h.state().frames_throttled(),
+        cpu,
+        "flat out on a CPU renderer: {cpu}"
+    );
+    h.state_mut()
+        .apply(Action::SetPace(Pace::PerSecond(5.0)), None);
+    h.step();
+    assert!(!h.state().frames_throttled(), "a paced run draws as usual");
+    h.state_mut().apply(Action::Command(Command::Stop), None);
+}

@@ -87,7 +87,10 @@ impl AutomationState {
                 } else if i.failed {
                     self.exit = ExitPhase::Closing;
                 }
-                ctx.request_repaint();
+                // The worker's events wake the UI; this only makes sure the count is looked
+                // at now and then (a repaint every frame would take the GA's cores where
+                // the frames are drawn on the CPU, and slow the run it waits for).
+                ctx.request_repaint_after(crate::app::studio::THROTTLED_FRAME);
             }
             ExitPhase::Settling(k) => {
                 self.exit = if k == 0 {

@@ -47,6 +47,9 @@ pub use super::automation::{save_screenshot, Automation};
 pub use super::panels::colony_view::ViewGeometry;
 pub use super::settings::{default_out, RunPlan, Settings};
 
+/// How often a throttled studio draws ([`Studio::frames_throttled`]).
+pub const THROTTLED_FRAME: Duration = Duration::from_millis(500);
+
 /// Why a run opened from a lone file cannot be continued.
 pub const CANNOT_CONTINUE_A_FILE: &str = "a run opened from its file alone cannot be \
     continued: the file holds neither its world and settings nor its checkpoint (continue \
@@ -118,6 +121,11 @@ pub struct Studio {
     repaint: Option<egui::Context>,
     /// Where saves go and loads come from: the disk, or the page's downloads.
     files: Files,
+    /// Whether the frames are drawn on the CPU (lavapipe, SwiftShader): they then share
+    /// the cores the GA runs on.
+    cpu_drawn: bool,
+    /// Whether frames are throttled now (shared with the worker's waker).
+    throttled: Arc<std::sync::atomic::AtomicBool>,
     /// The question asked before the live run would be left behind.
     discard: Option<DiscardQuestion>,
 }
@@ -177,6 +185,8 @@ impl Studio {
             repaint: None,
             files: Files::default(),
             discard: None,
+            cpu_drawn: false,
+            throttled: Arc::default(),
         })
     }
 
@@ -281,6 +291,14 @@ impl Studio {
     /// Starts the worker thread; `wake` is called whenever it sends events.
     pub fn connect(&mut self, wake: impl Fn() + Send + 'static) -> Result<()> {
         let spec = self.spec()?;
+        // While frames are throttled ([`Studio::frames_throttled`]) the worker's events
+        // wake nothing: the studio's own timer shows them.
+        let throttled = self.throttled.clone();
+        let wake = move || {
+            if !throttled.load(std::sync::atomic::Ordering::Relaxed) {
+                wake()
+            }
+        };
         let w = WorkerHandle::spawn(spec, self.live.threads, wake)
             .map_err(|e| Error::Io(format!("cannot start the evolution thread: {e}")))?;
         self.live.worker = Some(w);
@@ -853,9 +871,20 @@ impl Studio {
         if self.bench.busy() {
             ctx.request_repaint_after(Duration::from_millis(100));
         }
+        if let Some(g) = gpu {
+            self.cpu_drawn = g.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        }
+        let throttled = self.frames_throttled();
+        self.throttled
+            .store(throttled, std::sync::atomic::Ordering::Relaxed);
         let dt = self.frames.tick();
-        if self.replay.advance(self.shown.as_ref(), dt) {
+        if throttled {
+            ctx.request_repaint_after(THROTTLED_FRAME);
+        } else if self.replay.advance(self.shown.as_ref(), dt) {
             ctx.request_repaint_after(Duration::from_millis(16));
+        }
+        if throttled {
+            self.replay.advance(self.shown.as_ref(), dt);
         }
         ctx.set_theme(if self.dark {
             egui::Theme::Dark
@@ -1505,6 +1534,14 @@ impl Studio {
     pub fn load_design_text(&mut self, name: &str, text: &str) -> Result<()> {
         self.lab.chromosome = design_from_text(text, name, self.config_on_show())?;
         Ok(())
+    }
+
+    /// Whether the studio draws a frame only every [`THROTTLED_FRAME`]: while the GA runs as
+    /// fast as possible on a machine that draws on the CPU, every frame would take the GA's
+    /// cores (at 1280 x 800 lavapipe spends about 0.1 s a frame), so the view refreshes a few
+    /// times a second instead; input still redraws at once.
+    pub fn frames_throttled(&self) -> bool {
+        self.cpu_drawn && self.live.state == RunState::Running && self.live.pace == Pace::Fastest
     }
 
     /// The studio's file access: where saves go and loads come from ([`Files`]).
