@@ -348,21 +348,12 @@ fn editor_snapshots_in_both_themes() {
     // A fixed run folder name (never created: nothing is started), so the panels' text is
     // the same on every machine.
     let mut s = studio(Path::new("runs/editor-snapshot"));
-    let rs = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    hexevo::app::view::ColonyGpu::install(&rs);
     s.apply(Action::EditWorld(true), None);
     // Block 1 too close to the start area (invalid), block 6 selected.
     s.editor.draft.blocks[1] = [70.0, 135.0];
     s.editor.selected = Some(Item::Block(6));
     s.apply(Action::WorldEdited, None);
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .renderer(renderer)
-        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), s);
+    let mut h = common::studio::gpu_harness(s, [1280.0, 800.0]);
     let mut failures = Vec::new();
     for dark in [true, false] {
         h.state_mut().dark = dark;

@@ -464,16 +464,7 @@ fn lab_snapshots_in_both_themes() {
         e.apply(&mut c);
     }
     s.lab.chromosome = c;
-    let rs = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    hexevo::app::view::ColonyGpu::install(&rs);
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .renderer(renderer)
-        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), s);
+    let mut h = common::studio::gpu_harness(s, [1280.0, 800.0]);
     open_lab(&mut h);
     step_until(&mut h, "the result", |s| {
         s.lab.is_current() && s.shown.is_some()

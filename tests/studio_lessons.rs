@@ -440,16 +440,7 @@ fn studio_snapshots_of_the_main_panels_in_both_themes() {
     a.lesson = Some("feeler-at-ridge".into());
     let mut studio = studio_from_args(&a).expect("studio");
     studio.replay.hold_at_end(studio.shown.as_ref());
-    let rs = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    hexevo::app::view::ColonyGpu::install(&rs);
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .renderer(renderer)
-        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), studio);
+    let mut h = common::studio::gpu_harness(studio, [1280.0, 800.0]);
     let mut failures = Vec::new();
     for (name, dark, presenter) in [
         ("studio_lesson_dark", true, false),
@@ -579,59 +570,14 @@ fn starting_a_lesson_during_a_run_asks_before_leaving_it() {
 /// both themes (`tests/golden/studio_discard_{dark,light}.png`).
 #[test]
 fn the_discard_question_in_both_themes() {
-    use hexevo::app::files::Mode;
-    use hexevo::app::worker::Command;
     use hexevo::app::Action;
-    // A fixed name (shown in the panels), so the images do not depend on a temporary
-    // folder; the step writes it, so it is removed before and after.
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("runs/studio-discard-snapshot");
-    let _ = std::fs::remove_dir_all(&dir);
-    let a = StudioArgs {
-        out: Some("runs/studio-discard-snapshot".into()),
-        ..args(std::path::Path::new("unused"))
-    };
-    let mut s = studio_from_args(&a).expect("studio");
-    s.set_file_mode(Mode::Downloads);
-    s.connect(|| {}).expect("worker");
-    let rs = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
+    let mut h = common::studio::page_studio_after_one_generation(
+        "runs/studio-discard-snapshot",
+        [1280.0, 800.0],
     );
-    hexevo::app::view::ColonyGpu::install(&rs);
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .renderer(renderer)
-        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), s);
-    h.step();
-    h.state_mut().apply(Action::Command(Command::Step), None);
-    common::studio::step_until(&mut h, "one generation", |s| {
-        s.live.generations_done() == 1 && s.live.state != RunState::Running && s.shown.is_some()
-    });
-    let shown = h.state().shown.clone();
-    h.state_mut().replay.playing = false;
-    h.state_mut().replay.hold_at_end(shown.as_ref());
     h.state_mut()
         .apply(Action::OpenLesson("feeler-at-ridge".into()), None);
-    h.remove_cursor();
-    for dark in [true, false] {
-        h.state_mut().dark = dark;
-        for _ in 0..3 {
-            h.step();
-        }
-        let img = h.render().expect("render");
-        let name = if dark {
-            "studio_discard_dark"
-        } else {
-            "studio_discard_light"
-        };
-        if let Err(m) = common::golden::check(name, &img) {
-            let _ = std::fs::remove_dir_all(&dir);
-            panic!("{m}");
-        }
-    }
-    drop(h);
-    let _ = std::fs::remove_dir_all(&dir);
+    common::studio::check_both_themes(&mut h, "studio_discard");
 }
 
 /// Stale text (issue 24 item 9): closing a lesson clears the status line that named it, and

@@ -864,16 +864,7 @@ fn studio_wgpu_view_draws_goal_blocks_and_robot() {
     shown.label = "hand-made".into();
     studio.shown = Some(shown);
     studio.replay.playing = false;
-    let rs = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    hexevo::app::view::ColonyGpu::install(&rs);
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .renderer(renderer)
-        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), studio);
+    let mut h = common::studio::gpu_harness(studio, [1280.0, 800.0]);
     for dark in [true, false] {
         h.state_mut().dark = dark;
         h.step();
@@ -1036,55 +1027,11 @@ fn a_small_screen_in_both_themes() {
 }
 
 fn small_screen(size: [f32; 2], golden: &str) {
-    use hexevo::app::files::Mode;
-    use hexevo::app::worker::Command;
-    use hexevo::app::Action;
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("runs/studio-small-snapshot");
-    let _ = std::fs::remove_dir_all(&dir);
-    let a = StudioArgs {
-        env: Some("central-mountain".into()),
-        seed: Some(1),
-        out: Some("runs/studio-small-snapshot".into()),
-        ..Default::default()
-    };
-    let mut s = studio_from_args(&a).expect("studio");
-    s.set_file_mode(Mode::Downloads);
-    s.connect(|| {}).expect("worker");
-    let rs = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    hexevo::app::view::ColonyGpu::install(&rs);
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
-    let mut h = Harness::builder()
-        .with_size(size)
-        .renderer(renderer)
-        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), s);
-    h.step();
-    h.state_mut().apply(Action::Command(Command::Step), None);
-    common::studio::step_until(&mut h, "one generation", |s| {
-        s.live.generations_done() == 1 && s.live.state != RunState::Running && s.shown.is_some()
-    });
-    let shown = h.state().shown.clone();
-    h.state_mut().replay.playing = false;
-    h.state_mut().replay.hold_at_end(shown.as_ref());
-    h.remove_cursor();
+    let mut h =
+        common::studio::page_studio_after_one_generation("runs/studio-small-snapshot", size);
     // The cut-off columns are there to scroll to.
     assert!(has_text(&h, "range (cm)") && has_text(&h, "successes"));
-    for dark in [true, false] {
-        h.state_mut().dark = dark;
-        for _ in 0..3 {
-            h.step();
-        }
-        let img = h.render().expect("render");
-        let name = format!("{golden}_{}", if dark { "dark" } else { "light" });
-        if let Err(m) = common::golden::check(&name, &img) {
-            let _ = std::fs::remove_dir_all(&dir);
-            panic!("{m}");
-        }
-    }
-    drop(h);
-    let _ = std::fs::remove_dir_all(&dir);
+    common::studio::check_both_themes(&mut h, golden);
 }
 
 /// Where the frames are drawn on the CPU (lavapipe here), a run evolving as fast as
@@ -1103,17 +1050,8 @@ fn frames_are_throttled_only_while_evolving_flat_out_on_a_cpu_renderer() {
     };
     let mut s = studio_from_args(&a).expect("studio");
     s.connect(|| {}).expect("worker");
-    let rs = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    hexevo::app::view::ColonyGpu::install(&rs);
-    let cpu = rs.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .renderer(renderer)
-        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), s);
+    let cpu = common::studio::cpu_renderer();
+    let mut h = common::studio::gpu_harness(s, [1280.0, 800.0]);
     h.step();
     assert!(!h.state().frames_throttled(), "nothing runs yet");
     h.state_mut().apply(Action::Command(Command::Start), None);

@@ -309,16 +309,7 @@ fn workbench_windows_render_in_both_themes() {
     studio.open_run(&run).expect("open run");
     studio.show_generation(3);
     studio.replay.playing = false;
-    let rs = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    hexevo::app::view::ColonyGpu::install(&rs);
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
-    let mut h = Harness::builder()
-        .with_size([1600.0, 1000.0])
-        .renderer(renderer)
-        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), studio);
+    let mut h = common::studio::gpu_harness(studio, [1600.0, 1000.0]);
     h.step();
     h.state_mut().bench.generation_open = true;
     h.state_mut().bench.compare_open = true;
@@ -367,16 +358,7 @@ fn workbench_side_by_side_fits_a_1280_by_800_window() {
     };
     let mut studio = studio_from_args(&args).expect("studio");
     studio.connect(|| {}).expect("worker");
-    let rs = egui_kittest::wgpu::create_render_state(
-        egui_kittest::wgpu::default_wgpu_setup(),
-        egui_wgpu::RendererOptions::PREDICTABLE,
-    );
-    hexevo::app::view::ColonyGpu::install(&rs);
-    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
-    let mut h = Harness::builder()
-        .with_size([1280.0, 800.0])
-        .renderer(renderer)
-        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), studio);
+    let mut h = common::studio::gpu_harness(studio, [1280.0, 800.0]);
     h.state_mut().open_run(&run).expect("open run");
     h.step();
     h.get_by_label("Compare").click();

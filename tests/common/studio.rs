@@ -41,3 +41,72 @@ pub fn all_texts(h: &Harness<'static, Studio>) -> Vec<String> {
 pub fn has_text(h: &Harness<'static, Studio>, want: &str) -> bool {
     all_texts(h).iter().any(|t| t.contains(want))
 }
+
+/// The studio in a harness that draws with wgpu as the window does (lavapipe where there
+/// is no GPU), the colony view's renderer installed, `size` points.
+pub fn gpu_harness(studio: Studio, size: [f32; 2]) -> Harness<'static, Studio> {
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    hexevo::app::view::ColonyGpu::install(&rs);
+    let renderer = egui_kittest::wgpu::WgpuTestRenderer::from_render_state(rs.clone());
+    Harness::builder()
+        .with_size(size)
+        .renderer(renderer)
+        .build_ui_state(move |ui, s: &mut Studio| s.ui(ui, Some(&rs)), studio)
+}
+
+/// The page's studio (saves are downloads, its run in memory) on central-mountain seed 1,
+/// after one generation, paused, the replay held at its end and the cursor away: what the
+/// page-mode goldens show. `out` only names the run (nothing is written).
+pub fn page_studio_after_one_generation(out: &str, size: [f32; 2]) -> Harness<'static, Studio> {
+    use hexevo::app::files::Mode;
+    use hexevo::app::worker::{Command, RunState};
+    use hexevo::app::{studio_from_args, Action, StudioArgs};
+    let a = StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some(out.into()),
+        ..Default::default()
+    };
+    let mut s = studio_from_args(&a).expect("studio");
+    s.set_file_mode(Mode::Downloads);
+    s.connect(|| {}).expect("worker");
+    let mut h = gpu_harness(s, size);
+    h.step();
+    h.state_mut().apply(Action::Command(Command::Step), None);
+    step_until(&mut h, "one generation", |s| {
+        s.live.generations_done() == 1 && s.live.state != RunState::Running && s.shown.is_some()
+    });
+    let shown = h.state().shown.clone();
+    h.state_mut().replay.playing = false;
+    h.state_mut().replay.hold_at_end(shown.as_ref());
+    h.remove_cursor();
+    h
+}
+
+/// Renders the studio in the dark and the light theme and checks each against the golden
+/// `{name}_dark` / `{name}_light` (`UPDATE_GOLDEN=1` rewrites them).
+pub fn check_both_themes(h: &mut Harness<'static, Studio>, name: &str) {
+    for dark in [true, false] {
+        h.state_mut().dark = dark;
+        for _ in 0..3 {
+            h.step();
+        }
+        let img = h.render().expect("render");
+        let golden = format!("{name}_{}", if dark { "dark" } else { "light" });
+        if let Err(m) = super::golden::check(&golden, &img) {
+            panic!("{m}");
+        }
+    }
+}
+
+/// Whether the harness's wgpu adapter draws on the CPU (lavapipe).
+pub fn cpu_renderer() -> bool {
+    let rs = egui_kittest::wgpu::create_render_state(
+        egui_kittest::wgpu::default_wgpu_setup(),
+        egui_wgpu::RendererOptions::PREDICTABLE,
+    );
+    rs.adapter.get_info().device_type == wgpu::DeviceType::Cpu
+}
