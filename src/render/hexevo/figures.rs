@@ -401,17 +401,8 @@ pub fn plot_curves_figure(
                     (a.0.min(b.0), a.1.max(b.1))
                 })
         });
-        let n = panels.len().max(1);
-        let cols = if n > 4 {
-            3
-        } else if n > 1 {
-            2
-        } else {
-            1
-        };
-        let rows = n.div_ceil(cols);
+        let (rows, cols, fs) = panel_grid(panels.len(), height);
         let areas = root.split_evenly((rows, cols));
-        let fs = (height as f64 / rows as f64 / 18.0).clamp(11.0, 28.0);
         for (i, ((title, rows), area)) in panels.iter().zip(areas).enumerate() {
             let band = bands.get(i);
             let gmax = rows.iter().map(|r| r.0).max().unwrap_or(1).max(1);
@@ -468,21 +459,11 @@ pub fn plot_curves_figure(
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], mean.stroke_width(2))
                 });
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerRight)
-                .label_font(("sans-serif", fs * 0.8))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.3))
-                .draw()
-                .map_err(|e| err(e.to_string()))?;
+            draw_legend(&mut chart, fs).map_err(err)?;
         }
         root.present().map_err(|e| err(e.to_string()))?;
     }
-    let rgb =
-        image::RgbImage::from_raw(width, height, buf).ok_or_else(|| err("buffer size".into()))?;
-    let rgba: RgbaImage = image::DynamicImage::ImageRgb8(rgb).to_rgba8();
-    crate::render::save_png_atomic(&rgba, path)
+    save_plot(buf, width, height, path)
 }
 
 /// One curve of a comparison figure: its name (a sweep cell's id) and `(generation, value,
@@ -539,17 +520,8 @@ pub fn plot_named_curves(
             .margin(size * 0.5, 0.0, 0.0, 0.0)
             .titled(title, ("sans-serif", size))
             .map_err(|e| err(e.to_string()))?;
-        let n = panels.len().max(1);
-        let cols = if n > 4 {
-            3
-        } else if n > 1 {
-            2
-        } else {
-            1
-        };
-        let rows = n.div_ceil(cols);
+        let (rows, cols, fs) = panel_grid(panels.len(), height);
         let areas = root.split_evenly((rows, cols));
-        let fs = (height as f64 / rows as f64 / 18.0).clamp(11.0, 28.0);
         for ((panel_title, curves), area) in panels.iter().zip(areas) {
             let mut chart = ChartBuilder::on(&area)
                 .caption(panel_title, ("sans-serif", fs * 1.2))
@@ -589,19 +561,54 @@ pub fn plot_named_curves(
                         PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
                     });
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerRight)
-                .label_font(("sans-serif", fs * 0.8))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.3))
-                .draw()
-                .map_err(|e| err(e.to_string()))?;
+            draw_legend(&mut chart, fs).map_err(err)?;
         }
         root.present().map_err(|e| err(e.to_string()))?;
     }
-    let rgb =
-        image::RgbImage::from_raw(width, height, buf).ok_or_else(|| err("buffer size".into()))?;
+    save_plot(buf, width, height, path)
+}
+
+/// A figure's panels as a grid: `(rows, columns, font size)` for `n` panels in a figure
+/// `height` pixels tall (up to 4 panels in 2 columns, more in 3).
+fn panel_grid(n: usize, height: u32) -> (usize, usize, f64) {
+    let n = n.max(1);
+    let cols = if n > 4 {
+        3
+    } else if n > 1 {
+        2
+    } else {
+        1
+    };
+    let rows = n.div_ceil(cols);
+    let fs = (height as f64 / rows as f64 / 18.0).clamp(11.0, 28.0);
+    (rows, cols, fs)
+}
+
+/// A curve chart's legend: lower right, on a light box, at the panel's font size `fs`.
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<
+        'a,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordu32, plotters::coord::types::RangedCoordf64>,
+    >,
+    fs: f64,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .label_font(("sans-serif", fs * 0.8))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.3))
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
+/// Writes a plot's RGB buffer as a PNG at `path` (atomically).
+fn save_plot(buf: Vec<u8>, width: u32, height: u32, path: &Path) -> Result<(), RenderError> {
+    let rgb = image::RgbImage::from_raw(width, height, buf).ok_or_else(|| RenderError::Png {
+        path: path.display().to_string(),
+        message: "buffer size".into(),
+    })?;
     let rgba: RgbaImage = image::DynamicImage::ImageRgb8(rgb).to_rgba8();
     crate::render::save_png_atomic(&rgba, path)
 }
