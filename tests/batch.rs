@@ -44,6 +44,28 @@ fn profile(cfg: &ExperimentConfig, which: usize) -> NoiseProfile {
     }
 }
 
+/// Every outcome's bits for `jobs` run one by one by the scalar reference, `run_trial`.
+fn scalar_bits(
+    world: &hexevo::sim::World,
+    env: &hexevo::sim::Environment,
+    opts: &TrialOptions,
+    jobs: &[Job],
+) -> Vec<(Option<u32>, u32, u32, [u64; 4])> {
+    jobs.iter()
+        .map(|j| {
+            bits(&run_trial(
+                world,
+                env,
+                j.design,
+                &j.key,
+                opts,
+                &mut Vec::new(),
+                &mut NoObserver,
+            ))
+        })
+        .collect()
+}
+
 /// The paths this CPU lacks must be refused by name, not replaced by another.
 fn check_or_refused(
     p: Path,
@@ -123,12 +145,7 @@ proptest! {
                 })
             })
             .collect();
-        let scalar: Vec<_> = jobs
-            .iter()
-            .map(|j| {
-                bits(&run_trial(&world, &env, j.design, &j.key, &opts, &mut Vec::new(), &mut NoObserver))
-            })
-            .collect();
+        let scalar = scalar_bits(&world, &env, &opts, &jobs);
         for p in Path::ALL {
             if let Some(out) = check_or_refused(p, run_batch(&world, &env, &opts, &jobs, p)) {
                 let got: Vec<_> = out.iter().map(bits).collect();
@@ -175,12 +192,7 @@ proptest! {
             .enumerate()
             .map(|(i, d)| Job { design: d, key: TrialKey { seed, generation: 1, individual: i as u64, trial: 0 } })
             .collect();
-        let scalar: Vec<_> = jobs
-            .iter()
-            .map(|j| {
-                bits(&run_trial(&world, &env, j.design, &j.key, &opts, &mut Vec::new(), &mut NoObserver))
-            })
-            .collect();
+        let scalar = scalar_bits(&world, &env, &opts, &jobs);
         for p in Path::ALL {
             if let Some(out) = check_or_refused(p, run_batch(&world, &env, &opts, &jobs, p)) {
                 let got: Vec<_> = out.iter().map(bits).collect();
@@ -301,20 +313,7 @@ fn batch_equals_scalar_step_by_step_in_every_environment_and_profile() {
                     steps,
                     ..TrialOptions::training(&prof)
                 };
-                let scalar: Vec<_> = jobs
-                    .iter()
-                    .map(|j| {
-                        bits(&run_trial(
-                            &world,
-                            &env,
-                            j.design,
-                            &j.key,
-                            &opts,
-                            &mut Vec::new(),
-                            &mut NoObserver,
-                        ))
-                    })
-                    .collect();
+                let scalar = scalar_bits(&world, &env, &opts, &jobs);
                 for p in Path::ALL {
                     if let Some(out) = check_or_refused(p, run_batch(&world, &env, &opts, &jobs, p))
                     {

@@ -66,6 +66,29 @@ fn serve(dist: &Path) -> (Server, String) {
     (Server(child), url)
 }
 
+/// `hexevo evolve --threads 1` (the page has one thread) of central-mountain seed 1 for
+/// `generations` into `out`, asserting success.
+fn evolve_one_thread(out: &Path, generations: u32) {
+    let done = Command::cargo_bin("hexevo")
+        .unwrap()
+        .args([
+            "evolve",
+            "--threads",
+            "1",
+            "--env",
+            "central-mountain",
+            "--seed",
+            "1",
+        ])
+        .arg("--generations")
+        .arg(generations.to_string())
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(done.status.success(), "{done:?}");
+}
+
 /// Pixels of `img` within `tol` of `want` in every channel.
 fn count_near(img: &image::RgbaImage, want: [u8; 3], tol: i32) -> usize {
     img.pixels()
@@ -114,24 +137,7 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
     // What the command line writes for the same run (on one thread: the page has one).
     let tmp = tempfile::tempdir().unwrap();
     let run = tmp.path().join("run");
-    let evolve = Command::cargo_bin("hexevo")
-        .unwrap()
-        .args([
-            "evolve",
-            "--threads",
-            "1",
-            "--env",
-            "central-mountain",
-            "--seed",
-            "1",
-            "--generations",
-            "5",
-            "--out",
-        ])
-        .arg(&run)
-        .output()
-        .unwrap();
-    assert!(evolve.status.success(), "{evolve:?}");
+    evolve_one_thread(&run, 5);
     let cli_csv = std::fs::read_to_string(run.join("generations.csv")).unwrap();
     assert_eq!(cli_csv.lines().count(), 6, "{cli_csv}");
 
@@ -172,22 +178,7 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
     // load decides it). The 40 generations must still be the command line's, byte for byte.
     let run40 = tmp.path().join("run40");
     let t40 = std::time::Instant::now();
-    let evolve40 = Command::cargo_bin("hexevo")
-        .unwrap()
-        .args([
-            "evolve",
-            "--threads",
-            "1",
-            "--env",
-            "central-mountain",
-            "--seed",
-            "1",
-        ])
-        .args(["--generations", "40", "--out"])
-        .arg(&run40)
-        .output()
-        .unwrap();
-    assert!(evolve40.status.success(), "{evolve40:?}");
+    evolve_one_thread(&run40, 40);
     let cli40 = 40.0 / t40.elapsed().as_secs_f64();
     let seen = drive("speed");
     assert_eq!(
