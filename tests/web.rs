@@ -185,6 +185,7 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
         seen["ga"], "web-worker",
         "the GA runs in a Web Worker: {seen}"
     );
+    assert_eq!(seen["errors"], serde_json::json!([]), "speed: {seen}");
     let page40 = seen["page_generations_per_s"].as_f64().unwrap_or(0.0);
     eprintln!(
         "speed: the page (its Web Worker) {page40:.1} generations/s over generations 1..40, `hexevo evolve --threads 1` {cli40:.1} generations/s (40 generations, start-up included): {:.2} of it",
@@ -208,6 +209,8 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
             seen["ga"], "web-worker",
             "{mode}: the GA runs in a Web Worker: {report}"
         );
+        // No page error, panic or failed resource (a 404) in the whole visit.
+        assert_eq!(seen["errors"], serde_json::json!([]), "{mode}: {report}");
         assert_eq!(seen["backend"], backend, "{mode}: wrong backend: {report}");
 
         let page_csv = std::fs::read_to_string(out.join(format!("{mode}.csv"))).unwrap();
@@ -271,21 +274,6 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
                 "view.png: {} colours: blank?",
                 colours.len()
             );
-            let errors: Vec<&serde_json::Value> = seen["logs"]
-                .as_array()
-                .map(|l| {
-                    l.iter()
-                        .filter(|m| {
-                            m.as_str().is_some_and(|m| {
-                                m.contains("pageerror")
-                                    || m.contains("panicked")
-                                    || m.contains("Failed to load resource")
-                            })
-                        })
-                        .collect()
-                })
-                .unwrap_or_default();
-            assert!(errors.is_empty(), "{mode}: page errors: {errors:?}");
         }
 
         let shot = image::open(out.join(format!("{mode}.png")))

@@ -91,6 +91,8 @@ if (!(mode in flags)) {
     result.error = String(e);
   } finally {
     result.logs = logs.slice(-40);
+    // Every page error, panic and failed resource of the whole visit (not only the last lines).
+    result.errors = logs.filter((l) => /pageerror|panicked|Failed to load resource/.test(l));
     await ctx.close();
     fs.rmSync(profile, { recursive: true, force: true });
   }
