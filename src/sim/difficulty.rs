@@ -834,7 +834,7 @@ mod tests {
     fn the_open_colony_is_the_straight_line() {
         let (c, r, env) = world(vec![]);
         let d = Difficulty::of(&env, &c, &r, 5, 1);
-        let straight = (DVec2::new(40.0, 150.0) - DVec2::new(275.6, 150.0)).length() - 15.0;
+        let straight = (DVec2::from(r.start) - DVec2::from(c.goal)).length() - c.goal_radius;
         assert_eq!(d.straight, straight);
         let path = d.path.unwrap();
         assert!(
@@ -865,8 +865,13 @@ mod tests {
         // block's bottom side y = 210 + rr, the arc of the circle round (165, 210) and a
         // tangent towards the goal. Angles are atan2(y, x) with y pointing down.
         let rr = 450f64.sqrt();
-        let s = DVec2::new(40.0, 150.0);
-        let g = DVec2::new(275.6, 150.0);
+        // The start and the goal as the configuration has them (on one line, y = 150).
+        let s = DVec2::from(r.start);
+        let g = DVec2::from(c.goal);
+        assert_eq!(
+            s.y, g.y,
+            "the closed form below assumes start and goal level"
+        );
         let (c1, c2) = (DVec2::new(135.0, 210.0), DVec2::new(165.0, 210.0));
         let tangent = |p: DVec2, c: DVec2| ((p - c).length_squared() - rr * rr).sqrt();
         let touch = |p: DVec2, c: DVec2| {
@@ -882,7 +887,7 @@ mod tests {
         assert!(a1 < 1.0 && a2 < 1.0, "{a1} {a2}");
         let (t1, t2) = (tangent(s, c1), tangent(g, c2));
         // The path to the goal point, less the goal radius (the last leg points at it).
-        let exact = t1 + rr * a1 + 30.0 + rr * a2 + t2 - 15.0;
+        let exact = t1 + rr * a1 + 30.0 + rr * a2 + t2 - c.goal_radius;
         let bound = geo.resolution() * (a1 + a2) + 1e-9;
         assert!(
             route.length >= exact - 1e-9 && route.length <= exact + bound,
