@@ -158,10 +158,7 @@ impl Offscreen {
 
     /// Draw whatever the renderer has prepared into a fresh image of this size.
     pub fn draw_and_read(&mut self, width: u32, height: u32) -> Result<RgbaImage, RenderError> {
-        let pending = self.draw_and_start_read(width, height)?;
-        let pixels = read_buffer(&self.device, &pending.buffer, width, height)?;
-        RgbaImage::from_raw(width, height, pixels)
-            .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong size".into()))
+        self.draw_and_start_read(width, height)?.wait()
     }
 
     /// [`Offscreen::draw_and_read`] without waiting: draws, starts the readback and
@@ -236,6 +233,13 @@ pub struct PendingImage {
 }
 
 impl PendingImage {
+    /// The image, waiting for the GPU (native only: a page cannot block).
+    pub fn wait(self) -> Result<RgbaImage, RenderError> {
+        let pixels = read_buffer(&self.device, &self.buffer, self.width, self.height)?;
+        RgbaImage::from_raw(self.width, self.height, pixels)
+            .ok_or_else(|| RenderError::Readback("pixel buffer has the wrong size".into()))
+    }
+
     /// The image once the GPU has handed it back, else `None` (ask again later; the first
     /// call starts the map). Never blocks.
     pub fn try_take(&mut self) -> Option<Result<RgbaImage, RenderError>> {

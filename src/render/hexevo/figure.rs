@@ -637,10 +637,7 @@ impl Offscreen {
         width: u32,
         height: u32,
     ) -> Result<RgbaImage, RenderError> {
-        let (device, queue) = self.device_queue();
-        self.renderer()
-            .prepare_figure(&device, &queue, figure, width, height)?;
-        self.draw_and_read(width, height)
+        self.start_render_figure(figure, width, height)?.wait()
     }
 
     /// [`Offscreen::render_figure`] without waiting for the readback (a page).

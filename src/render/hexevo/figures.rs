@@ -4,7 +4,6 @@
 
 use std::path::Path;
 
-use image::RgbaImage;
 use plotters::prelude::*;
 
 use crate::experiment::run::CurveRow;
@@ -374,23 +373,10 @@ pub fn plot_curves_figure(
     path: &Path,
 ) -> Result<(), RenderError> {
     let labels = options.labels;
-    register_plot_font();
-    let mut buf = vec![255u8; width as usize * height as usize * 3];
-    let err = |e: String| RenderError::Png {
-        path: path.display().to_string(),
-        message: e,
-    };
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+    super::study_plots::draw_png(width, height, path, |root, _| {
         let root = match options.title {
-            Some(t) => {
-                let size = (height as f64 / 32.0).clamp(14.0, 30.0);
-                root.margin(size * 0.5, 0.0, 0.0, 0.0)
-                    .titled(t, ("sans-serif", size))
-                    .map_err(|e| err(e.to_string()))?
-            }
-            None => root,
+            Some(t) => titled(root, t, height)?,
+            None => root.clone(),
         };
         let shared = options.shared_y.then(|| {
             panels
@@ -413,7 +399,7 @@ pub fn plot_curves_figure(
                 .x_label_area_size(fs * 2.4)
                 .y_label_area_size(fs * 4.0)
                 .build_cartesian_2d(0u32..gmax, ymin..ymax)
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(|e| e.to_string())?;
             chart
                 .configure_mesh()
                 .x_desc("generation")
@@ -423,7 +409,7 @@ pub fn plot_curves_figure(
                 .axis_desc_style(("sans-serif", fs * 0.9))
                 .light_line_style(rgb(theme::CURVES_GRID_RGB))
                 .draw()
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(|e| e.to_string())?;
             let best = rgb(theme::CURVES_BEST_RGB);
             let mean = rgb(theme::CURVES_MEAN_RGB);
             if let Some(b) = band {
@@ -436,7 +422,7 @@ pub fn plot_curves_figure(
                             outline,
                             colour.mix(0.18).filled(),
                         )))
-                        .map_err(|e| err(e.to_string()))?;
+                        .map_err(|e| e.to_string())?;
                 }
             }
             chart
@@ -444,7 +430,7 @@ pub fn plot_curves_figure(
                     rows.iter().map(|r| (r.0, r.2)),
                     best.stroke_width(2),
                 ))
-                .map_err(|e| err(e.to_string()))?
+                .map_err(|e| e.to_string())?
                 .label(labels[1])
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], best.stroke_width(2))
@@ -454,16 +440,15 @@ pub fn plot_curves_figure(
                     rows.iter().map(|r| (r.0, r.1)),
                     mean.stroke_width(2),
                 ))
-                .map_err(|e| err(e.to_string()))?
+                .map_err(|e| e.to_string())?
                 .label(labels[0])
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], mean.stroke_width(2))
                 });
-            draw_legend(&mut chart, fs).map_err(err)?;
+            draw_legend(&mut chart, fs)?;
         }
-        root.present().map_err(|e| err(e.to_string()))?;
-    }
-    save_plot(buf, width, height, path)
+        Ok(())
+    })
 }
 
 /// One curve of a comparison figure: its name (a sweep cell's id) and `(generation, value,
@@ -482,12 +467,6 @@ pub fn plot_named_curves(
     height: u32,
     path: &Path,
 ) -> Result<(), RenderError> {
-    register_plot_font();
-    let mut buf = vec![255u8; width as usize * height as usize * 3];
-    let err = |e: String| RenderError::Png {
-        path: path.display().to_string(),
-        message: e,
-    };
     let names: Vec<&str> = {
         let mut v: Vec<&str> = Vec::new();
         for (_, curves) in panels {
@@ -512,14 +491,8 @@ pub fn plot_named_curves(
     let ymax = all().map(|r| r.1.max(r.2[1])).fold(1.0, f64::max) * 1.05;
     let ymin = all().map(|r| r.1.min(r.2[0])).fold(0.0, f64::min);
     let gmax = all().map(|r| r.0).max().unwrap_or(1).max(1);
-    {
-        let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-        let size = (height as f64 / 32.0).clamp(14.0, 30.0);
-        let root = root
-            .margin(size * 0.5, 0.0, 0.0, 0.0)
-            .titled(title, ("sans-serif", size))
-            .map_err(|e| err(e.to_string()))?;
+    super::study_plots::draw_png(width, height, path, |root, _| {
+        let root = titled(root, title, height)?;
         let (rows, cols, fs) = panel_grid(panels.len(), height);
         let areas = root.split_evenly((rows, cols));
         for ((panel_title, curves), area) in panels.iter().zip(areas) {
@@ -529,7 +502,7 @@ pub fn plot_named_curves(
                 .x_label_area_size(fs * 2.4)
                 .y_label_area_size(fs * 4.0)
                 .build_cartesian_2d(0u32..gmax, ymin..ymax)
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(|e| e.to_string())?;
             chart
                 .configure_mesh()
                 .x_desc("generation")
@@ -539,14 +512,14 @@ pub fn plot_named_curves(
                 .axis_desc_style(("sans-serif", fs * 0.9))
                 .light_line_style(rgb(theme::CURVES_GRID_RGB))
                 .draw()
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(|e| e.to_string())?;
             for (name, rows) in curves {
                 let c = colour(name);
                 let mut outline: Vec<(u32, f64)> = rows.iter().map(|r| (r.0, r.2[1])).collect();
                 outline.extend(rows.iter().rev().map(|r| (r.0, r.2[0])));
                 chart
                     .draw_series(std::iter::once(Polygon::new(outline, c.mix(0.15).filled())))
-                    .map_err(|e| err(e.to_string()))?;
+                    .map_err(|e| e.to_string())?;
             }
             for (name, rows) in curves {
                 let c = colour(name);
@@ -555,17 +528,16 @@ pub fn plot_named_curves(
                         rows.iter().map(|r| (r.0, r.1)),
                         c.stroke_width(2),
                     ))
-                    .map_err(|e| err(e.to_string()))?
+                    .map_err(|e| e.to_string())?
                     .label(name.as_str())
                     .legend(move |(x, y)| {
                         PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
                     });
             }
-            draw_legend(&mut chart, fs).map_err(err)?;
+            draw_legend(&mut chart, fs)?;
         }
-        root.present().map_err(|e| err(e.to_string()))?;
-    }
-    save_plot(buf, width, height, path)
+        Ok(())
+    })
 }
 
 /// A figure's panels as a grid: `(rows, columns, font size)` for `n` panels in a figure
@@ -603,14 +575,16 @@ fn draw_legend<'a, DB: DrawingBackend + 'a>(
         .map_err(|e| e.to_string())
 }
 
-/// Writes a plot's RGB buffer as a PNG at `path` (atomically).
-fn save_plot(buf: Vec<u8>, width: u32, height: u32, path: &Path) -> Result<(), RenderError> {
-    let rgb = image::RgbImage::from_raw(width, height, buf).ok_or_else(|| RenderError::Png {
-        path: path.display().to_string(),
-        message: "buffer size".into(),
-    })?;
-    let rgba: RgbaImage = image::DynamicImage::ImageRgb8(rgb).to_rgba8();
-    crate::render::save_png_atomic(&rgba, path)
+/// `root` under a title sized for a figure `height` pixels tall (with room above it).
+fn titled<'a>(
+    root: &DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>,
+    title: &str,
+    height: u32,
+) -> Result<DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>, String> {
+    let size = (height as f64 / 32.0).clamp(14.0, 30.0);
+    root.margin(size * 0.5, 0.0, 0.0, 0.0)
+        .titled(title, ("sans-serif", size))
+        .map_err(|e| e.to_string())
 }
 
 /// Registers hexevo's font as plotters' "sans-serif" (once per process), so that charts

@@ -20,7 +20,9 @@ fn world_colours() -> [RGBColor; 4] {
     theme::STUDY_WORLDS_RGB.map(rgb)
 }
 
-fn draw_png(
+/// Draws a plot with `body` (on a white root, with the font size the figure's size gives)
+/// and writes it to `path` as a PNG, atomically: the one frame of every plotters chart.
+pub(crate) fn draw_png(
     width: u32,
     height: u32,
     path: &Path,
