@@ -295,32 +295,57 @@ impl PageApp {
         w.with_files(|f| f.get(name).map(str::to_owned)).flatten()
     }
 
-    /// The run's file `name` with what its button says: `best.json` before the run ends is
-    /// the best design so far (the latest generation's best, in best.json's form), so a
-    /// class can keep it without waiting for generation 511.
-    fn run_file_or_so_far(&self, name: &str) -> (Option<String>, String) {
-        if let Some(f) = self.run_file(name) {
-            let hover = match name {
-                "best.json" => "the run's final best design",
-                _ => "one row per generation, as `hexevo evolve` writes it",
-            };
-            return (Some(f), hover.to_string());
-        }
+    /// The run's file `name`; `best.json` before the run ends is the best design so far
+    /// (the latest generation's best, in best.json's form), so a class can keep it without
+    /// waiting for generation 511.
+    fn run_file_text(&self, name: &str) -> Option<String> {
+        self.run_file(name).or_else(|| self.best_so_far(name))
+    }
+
+    /// `best.json`'s form of the best design so far, while the run has not written its own.
+    fn best_so_far(&self, name: &str) -> Option<String> {
         let live = &self.app.studio.live;
-        match (name, live.latest_best.as_deref()) {
-            ("best.json", Some(b)) => (
-                Some(crate::experiment::design_file::design_json(
-                    &b.chromosome,
-                    &live.config,
-                    Some(b.fitness),
-                )),
-                format!(
-                    "the best design so far (generation {}'s best, fitness {:.1}); the final \
-                     best once the run ends",
-                    b.generation, b.fitness
-                ),
+        let b = live
+            .latest_best
+            .as_deref()
+            .filter(|_| name == "best.json")?;
+        Some(crate::experiment::design_file::design_json(
+            &b.chromosome,
+            &live.config,
+            Some(b.fitness),
+        ))
+    }
+
+    /// Whether the run file `name` can be downloaded now (written, or the best so far).
+    fn run_file_ready(&self, name: &str) -> bool {
+        let written = self
+            .app
+            .studio
+            .live
+            .worker
+            .as_ref()
+            .and_then(|w| w.with_files(|f| f.get(name).is_some()));
+        written == Some(true) || (name == "best.json" && self.app.studio.live.latest_best.is_some())
+    }
+
+    /// What the download button of run file `name` says on hover.
+    fn file_hover(&self, name: &str) -> String {
+        let written = self
+            .app
+            .studio
+            .live
+            .worker
+            .as_ref()
+            .and_then(|w| w.with_files(|f| f.get(name).is_some()));
+        match (name, written, self.app.studio.live.latest_best.as_deref()) {
+            ("best.json", Some(true), _) => "the run's final best design".into(),
+            ("best.json", _, Some(b)) => format!(
+                "the best design so far (generation {}'s best, fitness {:.1}); the final \
+                 best once the run ends",
+                b.generation, b.fitness
             ),
-            _ => (None, String::new()),
+            ("best.json", _, None) => "the run's best design".into(),
+            _ => "one row per generation, as `hexevo evolve` writes it".into(),
         }
     }
 
@@ -335,13 +360,15 @@ impl PageApp {
                 ui.label("The run lives in this page: download its files to keep them.");
                 ui.horizontal(|ui| {
                     for name in ["generations.csv", "best.json"] {
-                        let (file, hover) = self.run_file_or_so_far(name);
+                        // The file's text is fetched on a click only, not every frame.
                         let b = ui
-                            .add_enabled(file.is_some(), egui::Button::new(format!("Download {name}")))
-                            .on_hover_text(hover)
+                            .add_enabled(self.run_file_ready(name), egui::Button::new(format!("Download {name}")))
+                            .on_hover_ui(|ui| {
+                                ui.label(self.file_hover(name));
+                            })
                             .on_disabled_hover_text("nothing to download before the first generation");
                         if b.clicked() {
-                            if let Some(text) = file {
+                            if let Some(text) = self.run_file_text(name) {
                                 self.message = download(name, text.as_bytes(), "text/plain").err();
                             }
                         }

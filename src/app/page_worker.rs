@@ -19,7 +19,7 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use super::worker::{BestDesign, Command, Event, PopulationPaths, RunSpec, RunState};
-use crate::experiment::run::{problem as problem_of, RunFiles};
+use crate::experiment::run::{problem as problem_of, RunFiles, CHECKPOINT};
 use crate::ga::{Chromosome, Problem, Summary};
 
 /// A message from the page to its worker.
@@ -85,10 +85,11 @@ pub fn to_page(e: &Event, files: Option<&RunFiles>) -> Vec<ToPage> {
         Event::State(s) => out.push(ToPage::State(*s)),
         Event::Error(m) => out.push(ToPage::Error(m.clone())),
     }
-    // The files change with a prepared run and with each generation.
+    // The files change with a prepared run and with each generation; the checkpoint
+    // (the largest, rewritten every generation) is the runner's alone.
     if matches!(e, Event::Prepared { .. } | Event::Generation(_)) {
         if let Some(f) = files {
-            out.push(ToPage::Files(f.clone()));
+            out.push(ToPage::Files(f.without(CHECKPOINT)));
         }
     }
     out
@@ -166,6 +167,8 @@ impl PageSide {
 
 #[cfg(target_arch = "wasm32")]
 pub use glue::{run_worker_scope, Remote};
+#[cfg(target_arch = "wasm32")]
+pub(crate) use glue::SliceLoop;
 
 #[cfg(test)]
 mod tests {
@@ -253,10 +256,15 @@ mod tests {
             }
         }
         assert_eq!(bests, 3, "a best per generation");
+        let all = w.files().expect("the run is in memory");
+        assert!(
+            all.get(CHECKPOINT).is_some(),
+            "the worker's run has its checkpoint"
+        );
         assert_eq!(
             page.files(),
-            w.files(),
-            "the page's copy of the run's files"
+            Some(&all.without(CHECKPOINT)),
+            "the page's copy of the run's files, all but the checkpoint"
         );
         assert_eq!(
             page.files()
@@ -272,8 +280,8 @@ mod tests {
 mod glue {
     use std::cell::{Cell, RefCell};
     use std::collections::VecDeque;
-    use std::rc::Rc;
-    use std::sync::mpsc::{channel, Receiver};
+    use std::rc::{Rc, Weak};
+    use std::sync::mpsc::{channel, Receiver, Sender};
     use std::time::Duration;
 
     use wasm_bindgen::closure::Closure;
@@ -283,7 +291,7 @@ mod glue {
     use crate::app::worker::{Command, Event, RunSpec, Worker};
     use crate::experiment::run::RunFiles;
 
-    /// How long the worker evolves between two looks at its messages.
+    /// How long the Web Worker evolves between two looks at its messages.
     const WORKER_SLICE: Duration = Duration::from_millis(50);
 
     fn post_from_scope(m: &ToPage) {
@@ -293,27 +301,97 @@ mod glue {
         }
     }
 
+    /// `setTimeout(cb, ms)` on whichever global this runs under (the page's window or a
+    /// worker's scope: both have it); false where it could not be called.
     fn set_timeout(cb: &JsValue, ms: i32) -> bool {
-        let scope: web_sys::WorkerGlobalScope = js_sys::global().unchecked_into();
-        scope
-            .set_timeout_with_callback_and_timeout_and_arguments_0(cb.unchecked_ref(), ms)
-            .is_ok()
+        let global = js_sys::global();
+        js_sys::Reflect::get(&global, &JsValue::from_str("setTimeout"))
+            .ok()
+            .and_then(|f| f.dyn_into::<js_sys::Function>().ok())
+            .is_some_and(|f| f.call2(&global, cb, &JsValue::from(ms)).is_ok())
     }
 
-    /// The worker scope's state: the GA's worker, its events, and whether a slice is due.
-    struct Scope {
-        worker: RefCell<Option<(Worker, Receiver<Event>)>>,
+    /// The GA's [`Worker`] evolving in slices of `budget`, each a `setTimeout` turn of the
+    /// event loop it lives on, for as long as it has work ([`Worker::wants_time`]); it
+    /// stops when idle and [`SliceLoop::kick`] starts it again after a command. Serves the
+    /// Web Worker (where `after` posts the slice's events to the page) and, where a browser
+    /// has no module workers, the page's own thread between frames. A slice that finds the
+    /// worker borrowed (a frame reading the run's files) tries again next turn; the loop
+    /// holds only a weak reference, so dropping its owner ends it.
+    pub(crate) struct SliceLoop {
+        state: RefCell<(Worker, Receiver<Command>)>,
+        budget: Duration,
+        after: Box<dyn Fn(&Worker)>,
         scheduled: Cell<bool>,
     }
 
-    /// Runs in the Web Worker: listens for the page's messages, evolves in slices while
-    /// there is work, and posts what happens.
-    pub fn run_worker_scope() {
-        let scope = Rc::new(Scope {
-            worker: RefCell::new(None),
-            scheduled: Cell::new(false),
+    impl SliceLoop {
+        /// A loop over `worker` taking its commands from `commands`; `after` runs after
+        /// every slice.
+        pub(crate) fn new(
+            worker: Worker,
+            commands: Receiver<Command>,
+            budget: Duration,
+            after: impl Fn(&Worker) + 'static,
+        ) -> Rc<Self> {
+            Rc::new(Self {
+                state: RefCell::new((worker, commands)),
+                budget,
+                after: Box::new(after),
+                scheduled: Cell::new(false),
+            })
+        }
+
+        /// Applies the commands sent so far and evolves for up to `budget`; returns the
+        /// wait before the next slice, or `None` when there is nothing to do until the
+        /// next command (`Some(0)` also when the worker was busy).
+        pub(crate) fn pump(&self, budget: Duration) -> Option<Duration> {
+            let Ok(mut state) = self.state.try_borrow_mut() else {
+                return Some(Duration::ZERO);
+            };
+            let (w, commands) = &mut *state;
+            while let Ok(c) = commands.try_recv() {
+                w.handle_command(c);
+            }
+            w.evolve_for(budget);
+            (self.after)(w);
+            w.wants_time()
+        }
+
+        /// `f` of the worker, unless a slice holds it.
+        pub(crate) fn with_worker<R>(&self, f: impl FnOnce(&Worker) -> R) -> Option<R> {
+            self.state.try_borrow().ok().map(|s| f(&s.0))
+        }
+
+        /// Schedules a slice now if none is scheduled (after a command).
+        pub(crate) fn kick(self: &Rc<Self>) {
+            if !self.scheduled.get() {
+                schedule(Rc::downgrade(self), Duration::ZERO);
+            }
+        }
+    }
+
+    fn schedule(this: Weak<SliceLoop>, after: Duration) {
+        let Some(strong) = this.upgrade() else { return };
+        strong.scheduled.set(true);
+        let slice = Closure::once_into_js(move || {
+            let Some(l) = this.upgrade() else { return };
+            l.scheduled.set(false);
+            if let Some(wait) = l.pump(l.budget) {
+                schedule(this, wait);
+            }
         });
-        let s = scope.clone();
+        let ms = i32::try_from(after.as_millis()).unwrap_or(i32::MAX);
+        if !set_timeout(&slice, ms) {
+            strong.scheduled.set(false);
+        }
+    }
+
+    /// Runs in the Web Worker: waits for the page's run, then evolves it in slices while
+    /// there is work, posting what happens after each.
+    pub fn run_worker_scope() {
+        let running: Rc<RefCell<Option<(Rc<SliceLoop>, Sender<Command>)>>> = Rc::default();
+        let r = running.clone();
         let on_message =
             Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |e: web_sys::MessageEvent| {
                 let Some(text) = e.data().as_string() else {
@@ -321,62 +399,32 @@ mod glue {
                 };
                 match serde_json::from_str::<ToWorker>(&text) {
                     Ok(ToWorker::Init(spec)) => {
+                        let (ctx, crx) = channel();
                         let (etx, erx) = channel();
-                        *s.worker.borrow_mut() =
-                            Some((Worker::new(*spec, etx, Box::new(|| {})), erx));
+                        let worker = Worker::new(*spec, etx, Box::new(|| {}));
+                        let post = move |w: &Worker| {
+                            while let Ok(e) = erx.try_recv() {
+                                for m in to_page(&e, w.files()) {
+                                    post_from_scope(&m);
+                                }
+                            }
+                        };
+                        *r.borrow_mut() =
+                            Some((SliceLoop::new(worker, crx, WORKER_SLICE, post), ctx));
                     }
                     Ok(ToWorker::Command(c)) => {
-                        if let Some((w, _)) = s.worker.borrow_mut().as_mut() {
-                            w.handle_command(c);
+                        if let Some((l, commands)) = r.borrow().as_ref() {
+                            let _ = commands.send(c);
+                            l.kick();
                         }
                     }
                     Err(e) => post_from_scope(&ToPage::Error(format!("page message: {e}"))),
                 }
-                flush(&s);
-                kick(&s);
             });
         let global: web_sys::DedicatedWorkerGlobalScope = js_sys::global().unchecked_into();
         global.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
         on_message.forget();
         post_from_scope(&ToPage::Ready);
-    }
-
-    /// Posts the worker's events (with the run's files where they changed).
-    fn flush(s: &Scope) {
-        let w = s.worker.borrow();
-        let Some((w, events)) = w.as_ref() else {
-            return;
-        };
-        while let Ok(e) = events.try_recv() {
-            for m in to_page(&e, w.files()) {
-                post_from_scope(&m);
-            }
-        }
-    }
-
-    fn kick(s: &Rc<Scope>) {
-        if s.scheduled.get() {
-            return;
-        }
-        let wait = match s.worker.borrow().as_ref() {
-            Some((w, _)) => w.wants_time(),
-            None => None,
-        };
-        let Some(wait) = wait else { return };
-        s.scheduled.set(true);
-        let again = s.clone();
-        let slice = Closure::once_into_js(move || {
-            again.scheduled.set(false);
-            if let Some((w, _)) = again.worker.borrow_mut().as_mut() {
-                w.evolve_for(WORKER_SLICE);
-            }
-            flush(&again);
-            kick(&again);
-        });
-        let ms = i32::try_from(wait.as_millis()).unwrap_or(i32::MAX);
-        if !set_timeout(&slice, ms) {
-            s.scheduled.set(false);
-        }
     }
 
     /// The page's handle on its worker: commands go out as JSON (held until the worker is

@@ -7,7 +7,7 @@
 //! and never locks anything the worker owns: everything it receives is immutable and shared
 //! through an [`Arc`].
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::mpsc::{channel, Receiver, Sender};
 #[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc::{RecvTimeoutError, TryRecvError};
@@ -20,177 +20,28 @@ use std::time::Duration;
 use web_time::Instant;
 
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 
 use crate::experiment::run::{RunDir, Runner, SliceProgress};
-use crate::experiment::ExperimentConfig;
-use crate::ga::{Chromosome, Problem, Summary};
-use crate::sim::{record_trial, Design, Environment, Trajectory};
+use crate::ga::Summary;
+use crate::sim::record_trial;
 
-/// What a new run is made of.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct RunSpec {
-    /// The resolved configuration (seed, GA settings, profile, ...).
-    pub config: ExperimentConfig,
-    /// The environment trained in.
-    pub env: Environment,
-    /// The run folder to create (absent or empty), or an existing run folder to continue.
-    pub out: PathBuf,
-    /// Pause automatically once this many generations have been evaluated.
-    pub pause_at: Option<u32>,
-    /// Continuing an existing run folder: extend it to this many generations in all
-    /// (its `config.toml` is rewritten, as `hexevo evolve --resume DIR --generations N`
-    /// does). `None` keeps the folder's own count.
-    pub extend_to: Option<u32>,
-    /// Hold the run in memory instead of a folder (a page, which has no file system; its
-    /// files are downloadable): `out` then only names it.
-    #[serde(default)]
-    pub in_memory: bool,
-}
+mod messages;
 
-/// How fast a running evolution goes. Pacing only waits between generations in the
-/// worker; the GA computes exactly the same generations at any pace.
-#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
-pub enum Pace {
-    /// One generation after the other, as fast as the machine can.
-    #[default]
-    Fastest,
-    /// At most this many generations per second (waits between generations).
-    PerSecond(f32),
-    /// Pause after each generation (Start/Resume then evaluates exactly one).
-    Step,
-}
-
-impl Pace {
-    /// The wait from the start of one generation to the start of the next, if any.
-    pub fn interval(self) -> Option<Duration> {
-        match self {
-            Pace::PerSecond(r) if r.is_finite() && r > 0.0 => {
-                Some(Duration::from_secs_f64(1.0 / r as f64))
-            }
-            _ => None,
-        }
-    }
-}
-
-/// A command from the UI to the worker.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub enum Command {
-    /// Evolve continuously (creating the run folder first if needed).
-    Start,
-    /// Stop after the generation being evaluated; the checkpoint is written.
-    Pause,
-    /// Continue after a pause.
-    Resume,
-    /// Evaluate exactly one more generation, then pause.
-    Step,
-    /// Stop the run for good (checkpoint written); a new run needs [`Command::Reset`].
-    Stop,
-    /// Drop the current run and prepare a new one from this spec (nothing is evaluated
-    /// until [`Command::Start`] or [`Command::Step`]).
-    Reset(Box<RunSpec>),
-    /// How fast to evolve from now on (see [`Pace`]).
-    SetPace(Pace),
-    /// Whether to record every individual's path after each generation (the population
-    /// cloud). Turning it on also records the last evaluated generation at once.
-    WantPopulation(bool),
-    /// End the worker thread.
-    Shutdown,
-}
-
-/// The worker's state, as the UI shows it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum RunState {
-    /// A run is prepared but nothing was evaluated since it was set up or paused.
-    Idle,
-    /// Evolving continuously.
-    Running,
-    /// Paused (by the user, after a single step or at the `pause_at` limit).
-    Paused,
-    /// Every configured generation was evaluated.
-    Finished,
-    /// Stopped by the user.
-    Stopped,
-}
-
-impl RunState {
-    /// A short word for the status bar.
-    pub fn label(self) -> &'static str {
-        match self {
-            RunState::Idle => "ready",
-            RunState::Running => "running",
-            RunState::Paused => "paused",
-            RunState::Finished => "finished",
-            RunState::Stopped => "stopped",
-        }
-    }
-}
-
-/// The best design of one generation with its training trials, recorded.
-#[derive(Clone, Debug)]
-pub struct BestDesign {
-    /// Generation index.
-    pub generation: u32,
-    /// Index of the individual in its population.
-    pub individual: usize,
-    /// Its chromosome.
-    pub chromosome: Chromosome,
-    /// Decoded.
-    pub design: Design,
-    /// Its fitness.
-    pub fitness: f64,
-    /// Its training trials, exactly as the GA evaluated them.
-    pub trials: Vec<Trajectory>,
-}
-
-/// Every individual's path in its first training trial of one generation.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct PopulationPaths {
-    /// Generation index.
-    pub generation: u32,
-    /// One path per individual (robot centres, colony units).
-    pub paths: Vec<Vec<[f32; 2]>>,
-}
-
-/// An event from the worker to the UI.
-#[derive(Clone, Debug)]
-pub enum Event {
-    /// A run was prepared (folder created or opened); its problem is fixed from now on.
-    Prepared {
-        /// The run folder.
-        dir: PathBuf,
-        /// Its problem (world, environment, GA settings).
-        problem: Arc<Problem>,
-        /// Summaries of generations already in the folder (a continued run).
-        done: Vec<Summary>,
-    },
-    /// One generation was evaluated and written to the run folder.
-    Generation(Summary),
-    /// The generation's best design and its recorded trials.
-    Best(Arc<BestDesign>),
-    /// The population's paths (only while [`Command::WantPopulation`] is on).
-    Population(Arc<PopulationPaths>),
-    /// The worker's state changed.
-    State(RunState),
-    /// Something failed (one line); the run is stopped.
-    Error(String),
-}
+pub use messages::{BestDesign, Command, Event, Pace, PopulationPaths, RunSpec, RunState};
 
 /// The handle the UI keeps: a command sender, an event receiver and the thread. In a
-/// browser (wasm32, no threads) the worker lives in the handle instead and works in
-/// slices of [`SLICE_BUDGET`] scheduled on the page's event loop *between* frames
-/// (`setTimeout`), not inside them: a generation is evaluated in slices
-/// ([`Runner::step_slice`]) over as many turns as it takes, so the page stays responsive,
-/// the GA gets the time the browser leaves (when a CPU-drawn frame takes 0.4 s in the GPU
-/// process, the page's own thread is idle for most of it), and the run is still `hexevo
-/// evolve`'s, bit for bit.
+/// browser (wasm32, no threads) the worker runs in a Web Worker of its own
+/// ([`super::page_worker::Remote`]); where the browser has no module workers it lives in
+/// the handle and evolves in slices of [`SLICE_BUDGET`] on the page's event loop between
+/// frames ([`super::page_worker::SliceLoop`]). Either way a generation is evaluated in
+/// slices ([`Runner::step_slice`]) and the run is `hexevo evolve`'s, bit for bit.
 pub struct WorkerHandle {
     commands: Sender<Command>,
     events: Receiver<Event>,
     #[cfg(not(target_arch = "wasm32"))]
     thread: Option<JoinHandle<()>>,
     #[cfg(target_arch = "wasm32")]
-    inline: Option<std::rc::Rc<page_loop::Inline>>,
+    inline: Option<std::rc::Rc<super::page_worker::SliceLoop>>,
     #[cfg(target_arch = "wasm32")]
     remote: Option<super::page_worker::Remote>,
 }
@@ -235,7 +86,12 @@ impl WorkerHandle {
                     Ok(Self {
                         commands: ctx,
                         events: erx,
-                        inline: Some(std::rc::Rc::new(page_loop::Inline::new(worker, crx))),
+                        inline: Some(super::page_worker::SliceLoop::new(
+                            worker,
+                            crx,
+                            SLICE_BUDGET,
+                            |_| {},
+                        )),
                         remote: None,
                     })
                 }
@@ -292,7 +148,7 @@ impl WorkerHandle {
         let _ = self.commands.send(c);
         #[cfg(target_arch = "wasm32")]
         if let Some(i) = &self.inline {
-            page_loop::kick(i);
+            i.kick();
         }
     }
 
@@ -338,101 +194,12 @@ impl WorkerHandle {
             if let Some(r) = &self.remote {
                 return r.with_files(f);
             }
-            let inline = self.inline.as_ref()?.state.borrow();
-            inline.0.runner.as_ref().and_then(|r| r.files()).map(f)
+            self.inline.as_ref()?.with_worker(|w| w.files().map(f))?
         }
         #[cfg(not(target_arch = "wasm32"))]
         {
             let _ = f;
             None
-        }
-    }
-}
-
-/// The page's GA loop: the worker, living in the page, evolves in [`SLICE_BUDGET`] slices,
-/// each a `setTimeout(0)` turn of the page's event loop, for as long as it has work (a
-/// running run, a pending step); it stops when idle and [`kick`] starts it again on the next
-/// command. A slice that finds the worker borrowed (a frame reading the run's files) tries
-/// again next turn. The loop holds only a weak reference, so dropping the handle ends it.
-#[cfg(target_arch = "wasm32")]
-mod page_loop {
-    use std::cell::{Cell, RefCell};
-    use std::rc::{Rc, Weak};
-    use std::sync::mpsc::Receiver;
-    use std::time::Duration;
-
-    use wasm_bindgen::JsCast;
-
-    use super::{Command, RunState, Worker, SLICE_BUDGET};
-
-    /// The worker and its commands, and whether a slice is scheduled.
-    pub struct Inline {
-        pub state: RefCell<(Worker, Receiver<Command>)>,
-        scheduled: Cell<bool>,
-    }
-
-    impl Inline {
-        pub fn new(worker: Worker, commands: Receiver<Command>) -> Self {
-            Self {
-                state: RefCell::new((worker, commands)),
-                scheduled: Cell::new(false),
-            }
-        }
-
-        /// Applies the commands sent so far and evolves for up to `budget`; returns the
-        /// time to wait before the next slice (zero: at once), or `None` when there is
-        /// nothing to do until the next command. `Some(0)` also when the worker was busy.
-        pub fn pump(&self, budget: Duration) -> Option<Duration> {
-            let Ok(mut inline) = self.state.try_borrow_mut() else {
-                return Some(Duration::ZERO);
-            };
-            let (w, commands) = &mut *inline;
-            while let Ok(c) = commands.try_recv() {
-                w.handle(c);
-            }
-            w.advance(Some(budget));
-            if w.step_pending {
-                return Some(Duration::ZERO);
-            }
-            if w.state != RunState::Running {
-                return None;
-            }
-            // A slower pace: wait for the next generation's time.
-            let wait = w.next_due.map_or(Duration::ZERO, |t| {
-                t.saturating_duration_since(web_time::Instant::now())
-            });
-            Some(wait)
-        }
-    }
-
-    /// Starts the loop if no slice is scheduled.
-    pub fn kick(inline: &Rc<Inline>) {
-        if !inline.scheduled.get() {
-            schedule(Rc::downgrade(inline), Duration::ZERO);
-        }
-    }
-
-    fn schedule(inline: Weak<Inline>, after: Duration) {
-        let Some(strong) = inline.upgrade() else {
-            return;
-        };
-        let Some(window) = web_sys::window() else {
-            return;
-        };
-        strong.scheduled.set(true);
-        let slice = wasm_bindgen::closure::Closure::once_into_js(move || {
-            let Some(i) = inline.upgrade() else { return };
-            i.scheduled.set(false);
-            if let Some(wait) = i.pump(SLICE_BUDGET) {
-                schedule(inline, wait);
-            }
-        });
-        let ms = i32::try_from(after.as_millis()).unwrap_or(i32::MAX);
-        if window
-            .set_timeout_with_callback_and_timeout_and_arguments_0(slice.unchecked_ref(), ms)
-            .is_err()
-        {
-            strong.scheduled.set(false);
         }
     }
 }

@@ -657,6 +657,14 @@ impl RunFiles {
         self.files.insert(name.to_string(), text);
     }
 
+    /// These files but `name` (the page's copy leaves out the checkpoint, which only the
+    /// runner reads).
+    pub fn without(&self, name: &str) -> RunFiles {
+        let mut files = self.files.clone();
+        files.remove(name);
+        RunFiles { files }
+    }
+
     /// The run's configuration and environment, read from its `config.toml` and
     /// `environment.toml` exactly as [`Runner::in_memory`] reads them back (so a copy of the
     /// files, such as the page's, gives the run's own problem).
