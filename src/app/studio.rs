@@ -43,6 +43,10 @@ use crate::render::Figure;
 use crate::sim::trial::{record_fresh, Frame};
 use crate::sim::{Environment, Trajectory, TrialOptions, World};
 
+mod actions;
+mod jobs;
+mod lab;
+
 pub use super::automation::{save_screenshot, Automation};
 pub use super::panels::colony_view::ViewGeometry;
 pub use super::settings::{default_out, RunPlan, Settings};
@@ -122,8 +126,8 @@ pub struct Studio {
     /// Where saves go and loads come from: the disk, or the page's downloads.
     files: Files,
     /// Whether the frames are drawn on the CPU (lavapipe, SwiftShader): they then share
-    /// the cores the GA runs on.
-    cpu_drawn: bool,
+    /// the cores the GA runs on. Known from the first frame with a GPU.
+    cpu_drawn: Option<bool>,
     /// Whether frames are throttled now (shared with the worker's waker).
     throttled: Arc<std::sync::atomic::AtomicBool>,
     /// The question asked before the live run would be left behind.
@@ -185,7 +189,7 @@ impl Studio {
             repaint: None,
             files: Files::default(),
             discard: None,
-            cpu_drawn: false,
+            cpu_drawn: None,
             throttled: Arc::default(),
         })
     }
@@ -871,20 +875,19 @@ impl Studio {
         if self.bench.busy() {
             ctx.request_repaint_after(Duration::from_millis(100));
         }
-        if let Some(g) = gpu {
-            self.cpu_drawn = g.adapter.get_info().device_type == wgpu::DeviceType::Cpu;
+        if let (None, Some(g)) = (self.cpu_drawn, gpu) {
+            // Asked once: the adapter does not change.
+            self.cpu_drawn = Some(g.adapter.get_info().device_type == wgpu::DeviceType::Cpu);
         }
         let throttled = self.frames_throttled();
         self.throttled
             .store(throttled, std::sync::atomic::Ordering::Relaxed);
         let dt = self.frames.tick();
+        let playing = self.replay.advance(self.shown.as_ref(), dt);
         if throttled {
             ctx.request_repaint_after(THROTTLED_FRAME);
-        } else if self.replay.advance(self.shown.as_ref(), dt) {
+        } else if playing {
             ctx.request_repaint_after(Duration::from_millis(16));
-        }
-        if throttled {
-            self.replay.advance(self.shown.as_ref(), dt);
         }
         ctx.set_theme(if self.dark {
             egui::Theme::Dark
@@ -1153,268 +1156,6 @@ impl Studio {
         self.robot = robot;
     }
 
-    /// Applies one panel's action: the one place that changes runs, modes and the world.
-    /// An action that would leave the live run behind is asked about first
-    /// ([`Studio::discard_question`]); the answer ([`Action::AnswerDiscard`]) does it or not.
-    pub fn apply(&mut self, a: Action, gpu: Option<&egui_wgpu::RenderState>) {
-        if let Some(q) = self.discard_question(&a) {
-            self.discard = Some(q);
-            return;
-        }
-        self.apply_now(a, gpu);
-    }
-
-    /// The question to ask before `a`, if `a` would leave a run behind that the user may
-    /// want: a lesson or a file opened while the run evolves, or in the page (where the run
-    /// lives only in memory) once it has a generation.
-    pub fn discard_question(&self, a: &Action) -> Option<DiscardQuestion> {
-        let (what, go) = match a {
-            Action::OpenLesson(_) => ("Starting the lesson".to_string(), "Start the lesson"),
-            Action::OpenEnvironmentText { name, .. } | Action::OpenRunText { name, .. } => {
-                (format!("Opening {name}"), "Open it")
-            }
-            _ => return None,
-        };
-        let done = self.live.generations_done();
-        let page = self.files.mode() == FileMode::Downloads;
-        if done == 0 || !(page || self.live.state == RunState::Running) {
-            return None;
-        }
-        let of = self.live.config.ga.generations;
-        let text = if page {
-            format!(
-                "{what} ends the run in this page (generation {done} of {of}); what it found \
-                 is lost unless its files were downloaded first (Files)."
-            )
-        } else {
-            format!(
-                "{what} stops the run evolving (generation {done} of {of}); its folder {} \
-                 keeps what it wrote (the Run browser opens it to continue).",
-                self.plan.out.display()
-            )
-        };
-        Some(DiscardQuestion {
-            text,
-            go: go.to_string(),
-            then: Box::new(a.clone()),
-        })
-    }
-
-    /// The question being asked before the live run is left behind, if any.
-    pub fn pending_discard(&self) -> Option<&DiscardQuestion> {
-        self.discard.as_ref()
-    }
-
-    fn apply_now(&mut self, a: Action, gpu: Option<&egui_wgpu::RenderState>) {
-        match a {
-            Action::AnswerDiscard(go) => {
-                if let Some(q) = self.discard.take() {
-                    if go {
-                        self.apply_now(*q.then, gpu);
-                    }
-                }
-            }
-            Action::OpenEnvironmentText { name, text } => {
-                self.message = Some(match self.use_environment_text(&name, &text) {
-                    Ok(()) => format!("{name}: loaded; Start evolves in it"),
-                    Err(e) => e.to_string(),
-                });
-            }
-            Action::OpenRunText { name, text } => {
-                self.message = Some(match self.open_run_text(&name, &text) {
-                    Ok(()) => {
-                        format!("{name}: opened read-only (Run browser: back to the live run)")
-                    }
-                    Err(e) => e.to_string(),
-                });
-            }
-            Action::Command(c) => self.command(c),
-            Action::SetPace(p) => self.set_pace(p),
-            Action::Reset => self.reset(),
-            Action::ApplySettings => {
-                self.apply_settings();
-            }
-            Action::OpenRun(p) => {
-                self.message = Some(match self.open_run(&p) {
-                    Ok(()) => format!("opened {}", p.display()),
-                    Err(e) => e.to_string(),
-                });
-            }
-            Action::ContinueBrowsed(n) => self.continue_browsed(n),
-            Action::BackToLive => self.back_to_live(),
-            Action::ShowGeneration(g) => self.show_generation(g),
-            Action::FollowLive(on) => {
-                self.live.follow_live = on;
-                if on {
-                    self.shown = self.live.latest_best.as_deref().map(Shown::of_best);
-                }
-            }
-            Action::ShowPopulation(on) => {
-                self.show_population = on;
-                self.command(Command::WantPopulation(on));
-            }
-            Action::SelectSlot(s) => self.selected_slot = s,
-            Action::ToggleTheme => {
-                self.dark = !self.dark;
-                self.remembered.dark = Some(self.dark);
-            }
-            Action::OpenLab(open) => self.open_lab(open),
-            Action::EvolveFromDesign(c) => self.evolve_from_design(c),
-            Action::SaveDesign(p) => {
-                self.message = Some(match self.save_design(&p) {
-                    Ok(saved) => saved.describe("the design"),
-                    Err(e) => e.to_string(),
-                });
-            }
-            Action::LoadDesign(p) => {
-                self.message = Some(match self.load_design(&p) {
-                    Ok(true) => format!("loaded the design from {}", p.display()),
-                    Ok(false) => "choose the design file to load".to_string(),
-                    Err(e) => e.to_string(),
-                });
-            }
-            Action::OpenLesson(name) => {
-                if let Err(e) = self.open_lesson(&name) {
-                    self.message = Some(e.to_string());
-                }
-            }
-            Action::CloseLesson => {
-                // The status line named the lesson: it is over.
-                if let Some(l) = self.lessons.open.take() {
-                    if self.message.as_deref() == Some(format!("lesson: {}", l.title).as_str()) {
-                        self.message = None;
-                    }
-                }
-            }
-            Action::SetPresenter(on) => self.set_presenter(on),
-            Action::ShowShortcuts(on) => self.lessons.shortcuts_open = on,
-            Action::ReplayPlayPause => {
-                if self.shown.is_some() {
-                    self.replay.playing = !self.replay.playing;
-                }
-            }
-            Action::ReplayStep(n) => self.replay.step_by(self.shown.as_ref(), n),
-            Action::ReplaySeek(false) => self.replay.hold_at_start(),
-            Action::ReplaySeek(true) => self.replay.hold_at_end(self.shown.as_ref()),
-            Action::SavePng(p) => {
-                if let Some(g) = gpu {
-                    self.message = Some(match self.export_png(g, &p) {
-                        Ok(()) => format!("saved {}", p.display()),
-                        Err(e) => e.to_string(),
-                    });
-                }
-            }
-            Action::EditWorld(open) => {
-                if open {
-                    let config = match self.browsing() {
-                        Some(b) => b.inputs.config.clone(),
-                        None => self.live.config.clone(),
-                    };
-                    let env = self.env.clone();
-                    let source = self.world_file();
-                    self.editor.open(&config, &env, source.as_deref());
-                } else {
-                    self.editor.close();
-                }
-                self.refresh_world();
-            }
-            Action::WorldEdited => self.refresh_world(),
-            Action::SaveWorld(p) => {
-                self.save_world(&p);
-            }
-            Action::SaveWorldAndClose(p) => {
-                if self.save_world(&p) {
-                    self.editor.close();
-                    self.refresh_world();
-                }
-            }
-            Action::RunInEditedWorld => self.run_in_edited_world(),
-            Action::ExportAnimation => self.start_export(gpu),
-            Action::Compare(mode) => self.start_compare(mode, gpu),
-            Action::TraceGeneration(g) => self.start_trace(g),
-        }
-    }
-
-    /// Saves the editor's draft to `p`, with the outcome as the editor's message. Returns
-    /// whether it was written.
-    fn save_world(&mut self, p: &Path) -> bool {
-        let saved = self.editor.file_text().and_then(|text| {
-            self.files
-                .save(p, text.as_bytes())
-                .map_err(|e| e.to_string())
-        });
-        match saved {
-            Ok(saved) => {
-                self.editor.message = Some(saved.describe("the world"));
-                self.editor.saved_to(p);
-                true
-            }
-            Err(m) => {
-                self.editor.message = Some(m);
-                false
-            }
-        }
-    }
-
-    /// The environment file the world on show was read from: the applied settings' `--env`
-    /// when it is a `.toml` file and no run folder is being browsed (a browsed run's world
-    /// is its own record, never a file to write edits into).
-    fn world_file(&self) -> Option<PathBuf> {
-        if self.browsing().is_some() {
-            return None;
-        }
-        let e = self.plan.applied.env.trim();
-        let p = PathBuf::from(e);
-        (e.ends_with(".toml") && p.is_file()).then_some(p)
-    }
-
-    /// Saves the editor's draft to its save field and starts a new run in it with the
-    /// Experiment panel's settings: the run's `environment.toml` and `config.toml` record
-    /// the edited world, as every run's do. A draft that fails the check starts nothing.
-    fn run_in_edited_world(&mut self) {
-        // A page has no file system: the draft's TOML is the run's environment text, as a
-        // picked file's is (nothing is downloaded: Save does that).
-        if self.files.mode() == FileMode::Downloads {
-            let text = match self.editor.file_text() {
-                Ok(t) => t,
-                Err(m) => {
-                    self.editor.message = Some(m.replacen("not saved", "not started", 1));
-                    return;
-                }
-            };
-            let name = self
-                .editor
-                .save_path()
-                .map_or_else(|_| "edited.toml".to_string(), |p| p.display().to_string());
-            self.editor.active = false;
-            match self.use_environment_text(&name, &text) {
-                Ok(()) => self.command(Command::Start),
-                Err(e) => self.editor.message = Some(e.to_string()),
-            }
-            return;
-        }
-        let saved = self
-            .editor
-            .save_path()
-            .and_then(|p| self.editor.save(&p).map(|()| p));
-        let path = match saved {
-            Ok(p) => p,
-            Err(m) => {
-                self.editor.message = Some(m);
-                return;
-            }
-        };
-        self.editor.message = Some(format!("saved {}", path.display()));
-        self.editor.saved_to(&path);
-        self.editor.close();
-        self.plan.settings.env = path.display().to_string();
-        if self.apply_settings() {
-            self.command(Command::Start);
-        } else {
-            self.refresh_world();
-        }
-    }
-
     /// A closure that wakes the UI (a background job's result is in).
     fn waker(&self) -> impl Fn() + Send + 'static {
         let ctx = self.repaint.clone();
@@ -1433,267 +1174,14 @@ impl Studio {
         }
     }
 
-    /// Asks the lab's worker for the lab design's fresh trials if the design or the world
-    /// on show changed (after the frame's actions; never computed here).
-    fn sync_lab(&mut self, ctx: &egui::Context) {
-        if !self.lab.open {
-            return;
-        }
-        let cfg = match (self.source, &self.browsed) {
-            (Source::Browse, Some(b)) => &b.inputs.config,
-            _ => &self.live.config,
-        };
-        let c = ctx.clone();
-        self.lab.sync(cfg, &self.env, move || c.request_repaint());
-    }
-
-    /// Shows the lab worker's newest result while the lab is open.
-    fn poll_lab(&mut self) {
-        let Some(r) = self.lab.poll() else { return };
-        if self.lab.open {
-            let keep = self.replay.trial;
-            self.shown = Some(Lab::shown_of(&r));
-            self.replay.trial = keep.min(r.trials.len().saturating_sub(1));
-        }
-    }
-
-    /// Opens or closes the design lab: while open the view shows the lab's design; closed,
-    /// what it showed before (or the live run's latest best, when following it).
-    pub fn open_lab(&mut self, open: bool) {
-        if open == self.lab.open {
-            return;
-        }
-        self.lab.open = open;
-        if open {
-            self.lab.outside = self.shown.clone();
-            // It opens on the design on show (a blank all-off design helped no one), but
-            // keeps its own edits while the design on show is the one it took last.
-            if let Some(s) = &self.shown {
-                self.lab.take(s.chromosome);
-            }
-            if let (true, Some(r)) = (self.lab.is_current(), &self.lab.result) {
-                self.shown = Some(Lab::shown_of(r));
-            }
-        } else {
-            let outside = self.lab.outside.take();
-            self.shown = match (&self.live.latest_best, self.source) {
-                (Some(b), Source::Live) if self.live.follow_live => Some(Shown::of_best(b)),
-                _ => outside,
-            };
-        }
-        self.replay = Replay::default();
-    }
-
-    /// A new run from the applied settings whose generation 0 holds `c` at index 0, started
-    /// at once (the lab closes so the view follows the run).
-    pub fn evolve_from_design(&mut self, c: Chromosome) {
-        self.open_lab(false);
-        self.browsed = None;
-        // The Experiment panel's edits first, so the run is what the panel shows.
-        if self.plan.edited() && !self.apply_settings() {
-            return;
-        }
-        self.plan.initial_design = Some(c);
-        self.reset();
-        self.command(Command::Start);
-        self.message = Some(format!(
-            "evolving from the lab's design (generation 0, individual 0) into {}",
-            self.plan.out.display()
-        ));
-    }
-
-    /// Saves the lab's design: `best.json`'s form for a `.json` path, else the 212 bits;
-    /// written to `path`, or in the page downloaded under its file name ([`Files`]).
-    pub fn save_design(&mut self, path: &Path) -> Result<Saved> {
-        let c = self.lab.chromosome;
-        let json = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-        let text = if json {
-            design_json(&c, self.config_on_show(), None)
-        } else {
-            format!("{c}\n")
-        };
-        self.files.save(path, text.as_bytes())
-    }
-
-    /// Loads the lab's design from a chromosome file, `best.json` or a design file at
-    /// `path`: `true` once loaded, `false` where the page's file picker was asked for
-    /// instead (its file arrives through [`Studio::load_design_text`]).
-    pub fn load_design(&mut self, path: &Path) -> Result<bool> {
-        match self.files.load(path, Pick::Design)? {
-            Some(text) => {
-                self.load_design_text(&path.display().to_string(), &text)?;
-                Ok(true)
-            }
-            None => Ok(false),
-        }
-    }
-
-    /// Loads the lab's design from `text`, a file's contents (`name` labels it in errors).
-    pub fn load_design_text(&mut self, name: &str, text: &str) -> Result<()> {
-        self.lab.chromosome = design_from_text(text, name, self.config_on_show())?;
-        Ok(())
-    }
-
     /// Whether the studio draws a frame only every [`THROTTLED_FRAME`]: while the GA runs as
     /// fast as possible on a machine that draws on the CPU, every frame would take the GA's
     /// cores (at 1280 x 800 lavapipe spends about 0.1 s a frame), so the view refreshes a few
     /// times a second instead; input still redraws at once.
     pub fn frames_throttled(&self) -> bool {
-        self.cpu_drawn && self.live.state == RunState::Running && self.live.pace == Pace::Fastest
-    }
-
-    /// The studio's file access: where saves go and loads come from ([`Files`]).
-    pub fn files_mut(&mut self) -> &mut Files {
-        &mut self.files
-    }
-
-    /// Makes saves downloads and loads file picks (the page), or disk files (the default).
-    pub fn set_file_mode(&mut self, mode: FileMode) {
-        self.files = Files::new(mode);
-    }
-
-    /// How saves and loads reach the user.
-    pub fn file_mode(&self) -> FileMode {
-        self.files.mode()
-    }
-
-    /// The generations of the run on show, as `generations.csv` rows (the time-lapse's).
-    fn run_rows(&self) -> Vec<CurveRow> {
-        if let Some(b) = self.browsing() {
-            return b.curves.clone();
-        }
-        let first = self
-            .live
-            .summaries
-            .first()
-            .map_or(u32::MAX, |s| s.generation);
-        self.live
-            .prior_rows
-            .iter()
-            .filter(|r| r.generation < first)
-            .cloned()
-            .chain(self.live.summaries.iter().map(|s| CurveRow {
-                generation: s.generation,
-                best: s.best,
-                mean: s.mean,
-                min: s.min,
-                successes: s.successes,
-                chromosome: s.best_chromosome,
-            }))
-            .collect()
-    }
-
-    /// What the Export animation panel asks for, with the shown design and its run.
-    pub fn animation_job(&self) -> Option<AnimationJob> {
-        let shown = self.shown.as_ref()?;
-        let f = &self.bench.animation;
-        Some(AnimationJob {
-            kind: f.kind,
-            path: PathBuf::from(f.path.trim()),
-            fps: f.fps,
-            frames: f.frames,
-            style: crate::render::animation::AnimationStyle {
-                size: f.size,
-                dark: self.dark,
-                coloring: Default::default(),
-            },
-            config: self.config_on_show().clone(),
-            env: self.env.clone(),
-            chromosome: shown.chromosome,
-            trials: shown.trials.clone(),
-            trial: self.replay.trial,
-            rows: self.run_rows(),
-        })
-    }
-
-    /// The GPU a background job draws with: the window's, else a headless one made on the
-    /// job's thread.
-    fn job_gpu(
-        gpu: Option<&egui_wgpu::RenderState>,
-    ) -> impl FnOnce() -> Result<crate::render::GpuContext> + Send + 'static {
-        let ctx = gpu.map(panels::export::gpu_context);
-        move || match ctx {
-            Some(c) => Ok(c),
-            None => Ok(crate::render::GpuContext::headless()?),
-        }
-    }
-
-    fn start_export(&mut self, gpu: Option<&egui_wgpu::RenderState>) {
-        let Some(job) = self.animation_job() else {
-            self.message = Some("Export animation: no design is shown yet".into());
-            return;
-        };
-        let gpu = Self::job_gpu(gpu);
-        self.message = Some(format!("exporting {}...", job.path.display()));
-        self.bench.export_job = Some(Job::spawn(
-            "animation",
-            move || run_animation_job(&gpu()?, &job),
-            self.waker(),
-        ));
-    }
-
-    fn start_compare(
-        &mut self,
-        mode: super::workbench::CompareMode,
-        gpu: Option<&egui_wgpu::RenderState>,
-    ) {
-        let Some(shown) = &self.shown else { return };
-        let job = CompareJob {
-            mode,
-            config: self.config_on_show().clone(),
-            env: self.env.clone(),
-            chromosome: shown.chromosome,
-            size: [1500, 1100],
-        };
-        // A page cannot block on a GPU readback: it shows the table without the figure.
-        #[cfg(target_arch = "wasm32")]
-        let compute = {
-            let _ = gpu;
-            move || {
-                let mut r = run_compare_job(None, &job);
-                if let Ok(r) = &mut r {
-                    r.note = Some(
-                        "the page shows the table; the desktop studio and `hexevo compare` \
-                         draw the figure"
-                            .into(),
-                    );
-                }
-                r
-            }
-        };
-        #[cfg(not(target_arch = "wasm32"))]
-        let compute = {
-            let gpu = Self::job_gpu(gpu);
-            move || run_compare_job(gpu().ok().as_ref(), &job)
-        };
-        self.message = Some("comparing...".into());
-        self.bench.compare_job = Some(Job::spawn("comparison", compute, self.waker()));
-    }
-
-    fn start_trace(&mut self, g: u32) {
-        let problem = match self.browsing() {
-            Some(b) => Some(b.problem.clone()),
-            None => self.live.problem.clone(),
-        };
-        let Some(problem) = problem else {
-            self.message = Some("Generation view: no run yet".into());
-            return;
-        };
-        self.message = Some(format!("tracing generation {g}..."));
-        self.bench.trace_job = Some(Job::spawn(
-            "trace",
-            move || trace_generation(&problem, g),
-            self.waker(),
-        ));
-    }
-
-    fn export_png(&self, gpu: &egui_wgpu::RenderState, path: &Path) -> Result<()> {
-        let fig = self
-            .export_figure()
-            .ok_or_else(|| Error::input("Save PNG: no design is shown yet"))?;
-        panels::export::export_png(gpu, &fig, path, 1024)
+        self.cpu_drawn == Some(true)
+            && self.live.state == RunState::Running
+            && self.live.pace == Pace::Fastest
     }
 
     fn automation_step(&mut self, ctx: &egui::Context) {
