@@ -79,6 +79,16 @@ fn hexevo(args: &[&str]) -> std::process::Output {
         .expect("run hexevo")
 }
 
+/// Drags block 3 of `env` (central-mountain), grabbed off-centre, 40 points right and 25
+/// down; returns how far it moved in world units.
+fn drag_block_3(h: &mut Harness<'static, Studio>, env: &hexevo::sim::Environment) -> Vec2 {
+    let [bx, by] = env.blocks[3];
+    let from = screen_of(h, Vec2::new(bx as f32 + 4.0, by as f32 - 3.0));
+    let d = drag(h, from, from + egui::vec2(40.0, 25.0));
+    assert!(d.length() > 10.0, "the drag is {d:?} world units");
+    d
+}
+
 #[test]
 fn editor_drag_a_block_and_the_goal_then_save() {
     let tmp = tempfile::tempdir().expect("tempdir");
@@ -86,11 +96,8 @@ fn editor_drag_a_block_and_the_goal_then_save() {
     open_editor(&mut h);
     let cfg = ExperimentConfig::shipped();
     let before = load_environment("central-mountain", &cfg).unwrap();
-    // Block 3 of central-mountain, grabbed off-centre and dragged 40 points right and 25 down.
     let [bx, by] = before.blocks[3];
-    let from = screen_of(&h, Vec2::new(bx as f32 + 4.0, by as f32 - 3.0));
-    let d = drag(&mut h, from, from + egui::vec2(40.0, 25.0));
-    assert!(d.length() > 10.0, "the drag is {d:?} world units");
+    let d = drag_block_3(&mut h, &before);
     assert!(!h.state().editor.dragging(), "the drop ends the drag");
     // The goal, 20 points up.
     let g0 = cfg.colony.goal;
@@ -531,10 +538,7 @@ fn editor_in_the_page_saves_the_world_as_a_download() {
     open_editor(&mut h);
     let cfg = ExperimentConfig::shipped();
     let before = load_environment("central-mountain", &cfg).unwrap();
-    let [bx, by] = before.blocks[3];
-    let from = screen_of(&h, Vec2::new(bx as f32 + 4.0, by as f32 - 3.0));
-    let d = drag(&mut h, from, from + egui::vec2(40.0, 25.0));
-    assert!(d.length() > 10.0);
+    drag_block_3(&mut h, &before);
     h.state_mut().editor.path = "class-world.toml".into();
     h.get_by_label("Save").click();
     h.step();

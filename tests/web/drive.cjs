@@ -2,7 +2,8 @@
 //
 //   node tests/web/drive.cjs URL MODE OUT_DIR
 //
-// MODE is `webgpu` (WebGPU on SwiftShader's Vulkan), `webgl` (WebGPU off: only WebGL2 on
+// MODE is `webgpu` (WebGPU on SwiftShader's Vulkan), `speed` (the same, 40 generations,
+// for the page's GA throughput), `webgl` (WebGPU off: only WebGL2 on
 // SwiftShader) or `nogpu` (no 3D APIs at all: only the page's explanation, then it stops).
 // Loads URL?env=central-mountain&seed=1&generations=5&autostart, waits for
 // the five generations, writes OUT_DIR/MODE.png (the canvas) and OUT_DIR/MODE.csv (the
@@ -27,24 +28,19 @@ const common = [
   "--disable-quic",
   "--enable-unsafe-swiftshader",
 ];
+// WebGPU on SwiftShader's Vulkan.
+const webgpu = [
+  "--enable-unsafe-webgpu",
+  "--enable-features=Vulkan",
+  "--use-vulkan=swiftshader",
+  "--use-angle=swiftshader",
+  "--ignore-gpu-blocklist",
+  "--enable-gpu",
+];
 const flags = {
   // WebGPU, a 40-generation run: the page's GA throughput.
-  speed: [
-    "--enable-unsafe-webgpu",
-    "--enable-features=Vulkan",
-    "--use-vulkan=swiftshader",
-    "--use-angle=swiftshader",
-    "--ignore-gpu-blocklist",
-    "--enable-gpu",
-  ],
-  webgpu: [
-    "--enable-unsafe-webgpu",
-    "--enable-features=Vulkan",
-    "--use-vulkan=swiftshader",
-    "--use-angle=swiftshader",
-    "--ignore-gpu-blocklist",
-    "--enable-gpu",
-  ],
+  speed: webgpu,
+  webgpu,
   // navigator.gpu exists but gives no adapter: the page must fall back to WebGL2.
   webgl: [],
   // Neither WebGPU nor WebGL: the page must explain, not stay blank.

@@ -137,36 +137,9 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan, files: FileMode) {
                         .labelled_by(l.id)
                         .on_hover_text("generations to evaluate");
                     ui.end_row();
-                    let l = ui.label("Gait mutation");
-                    ui.add(
-                        egui::DragValue::new(&mut settings.gait_mutation)
-                            .range(0.0..=1.0)
-                            .speed(0.001)
-                            .max_decimals(4),
-                    )
-                    .labelled_by(l.id)
-                        .on_hover_text("per-bit mutation rate of the gait bits");
-                    ui.end_row();
-                    let l = ui.label("Mutation (success)");
-                    ui.add(
-                        egui::DragValue::new(&mut settings.mutation_after_success)
-                            .range(0.0..=1.0)
-                            .speed(0.001)
-                            .max_decimals(4),
-                    )
-                    .labelled_by(l.id)
-                        .on_hover_text("per-bit rate of the other bits after a generation in which an individual reached the goal");
-                    ui.end_row();
-                    let l = ui.label("Mutation (no success)");
-                    ui.add(
-                        egui::DragValue::new(&mut settings.mutation_no_success)
-                            .range(0.0..=1.0)
-                            .speed(0.001)
-                            .max_decimals(4),
-                    )
-                    .labelled_by(l.id)
-                        .on_hover_text("per-bit rate of the other bits after a generation without a success");
-                    ui.end_row();
+                    rate_row(ui, "Gait mutation", &mut settings.gait_mutation, "per-bit mutation rate of the gait bits");
+                    rate_row(ui, "Mutation (success)", &mut settings.mutation_after_success, "per-bit rate of the other bits after a generation in which an individual reached the goal");
+                    rate_row(ui, "Mutation (no success)", &mut settings.mutation_no_success, "per-bit rate of the other bits after a generation without a success");
                     let l = ui.label("Goal bonus");
                     ui.add(egui::DragValue::new(&mut settings.goal_bonus).speed(10.0))
                         .labelled_by(l.id)
@@ -186,6 +159,20 @@ fn settings_grid_edit(ui: &mut Ui, plan: &mut RunPlan, files: FileMode) {
                     ui.end_row();
                 });
         });
+}
+
+/// A grid row editing a per-bit rate in 0..=1, labelled `label`, with `hover` as its tip.
+fn rate_row(ui: &mut Ui, label: &str, value: &mut f64, hover: &str) {
+    let l = ui.label(label);
+    ui.add(
+        egui::DragValue::new(value)
+            .range(0.0..=1.0)
+            .speed(0.001)
+            .max_decimals(4),
+    )
+    .labelled_by(l.id)
+    .on_hover_text(hover);
+    ui.end_row();
 }
 
 /// The settings as a read-only grid (the browsed run's).
