@@ -390,9 +390,11 @@ pub fn quantile(sorted: &[f64], p: f64) -> f64 {
     sorted[((p * (sorted.len() - 1) as f64).round()) as usize]
 }
 
-/// The mean of `v`'s values resampled with replacement `SLOPE_RESAMPLES` times (keyed by
-/// `s`), sorted.
-fn resampled_means(v: &[f64], s: Stream) -> Vec<f64> {
+/// The `p`-quantile (nearest rank, as [`quantile`]) of the means of `v`'s values resampled
+/// with replacement `SLOPE_RESAMPLES` times (keyed by `s`). The order statistic is found by
+/// selection, not a full sort: the same value, and the study's intervals judge 80,000
+/// experiments a world, each with up to 14 of these.
+fn resampled_mean_quantile(v: &[f64], s: Stream, p: f64) -> f64 {
     let k = v.len() as u64;
     let mut boot: Vec<f64> = (0..SLOPE_RESAMPLES as u64)
         .map(|b| {
@@ -400,8 +402,8 @@ fn resampled_means(v: &[f64], s: Stream) -> Vec<f64> {
             mean((0..k).map(|j| v[s.below(j, k) as usize]))
         })
         .collect();
-    boot.sort_by(f64::total_cmp);
-    boot
+    let rank = ((p * (boot.len() - 1) as f64).round()) as usize;
+    *boot.select_nth_unstable_by(rank, f64::total_cmp).1
 }
 
 /// Least-squares slope of the points `(x, y)` with `x >= from`; `NaN` for fewer than two.
@@ -446,7 +448,7 @@ fn env_quantities(
     // in y), so resampling runs resamples their slopes.
     let slopes: Vec<f64> = runs.iter().map(|r| r.best_slope).collect();
     let best_slope = mean(slopes.iter().copied());
-    let best_slope_lo = quantile(&resampled_means(&slopes, slope_stream), 0.025);
+    let best_slope_lo = resampled_mean_quantile(&slopes, slope_stream, 0.025);
     // The true curve's slope, resampled with its own stream (the fixed test's draws stay).
     let (true_slope, true_slope_lo) = if supplementary {
         let from = windows(g).1 as u32;
@@ -457,7 +459,7 @@ fn env_quantities(
         if t.iter().any(|x| x.is_nan()) {
             (f64::NAN, f64::NAN)
         } else {
-            let lo = quantile(&resampled_means(&t, slope_stream.child(u64::MAX)), 0.025);
+            let lo = resampled_mean_quantile(&t, slope_stream.child(u64::MAX), 0.025);
             (mean(t.iter().copied()), lo)
         }
     } else {
@@ -781,6 +783,31 @@ pub fn bootstrap(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_selected_quantile_is_the_sorted_ones() {
+        // Selection finds the same order statistic a full sort would (the value the study
+        // quoted before selection replaced the sort).
+        let v = [3.0, -1.5, 7.25, 0.0, 2.0];
+        for seed in 0..20 {
+            let st = Stream::new(seed, Purpose::Bootstrap);
+            let mut all: Vec<f64> = (0..SLOPE_RESAMPLES as u64)
+                .map(|b| {
+                    let s = st.child(b);
+                    mean((0..5).map(|j| v[s.below(j, 5) as usize]))
+                })
+                .collect();
+            all.sort_by(f64::total_cmp);
+            for p in [0.0, 0.025, 0.5, 0.975, 1.0] {
+                let got = resampled_mean_quantile(&v, st, p);
+                assert_eq!(
+                    got.to_bits(),
+                    quantile(&all, p).to_bits(),
+                    "seed {seed}, p {p}"
+                );
+            }
+        }
+    }
 
     fn run(env: &str, seed: u64, slope_up: bool, success: f64, on: u32) -> RunMeasure {
         let g = 512;

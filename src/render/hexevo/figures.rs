@@ -11,6 +11,7 @@ use crate::experiment::ExperimentConfig;
 use crate::ga::Chromosome;
 use crate::render::build::{build_scene, gait_legend, pose_of, PathColoring, SceneInput};
 use crate::render::figure::{Figure, LegendEntry, Panel, Swatch};
+use crate::render::hexevo::plot_backend::PlotBackend;
 use crate::render::scene::{Robot, RobotStyle};
 use crate::render::theme;
 use crate::render::RenderError;
@@ -577,10 +578,10 @@ fn draw_legend<'a, DB: DrawingBackend + 'a>(
 
 /// `root` under a title sized for a figure `height` pixels tall (with room above it).
 fn titled<'a>(
-    root: &DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>,
+    root: &DrawingArea<PlotBackend<'a>, plotters::coord::Shift>,
     title: &str,
     height: u32,
-) -> Result<DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>, String> {
+) -> Result<DrawingArea<PlotBackend<'a>, plotters::coord::Shift>, String> {
     let size = (height as f64 / 32.0).clamp(14.0, 30.0);
     root.margin(size * 0.5, 0.0, 0.0, 0.0)
         .titled(title, ("sans-serif", size))

@@ -1,6 +1,6 @@
 //! The hexevo-specific drawing on top of [`crate::render::engine`]: the colony scene
 //! builder ([`build`]), figure layout ([`figure`]), the paper's figures ([`figures`]), the
-//! replication study's plots ([`study_plots`]), comparisons ([`compare`]), animations
+//! replication study's plots ([`study_plots`]) on one pixel backend ([`plot_backend`]), comparisons ([`compare`]), animations
 //! ([`animation`], encoded by [`anim_encode`]) and the demo scene of the goldens and
 //! benches ([`demo`]).
 
@@ -11,4 +11,5 @@ pub mod compare;
 pub mod demo;
 pub mod figure;
 pub mod figures;
+pub mod plot_backend;
 pub mod study_plots;

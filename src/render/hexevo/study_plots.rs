@@ -12,6 +12,7 @@ use crate::experiment::claims::CLAIMS;
 use crate::experiment::study::{StudyFigures, StudyResults, WorldResult};
 use crate::render::figures::rgb;
 use crate::render::figures::{plot_curves_with_bands, CurveBand, CurvePanel};
+use crate::render::hexevo::plot_backend::PlotBackend;
 use crate::render::theme;
 use crate::render::RenderError;
 
@@ -26,7 +27,7 @@ pub(crate) fn draw_png(
     width: u32,
     height: u32,
     path: &Path,
-    body: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>, f64) -> Result<(), String>,
+    body: impl FnOnce(&DrawingArea<PlotBackend<'_>, Shift>, f64) -> Result<(), String>,
 ) -> Result<(), RenderError> {
     crate::render::figures::register_plot_font();
     let err = |e: String| RenderError::Png {
@@ -35,7 +36,7 @@ pub(crate) fn draw_png(
     };
     let mut buf = vec![255u8; width as usize * height as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
+        let root = PlotBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
         let fs = (height.min(width) as f64 / 40.0).clamp(11.0, 24.0);
         body(&root, fs).map_err(err)?;
