@@ -115,3 +115,43 @@ fn regenerate_gives_the_runs_generation() {
     assert_eq!(one.install(|| p.regenerate(3)), g);
     assert_eq!(p.regenerate(0), p.first_generation());
 }
+
+/// A trace from the run's kept generations (the generation view's, after the run offered
+/// each generation it made) is the trace from generation 0, for both elite policies, and
+/// evolves again only the generations after the nearest kept one.
+#[test]
+fn a_trace_from_kept_generations_is_the_trace_from_generation_0() {
+    use std::sync::Mutex;
+
+    use hexevo::ga::Snapshots;
+
+    for elite in [ElitePolicy::Reevaluate, ElitePolicy::Keep] {
+        let p = problem(9, elite);
+        // The run, offering each generation as the studio's worker does.
+        let kept = Mutex::new(Snapshots::new(4));
+        let mut g = p.first_generation();
+        kept.lock().unwrap().offer(&g);
+        let mut run = vec![g.clone()];
+        for _ in 0..10 {
+            g = p.next_generation(&g);
+            kept.lock().unwrap().offer(&g);
+            run.push(g.clone());
+        }
+        assert_eq!(kept.lock().unwrap().indices(), vec![0, 4, 8, 9, 10]);
+        for t in [1, 6, 9, 10, 11] {
+            assert_eq!(
+                p.trace_generation_from(&kept, t),
+                p.trace_generation(t),
+                "generation {t}, {elite:?}"
+            );
+        }
+        assert_eq!(p.regenerate_from(&kept, 7), run[7]);
+        // The regeneration offered what it made on the spacing; nothing older off it.
+        assert_eq!(kept.lock().unwrap().indices(), vec![0, 4, 8, 9, 10]);
+        assert!(p.trace_generation_from(&kept, 0).is_none());
+        // With nothing kept it starts from generation 0 and keeps its spacing on the way.
+        let empty = Mutex::new(Snapshots::new(4));
+        assert_eq!(p.regenerate_from(&empty, 9), run[9]);
+        assert_eq!(empty.lock().unwrap().indices(), vec![0, 4, 8, 9]);
+    }
+}

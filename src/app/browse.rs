@@ -1,10 +1,10 @@
 //! A run folder opened read-only in the run browser, and the browser's own fields.
 
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use crate::experiment::run::{CurveRow, RunInputs};
-use crate::ga::{Chromosome, Problem};
+use crate::ga::{Chromosome, Problem, Snapshots};
 
 /// A run folder opened read-only in the run browser.
 #[derive(Clone, Debug)]
@@ -25,6 +25,9 @@ pub struct Browsed {
     /// neither the run's world and settings nor a checkpoint, so it is shown in the applied
     /// world and cannot be continued.
     pub from_file: bool,
+    /// Its generations kept for the generation view's traces: the checkpoint's to begin
+    /// with, then those the traces evolve again.
+    pub snapshots: Arc<Mutex<Snapshots>>,
 }
 
 impl Browsed {

@@ -1,12 +1,12 @@
 //! The live run: the worker, what it reported, and how fast it evolves.
 
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use super::worker::{BestDesign, Pace, PopulationPaths, RunState, WorkerHandle};
 use crate::experiment::run::CurveRow;
 use crate::experiment::ExperimentConfig;
-use crate::ga::{Problem, Summary};
+use crate::ga::{Problem, Snapshots, Summary};
 
 /// The live evolution and what its worker has reported.
 pub struct LiveRun {
@@ -15,6 +15,8 @@ pub struct LiveRun {
     pub run_dir: Option<PathBuf>,
     /// The live run's problem once prepared.
     pub problem: Option<Arc<Problem>>,
+    /// The live run's generations kept by its worker, for the generation view's traces.
+    pub snapshots: Arc<Mutex<Snapshots>>,
     /// The worker's state.
     pub state: RunState,
     /// Summaries of the live run, one per generation.
@@ -49,6 +51,7 @@ impl LiveRun {
             worker: None,
             run_dir: None,
             problem: None,
+            snapshots: Arc::default(),
             state: RunState::Idle,
             summaries: Vec::new(),
             latest_best: None,
@@ -97,6 +100,7 @@ impl LiveRun {
         self.population = None;
         self.run_dir = None;
         self.problem = None;
+        self.snapshots = Arc::default();
     }
 
     /// `(generation, best, mean, min, successes)` of every generation: a continued run's

@@ -130,10 +130,13 @@ impl PageSide {
                 }
                 self.files = Some(f);
                 if let (Some((dir, done)), Some(problem)) = (self.prepared.take(), &self.problem) {
+                    // The worker keeps its generations to itself: the page's traces start
+                    // from what they evolve again.
                     out.push(Event::Prepared {
                         dir,
                         problem: problem.clone(),
                         done,
+                        snapshots: Arc::default(),
                     });
                 }
                 out
@@ -166,9 +169,9 @@ impl PageSide {
 }
 
 #[cfg(target_arch = "wasm32")]
-pub use glue::{run_worker_scope, Remote};
-#[cfg(target_arch = "wasm32")]
 pub(crate) use glue::SliceLoop;
+#[cfg(target_arch = "wasm32")]
+pub use glue::{run_worker_scope, Remote};
 
 #[cfg(test)]
 mod tests {
@@ -233,11 +236,13 @@ mod tests {
                         problem: p,
                         done: d,
                         dir,
+                        ..
                     },
                     Event::Prepared {
                         problem: q,
                         done: e,
                         dir: f,
+                        ..
                     },
                 ) => {
                     assert_eq!((d, dir), (e, f));

@@ -5,7 +5,7 @@
 //! wgpu render state (headless UI tests draw the colony with egui's painter).
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use egui::Ui;
@@ -35,7 +35,7 @@ use crate::experiment::design_file::{design_from_text, design_json};
 use crate::experiment::run::{parse_curves, problem as problem_of, CurveRow, RunDir, RunInputs};
 use crate::experiment::ExperimentConfig;
 use crate::ga::fitness::max_fitness;
-use crate::ga::Chromosome;
+use crate::ga::{Chromosome, Snapshots};
 use crate::render::build::{add_edit_marks, build_scene, EditMarks, SceneInput};
 use crate::render::figures::{design_figure, DesignView};
 use crate::render::scene::Scene;
@@ -101,8 +101,7 @@ pub struct Studio {
     pub dark: bool,
     /// The last message for the status bar.
     pub message: Option<String>,
-    // The Export panel is the desktop's (a page downloads from its Files window).
-    #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
+    /// The Export panel's fields (the desktop's: a page downloads from its Files window).
     export: ExportFields,
     /// Frame timing (for `--stats`).
     pub frames: FrameStats,
@@ -460,7 +459,12 @@ impl Studio {
     /// Handles one worker event.
     pub fn handle(&mut self, e: Event) {
         match e {
-            Event::Prepared { dir, problem, done } => {
+            Event::Prepared {
+                dir,
+                problem,
+                done,
+                snapshots,
+            } => {
                 if let Ok(rows) = RunDir::open(&dir).and_then(|d| d.curves()) {
                     if !done.is_empty() {
                         self.message = Some(format!(
@@ -474,6 +478,7 @@ impl Studio {
                 self.live.summaries = done;
                 self.live.run_dir = Some(dir);
                 self.live.problem = Some(problem);
+                self.live.snapshots = snapshots;
                 self.refresh_world();
             }
             Event::Generation(s) => self.live.push(s),
@@ -578,6 +583,13 @@ impl Studio {
         let last = curves
             .last()
             .map(|r| (r.clone(), best == Some(r.chromosome)));
+        // A trace starts from the run's checkpoint where it can (the generation view).
+        let mut snapshots = Snapshots::default();
+        if !from_file {
+            if let Ok(Some(c)) = RunDir::open(path).and_then(|d| d.checkpoint()) {
+                snapshots.offer(&c.generation());
+            }
+        }
         self.browsed = Some(Browsed {
             dir: path.to_path_buf(),
             problem,
@@ -586,6 +598,7 @@ impl Studio {
             eval_seed: inputs.config.evaluation.seed,
             inputs,
             from_file,
+            snapshots: Arc::new(Mutex::new(snapshots)),
         });
         self.set_source(Source::Browse);
         self.remembered.last_folder = Some(path.display().to_string());
@@ -968,9 +981,9 @@ impl Studio {
         gpu: Option<&egui_wgpu::RenderState>,
         out: &mut Vec<Action>,
     ) {
-        // The page has no Export panel (its Files window downloads a PNG).
-        #[cfg(target_arch = "wasm32")]
-        let _ = gpu;
+        // The page has no Export panel (its Files window downloads a PNG) and exports no
+        // animation (the desktop and the CLI do).
+        let page = self.files.mode() == FileMode::Downloads;
         let full = ui.ctx().content_rect().size();
         egui::Panel::bottom("hexevo-status").show(ui, |ui| panels::status_bar::ui(ui, self));
         egui::Panel::left("hexevo-left")
@@ -1013,22 +1026,23 @@ impl Studio {
                                     &mut self.browser,
                                     self.browsed.as_ref(),
                                     browsing,
+                                    page,
                                     out,
                                 )
                             });
-                        // A page has no folders: the page's Files window downloads a PNG.
-                        #[cfg(not(target_arch = "wasm32"))]
-                        egui::CollapsingHeader::new("Export")
-                            .default_open(true)
-                            .show(ui, |ui| {
-                                panels::export::ui(
-                                    ui,
-                                    &mut self.export,
-                                    self.live.run_dir.as_deref(),
-                                    gpu.is_some() && self.shown.is_some(),
-                                    out,
-                                )
-                            });
+                        if !page {
+                            egui::CollapsingHeader::new("Export")
+                                .default_open(true)
+                                .show(ui, |ui| {
+                                    panels::export::ui(
+                                        ui,
+                                        &mut self.export,
+                                        self.live.run_dir.as_deref(),
+                                        gpu.is_some() && self.shown.is_some(),
+                                        out,
+                                    )
+                                });
+                        }
                         egui::CollapsingHeader::new("World editor")
                             .default_open(true)
                             .show(ui, |ui| {
@@ -1037,17 +1051,16 @@ impl Studio {
                         egui::CollapsingHeader::new("Workbench")
                             .default_open(true)
                             .show(ui, |ui| {
-                                // A page can neither block on a GPU readback nor write a
-                                // file: animations are exported by the desktop and the CLI.
-                                #[cfg(not(target_arch = "wasm32"))]
-                                panels::export_animation::ui(
-                                    ui,
-                                    &mut self.bench.animation,
-                                    self.live.run_dir.as_deref(),
-                                    self.shown.is_some(),
-                                    self.bench.export_job.is_some(),
-                                    out,
-                                );
+                                if !page {
+                                    panels::export_animation::ui(
+                                        ui,
+                                        &mut self.bench.animation,
+                                        self.live.run_dir.as_deref(),
+                                        self.shown.is_some(),
+                                        self.bench.export_job.is_some(),
+                                        out,
+                                    );
+                                }
                                 ui.horizontal(|ui| {
                                     ui.toggle_value(&mut self.bench.compare_open, "Compare")
                                         .on_hover_text(

@@ -7,7 +7,7 @@
 
 use std::path::PathBuf;
 use std::sync::mpsc::{channel, Receiver, TryRecvError};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use image::RgbaImage;
 
@@ -18,7 +18,7 @@ use crate::experiment::compare::{
 use crate::experiment::run::CurveRow;
 use crate::experiment::ExperimentConfig;
 pub use crate::ga::GenerationTrace;
-use crate::ga::{Chromosome, Problem};
+use crate::ga::{Chromosome, Problem, Snapshots};
 use crate::render::anim_encode::{save_animation_atomic, AnimEncoder, AnimFormat};
 use crate::render::animation::{
     render_frame, replay_frames, timelapse_frames, AnimationKind, AnimationStyle, TimelapseTrials,
@@ -215,11 +215,16 @@ pub fn run_compare_job(gpu: Option<&GpuContext>, job: &CompareJob) -> Result<Com
     Ok(CompareResult { rows, image, note })
 }
 
-/// Evolves `problem` again to generation `g - 1` and traces the breeding of generation
-/// `g` (every child): [`Problem::trace_generation`], with generation 0 refused in words.
-pub fn trace_generation(problem: &Problem, g: u32) -> Result<GenerationTrace> {
+/// Evolves `problem` again to generation `g - 1`, from the nearest of the run's kept
+/// generations, and traces the breeding of generation `g` (every child):
+/// [`Problem::trace_generation_from`], with generation 0 refused in words.
+pub fn trace_generation(
+    problem: &Problem,
+    snapshots: &Mutex<Snapshots>,
+    g: u32,
+) -> Result<GenerationTrace> {
     problem
-        .trace_generation(g)
+        .trace_generation_from(snapshots, g)
         .ok_or_else(|| Error::input("generation 0 is random, not bred: pick a later generation"))
 }
 

@@ -11,7 +11,7 @@ use std::path::Path;
 use std::sync::mpsc::{channel, Receiver, Sender};
 #[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc::{RecvTimeoutError, TryRecvError};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 #[cfg(not(target_arch = "wasm32"))]
 use std::thread::JoinHandle;
 use std::time::Duration;
@@ -22,7 +22,8 @@ use web_time::Instant;
 use rayon::prelude::*;
 
 use crate::experiment::run::{RunDir, Runner, SliceProgress};
-use crate::ga::Summary;
+use crate::ga::snapshots::lock;
+use crate::ga::{Snapshots, Summary};
 use crate::sim::record_trial;
 
 mod messages;
@@ -237,6 +238,8 @@ pub(crate) struct Worker {
     events: Sender<Event>,
     wake: Box<dyn Fn() + Send>,
     pool: Option<rayon::ThreadPool>,
+    /// The run's generations kept for the generation view (shared with the studio).
+    snapshots: Arc<Mutex<Snapshots>>,
 }
 
 /// Opens `path` if it is a run folder (extending it to `spec.extend_to` generations),
@@ -278,6 +281,7 @@ impl Worker {
             events,
             wake,
             pool: None,
+            snapshots: Arc::default(),
         }
     }
 
@@ -475,10 +479,15 @@ impl Worker {
         match open_or_create(&self.spec) {
             Ok(r) => {
                 let done = r.last().cloned().into_iter().collect();
+                self.snapshots = Arc::default();
+                if let Some(g) = r.current() {
+                    lock(&self.snapshots).offer(g);
+                }
                 self.send(Event::Prepared {
                     dir: self.spec.out.clone(),
                     problem: Arc::new(r.problem().clone()),
                     done,
+                    snapshots: self.snapshots.clone(),
                 });
                 self.runner = Some(r);
                 if let Some(r) = &self.runner {
@@ -547,6 +556,9 @@ impl Worker {
                 return true;
             }
         };
+        if let Some(g) = r.current() {
+            lock(&self.snapshots).offer(g);
+        }
         let limit_reached = matches!(self.spec.pause_at, Some(n) if r.generations_done() >= n);
         let finished = r.finished();
         if limit_reached && !finished {

@@ -294,10 +294,14 @@ impl Problem {
     /// random, not bred.
     pub fn trace_generation(&self, g: u32) -> Option<GenerationTrace> {
         let before = g.checked_sub(1)?;
-        let prev = self.regenerate(before);
+        Some(self.trace_of(self.regenerate(before), g))
+    }
+
+    /// Generation `g`'s breeding from `prev`, its generation before, every child traced.
+    pub(crate) fn trace_of(&self, prev: Generation, g: u32) -> GenerationTrace {
         let children: Vec<usize> = (1..self.ga.population).collect();
         let trace = self.breed_traced(&prev, g, &children);
-        Some(GenerationTrace { prev, trace })
+        GenerationTrace { prev, trace }
     }
 
     /// The non-gait mutation rate `g` sets for the next generation.

@@ -7,10 +7,12 @@ pub mod evolution;
 pub mod fitness;
 pub mod operators;
 pub mod params;
+pub mod snapshots;
 
 pub use chromosome::{Chromosome, ParseError, BITS};
 pub use evolution::{
-    evaluate_fresh, BreedTrace, ChildTrace, FreshEvaluation, Generation, GenerationTrace,
-    PartialGeneration, Problem, Summary,
+    evaluate_fresh, BreedTrace, ChildTrace, Evaluation, FreshEvaluation, Generation,
+    GenerationTrace, PartialGeneration, Problem, Summary,
 };
 pub use params::{ElitePolicy, FitnessParams, GaParams, TrialCombine};
+pub use snapshots::Snapshots;

@@ -1,7 +1,6 @@
 //! The run browser: open a run folder made by `hexevo evolve` or `hexevo paper`, and
 //! continue or extend it.
 
-#[cfg(not(target_arch = "wasm32"))]
 use std::path::PathBuf;
 
 use egui::Ui;
@@ -11,38 +10,24 @@ use crate::app::action::Action;
 use crate::app::browse::{Browsed, BrowserFields};
 
 /// Draws the panel: `fields` are its own; `browsed` is the opened run (if any),
-/// `browsing` whether the studio shows it now.
+/// `browsing` whether the studio shows it now; `page` whether it is the page's, which has
+/// no folders (its Files window opens a run's files instead).
 pub fn ui(
     ui: &mut Ui,
     fields: &mut BrowserFields,
     browsed: Option<&Browsed>,
     browsing: bool,
+    page: bool,
     out: &mut Vec<Action>,
 ) {
-    // A page has no folders: the page's Files window opens a run's files instead.
-    #[cfg(target_arch = "wasm32")]
-    ui.label(
-        egui::RichText::new("Files > Open a run's generations.csv or best.json to browse it")
-            .weak(),
-    );
-    #[cfg(not(target_arch = "wasm32"))]
-    ui.horizontal(|ui| {
-        let l = ui.label("Folder");
-        ui.add(
-            egui::TextEdit::singleline(&mut fields.path)
-                .hint_text("runs/…")
-                .desired_width(160.0),
-        )
-        .labelled_by(l.id)
-        .on_hover_text("a run folder made by `hexevo evolve` or the studio");
-        if ui
-            .button("Open")
-            .on_hover_text("open the folder read-only: its curves, its best designs")
-            .clicked()
-        {
-            out.push(Action::OpenRun(PathBuf::from(fields.path.trim())));
-        }
-    });
+    if page {
+        ui.label(
+            egui::RichText::new("Files > Open a run's generations.csv or best.json to browse it")
+                .weak(),
+        );
+    } else {
+        folder_row(ui, fields, out);
+    }
     if let Some(b) = browsed {
         let done = b.curves.len() as u32;
         ui.label(browser_text(
@@ -90,4 +75,25 @@ pub fn browser_text(env: &str, done: u32, total: u32, best_txt: bool) -> String 
             "no best.txt yet"
         }
     )
+}
+
+/// The folder field and its Open button (the desktop's).
+fn folder_row(ui: &mut Ui, fields: &mut BrowserFields, out: &mut Vec<Action>) {
+    ui.horizontal(|ui| {
+        let l = ui.label("Folder");
+        ui.add(
+            egui::TextEdit::singleline(&mut fields.path)
+                .hint_text("runs/…")
+                .desired_width(160.0),
+        )
+        .labelled_by(l.id)
+        .on_hover_text("a run folder made by `hexevo evolve` or the studio");
+        if ui
+            .button("Open")
+            .on_hover_text("open the folder read-only: its curves, its best designs")
+            .clicked()
+        {
+            out.push(Action::OpenRun(PathBuf::from(fields.path.trim())));
+        }
+    });
 }

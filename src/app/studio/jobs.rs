@@ -118,18 +118,22 @@ impl Studio {
     }
 
     pub(super) fn start_trace(&mut self, g: u32) {
-        let problem = match self.browsing() {
-            Some(b) => Some(b.problem.clone()),
-            None => self.live.problem.clone(),
+        let run = match self.browsing() {
+            Some(b) => Some((b.problem.clone(), b.snapshots.clone())),
+            None => self
+                .live
+                .problem
+                .clone()
+                .map(|p| (p, self.live.snapshots.clone())),
         };
-        let Some(problem) = problem else {
+        let Some((problem, snapshots)) = run else {
             self.message = Some("Generation view: no run yet".into());
             return;
         };
         self.message = Some(format!("tracing generation {g}..."));
         self.bench.trace_job = Some(Job::spawn(
             "trace",
-            move || trace_generation(&problem, g),
+            move || trace_generation(&problem, &snapshots, g),
             self.waker(),
         ));
     }

@@ -2,13 +2,13 @@
 //! ([`RunSpec`]), the UI's [`Command`]s, and the worker's [`Event`]s with what they carry.
 
 use std::path::PathBuf;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
 use crate::experiment::ExperimentConfig;
-use crate::ga::{Chromosome, Problem, Summary};
+use crate::ga::{Chromosome, Problem, Snapshots, Summary};
 use crate::sim::{Design, Environment, Trajectory};
 
 /// What a new run is made of.
@@ -147,6 +147,9 @@ pub enum Event {
         problem: Arc<Problem>,
         /// Summaries of generations already in the folder (a continued run).
         done: Vec<Summary>,
+        /// The run's evaluated generations kept for going back (the generation view's
+        /// traces), offered by the worker as it evolves.
+        snapshots: Arc<Mutex<Snapshots>>,
     },
     /// One generation was evaluated and written to the run folder.
     Generation(Summary),
