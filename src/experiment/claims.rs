@@ -448,7 +448,16 @@ fn env_quantities(
     // in y), so resampling runs resamples their slopes.
     let slopes: Vec<f64> = runs.iter().map(|r| r.best_slope).collect();
     let best_slope = mean(slopes.iter().copied());
-    let best_slope_lo = resampled_mean_quantile(&slopes, slope_stream, 0.025);
+    let rises = half_gain_generation.is_some_and(|h| h <= by as f64);
+    // Verdicts only (`!supplementary`: the probabilities' and the intervals' experiments,
+    // 82,000 a world): claim 1's verdict reads the slope's interval only where the curve
+    // rises quickly and B's slope is positive, so elsewhere it is not drawn (NaN, read by
+    // no verdict). This is most of a world's judging time saved, with the same verdicts.
+    let best_slope_lo = if supplementary || (rises && best_slope > 0.0) {
+        resampled_mean_quantile(&slopes, slope_stream, 0.025)
+    } else {
+        f64::NAN
+    };
     // The true curve's slope, resampled with its own stream (the fixed test's draws stay).
     let (true_slope, true_slope_lo) = if supplementary {
         let from = windows(g).1 as u32;
@@ -465,7 +474,6 @@ fn env_quantities(
     } else {
         (f64::NAN, f64::NAN)
     };
-    let rises = half_gain_generation.is_some_and(|h| h <= by as f64);
     let d = design_of(runs);
     EnvQuantities {
         converged: runs
@@ -498,7 +506,9 @@ pub fn judge(x: &Experiment<'_>, cfg: &ExperimentConfig, slope_stream: Stream) -
 }
 
 /// [`judge`], the supplementary readings only when `supplementary` (they double the cost:
-/// the intervals, which judge 80,000 experiments a world, leave them out).
+/// the intervals, which judge 80,000 experiments a world, leave them out). Without them the
+/// verdicts are [`judge`]'s, but a quantity no verdict reads may be left NaN (claim 1's
+/// slope interval where the curve does not rise quickly or B's slope is not positive).
 pub fn judge_with(
     x: &Experiment<'_>,
     cfg: &ExperimentConfig,
@@ -930,6 +940,42 @@ mod tests {
         // reading does not.
         let (h, s) = with(&|r| r.elsewhere_transfer.iter_mut().for_each(|e| e.1 = 0.5));
         assert_eq!((h[5], s[2]), (Some(true), Some(false)));
+    }
+
+    #[test]
+    fn verdicts_alone_are_the_full_judgements_verdicts() {
+        // The verdicts-only judgement skips claim 1's slope interval where no verdict reads
+        // it; every verdict stays the full judgement's, with rising and falling slopes, a
+        // curve that rises late and mixed runs.
+        let cfg = ExperimentConfig::shipped();
+        let worlds: Vec<Box<dyn Fn(&mut RunMeasure)>> = vec![
+            Box::new(|_| {}),
+            Box::new(|r| r.best_slope = -r.best_slope),
+            Box::new(|r| {
+                if r.seed % 2 == 0 {
+                    r.best_slope = -2.0 * r.best_slope
+                }
+            }),
+            Box::new(|r| {
+                let n = r.mean_curve.len();
+                for (i, m) in r.mean_curve.iter_mut().enumerate() {
+                    *m = 8000.0 + 4000.0 * i as f64 / n as f64; // rises late
+                }
+            }),
+        ];
+        for (w, change) in worlds.iter().enumerate() {
+            let mut v = paper_like();
+            v.iter_mut().for_each(|r| change(r));
+            for seed in 0..5 {
+                let st = Stream::new(seed, Purpose::Bootstrap);
+                let x = plain(&pool(&v));
+                assert_eq!(
+                    judge_with(&x, &cfg, st, false).holds,
+                    judge(&x, &cfg, st).holds,
+                    "world {w}, stream {seed}"
+                );
+            }
+        }
     }
 
     #[test]

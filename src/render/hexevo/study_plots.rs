@@ -139,12 +139,22 @@ pub fn claims_chart_with_intervals(
                 .enumerate()
                 .filter_map(|(c, iv)| {
                     iv.map(|(lo, hi)| {
-                        let y = (n - 1 - c) as f64 + 0.1 + band * (k - 1 - w) as f64 + band * 0.45;
-                        PathElement::new(vec![(lo, y), (hi, y)], BLACK.mix(0.75).stroke_width(2))
+                        let y0 = (n - 1 - c) as f64 + 0.1 + band * (k - 1 - w) as f64;
+                        let (y, cap) = (y0 + band * 0.45, band * 0.25);
+                        // A line from end to end with a cap at each, over the bar.
+                        PathElement::new(
+                            vec![
+                                (lo, y - cap),
+                                (lo, y + cap),
+                                (lo, y),
+                                (hi, y),
+                                (hi, y + cap),
+                                (hi, y - cap),
+                            ],
+                            BLACK.mix(0.75).stroke_width(2),
+                        )
                     })
                 });
-            chart.draw_series(whiskers).map_err(e)?;
-            chart.draw_series(values).map_err(e)?;
             chart
                 .draw_series(bars)
                 .map_err(e)?
@@ -152,6 +162,8 @@ pub fn claims_chart_with_intervals(
                 .legend(move |(x, y)| {
                     Rectangle::new([(x, y - 5), (x + 14, y + 5)], colour.filled())
                 });
+            chart.draw_series(whiskers).map_err(e)?;
+            chart.draw_series(values).map_err(e)?;
         }
         for (c, label) in claims.iter().enumerate() {
             let y = (n - 1 - c) as f64 + 0.95;
