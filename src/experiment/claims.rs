@@ -406,6 +406,12 @@ fn resampled_mean_quantile(v: &[f64], s: Stream, p: f64) -> f64 {
     *boot.select_nth_unstable_by(rank, f64::total_cmp).1
 }
 
+/// The lower end of B's slope interval over runs whose slopes are `slopes`: the 2.5%
+/// quantile of their resampled means.
+fn slope_lo(slopes: &[f64], slope_stream: Stream) -> f64 {
+    resampled_mean_quantile(slopes, slope_stream, 0.025)
+}
+
 /// Least-squares slope of the points `(x, y)` with `x >= from`; `NaN` for fewer than two.
 pub fn slope_of_points(points: &[(u32, f64)], from: u32) -> f64 {
     let p: Vec<(f64, f64)> = points
@@ -449,12 +455,10 @@ fn env_quantities(
     let slopes: Vec<f64> = runs.iter().map(|r| r.best_slope).collect();
     let best_slope = mean(slopes.iter().copied());
     let rises = half_gain_generation.is_some_and(|h| h <= by as f64);
-    // Verdicts only (`!supplementary`: the probabilities' and the intervals' experiments,
-    // 82,000 a world): claim 1's verdict reads the slope's interval only where the curve
-    // rises quickly and B's slope is positive, so elsewhere it is not drawn (NaN, read by
-    // no verdict). This is most of a world's judging time saved, with the same verdicts.
-    let best_slope_lo = if supplementary || (rises && best_slope > 0.0) {
-        resampled_mean_quantile(&slopes, slope_stream, 0.025)
+    // Verdicts only (`!supplementary`), the slope's interval is left to `judge_with`, which
+    // draws it only where claim 1's verdict reads it.
+    let best_slope_lo = if supplementary {
+        slope_lo(&slopes, slope_stream)
     } else {
         f64::NAN
     };
@@ -507,8 +511,10 @@ pub fn judge(x: &Experiment<'_>, cfg: &ExperimentConfig, slope_stream: Stream) -
 
 /// [`judge`], the supplementary readings only when `supplementary` (they double the cost:
 /// the intervals, which judge 80,000 experiments a world, leave them out). Without them the
-/// verdicts are [`judge`]'s, but a quantity no verdict reads may be left NaN (claim 1's
-/// slope interval where the curve does not rise quickly or B's slope is not positive).
+/// verdicts are [`judge`]'s, but a quantity no verdict reads may be left NaN: claim 1's
+/// slope interval is drawn (1,000 resampled means an environment, most of a world's judging
+/// time) only in the environments where the curve rises quickly and B's slope is positive,
+/// and only when at least 6 of the 7 are such, so that the interval decides the verdict.
 pub fn judge_with(
     x: &Experiment<'_>,
     cfg: &ExperimentConfig,
@@ -517,7 +523,7 @@ pub fn judge_with(
 ) -> Verdict {
     let conv = cfg.evaluation.converged_success_rate;
     let works = cfg.evaluation.transfer_success_rate;
-    let q: Vec<(String, EnvQuantities)> = x
+    let mut q: Vec<(String, EnvQuantities)> = x
         .envs
         .iter()
         .enumerate()
@@ -528,6 +534,18 @@ pub fn judge_with(
             )
         })
         .collect();
+    if !supplementary {
+        let candidate = |v: &EnvQuantities| v.rises_quickly && v.best_slope > 0.0;
+        if q.len() == 7 && q.iter().filter(|(_, v)| candidate(v)).count() >= 6 {
+            for (i, (_, v)) in q.iter_mut().enumerate() {
+                if candidate(v) {
+                    let slopes: Vec<f64> = x.envs[i].1.iter().map(|r| r.best_slope).collect();
+                    v.best_slope_lo = slope_lo(&slopes, slope_stream.child(i as u64));
+                    v.rises_and_improves = v.best_slope_lo > 0.0;
+                }
+            }
+        }
+    }
     let get = |n: &str| q.iter().find(|(e, _)| e == n).map(|(_, v)| v);
     let six: Vec<&EnvQuantities> = q
         .iter()
