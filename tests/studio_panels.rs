@@ -1066,4 +1066,26 @@ fn frames_are_throttled_only_while_evolving_flat_out_on_a_cpu_renderer() {
     h.step();
     assert!(!h.state().frames_throttled(), "a paced run draws as usual");
     h.state_mut().apply(Action::Command(Command::Stop), None);
+    step_until(&mut h, "stopped", |s| s.live.state != RunState::Running);
+    h.step();
+    assert!(
+        !h.state().frames_throttled(),
+        "a stopped run draws as usual"
+    );
+    // A workbench job (issue 21 item 17) throttles them too while it runs: its status line
+    // says how long it took.
+    step_until(&mut h, "a design on show", |s| s.shown.is_some());
+    h.state_mut().apply(
+        Action::Compare(hexevo::app::workbench::CompareMode::Everywhere),
+        None,
+    );
+    assert!(h.state().bench.busy());
+    assert_eq!(h.state().frames_throttled(), cpu, "a job on a CPU renderer");
+    step_until(&mut h, "the comparison", |s| !s.bench.busy());
+    let m = h.state().message.clone().unwrap_or_default();
+    assert!(
+        m.starts_with("compared: 7 rows in ") && m.ends_with(" s"),
+        "{m}"
+    );
+    assert!(!h.state().frames_throttled(), "the job ended");
 }

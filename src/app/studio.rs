@@ -885,9 +885,6 @@ impl Studio {
         for m in self.bench.poll() {
             self.message = Some(m);
         }
-        if self.bench.busy() {
-            ctx.request_repaint_after(Duration::from_millis(100));
-        }
         if let (None, Some(g)) = (self.cpu_drawn, gpu) {
             // Asked once: the adapter does not change.
             self.cpu_drawn = Some(g.adapter.get_info().device_type == wgpu::DeviceType::Cpu);
@@ -899,6 +896,9 @@ impl Studio {
         let playing = self.replay.advance(self.shown.as_ref(), dt);
         if throttled {
             ctx.request_repaint_after(THROTTLED_FRAME);
+        } else if self.bench.busy() {
+            // A job's end wakes the studio; this keeps its progress text fresh.
+            ctx.request_repaint_after(Duration::from_millis(100));
         } else if playing {
             ctx.request_repaint_after(Duration::from_millis(16));
         }
@@ -1188,13 +1188,14 @@ impl Studio {
     }
 
     /// Whether the studio draws a frame only every [`THROTTLED_FRAME`]: while the GA runs as
-    /// fast as possible on a machine that draws on the CPU, every frame would take the GA's
-    /// cores (at 1280 x 800 lavapipe spends about 0.1 s a frame), so the view refreshes a few
-    /// times a second instead; input still redraws at once.
+    /// fast as possible, or a workbench job (an animation export, a comparison, a trace)
+    /// runs, on a machine that draws on the CPU, every frame would take the work's cores (at
+    /// 1280 x 800 lavapipe spends about 0.1 s a frame), so the view refreshes a few times a
+    /// second instead; input still redraws at once.
     pub fn frames_throttled(&self) -> bool {
         self.cpu_drawn == Some(true)
-            && self.live.state == RunState::Running
-            && self.live.pace == Pace::Fastest
+            && (self.bench.busy()
+                || (self.live.state == RunState::Running && self.live.pace == Pace::Fastest))
     }
 
     fn automation_step(&mut self, ctx: &egui::Context) {

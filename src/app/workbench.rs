@@ -34,6 +34,8 @@ pub struct Job<T> {
     rx: Receiver<T>,
     /// What it computes, for the status bar.
     pub what: String,
+    /// When it started (the status bar says how long it took).
+    started: web_time::Instant,
 }
 
 impl<T: Send + 'static> Job<T> {
@@ -58,7 +60,13 @@ impl<T: Send + 'static> Job<T> {
         Job {
             rx,
             what: what.into(),
+            started: web_time::Instant::now(),
         }
+    }
+
+    /// How long it has run, as the status bar says it (`0.7 s`).
+    pub fn took(&self) -> String {
+        format!("{:.1} s", self.started.elapsed().as_secs_f64())
     }
 
     /// The result, once it is there (never waits). A job whose thread died gives
@@ -288,19 +296,27 @@ impl Workbench {
     /// Collects finished jobs; returns the status line of any that ended.
     pub fn poll(&mut self) -> Vec<String> {
         let mut msgs = Vec::new();
-        if let Some(r) = self.export_job.as_ref().and_then(Job::poll) {
+        if let Some((r, took)) = self
+            .export_job
+            .as_ref()
+            .and_then(|j| Some((j.poll()?, j.took())))
+        {
             self.export_job = None;
             msgs.push(match r {
-                Some(Ok(m)) => m,
+                Some(Ok(m)) => format!("{m} in {took}"),
                 Some(Err(e)) => e.to_string(),
                 None => "the animation export stopped".into(),
             });
         }
-        if let Some(r) = self.compare_job.as_ref().and_then(Job::poll) {
+        if let Some((r, took)) = self
+            .compare_job
+            .as_ref()
+            .and_then(|j| Some((j.poll()?, j.took())))
+        {
             self.compare_job = None;
             match r {
                 Some(Ok(c)) => {
-                    msgs.push(format!("compared: {} rows", c.rows.len()));
+                    msgs.push(format!("compared: {} rows in {took}", c.rows.len()));
                     self.compare = Some(c);
                     self.compare_texture = None;
                 }
@@ -308,11 +324,18 @@ impl Workbench {
                 None => msgs.push("the comparison stopped".into()),
             }
         }
-        if let Some(r) = self.trace_job.as_ref().and_then(Job::poll) {
+        if let Some((r, took)) = self
+            .trace_job
+            .as_ref()
+            .and_then(|j| Some((j.poll()?, j.took())))
+        {
             self.trace_job = None;
             match r {
                 Some(Ok(t)) => {
-                    msgs.push(format!("traced generation {}", t.trace.generation));
+                    msgs.push(format!(
+                        "traced generation {} in {took}",
+                        t.trace.generation
+                    ));
                     self.child = self.child.clamp(1, t.prev.population.len().max(2) - 1);
                     self.trace = Some(t);
                 }

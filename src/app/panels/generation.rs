@@ -46,8 +46,8 @@ pub fn window(
                     .add_enabled(g.is_some() && !busy, egui::Button::new(label))
                     .on_hover_text(
                         "how the shown design's generation was bred from the one before: \
-                         the run's own draws (evolved again from generation 0 on a \
-                         background thread)",
+                         the run's own draws (evolved again from the nearest generation the \
+                         run kept, on a background thread)",
                     )
                     .clicked()
                 {
@@ -56,10 +56,11 @@ pub fn window(
                     }
                 }
                 if busy {
-                    ui.spinner();
+                    // No spinner: it repaints every frame, which a CPU renderer pays for
+                    // with the trace's cores.
                     ui.label(
-                        "tracing: the run is evolved again from generation 0 up to this one \
-                         (a late generation takes a while)",
+                        "tracing: the run is evolved again from the nearest generation it \
+                         kept (every 16th; from generation 0 for a run opened from disk, once)",
                     );
                 }
             });
