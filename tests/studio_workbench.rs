@@ -495,3 +495,74 @@ fn workbench_top_bar_buttons_do_not_move_when_a_run_starts() {
         "the title stays"
     );
 }
+
+/// A page runs the workbench's jobs a step at a time within each frame (issue 21, "In the
+/// page"): a comparison an environment a step, a trace a generation a step, each with a
+/// progress line, and the same results as the whole job.
+#[test]
+fn jobs_in_steps_say_how_far_they_are_and_give_the_whole_jobs_result() {
+    use std::sync::{Arc, Mutex};
+
+    use hexevo::app::workbench::{compare_steps, trace_steps, CompareJob, CompareMode, Step};
+    use hexevo::experiment::run::problem;
+    use hexevo::ga::Snapshots;
+
+    let tmp = tempfile::tempdir().unwrap();
+    let run = cli_run(tmp.path());
+    let rd = RunDir::open(&run).unwrap();
+    let inputs = rd.inputs().unwrap();
+    let best = rd.best().unwrap();
+    let cfg = inputs.config.clone();
+    let job = CompareJob {
+        mode: CompareMode::Everywhere,
+        config: cfg.clone(),
+        env: inputs.env.clone(),
+        chromosome: best,
+        size: [600, 400],
+    };
+    let mut steps = compare_steps(job, || None);
+    let mut lines = Vec::new();
+    let result = loop {
+        match steps() {
+            Step::More(l) => lines.push(l),
+            Step::Done(r) => break r.expect("compared"),
+        }
+    };
+    let n = cfg.paper_experiment.environments.len();
+    let want_lines: Vec<String> = (1..n)
+        .map(|k| format!("comparing: {k} of {n} environments"))
+        .collect();
+    assert_eq!(lines, want_lines);
+    let envs = hexevo::experiment::compare::matrix_environments(&cfg).unwrap();
+    let want = hexevo::experiment::compare::everywhere(&cfg, &envs, &best, 0).unwrap();
+    assert_eq!(result.rows.len(), n);
+    for ((name, got), want) in result.rows.iter().zip(&want) {
+        assert_eq!((name.as_str(), got.fresh), ("shown", want.fresh));
+    }
+    assert!(
+        result.image.is_none() && result.note.is_some(),
+        "no GPU given"
+    );
+
+    // A trace of generation 4 from nothing kept: generation 0, then 1, 2, 3 evolved again.
+    let p = Arc::new(problem(&inputs).unwrap());
+    let kept = Arc::new(Mutex::new(Snapshots::default()));
+    let mut steps = trace_steps(p.clone(), kept.clone(), 4);
+    let mut lines = Vec::new();
+    let trace = loop {
+        match steps() {
+            Step::More(l) => lines.push(l),
+            Step::Done(r) => break r.expect("traced"),
+        }
+    };
+    assert_eq!(
+        lines,
+        (0..3)
+            .map(|g| format!("tracing: generation {g} of 3 evolved again"))
+            .collect::<Vec<_>>()
+    );
+    assert_eq!(Some(trace), p.trace_generation(4));
+    // Generation 0 is refused in words.
+    let mut zero = trace_steps(p, kept, 0);
+    assert!(matches!(zero(), Step::Done(Err(e)) if e.to_string().contains("generation 0")));
+}

@@ -27,7 +27,8 @@ use super::remembered::Remembered;
 use super::replay::{Replay, Shown};
 use super::view::ViewCamera;
 use super::workbench::{
-    run_animation_job, run_compare_job, trace_generation, AnimationJob, CompareJob, Job, Workbench,
+    compare_steps, run_animation_job, trace_steps, AnimationJob, CompareJob, Job, Step, Workbench,
+    JOBS_RUN_IN_FRAMES,
 };
 use super::worker::{Command, Event, Pace, RunSpec, RunState, WorkerHandle};
 use crate::error::{Error, Result};
@@ -885,6 +886,9 @@ impl Studio {
         for m in self.bench.poll() {
             self.message = Some(m);
         }
+        if let Some(line) = self.bench.progress() {
+            self.message = Some(line);
+        }
         if let (None, Some(g)) = (self.cpu_drawn, gpu) {
             // Asked once: the adapter does not change.
             self.cpu_drawn = Some(g.adapter.get_info().device_type == wgpu::DeviceType::Cpu);
@@ -894,7 +898,10 @@ impl Studio {
             .store(throttled, std::sync::atomic::Ordering::Relaxed);
         let dt = self.frames.tick();
         let playing = self.replay.advance(self.shown.as_ref(), dt);
-        if throttled {
+        if self.bench.busy() && JOBS_RUN_IN_FRAMES {
+            // The page's jobs run in the frames' polls: a frame follows a frame until done.
+            ctx.request_repaint();
+        } else if throttled {
             ctx.request_repaint_after(THROTTLED_FRAME);
         } else if self.bench.busy() {
             // A job's end wakes the studio; this keeps its progress text fresh.
@@ -1194,7 +1201,7 @@ impl Studio {
     /// second instead; input still redraws at once.
     pub fn frames_throttled(&self) -> bool {
         self.cpu_drawn == Some(true)
-            && (self.bench.busy()
+            && ((self.bench.busy() && !JOBS_RUN_IN_FRAMES)
                 || (self.live.state == RunState::Running && self.live.pace == Pace::Fastest))
     }
 

@@ -12,13 +12,11 @@ use std::sync::{Arc, Mutex};
 use image::RgbaImage;
 
 use crate::error::{Error, Result};
-use crate::experiment::compare::{
-    design_from, design_name, everywhere, matrix_environments, side_by_side, Outcome,
-};
+use crate::experiment::compare::{design_from, design_name, matrix_environments, outcome, Outcome};
 use crate::experiment::run::CurveRow;
 use crate::experiment::ExperimentConfig;
 pub use crate::ga::GenerationTrace;
-use crate::ga::{Chromosome, Problem, Snapshots};
+use crate::ga::{Chromosome, Generation, Problem, Snapshots};
 use crate::render::anim_encode::{save_animation_atomic, AnimEncoder, AnimFormat};
 use crate::render::animation::{
     render_frame, replay_frames, timelapse_frames, AnimationKind, AnimationStyle, TimelapseTrials,
@@ -29,38 +27,95 @@ use crate::render::figures::DesignView;
 use crate::render::{GpuContext, Offscreen};
 use crate::sim::{Environment, Trajectory};
 
-/// A result computed on a background thread.
+/// One step of a job's work: more to do (with what it is doing, for the status bar), or
+/// its result.
+pub enum Step<T> {
+    /// Not done; the progress line.
+    More(String),
+    /// Done.
+    Done(T),
+}
+
+/// Whether jobs run in the frames' [`Job::poll`] (a page) rather than on threads of their
+/// own (the desktop): then a frame must follow a frame while one runs.
+pub const JOBS_RUN_IN_FRAMES: bool = cfg!(target_arch = "wasm32");
+
+/// How long a page spends on a job's steps in one frame (the GA's slices take as long).
+#[cfg(target_arch = "wasm32")]
+const PAGE_STEP_BUDGET: std::time::Duration = std::time::Duration::from_millis(10);
+
+/// A result computed apart from the UI: on a background thread on the desktop; in a page,
+/// which has no threads for it, step by step in each frame's [`Job::poll`] within a few
+/// milliseconds, so the page keeps drawing (and the status bar shows the progress line).
 pub struct Job<T> {
     rx: Receiver<T>,
     /// What it computes, for the status bar.
     pub what: String,
     /// When it started (the status bar says how long it took).
     started: web_time::Instant,
+    /// The latest progress line.
+    progress: Arc<Mutex<String>>,
+    /// The page's steps still to run, and where their result goes.
+    #[cfg(target_arch = "wasm32")]
+    steps: std::cell::RefCell<Option<(StepFn<T>, std::sync::mpsc::Sender<T>)>>,
 }
 
+#[cfg(target_arch = "wasm32")]
+type StepFn<T> = Box<dyn FnMut() -> Step<T> + Send>;
+
 impl<T: Send + 'static> Job<T> {
-    /// Runs `f` on a new thread; `wake` is called once its result is sent (a repaint).
+    /// Runs `f` apart from the UI (in one step); `wake` is called once its result is sent
+    /// (a repaint).
     pub fn spawn(
         what: impl Into<String>,
         f: impl FnOnce() -> T + Send + 'static,
         wake: impl Fn() + Send + 'static,
     ) -> Job<T> {
-        let (tx, rx) = channel();
-        // A page has no threads: the job runs at once, on the calling thread.
-        #[cfg(target_arch = "wasm32")]
-        {
-            let _ = tx.send(f());
-            wake();
-        }
+        let mut f = Some(f);
+        Self::stepped(
+            what,
+            move || Step::Done((f.take().expect("a job's one step runs once"))()),
+            wake,
+        )
+    }
+
+    /// Runs `step` until it is done: on a thread of its own on the desktop, a few
+    /// milliseconds of steps a frame in a page. `wake` is called once the result is sent.
+    pub fn stepped(
+        what: impl Into<String>,
+        step: impl FnMut() -> Step<T> + Send + 'static,
+        wake: impl Fn() + Send + 'static,
+    ) -> Job<T> {
         #[cfg(not(target_arch = "wasm32"))]
-        std::thread::spawn(move || {
-            let _ = tx.send(f());
-            wake();
-        });
+        let mut step = step;
+        let (tx, rx) = channel();
+        let progress = Arc::new(Mutex::new(String::new()));
+        #[cfg(target_arch = "wasm32")]
+        let steps = {
+            let _ = wake; // the page polls every frame while a job runs
+            std::cell::RefCell::new(Some((Box::new(step) as StepFn<T>, tx)))
+        };
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let p = progress.clone();
+            std::thread::spawn(move || loop {
+                match step() {
+                    Step::More(line) => *lock(&p) = line,
+                    Step::Done(v) => {
+                        let _ = tx.send(v);
+                        wake();
+                        break;
+                    }
+                }
+            });
+        }
         Job {
             rx,
             what: what.into(),
             started: web_time::Instant::now(),
+            progress,
+            #[cfg(target_arch = "wasm32")]
+            steps,
         }
     }
 
@@ -69,15 +124,49 @@ impl<T: Send + 'static> Job<T> {
         format!("{:.1} s", self.started.elapsed().as_secs_f64())
     }
 
+    /// What it is doing now (empty before its first step is done).
+    pub fn progress(&self) -> String {
+        lock(&self.progress).clone()
+    }
+
     /// The result, once it is there (never waits). A job whose thread died gives
-    /// `Some(None)`: it will never finish.
+    /// `Some(None)`: it will never finish. In a page this runs the job's steps first, for
+    /// at most a few milliseconds.
     pub fn poll(&self) -> Option<Option<T>> {
+        #[cfg(target_arch = "wasm32")]
+        self.run_page_steps();
         match self.rx.try_recv() {
             Ok(v) => Some(Some(v)),
             Err(TryRecvError::Empty) => None,
             Err(TryRecvError::Disconnected) => Some(None),
         }
     }
+
+    #[cfg(target_arch = "wasm32")]
+    fn run_page_steps(&self) {
+        let mut steps = self.steps.borrow_mut();
+        let t0 = web_time::Instant::now();
+        while let Some((step, _)) = steps.as_mut() {
+            match step() {
+                Step::More(line) => {
+                    *lock(&self.progress) = line;
+                    if t0.elapsed() >= PAGE_STEP_BUDGET {
+                        return;
+                    }
+                }
+                Step::Done(v) => {
+                    if let Some((_, tx)) = steps.take() {
+                        let _ = tx.send(v);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The lock, whether or not a holder panicked (a progress line is always whole).
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
 /// Everything an animation export needs, copied out of the studio's state.
@@ -193,39 +282,128 @@ pub struct CompareResult {
     pub note: Option<String>,
 }
 
-/// Runs a comparison: the trials of `experiment::compare` and the figure of
-/// `render::compare`, as `hexevo compare` does; `gpu` draws the figure.
-pub fn run_compare_job(gpu: Option<&GpuContext>, job: &CompareJob) -> Result<CompareResult> {
-    let (rows, figure) = match &job.mode {
-        CompareMode::Everywhere => {
-            let envs = matrix_environments(&job.config)?;
-            let o = everywhere(&job.config, &envs, &job.chromosome, 3)?;
-            let f = everywhere_figure(&job.config, &o, PathColoring::Time);
-            (o.into_iter().map(|o| ("shown".to_string(), o)).collect(), f)
+/// A comparison in steps ([`Job::stepped`]): the designs and environments first, then one
+/// environment's fresh trials a step (one design's, side by side), then the table and the
+/// figure, drawn by the context `gpu` gives (none: the table only, as in a page). The same
+/// trials and figure as `hexevo compare`.
+pub fn compare_steps(
+    job: CompareJob,
+    gpu: impl FnOnce() -> Option<GpuContext> + Send + 'static,
+) -> impl FnMut() -> Step<Result<CompareResult>> + Send + 'static {
+    // (environment, design, its name) of each outcome, in the table's order.
+    let mut todo: Option<Vec<(Environment, Chromosome, String)>> = None;
+    let mut done: Vec<Outcome> = Vec::new();
+    let mut gpu = Some(gpu);
+    move || {
+        let plan = match &todo {
+            Some(t) => t,
+            None => match compare_plan(&job) {
+                Ok(t) => todo.insert(t),
+                Err(e) => return Step::Done(Err(e)),
+            },
+        };
+        if let Some((env, c, _)) = plan.get(done.len()) {
+            match outcome(&job.config, env, c, 3) {
+                Ok(o) => done.push(o),
+                Err(e) => return Step::Done(Err(e)),
+            }
+            if done.len() < plan.len() {
+                let what = match job.mode {
+                    CompareMode::Everywhere => "environments",
+                    CompareMode::SideBySide(_) => "designs",
+                };
+                return Step::More(format!(
+                    "comparing: {} of {} {what}",
+                    done.len(),
+                    plan.len()
+                ));
+            }
         }
+        let names: Vec<String> = plan.iter().map(|p| p.2.clone()).collect();
+        let outcomes = std::mem::take(&mut done);
+        let figure = match job.mode {
+            CompareMode::Everywhere => {
+                everywhere_figure(&job.config, &outcomes, PathColoring::Time)
+            }
+            CompareMode::SideBySide(_) => {
+                let pair: [Outcome; 2] = [outcomes[0].clone(), outcomes[1].clone()];
+                side_by_side_figure(&job.config, &pair, ["shown", &names[1]], PathColoring::Time)
+            }
+        };
+        let (image, note) = match gpu.take().and_then(|g| g()) {
+            Some(ctx) => {
+                match Offscreen::new(&ctx).render_figure(&figure, job.size[0], job.size[1]) {
+                    Ok(img) => (Some(Arc::new(img)), None),
+                    Err(e) => return Step::Done(Err(e.into())),
+                }
+            }
+            None => (None, Some("no GPU: the table only".to_string())),
+        };
+        let rows = names.into_iter().zip(outcomes).collect();
+        Step::Done(Ok(CompareResult { rows, image, note }))
+    }
+}
+
+/// What a comparison evaluates: each environment of the specialisation matrix for the
+/// shown design, or the shown design and the named one in the world on show.
+fn compare_plan(job: &CompareJob) -> Result<Vec<(Environment, Chromosome, String)>> {
+    Ok(match &job.mode {
+        CompareMode::Everywhere => matrix_environments(&job.config)?
+            .into_iter()
+            .map(|e| (e, job.chromosome, "shown".to_string()))
+            .collect(),
         CompareMode::SideBySide(other) => {
             let text = other.trim();
             let second = design_from(text)?;
-            let pair = side_by_side(&job.config, &job.env, [&job.chromosome, &second], 3)?;
-            let name = design_name(text);
-            let f = side_by_side_figure(&job.config, &pair, ["shown", &name], PathColoring::Time);
-            let [a, b] = pair;
-            (vec![("shown".to_string(), a), (name, b)], f)
+            vec![
+                (job.env.clone(), job.chromosome, "shown".to_string()),
+                (job.env.clone(), second, design_name(text)),
+            ]
         }
-    };
-    let (image, note) = match gpu {
-        Some(ctx) => {
-            let img = Offscreen::new(ctx).render_figure(&figure, job.size[0], job.size[1])?;
-            (Some(Arc::new(img)), None)
-        }
-        None => (None, Some("no GPU: the table only".to_string())),
-    };
-    Ok(CompareResult { rows, image, note })
+    })
 }
 
-/// Evolves `problem` again to generation `g - 1`, from the nearest of the run's kept
-/// generations, and traces the breeding of generation `g` (every child):
-/// [`Problem::trace_generation_from`], with generation 0 refused in words.
+/// Runs a comparison to its end on the calling thread ([`compare_steps`]).
+pub fn run_compare_job(gpu: Option<&GpuContext>, job: &CompareJob) -> Result<CompareResult> {
+    let ctx = gpu.cloned();
+    let mut steps = compare_steps(job.clone(), move || ctx);
+    loop {
+        if let Step::Done(r) = steps() {
+            return r;
+        }
+    }
+}
+
+/// A trace in steps ([`Job::stepped`]): generation `g - 1` evolved again one generation a
+/// step from the nearest of the run's kept generations (offering each to `snapshots`), then
+/// the breeding of generation `g`, every child traced: [`Problem::trace_generation_from`]'s
+/// trace, with generation 0 refused in words.
+pub fn trace_steps(
+    problem: Arc<Problem>,
+    snapshots: Arc<Mutex<Snapshots>>,
+    g: u32,
+) -> impl FnMut() -> Step<Result<GenerationTrace>> + Send + 'static {
+    let mut at: Option<Generation> = None;
+    move || {
+        let Some(before) = g.checked_sub(1) else {
+            return Step::Done(Err(Error::input(
+                "generation 0 is random, not bred: pick a later generation",
+            )));
+        };
+        let gen = problem.regenerate_step(&snapshots, at.as_ref(), before);
+        if gen.index >= before {
+            return Step::Done(Ok(problem.trace_of(gen, g)));
+        }
+        let line = format!(
+            "tracing: generation {} of {before} evolved again",
+            gen.index
+        );
+        at = Some(gen);
+        Step::More(line)
+    }
+}
+
+/// Traces generation `g` to its end on the calling thread ([`trace_steps`]).
 pub fn trace_generation(
     problem: &Problem,
     snapshots: &Mutex<Snapshots>,
@@ -344,6 +522,17 @@ impl Workbench {
             }
         }
         msgs
+    }
+
+    /// The progress line of a running job that has one (a comparison's environments, a
+    /// trace's generations).
+    pub fn progress(&self) -> Option<String> {
+        let lines = [
+            self.export_job.as_ref().map(Job::progress),
+            self.compare_job.as_ref().map(Job::progress),
+            self.trace_job.as_ref().map(Job::progress),
+        ];
+        lines.into_iter().flatten().find(|l| !l.is_empty())
     }
 
     /// Whether a job is running.

@@ -90,20 +90,40 @@ impl Problem {
     /// same generation, bit for bit, as [`Problem::regenerate`]. The lock is held only to
     /// read or offer, never while evolving, so a run can offer its generations meanwhile.
     pub fn regenerate_from(&self, snapshots: &Mutex<Snapshots>, g: u32) -> Generation {
-        let start = lock(snapshots).nearest(g).cloned();
-        let mut gen = match start {
-            Some(s) => s,
-            None => {
-                let first = self.first_generation();
-                lock(snapshots).offer(&first);
-                first
-            }
-        };
+        let mut gen = self.regenerate_start(snapshots, g);
         while gen.index < g {
-            gen = self.next_generation(&gen);
-            lock(snapshots).offer(&gen);
+            gen = self.regenerate_step(snapshots, Some(&gen), g);
         }
         gen
+    }
+
+    /// One step of [`Problem::regenerate_from`] towards generation `g`: with `at` `None`,
+    /// the start (the kept generation nearest `g` from below, or generation 0 evaluated);
+    /// else the generation after `at`, offered to `snapshots`. For work done a step at a
+    /// time (a page's trace, a few milliseconds a frame).
+    pub fn regenerate_step(
+        &self,
+        snapshots: &Mutex<Snapshots>,
+        at: Option<&Generation>,
+        g: u32,
+    ) -> Generation {
+        match at {
+            None => self.regenerate_start(snapshots, g),
+            Some(at) => {
+                let next = self.next_generation(at);
+                lock(snapshots).offer(&next);
+                next
+            }
+        }
+    }
+
+    fn regenerate_start(&self, snapshots: &Mutex<Snapshots>, g: u32) -> Generation {
+        let start = lock(snapshots).nearest(g).cloned();
+        start.unwrap_or_else(|| {
+            let first = self.first_generation();
+            lock(snapshots).offer(&first);
+            first
+        })
     }
 
     /// [`Problem::trace_generation`] starting from the generations kept in `snapshots`

@@ -92,29 +92,32 @@ impl Studio {
             chromosome: shown.chromosome,
             size: [1500, 1100],
         };
-        // A page cannot block on a GPU readback: it shows the table without the figure.
+        // A page cannot block on a GPU readback: it shows the table without the figure, and
+        // compares an environment a step, a few milliseconds of them a frame.
         #[cfg(target_arch = "wasm32")]
-        let compute = {
+        let mut steps = {
             let _ = gpu;
-            move || {
-                let mut r = run_compare_job(None, &job);
-                if let Ok(r) = &mut r {
-                    r.note = Some(
-                        "the page shows the table; the desktop studio and `hexevo compare` \
-                         draw the figure"
-                            .into(),
-                    );
-                }
-                r
-            }
+            compare_steps(job, || None)
         };
         #[cfg(not(target_arch = "wasm32"))]
-        let compute = {
+        let mut steps = {
             let gpu = Self::job_gpu(gpu);
-            move || run_compare_job(gpu().ok().as_ref(), &job)
+            compare_steps(job, move || gpu().ok())
+        };
+        let page = self.files.mode() == FileMode::Downloads;
+        let steps = move || match steps() {
+            Step::Done(Ok(mut r)) if page => {
+                r.note = Some(
+                    "the page shows the table; the desktop studio and `hexevo compare` draw \
+                     the figure"
+                        .into(),
+                );
+                Step::Done(Ok(r))
+            }
+            s => s,
         };
         self.message = Some("comparing...".into());
-        self.bench.compare_job = Some(Job::spawn("comparison", compute, self.waker()));
+        self.bench.compare_job = Some(Job::stepped("comparison", steps, self.waker()));
     }
 
     pub(super) fn start_trace(&mut self, g: u32) {
@@ -131,9 +134,9 @@ impl Studio {
             return;
         };
         self.message = Some(format!("tracing generation {g}..."));
-        self.bench.trace_job = Some(Job::spawn(
+        self.bench.trace_job = Some(Job::stepped(
             "trace",
-            move || trace_generation(&problem, &snapshots, g),
+            trace_steps(problem, snapshots, g),
             self.waker(),
         ));
     }
