@@ -205,6 +205,7 @@ async fn run(started: f64) -> Result<(), String> {
                     acted: 0,
                     figure: None,
                     message: None,
+                    status_line: String::new(),
                 }))
             }),
         )
@@ -259,6 +260,8 @@ struct PageApp {
     /// The shown design's figure being drawn for "Download view.png".
     figure: Option<crate::render::PendingImage>,
     message: Option<String>,
+    /// The studio's status line as the body's `data-message` last said it.
+    status_line: String,
 }
 
 impl PageApp {
@@ -451,8 +454,10 @@ impl PageApp {
     /// `open-lab`, `save-design:NAME` (the lab's Download design under NAME),
     /// `edit-world`, `save-world:NAME` (the editor's Save to NAME), `view-png` (Files'
     /// Download view.png), `toggle-theme`, `open-lesson:NAME` (the Lessons menu; the body's
-    /// `data-asking` says `discard` while the studio asks before leaving the run). Each act done counts up the body's `data-acted`, so a caller sees
-    /// the page go on after it.
+    /// `data-asking` says `discard` while the studio asks before leaving the run),
+    /// `compare-everywhere` (Compare's Every environment) and `trace:G` (the generation
+    /// view's Trace of generation G); the body's `data-message` is the status line. Each act
+    /// done counts up the body's `data-acted`, so a caller sees the page go on after it.
     fn take_act(&mut self, ctx: &egui::Context) {
         let Some(act) = take_body_act() else {
             return;
@@ -475,13 +480,23 @@ impl PageApp {
             "edit-world" => Action::EditWorld(true),
             "toggle-theme" => Action::ToggleTheme,
             "open-lesson" => Action::OpenLesson(arg.to_string()),
+            "compare-everywhere" => {
+                Action::Compare(crate::app::workbench::CompareMode::Everywhere)
+            }
+            "trace" => match arg.parse() {
+                Ok(g) => Action::TraceGeneration(g),
+                Err(_) => {
+                    studio.message = Some(format!("data-act {act:?}: expected trace:GENERATION"));
+                    return;
+                }
+            },
             "save-world" => {
                 studio.editor.path = arg.to_string();
                 Action::SaveWorld(arg.into())
             }
             _ => {
                 studio.message = Some(format!(
-                    "data-act {act:?}: expected open-lab, save-design:NAME, edit-world, save-world:NAME, view-png, toggle-theme or open-lesson:NAME"
+                    "data-act {act:?}: expected open-lab, save-design:NAME, edit-world, save-world:NAME, view-png, toggle-theme, open-lesson:NAME, compare-everywhere or trace:GENERATION"
                 ));
                 return;
             }
@@ -574,6 +589,12 @@ impl eframe::App for PageApp {
         self.files_ui(&ctx);
         self.serve_files();
         self.publish();
+        // The status line, for a test or a host page (the page's own is drawn on the canvas).
+        let line = self.app.studio.message.clone().unwrap_or_default();
+        if line != self.status_line {
+            set_body_data("message", &line);
+            self.status_line = line;
+        }
     }
 }
 

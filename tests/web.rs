@@ -239,6 +239,28 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
                 .unwrap_or_else(|e| panic!("the downloaded world does not load: {e}"));
             let shipped = hexevo::experiment::load_environment("central-mountain", &cfg).unwrap();
             assert_eq!(env.blocks, shipped.blocks, "the unedited world, saved");
+            // Compare and Trace in the page ran in steps between frames (issue 21): the
+            // page showed their progress lines before their results.
+            let lines = |k: &str| -> Vec<String> {
+                seen[k]
+                    .as_array()
+                    .unwrap_or_else(|| panic!("{k}: {report}"))
+                    .iter()
+                    .map(|l| l.as_str().unwrap_or_default().to_string())
+                    .collect()
+            };
+            let (compare, trace) = (lines("compare_lines"), lines("trace_lines"));
+            eprintln!("page Compare: {compare:?}; Trace: {trace:?}");
+            assert!(
+                compare.iter().any(|l| l.starts_with("comparing: 1 of 7 environments"))
+                    && compare.last().is_some_and(|l| l.starts_with("compared: 7 rows in ")),
+                "{compare:?}"
+            );
+            assert!(
+                trace.iter().any(|l| l.starts_with("tracing: generation"))
+                    && trace.last().is_some_and(|l| l.starts_with("traced generation 4 in ")),
+                "{trace:?}"
+            );
             // A lesson opened while the run has generations asks first (issue 24 item 4).
             assert_eq!(seen["asking"], "discard", "{report}");
             // Fresh screenshots in both themes at 1280 x 800 and 1024 x 600.

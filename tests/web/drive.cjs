@@ -124,6 +124,27 @@ if (!(mode in flags)) {
     }
   }
 
+  // Asks the page for the job `what` (its `n`th act) and collects every status line the
+  // page shows (its body's data-message) until one matches `done`; returns them in order.
+  async function job(page, what, n, done) {
+    await page.evaluate((a) => { document.body.dataset.act = a; }, what);
+    const nudge = setInterval(() => page.mouse.move(600 + Math.random() * 50, 400).catch(() => {}), 100);
+    const lines = [];
+    const re = new RegExp(done);
+    try {
+      const t0 = Date.now();
+      while (Date.now() - t0 < 120000) {
+        const line = await page.evaluate(() => document.body.dataset.message || "");
+        if (lines[lines.length - 1] !== line) lines.push(line);
+        if (re.test(line) && Number(await page.evaluate(() => document.body.dataset.acted || 0)) >= n) break;
+        await page.waitForTimeout(5);
+      }
+    } finally {
+      clearInterval(nudge);
+    }
+    return lines;
+  }
+
   async function saves(page) {
     for (const f of ["saved-design.json", "saved-world.toml"]) fs.rmSync(path.join(outDir, f), { force: true });
     await page.evaluate(() => { document.body.dataset.act = "open-lab"; });
@@ -141,8 +162,12 @@ if (!(mode in flags)) {
     const shown = await page.evaluate(() => document.body.dataset.frameStats || "");
     await act(page, "open-lab", 6);
     result.after_saves_frame_stats = shown;
+    // Compare and Trace run a step at a time within the page's frames (issue 21): their
+    // progress lines show between frames, and the page draws on to their results.
+    result.compare_lines = await job(page, "compare-everywhere", 7, "^compared: \\d+ rows in ");
+    result.trace_lines = await job(page, "trace:4", 8, "^traced generation 4 in ");
     // A lesson started after the run has generations asks before leaving the run.
-    await act(page, "open-lesson:uv-homing", 7);
+    await act(page, "open-lesson:uv-homing", 9);
     result.asking = await page.evaluate(() => document.body.dataset.asking || "");
     // Screenshots to look at: both themes at 1280 x 800 and at 1024 x 600, with that
     // question open over the studio (its buttons are drawn on the canvas).
