@@ -480,9 +480,7 @@ impl PageApp {
             "edit-world" => Action::EditWorld(true),
             "toggle-theme" => Action::ToggleTheme,
             "open-lesson" => Action::OpenLesson(arg.to_string()),
-            "compare-everywhere" => {
-                Action::Compare(crate::app::workbench::CompareMode::Everywhere)
-            }
+            "compare-everywhere" => Action::Compare(crate::app::workbench::CompareMode::Everywhere),
             "trace" => match arg.parse() {
                 Ok(g) => Action::TraceGeneration(g),
                 Err(_) => {

@@ -16,6 +16,8 @@ use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::ga::chromosome::{fields, FieldKind};
 use hexevo::ga::{Chromosome, FreshEvaluation, BITS};
 
+mod common;
+
 const MODEL: &str = "docs/model.md";
 
 fn root() -> PathBuf {
@@ -665,5 +667,44 @@ fn claim_table_and_design_rule_equal_the_claim_tests_in_the_code() {
     assert!(
         model.contains(&format!("**The environment's design** is {DESIGN_RULE}")),
         "{MODEL}: the environment's design must be said as DESIGN_RULE: {DESIGN_RULE}"
+    );
+}
+
+/// The shipped replication report (issue 20) quotes its data: every probability and
+/// interval of its findings equals `docs/replication/claims.csv`'s confirmation rows, every
+/// selection row equals `search.csv`'s, every table in `docs/replication/` reads back as
+/// strict CSV, and the README's results table is the report's findings table, cell for cell.
+#[test]
+fn the_replication_report_quotes_its_data_and_the_readme_quotes_the_report() {
+    use common::replication::{csv_table, md_table, mismatches};
+    let md = read("docs/replication.md");
+    let data = root().join("docs/replication");
+    for f in [
+        "claims.csv",
+        "quantities.csv",
+        "sensitivity.csv",
+        "search.csv",
+        "supplementary.csv",
+        "true_curve.csv",
+    ] {
+        let (h, rows) = csv_table(&data.join(f));
+        assert!(
+            !h.is_empty() && !rows.is_empty(),
+            "docs/replication/{f} is empty"
+        );
+    }
+    assert!(data.join("calibrated.toml").is_file() && data.join("plan.toml").is_file());
+    let bad = mismatches(&md, &data);
+    assert!(
+        bad.is_empty(),
+        "docs/replication.md against its data: {bad:#?}"
+    );
+    let (head, rows) = md_table(&md, "## Findings", "| # | claim |");
+    let readme = read("README.md");
+    let (rhead, rrows) = md_table(&readme, "## Results", "| # | claim |");
+    assert_eq!(rhead, head, "the README's results table's columns");
+    assert_eq!(
+        rrows, rows,
+        "the README's results table against docs/replication.md"
     );
 }

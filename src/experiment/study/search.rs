@@ -111,6 +111,11 @@ pub fn rank(a: &WorldResult, b: &WorldResult) -> Ordering {
         .then_with(|| a.setting.id().cmp(&b.setting.id()))
 }
 
+/// `1 claim`, `2 claims`.
+fn claims_text(n: usize) -> String {
+    format!("{n} claim{}", if n == 1 { "" } else { "s" })
+}
+
 /// The adoption rule on the confirmation seeds: `(adopted, why)`.
 pub fn adoption(default: &WorldResult, winner: &WorldResult) -> (bool, String) {
     if winner.setting == default.setting {
@@ -120,7 +125,10 @@ pub fn adoption(default: &WorldResult, winner: &WorldResult) -> (bool, String) {
     if wn <= dn {
         return (
             false,
-            format!("the winner reproduces {wn} claims on the confirmation seeds, the default {dn}: not strictly more"),
+            format!(
+                "the winner reproduces {} on the confirmation seeds, the default {dn}: not strictly more",
+                claims_text(wn)
+            ),
         );
     }
     let lo = |w: &WorldResult, k: usize| w.intervals.and_then(|i| i[k]).map(|i| i.0);
@@ -145,7 +153,7 @@ pub fn adoption(default: &WorldResult, winner: &WorldResult) -> (bool, String) {
     }
     (
         true,
-        format!("the winner reproduces {wn} claims on the confirmation seeds against the default's {dn}, and each claim it adds has its interval's lower end above the default's probability"),
+        format!("the winner reproduces {} on the confirmation seeds against the default's {dn}, and each claim it adds has its interval's lower end above the default's probability", claims_text(wn)),
     )
 }
 

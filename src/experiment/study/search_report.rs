@@ -431,7 +431,7 @@ pub fn report(r: &SearchResults, figures: &[(String, String)]) -> String {
     md.push_str("\n\n");
     let _ = writeln!(
         md,
-        "**Adoption** (the plan's rule: strictly more claims than the default on these seeds, and each added claim's lower end above the default's probability): {}. {}.\n",
+        "**Adoption** (the plan's rule: strictly more claims than the default on these seeds, and each added claim's lower end above the default's probability): {}: {}.\n",
         if r.adopted { "the winner replaces the default" } else { "the default stays" },
         r.adoption
     );
