@@ -252,13 +252,19 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
             let (compare, trace) = (lines("compare_lines"), lines("trace_lines"));
             eprintln!("page Compare: {compare:?}; Trace: {trace:?}");
             assert!(
-                compare.iter().any(|l| l.starts_with("comparing: 1 of 7 environments"))
-                    && compare.last().is_some_and(|l| l.starts_with("compared: 7 rows in ")),
+                compare
+                    .iter()
+                    .any(|l| l.starts_with("comparing: 1 of 7 environments"))
+                    && compare
+                        .last()
+                        .is_some_and(|l| l.starts_with("compared: 7 rows in ")),
                 "{compare:?}"
             );
             assert!(
                 trace.iter().any(|l| l.starts_with("tracing: generation"))
-                    && trace.last().is_some_and(|l| l.starts_with("traced generation 4 in ")),
+                    && trace
+                        .last()
+                        .is_some_and(|l| l.starts_with("traced generation 4 in ")),
                 "{trace:?}"
             );
             // A lesson opened while the run has generations asks first (issue 24 item 4).
