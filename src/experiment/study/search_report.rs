@@ -579,7 +579,10 @@ pub fn report(r: &SearchResults, figures: &[(String, String)]) -> String {
             "quantities.csv" => "the quantities behind the claims, per environment, for the selection and the confirmation",
             "sensitivity.csv" => "the screen: each value alone over the origin",
             "search.csv" => "every setting the search and the selection ranked: stage, seeds, score, kept",
-            _ => "the winner as a configuration file, with the adoption decision",
+            "supplementary.csv" => "the supplementary readings (claim 1 on the true curve, claim 4 with ties counted, claim 6 in reality-gap) of each confirmation world",
+            "true_curve.csv" => "the true learning curve of each confirmation world, per environment: every 16th generation's best re-scored on fresh trials, its mean and 95% band",
+            "calibrated.toml" => "the winner as a configuration file, with the adoption decision",
+            _ => "a table of the study",
         };
         let _ = writeln!(md, "- `{f}`: {what}.");
     }
