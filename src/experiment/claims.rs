@@ -966,12 +966,13 @@ mod tests {
         // it; every verdict stays the full judgement's, with rising and falling slopes, a
         // curve that rises late and mixed runs.
         let cfg = ExperimentConfig::shipped();
-        let worlds: Vec<Box<dyn Fn(&mut RunMeasure)>> = vec![
+        type Change = Box<dyn Fn(&mut RunMeasure)>;
+        let worlds: Vec<Change> = vec![
             Box::new(|_| {}),
             Box::new(|r| r.best_slope = -r.best_slope),
             Box::new(|r| {
                 if r.seed % 2 == 0 {
-                    r.best_slope = -2.0 * r.best_slope
+                    r.best_slope *= -2.0
                 }
             }),
             Box::new(|r| {
@@ -983,7 +984,7 @@ mod tests {
         ];
         for (w, change) in worlds.iter().enumerate() {
             let mut v = paper_like();
-            v.iter_mut().for_each(|r| change(r));
+            v.iter_mut().for_each(change);
             for seed in 0..5 {
                 let st = Stream::new(seed, Purpose::Bootstrap);
                 let x = plain(&pool(&v));
