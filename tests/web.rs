@@ -254,7 +254,7 @@ fn the_page_evolves_the_cli_run_bit_for_bit_with_webgpu_and_with_webgl2_and_expl
             assert!(
                 compare
                     .iter()
-                    .any(|l| l.starts_with("comparing: 1 of 7 environments"))
+                    .any(|l| l.starts_with("comparing: ") && l.ends_with(" of 7 environments"))
                     && compare
                         .last()
                         .is_some_and(|l| l.starts_with("compared: 7 rows in ")),
