@@ -10,7 +10,8 @@
 //! `HEXEVO_BENCH=ratios` skips the criterion groups and prints only the CPU and the ratios;
 //! `HEXEVO_BENCH=profile:NAME` (NAME `scalar`, `avx512`, `avx2` or `portable`) evaluates the
 //! population with that evaluator 40 times on one thread and nothing else, for a profiler
-//! (`perf record`, `valgrind --tool=callgrind`).
+//! (`perf record`, `valgrind --tool=callgrind`); `profile:NAME:N` N times
+//! (scripts/profile-phases.sh samples 1000).
 
 use std::time::{Duration, Instant};
 
@@ -93,18 +94,22 @@ fn bench(c: &mut Criterion) {
     let g = one.install(|| evolved_population(&p));
     let steps = steps_of(&p.evaluate(65, g.population.clone()));
     let mode = std::env::var("HEXEVO_BENCH").unwrap_or_default();
-    if let Some(name) = mode.strip_prefix("profile:") {
+    if let Some(spec) = mode.strip_prefix("profile:") {
+        let (name, reps) = match spec.split_once(':') {
+            Some((n, r)) => (n, r.parse().expect("profile:NAME:REPETITIONS")),
+            None => (spec, 40),
+        };
         let e = match name {
             "scalar" => Evaluator::Scalar,
             n => Evaluator::Batch(Path::parse(n).expect("scalar, avx512, avx2 or portable")),
         };
-        for _ in 0..40 {
+        for _ in 0..reps {
             std::hint::black_box(
                 one.install(|| p.evaluate_individuals(65, &g.population, 0, e))
                     .expect("an available evaluator"),
             );
         }
-        eprintln!("profiled {name}: 40 x {steps} robot-steps");
+        eprintln!("profiled {name}: {reps} x {steps} robot-steps");
         return;
     }
 

@@ -12,8 +12,11 @@ call into their inline chains (innermost first). A sample's phase is:
 - otherwise the phase of the frame in batch.rs's `Lanes::step`, by the comment that opens
   each phase there (the near-block filter, the feelers, the light sensors, decide, move,
   the collisions and slides: the same split as the callgrind table in the README);
-- the step loop, refills and trial setup for the rest of the binary (fill, drive_lanes,
-  the feed) and anything outside it (the kernel, libc).
+- the step loop, refills and trial setup for the rest of batch.rs (fill, drive_lanes, the
+  feed).
+
+Samples with no frame in batch.rs (the bench's set-up: evolving the population, the GA's
+breeding, the kernel) are counted apart and left out of the shares.
 
 Prints each phase's share of the samples. Written for the README's per-phase table; the
 phases are found from the comments, so moving code keeps the split right.
@@ -126,15 +129,16 @@ def main():
     if cur is not None:
         chains[cur] = chain
     phases = collections.Counter()
+    outside = 0
     for a, n in counts.items():
-        if a is None:
-            phases[LOOP] += n
+        chain = chains.get(a, []) if a is not None else []
+        if not any(loc.rsplit(":", 1)[0].endswith("src/sim/batch.rs") for _, loc in chain):
+            outside += n  # not the batch evaluator (the bench's set-up: the GA, the kernel)
             continue
-        chain = chains.get(a, [])
         name = None
         if any("sin_cos_lanes" in f for f, _ in chain):
             name = TRIG
-        elif chain and "src/sim/rng.rs" in chain[0][1]:
+        elif "src/sim/rng.rs" in chain[0][1]:
             name = DRAWS
         else:
             for f, loc in chain:
@@ -147,7 +151,13 @@ def main():
                     if name:
                         break
         phases[name or LOOP] += n
-    print(f"{path}: {total} samples (perf record -e cpu-clock), share per phase")
+    total = sum(phases.values())
+    if total == 0:
+        sys.exit("phases.py: no sample in src/sim/batch.rs (no line tables?)")
+    print(
+        f"{path}: {total} samples in the batch evaluator (perf record -e cpu-clock; "
+        f"{outside} outside it, left out), share per phase"
+    )
     for p in ORDER:
         print(f"  {p:45s} {100.0 * phases[p] / total:5.1f}%")
 

@@ -6,7 +6,7 @@
 #   bash scripts/profile-phases.sh avx512     # or avx2, portable
 #
 # Builds the sim bench with line tables for hexevo only, runs its profile mode
-# (HEXEVO_BENCH=profile:PATH: an evolved population evaluated 40 times on one thread),
+# (HEXEVO_BENCH=profile:PATH:1000: an evolved population evaluated 1000 times on one thread),
 # samples it with `perf record -e cpu-clock` (a software clock: it works where the machine
 # has no hardware counters), and gives each sample to a phase by its inline chain
 # (scripts/phases.py: `addr2line -i`, phases by the comments that open them in
@@ -28,6 +28,6 @@ for l in sys.stdin:
         print(m["executable"])')
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-HEXEVO_BENCH="profile:$path" perf record -q -e cpu-clock -F 2999 -o "$out/perf.data" "$bin" --bench
+HEXEVO_BENCH="profile:$path:1000" perf record -q -e cpu-clock -F 2999 -o "$out/perf.data" "$bin" --bench
 perf script -i "$out/perf.data" -F ip,sym,symoff,dso --no-demangle 2>/dev/null |
   python3 scripts/phases.py "$bin" src/sim/batch.rs "$path"
