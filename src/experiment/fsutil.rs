@@ -28,6 +28,32 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     })
 }
 
+/// Whether `name` is one of [`write_atomic`]'s temporary files (`.NAME.PID.tmp`).
+fn is_atomic_temp(name: &str) -> bool {
+    let Some(inner) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp")) else {
+        return false;
+    };
+    inner.rsplit_once('.').is_some_and(|(file, pid)| {
+        !file.is_empty() && !pid.is_empty() && pid.bytes().all(|b| b.is_ascii_digit())
+    })
+}
+
+/// Removes the temporary files of [`write_atomic`] left in `dir` by a writer killed between
+/// writing one and renaming it. Call it holding the folder's writer lock: only the lock's
+/// holder writes there, so every such file is then a dead writer's. Returns how many went.
+pub fn remove_stale_temps(dir: &Path) -> Result<usize> {
+    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    let mut removed = 0;
+    for e in entries {
+        let e = e.map_err(|e| Error::io(dir, e))?;
+        if e.file_name().to_str().is_some_and(is_atomic_temp) {
+            std::fs::remove_file(e.path()).map_err(|err| Error::io(&e.path(), err))?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
 /// Checks that `dir` is absent or an empty folder (an `--out` target). A folder holding
 /// only a writer's lock file ([`super::lock::LOCK_FILE`]: one that was being created when
 /// it was killed, or that is being created now) counts as empty.
@@ -54,6 +80,38 @@ pub fn check_out_dir(dir: &Path) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn stale_temporary_files_go_and_nothing_else() {
+        let tmp = tempfile::tempdir().unwrap();
+        for f in [
+            ".config.toml.7539.tmp",
+            ".best.json.12.tmp",
+            "config.toml",
+            ".hidden",
+            ".x.tmp",
+            ".a.b.tmp",
+            "notes.1.tmp",
+        ] {
+            std::fs::write(tmp.path().join(f), "").unwrap();
+        }
+        assert_eq!(remove_stale_temps(tmp.path()).unwrap(), 2);
+        let mut left: Vec<String> = std::fs::read_dir(tmp.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        left.sort();
+        assert_eq!(
+            left,
+            [
+                ".a.b.tmp",
+                ".hidden",
+                ".x.tmp",
+                "config.toml",
+                "notes.1.tmp"
+            ]
+        );
+    }
+
     use super::*;
 
     /// Names in `dir` other than `keep`.

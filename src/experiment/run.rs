@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{environment_toml, parse_environment, ExperimentConfig};
 use super::design_file::design_json;
-use super::fsutil::{check_out_dir, write_atomic};
+use super::fsutil::{check_out_dir, remove_stale_temps, write_atomic};
 use super::lock::{RunLock, LOCK_FILE};
 use crate::error::{Error, Result};
 use crate::ga::evolution::Evaluation;
@@ -766,6 +766,9 @@ impl Runner {
     /// left unwritten gets them.
     pub fn open(dir: &RunDir, lock: RunLock) -> Result<Self> {
         debug_assert_eq!(lock.dir(), dir.path, "the lock of another folder");
+        // A writer killed between an atomic write's temporary file and its rename leaves
+        // the file behind; holding the lock, every such file is a dead writer's.
+        remove_stale_temps(&dir.path)?;
         dir.read()?;
         let inputs = dir.inputs()?;
         let p = problem(&inputs)?;
