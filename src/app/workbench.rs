@@ -363,17 +363,6 @@ fn compare_plan(job: &CompareJob) -> Result<Vec<(Environment, Chromosome, String
     })
 }
 
-/// Runs a comparison to its end on the calling thread ([`compare_steps`]).
-pub fn run_compare_job(gpu: Option<&GpuContext>, job: &CompareJob) -> Result<CompareResult> {
-    let ctx = gpu.cloned();
-    let mut steps = compare_steps(job.clone(), move || ctx);
-    loop {
-        if let Step::Done(r) = steps() {
-            return r;
-        }
-    }
-}
-
 /// A trace in steps ([`Job::stepped`]): generation `g - 1` evolved again one generation a
 /// step from the nearest of the run's kept generations (offering each to `snapshots`), then
 /// the breeding of generation `g`, every child traced: [`Problem::trace_generation_from`]'s
@@ -401,17 +390,6 @@ pub fn trace_steps(
         at = Some(gen);
         Step::More(line)
     }
-}
-
-/// Traces generation `g` to its end on the calling thread ([`trace_steps`]).
-pub fn trace_generation(
-    problem: &Problem,
-    snapshots: &Mutex<Snapshots>,
-    g: u32,
-) -> Result<GenerationTrace> {
-    problem
-        .trace_generation_from(snapshots, g)
-        .ok_or_else(|| Error::input("generation 0 is random, not bred: pick a later generation"))
 }
 
 /// The Export animation fields.
