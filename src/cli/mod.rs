@@ -20,6 +20,7 @@ mod compare;
 mod encode;
 mod evolve;
 mod lessons;
+mod lineage;
 pub mod out;
 mod paper;
 mod render;
@@ -84,7 +85,11 @@ pub enum Command {
     /// How a generation of a run was bred: parents and roulette draws, crossover cuts,
     /// mutated bits and the elite of each child (the studio's generation view, headless).
     Trace(trace::TraceArgs),
-    /// Plot learning curves (mean and best per generation) to PNG (CPU).
+    /// How a run's best body (or any individual) was found: its line of descent with what
+    /// changed at each step, and where each sensor came from (--json; --out tree.png).
+    Lineage(lineage::LineageArgs),
+    /// Plot learning curves (mean and best per generation), or with --morphology the
+    /// population's sensors, angles and diversity over generations, to PNG (CPU).
     Plot(render::PlotArgs),
     /// Open the desktop evolution studio (the default with no subcommand; needs a display).
     Studio(crate::app::StudioArgs),
@@ -135,6 +140,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Some(Command::Plot(a)) => render::plot(a),
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Trace(a)) => trace::run(a),
+        Some(Command::Lineage(a)) => lineage::run(a),
         Some(Command::Evolve(a)) => evolve::run(a),
         Some(Command::Decode(a)) => sim_cmds::decode(a),
         Some(Command::Encode(a)) => encode::run(a),

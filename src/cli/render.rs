@@ -99,6 +99,14 @@ pub struct PlotArgs {
     /// The PNG to write (atomically).
     #[arg(long, value_name = "FILE.png")]
     pub out: PathBuf,
+    /// With --run: the population's morphology over generations instead of the curves
+    /// (each sensor's share, the carried sensors' angles, the diversity; from the run's
+    /// morphology.csv, or evolved again for a run older than it).
+    #[arg(long, requires = "run")]
+    pub morphology: bool,
+    /// With --morphology: the dark theme.
+    #[arg(long, requires = "morphology")]
+    pub dark: bool,
 }
 
 /// Checks a PNG `--out` name and its size before anything is drawn.
@@ -342,6 +350,29 @@ pub fn paper_curves(dir: &Path) -> Result<Vec<CurvePanel>> {
 
 pub fn plot(a: PlotArgs) -> Result<()> {
     check_png(&a.out, a.width, a.height)?;
+    if a.morphology {
+        let dir = a.run.as_ref().expect("clap: --morphology requires --run");
+        let rd = RunDir::open(dir)?;
+        let h = crate::experiment::history::read_dir(&rd, &mut recompute_progress(dir))?;
+        let inputs = rd.inputs()?;
+        let title = format!(
+            "{} seed {}: morphology over {} generations of {} individuals",
+            inputs.env.name,
+            inputs.config.seed,
+            h.morphology.len(),
+            inputs.config.ga.population
+        );
+        crate::render::history::plot_morphology(
+            &title,
+            &h.morphology,
+            a.dark,
+            a.width,
+            a.height,
+            &a.out,
+        )?;
+        errln!("wrote {}", a.out.display());
+        return Ok(());
+    }
     let panels = match (&a.run, &a.paper) {
         (Some(dir), _) => {
             let rd = RunDir::open(dir)?;
@@ -356,6 +387,42 @@ pub fn plot(a: PlotArgs) -> Result<()> {
     };
     plot_curves(&panels, a.width, a.height, &a.out)?;
     errln!("wrote {}", a.out.display());
+    Ok(())
+}
+
+/// What a command that reads a run's history says while it evolves a run older than its
+/// history files again: one line, then a count every 64 generations.
+pub fn recompute_progress(dir: &Path) -> impl FnMut(u32, u32) + '_ {
+    let mut said = false;
+    move |done, of| {
+        if !said {
+            errln!(
+                "{}: no lineage.csv (a run older than its history): evolving it again from generation 0",
+                dir.display()
+            );
+            said = true;
+        }
+        if done % 64 == 0 || done == of {
+            errln!("  {done} of {of} generations");
+        }
+    }
+}
+
+/// Draws the line of descent `l` of a run with `inputs` to the PNG `out` (`width` wide,
+/// as tall as its panels need), headless.
+pub fn draw_lineage(
+    inputs: &crate::experiment::run::RunInputs,
+    l: &crate::experiment::lineage::Lineage,
+    width: u32,
+    dark: bool,
+    out: &Path,
+) -> Result<()> {
+    let world = inputs.config.world();
+    let f = crate::render::history::lineage_figure(&world, l, dark);
+    let ctx = GpuContext::headless()?;
+    let mut off = Offscreen::new(&ctx);
+    let img = off.render_figure(&f, width, fitted_height(&f, width))?;
+    save_png_atomic(&img, out)?;
     Ok(())
 }
 

@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 use super::config::{environment_toml, parse_environment, ExperimentConfig};
 use super::design_file::design_json;
 use super::fsutil::{check_out_dir, remove_stale_temps, write_atomic};
+use super::history::{self, morphology_header, LINEAGE_FILE, LINEAGE_HEADER, MORPHOLOGY_FILE};
 use super::lock::{RunLock, LOCK_FILE};
 use crate::error::{Error, Result};
 use crate::ga::evolution::Evaluation;
@@ -163,10 +164,9 @@ impl RunDir {
             &dir.file("environment.toml"),
             environment_toml(env).as_bytes(),
         )?;
-        write_atomic(
-            &dir.file("generations.csv"),
-            format!("{CSV_HEADER}\n").as_bytes(),
-        )?;
+        for (name, header) in appended_files() {
+            write_atomic(&dir.file(name), format!("{header}\n").as_bytes())?;
+        }
         Ok(dir)
     }
 
@@ -319,9 +319,21 @@ impl RunDir {
     /// cut its last row short; such a row has no newline yet (and may even read as an
     /// earlier generation, "1" of "12,..."), so only newline-terminated rows are kept.
     pub fn truncate_csv(&self, lock: &RunLock, last: Option<u32>) -> Result<()> {
+        self.truncate_rows(lock, "generations.csv", CSV_HEADER, last)
+    }
+
+    /// [`RunDir::truncate_csv`] for any of the files appended a row per generation
+    /// (`name`, with its `header`), each row starting with its generation.
+    fn truncate_rows(
+        &self,
+        lock: &RunLock,
+        name: &str,
+        header: &str,
+        last: Option<u32>,
+    ) -> Result<()> {
         debug_assert_eq!(lock.dir(), self.path, "the lock of another folder");
-        let text = self.read_file("generations.csv")?;
-        let mut out = String::from(CSV_HEADER);
+        let text = self.read_file(name)?;
+        let mut out = String::from(header);
         out.push('\n');
         if let Some(last) = last {
             for line in text.split_inclusive('\n').skip(1) {
@@ -338,7 +350,13 @@ impl RunDir {
         if out == text {
             return Ok(());
         }
-        write_atomic(&self.file("generations.csv"), out.as_bytes())
+        write_atomic(&self.file(name), out.as_bytes())
+    }
+
+    /// Whether the folder keeps the run's history (`lineage.csv`, `morphology.csv`): every
+    /// folder created since they exist; an older one is resumed without them.
+    pub fn has_history(&self) -> bool {
+        self.file(LINEAGE_FILE).exists() && self.file(MORPHOLOGY_FILE).exists()
     }
 
     /// Reads `generations.csv` back as rows of (generation, best, mean, min, successes),
@@ -680,12 +698,25 @@ impl RunFiles {
     }
 }
 
+/// The files a run appends one row to per generation, with their headers, in the order
+/// a generation's rows are appended: the history first, `generations.csv` last, so a
+/// reader that sees a generation's row in `generations.csv` finds its history rows too.
+fn appended_files() -> [(&'static str, String); 3] {
+    [
+        (LINEAGE_FILE, LINEAGE_HEADER.to_string()),
+        (MORPHOLOGY_FILE, morphology_header()),
+        ("generations.csv", CSV_HEADER.to_string()),
+    ]
+}
+
 /// Where a [`Runner`] writes its run folder.
 enum Store {
-    /// On disk, with `generations.csv` open for appending, under the folder's lock.
+    /// On disk, with the appended files open for appending (`lineage.csv`,
+    /// `morphology.csv`, `generations.csv`; an older folder without the history has only
+    /// the last), under the folder's lock.
     Dir {
         dir: RunDir,
-        csv: std::fs::File,
+        appended: Vec<(&'static str, std::fs::File)>,
         _lock: RunLock,
     },
     /// In memory.
@@ -693,19 +724,23 @@ enum Store {
 }
 
 impl Store {
-    /// Appends one row to `generations.csv`.
-    fn append_row(&mut self, row: &str) -> Result<()> {
+    /// Appends one row to the appended file `name`; a folder without that file (an older
+    /// one, without the history) is left as it is.
+    fn append_row(&mut self, name: &str, row: &str) -> Result<()> {
         match self {
-            Store::Dir { dir, csv, .. } => {
+            Store::Dir { dir, appended, .. } => {
+                let Some((_, file)) = appended.iter_mut().find(|(n, _)| *n == name) else {
+                    return Ok(());
+                };
                 // One write of the whole row and its newline (never the row, then the
                 // newline): a reader sees the row whole or not at all.
-                let csv_path = dir.file("generations.csv");
-                csv.write_all(format!("{row}\n").as_bytes())
-                    .map_err(|e| Error::io(&csv_path, e))?;
-                csv.flush().map_err(|e| Error::io(&csv_path, e))
+                let path = dir.file(name);
+                file.write_all(format!("{row}\n").as_bytes())
+                    .map_err(|e| Error::io(&path, e))?;
+                file.flush().map_err(|e| Error::io(&path, e))
             }
             Store::Memory(files) => {
-                let csv = files.files.entry("generations.csv".into()).or_default();
+                let csv = files.files.entry(name.into()).or_default();
                 csv.push_str(row);
                 csv.push('\n');
                 Ok(())
@@ -773,16 +808,25 @@ impl Runner {
         let inputs = dir.inputs()?;
         let p = problem(&inputs)?;
         let ck = dir.checkpoint()?;
-        dir.truncate_csv(&lock, ck.as_ref().map(|c| c.generation))?;
+        let last_kept = ck.as_ref().map(|c| c.generation);
+        let history = dir.has_history();
+        let mut appended = Vec::new();
+        for (name, header) in appended_files() {
+            if !history && name != "generations.csv" {
+                continue;
+            }
+            dir.truncate_rows(&lock, name, &header, last_kept)?;
+            let path = dir.file(name);
+            let file = std::fs::OpenOptions::new()
+                .append(true)
+                .open(&path)
+                .map_err(|e| Error::io(&path, e))?;
+            appended.push((name, file));
+        }
         let (current, robot_steps) = match ck {
             Some(c) => (Some(c.generation()), c.total_robot_steps),
             None => (None, 0),
         };
-        let csv_path = dir.file("generations.csv");
-        let csv = std::fs::OpenOptions::new()
-            .append(true)
-            .open(&csv_path)
-            .map_err(|e| Error::io(&csv_path, e))?;
         let last = current.as_ref().map(|g| p.summarize(g));
         if let Some(s) = last
             .as_ref()
@@ -797,7 +841,7 @@ impl Runner {
         Ok(Self {
             store: Store::Dir {
                 dir: dir.clone(),
-                csv,
+                appended,
                 _lock: lock,
             },
             inputs,
@@ -816,7 +860,9 @@ impl Runner {
         let mut files = RunFiles::default();
         files.put("config.toml", config.to_toml());
         files.put("environment.toml", environment_toml(env));
-        files.put("generations.csv", format!("{CSV_HEADER}\n"));
+        for (name, header) in appended_files() {
+            files.put(name, format!("{header}\n"));
+        }
         let inputs = files.inputs()?;
         let problem = problem(&inputs)?;
         Ok(Self {
@@ -887,11 +933,11 @@ impl Runner {
             return Ok(self.last.as_ref());
         }
         let p = &self.problem;
-        let g = match &self.current {
-            None => p.first_generation(),
-            Some(prev) => p.next_generation(prev),
+        let (g, parents) = match &self.current {
+            None => (p.first_generation(), Vec::new()),
+            Some(prev) => p.next_generation_bred(prev),
         };
-        self.record(g)?;
+        self.record(g, &parents)?;
         Ok(self.last.as_ref())
     }
 
@@ -910,10 +956,10 @@ impl Runner {
             None => p.begin_generation(self.current.as_ref()),
         };
         p.evaluate_slice(&mut partial, individuals);
-        match partial.into_generation() {
-            Ok(g) => {
+        match partial.into_bred() {
+            Ok((g, parents)) => {
                 let index = g.index;
-                self.record(g)?;
+                self.record(g, &parents)?;
                 Ok(SliceProgress::Generation(index))
             }
             Err(partial) => {
@@ -928,13 +974,16 @@ impl Runner {
         }
     }
 
-    /// Records an evaluated generation: its CSV row, the checkpoint when due, and after the
-    /// last one `best.txt` and `best.json`.
-    fn record(&mut self, g: Generation) -> Result<()> {
+    /// Records an evaluated generation bred with `parents`: its history rows and CSV row,
+    /// the checkpoint when due, and after the last one `best.txt` and `best.json`.
+    fn record(&mut self, g: Generation, parents: &[[u32; 2]]) -> Result<()> {
         let p = &self.problem;
         let s = p.summarize(&g);
         self.robot_steps += s.robot_steps;
-        self.store.append_row(&csv_row(&s))?;
+        let [lineage, morphology] = history::rows_of(p, &g, s.best_index, parents);
+        self.store.append_row(LINEAGE_FILE, &lineage)?;
+        self.store.append_row(MORPHOLOGY_FILE, &morphology)?;
+        self.store.append_row("generations.csv", &csv_row(&s))?;
         let is_last = g.index + 1 >= p.ga.generations;
         if is_last || g.index % p.ga.checkpoint_every == 0 {
             self.write_checkpoint(&g)?;

@@ -258,9 +258,15 @@ impl Problem {
     /// elite (index 0) is not simulated again: it carries the evaluation it earned in `prev`
     /// (its robot-steps count 0, since none were simulated for it).
     pub fn next_generation(&self, prev: &Generation) -> Generation {
+        self.next_generation_bred(prev).0
+    }
+
+    /// [`Problem::next_generation`] with who bred it: the two parents of each child
+    /// (individuals 1..), as the roulette picked them (a run folder's `lineage.csv`).
+    pub fn next_generation_bred(&self, prev: &Generation) -> (Generation, Vec<[u32; 2]>) {
         let index = prev.index + 1;
-        let population = self.breed(prev, index);
-        match self.ga.elite {
+        let (population, parents) = self.breed_on(prev, index, Threads::Pool);
+        let generation = match self.ga.elite {
             ElitePolicy::Reevaluate => self.evaluate(index, population),
             ElitePolicy::Keep => {
                 let kept = kept_elite(prev);
@@ -274,7 +280,8 @@ impl Problem {
                     evaluations,
                 }
             }
-        }
+        };
+        (generation, parents)
     }
 
     /// Generation `g` of this problem's run, evolved again from generation 0 on the current
@@ -316,21 +323,76 @@ impl Problem {
     /// The population of generation `index` bred from `prev`: the elite at 0, then children
     /// of roulette-selected parents by per-field crossover and mutation.
     pub fn breed(&self, prev: &Generation, index: u32) -> Vec<Chromosome> {
-        self.breed_on(prev, index, Threads::Pool)
+        self.breed_on(prev, index, Threads::Pool).0
     }
 
-    /// [`Problem::breed`] on the current rayon pool or on the calling thread: each child
-    /// reads only its own keyed draws, so both give the same population.
-    fn breed_on(&self, prev: &Generation, index: u32, threads: Threads) -> Vec<Chromosome> {
+    /// [`Problem::breed`] on the current rayon pool or on the calling thread, with each
+    /// child's two parents: each child reads only its own keyed draws, so both give the
+    /// same population.
+    fn breed_on(
+        &self,
+        prev: &Generation,
+        index: u32,
+        threads: Threads,
+    ) -> (Vec<Chromosome>, Vec<[u32; 2]>) {
         let b = Breeding::new(self, prev, index);
-        let child = |child: usize| b.child(self, prev, child, None);
+        let child = |child: usize| {
+            let parents = b.picks(child).1;
+            let c = b.make(self, &prev.population, child, parents, None);
+            (c, [parents[0] as u32, parents[1] as u32])
+        };
+        let (children, parents): (Vec<Chromosome>, Vec<[u32; 2]>) = match threads {
+            Threads::Pool => (1..b.n).into_par_iter().map(child).unzip(),
+            Threads::Caller => (1..b.n).map(child).unzip(),
+        };
         let mut next = Vec::with_capacity(b.n);
         next.push(prev.population[b.elite]);
-        match threads {
-            Threads::Pool => next.par_extend((1..b.n).into_par_iter().map(child)),
-            Threads::Caller => next.extend((1..b.n).map(child)),
-        }
+        next.extend(children);
+        (next, parents)
+    }
+
+    /// The population of generation `index` bred again from `prev_population` (generation
+    /// `index - 1`'s) with the parents a run recorded for it: the elite `elite` at 0, then
+    /// child `i` of `parents[i - 1]` by the run's own keyed crossover and mutation at the
+    /// non-gait rate `other_rate` (the rate generation `index - 1` set,
+    /// `generations.csv`'s `mutation_rate_next`). Nothing is simulated: with the parents
+    /// known, breeding needs no fitness, so a run's whole history is bred again from its
+    /// `lineage.csv` in milliseconds.
+    pub fn breed_recorded(
+        &self,
+        prev_population: &[Chromosome],
+        index: u32,
+        elite: usize,
+        other_rate: f64,
+        parents: &[[u32; 2]],
+    ) -> Vec<Chromosome> {
+        let b = Breeding::keyed(self, index, elite, other_rate, parents.len() + 1);
+        let mut next = Vec::with_capacity(b.n);
+        next.push(prev_population[elite]);
+        next.extend(parents.iter().enumerate().map(|(i, pair)| {
+            let pair = [pair[0] as usize, pair[1] as usize];
+            b.make(self, prev_population, i + 1, pair, None)
+        }));
         next
+    }
+
+    /// Child `child` (1..) of generation `index` bred again, traced, from the recorded
+    /// `parents` in `prev_population` at the non-gait rate `other_rate`: the child of
+    /// [`Problem::breed_recorded`], with its cuts, crossed chromosome and flipped bits.
+    pub fn trace_recorded_child(
+        &self,
+        prev_population: &[Chromosome],
+        index: u32,
+        child: usize,
+        parents: [u32; 2],
+        other_rate: f64,
+    ) -> ChildTrace {
+        let b = Breeding::keyed(self, index, 0, other_rate, prev_population.len());
+        let mut t = ChildTrace::empty(child);
+        t.parents = [parents[0] as usize, parents[1] as usize];
+        t.draws = b.picks(child).0;
+        t.result = b.make(self, prev_population, child, t.parents, Some(&mut t));
+        t
     }
 
     /// How generation `index` was bred from `prev`, for the children asked for (indices
@@ -343,23 +405,18 @@ impl Problem {
             .iter()
             .filter(|&&c| (1..b.n).contains(&c))
             .map(|&child| {
-                let mut t = ChildTrace {
-                    child,
-                    draws: [0.0; 2],
-                    parents: [0; 2],
-                    cuts: [0; 34],
-                    crossed: Chromosome::default(),
-                    mutated: Vec::new(),
-                    result: Chromosome::default(),
-                };
-                t.result = b.child(self, prev, child, Some(&mut t));
+                let mut t = ChildTrace::empty(child);
+                let (draws, parents) = b.picks(child);
+                t.draws = draws;
+                t.parents = parents;
+                t.result = b.make(self, &prev.population, child, parents, Some(&mut t));
                 t
             })
             .collect();
         BreedTrace {
             generation: index,
             elite: b.elite,
-            wheel_total: b.wheel.total(),
+            wheel_total: b.wheel.as_ref().map_or(0.0, Roulette::total),
             gait_rate: self.ga.gait_mutation,
             other_rate: b.other_rate,
             children,
@@ -376,6 +433,7 @@ impl Problem {
                 index: 0,
                 population: self.initial_population(),
                 evaluations: Vec::new(),
+                parents: Vec::new(),
             };
         };
         let index = prev.index + 1;
@@ -383,10 +441,12 @@ impl Problem {
             ElitePolicy::Reevaluate => Vec::new(),
             ElitePolicy::Keep => vec![kept_elite(prev)],
         };
+        let (population, parents) = self.breed_on(prev, index, Threads::Caller);
         PartialGeneration {
             index,
-            population: self.breed_on(prev, index, Threads::Caller),
+            population,
             evaluations,
+            parents,
         }
     }
 
@@ -431,10 +491,11 @@ impl Problem {
     }
 }
 
-/// What breeding one generation needs besides the problem: the wheel, the elite, the
-/// mutation rate and the generation's keyed streams.
+/// What breeding one generation needs besides the problem: the wheel (when the parents
+/// are to be picked, not given), the elite, the mutation rate and the generation's keyed
+/// streams.
 struct Breeding {
-    wheel: Roulette,
+    wheel: Option<Roulette>,
     elite: usize,
     other_rate: f64,
     sel: Stream,
@@ -446,39 +507,60 @@ struct Breeding {
 impl Breeding {
     fn new(p: &Problem, prev: &Generation, index: u32) -> Self {
         let fitness: Vec<f64> = prev.evaluations.iter().map(|e| e.fitness).collect();
-        let g = index as u64;
         Self {
-            wheel: Roulette::new(&fitness),
-            elite: best_index(&fitness),
-            other_rate: p.mutation_rate_after(prev),
-            sel: Stream::new(p.seed, Purpose::Selection).child(g),
-            cross: Stream::new(p.seed, Purpose::Crossover).child(g),
-            mutation: Stream::new(p.seed, Purpose::Mutation).child(g),
-            n: p.ga.population,
+            wheel: Some(Roulette::new(&fitness)),
+            ..Self::keyed(
+                p,
+                index,
+                best_index(&fitness),
+                p.mutation_rate_after(prev),
+                p.ga.population,
+            )
         }
     }
 
-    /// Child `child` of the new population (1..): two roulette picks, a crossover cut in
-    /// every field, bit-flip mutation; every draw written into `trace` when given.
-    fn child(
-        &self,
-        p: &Problem,
-        prev: &Generation,
-        child: usize,
-        mut trace: Option<&mut ChildTrace>,
-    ) -> Chromosome {
+    /// The breeding of generation `index` with its parents given, not picked (no wheel:
+    /// [`Breeding::picks`] then gives the draws only).
+    fn keyed(p: &Problem, index: u32, elite: usize, other_rate: f64, n: usize) -> Self {
+        let g = index as u64;
+        Self {
+            wheel: None,
+            elite,
+            other_rate,
+            sel: Stream::new(p.seed, Purpose::Selection).child(g),
+            cross: Stream::new(p.seed, Purpose::Crossover).child(g),
+            mutation: Stream::new(p.seed, Purpose::Mutation).child(g),
+            n,
+        }
+    }
+
+    /// The two roulette draws of child `child` (1..) and the parents they pick (`[0, 0]`
+    /// without a wheel).
+    fn picks(&self, child: usize) -> ([f64; 2], [usize; 2]) {
         let s = self.sel.child(child as u64);
         let draws = [s.unit(0), s.unit(1)];
-        let parents = [self.wheel.pick(draws[0]), self.wheel.pick(draws[1])];
+        let parents = match &self.wheel {
+            Some(w) => [w.pick(draws[0]), w.pick(draws[1])],
+            None => [0, 0],
+        };
+        (draws, parents)
+    }
+
+    /// Child `child` of the new population (1..) of `parents` (indices into `prev`): a
+    /// crossover cut in every field, bit-flip mutation; the cuts, the crossed chromosome and
+    /// the flipped bits written into `trace` when given.
+    fn make(
+        &self,
+        p: &Problem,
+        prev: &[Chromosome],
+        child: usize,
+        parents: [usize; 2],
+        mut trace: Option<&mut ChildTrace>,
+    ) -> Chromosome {
         let cuts = crossover_cuts(self.cross.child(child as u64));
-        let mut c = Chromosome::splice(
-            &prev.population[parents[0]],
-            &prev.population[parents[1]],
-            &mask_of_cuts(&cuts),
-        );
+        let mut c =
+            Chromosome::splice(&prev[parents[0]], &prev[parents[1]], &mask_of_cuts(&cuts));
         if let Some(t) = trace.as_deref_mut() {
-            t.draws = draws;
-            t.parents = parents;
             t.cuts = cuts;
             t.crossed = c;
         }
@@ -512,6 +594,21 @@ pub struct ChildTrace {
     pub mutated: Vec<usize>,
     /// The child.
     pub result: Chromosome,
+}
+
+impl ChildTrace {
+    /// The trace of child `child` before anything is recorded into it.
+    fn empty(child: usize) -> Self {
+        ChildTrace {
+            child,
+            draws: [0.0; 2],
+            parents: [0; 2],
+            cuts: [0; 34],
+            crossed: Chromosome::default(),
+            mutated: Vec::new(),
+            result: Chromosome::default(),
+        }
+    }
 }
 
 /// A generation's breeding with the generation it was bred from: what the generation view
@@ -559,6 +656,8 @@ pub struct PartialGeneration {
     index: u32,
     population: Vec<Chromosome>,
     evaluations: Vec<Evaluation>,
+    /// The parents of individuals 1.. (none for generation 0).
+    parents: Vec<[u32; 2]>,
 }
 
 impl PartialGeneration {
@@ -579,14 +678,21 @@ impl PartialGeneration {
 
     /// The evaluated generation, once every individual is evaluated; otherwise `self`.
     pub fn into_generation(self) -> Result<Generation, Self> {
+        self.into_bred().map(|(g, _)| g)
+    }
+
+    /// [`PartialGeneration::into_generation`] with the parents of individuals 1.. (as
+    /// [`Problem::next_generation_bred`] gives them; none for generation 0).
+    pub fn into_bred(self) -> Result<(Generation, Vec<[u32; 2]>), Self> {
         if self.evaluations.len() < self.population.len() {
             return Err(self);
         }
-        Ok(Generation {
+        let g = Generation {
             index: self.index,
             population: self.population,
             evaluations: self.evaluations,
-        })
+        };
+        Ok((g, self.parents))
     }
 }
 

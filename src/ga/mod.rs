@@ -5,6 +5,8 @@
 pub mod chromosome;
 pub mod evolution;
 pub mod fitness;
+pub mod lineage;
+pub mod morphology;
 pub mod operators;
 pub mod params;
 pub mod snapshots;
@@ -14,5 +16,7 @@ pub use evolution::{
     evaluate_fresh, BreedTrace, ChildTrace, Evaluation, FreshEvaluation, Generation,
     GenerationTrace, PartialGeneration, Problem, Summary,
 };
+pub use lineage::{Individual, LineageRecord, Pedigree};
+pub use morphology::Morphology;
 pub use params::{ElitePolicy, FitnessParams, GaParams, TrialCombine};
 pub use snapshots::Snapshots;

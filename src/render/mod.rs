@@ -18,7 +18,9 @@ pub mod theme;
 pub use engine::{
     emit, frame, gpu, instance, offscreen, readback, renderer, scene, simplify, text,
 };
-pub use hexevo::{anim_encode, animation, build, compare, demo, figure, figures, study_plots};
+pub use hexevo::{
+    anim_encode, animation, build, compare, demo, figure, figures, history, study_plots,
+};
 
 // The few names used across the crate. Names that would collide with `sim`, `std` or
 // `egui` (Scene, Style, Panel, Rect, Path, Pose, Block, SensorKind) stay in their modules.

@@ -238,6 +238,27 @@ pub fn study_heat_rgb(t: f64) -> [u8; 3] {
     ]
 }
 
+/// A history chart's heat (a share 0..1 of the population): the page colour at 0, deep blue
+/// (light theme) or bright cyan-blue (dark) at 1, so an empty cell is the page itself.
+pub fn history_heat_rgb(t: f64, dark: bool) -> [u8; 3] {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+    let (from, to) = if dark {
+        ([20.0, 22.0, 25.0], [120.0, 200.0, 255.0])
+    } else {
+        ([255.0, 255.0, 255.0], [8.0, 48.0, 107.0])
+    };
+    std::array::from_fn(|i| (from[i] + (to[i] - from[i]) * t).round() as u8)
+}
+
+/// A history chart's grid lines.
+pub fn history_grid_rgb(dark: bool) -> [u8; 3] {
+    if dark {
+        [52, 56, 62]
+    } else {
+        CURVES_GRID_RGB
+    }
+}
+
 /// The generation view: the first parent (bits before each crossover cut).
 pub const PARENT_A: Color = Color::hex(0x3b82f6);
 /// The generation view: the second parent (bits from each cut on).

@@ -78,6 +78,11 @@ pub struct Figure {
     pub legend: Vec<LegendEntry>,
     /// The page colour.
     pub background: Color,
+    /// The colour of the titles and the legend's text (default [`theme::INK`]; a light
+    /// one on a dark page).
+    ///
+    /// [`theme::INK`]: crate::render::theme::INK
+    pub ink: Color,
     /// Scale for font sizes and line widths; `None` = `max(1, min(w, h) / 700)`.
     pub px_scale: Option<f32>,
 }
@@ -91,6 +96,7 @@ impl Figure {
             columns,
             legend: Vec::new(),
             background: Color::WHITE,
+            ink: crate::render::theme::INK,
             px_scale: None,
         }
     }
@@ -168,7 +174,7 @@ impl Figure {
         let (w, h) = (width as f32, height as f32);
         let mut overlay = Scene::blank(Rect::new(0.0, 0.0, w, h));
         overlay.background = Some(self.background);
-        let text = crate::render::theme::INK;
+        let text = self.ink;
         // Margins and gaps shrink with tiny images, so the panels stay inside.
         let small = w.min(h);
         let m = (10.0 * s).min(small * 0.05);

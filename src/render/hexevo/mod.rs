@@ -1,6 +1,6 @@
 //! The hexevo-specific drawing on top of [`crate::render::engine`]: the colony scene
 //! builder ([`build`]), figure layout ([`figure`]), the paper's figures ([`figures`]), the
-//! replication study's plots ([`study_plots`]) on one pixel backend ([`plot_backend`]), comparisons ([`compare`]), animations
+//! replication study's plots ([`study_plots`]) on one pixel backend ([`plot_backend`]), comparisons ([`compare`]), a run's history ([`history`]: the line of descent, the morphology over generations), animations
 //! ([`animation`], encoded by [`anim_encode`]) and the demo scene of the goldens and
 //! benches ([`demo`]).
 
@@ -11,5 +11,6 @@ pub mod compare;
 pub mod demo;
 pub mod figure;
 pub mod figures;
+pub mod history;
 pub mod plot_backend;
 pub mod study_plots;

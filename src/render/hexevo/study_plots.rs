@@ -29,6 +29,17 @@ pub(crate) fn draw_png(
     path: &Path,
     body: impl FnOnce(&DrawingArea<PlotBackend<'_>, Shift>, f64) -> Result<(), String>,
 ) -> Result<(), RenderError> {
+    draw_png_on(width, height, path, WHITE, body)
+}
+
+/// [`draw_png`] on a root filled with `page` (a dark theme's chart).
+pub(crate) fn draw_png_on(
+    width: u32,
+    height: u32,
+    path: &Path,
+    page: RGBColor,
+    body: impl FnOnce(&DrawingArea<PlotBackend<'_>, Shift>, f64) -> Result<(), String>,
+) -> Result<(), RenderError> {
     crate::render::figures::register_plot_font();
     let err = |e: String| RenderError::Png {
         path: path.display().to_string(),
@@ -37,7 +48,7 @@ pub(crate) fn draw_png(
     let mut buf = vec![255u8; width as usize * height as usize * 3];
     {
         let root = PlotBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        root.fill(&page).map_err(|e| err(e.to_string()))?;
         let fs = (height.min(width) as f64 / 40.0).clamp(11.0, 24.0);
         body(&root, fs).map_err(err)?;
         root.present().map_err(|e| err(e.to_string()))?;
