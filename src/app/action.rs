@@ -95,4 +95,14 @@ pub enum Action {
     Compare(super::workbench::CompareMode),
     /// Trace how generation `g` of the shown run was bred (on a background thread).
     TraceGeneration(u32),
+    /// Read the run's history (the live or browsed run's) and the lineage of the shown
+    /// generation's best, on a background thread.
+    LoadHistory,
+    /// The lineage of generation `g`'s best, in the history loaded.
+    HistoryLineage(u32),
+    /// Show key step `k` of the lineage on show: that ancestor in the design lab (fresh
+    /// trials and its fitness).
+    ShowAncestor(usize),
+    /// Play the line of descent (true) or stop it.
+    PlayDescent(bool),
 }

@@ -13,6 +13,8 @@
 //! * [`workbench`]: export an animation, compare designs, trace a generation's breeding:
 //!   jobs on background threads, with the panels `export_animation`, `compare` and
 //!   `generation`.
+//! * [`history`]: the History window's state (a run's history and a lineage, read by a
+//!   background job), with the panel `history`.
 //! * [`view`]: the colony view, drawn by the wgpu renderer through an egui-wgpu paint
 //!   callback.
 //!
@@ -25,6 +27,7 @@ pub mod browse;
 pub mod editor;
 pub mod files;
 pub mod frame_stats;
+pub mod history;
 pub mod lab;
 pub mod lessons;
 pub mod live;

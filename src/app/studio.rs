@@ -121,6 +121,8 @@ pub struct Studio {
     pub remembered: Remembered,
     /// The workbench: animation export, comparisons, the generation view.
     pub bench: Workbench,
+    /// The History window: the run's morphology over time and the shown design's lineage.
+    pub history: crate::app::history::HistoryState,
     /// The UI's context, for the background jobs to wake it when they finish.
     repaint: Option<egui::Context>,
     /// Where saves go and loads come from: the disk, or the page's downloads.
@@ -186,6 +188,7 @@ impl Studio {
                 .map_err(|e| e.to_string()),
             remembered: Remembered::default(),
             bench: Workbench::default(),
+            history: Default::default(),
             repaint: None,
             files: Files::default(),
             discard: None,
@@ -886,6 +889,15 @@ impl Studio {
         for m in self.bench.poll() {
             self.message = Some(m);
         }
+        if let Some(m) = self.history.poll() {
+            self.message = Some(m);
+        }
+        if let Some(k) = self.history.advance() {
+            self.show_ancestor(k);
+        }
+        if self.history.playing.is_some() {
+            ctx.request_repaint_after(std::time::Duration::from_millis(100));
+        }
         if let Some(line) = self.bench.progress() {
             self.message = Some(line);
         }
@@ -955,6 +967,8 @@ impl Studio {
         panels::compare::window(&ctx, &mut self.bench, self.shown.is_some(), page, out);
         let g = self.shown.as_ref().and_then(|s| s.generation);
         panels::generation::window(&ctx, &mut self.bench, g, out);
+        let can_load = self.history_source().is_ok();
+        panels::history::window(&ctx, &mut self.history, g, can_load, self.dark, out);
         panels::discard::ui(&ctx, self.discard.as_ref(), out);
         for a in actions {
             self.apply(a, gpu);
@@ -1080,6 +1094,10 @@ impl Studio {
                                     .on_hover_text(
                                         "how the shown generation was bred: selection, crossover, mutation, the elite",
                                     );
+                                    ui.toggle_value(&mut self.history.open, "History")
+                                        .on_hover_text(
+                                            "how the population's sensors moved over the run, and how the shown design was found",
+                                        );
                                 });
                             });
                     });

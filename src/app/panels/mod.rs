@@ -16,6 +16,7 @@ pub mod export_animation;
 pub mod fitness_plot;
 pub mod generation;
 pub mod genome;
+pub mod history;
 pub mod lab;
 pub mod legend;
 pub mod lesson;

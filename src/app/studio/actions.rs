@@ -184,6 +184,70 @@ impl Studio {
             Action::ExportAnimation => self.start_export(gpu),
             Action::Compare(mode) => self.start_compare(mode, gpu),
             Action::TraceGeneration(g) => self.start_trace(g),
+            Action::LoadHistory => match self.history_source() {
+                Ok(src) => {
+                    let g = self.shown.as_ref().and_then(|s| s.generation);
+                    let wake = self.waker();
+                    self.history.load(src, g, wake);
+                    self.message = Some("reading the run's history...".into());
+                }
+                Err(e) => self.message = Some(e),
+            },
+            Action::HistoryLineage(g) => {
+                let wake = self.waker();
+                self.history.lineage_of(g, wake);
+            }
+            Action::ShowAncestor(k) => {
+                self.history.playing = None;
+                self.show_ancestor(k);
+            }
+            Action::PlayDescent(on) => {
+                self.history.playing = on.then(|| {
+                    let n = self.history.loaded.as_ref().map_or(0, |l| l.lineage.key_steps.len());
+                    // From the start, or on from the step on show when it is not the last.
+                    let from = if self.history.step + 1 >= n { 0 } else { self.history.step };
+                    (web_time::Instant::now(), from)
+                });
+                if on {
+                    let k = self.history.playing.map_or(0, |p| p.1);
+                    self.show_ancestor(k);
+                }
+            }
+        }
+    }
+
+    /// Where the History window reads the run's history from: the browsed run's folder,
+    /// the desktop live run's folder, or the page's live run's files; why not, in words.
+    pub(super) fn history_source(&self) -> std::result::Result<crate::app::history::HistorySource, String> {
+        use crate::app::history::HistorySource;
+        if let Some(b) = self.browsing() {
+            if b.from_file {
+                return Err("History: a run opened from a lone file has no history; open its folder".into());
+            }
+            return Ok(HistorySource::Dir(b.dir.clone()));
+        }
+        if let Some(files) = self.live.worker.as_ref().and_then(|w| w.with_files(|f| f.clone())) {
+            return Ok(HistorySource::Files(Box::new(files)));
+        }
+        match (&self.live.run_dir, self.live.summaries.is_empty() && self.live.prior_rows.is_empty()) {
+            (Some(d), false) => Ok(HistorySource::Dir(d.clone())),
+            _ => Err("History: no generation evaluated yet".into()),
+        }
+    }
+
+    /// Shows key step `k` of the lineage on show in the design lab (opening it): the
+    /// ancestor with fresh trials and its fitness.
+    pub(super) fn show_ancestor(&mut self, k: usize) {
+        let Some(c) = self.history.chromosome_at(k) else { return };
+        self.history.step = k;
+        self.open_lab(true);
+        self.lab.chromosome = c;
+        if let Some(l) = &self.history.loaded {
+            let s = &l.lineage.line[l.lineage.key_steps[k].at];
+            self.message = Some(format!(
+                "ancestor generation {} #{} in the design lab (fresh trials)",
+                s.individual.generation, s.individual.index
+            ));
         }
     }
 

@@ -61,6 +61,28 @@ pub fn shown_steps(l: &Lineage, max: usize) -> Vec<usize> {
     keep
 }
 
+/// What changed, in at most `max` labels, sensors switched first, then angles, ranges and
+/// gaits (`+uv#8, ir#5 angle 30->45 +2 more`); `unchanged` for none.
+pub fn changes_text(changes: &[crate::ga::lineage::Change], max: usize) -> String {
+    use crate::ga::lineage::Change;
+    if changes.is_empty() {
+        return "unchanged".into();
+    }
+    let rank = |c: &Change| match c {
+        Change::SensorOn { .. } | Change::SensorOff { .. } => 0,
+        Change::Angle { .. } => 1,
+        Change::Range { .. } => 2,
+        Change::Gait { .. } => 3,
+    };
+    let mut sorted: Vec<&Change> = changes.iter().collect();
+    sorted.sort_by_key(|c| rank(c));
+    let mut text: Vec<String> = sorted.iter().take(max).map(|c| c.label()).collect();
+    if changes.len() > max {
+        text.push(format!("+{} more", changes.len() - max));
+    }
+    text.join(", ")
+}
+
 /// The scene of one design on its own: the robot pointing up at the centre with its sensors
 /// at their nominal ranges, the view cut at 1.6 body lengths (a long cone runs off it).
 pub fn glyph_scene(world: &World, chromosome: &crate::ga::Chromosome, dark: bool) -> Scene {
@@ -103,10 +125,8 @@ pub fn lineage_figure(world: &World, l: &Lineage, dark: bool) -> Figure {
                         step.sensors.join(" ")
                     }
                 )
-            } else if step.change_labels.is_empty() {
-                "unchanged".to_string()
             } else {
-                step.change_labels.join(", ")
+                changes_text(&step.changes, 3)
             };
             let title = format!(
                 "g{} #{} fitness {:.0}: {what}",

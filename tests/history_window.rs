@@ -1,0 +1,160 @@
+//! The studio's History window (issue 22): it reads a browsed run's history, draws the
+//! morphology strips with the generation on show marked (a click shows that generation's
+//! best), lists the line of descent of the shown generation's best as `hexevo lineage`
+//! gives it (a click shows the ancestor in the design lab), plays the line, and says where
+//! each sensor came from. Golden images in both themes guard its look (lavapipe in CI).
+
+use std::path::{Path, PathBuf};
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+
+mod common;
+
+use common::studio::{check_both_themes, gpu_harness, has_text, step_until};
+
+use hexevo::app::{studio_from_args, Action, Studio, StudioArgs};
+use hexevo::experiment::history;
+use hexevo::experiment::lineage::{resolve, Lineage};
+use hexevo::experiment::RunDir;
+
+fn studio(out: &Path) -> Studio {
+    let args = StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some(out.to_path_buf()),
+        ..Default::default()
+    };
+    let mut s = studio_from_args(&args).expect("studio");
+    s.connect(|| {}).expect("worker");
+    s
+}
+
+/// A 12-generation CLI run of the small config, in `dir`.
+fn cli_run(dir: &Path) -> PathBuf {
+    let run = dir.join("cli");
+    common::run::evolve(
+        &run,
+        &[
+            "--env",
+            "central-mountain",
+            "--config",
+            "tests/fixtures/small.toml",
+            "--generations",
+            "12",
+        ],
+    );
+    run
+}
+
+fn harness(studio: Studio) -> Harness<'static, Studio> {
+    Harness::builder()
+        .with_size([1400.0, 900.0])
+        .build_ui_state(|ui, s: &mut Studio| s.ui(ui, None), studio)
+}
+
+#[test]
+fn the_history_window_shows_the_runs_lineage_and_morphology() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = cli_run(tmp.path());
+    let mut h = harness(studio(&tmp.path().join("live")));
+    h.state_mut().open_run(&run).expect("open run");
+    h.state_mut().show_generation(9);
+    h.step();
+    h.get_by_label("History").click();
+    h.step();
+    h.step();
+    h.step();
+    h.get_by_label("Load history").click();
+    h.step();
+    step_until(&mut h, "the history", |s| {
+        s.history.loaded.is_some() && s.history.job.is_none()
+    });
+    h.step();
+
+    // The lineage is the CLI's: generation 9's best, back to generation 0.
+    let rd = RunDir::open(&run).unwrap();
+    let hist = history::read_dir(&rd, &mut |_, _| {}).unwrap();
+    let want = Lineage::of(&hist, resolve(&hist.pedigree, Some(9), None).unwrap());
+    let got = h.state().history.loaded.as_ref().unwrap().lineage.clone();
+    assert_eq!(got, want);
+    let last = &want.line[want.key_steps.last().unwrap().at];
+    assert!(
+        has_text(&h, &format!("Line of descent of generation 9 #{}", want.individual.index)),
+        "the window names the individual"
+    );
+    assert!(has_text(
+        &h,
+        &format!("g9 #{}  fitness", last.individual.index)
+    ));
+    for o in &want.sensor_origins {
+        assert!(has_text(&h, &o.sensor), "{} is listed", o.sensor);
+    }
+
+    // A click on an ancestor shows it in the design lab.
+    let first = &want.line[0];
+    let label = format!("g0 #{}  fitness", first.individual.index);
+    h.query_all_by(|n| n.label().is_some_and(|l| l.starts_with(&label)))
+        .next()
+        .expect("the first step is listed")
+        .click();
+    h.step();
+    h.step();
+    let s = h.state();
+    assert!(s.lab.open, "the ancestor is shown in the design lab");
+    assert_eq!(s.lab.chromosome.to_string(), first.chromosome);
+    assert_eq!(s.history.step, 0);
+
+    // Play the line of descent: it walks the key steps in order, then stops at the last.
+    h.state_mut().apply(Action::PlayDescent(true), None);
+    let n = want.key_steps.len();
+    let mut seen = vec![h.state().history.step];
+    step_until(&mut h, "the line to play to its end", |s| {
+        s.history.playing.is_none()
+    });
+    seen.push(h.state().history.step);
+    assert_eq!(*seen.last().unwrap(), n - 1);
+    assert_eq!(h.state().lab.chromosome.to_string(), last.chromosome);
+
+    // Another generation's lineage (the lab closed: the view shows the run again).
+    h.state_mut().apply(Action::OpenLab(false), None);
+    h.state_mut().show_generation(4);
+    h.step();
+    h.get_by_label("Lineage of generation 4").click();
+    h.step();
+    step_until(&mut h, "the lineage of generation 4", |s| {
+        s.history.job.is_none()
+            && s
+                .history
+                .loaded
+                .as_ref()
+                .is_some_and(|l| l.lineage.individual.generation == 4)
+    });
+}
+
+#[test]
+fn the_history_window_in_both_themes() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The browsed folder's path is on screen: the same on every machine.
+    let fixed = std::env::temp_dir().join("hexevo-history-window-golden");
+    let _ = std::fs::remove_dir_all(&fixed);
+    let run = cli_run(&fixed);
+    let mut h = gpu_harness(studio(&tmp.path().join("live")), [1280.0, 800.0]);
+    h.state_mut().open_run(&run).expect("open run");
+    h.state_mut().show_generation(11);
+    h.state_mut().history.open = true;
+    h.step();
+    h.state_mut().apply(Action::LoadHistory, None);
+    step_until(&mut h, "the history", |s| {
+        s.history.loaded.is_some() && s.history.job.is_none()
+    });
+    h.state_mut().replay.playing = false;
+    let shown = h.state().shown.clone();
+    h.state_mut().replay.hold_at_end(shown.as_ref());
+    // The status line says how long the load took: not part of the look.
+    h.state_mut().message = None;
+    h.remove_cursor();
+    check_both_themes(&mut h, "studio_history");
+    drop(h);
+    let _ = std::fs::remove_dir_all(&fixed);
+}
