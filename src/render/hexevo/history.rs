@@ -21,41 +21,47 @@ use crate::render::RenderError;
 use crate::sim::sensor::SLOT_COUNT;
 use crate::sim::World;
 
-/// Most designs a lineage figure shows: the first and last steps of the line and those that
-/// switched a sensor are kept first, then the latest of the other changing steps.
+/// Most designs a lineage figure shows.
 pub const LINEAGE_PANELS: usize = 15;
 
 /// The key steps of `l` a figure shows (indices into `l.key_steps`, in line order), at most
-/// `max`.
+/// `max`: the first and the last; for each sensor slot, the last step of the line that
+/// switched it (from there on the line has it as the final design has it: where the final
+/// body's sensors were settled); then steps spread evenly over the rest of the line.
 pub fn shown_steps(l: &Lineage, max: usize) -> Vec<usize> {
+    use crate::ga::lineage::Change;
     let n = l.key_steps.len();
     if n <= max {
         return (0..n).collect();
     }
-    let switches = |k: usize| {
-        l.line[l.key_steps[k].at].changes.iter().any(|c| {
-            matches!(
-                c,
-                crate::ga::lineage::Change::SensorOn { .. }
-                    | crate::ga::lineage::Change::SensorOff { .. }
-            )
-        })
-    };
     let mut keep: Vec<usize> = vec![0, n - 1];
-    keep.extend((1..n - 1).filter(|&k| switches(k)));
+    for slot in 0..SLOT_COUNT {
+        let last = (1..n).rev().find(|&k| {
+            l.line[l.key_steps[k].at].changes.iter().any(|c| {
+                matches!(c, Change::SensorOn { slot: s } | Change::SensorOff { slot: s } if *s == slot)
+            })
+        });
+        keep.extend(last);
+    }
     keep.sort_unstable();
     keep.dedup();
-    keep.truncate(max.max(2) - 1);
-    if !keep.contains(&(n - 1)) {
-        keep.push(n - 1);
+    if keep.len() > max {
+        // Too many settled sensors: the latest ones, with the first step.
+        let tail = keep.split_off(keep.len() - (max - 1));
+        keep.truncate(1);
+        keep.extend(tail);
     }
-    for k in (1..n - 1).rev() {
-        if keep.len() >= max {
-            break;
+    let mut spread = 1;
+    while keep.len() < max && spread < n {
+        let free = max - keep.len();
+        for i in 1..=free {
+            let k = i * (n - 1) / (free + 1);
+            if !keep.contains(&k) && keep.len() < max {
+                keep.push(k);
+            }
         }
-        if !keep.contains(&k) {
-            keep.push(k);
-        }
+        keep.sort_unstable();
+        spread += 1;
     }
     keep.sort_unstable();
     keep
