@@ -320,3 +320,63 @@ fn lessons_what_the_texts_say_holds() {
     assert_eq!(on.len(), 5, "{on:?}");
     say("double-ridge-evolved", "switched on 5");
 }
+
+/// "How the feeler appeared" (issue 22 item 6): every number and step its text quotes is
+/// the run's own, re-measured from the run its `made_by` makes: the line of descent of its
+/// design takes the feeler at generation 76 (#216, bred from #5 and #252 by crossover, the
+/// enable field from #5), #252 reaches the goal in none of 100 fresh trials, #216 in 89 of
+/// 100 and in none without its feeler; the line keeps it from there on; its bit goes back to
+/// generation 0's #2.
+#[test]
+fn lessons_the_feelers_history_is_the_runs() {
+    use hexevo::experiment::history;
+    use hexevo::experiment::lineage::{resolve, Lineage};
+    let l = lesson("feeler-appeared").expect("lesson");
+    let say = |what: &str| {
+        assert!(l.text.replace('\n', " ").contains(what), "{what:?}");
+    };
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let dir = tmp.path().join("run");
+    let args: Vec<String> = l
+        .made_by
+        .split_whitespace()
+        .skip(1)
+        .map(|w| if w == "DIR" { dir.display().to_string() } else { w.to_string() })
+        .collect();
+    hexevo().args(&args).assert().success();
+    let rd = hexevo::experiment::RunDir::open(&dir).expect("the run");
+    assert_eq!(rd.best().unwrap(), l.design, "the lesson's design is the run's best");
+    let h = history::read_dir(&rd, &mut |_, _| panic!("the run has its history")).unwrap();
+    let lin = Lineage::of(&h, resolve(&h.pedigree, None, None).unwrap());
+    let step = &lin.line[76];
+    assert_eq!(step.individual.index, 216);
+    assert_eq!(step.parents, [5, 252]);
+    assert_eq!(step.from, Some(252), "the line comes from #252");
+    assert_eq!(step.birth, "bred");
+    assert!(step.mutated_bits.iter().all(|&b| b != 1), "not a mutation");
+    assert!(step.from_other_parent.contains(&"enable".to_string()));
+    assert_eq!(step.change_labels[..2], ["-tactile#0", "+tactile#1"]);
+    assert!(!lin.line[75].sensors.contains(&"tactile#1".to_string()));
+    assert!(
+        lin.line[76..]
+            .iter()
+            .all(|s| s.sensors.contains(&"tactile#1".to_string())),
+        "the line keeps the feeler from generation 76 on"
+    );
+    say("At generation 76 the line takes the feeler: individual #216 was bred from #5 and #252");
+    let c = |g: usize| lin.line[g].chromosome.clone();
+    assert_eq!(successes(&c(75), "single-left-ridge", None), 0);
+    assert_eq!(successes(&c(76), "single-left-ridge", None), 89);
+    let mut off = hexevo::ga::Chromosome::parse(&c(76)).unwrap();
+    off.set_bit(1, false);
+    assert_eq!(successes(&off.to_string(), "single-left-ridge", None), 0);
+    say("without the feeler, reaches the goal in none of 100 fresh trials; #216 in 89 of 100, and with its feeler switched off in none");
+    let origin = lin.sensor_origins.iter().find(|o| o.slot == 1).unwrap();
+    assert_eq!((origin.how, origin.origin.generation, origin.origin.index), ("initial", 0, 2));
+    say("individual #2 of the random generation 0");
+    for w in &l.watch {
+        if w.contains("tactile#1 on at random") {
+            assert!(w.contains("generation 0 #2"));
+        }
+    }
+}

@@ -20,7 +20,7 @@ use crate::ga::Chromosome;
 use crate::sim::Environment;
 
 /// The shipped lessons: (name, the text of `assets/lessons/NAME.toml`), in menu order.
-pub const SHIPPED_LESSONS: [(&str, &str); 5] = [
+pub const SHIPPED_LESSONS: [(&str, &str); 6] = [
     (
         "uv-homing",
         include_str!("../../assets/lessons/uv-homing.toml"),
@@ -28,6 +28,10 @@ pub const SHIPPED_LESSONS: [(&str, &str); 5] = [
     (
         "feeler-at-ridge",
         include_str!("../../assets/lessons/feeler-at-ridge.toml"),
+    ),
+    (
+        "feeler-appeared",
+        include_str!("../../assets/lessons/feeler-appeared.toml"),
     ),
     (
         "double-ridge-evolved",
