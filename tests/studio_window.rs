@@ -230,6 +230,14 @@ fn studio_window_evolves_screenshots_and_exits() {
         studio_csv == cli_csv,
         "the studio's generations.csv differs from the CLI's"
     );
+    // And the history (issue 22): who bred whom, the morphology.
+    for f in ["lineage.csv", "morphology.csv"] {
+        let studio = std::fs::read(run.join(f)).expect("the studio's history");
+        assert!(
+            studio == std::fs::read(cli.join(f)).expect("the CLI's history"),
+            "the studio's {f} differs from the CLI's"
+        );
+    }
     assert!(run.join("checkpoint.json").is_file());
 
     check_screenshot(&png);

@@ -171,6 +171,14 @@ fn studio_worker_step_start_pause_matches_cli() {
     let studio_csv = std::fs::read_to_string(run.join("generations.csv")).expect("studio csv");
     assert_eq!(studio_csv.lines().count(), 4, "header + 3 rows");
     assert_eq!(studio_csv, cli_csv(tmp.path(), 3));
+    // The history too (issue 22), against the CLI run `cli_csv` made.
+    for f in ["lineage.csv", "morphology.csv"] {
+        assert_eq!(
+            std::fs::read_to_string(run.join(f)).expect("the studio's history"),
+            std::fs::read_to_string(tmp.path().join("cli").join(f)).expect("the CLI's"),
+            "{f}: studio against CLI"
+        );
+    }
     assert!(run.join("checkpoint.json").is_file());
     assert!(run.join("config.toml").is_file());
     assert!(run.join("environment.toml").is_file());

@@ -53,6 +53,8 @@ fn run_files(dir: &Path) -> Vec<(String, String)> {
             "config.toml",
             "environment.toml",
             "generations.csv",
+            "lineage.csv",
+            "morphology.csv",
             "checkpoint.json",
             "best.txt",
             "best.json",
@@ -119,6 +121,9 @@ fn local_sweep_equals_evolve_with_each_cells_config_for_any_jobs() {
         assert_eq!(csv.lines().count(), 11, "header + generations 0..9");
         assert_eq!(csv, read(&ev.join("generations.csv")), "{}", run.display());
         assert_eq!(read(&run.join("best.txt")), read(&ev.join("best.txt")));
+        for f in ["lineage.csv", "morphology.csv"] {
+            assert_eq!(read(&run.join(f)), read(&ev.join(f)), "{f}: sweep against evolve");
+        }
     }
     // The cells differ, so their runs do too.
     let csv = |k: usize| {

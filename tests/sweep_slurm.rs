@@ -94,8 +94,13 @@ fn run_dirs(dir: &Path) -> Vec<String> {
     dirs
 }
 
-/// The files of a run that must not depend on the executor.
-const RESULT_FILES: [&str; 2] = ["generations.csv", "best.txt"];
+/// The files of a run that must not depend on the executor (the history too: issue 22).
+const RESULT_FILES: [&str; 4] = [
+    "generations.csv",
+    "best.txt",
+    "lineage.csv",
+    "morphology.csv",
+];
 
 /// Every run's result files, keyed by run folder and file name.
 fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
