@@ -57,3 +57,47 @@ fn the_lineage_tree_and_the_morphology_chart_in_both_themes() {
         }
     }
 }
+
+#[test]
+fn the_line_of_descent_plays_as_an_animation() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("run");
+    common::run::evolve(
+        &run,
+        &["--env", "central-mountain", "--config", "tests/fixtures/small.toml"],
+    );
+    let run_lineage = |extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_hexevo"))
+            .arg("lineage")
+            .arg("--run")
+            .arg(&run)
+            .args(extra)
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .unwrap()
+    };
+    let gif = tmp.path().join("descent.gif");
+    let o = run_lineage(&["--animate", gif.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // One frame per step that changed the design, the first and the last.
+    let json = run_lineage(&["--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let steps = v["key_steps"].as_array().unwrap().len();
+    use image::AnimationDecoder;
+    let d = image::codecs::gif::GifDecoder::new(std::io::BufReader::new(
+        std::fs::File::open(&gif).unwrap(),
+    ))
+    .unwrap();
+    let frames = d.into_frames().collect_frames().unwrap();
+    assert_eq!(frames.len(), steps.min(60));
+    assert_eq!(frames[0].buffer().dimensions(), (400, 400));
+    // A name that is no animation: one line, exit 2, nothing written.
+    let bad = tmp.path().join("descent.txt");
+    let o = run_lineage(&["--animate", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("expected FILE.gif"), "{err}");
+    assert!(o.stdout.is_empty() && !bad.exists());
+}

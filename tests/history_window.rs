@@ -116,6 +116,48 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
     assert_eq!(*seen.last().unwrap(), n - 1);
     assert_eq!(h.state().lab.chromosome.to_string(), last.chromosome);
 
+    // Export: the pictures the commands make, pixel for pixel.
+    let export = tmp.path().join("export");
+    h.state_mut().history.export_dir = export.display().to_string();
+    h.step();
+    // The button is there (below the fold of the scrolled window); its action:
+    let _ = h.get_by_label("Export PNGs and GIF");
+    h.state_mut().apply(Action::ExportHistory, None);
+    h.step();
+    step_until(&mut h, "the export", |s| s.history.export_job.is_none());
+    let said = h.state().message.clone().unwrap_or_default();
+    assert!(said.starts_with("wrote "), "{said}");
+    // In the studio's theme.
+    let theme: &[&str] = if h.state().dark { &["--dark"] } else { &[] };
+    let cli = tmp.path().join("cli-lineage.png");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
+        .args(["lineage", "--generation", "9", "--run"])
+        .arg(&run)
+        .arg("--out")
+        .arg(&cli)
+        .args(theme)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let img = |p: &Path| image::open(p).unwrap().to_rgba8();
+    assert!(
+        img(&export.join("lineage.png")) == img(&cli),
+        "the studio's lineage.png is hexevo lineage --out's"
+    );
+    let chart = tmp.path().join("cli-morphology.png");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
+        .args(["plot", "--morphology", "--run"])
+        .arg(&run)
+        .arg("--out")
+        .arg(&chart)
+        .args(theme)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    assert!(img(&export.join("morphology.png")) == img(&chart));
+    let gif = std::fs::read(export.join("descent.gif")).unwrap();
+    assert!(gif.starts_with(b"GIF89a"));
+
     // Another generation's lineage (the lab closed: the view shows the run again).
     h.state_mut().apply(Action::OpenLab(false), None);
     h.state_mut().show_generation(4);

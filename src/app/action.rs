@@ -105,4 +105,7 @@ pub enum Action {
     ShowAncestor(usize),
     /// Play the line of descent (true) or stop it.
     PlayDescent(bool),
+    /// Export the History window's pictures (the lineage, the morphology, the descent as a
+    /// GIF) into its folder, on a background thread.
+    ExportHistory,
 }

@@ -48,6 +48,10 @@ pub struct HistoryState {
     pub step: usize,
     /// Since when the line of descent plays (its start step), while it plays.
     pub playing: Option<(web_time::Instant, usize)>,
+    /// The folder the pictures are exported to (the desktop's; empty: `history`).
+    pub export_dir: String,
+    /// The running export.
+    pub export_job: Option<Job<Result<Vec<PathBuf>>>>,
 }
 
 impl HistoryState {
@@ -95,8 +99,65 @@ impl HistoryState {
         ));
     }
 
+    /// Starts exporting the pictures of the history loaded (`lineage.png`,
+    /// `morphology.png`, `descent.gif`) into the export folder, on `gpu` apart from the UI.
+    pub fn export(
+        &mut self,
+        gpu: impl FnOnce() -> Result<crate::render::GpuContext> + Send + 'static,
+        world: crate::sim::World,
+        dark: bool,
+        wake: impl Fn() + Send + 'static,
+    ) -> std::result::Result<PathBuf, String> {
+        let Some(l) = &self.loaded else {
+            return Err("History: load the history first".into());
+        };
+        let dir = PathBuf::from(if self.export_dir.trim().is_empty() {
+            "history"
+        } else {
+            self.export_dir.trim()
+        });
+        let (h, lineage) = (l.history.clone(), l.lineage.clone());
+        let to = dir.clone();
+        self.export_job = Some(Job::spawn(
+            "history export",
+            move || {
+                let title = crate::render::history::morphology_title(
+                    h.pedigree.problem(),
+                    h.morphology.len(),
+                );
+                crate::render::history::export_history(
+                    &gpu()?,
+                    &world,
+                    &title,
+                    &h.morphology,
+                    &lineage,
+                    dark,
+                    &to,
+                )
+            },
+            wake,
+        ));
+        Ok(dir)
+    }
+
     /// Collects a finished job: its status line.
     pub fn poll(&mut self) -> Option<String> {
+        if let Some((r, took)) = self
+            .export_job
+            .as_ref()
+            .and_then(|j| Some((j.poll()?, j.took())))
+        {
+            self.export_job = None;
+            return Some(match r {
+                Some(Ok(paths)) => {
+                    let names: Vec<String> =
+                        paths.iter().map(|p| p.display().to_string()).collect();
+                    format!("wrote {} in {took}", names.join(", "))
+                }
+                Some(Err(e)) => e.to_string(),
+                None => "the history export stopped".into(),
+            });
+        }
         let (r, took) = self
             .job
             .as_ref()

@@ -968,7 +968,7 @@ impl Studio {
         let g = self.shown.as_ref().and_then(|s| s.generation);
         panels::generation::window(&ctx, &mut self.bench, g, out);
         let can_load = self.history_source().is_ok();
-        panels::history::window(&ctx, &mut self.history, g, can_load, self.dark, out);
+        panels::history::window(&ctx, &mut self.history, g, can_load, self.dark, page, out);
         panels::discard::ui(&ctx, self.discard.as_ref(), out);
         for a in actions {
             self.apply(a, gpu);

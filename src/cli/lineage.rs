@@ -8,6 +8,7 @@ use clap::Args;
 
 use super::args::print_json;
 use crate::error::Result;
+
 use crate::experiment::history;
 use crate::experiment::lineage::{resolve, Lineage};
 use crate::experiment::RunDir;
@@ -33,7 +34,11 @@ pub struct LineageArgs {
     /// The tree's width in pixels.
     #[arg(long, default_value_t = 1400)]
     pub width: u32,
-    /// Draw the tree in the dark theme.
+    /// Play the line of descent into this animation: FILE.gif, or FILE.png for an animated
+    /// PNG (400 px, 4 frames a second, at most 60 frames; headless GPU).
+    #[arg(long, value_name = "FILE.gif|FILE.png")]
+    pub animate: Option<PathBuf>,
+    /// Draw the tree (and the animation) in the dark theme.
     #[arg(long)]
     pub dark: bool,
 }
@@ -43,6 +48,15 @@ pub fn run(a: LineageArgs) -> Result<()> {
     if let Some(out) = &a.out {
         super::render::check_png(out, a.width, 100)?;
     }
+    let format = match &a.animate {
+        None => None,
+        Some(p) => Some(crate::render::anim_encode::AnimFormat::of_path(p).ok_or_else(|| {
+            crate::error::Error::input(format!(
+                "--animate {}: expected FILE.gif (animated GIF) or FILE.png (animated PNG)",
+                p.display()
+            ))
+        })?),
+    };
     let rd = RunDir::open(&a.run)?;
     let h = history::read_dir(&rd, &mut super::render::recompute_progress(&a.run))?;
     let who = resolve(&h.pedigree, a.generation, a.individual)?;
@@ -56,6 +70,15 @@ pub fn run(a: LineageArgs) -> Result<()> {
         let inputs = rd.inputs()?;
         super::render::draw_lineage(&inputs, &l, a.width, a.dark, out)?;
         errln!("wrote {}", out.display());
+    }
+    if let (Some(path), Some(format)) = (&a.animate, format) {
+        let world = rd.inputs()?.config.world();
+        let ctx = crate::render::GpuContext::headless()?;
+        let bytes = crate::render::history::descent_animation(
+            &ctx, &world, &l, a.dark, format, 400, 4, 60,
+        )?;
+        crate::render::anim_encode::save_animation_atomic(&bytes, path)?;
+        errln!("wrote {}", path.display());
     }
     Ok(())
 }

@@ -354,14 +354,8 @@ pub fn plot(a: PlotArgs) -> Result<()> {
         let dir = a.run.as_ref().expect("clap: --morphology requires --run");
         let rd = RunDir::open(dir)?;
         let h = crate::experiment::history::read_dir(&rd, &mut recompute_progress(dir))?;
-        let inputs = rd.inputs()?;
-        let title = format!(
-            "{} seed {}: morphology over {} generations of {} individuals",
-            inputs.env.name,
-            inputs.config.seed,
-            h.morphology.len(),
-            inputs.config.ga.population
-        );
+        let title =
+            crate::render::history::morphology_title(h.pedigree.problem(), h.morphology.len());
         crate::render::history::plot_morphology(
             &title,
             &h.morphology,

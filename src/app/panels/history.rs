@@ -23,6 +23,7 @@ pub fn window(
     shown_generation: Option<u32>,
     can_load: bool,
     dark: bool,
+    page: bool,
     out: &mut Vec<Action>,
 ) {
     let mut open = h.open;
@@ -32,7 +33,12 @@ pub fn window(
         .max_height(ctx.content_rect().height() - 60.0)
         .vscroll(true)
         .default_pos([760.0, 60.0])
-        .show(ctx, |ui| body(ui, h, shown_generation, can_load, dark, out));
+        .show(ctx, |ui| {
+            body(ui, h, shown_generation, can_load, dark, out);
+            if !page && h.loaded.is_some() {
+                export_row(ui, h, out);
+            }
+        });
     h.open = open;
 }
 
@@ -164,6 +170,34 @@ fn body(
             ),
         });
     }
+}
+
+/// The desktop's export: the lineage figure, the morphology chart and the line of descent
+/// as a GIF into a folder (the page has the commands' twins only on the desktop).
+fn export_row(ui: &mut Ui, h: &mut HistoryState, out: &mut Vec<Action>) {
+    ui.separator();
+    ui.horizontal(|ui| {
+        ui.label("Folder");
+        ui.add(
+            egui::TextEdit::singleline(&mut h.export_dir)
+                .hint_text("history")
+                .desired_width(180.0),
+        )
+        .on_hover_text("where lineage.png, morphology.png and descent.gif are written");
+        if ui
+            .add_enabled(
+                h.export_job.is_none(),
+                egui::Button::new("Export PNGs and GIF"),
+            )
+            .on_hover_text(
+                "the line of descent (as hexevo lineage --out), the morphology chart (as \
+                 hexevo plot --morphology) and the line played (as hexevo lineage --animate)",
+            )
+            .clicked()
+        {
+            out.push(Action::ExportHistory);
+        }
+    });
 }
 
 /// The heat strips: one row per slot, one column per generation; returns the generation

@@ -201,6 +201,15 @@ impl Studio {
                 self.history.playing = None;
                 self.show_ancestor(k);
             }
+            Action::ExportHistory => {
+                let gpu = Self::job_gpu(gpu);
+                let world = self.config_on_show().world();
+                let wake = self.waker();
+                self.message = Some(match self.history.export(gpu, world, self.dark, wake) {
+                    Ok(dir) => format!("exporting the history's pictures into {}...", dir.display()),
+                    Err(e) => e,
+                });
+            }
             Action::PlayDescent(on) => {
                 self.history.playing = on.then(|| {
                     let n = self.history.loaded.as_ref().map_or(0, |l| l.lineage.key_steps.len());

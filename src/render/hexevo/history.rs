@@ -316,3 +316,113 @@ pub fn plot_morphology(
     })
 }
 
+
+/// The frames of "play the line of descent": one per key step of `l` (evenly subsampled to
+/// at most `cap`; the first and last kept), the design on its own as in the lineage figure,
+/// captioned with its generation, index, fitness and what changed.
+pub fn descent_frames(
+    world: &World,
+    l: &Lineage,
+    dark: bool,
+    cap: usize,
+) -> Vec<crate::render::animation::FrameSpec> {
+    crate::render::animation::even_indices(l.key_steps.len(), cap)
+        .into_iter()
+        .map(|k| {
+            let key = &l.key_steps[k];
+            let step = &l.line[key.at];
+            let c = crate::ga::Chromosome::parse(&step.chromosome).expect("a chromosome");
+            let what = if key.at == 0 {
+                "random".to_string()
+            } else {
+                changes_text(&step.changes, 2)
+            };
+            crate::render::animation::FrameSpec {
+                scene: glyph_scene(world, &c, dark),
+                caption: format!(
+                    "g{} #{} fitness {:.0}: {what}",
+                    step.individual.generation, step.individual.index, key.fitness
+                ),
+            }
+        })
+        .collect()
+}
+
+/// Encodes the line of descent of `l` as an animation (GIF or APNG by `format`), `size`
+/// pixels a side at `fps` frames per second, at most `cap` frames, on `ctx`.
+pub fn descent_animation(
+    ctx: &crate::render::GpuContext,
+    world: &World,
+    l: &Lineage,
+    dark: bool,
+    format: crate::render::anim_encode::AnimFormat,
+    size: u32,
+    fps: u32,
+    cap: usize,
+) -> crate::error::Result<Vec<u8>> {
+    use crate::render::animation::{render_frame, AnimationStyle};
+    let frames = descent_frames(world, l, dark, cap);
+    let style = AnimationStyle {
+        size,
+        dark,
+        coloring: crate::render::build::PathColoring::Time,
+    };
+    let mut off = crate::render::Offscreen::new(ctx);
+    let mut enc =
+        crate::render::anim_encode::AnimEncoder::new(format, size, size, frames.len() as u32, fps)?;
+    for f in &frames {
+        enc.push(&render_frame(&mut off, f, &style)?)?;
+    }
+    enc.finish()
+}
+
+/// Writes a run's history pictures into the folder `dir`: `lineage.png` (the line of
+/// descent of `l`, 1400 px wide), `morphology.png` (1200 x 800) and `descent.gif` (the line
+/// played, 400 px, 4 frames a second, at most 60 frames); returns the paths written. The
+/// studio's History window exports with it; `hexevo lineage --out/--animate` and `hexevo
+/// plot --morphology` make each alone.
+pub fn export_history(
+    ctx: &crate::render::GpuContext,
+    world: &World,
+    title: &str,
+    rows: &[MorphologyRow],
+    l: &Lineage,
+    dark: bool,
+    dir: &Path,
+) -> crate::error::Result<Vec<std::path::PathBuf>> {
+    std::fs::create_dir_all(dir).map_err(|e| crate::error::Error::io(dir, e))?;
+    let tree = dir.join("lineage.png");
+    let f = lineage_figure(world, l, dark);
+    let mut off = crate::render::Offscreen::new(ctx);
+    let width = 1400;
+    let height = {
+        let mut m = crate::render::text::TextMeasure::default();
+        f.fitted_height(width, &mut |t, size| m.measure(t, size).x)
+    };
+    let img = off.render_figure(&f, width, height)?;
+    crate::render::save_png_atomic(&img, &tree)?;
+    let chart = dir.join("morphology.png");
+    plot_morphology(title, rows, dark, 1200, 800, &chart)?;
+    let gif = dir.join("descent.gif");
+    let bytes = descent_animation(
+        ctx,
+        world,
+        l,
+        dark,
+        crate::render::anim_encode::AnimFormat::Gif,
+        400,
+        4,
+        60,
+    )?;
+    crate::render::anim_encode::save_animation_atomic(&bytes, &gif)?;
+    Ok(vec![tree, chart, gif])
+}
+
+/// The title `hexevo plot --morphology` and the studio's export give the morphology chart
+/// of `p`'s run over `generations` generations.
+pub fn morphology_title(p: &crate::ga::Problem, generations: usize) -> String {
+    format!(
+        "{} seed {}: morphology over {generations} generations of {} individuals",
+        p.env.name, p.seed, p.ga.population
+    )
+}
