@@ -248,7 +248,7 @@ fn workbench_generation_view_traces_the_runs_breeding() {
         "How the generation on show was bred from the one before".to_string(),
         format!("Its best, #{}", t.trace.elite),
         "is copied unchanged as #0 (the elite)".to_string(),
-        format!("Selection: a roulette wheel on which each individual's slice is its share"),
+        "Selection: a roulette wheel on which each individual's slice is its share".to_string(),
         format!("on #{a} (fitness"),
         format!(
             "{from_a} of its 212 bits are #{a}'s, {} are #{b}'s",

@@ -74,9 +74,9 @@ pub fn run(a: LineageArgs) -> Result<()> {
     if let (Some(path), Some(format)) = (&a.animate, format) {
         let world = rd.inputs()?.config.world();
         let ctx = crate::render::GpuContext::headless()?;
-        let bytes = crate::render::history::descent_animation(
-            &ctx, &world, &l, a.dark, format, 400, 4, 60,
-        )?;
+        let style = crate::render::history::descent_style(a.dark);
+        let bytes =
+            crate::render::history::descent_animation(&ctx, &world, &l, &style, format, 4, 60)?;
         crate::render::anim_encode::save_animation_atomic(&bytes, path)?;
         errln!("wrote {}", path.display());
     }

@@ -220,6 +220,9 @@ impl Offscreen {
     }
 }
 
+/// Where a buffer map's outcome lands when wgpu calls back (shared with the callback).
+type MapSlot = std::sync::Arc<std::sync::Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>;
+
 /// An image drawn on the GPU whose readback may not have completed yet
 /// ([`Offscreen::draw_and_start_read`]). It holds the readback buffer, so the
 /// [`Offscreen`] that drew it may be dropped meanwhile.
@@ -229,7 +232,7 @@ pub struct PendingImage {
     width: u32,
     height: u32,
     /// The map's outcome once asked for ([`PendingImage::try_take`]).
-    mapped: Option<std::sync::Arc<std::sync::Mutex<Option<Result<(), wgpu::BufferAsyncError>>>>>,
+    mapped: Option<MapSlot>,
 }
 
 impl PendingImage {

@@ -348,32 +348,42 @@ pub fn descent_frames(
         .collect()
 }
 
-/// Encodes the line of descent of `l` as an animation (GIF or APNG by `format`), `size`
-/// pixels a side at `fps` frames per second, at most `cap` frames, on `ctx`.
+/// Encodes the line of descent of `l` as an animation (GIF or APNG by `format`) in
+/// `style` (its size and theme; paths are not drawn) at `fps` frames per second, at most
+/// `cap` frames, on `ctx`.
 pub fn descent_animation(
     ctx: &crate::render::GpuContext,
     world: &World,
     l: &Lineage,
-    dark: bool,
+    style: &crate::render::animation::AnimationStyle,
     format: crate::render::anim_encode::AnimFormat,
-    size: u32,
     fps: u32,
     cap: usize,
 ) -> crate::error::Result<Vec<u8>> {
-    use crate::render::animation::{render_frame, AnimationStyle};
-    let frames = descent_frames(world, l, dark, cap);
-    let style = AnimationStyle {
-        size,
-        dark,
-        coloring: crate::render::build::PathColoring::Time,
-    };
+    use crate::render::animation::render_frame;
+    let frames = descent_frames(world, l, style.dark, cap);
     let mut off = crate::render::Offscreen::new(ctx);
-    let mut enc =
-        crate::render::anim_encode::AnimEncoder::new(format, size, size, frames.len() as u32, fps)?;
+    let mut enc = crate::render::anim_encode::AnimEncoder::new(
+        format,
+        style.size,
+        style.size,
+        frames.len() as u32,
+        fps,
+    )?;
     for f in &frames {
-        enc.push(&render_frame(&mut off, f, &style)?)?;
+        enc.push(&render_frame(&mut off, f, style)?)?;
     }
     enc.finish()
+}
+
+/// How `hexevo lineage --animate` and the studio's export play the line of descent: 400
+/// pixels a side in the theme asked for.
+pub fn descent_style(dark: bool) -> crate::render::animation::AnimationStyle {
+    crate::render::animation::AnimationStyle {
+        size: 400,
+        dark,
+        coloring: crate::render::build::PathColoring::Time,
+    }
 }
 
 /// Writes a run's history pictures into the folder `dir`: `lineage.png` (the line of
@@ -408,9 +418,8 @@ pub fn export_history(
         ctx,
         world,
         l,
-        dark,
+        &descent_style(dark),
         crate::render::anim_encode::AnimFormat::Gif,
-        400,
         4,
         60,
     )?;
