@@ -616,13 +616,68 @@ fn cell_figures(dir: &Path, c: &crate::experiment::sweep::Collected) -> Result<u
     Ok(cells.len() + 1)
 }
 
+/// Draws, per cell and environment, the morphology of its runs pooled over the seeds
+/// (`history::pooled`: each sensor's mean share, the carriers' angles, the mean diversity)
+/// under `DIR/figures/<cell>-morphology-<env>.png`, as `hexevo plot --morphology` draws one
+/// run's. Runs without `morphology.csv` (made before it existed) are left out, said on
+/// stderr. Returns how many figures it drew.
+fn cell_morphology_figures(
+    dir: &Path,
+    sweep: &SweepDir,
+    c: &crate::experiment::sweep::Collected,
+) -> Result<usize> {
+    use crate::experiment::history::{parse_morphology, pooled, MORPHOLOGY_FILE};
+    let mut groups: Vec<(&str, &str)> = Vec::new();
+    for r in &c.runs {
+        let key = (r.task.cell.as_str(), r.task.env.as_str());
+        if !groups.contains(&key) {
+            groups.push(key);
+        }
+    }
+    let mut drawn = 0;
+    for (cell, env) in groups {
+        let mut runs = Vec::new();
+        let mut population = 0;
+        for r in c.runs.iter().filter(|r| r.task.cell == cell && r.task.env == env) {
+            let run = sweep.run_path(&r.task);
+            let path = run.join(MORPHOLOGY_FILE);
+            let text = match std::fs::read_to_string(&path) {
+                Ok(t) => t,
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                    errln!("no morphology drawn for {}: no {MORPHOLOGY_FILE}", run.display());
+                    continue;
+                }
+                Err(e) => return Err(Error::io(&path, e)),
+            };
+            population = crate::experiment::RunDir::open(&run)?.inputs()?.config.ga.population;
+            runs.push(parse_morphology(&text, &path.display().to_string(), population)?);
+        }
+        if runs.is_empty() {
+            continue;
+        }
+        let rows = pooled(&runs);
+        let title = format!(
+            "cell {cell}, {env}: morphology over {} generations, {} seeds of {population} individuals pooled",
+            rows.len(),
+            runs.len()
+        );
+        let figs = dir.join("figures");
+        std::fs::create_dir_all(&figs).map_err(|e| Error::io(&figs, e))?;
+        let path = figs.join(format!("{}-morphology-{env}.png", figure_name(cell)));
+        crate::render::history::plot_morphology(&title, &rows, false, 1200, 800, &path)?;
+        drawn += 1;
+    }
+    Ok(drawn)
+}
+
 fn collect(a: SweepCollectArgs) -> Result<()> {
     let sweep = SweepDir::open(&a.dir)?;
     let c = sweep.collect()?;
     for s in &c.skipped {
         errln!("not collected: {}: {}", s.dir.display(), s.reason);
     }
-    let figures = cell_figures(&a.dir, &c)?;
+    let figures = cell_figures(&a.dir, &c)?
+        + cell_morphology_figures(&a.dir, &sweep, &c)?;
     outln!(
         "collected {} of {} runs ({} not collected); wrote {}, {}, {} and {figures} figure{} under {}",
         c.runs.len(),

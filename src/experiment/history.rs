@@ -220,6 +220,54 @@ fn check_header(text: &str, header: &str, origin: &str) -> Result<()> {
     }
 }
 
+/// Several runs' morphology pooled generation by generation (a sweep cell's seeds): the
+/// counts summed, so a share is the mean share over runs of one population size and an
+/// angle bin's share is that of all the runs' carriers together; diversity the mean over
+/// runs; the modal gait that of the summed counts' rule (the most common gait of the runs'
+/// modal ones, weighted by their counts). Only the generations every run has.
+pub fn pooled(runs: &[Vec<MorphologyRow>]) -> Vec<MorphologyRow> {
+    let n = runs.iter().map(Vec::len).min().unwrap_or(0);
+    (0..n)
+        .map(|g| {
+            let rows: Vec<&Morphology> = runs.iter().map(|r| &r[g].morphology).collect();
+            let mut m = Morphology {
+                population: rows.iter().map(|m| m.population).sum(),
+                on: [0; SLOT_COUNT],
+                angles: [[0; ANGLE_BINS]; SLOT_COUNT],
+                ranges: [[0; RANGE_BINS]; 8],
+                gaits: [(0, 0); RULES],
+                diversity: rows.iter().map(|m| m.diversity).sum::<f64>() / rows.len() as f64,
+            };
+            for r in &rows {
+                for s in 0..SLOT_COUNT {
+                    m.on[s] += r.on[s];
+                    for b in 0..ANGLE_BINS {
+                        m.angles[s][b] += r.angles[s][b];
+                    }
+                }
+                for (acc, v) in m.ranges.iter_mut().zip(&r.ranges) {
+                    for (a, x) in acc.iter_mut().zip(v) {
+                        *a += x;
+                    }
+                }
+            }
+            for rule in 0..RULES {
+                let mut votes = [0u32; 16];
+                for r in &rows {
+                    let (gait, count) = r.gaits[rule];
+                    votes[usize::from(gait & 15)] += count;
+                }
+                let best = (0..16).fold(0, |b, k| if votes[k] > votes[b] { k } else { b });
+                m.gaits[rule] = (best as u8, votes[best]);
+            }
+            MorphologyRow {
+                generation: runs[0][g].generation,
+                morphology: m,
+            }
+        })
+        .collect()
+}
+
 /// The history rows a run writes for an evaluated generation `g` bred with `parents`:
 /// its `lineage.csv` row and its `morphology.csv` row.
 pub fn rows_of(p: &Problem, g: &Generation, best: usize, parents: &[[u32; 2]]) -> [String; 2] {
@@ -453,9 +501,37 @@ mod tests {
     }
 
     #[test]
+    fn pooled_runs_sum_their_counts_and_average_their_diversity() {
+        let pop = |k: u64| -> Vec<Chromosome> {
+            (0..4u64)
+                .map(|i| Chromosome::from_words([(i + k) * 0x9E37_79B9, !(i * k), i << k, k]))
+                .collect()
+        };
+        let row = |k: u64, g: u32| MorphologyRow {
+            generation: g,
+            morphology: Morphology::of(&pop(k)),
+        };
+        let a = vec![row(1, 0), row(2, 1)];
+        let b = vec![row(3, 0)];
+        let p = pooled(&[a.clone(), b.clone()]);
+        assert_eq!(p.len(), 1, "only the generations both runs have");
+        let (ma, mb) = (&a[0].morphology, &b[0].morphology);
+        assert_eq!(p[0].morphology.population, 8);
+        for s in 0..SLOT_COUNT {
+            assert_eq!(p[0].morphology.on[s], ma.on[s] + mb.on[s]);
+            assert_eq!(
+                p[0].morphology.share_on(s),
+                (ma.share_on(s) + mb.share_on(s)) / 2.0
+            );
+        }
+        assert_eq!(p[0].morphology.diversity, (ma.diversity + mb.diversity) / 2.0);
+        assert_eq!(pooled(&[a.clone()]), a);
+    }
+
+    #[test]
     fn a_morphology_row_reads_back() {
         let pop: Vec<Chromosome> = (0..6u64)
-            .map(|i| Chromosome::from_words([i * 0x9E37_79B9_7F4A_7C15, !i, i << 7, i]))
+            .map(|i| Chromosome::from_words([i.wrapping_mul(0x9E37_79B9_7F4A_7C15), !i, i << 7, i]))
             .collect();
         let m = Morphology::of(&pop);
         let text = format!("{}\n{}\n", morphology_header(), morphology_row(3, &m));
