@@ -19,6 +19,7 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use super::worker::{BestDesign, Command, Event, PopulationPaths, RunSpec, RunState};
+use crate::experiment::history::{LINEAGE_FILE, MORPHOLOGY_FILE};
 use crate::experiment::run::{problem as problem_of, RunFiles, CHECKPOINT};
 use crate::ga::{Chromosome, Problem, Summary};
 
@@ -62,9 +63,16 @@ pub enum ToPage {
     State(RunState),
     /// Something failed (one line).
     Error(String),
-    /// The run's files as they are now (after a prepare or a generation).
+    /// The run's files as they are now (after a prepare whole; after a generation but the
+    /// history files, which [`ToPage::HistoryRows`] extends).
     Files(RunFiles),
+    /// The rows generation `.0` appended to the history files (file name, row with its
+    /// newline): those files grow to ~1 MB, too much to send whole every generation.
+    HistoryRows(u32, Vec<(String, String)>),
 }
+
+/// The files a page's copy gets a row at a time after a generation.
+const HISTORY_FILES: [&str; 2] = [LINEAGE_FILE, MORPHOLOGY_FILE];
 
 /// The worker side's translation of one of its events (`files`: the run's files now).
 pub fn to_page(e: &Event, files: Option<&RunFiles>) -> Vec<ToPage> {
@@ -86,11 +94,23 @@ pub fn to_page(e: &Event, files: Option<&RunFiles>) -> Vec<ToPage> {
         Event::Error(m) => out.push(ToPage::Error(m.clone())),
     }
     // The files change with a prepared run and with each generation; the checkpoint
-    // (the largest, rewritten every generation) is the runner's alone.
-    if matches!(e, Event::Prepared { .. } | Event::Generation(_)) {
-        if let Some(f) = files {
-            out.push(ToPage::Files(f.without(CHECKPOINT)));
+    // (the largest, rewritten every generation) is the runner's alone, and after a
+    // generation the history files go as the rows it appended.
+    match (e, files) {
+        (Event::Prepared { .. }, Some(f)) => out.push(ToPage::Files(f.without(CHECKPOINT))),
+        (Event::Generation(s), Some(f)) => {
+            let mut leave = vec![CHECKPOINT];
+            leave.extend(HISTORY_FILES);
+            out.push(ToPage::Files(f.without_all(&leave)));
+            // The files are as they are now, which may be past this event's generation:
+            // its own rows go, and the page appends each only where it is the next.
+            let rows = HISTORY_FILES
+                .iter()
+                .filter_map(|&n| Some((n.to_string(), f.row_of(n, s.generation)?)))
+                .collect();
+            out.push(ToPage::HistoryRows(s.generation, rows));
         }
+        _ => {}
     }
     out
 }
@@ -128,6 +148,10 @@ impl PageSide {
                         Err(e) => out.push(Event::Error(e.to_string())),
                     }
                 }
+                let mut f = f;
+                if let Some(old) = self.files.take() {
+                    f.keep_from(old, &HISTORY_FILES);
+                }
                 self.files = Some(f);
                 if let (Some((dir, done)), Some(problem)) = (self.prepared.take(), &self.problem) {
                     // The worker keeps its generations to itself: the page's traces start
@@ -140,6 +164,14 @@ impl PageSide {
                     });
                 }
                 out
+            }
+            ToPage::HistoryRows(g, rows) => {
+                if let Some(f) = &mut self.files {
+                    for (name, row) in rows {
+                        f.append_row_of(&name, g, &row);
+                    }
+                }
+                Vec::new()
             }
             ToPage::Generation(s) => vec![Event::Generation(s)],
             ToPage::Best {
