@@ -12,6 +12,7 @@ pub mod paper;
 pub mod report;
 pub mod run;
 pub mod slurm;
+pub mod stats;
 pub mod study;
 pub mod sweep;
 

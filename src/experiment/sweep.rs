@@ -37,10 +37,8 @@ mod tasks;
 #[cfg(test)]
 mod tests;
 
-pub use collect::{
-    figure_name, fresh_with_ir, mean_with_interval, Collected, CollectedRun, GroupCurve, Skipped,
-    BOOTSTRAP_RESAMPLES,
-};
+pub use crate::experiment::stats::{mean_with_interval, BOOTSTRAP_RESAMPLES};
+pub use collect::{figure_name, fresh_with_ir, Collected, CollectedRun, GroupCurve, Skipped};
 pub use folder::{SweepDir, TaskInputs, TaskOutcome, TaskState, TaskStatus};
 pub use local::{run_local, LocalSummary, SweepEvent};
 pub use plan::{parse_seeds, value_id, GridKey, Layout, SweepPlan};

@@ -75,6 +75,15 @@ impl Stream {
         }
     }
 
+    /// SplitMix64 seeded with `state` as a stream: draw `n` is the generator's output
+    /// `n + 1` (its state advanced `n + 1` times by the increment, then mixed), so
+    /// `Stream::splitmix(state).rng()` is the plain sequential SplitMix64. For draws keyed by
+    /// a raw seed rather than a [`Purpose`] (the sweep's bootstrap intervals).
+    #[inline]
+    pub fn splitmix(state: u64) -> Self {
+        Self { key: state }
+    }
+
     /// The sub-stream for one more key index (generation, individual, trial, ...).
     #[inline]
     pub fn child(self, index: u64) -> Self {
@@ -185,6 +194,38 @@ mod tests {
     fn splitmix_reference_values() {
         // SplitMix64 with state 0 (reference implementation by Vigna): first output.
         assert_eq!(mix64(GAMMA), 0xE220_A839_7B1D_CDAF);
+    }
+
+    #[test]
+    fn splitmix_stream_is_sequential_splitmix64() {
+        // The generator as the sweep's bootstrap had it before it used this stream.
+        let reference = |seed: u64, k: usize| -> Vec<u64> {
+            let mut state = seed;
+            (0..k)
+                .map(|_| {
+                    state = state.wrapping_add(0x9e3779b97f4a7c15);
+                    let mut z = state;
+                    z = (z ^ (z >> 30)).wrapping_mul(0xbf58476d1ce4e5b9);
+                    z = (z ^ (z >> 27)).wrapping_mul(0x94d049bb133111eb);
+                    z ^ (z >> 31)
+                })
+                .collect()
+        };
+        for seed in [
+            0,
+            1,
+            0x5eed,
+            7 << 32 | 3,
+            u64::MAX,
+            u64::MAX - 0x9e3779b97f4a7c14,
+        ] {
+            let mut rng = Stream::splitmix(seed).rng();
+            let got: Vec<u64> = (0..5000)
+                .map(|_| rand::RngCore::next_u64(&mut rng))
+                .collect();
+            assert_eq!(got, reference(seed, 5000), "seed {seed}");
+        }
+        assert_eq!(Stream::splitmix(0).bits(0), 0xE220_A839_7B1D_CDAF);
     }
 
     #[test]

@@ -1,6 +1,10 @@
 //! Unit tests of `claims`.
 
+use super::judge::{mean, resampled_mean_quantile};
 use super::*;
+use crate::experiment::config::ExperimentConfig;
+use crate::ga::Chromosome;
+use crate::sim::rng::{Purpose, Stream};
 
 #[test]
 fn the_selected_quantile_is_the_sorted_ones() {

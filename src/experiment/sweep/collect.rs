@@ -13,6 +13,7 @@ use crate::error::Result;
 use crate::experiment::config::ExperimentConfig;
 use crate::experiment::fsutil::write_atomic;
 use crate::experiment::run::{CurveRow, FolderState};
+use crate::experiment::stats::mean_with_interval;
 use crate::ga::Chromosome;
 use crate::sim::sensor::DEFAULT_RULE;
 use crate::sim::{run_trial, Block, Environment, Pose, SensorKind, TrialKey, TrialOptions};
@@ -112,46 +113,6 @@ pub struct Collected {
     pub skipped: Vec<Skipped>,
     /// Per cell x environment curves.
     pub curves: Vec<GroupCurve>,
-}
-
-/// A deterministic generator for the bootstrap (SplitMix64): the intervals depend only on
-/// the data, not on a thread or a clock.
-struct SplitMix(u64);
-impl SplitMix {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e3779b97f4a7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58476d1ce4e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d049bb133111eb);
-        z ^ (z >> 31)
-    }
-}
-
-/// Resamples of the bootstrap.
-pub const BOOTSTRAP_RESAMPLES: usize = 1000;
-
-/// Mean of `v` with a 95% percentile bootstrap interval of the mean.
-pub fn mean_with_interval(v: &[f64], seed: u64) -> [f64; 3] {
-    let n = v.len();
-    if n == 0 {
-        return [f64::NAN; 3];
-    }
-    let mean = v.iter().sum::<f64>() / n as f64;
-    if n == 1 {
-        return [mean, mean, mean];
-    }
-    let mut rng = SplitMix(seed);
-    let mut means: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
-        .map(|_| {
-            (0..n)
-                .map(|_| v[(rng.next() % n as u64) as usize])
-                .sum::<f64>()
-                / n as f64
-        })
-        .collect();
-    means.sort_by(f64::total_cmp);
-    let at = |q: f64| means[((q * (BOOTSTRAP_RESAMPLES - 1) as f64).round()) as usize];
-    [mean, at(0.025), at(0.975)]
 }
 
 impl SweepDir {
