@@ -7,13 +7,10 @@ use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
 
-const SMALL: &str = "tests/fixtures/small.toml";
+mod common;
+use common::cli::hexevo;
 
-fn hexevo() -> Command {
-    let mut c = Command::cargo_bin("hexevo").unwrap();
-    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    c
-}
+const SMALL: &str = "tests/fixtures/small.toml";
 
 fn json(out: &[u8]) -> Value {
     serde_json::from_slice(out)

@@ -11,16 +11,13 @@ use std::process::{Command as StdCommand, Stdio};
 use assert_cmd::Command;
 use serde_json::Value;
 
+mod common;
+use common::cli::hexevo;
+
 const SMALL: &str = "tests/fixtures/small.toml";
 
 fn bin() -> PathBuf {
     assert_cmd::cargo::cargo_bin("hexevo")
-}
-
-fn hexevo() -> Command {
-    let mut c = Command::cargo_bin("hexevo").unwrap();
-    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    c
 }
 
 fn json(out: &[u8]) -> Value {

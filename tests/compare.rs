@@ -4,25 +4,12 @@
 
 mod common;
 
-use assert_cmd::Command;
+use common::cli::hexevo_xdg;
 use hexevo::experiment::compare::{everywhere, matrix_environments, side_by_side};
 use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::render::build::PathColoring;
 use hexevo::render::compare::{everywhere_figure, side_by_side_figure};
 use serde_json::Value;
-
-fn hexevo() -> Command {
-    let mut c = Command::cargo_bin("hexevo").unwrap();
-    let xdg = std::env::temp_dir().join("hexevo-xdg");
-    let _ = std::fs::create_dir_all(&xdg);
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let _ = std::fs::set_permissions(&xdg, std::fs::Permissions::from_mode(0o700));
-    }
-    c.env("XDG_RUNTIME_DIR", xdg);
-    c
-}
 
 fn json_lines(out: &[u8]) -> Vec<Value> {
     String::from_utf8_lossy(out)
@@ -36,7 +23,7 @@ fn json_lines(out: &[u8]) -> Vec<Value> {
 #[test]
 fn every_environment_row_is_what_evaluate_measures() {
     let bits = common::designs::seeker().to_string();
-    let out = hexevo()
+    let out = hexevo_xdg()
         .args([
             "compare",
             "--chromosome",
@@ -57,7 +44,7 @@ fn every_environment_row_is_what_evaluate_measures() {
     let mut rates = Vec::new();
     for (row, env) in rows.iter().zip(&cfg.paper_experiment.environments) {
         assert_eq!(row["env"], env.as_str());
-        let ev = hexevo()
+        let ev = hexevo_xdg()
             .args(["evaluate", "--chromosome", &bits, "--env", env])
             .args(["--trials", "20", "--seed", "9", "--json"])
             .assert()
@@ -124,7 +111,7 @@ fn compare_draws_the_figures_and_rejects_bad_input() {
     let bits = common::designs::seeker().to_string();
     let other = common::designs::feelers().to_string();
     let all = tmp.path().join("all.png");
-    hexevo()
+    hexevo_xdg()
         .args([
             "compare",
             "--chromosome",
@@ -141,7 +128,7 @@ fn compare_draws_the_figures_and_rejects_bad_input() {
     let img = image::open(&all).unwrap().to_rgba8();
     assert_eq!(img.dimensions(), (900, 700));
     let pair = tmp.path().join("pair.png");
-    hexevo()
+    hexevo_xdg()
         .args(["compare", "--chromosome", &bits, "--with", &other])
         .args([
             "--env",
@@ -184,7 +171,12 @@ fn compare_draws_the_figures_and_rejects_bad_input() {
         ),
     ];
     for (args, needle) in cases {
-        let out = hexevo().args(&args).assert().code(2).get_output().clone();
+        let out = hexevo_xdg()
+            .args(&args)
+            .assert()
+            .code(2)
+            .get_output()
+            .clone();
         let err = String::from_utf8_lossy(&out.stderr).into_owned();
         assert!(err.contains(needle), "{args:?}: {err}");
         assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");

@@ -2,15 +2,11 @@
 //! the numbers are the library's (`hexevo::sim::difficulty`), the layout rule picks the
 //! first seed that passes it, and bad input gets one line and exit 2.
 
-use assert_cmd::Command;
 use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::sim::difficulty::{first_seed_with_detour, Difficulty};
 
-fn hexevo() -> Command {
-    let mut c = Command::cargo_bin("hexevo").unwrap();
-    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    c
-}
+mod common;
+use common::cli::hexevo;
 
 fn stdout(args: &[&str]) -> String {
     let o = hexevo().args(args).output().unwrap();

@@ -8,11 +8,8 @@ use assert_cmd::Command;
 
 use hexevo::experiment::lessons::{lesson, shipped_lessons, SHIPPED_LESSONS};
 
-fn hexevo() -> Command {
-    let mut c = Command::cargo_bin("hexevo").unwrap();
-    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    c
-}
+mod common;
+use common::cli::hexevo;
 
 fn stdout(c: &mut Command) -> String {
     let out = c.assert().success().get_output().clone();

@@ -12,17 +12,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command as StdCommand, Stdio};
 use std::time::{Duration, Instant};
 
-use assert_cmd::Command;
 use hexevo::experiment::lock::{RunLock, LOCK_FILE};
 use serde_json::Value;
 
-const SMALL: &str = "tests/fixtures/small.toml";
+mod common;
+use common::cli::hexevo;
 
-fn hexevo() -> Command {
-    let mut c = Command::cargo_bin("hexevo").unwrap();
-    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    c
-}
+const SMALL: &str = "tests/fixtures/small.toml";
 
 fn spawn(args: &[&str], dir: &Path) -> Child {
     StdCommand::new(assert_cmd::cargo::cargo_bin("hexevo"))

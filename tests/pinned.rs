@@ -13,16 +13,11 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use assert_cmd::Command;
+use common::cli::hexevo;
 
 const CONFIG: &str = "tests/fixtures/pinned/config.toml";
 const ENV: &str = "central-mountain";
 const PROFILES: [&str; 3] = ["paper", "reality-gap", "test"];
-
-fn hexevo() -> Command {
-    let mut c = Command::cargo_bin("hexevo").unwrap();
-    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    c
-}
 
 fn fixture(profile: &str, name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

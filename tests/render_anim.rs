@@ -9,7 +9,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use assert_cmd::Command;
+use common::cli::hexevo_xdg;
 use hexevo::experiment::RunDir;
 use hexevo::render::animation::{
     even_indices, render_frame, replay_frames, timelapse_frames, AnimationStyle, TimelapseTrials,
@@ -18,19 +18,6 @@ use hexevo::render::build::{pose_of, PathColoring};
 use hexevo::render::figures::{record_trials, DesignView};
 use hexevo::render::{GpuContext, Offscreen};
 use image::{AnimationDecoder, RgbaImage};
-
-fn hexevo() -> Command {
-    let mut c = Command::cargo_bin("hexevo").unwrap();
-    let xdg = std::env::temp_dir().join("hexevo-xdg");
-    let _ = std::fs::create_dir_all(&xdg);
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let _ = std::fs::set_permissions(&xdg, std::fs::Permissions::from_mode(0o700));
-    }
-    c.env("XDG_RUNTIME_DIR", xdg);
-    c
-}
 
 /// Generations of the shared run: more than the time-lapse tests' frame caps.
 const GENERATIONS: u32 = 12;
@@ -94,7 +81,7 @@ fn delay_ms(f: &image::Frame) -> f64 {
 fn replay_gif_has_the_frames_size_and_rate_asked_for() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("replay.gif");
-    hexevo()
+    hexevo_xdg()
         .args(["render", "--run"])
         .arg(run_dir())
         .args(["--animate", "replay", "--frames", "12", "--size", "200"])
@@ -132,7 +119,7 @@ fn replay_gif_has_the_frames_size_and_rate_asked_for() {
 fn timelapse_apng_frames_are_the_renderers_frames() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("timelapse.png");
-    hexevo()
+    hexevo_xdg()
         .args(["render", "--run"])
         .arg(run_dir())
         .args(["--animate", "timelapse", "--frames", "5", "--size", "160"])
@@ -284,7 +271,12 @@ fn replay_frames_follow_the_trial_step_by_step() {
 /// A bad-input failure: exit 2, one line on stderr containing every needle, no panic, and
 /// nothing written next to `out`.
 fn one_line_error(dir: &Path, args: &[&str], needles: &[&str]) {
-    let out = hexevo().args(args).assert().code(2).get_output().clone();
+    let out = hexevo_xdg()
+        .args(args)
+        .assert()
+        .code(2)
+        .get_output()
+        .clone();
     let err = String::from_utf8_lossy(&out.stderr).into_owned();
     for n in needles {
         assert!(
@@ -434,7 +426,7 @@ fn bad_animation_flags_exit_2_with_one_line_and_write_nothing() {
 fn the_default_replay_gif_is_small() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("default.gif");
-    hexevo()
+    hexevo_xdg()
         .args(["render", "--run"])
         .arg(run_dir())
         .args(["--animate", "replay", "--out"])
@@ -451,7 +443,7 @@ fn the_default_replay_gif_is_small() {
 /// `render --help` says which formats there are and why there is no WebP.
 #[test]
 fn render_help_names_the_animation_formats() {
-    let out = hexevo().args(["render", "--help"]).assert().success();
+    let out = hexevo_xdg().args(["render", "--help"]).assert().success();
     let help = String::from_utf8_lossy(&out.get_output().stdout).into_owned();
     for needle in [
         "--animate",

@@ -4,26 +4,13 @@
 
 mod common;
 
-use assert_cmd::Command;
+use common::cli::hexevo_xdg;
 use common::pixels::{assert_colony, colony};
 use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::ga::Chromosome;
 use hexevo::render::build::{build_scene, SceneInput};
 use hexevo::render::scene::{SensorKind as RKind, SensorShape};
 use hexevo::sim::{record_trial, TrialKey, TrialOptions};
-
-fn hexevo() -> Command {
-    let mut c = Command::cargo_bin("hexevo").unwrap();
-    let xdg = std::env::temp_dir().join("hexevo-xdg");
-    let _ = std::fs::create_dir_all(&xdg);
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let _ = std::fs::set_permissions(&xdg, std::fs::Permissions::from_mode(0o700));
-    }
-    c.env("XDG_RUNTIME_DIR", xdg);
-    c
-}
 
 /// Front UV sensor (slot 8) at angle 10, range gene 20; front-left feeler (slot 0) at 330.
 fn design_bits() -> String {
@@ -130,7 +117,7 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
     let tmp = tempfile::tempdir().unwrap();
     let bits = design_bits();
     let one = tmp.path().join("one.png");
-    hexevo()
+    hexevo_xdg()
         .args([
             "render",
             "--chromosome",
@@ -161,7 +148,7 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
         ],
     );
     let f7 = tmp.path().join("f7.png");
-    hexevo()
+    hexevo_xdg()
         .args(["render", "--figure", "7", "--run"])
         .arg(&run)
         .args(["--width", "800", "--height", "440", "--out"])
@@ -170,7 +157,7 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
         .success();
     assert_eq!(png_size(&f7), (800, 440));
     let g = tmp.path().join("g2.png");
-    hexevo()
+    hexevo_xdg()
         .args(["render", "--run"])
         .arg(&run)
         .args([
@@ -191,7 +178,7 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
     // The same design, trials and size coloured by gait: the paths change colour, nothing
     // else moves.
     let gait = tmp.path().join("gait.png");
-    hexevo()
+    hexevo_xdg()
         .args(["render", "--run"])
         .arg(&run)
         .args([
@@ -226,7 +213,7 @@ fn render_and_plot_write_pngs_of_the_asked_size() {
         "--color-by gait changed only {changed} pixels of the colony"
     );
     let plot = tmp.path().join("plot.png");
-    hexevo()
+    hexevo_xdg()
         .args(["plot", "--run"])
         .arg(&run)
         .args(["--width", "500", "--height", "300", "--out"])
@@ -258,7 +245,7 @@ fn paper_folder_figures_and_curves() {
         "[paper_experiment.quick]\nenvironments = [\"central-mountain\", \"open\"]\nseeds = [1]\ngenerations = 4\npopulation = 16\ntrials = 5\n",
     )
     .unwrap();
-    hexevo()
+    hexevo_xdg()
         .args(["paper", "--quick", "--config"])
         .arg(&cfg)
         .arg("--out")
@@ -292,7 +279,7 @@ fn paper_folder_figures_and_curves() {
     assert_colony(&colony(&f7img, (0, 0, w / 2, h)), 8, "fig7 training");
     assert_colony(&colony(&f7img, (w / 2, 0, w, h)), 8, "fig7 reality-gap");
     let f6 = tmp.path().join("f6.png");
-    hexevo()
+    hexevo_xdg()
         .args(["render", "--figure", "6", "--paper"])
         .arg(&out)
         .args(["--width", "600", "--height", "400", "--out"])
@@ -301,7 +288,7 @@ fn paper_folder_figures_and_curves() {
         .success();
     assert_eq!(png_size(&f6), (600, 400));
     let c = tmp.path().join("c.png");
-    hexevo()
+    hexevo_xdg()
         .args(["plot", "--paper"])
         .arg(&out)
         .args(["--out"])
@@ -315,7 +302,12 @@ fn paper_folder_figures_and_curves() {
 fn bad_render_arguments_get_clear_errors() {
     let bits = design_bits();
     let check = |args: &[&str], needle: &str| {
-        let out = hexevo().args(args).assert().code(2).get_output().clone();
+        let out = hexevo_xdg()
+            .args(args)
+            .assert()
+            .code(2)
+            .get_output()
+            .clone();
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{err:?} lacks {needle:?}");
     };

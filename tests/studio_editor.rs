@@ -7,13 +7,13 @@
 //! `UPDATE_GOLDEN=1` rewrites them).
 
 use std::path::Path;
-use std::process::Command;
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use glam::Vec2;
 mod common;
 
+use common::cli::hexevo_output;
 use common::studio::{all_texts, has_text, step_until};
 
 use hexevo::app::editor::Item;
@@ -72,13 +72,6 @@ fn drag(h: &mut Harness<'static, Studio>, from: egui::Pos2, to: egui::Pos2) -> V
     to_scene(&g.camera, g.view, to) - to_scene(&g.camera, g.view, from)
 }
 
-fn hexevo(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hexevo"))
-        .args(args)
-        .output()
-        .expect("run hexevo")
-}
-
 /// Drags block 3 of `env` (central-mountain), grabbed off-centre, 40 points right and 25
 /// down; returns how far it moved in world units.
 fn drag_block_3(h: &mut Harness<'static, Studio>, env: &hexevo::sim::Environment) -> Vec2 {
@@ -133,7 +126,7 @@ fn editor_drag_a_block_and_the_goal_then_save() {
     // `hexevo envs show FILE` prints the file as it is, then its difficulty as comment
     // lines; `hexevo evolve --env FILE` runs in it and its run folder records the edited
     // world.
-    let show = hexevo(&["envs", "show", file.to_str().unwrap()]);
+    let show = hexevo_output(&["envs", "show", file.to_str().unwrap()]);
     assert!(
         show.status.success(),
         "{}",

@@ -6,12 +6,12 @@
 //! folder, and a resumed run equals an uninterrupted one; snapshots in both themes.
 
 use std::path::Path;
-use std::process::Command;
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 mod common;
 
+use common::cli::hexevo_output;
 use common::studio::step_until;
 
 use hexevo::app::lab::LabEdit;
@@ -61,18 +61,11 @@ fn harness(out: &Path, env: &str) -> Harness<'static, Studio> {
         )
 }
 
-fn hexevo(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hexevo"))
-        .args(args)
-        .output()
-        .expect("run hexevo")
-}
-
 /// `hexevo evaluate --chromosome C --env ENV --trials N --json`.
 fn cli_evaluation(c: &Chromosome, env: &str, trials: u32) -> serde_json::Value {
     let bits = c.to_string();
     let n = trials.to_string();
-    let out = hexevo(&[
+    let out = hexevo_output(&[
         "evaluate",
         "--chromosome",
         &bits,
@@ -262,7 +255,7 @@ fn lab_save_and_load_round_trip_in_both_formats() {
         let text = std::fs::read_to_string(&p).unwrap();
         if name.ends_with(".json") {
             assert_eq!(encode_text(&text, name, &cfg).unwrap(), c);
-            let out = hexevo(&["encode", p.to_str().unwrap()]);
+            let out = hexevo_output(&["encode", p.to_str().unwrap()]);
             assert_eq!(String::from_utf8_lossy(&out.stdout).trim(), c.to_string());
         } else {
             assert_eq!(text, format!("{c}\n"));
@@ -374,7 +367,7 @@ fn cli_evolve_from_a_design_file_or_run_folder() {
     let bad = tmp.path().join("bad.json");
     std::fs::write(&bad, "{\"default_gait\": \"nope\"}").unwrap();
     let not = tmp.path().join("not-made");
-    let out = hexevo(&[
+    let out = hexevo_output(&[
         "evolve",
         "--env",
         "open",
@@ -389,7 +382,7 @@ fn cli_evolve_from_a_design_file_or_run_folder() {
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(!not.exists(), "nothing half-written");
     // --from with --resume is refused.
-    let out = hexevo(&[
+    let out = hexevo_output(&[
         "evolve",
         "--resume",
         plain.to_str().unwrap(),
@@ -410,7 +403,7 @@ fn cli_a_resumed_run_from_a_design_equals_an_uninterrupted_one() {
     let base = ["--env", "central-mountain", "--seed", "9", "--from", from];
     evolve_small(&whole, &[&base[..], &["--generations", "5"]].concat());
     evolve_small(&parts, &[&base[..], &["--generations", "2"]].concat());
-    let out = hexevo(&[
+    let out = hexevo_output(&[
         "evolve",
         "--resume",
         parts.to_str().unwrap(),

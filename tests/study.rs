@@ -5,16 +5,9 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
-
 mod common;
+use common::cli::hexevo;
 use common::replication::{csv_table, mismatches};
-
-fn hexevo() -> Command {
-    let mut c = Command::cargo_bin("hexevo").unwrap();
-    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    c
-}
 
 fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))

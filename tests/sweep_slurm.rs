@@ -15,6 +15,9 @@ use assert_cmd::Command;
 use hexevo::experiment::slurm::wait_for_job;
 use serde_json::Value;
 
+mod common;
+use common::cli::hexevo;
+
 /// 2 cells x 2 environments x 2 seeds = 8 tasks of 10 generations, a small population.
 const PLAN: &str = r#"
 name = "slurm-test"
@@ -29,12 +32,6 @@ const TASKS: usize = 8;
 
 /// How long an array may take on a 2-core CI machine before the test gives up.
 const JOB_TIMEOUT: Duration = Duration::from_secs(600);
-
-fn hexevo() -> Command {
-    let mut c = Command::cargo_bin("hexevo").unwrap();
-    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    c
-}
 
 /// Panics (the test fails) unless `sinfo` reaches a cluster with a node that can run jobs.
 fn require_cluster() {

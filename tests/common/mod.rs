@@ -1,6 +1,7 @@
 //! Code shared by the integration tests (each test file that needs it says `mod common;`).
 #![allow(dead_code)]
 
+pub mod cli;
 pub mod designs;
 pub mod golden;
 pub mod pixels;
