@@ -13,10 +13,10 @@ use crate::sim::{Design, Environment, NoiseProfile, SensorKind, TrialOptions, Wo
 /// What the claim tests need of one finished run: its curves, its final best design and
 /// that design over fresh trials (never the training trials).
 ///
-/// A study keeps these per sweep folder (`DIR/measures/`, [`super::study::cache`]), so its
-/// report can be made again, and continued in another session, without the run folders:
-/// every field round-trips through JSON exactly (serde_json writes the shortest `f64` that
-/// reads back to the same bits).
+/// A study keeps these per sweep folder (`DIR/measures/`,
+/// [`crate::experiment::study::cache`]), so its report can be made again, and continued in
+/// another session, without the run folders: every field round-trips through JSON exactly
+/// (serde_json writes the shortest `f64` that reads back to the same bits).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunMeasure {
     /// Environment trained in.
@@ -117,10 +117,10 @@ pub fn fresh_in(
     )
 }
 
-/// Measures one finished run (read by [`super::sweep::SweepDir::read_run`]): fresh trials
-/// of its final best in its own environment (with the IR-decided steps), in the transfer
-/// profile, and in every other environment of `robot_envs`. The configuration is the run's
-/// own (its cell's), so each world setting is judged in its own world.
+/// Measures one finished run (read by [`crate::experiment::sweep::SweepDir::read_run`]):
+/// fresh trials of its final best in its own environment (with the IR-decided steps), in the
+/// transfer profile, and in every other environment of `robot_envs`. The configuration is
+/// the run's own (its cell's), so each world setting is judged in its own world.
 pub fn measure(
     cfg: &ExperimentConfig,
     env: &Environment,
