@@ -1,6 +1,6 @@
 """Gives each sample of a batch-evaluator profile to a phase of the robot-step.
 
-    perf script -F ip,sym,symoff,dso --no-demangle | python3 scripts/phases.py BINARY src/sim/batch.rs PATH
+    perf script -F ip,sym,symoff,dso --no-demangle | python3 scripts/phases.py BINARY src/sim/batch/kernel.rs PATH
 
 Reads `perf script -F ip,sym,symoff,dso --no-demangle`'s samples, keeps those in BINARY
 (the sim bench) at their addresses in the file (the symbol's address from `nm` plus the
@@ -9,14 +9,16 @@ call into their inline chains (innermost first). A sample's phase is:
 
 - trig, where any frame of its chain is `sin_cos_lanes` (the two sin/cos of a step);
 - gait-noise draws, where its innermost frame is in src/sim/rng.rs;
-- otherwise the phase of the frame in batch.rs's `Lanes::step`, by the comment that opens
-  each phase there (the near-block filter, the feelers, the light sensors, decide, move,
-  the collisions and slides: the same split as the callgrind table in the README);
-- the step loop, refills and trial setup for the rest of batch.rs (fill, drive_lanes, the
-  feed).
+- otherwise the phase of its innermost frame in src/sim/batch/kernel.rs (`Lanes::step` and
+  the steps it calls), by the comment that opens each phase there (the near-block filter,
+  the feelers, the light sensors, decide, move, the collisions and slides: the same split as
+  the callgrind table in the README); a phase runs from its comment to the next phase's in
+  the file, the last to the file's end;
+- the step loop, refills and trial setup for the rest of the batch evaluator (src/sim/batch.rs
+  and src/sim/batch/: fill, drive_lanes, the feed).
 
-Samples with no frame in batch.rs (the bench's set-up: evolving the population, the GA's
-breeding, the kernel) are counted apart and left out of the shares.
+Samples with no frame in the batch evaluator (the bench's set-up: evolving the population,
+the GA's breeding, the kernel) are counted apart and left out of the shares.
 
 Prints each phase's share of the samples. Written for the README's per-phase table; the
 phases are found from the comments, so moving code keeps the split right.
@@ -34,7 +36,6 @@ PHASES = [
     ("Decide (Rig::decide)", "decide (rule, gait lookup)"),
     ("Move (World::step_from)", "move (gait, noise, pose, goal)"),
     ("The block collisions and the slides", "collisions and slides"),
-    ("/// The batch loop:", None),
 ]
 LOOP = "step loop, refills, trial setup"
 TRIG = "trig (two sin/cos)"
@@ -52,16 +53,30 @@ ORDER = [
 ]
 
 
-def phase_ranges(batch_rs):
-    """(first line, phase) of each phase in Lanes::step, and the line after the last."""
-    lines = open(batch_rs).read().split("\n")
+def phase_ranges(kernel_rs):
+    """(first line, phase) of each phase in the kernel file, in line order, and the line
+    after the file's last."""
+    lines = open(kernel_rs).read().split("\n")
     starts = []
     for anchor, name in PHASES:
         at = next((i + 1 for i, l in enumerate(lines) if anchor in l), None)
         if at is None:
-            sys.exit(f"phases.py: {batch_rs}: no line holds {anchor!r}: update PHASES")
+            sys.exit(f"phases.py: {kernel_rs}: no line holds {anchor!r}: update PHASES")
         starts.append((at, name))
+    starts.sort()
+    starts.append((len(lines) + 1, None))
     return starts
+
+
+def source(loc):
+    """The file of an addr2line location `FILE:LINE`."""
+    return loc.rsplit(":", 1)[0]
+
+
+def in_batch(loc):
+    """Whether a location is in the batch evaluator (src/sim/batch.rs or src/sim/batch/)."""
+    f = source(loc)
+    return f.endswith("src/sim/batch.rs") or "src/sim/batch/" in f
 
 
 def phase_of_line(starts, line):
@@ -83,8 +98,8 @@ def symbols(binary):
 
 
 def main():
-    binary, batch_rs, path = sys.argv[1], sys.argv[2], sys.argv[3]
-    starts = phase_ranges(batch_rs)
+    binary, kernel_rs, path = sys.argv[1], sys.argv[2], sys.argv[3]
+    starts = phase_ranges(kernel_rs)
     syms = symbols(binary)
     counts = collections.Counter()
     total = 0
@@ -132,7 +147,7 @@ def main():
     outside = 0
     for a, n in counts.items():
         chain = chains.get(a, []) if a is not None else []
-        if not any(loc.rsplit(":", 1)[0].endswith("src/sim/batch.rs") for _, loc in chain):
+        if not any(in_batch(loc) for _, loc in chain):
             outside += n  # not the batch evaluator (the bench's set-up: the GA, the kernel)
             continue
         name = None
@@ -142,7 +157,7 @@ def main():
             name = DRAWS
         else:
             for f, loc in chain:
-                if loc.rsplit(":", 1)[0].endswith("src/sim/batch.rs"):
+                if source(loc).endswith(kernel_rs):
                     try:
                         line = int(re.sub(r"\D.*$", "", loc.rsplit(":", 1)[1]))
                     except ValueError:
@@ -153,7 +168,7 @@ def main():
         phases[name or LOOP] += n
     total = sum(phases.values())
     if total == 0:
-        sys.exit("phases.py: no sample in src/sim/batch.rs (no line tables?)")
+        sys.exit("phases.py: no sample in the batch evaluator (no line tables?)")
     print(
         f"{path}: {total} samples in the batch evaluator (perf record -e cpu-clock; "
         f"{outside} outside it, left out), share per phase"

@@ -10,8 +10,9 @@
 # samples it with `perf record -e cpu-clock` (a software clock: it works where the machine
 # has no hardware counters), and gives each sample to a phase by its inline chain
 # (scripts/phases.py: `addr2line -i`, phases by the comments that open them in
-# src/sim/batch.rs's Lanes::step). Prints the share of samples per phase. Run it on an idle
-# machine: samples are time, and another process's load changes what a phase costs.
+# src/sim/batch/kernel.rs, Lanes::step and its steps). Prints the share of samples per
+# phase. Run it on an idle machine: samples are time, and another process's load changes
+# what a phase costs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 path=${1:?usage: bash scripts/profile-phases.sh avx512|avx2|portable}
@@ -30,4 +31,4 @@ out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 HEXEVO_BENCH="profile:$path:1000" perf record -q -e cpu-clock -F 2999 -o "$out/perf.data" "$bin" --bench
 perf script -i "$out/perf.data" -F ip,sym,symoff,dso --no-demangle 2>/dev/null |
-  python3 scripts/phases.py "$bin" src/sim/batch.rs "$path"
+  python3 scripts/phases.py "$bin" src/sim/batch/kernel.rs "$path"
