@@ -49,88 +49,6 @@ impl<const W: usize> Lanes<W> {
             near[l] = if self.live[l] { near[l] } else { 0 };
         }
         self.near = near;
-        let feel = self.feelers(c, &near, &px, &py, &hx, &hy);
-        let seen = self.lights(c, &feel, &px, &py, &hx, &hy);
-        let (base_s, base_dtheta) = self.decide(c, &t, &feel, &seen);
-
-        // Move (World::step_from), every lane alike: the gait with its noise, the new
-        // heading and the mid-step direction, the full step and its wall test.
-        let (mut hraw, mut mraw, mut sv) = ([0.0; W], [0.0; W], [0.0; W]);
-        for l in 0..W {
-            let (u1, u2) = self.gait_noise[l].unit_pair(t[l]);
-            let s = base_s[l] + c.noise_s * (2.0 * u1 - 1.0);
-            let dtheta = base_dtheta[l] + c.noise_deg * (2.0 * u2 - 1.0);
-            sv[l] = s;
-            hraw[l] = self.heading[l] + dtheta;
-            mraw[l] = self.heading[l] + dtheta * 0.5;
-        }
-        let heading = wrap_lanes(&hraw);
-        let mid = wrap_lanes(&mraw);
-        let (hs, hc) = sin_cos_lanes(&heading);
-        let (ms, mc) = sin_cos_lanes(&mid);
-        let (mut dx, mut dy) = ([0.0; W], [0.0; W]);
-        let (mut nx, mut ny) = ([0.0; W], [0.0; W]);
-        let mut todo = 0u64;
-        for l in 0..W {
-            dx[l] = sv[l] * mc[l];
-            dy[l] = sv[l] * ms[l];
-            nx[l] = px[l] + dx[l];
-            ny[l] = py[l] + dy[l];
-            let wall =
-                (nx[l] < c.r) | (ny[l] < c.r) | (nx[l] > c.size_minus_r) | (ny[l] > c.size_minus_r);
-            let open = self.live[l] & (wall | (near[l] != 0));
-            todo |= if open { 1 << l } else { 0 };
-        }
-        // The block collisions and the slides, lane by lane where a wall or a block is near.
-        while todo != 0 {
-            let l = todo.trailing_zeros() as usize;
-            todo &= todo - 1;
-            if !self.collides(c, l, nx[l], ny[l]) {
-                continue;
-            }
-            let (x, y) = (px[l], py[l]);
-            let (xs, ys) = (nx[l], ny[l]);
-            let (first, second) = if dx[l].abs() >= dy[l].abs() {
-                ((xs, y), (x, ys))
-            } else {
-                ((x, ys), (xs, y))
-            };
-            (nx[l], ny[l]) = if !self.collides(c, l, first.0, first.1) {
-                first
-            } else if !self.collides(c, l, second.0, second.1) {
-                second
-            } else {
-                (x, y)
-            };
-        }
-
-        let mut finished = [false; W];
-        for l in 0..W {
-            self.px[l] = nx[l];
-            self.py[l] = ny[l];
-            self.heading[l] = heading[l];
-            self.fx[l] = hc[l];
-            self.fy[l] = hs[l];
-            let (gx, gy) = (nx[l] - c.goal[0], ny[l] - c.goal[1]);
-            let reached = gx * gx + gy * gy <= c.goal_radius_sq;
-            self.reached[l] = reached;
-            finished[l] = self.live[l] & (reached | (t[l] >= self.limit[l]));
-        }
-        finished
-    }
-
-    /// The feelers' readings of this step, per lane bit `slot` (0..3), masked by the slots
-    /// the lane has active.
-    #[inline(always)]
-    fn feelers(
-        &self,
-        c: &Ctx,
-        near: &[u64; W],
-        px: &[f64; W],
-        py: &[f64; W],
-        hx: &[f64; W],
-        hy: &[f64; W],
-    ) -> [u64; W] {
         let mut on_any = 0;
         for l in 0..W {
             on_any |= self.on[l];
@@ -215,20 +133,7 @@ impl<const W: usize> Lanes<W> {
         for l in 0..W {
             feel[l] &= self.on[l];
         }
-        feel
-    }
 
-    /// The light slots (4..11) whose light is in their cone this step, per lane bit `slot`.
-    #[inline(always)]
-    fn lights(
-        &self,
-        c: &Ctx,
-        feel: &[u64; W],
-        px: &[f64; W],
-        py: &[f64; W],
-        hx: &[f64; W],
-        hy: &[f64; W],
-    ) -> [u64; W] {
         // The light cones (Rig::light_detects) in every lane, for the slots some lane whose
         // feelers read nothing still needs (all active ones with noisy readings).
         let mut light_need = 0;
@@ -267,18 +172,7 @@ impl<const W: usize> Lanes<W> {
                 }
             }
         }
-        seen
-    }
 
-    /// The gait of the rule each lane fires this step: its displacement and its turn.
-    #[inline(always)]
-    fn decide(
-        &self,
-        c: &Ctx,
-        t: &[u64; W],
-        feel: &[u64; W],
-        seen: &[u64; W],
-    ) -> ([f64; W], [f64; W]) {
         // Decide (Rig::decide): the lowest active slot that reads true, or the default
         // rule; with noisy readings, draw `slot` of this step's stream decides each
         // (Rig::read), slot by slot as far as the scalar loop goes.
@@ -318,6 +212,70 @@ impl<const W: usize> Lanes<W> {
             base_s[l] = self.rule_s[l][rule];
             base_dtheta[l] = self.rule_dtheta[l][rule];
         }
-        (base_s, base_dtheta)
+
+        // Move (World::step_from), every lane alike: the gait with its noise, the new
+        // heading and the mid-step direction, the full step and its wall test.
+        let (mut hraw, mut mraw, mut sv) = ([0.0; W], [0.0; W], [0.0; W]);
+        for l in 0..W {
+            let (u1, u2) = self.gait_noise[l].unit_pair(t[l]);
+            let s = base_s[l] + c.noise_s * (2.0 * u1 - 1.0);
+            let dtheta = base_dtheta[l] + c.noise_deg * (2.0 * u2 - 1.0);
+            sv[l] = s;
+            hraw[l] = self.heading[l] + dtheta;
+            mraw[l] = self.heading[l] + dtheta * 0.5;
+        }
+        let heading = wrap_lanes(&hraw);
+        let mid = wrap_lanes(&mraw);
+        let (hs, hc) = sin_cos_lanes(&heading);
+        let (ms, mc) = sin_cos_lanes(&mid);
+        let (mut dx, mut dy) = ([0.0; W], [0.0; W]);
+        let (mut nx, mut ny) = ([0.0; W], [0.0; W]);
+        let mut todo = 0u64;
+        for l in 0..W {
+            dx[l] = sv[l] * mc[l];
+            dy[l] = sv[l] * ms[l];
+            nx[l] = px[l] + dx[l];
+            ny[l] = py[l] + dy[l];
+            let wall =
+                (nx[l] < c.r) | (ny[l] < c.r) | (nx[l] > c.size_minus_r) | (ny[l] > c.size_minus_r);
+            let open = self.live[l] & (wall | (near[l] != 0));
+            todo |= if open { 1 << l } else { 0 };
+        }
+        // The block collisions and the slides, lane by lane where a wall or a block is near.
+        while todo != 0 {
+            let l = todo.trailing_zeros() as usize;
+            todo &= todo - 1;
+            if !self.collides(c, l, nx[l], ny[l]) {
+                continue;
+            }
+            let (x, y) = (px[l], py[l]);
+            let (xs, ys) = (nx[l], ny[l]);
+            let (first, second) = if dx[l].abs() >= dy[l].abs() {
+                ((xs, y), (x, ys))
+            } else {
+                ((x, ys), (xs, y))
+            };
+            (nx[l], ny[l]) = if !self.collides(c, l, first.0, first.1) {
+                first
+            } else if !self.collides(c, l, second.0, second.1) {
+                second
+            } else {
+                (x, y)
+            };
+        }
+
+        let mut finished = [false; W];
+        for l in 0..W {
+            self.px[l] = nx[l];
+            self.py[l] = ny[l];
+            self.heading[l] = heading[l];
+            self.fx[l] = hc[l];
+            self.fy[l] = hs[l];
+            let (gx, gy) = (nx[l] - c.goal[0], ny[l] - c.goal[1]);
+            let reached = gx * gx + gy * gy <= c.goal_radius_sq;
+            self.reached[l] = reached;
+            finished[l] = self.live[l] & (reached | (t[l] >= self.limit[l]));
+        }
+        finished
     }
 }
