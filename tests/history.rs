@@ -7,7 +7,6 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use hexevo::experiment::history::{self, Source, LINEAGE_FILE, MORPHOLOGY_FILE};
 use hexevo::experiment::lineage::{resolve, Lineage};
@@ -15,11 +14,7 @@ use hexevo::experiment::run::{problem, Runner};
 use hexevo::experiment::{load_environment, ExperimentConfig, RunDir};
 use hexevo::ga::{Individual, Morphology};
 
-fn hexevo() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_hexevo"));
-    c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
-    c
-}
+use common::cli::hexevo;
 
 /// A small run's config: `population` individuals, `generations` generations.
 fn small_config(dir: &Path, population: u32, generations: u32, elite: &str) -> PathBuf {

@@ -6,37 +6,23 @@
 mod common;
 
 use std::path::Path;
-use std::process::Command;
 
-fn hexevo(args: &[&str], run: &Path, out: &Path) {
-    let o = Command::new(env!("CARGO_BIN_EXE_hexevo"))
+/// Runs `hexevo ARGS --run RUN --out OUT` to success.
+fn draw(args: &[&str], run: &Path, out: &Path) {
+    common::cli::hexevo()
         .args(args)
         .arg("--run")
         .arg(run)
         .arg("--out")
         .arg(out)
-        .env_remove("DISPLAY")
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        .assert()
+        .success();
 }
 
 #[test]
 fn the_lineage_tree_and_the_morphology_chart_in_both_themes() {
     let tmp = tempfile::tempdir().unwrap();
-    let run = tmp.path().join("run");
-    common::run::evolve(
-        &run,
-        &[
-            "--env",
-            "central-mountain",
-            "--config",
-            "tests/fixtures/small.toml",
-            "--generations",
-            "40",
-        ],
-    );
+    let run = common::run::small_run(tmp.path(), 40);
     for dark in [false, true] {
         let theme = if dark { "dark" } else { "light" };
         let tree = tmp.path().join(format!("tree-{theme}.png"));
@@ -47,8 +33,8 @@ fn the_lineage_tree_and_the_morphology_chart_in_both_themes() {
             lineage.push("--dark");
             plot.push("--dark");
         }
-        hexevo(&lineage, &run, &tree);
-        hexevo(&plot, &run, &chart);
+        draw(&lineage, &run, &tree);
+        draw(&plot, &run, &chart);
         for (name, path) in [("lineage_tree", &tree), ("morphology", &chart)] {
             let img = image::open(path).unwrap().to_rgba8();
             if let Err(m) = common::golden::check(&format!("{name}_{theme}"), &img) {
@@ -61,19 +47,13 @@ fn the_lineage_tree_and_the_morphology_chart_in_both_themes() {
 #[test]
 fn the_line_of_descent_plays_as_an_animation() {
     let tmp = tempfile::tempdir().unwrap();
-    let run = tmp.path().join("run");
-    common::run::evolve(
-        &run,
-        &["--env", "central-mountain", "--config", "tests/fixtures/small.toml"],
-    );
+    let run = common::run::small_run(tmp.path(), 6);
     let run_lineage = |extra: &[&str]| {
-        Command::new(env!("CARGO_BIN_EXE_hexevo"))
+        common::cli::hexevo()
             .arg("lineage")
             .arg("--run")
             .arg(&run)
             .args(extra)
-            .env_remove("DISPLAY")
-            .env_remove("WAYLAND_DISPLAY")
             .output()
             .unwrap()
     };

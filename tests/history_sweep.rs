@@ -3,18 +3,14 @@
 //! rows being the runs' counts summed.
 
 use std::path::Path;
-use std::process::Command;
 
 use hexevo::experiment::history::{parse_morphology, pooled, MORPHOLOGY_FILE};
 
-fn hexevo(args: &[&str], extra: &Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hexevo"))
-        .args(args)
-        .arg(extra)
-        .env_remove("DISPLAY")
-        .env_remove("WAYLAND_DISPLAY")
-        .output()
-        .unwrap()
+mod common;
+
+/// Runs `hexevo ARGS LAST` to its end.
+fn hexevo(args: &[&str], last: &Path) -> std::process::Output {
+    common::cli::hexevo().args(args).arg(last).output().unwrap()
 }
 
 #[test]

@@ -11,40 +11,22 @@ use egui_kittest::Harness;
 
 mod common;
 
-use common::studio::{check_both_themes, gpu_harness, has_text, step_until};
+use common::studio::{check_both_themes, gpu_harness, has_text, step_until, studio_at};
 
-use hexevo::app::{studio_from_args, Action, Studio, StudioArgs};
+use hexevo::app::{Action, Studio};
 use hexevo::experiment::history;
 use hexevo::experiment::lineage::{resolve, Lineage};
 use hexevo::experiment::RunDir;
 
 fn studio(out: &Path) -> Studio {
-    let args = StudioArgs {
-        env: Some("central-mountain".into()),
-        seed: Some(1),
-        out: Some(out.to_path_buf()),
-        ..Default::default()
-    };
-    let mut s = studio_from_args(&args).expect("studio");
+    let mut s = studio_at(out);
     s.connect(|| {}).expect("worker");
     s
 }
 
 /// A 12-generation CLI run of the small config, in `dir`.
 fn cli_run(dir: &Path) -> PathBuf {
-    let run = dir.join("cli");
-    common::run::evolve(
-        &run,
-        &[
-            "--env",
-            "central-mountain",
-            "--config",
-            "tests/fixtures/small.toml",
-            "--generations",
-            "12",
-        ],
-    );
-    run
+    common::run::small_run(dir, 12)
 }
 
 fn harness(studio: Studio) -> Harness<'static, Studio> {
@@ -172,6 +154,32 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
                 .as_ref()
                 .is_some_and(|l| l.lineage.individual.generation == 4)
     });
+}
+
+/// A folder older than its history files: the window evolves the run again (saying how
+/// far while it does) and shows the same lineage.
+#[test]
+fn the_history_window_evolves_an_older_folder_again() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = cli_run(tmp.path());
+    let rd = RunDir::open(&run).unwrap();
+    let recorded = history::read_dir(&rd, &mut |_, _| {}).unwrap();
+    for f in [history::LINEAGE_FILE, history::MORPHOLOGY_FILE] {
+        std::fs::remove_file(run.join(f)).unwrap();
+    }
+    let mut h = harness(studio(&tmp.path().join("live")));
+    h.state_mut().open_run(&run).expect("open run");
+    h.state_mut().history.open = true;
+    h.step();
+    h.state_mut().apply(Action::LoadHistory, None);
+    step_until(&mut h, "the history", |s| {
+        s.history.loaded.is_some() && s.history.job.is_none()
+    });
+    let l = h.state().history.loaded.as_ref().unwrap();
+    assert!(l.history.recomputed);
+    assert_eq!(l.history.lineage, recorded.lineage);
+    let said = h.state().message.clone().unwrap_or_default();
+    assert!(said.contains("evolved again: the folder has no lineage.csv"), "{said}");
 }
 
 #[test]

@@ -19,18 +19,12 @@ use common::studio::{all_texts, has_text, step_until};
 use hexevo::app::editor::Item;
 use hexevo::app::view::{to_scene, to_screen};
 use hexevo::app::worker::RunState;
-use hexevo::app::{studio_from_args, Action, Studio, StudioArgs};
+use hexevo::app::{Action, Studio};
 use hexevo::experiment::config::environment_toml;
 use hexevo::experiment::{load_environment, ExperimentConfig};
 
 fn studio(out: &Path) -> Studio {
-    let args = StudioArgs {
-        env: Some("central-mountain".into()),
-        seed: Some(1),
-        out: Some(out.to_path_buf()),
-        ..Default::default()
-    };
-    studio_from_args(&args).expect("studio")
+    common::studio::studio_at(out)
 }
 
 fn harness(out: &Path) -> Harness<'static, Studio> {

@@ -34,19 +34,7 @@ fn harness(out: &Path) -> Harness<'static, Studio> {
 
 /// A 5-generation CLI run of the small config, in `dir`.
 fn cli_run(dir: &Path) -> PathBuf {
-    let run = dir.join("cli");
-    common::run::evolve(
-        &run,
-        &[
-            "--env",
-            "central-mountain",
-            "--config",
-            "tests/fixtures/small.toml",
-            "--generations",
-            "5",
-        ],
-    );
-    run
+    common::run::small_run(dir, 5)
 }
 
 /// Every label and value in the accessibility tree, one a line.

@@ -64,19 +64,25 @@ impl HistoryState {
         wake: impl Fn() + Send + 'static,
     ) {
         self.playing = None;
-        self.job = Some(Job::spawn(
+        self.job = Some(Job::spawn_reporting(
             "history",
-            move || {
+            move |report: &dyn Fn(String)| {
+                // A folder older than its history files is evolved again: say how far.
+                let mut progress = |done: u32, of: u32| {
+                    report(format!(
+                        "History: no lineage.csv, evolving the run again: generation {done} of {of}"
+                    ))
+                };
                 let (h, from) = match &source {
                     HistorySource::Dir(d) => {
                         let rd = RunDir::open(d)?;
                         (
-                            history::read_dir(&rd, &mut |_, _| {})?,
+                            history::read_dir(&rd, &mut progress)?,
                             d.display().to_string(),
                         )
                     }
                     HistorySource::Files(f) => (
-                        history::read(&Source::Files(f), &mut |_, _| {})?,
+                        history::read(&Source::Files(f), &mut progress)?,
                         "the run in this page".to_string(),
                     ),
                 };
@@ -138,6 +144,11 @@ impl HistoryState {
             wake,
         ));
         Ok(dir)
+    }
+
+    /// Whether a load or an export is running.
+    pub fn busy(&self) -> bool {
+        self.job.is_some() || self.export_job.is_some()
     }
 
     /// Collects a finished job: its status line.

@@ -892,6 +892,11 @@ impl Studio {
         if let Some(m) = self.history.poll() {
             self.message = Some(m);
         }
+        if let Some(line) = self.history.job.as_ref().map(|j| j.progress()) {
+            if !line.is_empty() {
+                self.message = Some(line);
+            }
+        }
         if let Some(k) = self.history.advance() {
             self.show_ancestor(k);
         }
@@ -910,12 +915,13 @@ impl Studio {
             .store(throttled, std::sync::atomic::Ordering::Relaxed);
         let dt = self.frames.tick();
         let playing = self.replay.advance(self.shown.as_ref(), dt);
-        if self.bench.busy() && JOBS_RUN_IN_FRAMES {
+        let busy = self.bench.busy() || self.history.busy();
+        if busy && JOBS_RUN_IN_FRAMES {
             // The page's jobs run in the frames' polls: a frame follows a frame until done.
             ctx.request_repaint();
         } else if throttled {
             ctx.request_repaint_after(THROTTLED_FRAME);
-        } else if self.bench.busy() {
+        } else if busy {
             // A job's end wakes the studio; this keeps its progress text fresh.
             ctx.request_repaint_after(Duration::from_millis(100));
         } else if playing {
@@ -1219,7 +1225,7 @@ impl Studio {
     /// second instead; input still redraws at once.
     pub fn frames_throttled(&self) -> bool {
         self.cpu_drawn == Some(true)
-            && ((self.bench.busy() && !JOBS_RUN_IN_FRAMES)
+            && (((self.bench.busy() || self.history.busy()) && !JOBS_RUN_IN_FRAMES)
                 || (self.live.state == RunState::Running && self.live.pace == Pace::Fastest))
     }
 

@@ -79,6 +79,29 @@ impl<T: Send + 'static> Job<T> {
         )
     }
 
+    /// [`Job::spawn`] for work that says how far it is: `f` is handed a function that sets
+    /// the job's progress line (shown while it runs on the desktop; a page runs it in one
+    /// step, so its line is not seen there).
+    pub fn spawn_reporting(
+        what: impl Into<String>,
+        f: impl FnOnce(&dyn Fn(String)) -> T + Send + 'static,
+        wake: impl Fn() + Send + 'static,
+    ) -> Job<T> {
+        let progress = Arc::new(Mutex::new(String::new()));
+        let p = progress.clone();
+        let mut f = Some(f);
+        let mut job = Self::stepped(
+            what,
+            move || {
+                let f = f.take().expect("a job's one step runs once");
+                Step::Done(f(&|line| *lock(&p) = line))
+            },
+            wake,
+        );
+        job.progress = progress;
+        job
+    }
+
     /// Runs `step` until it is done: on a thread of its own on the desktop, a few
     /// milliseconds of steps a frame in a page. `wake` is called once the result is sent.
     pub fn stepped(

@@ -20,6 +20,17 @@ pub fn step_until(h: &mut Harness<'static, Studio>, what: &str, done: impl Fn(&S
     }
 }
 
+/// The studio on central-mountain seed 1, its live run going to `out` (no worker yet).
+pub fn studio_at(out: &std::path::Path) -> Studio {
+    let args = hexevo::app::StudioArgs {
+        env: Some("central-mountain".into()),
+        seed: Some(1),
+        out: Some(out.to_path_buf()),
+        ..Default::default()
+    };
+    hexevo::app::studio_from_args(&args).expect("studio")
+}
+
 /// Every label and value in the accessibility tree.
 pub fn all_texts(h: &Harness<'static, Studio>) -> Vec<String> {
     let texts = std::cell::RefCell::new(Vec::new());

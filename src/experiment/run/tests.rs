@@ -46,7 +46,7 @@ fn run_sliced(r: &mut Runner, n: usize) -> Vec<u32> {
 
 /// A run evolved in slices (on disk or in memory) writes the very files of the same
 /// run evolved a whole generation at a time on the thread pool, as `hexevo evolve` does:
-/// generations.csv, checkpoint, best.txt and best.json, byte for byte, whichever slice
+/// generations.csv, the history, checkpoint, best.txt and best.json, byte for byte, whichever slice
 /// size, elite policy, and however slices and whole steps are mixed.
 #[test]
 fn a_run_in_slices_writes_the_files_of_the_whole_run() {
@@ -67,7 +67,9 @@ fn a_run_in_slices_writes_the_files_of_the_whole_run() {
                 "checkpoint.json",
                 "config.toml",
                 "environment.toml",
-                "generations.csv"
+                "generations.csv",
+                "lineage.csv",
+                "morphology.csv"
             ]
         );
         assert_eq!(
