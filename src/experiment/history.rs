@@ -525,7 +525,7 @@ mod tests {
             );
         }
         assert_eq!(p[0].morphology.diversity, (ma.diversity + mb.diversity) / 2.0);
-        assert_eq!(pooled(&[a.clone()]), a);
+        assert_eq!(pooled(std::slice::from_ref(&a)), a);
     }
 
     #[test]
