@@ -87,6 +87,28 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
     assert_eq!(s.lab.chromosome.to_string(), first.chromosome);
     assert_eq!(s.history.step, 0);
 
+    // The other parent of a bred step (the tree's other branch) is shown the same way.
+    let bred = want
+        .key_steps
+        .iter()
+        .map(|k| &want.line[k.at])
+        .find(|s| s.birth == "bred" && s.parents[0] != s.parents[1])
+        .expect("a bred step with two parents");
+    let other = *bred.parents.iter().find(|&&p| Some(p) != bred.from).unwrap();
+    let who = hexevo::ga::Individual {
+        generation: bred.individual.generation - 1,
+        index: other,
+    };
+    h.state_mut().apply(Action::ShowIndividual(who), None);
+    h.step();
+    assert_eq!(h.state().lab.chromosome, hist.pedigree.chromosome(who));
+    assert!(
+        h.query_all_by(|n| n.label().is_some_and(|l| l == format!("#{other}")))
+            .next()
+            .is_some(),
+        "the other parent's button is listed"
+    );
+
     // Play the line of descent: it walks the key steps in order, then stops at the last.
     h.state_mut().apply(Action::PlayDescent(true), None);
     let n = want.key_steps.len();

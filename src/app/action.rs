@@ -103,6 +103,9 @@ pub enum Action {
     /// Show key step `k` of the lineage on show: that ancestor in the design lab (fresh
     /// trials and its fitness).
     ShowAncestor(usize),
+    /// Show this individual of the loaded history in the design lab (an ancestor's other
+    /// parent).
+    ShowIndividual(crate::ga::Individual),
     /// Play the line of descent (true) or stop it.
     PlayDescent(bool),
     /// Export the History window's pictures (the lineage, the morphology, the descent as a

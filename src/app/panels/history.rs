@@ -30,6 +30,8 @@ pub fn window(
     egui::Window::new("History")
         .open(&mut open)
         .default_size([640.0, 560.0])
+        // The rows wrap at the window's width rather than widen it over the view.
+        .max_width(680.0)
         .max_height(ctx.content_rect().height() - 60.0)
         .vscroll(true)
         .default_pos([760.0, 60.0])
@@ -144,13 +146,39 @@ fn body(
                     key.successes,
                     key.trials
                 );
-                let r = ui.selectable_label(k == h.step, text);
-                if k == h.step && h.playing.is_some() {
-                    r.scroll_to_me(None);
-                }
-                if r.on_hover_text(s.change_labels.join(", ")).clicked() {
-                    out.push(Action::ShowAncestor(k));
-                }
+                ui.horizontal(|ui| {
+                    ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Wrap);
+                    // The parent not on the line: the tree's other branch at this node.
+                    let other = s
+                        .parents
+                        .iter()
+                        .copied()
+                        .find(|&p| Some(p) != s.from)
+                        .filter(|_| s.birth == "bred");
+                    if let Some(p) = other {
+                        let who = crate::ga::Individual {
+                            generation: s.individual.generation - 1,
+                            index: p,
+                        };
+                        if ui
+                            .small_button(format!("#{p}"))
+                            .on_hover_text(format!(
+                                "its other parent, generation {} #{p}: show it in the design lab",
+                                who.generation
+                            ))
+                            .clicked()
+                        {
+                            out.push(Action::ShowIndividual(who));
+                        }
+                    }
+                    let r = ui.selectable_label(k == h.step, text);
+                    if k == h.step && h.playing.is_some() {
+                        r.scroll_to_me(None);
+                    }
+                    if r.on_hover_text(s.change_labels.join(", ")).clicked() {
+                        out.push(Action::ShowAncestor(k));
+                    }
+                });
             }
         });
     ui.separator();

@@ -197,6 +197,21 @@ impl Studio {
                 let wake = self.waker();
                 self.history.lineage_of(g, wake);
             }
+            Action::ShowIndividual(who) => {
+                let c = self.history.loaded.as_ref().and_then(|l| {
+                    let p = &l.history.pedigree;
+                    p.contains(who).then(|| p.chromosome(who))
+                });
+                if let Some(c) = c {
+                    self.history.playing = None;
+                    self.open_lab(true);
+                    self.lab.chromosome = c;
+                    self.message = Some(format!(
+                        "generation {} #{} in the design lab (fresh trials)",
+                        who.generation, who.index
+                    ));
+                }
+            }
             Action::ShowAncestor(k) => {
                 self.history.playing = None;
                 self.show_ancestor(k);
