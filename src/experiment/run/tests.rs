@@ -1,8 +1,13 @@
-//! Unit tests of [`super`] (`run.rs`).
+//! Unit tests of [`super`] (`run.rs` and its submodules).
+
+use std::collections::BTreeMap;
+use std::path::Path;
 
 use super::*;
-use crate::experiment::config::load_environment;
+use crate::experiment::config::{load_environment, ExperimentConfig};
+use crate::experiment::lock::LOCK_FILE;
 use crate::ga::ElitePolicy;
+use crate::sim::Environment;
 
 /// The shipped settings in central-mountain, seed 1, `generations` generations.
 fn settings(generations: u32, elite: ElitePolicy) -> (ExperimentConfig, Environment) {
