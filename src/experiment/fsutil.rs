@@ -5,8 +5,27 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename.
+/// Writes `bytes` to `path` through a temporary file in the same folder, flushed to disk,
+/// and a rename ([`write_atomic_with`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic_with(
+        path,
+        |e| Error::io(path, e),
+        |f| f.write_all(bytes).map_err(|e| Error::io(path, e)),
+    )
+}
+
+/// The one atomic writer, for every file that must never be seen half written (run
+/// folders, images, animations): `fill` writes the contents into a temporary file
+/// `.NAME.PID.tmp` in the same folder, which is flushed to disk (`sync_all`) and then
+/// renamed over `path`, so a reader finds the old file or the new one whole, even after a
+/// crash. On any failure the temporary file is removed and the old file stays. `io` makes
+/// the caller's error of an I/O error; `fill` returns its own. The folder must exist.
+pub fn write_atomic_with<E>(
+    path: &Path,
+    io: impl Fn(std::io::Error) -> E,
+    fill: impl FnOnce(&mut std::fs::File) -> std::result::Result<(), E>,
+) -> std::result::Result<(), E> {
     let dir = path
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -16,19 +35,19 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let write = || -> std::io::Result<()> {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.flush()?;
-        std::fs::rename(&tmp, path)
-    };
-    write().map_err(|e| {
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp).map_err(&io)?;
+        fill(&mut f)?;
+        f.sync_all().map_err(&io)?;
+        std::fs::rename(&tmp, path).map_err(&io)
+    })();
+    if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
-        Error::io(path, e)
-    })
+    }
+    result
 }
 
-/// Whether `name` is one of [`write_atomic`]'s temporary files (`.NAME.PID.tmp`).
+/// Whether `name` is one of [`write_atomic_with`]'s temporary files (`.NAME.PID.tmp`).
 fn is_atomic_temp(name: &str) -> bool {
     let Some(inner) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp")) else {
         return false;
@@ -38,9 +57,10 @@ fn is_atomic_temp(name: &str) -> bool {
     })
 }
 
-/// Removes the temporary files of [`write_atomic`] left in `dir` by a writer killed between
-/// writing one and renaming it. Call it holding the folder's writer lock: only the lock's
-/// holder writes there, so every such file is then a dead writer's. Returns how many went.
+/// Removes the temporary files of [`write_atomic_with`] left in `dir` by a writer killed
+/// between writing one and renaming it. Call it holding the folder's writer lock: only the
+/// lock's holder writes there, so every such file is then a dead writer's. Returns how many
+/// went.
 pub fn remove_stale_temps(dir: &Path) -> Result<usize> {
     let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
     let mut removed = 0;

@@ -1,6 +1,7 @@
 //! Offscreen rendering: create a target texture (plus an MSAA texture), draw, resolve, copy to
 //! a buffer with 256-byte row padding, map, and return an `image::RgbaImage`.
 
+use std::io::Write;
 use std::path::Path;
 
 use image::RgbaImage;
@@ -9,6 +10,7 @@ use super::gpu::{GpuContext, TARGET_FORMAT};
 use super::readback::{padded_bytes_per_row, unpad_rows};
 use super::renderer::{Layer, Renderer};
 use super::scene::{Color, Scene, Viewport};
+use crate::experiment::fsutil::write_atomic_with;
 use crate::render::RenderError;
 
 /// Default MSAA sample count for offscreen images. Shapes are antialiased by their SDF
@@ -309,7 +311,8 @@ pub fn read_buffer(
 }
 
 /// Encode `img` as PNG into a temporary file next to `path`, then rename it into place, so
-/// readers never see a half-written file.
+/// readers never see a half-written file (the one atomic writer,
+/// [`write_atomic_with`]); makes the folder if needed.
 pub fn save_png_atomic(img: &RgbaImage, path: impl AsRef<Path>) -> Result<(), RenderError> {
     let path = path.as_ref();
     let io = |source: std::io::Error| RenderError::Io {
@@ -321,25 +324,13 @@ pub fn save_png_atomic(img: &RgbaImage, path: impl AsRef<Path>) -> Result<(), Re
         _ => std::path::PathBuf::from("."),
     };
     std::fs::create_dir_all(&dir).map_err(io)?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "image.png".into());
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let file = std::fs::File::create(&tmp).map_err(io)?;
+    write_atomic_with(path, io, |file| {
         let mut w = std::io::BufWriter::new(file);
         img.write_to(&mut w, image::ImageFormat::Png)
             .map_err(|e| RenderError::Png {
                 path: path.display().to_string(),
                 message: e.to_string(),
             })?;
-        let file = w.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
-        std::fs::rename(&tmp, path).map_err(io)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+        w.flush().map_err(io)
+    })
 }
