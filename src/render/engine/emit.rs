@@ -1,9 +1,10 @@
 //! Tessellation: a [`Scene`] mapped into a viewport and emitted as instances into a
-//! [`FrameBuilder`] (floor, shapes, lights, paths, robots, labels, in layer order).
+//! [`FrameBuilder`] (floor, shapes, lights, paths, robots, labels, in layer order), through
+//! [`FrameBuilder::add_scene`]. Imports run one way: `emit.rs` uses `frame.rs`, not back.
 
 use glam::Vec2;
 
-use super::frame::{FrameBuilder, PlacedLabel};
+use super::frame::{scissor_for, FrameBuilder, PlacedLabel};
 use super::instance::{linear_u16, SegmentInstance};
 use super::scene::*;
 use super::simplify::simplify_polyline;
@@ -368,6 +369,18 @@ impl<'a> SceneMapper<'a> {
             Color::TRANSPARENT,
             0.0,
         );
+    }
+}
+
+impl FrameBuilder {
+    /// Append a scene mapped into `vp`.
+    pub fn add_scene(&mut self, scene: &Scene, vp: &Viewport) {
+        let prev = self.scissor;
+        if vp.clip {
+            self.scissor = scissor_for(vp);
+        }
+        SceneMapper::new(scene, vp).emit(self);
+        self.scissor = prev;
     }
 }
 

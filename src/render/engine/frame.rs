@@ -3,9 +3,8 @@
 
 use glam::Vec2;
 
-use super::emit::SceneMapper;
 use super::instance::{SegmentInstance, ShapeInstance, ShapeKind};
-use super::scene::{Anchor, Color, Rect, Scene, Viewport};
+use super::scene::{Anchor, Color, Rect, Viewport};
 
 /// The pipeline a draw command uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -59,8 +58,10 @@ pub struct FrameBuilder {
     pub labels: Vec<PlacedLabel>,
     /// Path simplification tolerance in pixels (0 = draw every segment).
     pub path_tolerance_px: f32,
-    scissor: Option<[u32; 4]>,
-    /// Reused buffers of path tessellation ([`SceneMapper::emit_path`]).
+    /// The scissor rect of the viewport being drawn (`FrameBuilder::add_scene`, in
+    /// `emit.rs`).
+    pub(super) scissor: Option<[u32; 4]>,
+    /// Reused buffers of path tessellation (`SceneMapper::emit_path`, in `emit.rs`).
     pub(super) scratch_px: Vec<Vec2>,
     pub(super) scratch_keep: Vec<usize>,
 }
@@ -241,16 +242,6 @@ impl FrameBuilder {
             fill: lin(color),
             stroke: [0.0; 4],
         });
-    }
-
-    /// Append a scene mapped into `vp`.
-    pub fn add_scene(&mut self, scene: &Scene, vp: &Viewport) {
-        let prev = self.scissor;
-        if vp.clip {
-            self.scissor = scissor_for(vp);
-        }
-        SceneMapper::new(scene, vp).emit(self);
-        self.scissor = prev;
     }
 }
 
