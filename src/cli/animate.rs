@@ -3,10 +3,8 @@
 
 use std::path::PathBuf;
 
-use clap::Args;
-
 use super::args::resolve_design;
-use super::render::RenderArgs;
+use super::render_args::RenderArgs;
 use crate::error::{Error, Result};
 use crate::experiment::RunDir;
 use crate::render::anim_encode::{save_animation_atomic, AnimEncoder, AnimFormat, FPS_RANGE};
@@ -17,63 +15,12 @@ use crate::render::build::PathColoring;
 use crate::render::figures::{record_trials, DesignView};
 use crate::render::{GpuContext, Offscreen};
 
-/// The animation flags of `hexevo render`, shown in its help under their own heading.
-pub const ANIMATE_HELP: &str = "\
-ANIMATIONS (--animate):
-  replay     one trial of the design (--run DIR's final best, or --generation N's, or
-             --chromosome BITS --env NAME) step by step, as the studio's replay shows it:
-             the robot and its sensor cones move along the path; the other trials faint.
-  timelapse  the run's best design of each generation (--run DIR), with its paths on the
-             same fresh trials: how evolution found it.
-  --out FILE.gif is an animated GIF (256 colours a frame); --out FILE.png (or .apng) is an
-  animated PNG (APNG, lossless), which every current browser plays in an <img>. Animated
-  WebP is not offered: the image library cannot encode it. Both loop forever and hold the
-  last frame for a second. The frames are subsampled evenly to --frames, first and last
-  kept. The defaults (400 px, at most 60 frames at 12 fps: five seconds) make a
-  GIF of about 2 MB and an APNG of about 2.5 MB.";
-
 /// Side of the frames by default: small enough for a README, large enough to read.
 pub const DEFAULT_SIZE: u32 = 400;
 /// Most frames by default: five seconds at the default rate.
 pub const DEFAULT_FRAMES: usize = 60;
 /// Frames per second by default.
 pub const DEFAULT_FPS: u32 = 12;
-
-/// The animation flags of `hexevo render`.
-#[derive(Debug, Args)]
-pub struct AnimateArgs {
-    /// Write an animation instead of a still: `replay` (one trial step by step) or
-    /// `timelapse` (the run's best design generation by generation); see below.
-    #[arg(long, value_name = "replay|timelapse", value_parser = ["replay", "timelapse"],
-          conflicts_with_all = ["figure", "paper", "width", "height"])]
-    pub animate: Option<String>,
-    /// Frames per second of the animation [default: 12].
-    #[arg(long, value_name = "N", requires = "animate")]
-    pub fps: Option<u32>,
-    /// Most frames: the trial's steps or the run's generations are subsampled evenly to
-    /// this many, the first and the last kept [default: 60].
-    #[arg(long, value_name = "N", requires = "animate")]
-    pub frames: Option<usize>,
-    /// Side of the square frames in pixels [default: 400].
-    #[arg(long, value_name = "PX", requires = "animate")]
-    pub size: Option<u32>,
-    /// Colours: the figures' light page or the studio's dark theme [default: light].
-    #[arg(long, value_name = "light|dark", value_parser = ["light", "dark"], requires = "animate")]
-    pub theme: Option<String>,
-    /// The trial replayed (0-based, below --trials) [default: 0].
-    #[arg(long, value_name = "K", requires = "animate")]
-    pub trial: Option<u32>,
-}
-
-impl AnimateArgs {
-    /// The animation asked for, if any.
-    pub fn kind(&self) -> Option<AnimationKind> {
-        match self.animate.as_deref()? {
-            "timelapse" => Some(AnimationKind::Timelapse),
-            _ => Some(AnimationKind::Replay),
-        }
-    }
-}
 
 /// Checks every animation flag before anything is simulated or written.
 fn check(a: &RenderArgs, kind: AnimationKind) -> Result<(AnimFormat, AnimationStyle, u32, usize)> {

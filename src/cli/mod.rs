@@ -24,6 +24,7 @@ mod lineage;
 pub mod out;
 mod paper;
 mod render;
+mod render_args;
 mod serve;
 mod sim_cmds;
 mod study;
@@ -78,7 +79,7 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Render a design's paths, or the paper's Fig. 6 / Fig. 7, to PNG; or animate a replay
     /// or a run's time-lapse to GIF or APNG (headless GPU).
-    Render(render::RenderArgs),
+    Render(render_args::RenderArgs),
     /// Compare designs: one design in every environment (success rates and paths), or two
     /// designs side by side in one environment on the same trials.
     Compare(compare::CompareArgs),

@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::args::*;
+use super::render_args::RenderArgs;
 use crate::error::{Error, Result};
 use crate::experiment::config::load_environment;
 use crate::experiment::{ExperimentConfig, RunDir};
@@ -22,59 +23,6 @@ pub const FIGURE6_NEEDS: &str = "--figure 6 draws the best design of every envir
 pub const FIGURE7_NEEDS: &str = "--figure 7 draws one design in the training world and in the `reality-gap` world: give --run DIR (a run folder of `hexevo evolve`) or --chromosome BITS --env NAME";
 /// What a plain `render` needs, when nothing is given.
 pub const DESIGN_NEEDS: &str = "give --run DIR or --chromosome BITS --env NAME to draw a design, --env NAME alone to draw the empty arena, or --figure 6 --paper DIR";
-
-/// `hexevo render`.
-#[derive(Debug, Args)]
-#[command(after_help = super::animate::ANIMATE_HELP)]
-pub struct RenderArgs {
-    /// `6`: a grid of every environment's best design from `--paper DIR` (a `hexevo paper`
-    /// output folder); `7`: one design (--run or --chromosome) in the training world beside
-    /// the `reality-gap` world. Default: one design in the Fig. 6 style, or with only
-    /// `--env NAME` the empty arena.
-    #[arg(long, value_parser = ["6", "7"])]
-    pub figure: Option<String>,
-    /// A `hexevo paper` output folder (for `--figure 6`).
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["run", "chromosome"])]
-    pub paper: Option<PathBuf>,
-    /// A run folder: its final best design (or generation N's with --generation).
-    #[arg(long, value_name = "DIR", conflicts_with = "chromosome")]
-    pub run: Option<PathBuf>,
-    /// Show the best design of this generation of the run.
-    #[arg(long, value_name = "N", requires = "run")]
-    pub generation: Option<u32>,
-    /// The design as 212 characters of 0/1.
-    #[arg(long, value_name = "BITS")]
-    pub chromosome: Option<String>,
-    /// Environment: a shipped name or a .toml file (default with --run: the run's). Alone,
-    /// with no design: draw the empty arena (blocks, IR light, UV goal, start area).
-    #[arg(long, value_name = "NAME|FILE")]
-    pub env: Option<String>,
-    /// Experiment config file merged over the shipped one.
-    #[arg(long, value_name = "FILE")]
-    pub config: Option<PathBuf>,
-    /// Fresh trials drawn per panel (default 3; 1 for --figure 7).
-    #[arg(long, value_name = "K")]
-    pub trials: Option<u32>,
-    /// Seed of the fresh trials (default: the config's evaluation seed).
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// Colour the paths by time (start blue, end red) or by the gait in use.
-    #[arg(long, value_name = "time|gait", default_value = "time", value_parser = ["time", "gait"])]
-    pub color_by: String,
-    /// Image width in pixels.
-    #[arg(long, default_value_t = 1024)]
-    pub width: u32,
-    /// Image height in pixels (default 1024; for --figure 7, the height at which its two
-    /// side-by-side panels fill the width: about 590 at the default width).
-    #[arg(long)]
-    pub height: Option<u32>,
-    /// The PNG to write (atomically); with --animate, FILE.gif or FILE.png (animated).
-    #[arg(long, value_name = "FILE.png")]
-    pub out: PathBuf,
-    /// Animations.
-    #[command(flatten, next_help_heading = "Animation")]
-    pub anim: super::animate::AnimateArgs,
-}
 
 /// `hexevo plot`.
 #[derive(Debug, Args)]
