@@ -4,7 +4,7 @@
 
 use glam::Vec2;
 
-use super::frame::{scissor_for, FrameBuilder, PlacedLabel};
+use super::frame::{FrameBuilder, PlacedLabel};
 use super::instance::{linear_u16, SegmentInstance};
 use super::scene::*;
 use super::simplify::simplify_polyline;
@@ -375,12 +375,7 @@ impl<'a> SceneMapper<'a> {
 impl FrameBuilder {
     /// Append a scene mapped into `vp`.
     pub fn add_scene(&mut self, scene: &Scene, vp: &Viewport) {
-        let prev = self.scissor;
-        if vp.clip {
-            self.scissor = scissor_for(vp);
-        }
-        SceneMapper::new(scene, vp).emit(self);
-        self.scissor = prev;
+        self.scissored(vp, |f| SceneMapper::new(scene, vp).emit(f));
     }
 }
 

@@ -58,9 +58,7 @@ pub struct FrameBuilder {
     pub labels: Vec<PlacedLabel>,
     /// Path simplification tolerance in pixels (0 = draw every segment).
     pub path_tolerance_px: f32,
-    /// The scissor rect of the viewport being drawn (`FrameBuilder::add_scene`, in
-    /// `emit.rs`).
-    pub(super) scissor: Option<[u32; 4]>,
+    scissor: Option<[u32; 4]>,
     /// Reused buffers of path tessellation (`SceneMapper::emit_path`, in `emit.rs`).
     pub(super) scratch_px: Vec<Vec2>,
     pub(super) scratch_keep: Vec<usize>,
@@ -242,6 +240,17 @@ impl FrameBuilder {
             fill: lin(color),
             stroke: [0.0; 4],
         });
+    }
+
+    /// Runs `draw` with the scissor of `vp` when it clips, then restores the one before
+    /// (`FrameBuilder::add_scene`, in `emit.rs`).
+    pub(super) fn scissored(&mut self, vp: &Viewport, draw: impl FnOnce(&mut Self)) {
+        let prev = self.scissor;
+        if vp.clip {
+            self.scissor = scissor_for(vp);
+        }
+        draw(self);
+        self.scissor = prev;
     }
 }
 
