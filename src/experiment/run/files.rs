@@ -6,8 +6,9 @@ use super::inputs::RunInputs;
 use crate::error::Result;
 use crate::experiment::config::{parse_environment, ExperimentConfig};
 
-/// A run folder's files held in memory, by file name: what a [`RunDir`] of the same run
-/// holds on disk, byte for byte (a run in a browser page, which has no file system).
+/// A run folder's files held in memory, by file name: what a [`RunDir`](super::RunDir) of
+/// the same run holds on disk, byte for byte (a run in a browser page, which has no file
+/// system).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunFiles {
     pub(super) files: BTreeMap<String, String>,

@@ -270,8 +270,9 @@ fn crop_rgb(img: &RgbaImage, [x, y, w, h]: [u32; 4]) -> Vec<u8> {
     out
 }
 
-/// Writes `bytes` to `path` atomically, making its folder if needed (as
-/// [`super::save_png_atomic`] does for images).
+/// Writes `bytes` to `path` atomically ([`write_atomic`], the one atomic writer), making
+/// its folder if needed (as [`save_png_atomic`](crate::render::save_png_atomic) does for
+/// images).
 pub fn save_animation_atomic(bytes: &[u8], path: &Path) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
