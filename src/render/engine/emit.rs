@@ -1,5 +1,6 @@
 //! Tessellation: a [`Scene`] mapped into a viewport and emitted as instances into a
-//! [`FrameBuilder`] (floor, shapes, lights, paths, robots, labels, in layer order).
+//! [`FrameBuilder`] (floor, shapes, lights, paths, robots, labels, in layer order), through
+//! [`FrameBuilder::add_scene`]. Imports run one way: `emit.rs` uses `frame.rs`, not back.
 
 use glam::Vec2;
 
@@ -368,6 +369,13 @@ impl<'a> SceneMapper<'a> {
             Color::TRANSPARENT,
             0.0,
         );
+    }
+}
+
+impl FrameBuilder {
+    /// Append a scene mapped into `vp`.
+    pub fn add_scene(&mut self, scene: &Scene, vp: &Viewport) {
+        self.scissored(vp, |f| SceneMapper::new(scene, vp).emit(f));
     }
 }
 

@@ -3,9 +3,8 @@
 
 use glam::Vec2;
 
-use super::emit::SceneMapper;
 use super::instance::{SegmentInstance, ShapeInstance, ShapeKind};
-use super::scene::{Anchor, Color, Rect, Scene, Viewport};
+use super::scene::{Anchor, Color, Rect, Viewport};
 
 /// The pipeline a draw command uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,7 +59,7 @@ pub struct FrameBuilder {
     /// Path simplification tolerance in pixels (0 = draw every segment).
     pub path_tolerance_px: f32,
     scissor: Option<[u32; 4]>,
-    /// Reused buffers of path tessellation ([`SceneMapper::emit_path`]).
+    /// Reused buffers of path tessellation (`SceneMapper::emit_path`, in `emit.rs`).
     pub(super) scratch_px: Vec<Vec2>,
     pub(super) scratch_keep: Vec<usize>,
 }
@@ -243,13 +242,14 @@ impl FrameBuilder {
         });
     }
 
-    /// Append a scene mapped into `vp`.
-    pub fn add_scene(&mut self, scene: &Scene, vp: &Viewport) {
+    /// Runs `draw` with the scissor of `vp` when it clips, then restores the one before
+    /// (`FrameBuilder::add_scene`, in `emit.rs`).
+    pub(super) fn scissored(&mut self, vp: &Viewport, draw: impl FnOnce(&mut Self)) {
         let prev = self.scissor;
         if vp.clip {
             self.scissor = scissor_for(vp);
         }
-        SceneMapper::new(scene, vp).emit(self);
+        draw(self);
         self.scissor = prev;
     }
 }
