@@ -61,7 +61,10 @@ fn recorded_parents_are_the_gas_picks_and_the_morphology_counts_the_population()
                 .iter()
                 .map(|c| [c.parents[0] as u32, c.parents[1] as u32])
                 .collect();
-            assert_eq!(records[g as usize].parents, traced, "{elite}: generation {g}");
+            assert_eq!(
+                records[g as usize].parents, traced,
+                "{elite}: generation {g}"
+            );
             assert_eq!(
                 records[g as usize - 1].best as usize,
                 t.trace.elite,
@@ -71,8 +74,7 @@ fn recorded_parents_are_the_gas_picks_and_the_morphology_counts_the_population()
         }
         // The last row counts the checkpoint's population.
         let ck = rd.checkpoint().unwrap().unwrap();
-        let rows =
-            history::parse_morphology(&read(&run.join(MORPHOLOGY_FILE)), "m", 24).unwrap();
+        let rows = history::parse_morphology(&read(&run.join(MORPHOLOGY_FILE)), "m", 24).unwrap();
         let mut want = Morphology::of(&ck.population);
         want.diversity = format!("{:.3}", want.diversity).parse().unwrap();
         assert_eq!(rows.last().unwrap().morphology, want, "{elite}");
@@ -112,11 +114,19 @@ fn history_files_do_not_depend_on_threads_or_resuming() {
         .args(["--generations", "8"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for f in [LINEAGE_FILE, MORPHOLOGY_FILE, "generations.csv"] {
         let a = read(&one.join(f));
         assert_eq!(a, read(&two.join(f)), "{f}: 1 thread against 2");
-        assert_eq!(a, read(&resumed.join(f)), "{f}: resumed against uninterrupted");
+        assert_eq!(
+            a,
+            read(&resumed.join(f)),
+            "{f}: resumed against uninterrupted"
+        );
         assert_eq!(a.lines().count(), 9, "{f}: header and 8 rows");
     }
 }
@@ -158,16 +168,32 @@ fn an_older_folder_without_history_resumes_as_before_and_its_history_is_evolved_
         .args(["--generations", "6"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(!old.join(LINEAGE_FILE).exists(), "an older folder is not given half a history");
-    assert_eq!(read(&old.join("generations.csv")), read(&with.join("generations.csv")));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        !old.join(LINEAGE_FILE).exists(),
+        "an older folder is not given half a history"
+    );
+    assert_eq!(
+        read(&old.join("generations.csv")),
+        read(&with.join("generations.csv"))
+    );
 
     let recorded = history::read_dir(&RunDir::open(&with).unwrap(), &mut |_, _| {}).unwrap();
     let mut seen = Vec::new();
-    let again =
-        history::read_dir(&RunDir::open(&old).unwrap(), &mut |d, of| seen.push((d, of))).unwrap();
+    let again = history::read_dir(&RunDir::open(&old).unwrap(), &mut |d, of| {
+        seen.push((d, of))
+    })
+    .unwrap();
     assert!(again.recomputed && !recorded.recomputed);
-    assert_eq!(seen.last(), Some(&(6, 6)), "progress up to the last generation");
+    assert_eq!(
+        seen.last(),
+        Some(&(6, 6)),
+        "progress up to the last generation"
+    );
     assert_eq!(again.lineage, recorded.lineage);
     assert_eq!(again.morphology, recorded.morphology);
     for who in [
@@ -190,7 +216,11 @@ fn an_older_folder_without_history_resumes_as_before_and_its_history_is_evolved_
             .arg(dir)
             .output()
             .unwrap();
-        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
         let mut v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         v.as_object_mut().unwrap().remove("recomputed");
         (v, String::from_utf8_lossy(&out.stderr).to_string())
@@ -199,7 +229,10 @@ fn an_older_folder_without_history_resumes_as_before_and_its_history_is_evolved_
     let (b, said) = json(&old);
     assert_eq!(a, b);
     assert!(quiet.is_empty(), "{quiet}");
-    assert!(said.contains("evolving it again from generation 0"), "{said}");
+    assert!(
+        said.contains("evolving it again from generation 0"),
+        "{said}"
+    );
 }
 
 #[test]
@@ -215,7 +248,11 @@ fn a_tampered_lineage_is_refused_naming_the_file_and_generation() {
     let row = &mut lines[3];
     let (head, hex) = row.rsplit_once(',').unwrap();
     let swapped: String = hex[2..4].to_string() + &hex[..2] + &hex[4..];
-    let changed = if swapped == hex { "0000".to_string() + &hex[4..] } else { swapped };
+    let changed = if swapped == hex {
+        "0000".to_string() + &hex[4..]
+    } else {
+        swapped
+    };
     *row = format!("{head},{changed}");
     std::fs::write(&path, lines.join("\n") + "\n").unwrap();
     let out = hexevo()
@@ -226,7 +263,10 @@ fn a_tampered_lineage_is_refused_naming_the_file_and_generation() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("lineage.csv") && err.contains("generation 2"), "{err}");
+    assert!(
+        err.contains("lineage.csv") && err.contains("generation 2"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -236,11 +276,23 @@ fn lineage_json_follows_the_line_back_to_generation_0() {
     let run = tmp.path().join("run");
     evolve(&run, &cfg, &[]);
     let out = hexevo()
-        .args(["lineage", "--json", "--generation", "6", "--individual", "5", "--run"])
+        .args([
+            "lineage",
+            "--json",
+            "--generation",
+            "6",
+            "--individual",
+            "5",
+            "--run",
+        ])
         .arg(&run)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let line = v["line"].as_array().unwrap();
     assert_eq!(line.len(), 7, "generations 0..=6");

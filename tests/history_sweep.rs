@@ -24,7 +24,17 @@ fn sweep_collect_draws_each_cells_morphology_pooled_over_seeds() {
     )
     .unwrap();
     let dir = tmp.path().join("sweep");
-    let o = hexevo(&["sweep", "run", "--jobs", "1", "--out", dir.to_str().unwrap()], &plan);
+    let o = hexevo(
+        &[
+            "sweep",
+            "run",
+            "--jobs",
+            "1",
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+        &plan,
+    );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // One run without its history (a folder older than it): left out, said once.
     let tasks: serde_json::Value =

@@ -62,7 +62,10 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
     assert_eq!(got, want);
     let last = &want.line[want.key_steps.last().unwrap().at];
     assert!(
-        has_text(&h, &format!("Line of descent of generation 9 #{}", want.individual.index)),
+        has_text(
+            &h,
+            &format!("Line of descent of generation 9 #{}", want.individual.index)
+        ),
         "the window names the individual"
     );
     assert!(has_text(
@@ -94,7 +97,11 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
         .map(|k| &want.line[k.at])
         .find(|s| s.birth == "bred" && s.parents[0] != s.parents[1])
         .expect("a bred step with two parents");
-    let other = *bred.parents.iter().find(|&&p| Some(p) != bred.from).unwrap();
+    let other = *bred
+        .parents
+        .iter()
+        .find(|&&p| Some(p) != bred.from)
+        .unwrap();
     let who = hexevo::ga::Individual {
         generation: bred.individual.generation - 1,
         index: other,
@@ -170,8 +177,7 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
     h.step();
     step_until(&mut h, "the lineage of generation 4", |s| {
         s.history.job.is_none()
-            && s
-                .history
+            && s.history
                 .loaded
                 .as_ref()
                 .is_some_and(|l| l.lineage.individual.generation == 4)
@@ -201,7 +207,10 @@ fn the_history_window_evolves_an_older_folder_again() {
     assert!(l.history.recomputed);
     assert_eq!(l.history.lineage, recorded.lineage);
     let said = h.state().message.clone().unwrap_or_default();
-    assert!(said.contains("evolved again: the folder has no lineage.csv"), "{said}");
+    assert!(
+        said.contains("evolved again: the folder has no lineage.csv"),
+        "{said}"
+    );
 }
 
 #[test]

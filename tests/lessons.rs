@@ -338,11 +338,21 @@ fn lessons_the_feelers_history_is_the_runs() {
         .made_by
         .split_whitespace()
         .skip(1)
-        .map(|w| if w == "DIR" { dir.display().to_string() } else { w.to_string() })
+        .map(|w| {
+            if w == "DIR" {
+                dir.display().to_string()
+            } else {
+                w.to_string()
+            }
+        })
         .collect();
     hexevo().args(&args).assert().success();
     let rd = hexevo::experiment::RunDir::open(&dir).expect("the run");
-    assert_eq!(rd.best().unwrap(), l.design, "the lesson's design is the run's best");
+    assert_eq!(
+        rd.best().unwrap(),
+        l.design,
+        "the lesson's design is the run's best"
+    );
     let h = history::read_dir(&rd, &mut |_, _| panic!("the run has its history")).unwrap();
     let lin = Lineage::of(&h, resolve(&h.pedigree, None, None).unwrap());
     let step = &lin.line[76];
@@ -369,7 +379,10 @@ fn lessons_the_feelers_history_is_the_runs() {
     assert_eq!(successes(&off.to_string(), "single-left-ridge", None), 0);
     say("without the feeler, reaches the goal in none of 100 fresh trials; #216 in 89 of 100, and with its feeler switched off in none");
     let origin = lin.sensor_origins.iter().find(|o| o.slot == 1).unwrap();
-    assert_eq!((origin.how, origin.origin.generation, origin.origin.index), ("initial", 0, 2));
+    assert_eq!(
+        (origin.how, origin.origin.generation, origin.origin.index),
+        ("initial", 0, 2)
+    );
     say("individual #2 of the random generation 0");
     for w in &l.watch {
         if w.contains("tactile#1 on at random") {

@@ -119,7 +119,11 @@ fn local_sweep_equals_evolve_with_each_cells_config_for_any_jobs() {
         assert_eq!(csv, read(&ev.join("generations.csv")), "{}", run.display());
         assert_eq!(read(&run.join("best.txt")), read(&ev.join("best.txt")));
         for f in ["lineage.csv", "morphology.csv"] {
-            assert_eq!(read(&run.join(f)), read(&ev.join(f)), "{f}: sweep against evolve");
+            assert_eq!(
+                read(&run.join(f)),
+                read(&ev.join(f)),
+                "{f}: sweep against evolve"
+            );
         }
     }
     // The cells differ, so their runs do too.

@@ -50,12 +50,14 @@ pub fn run(a: LineageArgs) -> Result<()> {
     }
     let format = match &a.animate {
         None => None,
-        Some(p) => Some(crate::render::anim_encode::AnimFormat::of_path(p).ok_or_else(|| {
-            crate::error::Error::input(format!(
-                "--animate {}: expected FILE.gif (animated GIF) or FILE.png (animated PNG)",
-                p.display()
-            ))
-        })?),
+        Some(p) => Some(
+            crate::render::anim_encode::AnimFormat::of_path(p).ok_or_else(|| {
+                crate::error::Error::input(format!(
+                    "--animate {}: expected FILE.gif (animated GIF) or FILE.png (animated PNG)",
+                    p.display()
+                ))
+            })?,
+        ),
     };
     let rd = RunDir::open(&a.run)?;
     let h = history::read_dir(&rd, &mut super::render::recompute_progress(&a.run))?;
@@ -111,7 +113,10 @@ fn print_text(l: &Lineage) {
         let other = if s.from_other_parent.is_empty() {
             String::new()
         } else {
-            format!(" [from the other parent: {}]", s.from_other_parent.join(", "))
+            format!(
+                " [from the other parent: {}]",
+                s.from_other_parent.join(", ")
+            )
         };
         outln!(
             "  g{:<4} #{:<3} fitness {:>7.1} ({}/{} trials reached) {how}: {what}{other}",

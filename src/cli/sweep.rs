@@ -638,19 +638,34 @@ fn cell_morphology_figures(
     for (cell, env) in groups {
         let mut runs = Vec::new();
         let mut population = 0;
-        for r in c.runs.iter().filter(|r| r.task.cell == cell && r.task.env == env) {
+        for r in c
+            .runs
+            .iter()
+            .filter(|r| r.task.cell == cell && r.task.env == env)
+        {
             let run = sweep.run_path(&r.task);
             let path = run.join(MORPHOLOGY_FILE);
             let text = match std::fs::read_to_string(&path) {
                 Ok(t) => t,
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                    errln!("no morphology drawn for {}: no {MORPHOLOGY_FILE}", run.display());
+                    errln!(
+                        "no morphology drawn for {}: no {MORPHOLOGY_FILE}",
+                        run.display()
+                    );
                     continue;
                 }
                 Err(e) => return Err(Error::io(&path, e)),
             };
-            population = crate::experiment::RunDir::open(&run)?.inputs()?.config.ga.population;
-            runs.push(parse_morphology(&text, &path.display().to_string(), population)?);
+            population = crate::experiment::RunDir::open(&run)?
+                .inputs()?
+                .config
+                .ga
+                .population;
+            runs.push(parse_morphology(
+                &text,
+                &path.display().to_string(),
+                population,
+            )?);
         }
         if runs.is_empty() {
             continue;
@@ -676,8 +691,7 @@ fn collect(a: SweepCollectArgs) -> Result<()> {
     for s in &c.skipped {
         errln!("not collected: {}: {}", s.dir.display(), s.reason);
     }
-    let figures = cell_figures(&a.dir, &c)?
-        + cell_morphology_figures(&a.dir, &sweep, &c)?;
+    let figures = cell_figures(&a.dir, &c)? + cell_morphology_figures(&a.dir, &sweep, &c)?;
     outln!(
         "collected {} of {} runs ({} not collected); wrote {}, {}, {} and {figures} figure{} under {}",
         c.runs.len(),

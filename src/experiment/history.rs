@@ -494,9 +494,13 @@ mod tests {
     #[test]
     fn bad_lineage_names_the_line_and_field() {
         let text = format!("{LINEAGE_HEADER}\n0,0,\n1,0,0g01\n");
-        let e = parse_lineage(&text, "lineage.csv", 256).unwrap_err().to_string();
+        let e = parse_lineage(&text, "lineage.csv", 256)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("lineage.csv:3: parents: not hexadecimal"), "{e}");
-        let e = parse_lineage("x\n", "lineage.csv", 256).unwrap_err().to_string();
+        let e = parse_lineage("x\n", "lineage.csv", 256)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("lineage.csv:1: not the header"), "{e}");
     }
 
@@ -524,7 +528,10 @@ mod tests {
                 (ma.share_on(s) + mb.share_on(s)) / 2.0
             );
         }
-        assert_eq!(p[0].morphology.diversity, (ma.diversity + mb.diversity) / 2.0);
+        assert_eq!(
+            p[0].morphology.diversity,
+            (ma.diversity + mb.diversity) / 2.0
+        );
         assert_eq!(pooled(std::slice::from_ref(&a)), a);
     }
 

@@ -558,8 +558,7 @@ impl Breeding {
         mut trace: Option<&mut ChildTrace>,
     ) -> Chromosome {
         let cuts = crossover_cuts(self.cross.child(child as u64));
-        let mut c =
-            Chromosome::splice(&prev[parents[0]], &prev[parents[1]], &mask_of_cuts(&cuts));
+        let mut c = Chromosome::splice(&prev[parents[0]], &prev[parents[1]], &mask_of_cuts(&cuts));
         if let Some(t) = trace.as_deref_mut() {
             t.cuts = cuts;
             t.crossed = c;

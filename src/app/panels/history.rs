@@ -106,7 +106,10 @@ fn body(
     ui.horizontal(|ui| {
         if let Some(g) = shown_generation.filter(|&g| g != who.generation) {
             if ui
-                .add_enabled(!busy, egui::Button::new(format!("Lineage of generation {g}")))
+                .add_enabled(
+                    !busy,
+                    egui::Button::new(format!("Lineage of generation {g}")),
+                )
                 .on_hover_text("the line of descent of the best of the generation on show")
                 .clicked()
             {
@@ -239,10 +242,8 @@ fn strips(
     let label_w = 64.0;
     let row_h = 11.0;
     let width = ui.available_width().max(label_w + 40.0);
-    let (rect, resp) = ui.allocate_exact_size(
-        egui::vec2(width, row_h * SLOT_COUNT as f32),
-        Sense::click(),
-    );
+    let (rect, resp) =
+        ui.allocate_exact_size(egui::vec2(width, row_h * SLOT_COUNT as f32), Sense::click());
     let painter = ui.painter_at(rect);
     let plot = Rect::from_min_max(Pos2::new(rect.min.x + label_w, rect.min.y), rect.max);
     let n = rows.len().max(1) as f32;
@@ -278,6 +279,8 @@ fn strips(
         );
     }
     let resp = resp.on_hover_text("click a generation to show its best");
-    let p = resp.interact_pointer_pos().filter(|p| resp.clicked() && plot.contains(*p))?;
+    let p = resp
+        .interact_pointer_pos()
+        .filter(|p| resp.clicked() && plot.contains(*p))?;
     Some((((p.x - plot.min.x) / col_w) as u32).min(rows.len() as u32 - 1))
 }

@@ -221,15 +221,25 @@ impl Studio {
                 let world = self.config_on_show().world();
                 let wake = self.waker();
                 self.message = Some(match self.history.export(gpu, world, self.dark, wake) {
-                    Ok(dir) => format!("exporting the history's pictures into {}...", dir.display()),
+                    Ok(dir) => {
+                        format!("exporting the history's pictures into {}...", dir.display())
+                    }
                     Err(e) => e,
                 });
             }
             Action::PlayDescent(on) => {
                 self.history.playing = on.then(|| {
-                    let n = self.history.loaded.as_ref().map_or(0, |l| l.lineage.key_steps.len());
+                    let n = self
+                        .history
+                        .loaded
+                        .as_ref()
+                        .map_or(0, |l| l.lineage.key_steps.len());
                     // From the start, or on from the step on show when it is not the last.
-                    let from = if self.history.step + 1 >= n { 0 } else { self.history.step };
+                    let from = if self.history.step + 1 >= n {
+                        0
+                    } else {
+                        self.history.step
+                    };
                     (web_time::Instant::now(), from)
                 });
                 if on {
@@ -242,18 +252,30 @@ impl Studio {
 
     /// Where the History window reads the run's history from: the browsed run's folder,
     /// the desktop live run's folder, or the page's live run's files; why not, in words.
-    pub(super) fn history_source(&self) -> std::result::Result<crate::app::history::HistorySource, String> {
+    pub(super) fn history_source(
+        &self,
+    ) -> std::result::Result<crate::app::history::HistorySource, String> {
         use crate::app::history::HistorySource;
         if let Some(b) = self.browsing() {
             if b.from_file {
-                return Err("History: a run opened from a lone file has no history; open its folder".into());
+                return Err(
+                    "History: a run opened from a lone file has no history; open its folder".into(),
+                );
             }
             return Ok(HistorySource::Dir(b.dir.clone()));
         }
-        if let Some(files) = self.live.worker.as_ref().and_then(|w| w.with_files(|f| f.clone())) {
+        if let Some(files) = self
+            .live
+            .worker
+            .as_ref()
+            .and_then(|w| w.with_files(|f| f.clone()))
+        {
             return Ok(HistorySource::Files(Box::new(files)));
         }
-        match (&self.live.run_dir, self.live.summaries.is_empty() && self.live.prior_rows.is_empty()) {
+        match (
+            &self.live.run_dir,
+            self.live.summaries.is_empty() && self.live.prior_rows.is_empty(),
+        ) {
             (Some(d), false) => Ok(HistorySource::Dir(d.clone())),
             _ => Err("History: no generation evaluated yet".into()),
         }
@@ -262,7 +284,9 @@ impl Studio {
     /// Shows key step `k` of the lineage on show in the design lab (opening it): the
     /// ancestor with fresh trials and its fitness.
     pub(super) fn show_ancestor(&mut self, k: usize) {
-        let Some(c) = self.history.chromosome_at(k) else { return };
+        let Some(c) = self.history.chromosome_at(k) else {
+            return;
+        };
         self.history.step = k;
         self.open_lab(true);
         self.lab.chromosome = c;

@@ -71,7 +71,10 @@ impl RunFiles {
     pub fn append_row_of(&mut self, name: &str, g: u32, row: &str) {
         let next = self.last_generation(name).map_or(0, |l| l + 1);
         if g == next {
-            self.files.entry(name.to_string()).or_default().push_str(row);
+            self.files
+                .entry(name.to_string())
+                .or_default()
+                .push_str(row);
         }
     }
 

@@ -10,7 +10,7 @@ use super::inputs::{problem, RunInputs};
 use super::store::Store;
 use crate::error::{Error, Result};
 use crate::experiment::config::{environment_toml, ExperimentConfig};
-use crate::experiment::fsutil::{remove_stale_temps, write_atomic};
+use crate::experiment::fsutil::{remove_stale_temps, write_atomic, write_atomic_unsynced};
 use crate::experiment::history::{self, LINEAGE_FILE, MORPHOLOGY_FILE};
 use crate::experiment::lock::RunLock;
 use crate::ga::{Generation, PartialGeneration, Problem, Summary};
@@ -287,7 +287,7 @@ impl Runner {
     pub fn checkpoint_now(&self) -> Result<()> {
         match (&self.store, &self.current) {
             (Store::Dir { dir, .. }, Some(g)) => {
-                write_atomic(&dir.file(CHECKPOINT), self.checkpoint_json(g).as_bytes())
+                write_atomic_unsynced(&dir.file(CHECKPOINT), self.checkpoint_json(g).as_bytes())
             }
             _ => Ok(()),
         }

@@ -2,10 +2,11 @@
 
 use std::io::Write;
 
+use super::checkpoint::CHECKPOINT;
 use super::dir::RunDir;
 use super::files::RunFiles;
 use crate::error::{Error, Result};
-use crate::experiment::fsutil::write_atomic;
+use crate::experiment::fsutil::{write_atomic, write_atomic_unsynced};
 use crate::experiment::lock::RunLock;
 
 /// Where a [`Runner`](super::Runner) writes its run folder.
@@ -50,6 +51,11 @@ impl Store {
     /// Writes (replaces) a whole file, atomically on disk.
     pub(super) fn write(&mut self, name: &str, text: String) -> Result<()> {
         match self {
+            // The checkpoint, rewritten every generation, is not flushed to disk each time
+            // (`write_atomic_unsynced` says why); every other file is.
+            Store::Dir { dir, .. } if name == CHECKPOINT => {
+                write_atomic_unsynced(&dir.file(name), text.as_bytes())
+            }
             Store::Dir { dir, .. } => write_atomic(&dir.file(name), text.as_bytes()),
             Store::Memory(files) => {
                 files.put(name, text);

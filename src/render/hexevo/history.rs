@@ -186,13 +186,19 @@ pub fn plot_morphology(
     path: &Path,
 ) -> Result<(), RenderError> {
     let ink = rgb(theme::text(dark).to_rgba8()[..3].try_into().expect("rgb"));
-    let page = rgb(theme::surround(dark).to_rgba8()[..3].try_into().expect("rgb"));
+    let page = rgb(theme::surround(dark).to_rgba8()[..3]
+        .try_into()
+        .expect("rgb"));
     super::study_plots::draw_png_on(width, height, path, page, |root, fs| {
         let e = |x: DrawingAreaErrorKind<_>| x.to_string();
         let font = |size: f64| ("sans-serif", size).into_font().color(&ink);
         let (head, body) = root.split_vertically(fs * 2.2);
-        head.draw(&Text::new(title.to_string(), (fs as i32, (fs * 0.5) as i32), font(fs * 1.1)))
-            .map_err(e)?;
+        head.draw(&Text::new(
+            title.to_string(),
+            (fs as i32, (fs * 0.5) as i32),
+            font(fs * 1.1),
+        ))
+        .map_err(e)?;
         let h = body.dim_in_pixel().1 as f64;
         let (strips, rest) = body.split_vertically(h * 0.36);
         let (angles, diversity) = rest.split_vertically(h * 0.44);
@@ -315,7 +321,6 @@ pub fn plot_morphology(
         Ok(())
     })
 }
-
 
 /// The frames of "play the line of descent": one per key step of `l` (evenly subsampled to
 /// at most `cap`; the first and last kept), the design on its own as in the lineage figure,
