@@ -2,6 +2,7 @@
 //!
 //! Pure Rust (glam, rand, rayon, serde): no GPU or UI crate.
 
+pub mod breeding;
 pub mod chromosome;
 pub mod evolution;
 pub mod fitness;
