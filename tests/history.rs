@@ -36,6 +36,16 @@ fn evolve(out: &Path, config: &Path, extra: &[&str]) {
     common::run::evolve(out, &args);
 }
 
+/// `hexevo evolve --resume DIR --generations N`, to success.
+fn resume(dir: &Path, generations: u32) {
+    hexevo()
+        .args(["evolve", "--resume"])
+        .arg(dir)
+        .args(["--generations", &generations.to_string()])
+        .assert()
+        .success();
+}
+
 fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
@@ -108,17 +118,7 @@ fn history_files_do_not_depend_on_threads_or_resuming() {
             .unwrap();
         file.write_all(b"3,1,0a").unwrap();
     }
-    let out = hexevo()
-        .args(["evolve", "--resume"])
-        .arg(&resumed)
-        .args(["--generations", "8"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    resume(&resumed, 8);
     for f in [LINEAGE_FILE, MORPHOLOGY_FILE, "generations.csv"] {
         let a = read(&one.join(f));
         assert_eq!(a, read(&two.join(f)), "{f}: 1 thread against 2");
@@ -162,17 +162,7 @@ fn an_older_folder_without_history_resumes_as_before_and_its_history_is_evolved_
     for f in [LINEAGE_FILE, MORPHOLOGY_FILE] {
         std::fs::remove_file(old.join(f)).unwrap();
     }
-    let out = hexevo()
-        .args(["evolve", "--resume"])
-        .arg(&old)
-        .args(["--generations", "6"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    resume(&old, 6);
     assert!(
         !old.join(LINEAGE_FILE).exists(),
         "an older folder is not given half a history"

@@ -29,6 +29,7 @@ mod serve;
 mod sim_cmds;
 mod study;
 mod sweep;
+mod sweep_figures;
 mod trace;
 
 use std::process::ExitCode;
