@@ -263,9 +263,12 @@ impl Runner {
         let p = &self.problem;
         let s = p.summarize(&g);
         self.robot_steps += s.robot_steps;
-        let [lineage, morphology] = history::rows_of(p, &g, s.best_index, parents);
-        self.store.append_row(LINEAGE_FILE, &lineage)?;
-        self.store.append_row(MORPHOLOGY_FILE, &morphology)?;
+        // An older folder without the history files gets none: nothing to summarise.
+        if self.store.keeps_history() {
+            let [lineage, morphology] = history::rows_of(p, &g, s.best_index, parents);
+            self.store.append_row(LINEAGE_FILE, &lineage)?;
+            self.store.append_row(MORPHOLOGY_FILE, &morphology)?;
+        }
         self.store.append_row("generations.csv", &csv_row(&s))?;
         let is_last = g.index + 1 >= p.ga.generations;
         if is_last || g.index % p.ga.checkpoint_every == 0 {

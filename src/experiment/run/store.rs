@@ -7,6 +7,7 @@ use super::dir::RunDir;
 use super::files::RunFiles;
 use crate::error::{Error, Result};
 use crate::experiment::fsutil::{write_atomic, write_atomic_unsynced};
+use crate::experiment::history::LINEAGE_FILE;
 use crate::experiment::lock::RunLock;
 
 /// Where a [`Runner`](super::Runner) writes its run folder.
@@ -24,6 +25,15 @@ pub(super) enum Store {
 }
 
 impl Store {
+    /// Whether the run keeps its history (`lineage.csv`, `morphology.csv`): in memory
+    /// always; on disk unless the folder is older than those files.
+    pub(super) fn keeps_history(&self) -> bool {
+        match self {
+            Store::Dir { appended, .. } => appended.iter().any(|(n, _)| *n == LINEAGE_FILE),
+            Store::Memory(_) => true,
+        }
+    }
+
     /// Appends one row to the appended file `name`; a folder without that file (an older
     /// one, without the history) is left as it is.
     pub(super) fn append_row(&mut self, name: &str, row: &str) -> Result<()> {
