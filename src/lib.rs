@@ -31,6 +31,7 @@ pub mod cli;
 pub mod error;
 pub mod experiment;
 pub mod ga;
+pub mod platform;
 pub mod render;
 pub mod sim;
 #[cfg(target_arch = "wasm32")]

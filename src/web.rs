@@ -1,7 +1,9 @@
-//! The studio in a browser page (wasm32 only): the desktop studio ([`crate::app`]) on
-//! eframe's web runner, the GA evolved in slices on the page's own thread within each
-//! frame's budget ([`crate::app::worker::FRAME_BUDGET`]), the run held in memory and
-//! downloaded from the Files window.
+//! The studio in a browser page (wasm32 only): the page's entry point. The desktop studio
+//! ([`crate::app`]), started the one way both start ([`crate::app::launch`]), on eframe's
+//! web runner; what differs in a page (the GA in a Web Worker or in slices between frames,
+//! downloads, the file picker) is [`crate::app::platform`]'s. The run is held in memory and
+//! downloaded from the Files window ([`crate::app::panels::files`]), whose actions the
+//! studio queues and this page serves.
 //!
 //! The page (`web/index.html`, built into `dist/` by `scripts/build-web.sh`) holds a
 //! `<canvas id="hexevo-canvas">`. Its address may name a run to start at once:
@@ -14,20 +16,14 @@
 //! the module's start to the first frame) and `data-first-frame-since-load-ms` (from the
 //! navigation to the first frame).
 
-use std::cell::RefCell;
-use std::rc::Rc;
-
 use wasm_bindgen::JsCast;
 
-use crate::app::files::{Mode as FileMode, Pick};
-use crate::app::settings::default_out;
-use crate::app::worker::Command;
-use crate::app::Action;
-use crate::app::{view, Settings, Studio, StudioApp};
-use crate::experiment::ExperimentConfig;
-
-/// The environment a page starts in (the desktop studio's default too).
-pub const DEFAULT_ENV: &str = "central-mountain";
+use crate::app::action::{EditorAction, LabAction};
+use crate::app::files::{Pick, PngRequest};
+use crate::app::launch::{self, Launch};
+use crate::app::panels::files::FilesView;
+use crate::app::platform::{download, pick_file, Picked};
+use crate::app::{Action, StudioApp, DEFAULT_ENV};
 
 /// The id of the page's canvas.
 pub const CANVAS_ID: &str = "hexevo-canvas";
@@ -142,7 +138,7 @@ fn show_no_gpu(why: &str) {
 pub fn start() {
     // The same module runs the page's GA worker (`worker.js`): a worker has no window.
     if web_sys::window().is_none() {
-        crate::app::page_worker::run_worker_scope();
+        crate::app::worker::scope::run_worker_scope();
         return;
     }
     let started = now_ms();
@@ -158,7 +154,16 @@ async fn run(started: f64) -> Result<(), String> {
         .map(|w| w.location().search().unwrap_or_default())
         .unwrap_or_default();
     let params = PageParams::parse(&query)?;
-    let mut studio = studio_for(&params).map_err(|e| e.to_string())?;
+    // The page's run is held in memory: its folder name only labels it, kept as it is.
+    let studio = launch::studio(&Launch {
+        env: Some(params.env.clone()),
+        seed: params.seed,
+        generations: params.generations,
+        out: None,
+        fresh_folders: false,
+        light: params.light.unwrap_or(false),
+    })
+    .map_err(|e| e.to_string())?;
     let canvas = document()
         .get_element_by_id(CANVAS_ID)
         .ok_or_else(|| format!("the page has no <canvas id=\"{CANVAS_ID}\">"))?
@@ -173,37 +178,26 @@ async fn run(started: f64) -> Result<(), String> {
             canvas,
             options,
             Box::new(move |cc| {
-                let gpu = cc.wgpu_render_state.clone().ok_or("no wgpu render state")?;
+                let gpu = cc
+                    .wgpu_render_state
+                    .as_ref()
+                    .ok_or("no wgpu render state")?;
                 set_body_data("backend", &format!("{:?}", gpu.adapter.get_info().backend));
-                view::ColonyGpu::install(&gpu);
                 // The theme chosen last time in this browser (its local storage), unless
                 // the address names one.
-                if let Some(r) = cc.storage.and_then(crate::app::remembered::load) {
-                    if params.light.is_none() {
-                        if let Some(dark) = r.dark {
-                            studio.dark = dark;
-                        }
-                    }
-                    studio.restore(r);
-                }
-                let ctx = cc.egui_ctx.clone();
-                studio.connect(move || ctx.request_repaint())?;
-                if params.autostart {
-                    studio.command(Command::Start);
-                }
+                let app = launch::start_app(studio, cc, params.light.is_none(), params.autostart)?;
                 Ok(Box::new(PageApp {
-                    app: StudioApp {
-                        studio,
-                        gpu: Some(gpu),
-                    },
+                    app,
                     started,
                     first_frame: true,
                     published: None,
                     files_open: false,
-                    inbox: Rc::default(),
-                    design_inbox: Rc::default(),
+                    files_view: None,
+                    inbox: Picked::default(),
+                    design_inbox: Picked::default(),
                     acted: 0,
                     figure: None,
+                    figures_queued: std::collections::VecDeque::new(),
                     message: None,
                     status_line: String::new(),
                 }))
@@ -219,30 +213,6 @@ async fn run(started: f64) -> Result<(), String> {
         })
 }
 
-/// The studio for the page's parameters: the shipped configuration, as `hexevo studio`
-/// starts from.
-fn studio_for(p: &PageParams) -> crate::error::Result<Studio> {
-    let base = ExperimentConfig::shipped();
-    let mut settings = Settings::of(&base, &p.env);
-    if let Some(s) = p.seed {
-        settings.seed = s;
-    }
-    if let Some(n) = p.generations {
-        settings.generations = n;
-    }
-    let (_, env) = settings.resolve(&base)?;
-    // The run is held in memory; the folder name only labels it.
-    let out = default_out(&env.name, settings.seed);
-    let mut studio = Studio::new(base, settings, out)?;
-    studio.dark = !p.light.unwrap_or(false);
-    // A page has no file system: saves are downloads, loads the file picker.
-    studio.set_file_mode(FileMode::Downloads);
-    Ok(studio)
-}
-
-/// A file the user picked, read into text: (file name, contents).
-type Picked = Rc<RefCell<Option<(String, String)>>>;
-
 /// The page's app: the studio, plus what only a page has (the Files window, the hidden
 /// CSV, the body's data attributes).
 struct PageApp {
@@ -252,13 +222,21 @@ struct PageApp {
     /// Length of the `generations.csv` last published to the page.
     published: Option<usize>,
     files_open: bool,
+    /// What the Files window showed when last open (built only while it is open; kept
+    /// for its fade-out once closed).
+    files_view: Option<FilesView>,
     inbox: Picked,
     /// A design file picked for the design lab's Load.
     design_inbox: Picked,
     /// How many `data-act`s were done.
     acted: u64,
-    /// The shown design's figure being drawn for "Download view.png".
-    figure: Option<crate::render::PendingImage>,
+    /// A figure being drawn for a download ("Download view.png"): its name and the GPU's
+    /// readback.
+    figure: Option<(String, crate::render::PendingImage)>,
+    /// Figures asked for while one was being drawn (a `data-act view-png`: the window's
+    /// button waits), drawn in turn.
+    figures_queued: std::collections::VecDeque<PngRequest>,
+    /// The Files window's message.
     message: Option<String>,
     /// The studio's status line as the body's `data-message` last said it.
     status_line: String,
@@ -267,7 +245,7 @@ struct PageApp {
 impl PageApp {
     /// Copies the live run's `generations.csv` into the page when it has grown.
     fn publish(&mut self) {
-        let Some(w) = &self.app.studio.live.worker else {
+        let Some(w) = &self.app.studio.live().worker else {
             return;
         };
         let len = w
@@ -286,166 +264,51 @@ impl PageApp {
         }
         set_body_data(
             "generations",
-            &self.app.studio.live.generations_done().to_string(),
+            &self.app.studio.live().generations_done().to_string(),
         );
         set_body_data("frame-stats", &self.app.studio.frame_stats_line());
         set_body_data("ga", w.runs_in());
     }
 
-    /// A file of the live run, if it has been written.
-    fn run_file(&self, name: &str) -> Option<String> {
-        let w = self.app.studio.live.worker.as_ref()?;
-        w.with_files(|f| f.get(name).map(str::to_owned)).flatten()
-    }
-
-    /// The run's file `name`; `best.json` before the run ends is the best design so far
-    /// (the latest generation's best, in best.json's form), so a class can keep it without
-    /// waiting for generation 511.
-    fn run_file_text(&self, name: &str) -> Option<String> {
-        self.run_file(name).or_else(|| self.best_so_far(name))
-    }
-
-    /// `best.json`'s form of the best design so far, while the run has not written its own.
-    fn best_so_far(&self, name: &str) -> Option<String> {
-        let live = &self.app.studio.live;
-        let b = live
-            .latest_best
-            .as_deref()
-            .filter(|_| name == "best.json")?;
-        Some(crate::experiment::design_file::design_json(
-            &b.chromosome,
-            &live.config,
-            Some(b.fitness),
-        ))
-    }
-
-    /// Whether the run file `name` can be downloaded now (written, or the best so far).
-    fn run_file_ready(&self, name: &str) -> bool {
-        let written = self
-            .app
-            .studio
-            .live
-            .worker
-            .as_ref()
-            .and_then(|w| w.with_files(|f| f.get(name).is_some()));
-        written == Some(true) || (name == "best.json" && self.app.studio.live.latest_best.is_some())
-    }
-
-    /// What the download button of run file `name` says on hover.
-    fn file_hover(&self, name: &str) -> String {
-        let written = self
-            .app
-            .studio
-            .live
-            .worker
-            .as_ref()
-            .and_then(|w| w.with_files(|f| f.get(name).is_some()));
-        match (name, written, self.app.studio.live.latest_best.as_deref()) {
-            ("best.json", Some(true), _) => "the run's final best design".into(),
-            ("best.json", _, Some(b)) => format!(
-                "the best design so far (generation {}'s best, fitness {:.1}); the final \
-                 best once the run ends",
-                b.generation, b.fitness
-            ),
-            ("best.json", _, None) => "the run's best design".into(),
-            _ => "one row per generation, as `hexevo evolve` writes it".into(),
-        }
-    }
-
-    fn files_ui(&mut self, ctx: &egui::Context) {
-        let mut open = self.files_open;
-        egui::Window::new("Files")
-            .open(&mut open)
-            // Over the colony view's top, clear of the Experiment panel.
-            .default_pos(egui::pos2(330.0, 70.0))
-            .resizable(false)
-            .show(ctx, |ui| {
-                ui.label("The run lives in this page: download its files to keep them.");
-                ui.horizontal(|ui| {
-                    for name in ["generations.csv", "best.json"] {
-                        // The file's text is fetched on a click only, not every frame.
-                        let b = ui
-                            .add_enabled(self.run_file_ready(name), egui::Button::new(format!("Download {name}")))
-                            .on_hover_ui(|ui| {
-                                ui.label(self.file_hover(name));
-                            })
-                            .on_disabled_hover_text("nothing to download before the first generation");
-                        if b.clicked() {
-                            if let Some(text) = self.run_file_text(name) {
-                                self.message = download(name, text.as_bytes(), "text/plain").err();
-                            }
-                        }
-                    }
-                    let shown = self.app.studio.shown.is_some();
-                    if ui
-                        .add_enabled(shown && self.figure.is_none(), egui::Button::new("Download view.png"))
-                        .on_hover_text(
-                            "the shown design's figure, as the desktop's Save PNG writes it \
-                             (1024 px: its trials' paths in its world, with the legend)",
-                        )
-                        .on_disabled_hover_text("nothing is shown yet (or the figure is being drawn)")
-                        .clicked()
-                    {
-                        self.start_figure(&ctx);
-                    }
-                });
-                ui.separator();
-                if ui
-                    .button("Open environment TOML…")
-                    .on_hover_text("an environment file, as `hexevo envs show FILE` reads it: a new run in it")
-                    .clicked()
-                {
-                    pick_file(".toml", self.inbox.clone());
-                }
-                if ui
-                    .button("Open generations.csv or best.json…")
-                    .on_hover_text("a run's files (from `hexevo evolve` or a download): browse its designs, read-only")
-                    .clicked()
-                {
-                    pick_file(".csv,.json", self.inbox.clone());
-                }
-                if let Some(m) = &self.message {
-                    ui.label(egui::RichText::new(m).weak());
-                }
-            });
-        self.files_open = open;
-    }
-
-    /// Starts drawing the shown design's figure (the desktop's Save PNG) on the page's GPU;
-    /// [`PageApp::take_figure`] downloads it once the GPU hands it back.
-    fn start_figure(&mut self, ctx: &egui::Context) {
-        let (Some(gpu), Some(fig)) = (&self.app.gpu, self.app.studio.export_figure()) else {
+    /// Starts drawing a figure the studio asked for (the desktop's Save PNG) on the page's
+    /// GPU; [`PageApp::take_figure`] downloads it once the GPU hands it back.
+    fn start_figure(&mut self, ctx: &egui::Context, r: PngRequest) {
+        let Some(gpu) = &self.app.gpu else {
             return;
         };
         let gc = crate::app::panels::export::gpu_context(gpu);
-        self.message =
-            match crate::render::Offscreen::new(&gc).start_render_figure(&fig, 1024, 1024) {
-                Ok(p) => {
-                    self.figure = Some(p);
-                    ctx.request_repaint();
-                    Some("drawing view.png…".into())
-                }
-                Err(e) => Some(format!("view.png: {e}")),
-            };
+        let name = r.name;
+        match crate::render::Offscreen::new(&gc).start_render_figure(&r.figure, r.size, r.size) {
+            Ok(p) => {
+                ctx.request_repaint();
+                self.message = Some(format!("drawing {name}…"));
+                self.figure = Some((name, p));
+            }
+            Err(e) => self.message = Some(format!("{name}: {e}")),
+        }
     }
 
-    /// Downloads the figure as `view.png` once its readback is in (looked at every frame
-    /// until then: a page cannot wait for the GPU).
+    /// Downloads the figure once its readback is in (looked at every frame until then: a
+    /// page cannot wait for the GPU).
     fn take_figure(&mut self, ctx: &egui::Context) {
-        let Some(p) = &mut self.figure else { return };
+        let Some((_, p)) = &mut self.figure else {
+            return;
+        };
         let Some(done) = p.try_take() else {
             ctx.request_repaint();
             return;
         };
-        self.figure = None;
+        let Some((name, _)) = self.figure.take() else {
+            return;
+        };
         let mut png = Vec::new();
         let encoded = done.map_err(|e| e.to_string()).and_then(|img| {
             img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
                 .map_err(|e| e.to_string())
         });
         self.message = match encoded {
-            Ok(()) => download("view.png", &png, "image/png").err(),
-            Err(e) => Some(format!("view.png: {e}")),
+            Ok(()) => download(&name, &png, "image/png").err(),
+            Err(e) => Some(format!("{name}: {e}")),
         };
     }
 
@@ -453,28 +316,23 @@ impl PageApp {
     /// test drives the page's saves this way; the canvas has no DOM buttons to click):
     /// `open-lab`, `save-design:NAME` (the lab's Download design under NAME),
     /// `edit-world`, `save-world:NAME` (the editor's Save to NAME), `view-png` (Files'
-    /// Download view.png), `toggle-theme`, `open-lesson:NAME` (the Lessons menu; the body's
+    /// Download view.png; asked while one is drawn, it is drawn next), `toggle-theme`, `open-lesson:NAME` (the Lessons menu; the body's
     /// `data-asking` says `discard` while the studio asks before leaving the run),
     /// `compare-everywhere` (Compare's Every environment) and `trace:G` (the generation
     /// view's Trace of generation G); the body's `data-message` is the status line. Each act
     /// done counts up the body's `data-acted`, so a caller sees the page go on after it.
-    fn take_act(&mut self, ctx: &egui::Context) {
+    fn take_act(&mut self) {
         let Some(act) = take_body_act() else {
             return;
         };
         let (what, arg) = act.split_once(':').unwrap_or((act.as_str(), ""));
-        if what == "view-png" {
-            self.start_figure(ctx);
-            self.acted += 1;
-            set_body_data("acted", &self.acted.to_string());
-            return;
-        }
         let gpu = self.app.gpu.clone();
         let studio = &mut self.app.studio;
         let action = match what {
             "open-lab" => Action::OpenLab(true),
+            "view-png" => Action::DownloadViewPng,
             "save-design" => {
-                studio.lab.path_field = arg.to_string();
+                studio.apply(Action::Lab(LabAction::SetPath(arg.to_string())), None);
                 Action::SaveDesign(arg.into())
             }
             "edit-world" => Action::EditWorld(true),
@@ -484,16 +342,16 @@ impl PageApp {
             "trace" => match arg.parse() {
                 Ok(g) => Action::TraceGeneration(g),
                 Err(_) => {
-                    studio.message = Some(format!("data-act {act:?}: expected trace:GENERATION"));
+                    studio.say(format!("data-act {act:?}: expected trace:GENERATION"));
                     return;
                 }
             },
             "save-world" => {
-                studio.editor.path = arg.to_string();
+                studio.apply(Action::Editor(EditorAction::SetPath(arg.to_string())), None);
                 Action::SaveWorld(arg.into())
             }
             _ => {
-                studio.message = Some(format!(
+                studio.say(format!(
                     "data-act {act:?}: expected open-lab, save-design:NAME, edit-world, save-world:NAME, view-png, toggle-theme, open-lesson:NAME, compare-everywhere or trace:GENERATION"
                 ));
                 return;
@@ -510,27 +368,48 @@ impl PageApp {
         set_body_data("acted", &self.acted.to_string());
     }
 
-    /// Offers the studio's saves as downloads and opens the file picker its loads asked
-    /// for ([`crate::app::files`]).
-    fn serve_files(&mut self) {
-        let files = self.app.studio.files_mut();
-        let (downloads, picks) = (files.take_downloads(), files.take_picks());
-        for d in downloads {
-            if let Err(e) = download(&d.name, &d.bytes, d.mime) {
-                self.app.studio.message = Some(e);
+    /// Offers the downloads the studio has queued. A failure is said on the studio's status
+    /// line, or, for the Files window's own downloads (`to_window`), as the window's
+    /// message, which a download that succeeds clears.
+    fn offer_downloads(&mut self, to_window: bool) {
+        for d in self.app.studio.files_mut().take_downloads() {
+            let offered = download(&d.name, &d.bytes, d.mime);
+            if to_window {
+                self.message = offered.err();
+            } else if let Err(e) = offered {
+                self.app.studio.say(e);
             }
         }
+    }
+
+    /// Offers the studio's saves as downloads, draws the PNGs it asked for (one at a time:
+    /// one asked for while another is drawn waits for it) and opens the file picker its
+    /// loads asked for ([`crate::app::files`]).
+    fn serve_files(&mut self, ctx: &egui::Context) {
+        self.offer_downloads(false);
+        let files = self.app.studio.files_mut();
+        let picks = files.take_picks();
+        self.figures_queued.extend(files.take_png_requests());
+        while self.figure.is_none() {
+            let Some(r) = self.figures_queued.pop_front() else {
+                break;
+            };
+            self.start_figure(ctx, r);
+        }
         for p in picks {
-            match p {
-                Pick::Design => pick_file(".json,.txt,.toml", self.design_inbox.clone()),
-            }
+            let inbox = match p {
+                Pick::Design => self.design_inbox.clone(),
+                Pick::Environment | Pick::Run => self.inbox.clone(),
+            };
+            pick_file(p.accept(), inbox);
         }
         if let Some((name, text)) = self.design_inbox.borrow_mut().take() {
             let studio = &mut self.app.studio;
-            studio.message = Some(match studio.load_design_text(&name, &text) {
+            let said = match studio.load_design_text(&name, &text) {
                 Ok(()) => format!("loaded the design from {name}"),
                 Err(e) => e.to_string(),
-            });
+            };
+            studio.say(said);
         }
     }
 
@@ -568,7 +447,7 @@ impl eframe::App for PageApp {
         }
         self.take_figure(&ctx);
         self.take_picked();
-        self.take_act(&ctx);
+        self.take_act();
         egui::Panel::top("hexevo-page").show(ui, |ui| {
             ui.horizontal(|ui| {
                 ui.toggle_value(&mut self.files_open, "Files")
@@ -584,62 +463,36 @@ impl eframe::App for PageApp {
             });
         });
         self.app.ui(ui, frame);
-        self.files_ui(&ctx);
-        self.serve_files();
+        // The window's view (its buttons' hover texts) only while it is open.
+        if self.files_open {
+            self.files_view = Some(FilesView::of(
+                self.app.studio.live(),
+                self.app.studio.shown().is_some(),
+                self.figure.is_some(),
+                self.message.clone(),
+            ));
+        }
+        let mut actions = Vec::new();
+        if let Some(view) = &self.files_view {
+            crate::app::panels::files::window(&ctx, &mut self.files_open, view, &mut actions);
+        }
+        if !actions.is_empty() {
+            // The studio's saves queued before are offered first: what the window's
+            // actions queue is then the window's own, its outcome the window's message.
+            self.offer_downloads(false);
+            let gpu = self.app.gpu.clone();
+            for a in actions {
+                self.app.studio.apply(a, gpu.as_ref());
+            }
+            self.offer_downloads(true);
+        }
+        self.serve_files(&ctx);
         self.publish();
         // The status line, for a test or a host page (the page's own is drawn on the canvas).
-        let line = self.app.studio.message.clone().unwrap_or_default();
+        let line = self.app.studio.message().unwrap_or_default().to_string();
         if line != self.status_line {
             set_body_data("message", &line);
             self.status_line = line;
         }
     }
-}
-
-/// Offers `bytes` to the user as a download named `name`.
-fn download(name: &str, bytes: &[u8], mime: &str) -> Result<(), String> {
-    let fail = |e: wasm_bindgen::JsValue| format!("{name}: download failed ({e:?})");
-    let parts = js_sys::Array::of1(&js_sys::Uint8Array::from(bytes));
-    let opts = web_sys::BlobPropertyBag::new();
-    opts.set_type(mime);
-    let blob =
-        web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &opts).map_err(fail)?;
-    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(fail)?;
-    let a = document()
-        .create_element("a")
-        .map_err(fail)?
-        .dyn_into::<web_sys::HtmlAnchorElement>()
-        .map_err(|_| format!("{name}: no <a>"))?;
-    a.set_href(&url);
-    a.set_download(name);
-    a.click();
-    web_sys::Url::revoke_object_url(&url).map_err(fail)
-}
-
-/// Opens the browser's file picker for `accept` (e.g. ".toml") and puts the picked file's
-/// name and text into `inbox` once read.
-fn pick_file(accept: &str, inbox: Picked) {
-    let Ok(input) = document()
-        .create_element("input")
-        .map(|e| e.unchecked_into::<web_sys::HtmlInputElement>())
-    else {
-        return;
-    };
-    input.set_type("file");
-    input.set_accept(accept);
-    let picked = input.clone();
-    let on_change = wasm_bindgen::closure::Closure::once_into_js(move || {
-        let Some(file) = picked.files().and_then(|l| l.get(0)) else {
-            return;
-        };
-        let name = file.name();
-        wasm_bindgen_futures::spawn_local(async move {
-            let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
-            if let Some(text) = text.ok().and_then(|t| t.as_string()) {
-                *inbox.borrow_mut() = Some((name, text));
-            }
-        });
-    });
-    input.set_onchange(Some(on_change.unchecked_ref()));
-    input.click();
 }

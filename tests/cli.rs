@@ -9,26 +9,13 @@ use serde_json::Value;
 
 mod common;
 use common::cli::hexevo;
+use common::designs::{seeker, seeker_bits, SEEKER_BITS};
 
 const SMALL: &str = "tests/fixtures/small.toml";
 
 fn json(out: &[u8]) -> Value {
     serde_json::from_slice(out)
         .unwrap_or_else(|e| panic!("not JSON ({e}): {}", String::from_utf8_lossy(out)))
-}
-
-/// A design that walks towards the UV light: front UV sensor on (slot 8, angle 0, range 31,
-/// gait straight), default gait right-7 (it turns nearly in place until it sees the light).
-fn seeker() -> String {
-    let mut bits = vec!['0'; 212];
-    bits[8] = '1';
-    // Range of slot 8: field [120 + 5*4, +5) = 31.
-    for b in &mut bits[140..145] {
-        *b = '1';
-    }
-    // Rule 8's gait [160 + 32, +4) = 0 (straight); default [208, 212) = 14 (right-7).
-    bits[208..212].copy_from_slice(&['1', '1', '1', '0']);
-    bits.into_iter().collect()
 }
 
 fn fail_with(cmd: &mut Command, needle: &str) -> String {
@@ -61,9 +48,18 @@ fn help_works_for_every_subcommand() {
     hexevo().arg("--help").assert().success();
 }
 
+/// The library's encoder writes the seeker as the bit string written out by hand, so the
+/// tests that compare a printed chromosome with [`SEEKER_BITS`] check the library against
+/// an independent value.
+#[test]
+fn the_seeker_encodes_to_its_hand_written_bits() {
+    assert_eq!(SEEKER_BITS.len(), 212);
+    assert_eq!(seeker().to_string(), SEEKER_BITS);
+}
+
 #[test]
 fn decode_in_words_and_json() {
-    let bits = seeker();
+    let bits = seeker_bits();
     hexevo().args(["decode", &bits]).assert().success().stdout(
         predicate::str::contains("default gait: right-7")
             .and(predicate::str::contains("sensors on: 1 (uv#8)")),
@@ -110,7 +106,7 @@ fn malformed_chromosomes_name_length_character_and_position() {
 
 #[test]
 fn simulate_is_deterministic_without_noise_and_jitter() {
-    let bits = seeker();
+    let bits = seeker_bits();
     let run = |seed: &str, quiet: bool| {
         let mut c = hexevo();
         c.args([
@@ -237,7 +233,7 @@ fn simulate_is_deterministic_without_noise_and_jitter() {
 
 #[test]
 fn simulate_and_sense_reject_colliding_poses() {
-    let bits = seeker();
+    let bits = seeker_bits();
     fail_with(
         hexevo().args([
             "simulate",
@@ -279,7 +275,7 @@ fn simulate_and_sense_reject_colliding_poses() {
 
 #[test]
 fn sense_reports_detections_rule_and_gait() {
-    let bits = seeker();
+    let bits = seeker_bits();
     let v = json(
         &hexevo()
             .args([
@@ -337,7 +333,7 @@ fn sense_reports_detections_rule_and_gait() {
 
 #[test]
 fn evaluate_reports_success_rate() {
-    let bits = seeker();
+    let bits = seeker_bits();
     let v = json(
         &hexevo()
             .args([

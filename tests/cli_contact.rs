@@ -13,6 +13,7 @@ use serde_json::Value;
 
 mod common;
 use common::cli::hexevo;
+use common::designs::seeker_bits;
 
 const SMALL: &str = "tests/fixtures/small.toml";
 
@@ -27,17 +28,6 @@ fn json(out: &[u8]) -> Value {
 
 fn text(b: &[u8]) -> String {
     String::from_utf8_lossy(b).into_owned()
-}
-
-/// A design that walks towards the UV light (front UV sensor, straight; default right-7).
-fn seeker() -> String {
-    let mut bits = vec!['0'; 212];
-    bits[8] = '1';
-    for b in &mut bits[140..145] {
-        *b = '1';
-    }
-    bits[208..212].copy_from_slice(&['1', '1', '1', '0']);
-    bits.into_iter().collect()
 }
 
 /// A 6-generation run of the small config in `dir`, returning its JSON summary.
@@ -103,7 +93,7 @@ fn every_command_ends_quietly_when_its_stdout_pipe_closes() {
     let run = tmp.path().join("run");
     small_run(&run, "2");
     let run_s = run.to_str().unwrap();
-    let bits = seeker();
+    let bits = seeker_bits();
     let cases: Vec<Vec<&str>> = vec![
         vec!["simulate", "--run", run_s, "--json"],
         vec!["simulate", "--run", run_s],
@@ -323,7 +313,13 @@ fn render_with_no_xdg_runtime_dir_prints_no_error() {
     let o = hexevo()
         .env_remove("XDG_RUNTIME_DIR")
         .env_remove("NODEVICE_SELECT")
-        .args(["render", "--chromosome", &seeker(), "--env", "double-ridge"])
+        .args([
+            "render",
+            "--chromosome",
+            &seeker_bits(),
+            "--env",
+            "double-ridge",
+        ])
         .args(["--width", "200", "--height", "200", "--out"])
         .arg(&out)
         .assert()
@@ -445,7 +441,7 @@ fn render_says_what_each_figure_needs() {
                 "--figure",
                 "6",
                 "--chromosome",
-                &seeker(),
+                &seeker_bits(),
                 "--env",
                 "double-ridge",
                 "--out",
@@ -513,7 +509,7 @@ fn simulate_prints_the_trajectory_table_its_help_promises() {
     let args = [
         "simulate",
         "--chromosome",
-        &seeker(),
+        &seeker_bits(),
         "--env",
         "central-mountain",
         "--no-noise",
@@ -587,7 +583,7 @@ fn simulate_prints_the_trajectory_table_its_help_promises() {
 fn decode_gives_angles_in_degrees_in_the_robot_frame_and_ranges_in_cm() {
     let out = text(
         &hexevo()
-            .args(["decode", &seeker()])
+            .args(["decode", &seeker_bits()])
             .assert()
             .success()
             .get_output()
@@ -617,7 +613,7 @@ fn sense_has_a_key_for_its_marks() {
             .args([
                 "sense",
                 "--chromosome",
-                &seeker(),
+                &seeker_bits(),
                 "--env",
                 "central-mountain",
                 "--pose",
@@ -661,7 +657,7 @@ fn decode_json_piped_into_encode_gives_back_the_bits() {
         .collect();
     chromosomes.push("0".repeat(212));
     chromosomes.push("1".repeat(212));
-    chromosomes.push(seeker());
+    chromosomes.push(seeker_bits());
     for bits in chromosomes {
         let j = hexevo()
             .args(["decode", &bits, "--json"])
@@ -704,7 +700,7 @@ fn encode_help_documents_a_toml_format_that_works() {
         .arg(&p)
         .assert()
         .success()
-        .stdout(format!("{}\n", seeker()));
+        .stdout(format!("{}\n", seeker_bits()));
     for needle in [
         "angle_deg",
         "clockwise",
@@ -739,7 +735,7 @@ fn encode_rejects_bad_designs_in_one_line() {
     let base = "default_gait = \"right-7\"\n[[sensors]]\nslot = 8\nkind = \"uv\"\nangle_deg = 0\nrange = 434\ngait = \"straight\"\n";
     encode_stdin(base)
         .success()
-        .stdout(format!("{}\n", seeker()));
+        .stdout(format!("{}\n", seeker_bits()));
     let cases = [
         (
             "gait = \"straight\"",

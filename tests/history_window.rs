@@ -41,7 +41,8 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
     let run = cli_run(tmp.path());
     let mut h = harness(studio(&tmp.path().join("live")));
     h.state_mut().open_run(&run).expect("open run");
-    h.state_mut().show_generation(9);
+    h.state_mut()
+        .apply(hexevo::app::Action::ShowGeneration(9), None);
     h.step();
     h.get_by_label("History").click();
     h.step();
@@ -50,7 +51,7 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
     h.get_by_label("Load history").click();
     h.step();
     step_until(&mut h, "the history", |s| {
-        s.history.loaded.is_some() && s.history.job.is_none()
+        s.history().loaded.is_some() && s.history().job.is_none()
     });
     h.step();
 
@@ -58,7 +59,7 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
     let rd = RunDir::open(&run).unwrap();
     let hist = history::read_dir(&rd, &mut |_, _| {}).unwrap();
     let want = Lineage::of(&hist, resolve(&hist.pedigree, Some(9), None).unwrap());
-    let got = h.state().history.loaded.as_ref().unwrap().lineage.clone();
+    let got = h.state().history().loaded.as_ref().unwrap().lineage.clone();
     assert_eq!(got, want);
     let last = &want.line[want.key_steps.last().unwrap().at];
     assert!(
@@ -86,9 +87,9 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
     h.step();
     h.step();
     let s = h.state();
-    assert!(s.lab.open, "the ancestor is shown in the design lab");
-    assert_eq!(s.lab.chromosome.to_string(), first.chromosome);
-    assert_eq!(s.history.step, 0);
+    assert!(s.lab().open, "the ancestor is shown in the design lab");
+    assert_eq!(s.lab().chromosome.to_string(), first.chromosome);
+    assert_eq!(s.history().step, 0);
 
     // The other parent of a bred step (the tree's other branch) is shown the same way.
     let bred = want
@@ -108,7 +109,7 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
     };
     h.state_mut().apply(Action::ShowIndividual(who), None);
     h.step();
-    assert_eq!(h.state().lab.chromosome, hist.pedigree.chromosome(who));
+    assert_eq!(h.state().lab().chromosome, hist.pedigree.chromosome(who));
     assert!(
         h.query_all_by(|n| n.label().is_some_and(|l| l == format!("#{other}")))
             .next()
@@ -119,27 +120,32 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
     // Play the line of descent: it walks the key steps in order, then stops at the last.
     h.state_mut().apply(Action::PlayDescent(true), None);
     let n = want.key_steps.len();
-    let mut seen = vec![h.state().history.step];
+    let mut seen = vec![h.state().history().step];
     step_until(&mut h, "the line to play to its end", |s| {
-        s.history.playing.is_none()
+        s.history().playing.is_none()
     });
-    seen.push(h.state().history.step);
+    seen.push(h.state().history().step);
     assert_eq!(*seen.last().unwrap(), n - 1);
-    assert_eq!(h.state().lab.chromosome.to_string(), last.chromosome);
+    assert_eq!(h.state().lab().chromosome.to_string(), last.chromosome);
 
     // Export: the pictures the commands make, pixel for pixel.
     let export = tmp.path().join("export");
-    h.state_mut().history.export_dir = export.display().to_string();
+    h.state_mut().apply(
+        hexevo::app::Action::History(hexevo::app::action::HistoryAction::SetExportDir(
+            export.display().to_string(),
+        )),
+        None,
+    );
     h.step();
     // The button is there (below the fold of the scrolled window); its action:
     let _ = h.get_by_label("Export PNGs and GIF");
     h.state_mut().apply(Action::ExportHistory, None);
     h.step();
-    step_until(&mut h, "the export", |s| s.history.export_job.is_none());
-    let said = h.state().message.clone().unwrap_or_default();
+    step_until(&mut h, "the export", |s| s.history().export_job.is_none());
+    let said = h.state().message().map(str::to_string).unwrap_or_default();
     assert!(said.starts_with("wrote "), "{said}");
     // In the studio's theme.
-    let theme: &[&str] = if h.state().dark { &["--dark"] } else { &[] };
+    let theme: &[&str] = if h.state().dark() { &["--dark"] } else { &[] };
     let cli = tmp.path().join("cli-lineage.png");
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
         .args(["lineage", "--generation", "9", "--run"])
@@ -171,13 +177,14 @@ fn the_history_window_shows_the_runs_lineage_and_morphology() {
 
     // Another generation's lineage (the lab closed: the view shows the run again).
     h.state_mut().apply(Action::OpenLab(false), None);
-    h.state_mut().show_generation(4);
+    h.state_mut()
+        .apply(hexevo::app::Action::ShowGeneration(4), None);
     h.step();
     h.get_by_label("Lineage of generation 4").click();
     h.step();
     step_until(&mut h, "the lineage of generation 4", |s| {
-        s.history.job.is_none()
-            && s.history
+        s.history().job.is_none()
+            && s.history()
                 .loaded
                 .as_ref()
                 .is_some_and(|l| l.lineage.individual.generation == 4)
@@ -197,16 +204,19 @@ fn the_history_window_evolves_an_older_folder_again() {
     }
     let mut h = harness(studio(&tmp.path().join("live")));
     h.state_mut().open_run(&run).expect("open run");
-    h.state_mut().history.open = true;
+    h.state_mut().apply(
+        hexevo::app::Action::History(hexevo::app::action::HistoryAction::Open(true)),
+        None,
+    );
     h.step();
     h.state_mut().apply(Action::LoadHistory, None);
     step_until(&mut h, "the history", |s| {
-        s.history.loaded.is_some() && s.history.job.is_none()
+        s.history().loaded.is_some() && s.history().job.is_none()
     });
-    let l = h.state().history.loaded.as_ref().unwrap();
+    let l = h.state().history().loaded.as_ref().unwrap();
     assert!(l.history.recomputed);
     assert_eq!(l.history.lineage, recorded.lineage);
-    let said = h.state().message.clone().unwrap_or_default();
+    let said = h.state().message().map(str::to_string).unwrap_or_default();
     assert!(
         said.contains("evolved again: the folder has no lineage.csv"),
         "{said}"
@@ -222,18 +232,21 @@ fn the_history_window_in_both_themes() {
     let run = cli_run(&fixed);
     let mut h = gpu_harness(studio(&tmp.path().join("live")), [1280.0, 800.0]);
     h.state_mut().open_run(&run).expect("open run");
-    h.state_mut().show_generation(11);
-    h.state_mut().history.open = true;
+    h.state_mut()
+        .apply(hexevo::app::Action::ShowGeneration(11), None);
+    h.state_mut().apply(
+        hexevo::app::Action::History(hexevo::app::action::HistoryAction::Open(true)),
+        None,
+    );
     h.step();
     h.state_mut().apply(Action::LoadHistory, None);
     step_until(&mut h, "the history", |s| {
-        s.history.loaded.is_some() && s.history.job.is_none()
+        s.history().loaded.is_some() && s.history().job.is_none()
     });
-    h.state_mut().replay.playing = false;
-    let shown = h.state().shown.clone();
-    h.state_mut().replay.hold_at_end(shown.as_ref());
+    common::studio::hold_at_end(&mut h);
     // The status line says how long the load took: not part of the look.
-    h.state_mut().message = None;
+    h.state_mut()
+        .apply(hexevo::app::Action::SetMessage(None), None);
     h.remove_cursor();
     check_both_themes(&mut h, "studio_history");
     drop(h);

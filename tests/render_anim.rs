@@ -14,7 +14,7 @@ use hexevo::experiment::RunDir;
 use hexevo::render::animation::{
     even_indices, render_frame, replay_frames, timelapse_frames, AnimationStyle, TimelapseTrials,
 };
-use hexevo::render::build::{pose_of, PathColoring};
+use hexevo::render::build::PathColoring;
 use hexevo::render::figures::{record_trials, DesignView};
 use hexevo::render::{GpuContext, Offscreen};
 use image::{AnimationDecoder, RgbaImage};
@@ -214,7 +214,7 @@ fn replay_frames_follow_the_trial_step_by_step() {
     for (f, &k) in frames.iter().zip(&steps) {
         assert_eq!(f.scene.robots.len(), 1);
         let r = &f.scene.robots[0];
-        assert_eq!(r.pose, pose_of(&t.frames[k].pose), "step {k}");
+        assert_eq!(r.pose, t.frames[k].pose, "step {k}");
         assert!(r.sensors.len() <= sensors);
         assert!(
             f.caption

@@ -9,7 +9,8 @@ use common::pixels::{assert_colony, colony};
 use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::ga::Chromosome;
 use hexevo::render::build::{build_scene, SceneInput};
-use hexevo::render::scene::{SensorKind as RKind, SensorShape};
+use hexevo::render::colony::{drawn_block, SensorShape};
+use hexevo::sim::SensorKind as RKind;
 use hexevo::sim::{record_trial, TrialKey, TrialOptions};
 
 /// Front UV sensor (slot 8) at angle 10, range gene 20; front-left feeler (slot 0) at 330.
@@ -40,32 +41,22 @@ fn scene_from_a_trial_has_its_blocks_cones_and_path() {
     let opts = TrialOptions::training(&profile);
     let t = record_trial(&world, &env, &design, &TrialKey::fresh(5, 0), &opts);
     let trials = [t.clone()];
-    let scene = build_scene(&SceneInput {
-        world: &world,
-        nominal_blocks: &env.blocks,
-        trials: &trials,
-        trial: 0,
-        frame: 0,
-        design: Some(&design),
-        highlight_slot: None,
-        population: None,
-        dark: false,
-        coloring: Default::default(),
-        split_at_frame: false,
-    });
+    let scene = build_scene(
+        &SceneInput::new(&world, &env.blocks)
+            .trials(&trials)
+            .design(Some(&design)),
+    );
     // The blocks as placed in that trial (jittered), not the nominal ones.
     assert_eq!(scene.blocks.len(), 8);
     for (b, sb) in t.blocks.iter().zip(&scene.blocks) {
+        let (center, side) = drawn_block(sb);
         assert!(
-            (sb.center.x as f64 - b.center.x).abs() < 1e-4
-                && (sb.center.y as f64 - b.center.y).abs() < 1e-4
+            (center.x as f64 - b.center.x).abs() < 1e-4
+                && (center.y as f64 - b.center.y).abs() < 1e-4
         );
-        assert_eq!(sb.side, 30.0);
+        assert_eq!(side, 30.0);
     }
-    assert_ne!(
-        scene.blocks[0].center.x as f64, env.blocks[0][0],
-        "jittered"
-    );
+    assert_ne!(scene.blocks[0].center.x, env.blocks[0][0], "jittered");
     // The path has every point of the trajectory, in colony coordinates.
     let path = scene.paths.last().expect("a path");
     assert_eq!(path.points.len(), t.frames.len());
@@ -76,7 +67,7 @@ fn scene_from_a_trial_has_its_blocks_cones_and_path() {
     }
     // The robot at the start with one cone (range 14 * 20, spread 30, angle 10) and a feeler.
     let robot = &scene.robots[0];
-    assert!((robot.pose.x as f64 - t.frames[0].pose.pos.x).abs() < 1e-4);
+    assert!((robot.pos().x as f64 - t.frames[0].pose.pos.x).abs() < 1e-4);
     assert_eq!(robot.sensors.len(), 2);
     let cone = robot
         .sensors

@@ -23,10 +23,11 @@ use common::golden::{self, compare, TOLERANCE};
 use hexevo::experiment::{load_environment, ExperimentConfig};
 use hexevo::ga::Chromosome;
 use hexevo::render::build::PathColoring;
+use hexevo::render::colony::{ColonyScene as Scene, RobotStyle};
 use hexevo::render::figures::{design_panel, figure6, figure7, record_trials, DesignView};
-use hexevo::render::scene::{self as rs, RobotStyle, Scene, SensorKind};
 use hexevo::render::{self, demo, Figure, GpuContext, Offscreen};
 use hexevo::sim::Environment;
+use hexevo::sim::{Block, SensorKind};
 use image::RgbaImage;
 
 /// `hexevo render`'s default size.
@@ -132,8 +133,7 @@ fn fig7() -> Subject {
     );
     let f = figure7(&v, &train, &gap, 10);
     // `render --figure 7`'s default size: the width, and the height its two panels fill.
-    let mut m = hexevo::render::text::TextMeasure::default();
-    let h = f.fitted_height(FIG_SIZE, &mut |t, size| m.measure(t, size).x);
+    let h = f.fitted_height_for(FIG_SIZE);
     Subject::Figure(f, FIG_SIZE, h)
 }
 
@@ -226,10 +226,10 @@ const ALTERATIONS: &[Alteration] = &[
     ("a time-lapse outline", |s| {
         s.scenes_mut().into_iter().any(|sc| {
             let far = |i: usize| {
-                let p = sc.robots[i].pose.pos();
+                let p = sc.robots[i].pos();
                 (0..sc.robots.len())
                     .filter(|&j| j != i)
-                    .map(|j| (sc.robots[j].pose.pos() - p).length())
+                    .map(|j| (sc.robots[j].pos() - p).length())
                     .fold(f32::INFINITY, f32::min)
             };
             (0..sc.robots.len())
@@ -354,7 +354,8 @@ fn comparison_counts_rgb_per_region() {
 #[test]
 fn odd_size_readback() {
     let mut s = Scene::colony();
-    s.blocks.push(rs::Block::new(150.0, 150.0));
+    s.blocks
+        .push(Block::new(glam::DVec2::new(150.0, 150.0), 30.0));
     let img = Subject::Scene(Box::new(s), 203, 97).render();
     assert_eq!(img.dimensions(), (203, 97));
     // Centre pixel is the grey block, a corner is the white background.

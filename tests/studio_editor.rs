@@ -16,6 +16,7 @@ mod common;
 use common::cli::hexevo_output;
 use common::studio::{all_texts, has_text, step_until};
 
+use hexevo::app::action::EditorAction;
 use hexevo::app::editor::Item;
 use hexevo::app::view::{to_scene, to_screen};
 use hexevo::app::worker::RunState;
@@ -39,7 +40,7 @@ fn open_editor(h: &mut Harness<'static, Studio>) {
     h.get_by_label("Edit this world").click();
     h.step();
     h.step();
-    assert!(h.state().editor.active, "the editor is open");
+    assert!(h.state().editor().active, "the editor is open");
 }
 
 /// Where scene point `p` is on screen in the last frame.
@@ -85,7 +86,7 @@ fn editor_drag_a_block_and_the_goal_then_save() {
     let before = load_environment("central-mountain", &cfg).unwrap();
     let [bx, by] = before.blocks[3];
     let d = drag_block_3(&mut h, &before);
-    assert!(!h.state().editor.dragging(), "the drop ends the drag");
+    assert!(!h.state().editor().dragging(), "the drop ends the drag");
     // The goal, 20 points up.
     let g0 = cfg.colony.goal;
     let from = screen_of(&h, Vec2::new(g0[0] as f32, g0[1] as f32));
@@ -93,7 +94,12 @@ fn editor_drag_a_block_and_the_goal_then_save() {
     assert!(has_text(&h, "valid: the start area"), "{:?}", all_texts(&h));
 
     let file = tmp.path().join("edited.toml");
-    h.state_mut().editor.path = file.display().to_string();
+    h.state_mut().apply(
+        hexevo::app::Action::Editor(hexevo::app::action::EditorAction::SetPath(
+            file.display().to_string(),
+        )),
+        None,
+    );
     h.get_by_label("Save").click();
     h.step();
     let text = std::fs::read_to_string(&file).expect("saved");
@@ -165,24 +171,24 @@ fn editor_add_delete_undo_redo() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let mut h = harness(&tmp.path().join("run"));
     open_editor(&mut h);
-    let n = h.state().editor.draft.blocks.len();
+    let n = h.state().editor().draft.blocks.len();
     let world_blocks = |h: &Harness<'static, Studio>| h.state().env().blocks.len();
     h.get_by_label("Add block").click();
     h.step();
     h.step();
-    assert_eq!(h.state().editor.draft.blocks.len(), n + 1);
+    assert_eq!(h.state().editor().draft.blocks.len(), n + 1);
     assert_eq!(world_blocks(&h), n + 1, "the view shows the added block");
-    assert_eq!(h.state().editor.selected, Some(Item::Block(n)));
+    assert_eq!(h.state().editor().selected, Some(Item::Block(n)));
     assert_eq!(
-        h.state().editor.check(),
+        h.state().editor().check(),
         Ok(()),
         "it is placed where it is valid"
     );
-    let added = h.state().editor.draft.blocks[n];
+    let added = h.state().editor().draft.blocks[n];
     h.get_by_label("Delete block").click();
     h.step();
     h.step();
-    assert_eq!(h.state().editor.draft.blocks.len(), n);
+    assert_eq!(h.state().editor().draft.blocks.len(), n);
     assert_eq!(world_blocks(&h), n);
     // Ctrl+Z restores the deleted block, Ctrl+Shift+Z deletes it again, the Undo button
     // restores it once more.
@@ -190,32 +196,32 @@ fn editor_add_delete_undo_redo() {
     h.key_press_modifiers(ctrl, egui::Key::Z);
     h.step();
     h.step();
-    assert_eq!(h.state().editor.draft.blocks.len(), n + 1);
-    assert_eq!(h.state().editor.draft.blocks[n], added);
+    assert_eq!(h.state().editor().draft.blocks.len(), n + 1);
+    assert_eq!(h.state().editor().draft.blocks[n], added);
     assert_eq!(world_blocks(&h), n + 1);
     h.key_press_modifiers(ctrl | egui::Modifiers::SHIFT, egui::Key::Z);
     h.step();
     h.step();
-    assert_eq!(h.state().editor.draft.blocks.len(), n);
+    assert_eq!(h.state().editor().draft.blocks.len(), n);
     h.get_by_label("Undo").click();
     h.step();
     h.step();
-    assert_eq!(h.state().editor.draft.blocks.len(), n + 1);
+    assert_eq!(h.state().editor().draft.blocks.len(), n + 1);
     h.get_by_label("Redo").click();
     h.step();
-    assert_eq!(h.state().editor.draft.blocks.len(), n);
+    assert_eq!(h.state().editor().draft.blocks.len(), n);
     // Undo back to the start: the draft is central-mountain again.
-    while h.state().editor.can_undo() {
+    while h.state().editor().can_undo() {
         h.get_by_label("Undo").click();
         h.step();
     }
     let cfg = ExperimentConfig::shipped();
     let original = load_environment("central-mountain", &cfg).unwrap();
-    assert_eq!(h.state().editor.draft.blocks, original.blocks);
+    assert_eq!(h.state().editor().draft.blocks, original.blocks);
     // Done shows the run's world again.
     h.get_by_label("Done").click();
     h.step();
-    assert!(!h.state().editor.active);
+    assert!(!h.state().editor().active);
     assert_eq!(h.state().env(), &original);
 }
 
@@ -225,14 +231,19 @@ fn editor_invalid_placement_shows_the_message_and_is_not_saved() {
     let mut h = harness(&tmp.path().join("run"));
     open_editor(&mut h);
     let file = tmp.path().join("bad.toml");
-    h.state_mut().editor.path = file.display().to_string();
+    h.state_mut().apply(
+        hexevo::app::Action::Editor(hexevo::app::action::EditorAction::SetPath(
+            file.display().to_string(),
+        )),
+        None,
+    );
     // Block 1 (120, 135) dragged onto the start area (40, 150).
     let from = screen_of(&h, Vec2::new(120.0, 135.0));
     let to = screen_of(&h, Vec2::new(55.0, 150.0));
     drag(&mut h, from, to);
     let want = h
         .state()
-        .editor
+        .editor()
         .environment()
         .validate(
             &ExperimentConfig::shipped().colony,
@@ -246,7 +257,7 @@ fn editor_invalid_placement_shows_the_message_and_is_not_saved() {
         "the panel shows the validator's message: {:?}",
         all_texts(&h)
     );
-    assert_eq!(h.state().editor.invalid_item(), Some(Item::Block(1)));
+    assert_eq!(h.state().editor().invalid_item(), Some(Item::Block(1)));
     h.get_by_label("Save").click();
     h.step();
     h.get_by_label("Start a run in it").click();
@@ -257,10 +268,10 @@ fn editor_invalid_placement_shows_the_message_and_is_not_saved() {
     h.state_mut().apply(Action::RunInEditedWorld, None);
     assert!(!file.exists(), "nothing is written");
     assert_eq!(
-        h.state().editor.message.as_deref(),
+        h.state().editor().message.as_deref(),
         Some(format!("not saved: {want}").as_str())
     );
-    assert!(h.state().editor.active, "no run was started");
+    assert!(h.state().editor().active, "no run was started");
     h.step();
     // Undo puts the block back, and the message goes.
     h.key_press_modifiers(
@@ -269,7 +280,7 @@ fn editor_invalid_placement_shows_the_message_and_is_not_saved() {
     );
     h.step();
     h.step();
-    assert_eq!(h.state().editor.check(), Ok(()));
+    assert_eq!(h.state().editor().check(), Ok(()));
     assert!(!has_text(&h, "invalid:"));
 }
 
@@ -280,8 +291,10 @@ fn editor_start_a_run_in_it_equals_the_cli_in_the_saved_file() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let out = tmp.path().join("run");
     let mut s = studio(&out);
-    s.plan.settings.population = 16;
-    s.plan.settings.generations = 2;
+    let mut settings = s.plan().settings.clone();
+    settings.population = 16;
+    settings.generations = 2;
+    s.apply(Action::EditSettings(Box::new(settings)), None);
     s.connect(|| {}).expect("worker");
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])
@@ -290,21 +303,26 @@ fn editor_start_a_run_in_it_equals_the_cli_in_the_saved_file() {
     let from = screen_of(&h, Vec2::new(150.0, 105.0));
     drag(&mut h, from, from + egui::vec2(0.0, -30.0));
     let file = tmp.path().join("moved.toml");
-    h.state_mut().editor.path = file.display().to_string();
-    let edited = h.state().editor.environment();
+    h.state_mut().apply(
+        hexevo::app::Action::Editor(hexevo::app::action::EditorAction::SetPath(
+            file.display().to_string(),
+        )),
+        None,
+    );
+    let edited = h.state().editor().environment();
     assert_ne!(edited.blocks[0], [150.0, 105.0], "block 0 moved");
     h.get_by_label("Start a run in it").click();
     h.step();
     step_until(&mut h, "the run to finish", |s| {
-        s.live.state == RunState::Finished
+        s.live().state == RunState::Finished
     });
-    assert!(!h.state().editor.active, "the view shows the run");
+    assert!(!h.state().editor().active, "the view shows the run");
     assert_eq!(
         h.state().env(),
         &edited,
         "the world on show is the edited one"
     );
-    assert_eq!(h.state().live.run_dir.as_deref(), Some(out.as_path()));
+    assert_eq!(h.state().live().run_dir.as_deref(), Some(out.as_path()));
     assert_eq!(
         std::fs::read_to_string(out.join("environment.toml")).unwrap(),
         environment_toml(&edited)
@@ -344,13 +362,23 @@ fn editor_snapshots_in_both_themes() {
     let mut s = studio(Path::new("runs/editor-snapshot"));
     s.apply(Action::EditWorld(true), None);
     // Block 1 too close to the start area (invalid), block 6 selected.
-    s.editor.draft.blocks[1] = [70.0, 135.0];
-    s.editor.selected = Some(Item::Block(6));
+    s.apply(
+        Action::Editor(EditorAction::Move(
+            Item::Block(1),
+            glam::DVec2::new(70.0, 135.0),
+        )),
+        None,
+    );
+    s.apply(
+        Action::Editor(EditorAction::Select(Some(Item::Block(6)))),
+        None,
+    );
     s.apply(Action::WorldEdited, None);
     let mut h = common::studio::gpu_harness(s, [1280.0, 800.0]);
     let mut failures = Vec::new();
     for dark in [true, false] {
-        h.state_mut().dark = dark;
+        h.state_mut()
+            .apply(hexevo::app::Action::SetDark(dark), None);
         h.step();
         h.step();
         assert!(has_text(&h, "invalid: blocks[1]"), "{:?}", all_texts(&h));
@@ -370,39 +398,44 @@ fn editor_done_with_unsaved_edits_asks_first() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let mut h = harness(&tmp.path().join("run"));
     open_editor(&mut h);
-    let original = h.state().editor.draft.clone();
+    let original = h.state().editor().draft.clone();
     let from = screen_of(&h, Vec2::new(150.0, 105.0));
     drag(&mut h, from, from + egui::vec2(0.0, -30.0));
-    let edited = h.state().editor.draft.clone();
+    let edited = h.state().editor().draft.clone();
     assert_ne!(edited, original, "block 0 moved");
     h.get_by_label("Done").click();
     h.step();
     h.step();
     assert!(
-        h.state().editor.active,
+        h.state().editor().active,
         "Done with unsaved edits does not close"
     );
     assert!(has_text(&h, "are not saved"), "{:?}", all_texts(&h));
     h.get_by_label("Keep editing").click();
     h.step();
     h.step();
-    assert!(h.state().editor.active);
+    assert!(h.state().editor().active);
     assert_eq!(
-        h.state().editor.draft,
+        h.state().editor().draft,
         edited,
         "keep editing keeps the edits"
     );
     assert!(!has_text(&h, "are not saved"));
     // Save and close writes the edits, then closes.
     let file = tmp.path().join("kept.toml");
-    h.state_mut().editor.path = file.display().to_string();
+    h.state_mut().apply(
+        hexevo::app::Action::Editor(hexevo::app::action::EditorAction::SetPath(
+            file.display().to_string(),
+        )),
+        None,
+    );
     h.get_by_label("Done").click();
     h.step();
     h.step();
     h.get_by_label("Save and close").click();
     h.step();
     h.step();
-    assert!(!h.state().editor.active, "saved, then closed");
+    assert!(!h.state().editor().active, "saved, then closed");
     let cfg = ExperimentConfig::shipped();
     let saved = load_environment(file.to_str().unwrap(), &cfg).expect("the file loads");
     assert_eq!(saved.blocks, edited.blocks);
@@ -410,14 +443,14 @@ fn editor_done_with_unsaved_edits_asks_first() {
     open_editor(&mut h);
     let from = screen_of(&h, Vec2::new(150.0, 105.0));
     drag(&mut h, from, from + egui::vec2(0.0, 30.0));
-    assert!(h.state().editor.unsaved());
+    assert!(h.state().editor().unsaved());
     h.get_by_label("Done").click();
     h.step();
     h.step();
     h.get_by_label("Discard edits").click();
     h.step();
     h.step();
-    assert!(!h.state().editor.active);
+    assert!(!h.state().editor().active);
     assert_eq!(
         h.state().env().blocks,
         original.blocks,
@@ -433,19 +466,30 @@ fn editor_save_field_follows_the_world_and_overwriting_asks() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let mut h = harness(&tmp.path().join("run"));
     open_editor(&mut h);
-    assert_eq!(h.state().editor.path, "central-mountain-edited.toml");
+    assert_eq!(h.state().editor().path, "central-mountain-edited.toml");
     // Renaming the world renames the default file; a typed one is kept.
-    h.state_mut().editor.draft.name = "steep".into();
-    h.state_mut().editor.renamed("central-mountain");
-    assert_eq!(h.state().editor.path, "steep.toml");
-    h.state_mut().editor.draft.name = "central-mountain".into();
-    h.state_mut().editor.renamed("steep");
-    assert_eq!(h.state().editor.path, "central-mountain-edited.toml");
+    h.state_mut().apply(
+        hexevo::app::Action::Editor(hexevo::app::action::EditorAction::Rename("steep".into())),
+        None,
+    );
+    assert_eq!(h.state().editor().path, "steep.toml");
+    h.state_mut().apply(
+        hexevo::app::Action::Editor(hexevo::app::action::EditorAction::Rename(
+            "central-mountain".into(),
+        )),
+        None,
+    );
+    assert_eq!(h.state().editor().path, "central-mountain-edited.toml");
     // Edit, save to X, close.
     let from = screen_of(&h, Vec2::new(150.0, 105.0));
     drag(&mut h, from, from + egui::vec2(0.0, -30.0));
     let file = tmp.path().join("x.toml");
-    h.state_mut().editor.path = file.display().to_string();
+    h.state_mut().apply(
+        hexevo::app::Action::Editor(hexevo::app::action::EditorAction::SetPath(
+            file.display().to_string(),
+        )),
+        None,
+    );
     h.get_by_label("Save").click();
     h.step();
     h.step();
@@ -458,23 +502,38 @@ fn editor_save_field_follows_the_world_and_overwriting_asks() {
     h.step();
     h.step();
     assert!(
-        !h.state().editor.active,
+        !h.state().editor().active,
         "saved edits close without a question"
     );
 
     // Another world: its own save name, not the last one.
-    h.state_mut().plan.settings.env = "single-left-ridge".into();
+    {
+        let mut s = h.state().plan().settings.clone();
+        s.env = "single-left-ridge".into();
+        h.state_mut()
+            .apply(hexevo::app::Action::EditSettings(Box::new(s)), None);
+    }
     assert!(h.state_mut().apply_settings());
     open_editor(&mut h);
-    assert_eq!(h.state().editor.path, "single-left-ridge-edited.toml");
+    assert_eq!(h.state().editor().path, "single-left-ridge-edited.toml");
     h.get_by_label("Done").click();
     h.step();
     // The original world reopened and saved to X: asked, and Cancel keeps the file.
-    h.state_mut().plan.settings.env = "central-mountain".into();
+    {
+        let mut s = h.state().plan().settings.clone();
+        s.env = "central-mountain".into();
+        h.state_mut()
+            .apply(hexevo::app::Action::EditSettings(Box::new(s)), None);
+    }
     assert!(h.state_mut().apply_settings());
     open_editor(&mut h);
-    assert_eq!(h.state().editor.path, "central-mountain-edited.toml");
-    h.state_mut().editor.path = file.display().to_string();
+    assert_eq!(h.state().editor().path, "central-mountain-edited.toml");
+    h.state_mut().apply(
+        hexevo::app::Action::Editor(hexevo::app::action::EditorAction::SetPath(
+            file.display().to_string(),
+        )),
+        None,
+    );
     h.get_by_label("Save").click();
     h.step();
     h.step();
@@ -499,10 +558,15 @@ fn editor_save_field_follows_the_world_and_overwriting_asks() {
 
     // A world read from a file opens with that file as its save field, and saving writes
     // the edits back without asking.
-    h.state_mut().plan.settings.env = file.display().to_string();
+    {
+        let mut s = h.state().plan().settings.clone();
+        s.env = file.display().to_string();
+        h.state_mut()
+            .apply(hexevo::app::Action::EditSettings(Box::new(s)), None);
+    }
     assert!(h.state_mut().apply_settings());
     open_editor(&mut h);
-    assert_eq!(h.state().editor.path, file.display().to_string());
+    assert_eq!(h.state().editor().path, file.display().to_string());
     let from = screen_of(&h, Vec2::new(150.0, 105.0));
     drag(&mut h, from, from + egui::vec2(0.0, 30.0));
     h.get_by_label("Save").click();
@@ -511,7 +575,7 @@ fn editor_save_field_follows_the_world_and_overwriting_asks() {
     assert!(!has_text(&h, "already exists"));
     let cfg = ExperimentConfig::shipped();
     let back = load_environment(file.to_str().unwrap(), &cfg).unwrap();
-    assert_eq!(back.blocks, h.state().editor.draft.blocks);
+    assert_eq!(back.blocks, h.state().editor().draft.blocks);
 }
 
 /// In the page (issue 24 item 1) the editor's Save offers the world as a download of the
@@ -526,11 +590,16 @@ fn editor_in_the_page_saves_the_world_as_a_download() {
     let cfg = ExperimentConfig::shipped();
     let before = load_environment("central-mountain", &cfg).unwrap();
     drag_block_3(&mut h, &before);
-    h.state_mut().editor.path = "class-world.toml".into();
+    h.state_mut().apply(
+        hexevo::app::Action::Editor(hexevo::app::action::EditorAction::SetPath(
+            "class-world.toml".into(),
+        )),
+        None,
+    );
     h.get_by_label("Save").click();
     h.step();
     assert_eq!(
-        h.state().editor.message.as_deref(),
+        h.state().editor().message.as_deref(),
         Some("downloaded the world as class-world.toml")
     );
     let got = h.state_mut().files_mut().take_downloads();
@@ -542,7 +611,7 @@ fn editor_in_the_page_saves_the_world_as_a_download() {
     let saved = load_environment(file.to_str().unwrap(), &cfg).expect("the download loads");
     assert_eq!(
         saved,
-        h.state().editor.environment(),
+        h.state().editor().environment(),
         "the download is the draft"
     );
     assert_ne!(saved.blocks[3], before.blocks[3], "with the dragged block");

@@ -14,6 +14,7 @@ mod common;
 use common::cli::hexevo_output;
 use common::studio::step_until;
 
+use hexevo::app::action::LabAction;
 use hexevo::app::lab::LabEdit;
 use hexevo::app::{studio_from_args, Action, Automation, Studio, StudioArgs};
 use hexevo::experiment::design_file::encode_text;
@@ -87,7 +88,7 @@ fn open_lab(h: &mut Harness<'static, Studio>) {
     h.step();
     h.get_by_label("Open the design lab").click();
     h.step();
-    assert!(h.state().lab.open, "the lab opened");
+    assert!(h.state().lab().open, "the lab opened");
 }
 
 #[test]
@@ -96,26 +97,29 @@ fn lab_toggle_a_sensor_flips_its_bit_and_the_worker_recomputes_the_success_rate(
     // The open colony: a homing UV sensor reaches the goal there.
     let mut h = harness(&tmp.path().join("run"), "open");
     open_lab(&mut h);
-    h.state_mut().lab.chromosome = homing(false);
+    h.state_mut().apply(
+        hexevo::app::Action::Lab(hexevo::app::action::LabAction::SetDesign(homing(false))),
+        None,
+    );
     h.step();
-    step_until(&mut h, "the first result", |s| s.lab.is_current());
-    let before = h.state().lab.result.clone().expect("result");
+    step_until(&mut h, "the first result", |s| s.lab().is_current());
+    let before = h.state().lab().result.clone().expect("result");
     assert_eq!(before.evaluation.trials, 30, "30 fresh trials by default");
     assert_eq!(before.chromosome, homing(false));
     // The view shows the lab's design in its fresh trials.
-    let shown = h.state().shown.clone().expect("shown");
+    let shown = h.state().shown().cloned().expect("shown");
     assert_eq!(shown.chromosome, homing(false));
     assert_eq!(shown.trials.len(), 30);
 
     h.get_by_label("uv#8").click_accesskit();
     h.step();
     // The bit flips at once, on the UI thread, through the codec.
-    let c = h.state().lab.chromosome;
+    let c = h.state().lab().chromosome;
     assert!(c.bit(8), "enable bit of uv#8 set");
     assert_eq!(c, homing(true), "only that bit changed");
-    assert!(!h.state().lab.is_current(), "recomputation pending");
-    step_until(&mut h, "the recomputed result", |s| s.lab.is_current());
-    let after = h.state().lab.result.clone().expect("result");
+    assert!(!h.state().lab().is_current(), "recomputation pending");
+    step_until(&mut h, "the recomputed result", |s| s.lab().is_current());
+    let after = h.state().lab().result.clone().expect("result");
     assert!(after.id > before.id);
     assert_eq!(after.chromosome, homing(true));
     // The same fresh trials as `hexevo evaluate`: its numbers, before and after.
@@ -136,7 +140,7 @@ fn lab_toggle_a_sensor_flips_its_bit_and_the_worker_recomputes_the_success_rate(
         before.evaluation.success_rate,
         after.evaluation.success_rate
     );
-    assert_eq!(h.state().shown.as_ref().unwrap().chromosome, homing(true));
+    assert_eq!(h.state().shown().unwrap().chromosome, homing(true));
     // The panel says so.
     let text = format!("success {} of 30 fresh trials", after.evaluation.successes);
     assert!(
@@ -153,15 +157,16 @@ fn lab_a_newer_edit_supersedes_a_pending_computation() {
     // Several edits in successive frames, faster than the trials run: only the last
     // design's result is ever shown.
     for a in [10u16, 20, 30, 40] {
-        let s = h.state_mut();
-        s.lab.chromosome = homing(true);
-        s.lab.edit(LabEdit::Angle(8, a));
+        h.state_mut()
+            .apply(Action::Lab(LabAction::SetDesign(homing(true))), None);
+        h.state_mut()
+            .apply(Action::Lab(LabAction::Edit(LabEdit::Angle(8, a))), None);
         h.step();
     }
-    step_until(&mut h, "the result", |s| s.lab.is_current());
-    let r = h.state().lab.result.clone().unwrap();
+    step_until(&mut h, "the result", |s| s.lab().is_current());
+    let r = h.state().lab().result.clone().unwrap();
     assert_eq!(r.chromosome.decode().sensors[8].angle_deg, 40);
-    assert_eq!(h.state().shown.as_ref().unwrap().chromosome, r.chromosome);
+    assert_eq!(h.state().shown().unwrap().chromosome, r.chromosome);
 }
 
 #[test]
@@ -181,15 +186,18 @@ fn lab_evolve_from_design_holds_it_at_index_0_of_generation_0() {
         .build_ui_state(|ui, s: &mut Studio| s.ui(ui, None), s);
     open_lab(&mut h);
     let design = homing(true);
-    h.state_mut().lab.chromosome = design;
+    h.state_mut().apply(
+        hexevo::app::Action::Lab(hexevo::app::action::LabAction::SetDesign(design)),
+        None,
+    );
     h.step();
     h.get_by_label("Evolve from this design").click_accesskit();
     h.step();
     assert!(
-        !h.state().lab.open,
+        !h.state().lab().open,
         "the lab closes so the view follows the run"
     );
-    step_until(&mut h, "generation 0", |s| s.live.summaries.len() == 1);
+    step_until(&mut h, "generation 0", |s| s.live().summaries.len() == 1);
     // Read the run folder: config.toml records the rule, the checkpoint holds generation
     // 0 with the design at index 0.
     let dir = RunDir::open(&out).expect("run folder");
@@ -214,20 +222,20 @@ fn lab_evolve_from_design_holds_it_at_index_0_of_generation_0() {
     // The view follows the new run; reopening the lab keeps it aside, "Take the shown
     // design" copies it, and closing the lab shows it again.
     step_until(&mut h, "generation 0's best shown", |s| {
-        s.shown.as_ref().and_then(|s| s.generation) == Some(0)
+        s.shown().and_then(|s| s.generation) == Some(0)
     });
-    let best = h.state().shown.clone().unwrap().chromosome;
+    let best = h.state().shown().cloned().unwrap().chromosome;
     h.get_by_label("Open the design lab").click();
     h.step();
-    step_until(&mut h, "the lab's result", |s| s.lab.is_current());
-    assert_eq!(h.state().shown.as_ref().unwrap().generation, None);
+    step_until(&mut h, "the lab's result", |s| s.lab().is_current());
+    assert_eq!(h.state().shown().unwrap().generation, None);
     h.get_by_label("Take the shown design").click_accesskit();
     h.step();
-    assert_eq!(h.state().lab.chromosome, best);
+    assert_eq!(h.state().lab().chromosome, best);
     h.get_by_label("Close the design lab").click();
     h.step();
-    assert!(!h.state().lab.open);
-    assert_eq!(h.state().shown.as_ref().unwrap().generation, Some(0));
+    assert!(!h.state().lab().open);
+    assert_eq!(h.state().shown().unwrap().generation, Some(0));
 }
 
 #[test]
@@ -242,15 +250,23 @@ fn lab_save_and_load_round_trip_in_both_formats() {
     let cfg = ExperimentConfig::load(None).unwrap();
     for name in ["design.json", "design.txt"] {
         let p = tmp.path().join(name);
-        h.state_mut().lab.chromosome = c;
+        h.state_mut().apply(
+            hexevo::app::Action::Lab(hexevo::app::action::LabAction::SetDesign(c)),
+            None,
+        );
         h.state_mut().apply(Action::SaveDesign(p.clone()), None);
         assert_eq!(
-            h.state().message.as_deref(),
+            h.state().message(),
             Some(format!("saved the design to {}", p.display()).as_str())
         );
-        h.state_mut().lab.chromosome = Chromosome::default();
+        h.state_mut().apply(
+            hexevo::app::Action::Lab(hexevo::app::action::LabAction::SetDesign(
+                Chromosome::default(),
+            )),
+            None,
+        );
         h.state_mut().apply(Action::LoadDesign(p.clone()), None);
-        assert_eq!(h.state().lab.chromosome, c, "{name} round trip");
+        assert_eq!(h.state().lab().chromosome, c, "{name} round trip");
         // Formats the CLI reads: best.json through `encode`, the bits as a chromosome.
         let text = std::fs::read_to_string(&p).unwrap();
         if name.ends_with(".json") {
@@ -265,9 +281,9 @@ fn lab_save_and_load_round_trip_in_both_formats() {
     let bad = tmp.path().join("bad.txt");
     std::fs::write(&bad, "0101\n").unwrap();
     h.state_mut().apply(Action::LoadDesign(bad.clone()), None);
-    let m = h.state().message.clone().unwrap();
+    let m = h.state().message().map(str::to_string).unwrap();
     assert!(m.contains("bad.txt") && m.contains("212"), "{m}");
-    assert_eq!(h.state().lab.chromosome, c);
+    assert_eq!(h.state().lab().chromosome, c);
     // Loading a run's best.json (written by `evolve`).
     let run = tmp.path().join("cli");
     common::run::evolve(
@@ -277,7 +293,7 @@ fn lab_save_and_load_round_trip_in_both_formats() {
     let best = RunDir::open(&run).unwrap().curves().unwrap()[0].chromosome;
     h.state_mut()
         .apply(Action::LoadDesign(run.join("best.json")), None);
-    assert_eq!(h.state().lab.chromosome, best);
+    assert_eq!(h.state().lab().chromosome, best);
 }
 
 /// `hexevo evolve ARGS --out DIR` with the small config, asserting success.
@@ -456,32 +472,19 @@ fn lab_snapshots_in_both_themes() {
     ] {
         e.apply(&mut c);
     }
-    s.lab.chromosome = c;
+    s.apply(Action::Lab(LabAction::SetDesign(c)), None);
     let mut h = common::studio::gpu_harness(s, [1280.0, 800.0]);
     open_lab(&mut h);
     step_until(&mut h, "the result", |s| {
-        s.lab.is_current() && s.shown.is_some()
+        s.lab().is_current() && s.shown().is_some()
     });
-    h.state_mut().lab.picked = Some(8);
-    let shown = h.state().shown.clone();
-    h.state_mut().replay.playing = false;
-    h.state_mut().replay.hold_at_end(shown.as_ref());
+    h.state_mut().apply(
+        hexevo::app::Action::Lab(hexevo::app::action::LabAction::Pick(Some(8))),
+        None,
+    );
+    common::studio::hold_at_end(&mut h);
     h.remove_cursor();
-    for dark in [true, false] {
-        h.state_mut().dark = dark;
-        for _ in 0..3 {
-            h.step();
-        }
-        let img = h.render().expect("render");
-        let name = if dark {
-            "studio_lab_dark"
-        } else {
-            "studio_lab_light"
-        };
-        if let Err(m) = common::golden::check(name, &img) {
-            panic!("{m}");
-        }
-    }
+    common::studio::check_both_themes(&mut h, "studio_lab");
 }
 
 #[test]
@@ -494,11 +497,14 @@ fn lab_drag_a_cone_tip_and_a_knob_on_the_robot() {
     LabEdit::Enable(5, true).apply(&mut c);
     LabEdit::Angle(5, 90).apply(&mut c);
     LabEdit::Range(5, 5).apply(&mut c);
-    h.state_mut().lab.chromosome = c;
+    h.state_mut().apply(
+        hexevo::app::Action::Lab(hexevo::app::action::LabAction::SetDesign(c)),
+        None,
+    );
     h.step();
     h.step();
     let world = h.state().world().clone();
-    let rect = h.state().lab.canvas_rect.expect("canvas drawn");
+    let rect = h.state().lab().canvas_rect.expect("canvas drawn");
     let step = world.sensors.range_step;
     let cv = RobotCanvas::new(rect, world.robot.base_size, step * 31.0);
     let drag = |h: &mut Harness<'static, Studio>, from: egui::Pos2, to: egui::Pos2| {
@@ -516,7 +522,7 @@ fn lab_drag_a_cone_tip_and_a_knob_on_the_robot() {
     let hs = handles(&cv, &world, &c.decode(), 8);
     let to = hs.mount + RobotCanvas::dir(0.0) * (10.4 * step as f32 * cv.range_scale);
     drag(&mut h, hs.tip.unwrap(), to);
-    let d = h.state().lab.chromosome.decode();
+    let d = h.state().lab().chromosome.decode();
     assert_eq!(d.sensors[8].range_code, 10, "snapped to 140 cm");
     assert_eq!(
         d.sensors[8].angle_deg, 0,
@@ -526,7 +532,7 @@ fn lab_drag_a_cone_tip_and_a_knob_on_the_robot() {
     let hs = handles(&cv, &world, &d, 5);
     let to = hs.mount + RobotCanvas::dir(180.0) * 40.0;
     drag(&mut h, hs.knob, to);
-    let d2 = h.state().lab.chromosome.decode();
+    let d2 = h.state().lab().chromosome.decode();
     assert_eq!(d2.sensors[5].angle_deg, 180);
     assert_eq!(
         d2.sensors[8], d.sensors[8],
@@ -535,11 +541,11 @@ fn lab_drag_a_cone_tip_and_a_knob_on_the_robot() {
     // The bits are the codec's, and the worker recomputes for the dragged design.
     let mut want = d;
     want.sensors[5].angle_deg = 180;
-    assert_eq!(h.state().lab.chromosome.decode(), want);
-    step_until(&mut h, "the recomputed result", |s| s.lab.is_current());
+    assert_eq!(h.state().lab().chromosome.decode(), want);
+    step_until(&mut h, "the recomputed result", |s| s.lab().is_current());
     assert_eq!(
-        h.state().lab.result.as_ref().unwrap().chromosome,
-        h.state().lab.chromosome
+        h.state().lab().result.as_ref().unwrap().chromosome,
+        h.state().lab().chromosome
     );
 }
 
@@ -559,12 +565,12 @@ fn lab_opens_on_the_shown_design_and_keeps_its_edits() {
     open_lab(&mut h);
     h.step();
     assert_eq!(
-        h.state().lab.chromosome,
+        h.state().lab().chromosome,
         design,
         "the lab opens on the design on show"
     );
     let take = h.get_by_label("Take the shown design").rect();
-    let canvas = h.state().lab.canvas_rect.expect("the robot drawn");
+    let canvas = h.state().lab().canvas_rect.expect("the robot drawn");
     assert!(
         take.max.y <= canvas.min.y,
         "{take:?} above the robot {canvas:?}"
@@ -572,14 +578,17 @@ fn lab_opens_on_the_shown_design_and_keeps_its_edits() {
     let mut d = design.decode();
     d.sensors[1].enabled = false;
     let edited = Chromosome::encode(&d);
-    h.state_mut().lab.chromosome = edited;
+    h.state_mut().apply(
+        hexevo::app::Action::Lab(hexevo::app::action::LabAction::SetDesign(edited)),
+        None,
+    );
     h.get_by_label("Close the design lab").click();
     h.step();
     h.step();
-    assert!(!h.state().lab.open);
+    assert!(!h.state().lab().open);
     h.get_by_label("Open the design lab").click();
     h.step();
-    assert_eq!(h.state().lab.chromosome, edited, "the edits are kept");
+    assert_eq!(h.state().lab().chromosome, edited, "the edits are kept");
 }
 
 /// In the page (issue 24 item 1) Save design is a download of the same bytes the desktop
@@ -605,8 +614,16 @@ fn lab_in_the_page_saves_as_a_download_and_loads_from_the_picker() {
     open_lab(&mut h);
     let c = homing(true);
     let cfg = ExperimentConfig::load(None).unwrap();
-    h.state_mut().lab.chromosome = c;
-    h.state_mut().lab.path_field = "designs/mine.json".into();
+    h.state_mut().apply(
+        hexevo::app::Action::Lab(hexevo::app::action::LabAction::SetDesign(c)),
+        None,
+    );
+    h.state_mut().apply(
+        hexevo::app::Action::Lab(hexevo::app::action::LabAction::SetPath(
+            "designs/mine.json".into(),
+        )),
+        None,
+    );
     h.step();
     // The page's words on the button; the action it pushes is applied directly (a click
     // can miss while the lab's result moves the row).
@@ -615,7 +632,7 @@ fn lab_in_the_page_saves_as_a_download_and_loads_from_the_picker() {
         .apply(Action::SaveDesign("designs/mine.json".into()), None);
     h.step();
     assert_eq!(
-        h.state().message.as_deref(),
+        h.state().message(),
         Some("downloaded the design as mine.json")
     );
     let d = h.state_mut().files_mut().take_downloads();
@@ -636,19 +653,24 @@ fn lab_in_the_page_saves_as_a_download_and_loads_from_the_picker() {
     );
     assert!(!tmp.path().join("designs").exists(), "nothing written");
     // Load: the picker, then the picked text.
-    h.state_mut().lab.chromosome = Chromosome::default();
-    h.state_mut().lab.path_field.clear();
+    h.state_mut().apply(
+        hexevo::app::Action::Lab(hexevo::app::action::LabAction::SetDesign(
+            Chromosome::default(),
+        )),
+        None,
+    );
+    h.state_mut().apply(
+        hexevo::app::Action::Lab(hexevo::app::action::LabAction::SetPath(String::new())),
+        None,
+    );
     h.step();
     let _ = h.get_by_label("Load design…");
     h.state_mut().apply(Action::LoadDesign("".into()), None);
     h.step();
     assert_eq!(h.state_mut().files_mut().take_picks(), vec![Pick::Design]);
-    assert_eq!(
-        h.state().message.as_deref(),
-        Some("choose the design file to load")
-    );
+    assert_eq!(h.state().message(), Some("choose the design file to load"));
     h.state_mut().load_design_text("mine.json", &text).unwrap();
-    assert_eq!(h.state().lab.chromosome, c);
+    assert_eq!(h.state().lab().chromosome, c);
     let e = h.state_mut().load_design_text("x.txt", "0101").unwrap_err();
     assert!(e.to_string().contains("x.txt"), "{e}");
     // The studio keeps running: a frame after all this draws.
@@ -687,7 +709,7 @@ fn a_run_file_opened_alone_says_its_world_is_unknown_and_cannot_be_continued() {
     );
     h.state_mut().apply(Action::ContinueBrowsed(None), None);
     h.step();
-    assert_eq!(h.state().message.as_deref(), Some(CANNOT_CONTINUE_A_FILE));
+    assert_eq!(h.state().message(), Some(CANNOT_CONTINUE_A_FILE));
     assert!(h.state().browsing().is_some(), "still browsing the file");
-    assert_eq!(h.state().live.generations_done(), 0, "nothing restarted");
+    assert_eq!(h.state().live().generations_done(), 0, "nothing restarted");
 }

@@ -60,17 +60,20 @@ fn studio_lesson_menu_sets_world_design_and_text() {
         let cfg = ExperimentConfig::load(None).expect("config");
         let env = load_environment(&l.env, &cfg).expect("env");
         assert_eq!(s.env(), &env, "{name}: the world on show is the lesson's");
-        assert_eq!(s.plan.applied.env, l.env, "{name}: the next run is in it");
+        assert_eq!(s.plan().applied.env, l.env, "{name}: the next run is in it");
         let profile = l.profile.clone().unwrap_or(cfg.profile.clone());
-        assert_eq!(s.plan.applied.profile, profile);
-        let shown = s.shown.as_ref().expect("a design is shown");
+        assert_eq!(s.plan().applied.profile, profile);
+        let shown = s.shown().expect("a design is shown");
         assert_eq!(shown.chromosome, l.design, "{name}: the lesson's design");
         assert_eq!(shown.trials.len() as u32, cfg.trial.trials);
         // The trials are in the lesson's world and profile (reality-gap: 200 steps).
         let steps = cfg.noise_profile(&profile).expect("profile").steps as usize;
         assert!(shown.trials.iter().all(|t| t.frames.len() <= steps + 1));
         assert_eq!(shown.trials[0].blocks.len(), env.blocks.len());
-        assert_eq!(s.lessons.open.as_ref().map(|l| l.name.as_str()), Some(name));
+        assert_eq!(
+            s.lessons().open.as_ref().map(|l| l.name.as_str()),
+            Some(name)
+        );
         assert!(has_text(&h, &l.title), "{name}: the title is shown");
         assert!(has_text(&h, &l.try_[0]), "{name}: what to try is shown");
         assert!(has_text(&h, &l.watch[0]), "{name}: what to watch is shown");
@@ -79,19 +82,19 @@ fn studio_lesson_menu_sets_world_design_and_text() {
     h.get_by_label("Step").click();
     h.step();
     let t0 = Instant::now();
-    while h.state().live.summaries.is_empty() {
+    while h.state().live().summaries.is_empty() {
         assert!(t0.elapsed() < Duration::from_secs(120), "no generation");
         std::thread::sleep(Duration::from_millis(20));
         h.step();
     }
-    let p = h.state().live.problem.clone().expect("prepared");
+    let p = h.state().live().problem.clone().expect("prepared");
     assert_eq!(p.env.name, "central-mountain");
-    assert_eq!(h.state().live.config.profile, "reality-gap");
+    assert_eq!(h.state().live().config.profile, "reality-gap");
     // Closing the lesson keeps the world.
     h.get_by_label("Close").click();
     h.step();
     h.step();
-    assert!(h.state().lessons.open.is_none());
+    assert!(h.state().lessons().open.is_none());
     assert_eq!(h.state().env().name, "central-mountain");
     let gap = lesson("reality-gap").expect("lesson");
     assert!(!has_text(&h, &gap.try_[0]), "the lesson's text is gone");
@@ -106,14 +109,17 @@ fn studio_lesson_flag_opens_it_and_a_bad_name_is_an_error() {
     let s = studio_from_args(&a).expect("studio");
     assert_eq!(s.env().name, "single-left-ridge");
     assert_eq!(
-        s.shown.as_ref().map(|d| d.chromosome),
+        s.shown().map(|d| d.chromosome),
         Some(lesson("feeler-at-ridge").expect("lesson").design)
     );
-    assert!(!s.lessons.presenter);
+    assert!(!s.lessons().presenter);
     a.presenter = true;
     let s = studio_from_args(&a).expect("studio");
-    assert!(s.lessons.presenter, "--presenter starts in presenter mode");
-    assert_eq!(s.replay.speed, PRESENTER_REPLAY_SPEED, "in slow motion");
+    assert!(
+        s.lessons().presenter,
+        "--presenter starts in presenter mode"
+    );
+    assert_eq!(s.replay().speed, PRESENTER_REPLAY_SPEED, "in slow motion");
     a.lesson = Some("no-such-lesson".into());
     let e = studio_from_args(&a).err().expect("an error").to_string();
     assert!(
@@ -132,28 +138,28 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     h.step();
     h.state_mut().open_lesson("uv-homing").expect("lesson");
     h.step();
-    assert!(h.state().replay.playing, "a lesson's replay plays");
+    assert!(h.state().replay().playing, "a lesson's replay plays");
     h.key_press(egui::Key::Space);
     h.step();
-    assert!(!h.state().replay.playing, "Space holds it");
-    let f0 = h.state().replay.frame.floor();
+    assert!(!h.state().replay().playing, "Space holds it");
+    let f0 = h.state().replay().frame.floor();
     h.key_press(egui::Key::Space);
     h.step();
-    assert!(h.state().replay.playing, "Space plays it again");
+    assert!(h.state().replay().playing, "Space plays it again");
     h.key_press(egui::Key::Space);
     h.step();
     h.key_press(egui::Key::Home);
     h.step();
-    assert_eq!(h.state().replay.frame, 0.0);
+    assert_eq!(h.state().replay().frame, 0.0);
     for _ in 0..3 {
         h.key_press(egui::Key::ArrowRight);
         h.step();
     }
-    assert_eq!(h.state().replay.frame, 3.0, "Right steps forward");
-    assert!(!h.state().replay.playing);
+    assert_eq!(h.state().replay().frame, 3.0, "Right steps forward");
+    assert!(!h.state().replay().playing);
     h.key_press(egui::Key::ArrowLeft);
     h.step();
-    assert_eq!(h.state().replay.frame, 2.0, "Left steps back");
+    assert_eq!(h.state().replay().frame, 2.0, "Left steps back");
     // Issue 21 item 5: every press counts, also when a frame holds several (10 presses
     // 20 ms apart arrive in one or two frames of a busy window).
     for _ in 0..10 {
@@ -161,7 +167,7 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     }
     h.step();
     assert_eq!(
-        h.state().replay.frame,
+        h.state().replay().frame,
         12.0,
         "ten presses in one frame, ten steps"
     );
@@ -170,24 +176,21 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     }
     h.key_press(egui::Key::ArrowRight);
     h.step();
-    assert_eq!(h.state().replay.frame, 9.0, "four back and one forward");
+    assert_eq!(h.state().replay().frame, 9.0, "four back and one forward");
     h.key_press(egui::Key::Space);
     h.key_press(egui::Key::Space);
     h.step();
     assert!(
-        !h.state().replay.playing,
+        !h.state().replay().playing,
         "Space twice in a frame plays and holds"
     );
     h.key_press(egui::Key::End);
     h.step();
-    let last = h.state().shown.as_ref().expect("shown").trials[0]
-        .frames
-        .len()
-        - 1;
-    assert_eq!(h.state().replay.frame, last as f32);
+    let last = h.state().shown().expect("shown").trials[0].frames.len() - 1;
+    assert_eq!(h.state().replay().frame, last as f32);
     h.key_press(egui::Key::ArrowRight);
     h.step();
-    assert_eq!(h.state().replay.frame, last as f32, "clamped at the end");
+    assert_eq!(h.state().replay().frame, last as f32, "clamped at the end");
     assert!(f0 >= 0.0);
 
     // `?` lists the shortcuts; Esc closes the list.
@@ -195,7 +198,7 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     h.key_press(egui::Key::Questionmark);
     h.step();
     h.step();
-    assert!(h.state().lessons.shortcuts_open);
+    assert!(h.state().lessons().shortcuts_open);
     for t in [
         "Space",
         "play / hold the replay",
@@ -210,11 +213,11 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     h.key_press(egui::Key::Escape);
     h.step();
     h.step();
-    assert!(!h.state().lessons.shortcuts_open);
+    assert!(!h.state().lessons().shortcuts_open);
     assert!(!has_text(&h, "replay one step back"));
 
     // P: presenter mode.
-    let speed = h.state().replay.speed;
+    let speed = h.state().replay().speed;
     assert!(has_text(&h, "Experiment"));
     let size = |h: &Harness<'static, Studio>| {
         h.ctx
@@ -228,8 +231,8 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     h.key_press(egui::Key::P);
     h.step();
     h.step();
-    assert!(h.state().lessons.presenter);
-    assert_eq!(h.state().replay.speed, PRESENTER_REPLAY_SPEED);
+    assert!(h.state().lessons().presenter);
+    assert_eq!(h.state().replay().speed, PRESENTER_REPLAY_SPEED);
     assert!(!has_text(&h, "Experiment"), "the side panels are hidden");
     assert!(!has_text(&h, "Colony view legend"));
     assert!(has_text(&h, "One UV sensor homing"), "the lesson stays");
@@ -240,21 +243,21 @@ fn studio_shortcuts_play_step_help_and_presenter() {
     h.key_press(egui::Key::Escape);
     h.step();
     h.step();
-    assert!(!h.state().lessons.presenter, "Esc leaves presenter mode");
-    assert_eq!(h.state().replay.speed, speed, "the speed is given back");
+    assert!(!h.state().lessons().presenter, "Esc leaves presenter mode");
+    assert_eq!(h.state().replay().speed, speed, "the speed is given back");
     assert!((size(&h) - body).abs() < 1e-3);
     assert!(has_text(&h, "Experiment"));
 
     // A text field keeps its keys: Space typed into the seed field does not hold the replay.
     h.key_press(egui::Key::Space);
     h.step();
-    let playing = h.state().replay.playing;
+    let playing = h.state().replay().playing;
     h.get_by_label("or TOML file").click();
     h.step();
     h.key_press(egui::Key::Space);
     h.step();
     assert_eq!(
-        h.state().replay.playing,
+        h.state().replay().playing,
         playing,
         "Space went to the text field"
     );
@@ -320,24 +323,36 @@ fn studio_every_control_has_a_tooltip() {
     };
     check(&mut h, "idle");
     // An edited setting shows Apply and Revert.
-    h.state_mut().plan.settings.seed = 2;
+    {
+        let mut s = h.state().plan().settings.clone();
+        s.seed = 2;
+        h.state_mut()
+            .apply(hexevo::app::Action::EditSettings(Box::new(s)), None);
+    }
     check(&mut h, "edited settings");
-    h.state_mut().plan.settings.seed = 1;
+    {
+        let mut s = h.state().plan().settings.clone();
+        s.seed = 1;
+        h.state_mut()
+            .apply(hexevo::app::Action::EditSettings(Box::new(s)), None);
+    }
     h.get_by_label("Step").click();
     h.step();
     let t0 = Instant::now();
-    while !(h.state().live.state == RunState::Paused && h.state().shown.is_some()) {
+    while !(h.state().live().state == RunState::Paused && h.state().shown().is_some()) {
         assert!(t0.elapsed() < Duration::from_secs(120), "no generation");
         std::thread::sleep(Duration::from_millis(20));
         h.step();
     }
     check(&mut h, "a generation shown");
-    h.state_mut()
-        .set_pace(hexevo::app::worker::Pace::PerSecond(2.0));
+    h.state_mut().apply(
+        hexevo::app::Action::SetPace(hexevo::app::worker::Pace::PerSecond(2.0)),
+        None,
+    );
     check(&mut h, "a pace rate");
     h.state_mut().open_run(&cli).expect("open");
     check(&mut h, "browsing");
-    h.state_mut().back_to_live();
+    h.state_mut().apply(hexevo::app::Action::BackToLive, None);
     h.state_mut().open_lesson("uv-homing").expect("lesson");
     check(&mut h, "a lesson");
     h.get_by_label("Lessons").click();
@@ -345,7 +360,8 @@ fn studio_every_control_has_a_tooltip() {
     h.key_press(egui::Key::Escape);
     h.key_press(egui::Key::Questionmark);
     check(&mut h, "the shortcuts window");
-    h.state_mut().set_presenter(true);
+    h.state_mut()
+        .apply(hexevo::app::Action::SetPresenter(true), None);
     check(&mut h, "presenter mode");
 }
 
@@ -382,7 +398,7 @@ fn studio_remembers_the_last_folder() {
     a.open_lesson("uv-homing").expect("lesson");
     a.set_presenter(true);
     let mut storage = MemStorage::default();
-    remembered::save(&mut storage, &a.remembered);
+    remembered::save(&mut storage, a.remembered());
     let text = storage
         .0
         .get(remembered::STORAGE_KEY)
@@ -395,18 +411,18 @@ fn studio_remembers_the_last_folder() {
     );
 
     let mut b = studio_from_args(&args(&tmp.path().join("b"))).expect("studio");
-    assert_ne!(b.browser.path, cli.display().to_string());
+    assert_ne!(b.browser().path, cli.display().to_string());
     let r = remembered::load(&storage).expect("loads");
-    assert_eq!(r, a.remembered);
+    assert_eq!(&r, a.remembered());
     b.restore(r.clone());
-    assert_eq!(b.browser.path, cli.display().to_string());
-    assert!(b.lessons.open.is_none() && !b.lessons.presenter);
+    assert_eq!(b.browser().path, cli.display().to_string());
+    assert!(b.lessons().open.is_none() && !b.lessons().presenter);
     // The restored folder opens from the browser's field.
     let mut h = harness_of(b);
     h.step();
     h.get_by_label("Open").click();
     h.step();
-    assert!(h.state().browsing().is_some(), "{:?}", h.state().message);
+    assert!(h.state().browsing().is_some(), "{:?}", h.state().message());
 
     // A folder opened in this session (`--run`) wins over the remembered one, and is what
     // this session remembers.
@@ -419,8 +435,11 @@ fn studio_remembers_the_last_folder() {
     c_args.run = Some(other.clone());
     let mut c = studio_from_args(&c_args).expect("studio");
     c.restore(r);
-    assert_eq!(c.browser.path, other.display().to_string());
-    assert_eq!(c.remembered.last_folder, Some(other.display().to_string()));
+    assert_eq!(c.browser().path, other.display().to_string());
+    assert_eq!(
+        c.remembered().last_folder,
+        Some(other.display().to_string())
+    );
 
     // An unreadable value is ignored, not a failure.
     let mut junk = MemStorage::default();
@@ -439,7 +458,10 @@ fn studio_snapshots_of_the_main_panels_in_both_themes() {
     let mut a = args(std::path::Path::new("runs/snapshot"));
     a.lesson = Some("feeler-at-ridge".into());
     let mut studio = studio_from_args(&a).expect("studio");
-    studio.replay.hold_at_end(studio.shown.as_ref());
+    studio.apply(
+        hexevo::app::Action::Replay(hexevo::app::action::ReplayAction::Seek(true)),
+        None,
+    );
     let mut h = common::studio::gpu_harness(studio, [1280.0, 800.0]);
     let mut failures = Vec::new();
     for (name, dark, presenter) in [
@@ -447,10 +469,14 @@ fn studio_snapshots_of_the_main_panels_in_both_themes() {
         ("studio_lesson_light", false, false),
         ("studio_presenter_dark", true, true),
     ] {
-        h.state_mut().dark = dark;
-        h.state_mut().set_presenter(presenter);
-        let s = h.state_mut();
-        s.replay.hold_at_end(s.shown.as_ref());
+        h.state_mut()
+            .apply(hexevo::app::Action::SetDark(dark), None);
+        h.state_mut()
+            .apply(hexevo::app::Action::SetPresenter(presenter), None);
+        h.state_mut().apply(
+            hexevo::app::Action::Replay(hexevo::app::action::ReplayAction::Seek(true)),
+            None,
+        );
         for _ in 0..3 {
             h.step();
         }
@@ -472,8 +498,12 @@ fn studio_lesson_opens_on_its_trial_and_clears_the_selected_slot() {
     s.open_lesson("feeler-at-ridge").expect("lesson");
     let l = lesson("feeler-at-ridge").expect("lesson");
     assert_eq!(l.trial, 1);
-    assert_eq!(s.replay.trial, 1, "the replay opens on the lesson's trial");
-    let shown = s.shown.as_ref().expect("shown");
+    assert_eq!(
+        s.replay().trial,
+        1,
+        "the replay opens on the lesson's trial"
+    );
+    let shown = s.shown().expect("shown");
     assert!(
         shown.trials[1].outcome.reached_at.is_some(),
         "trial 1 reaches the goal, as the text says"
@@ -483,13 +513,14 @@ fn studio_lesson_opens_on_its_trial_and_clears_the_selected_slot() {
         "trial 0 misses (the reason the lesson names trial 1)"
     );
     s.apply(hexevo::app::Action::SelectSlot(Some(1)), None);
-    assert_eq!(s.selected_slot, Some(1));
+    assert_eq!(s.selected_slot(), Some(1));
     s.open_lesson("uv-homing").expect("lesson");
     assert_eq!(
-        s.selected_slot, None,
+        s.selected_slot(),
+        None,
         "no slot highlighted in the new design"
     );
-    assert_eq!(s.replay.trial, 0, "uv-homing names no trial: trial 0");
+    assert_eq!(s.replay().trial, 0, "uv-homing names no trial: trial 0");
 }
 
 /// A lesson started while a run evolves asks first (issue 24 item 4): "Keep the run"
@@ -511,7 +542,7 @@ fn starting_a_lesson_during_a_run_asks_before_leaving_it() {
         .discard_question(&Action::OpenLesson(l.name.clone()))
         .is_none());
     h.state_mut().apply(Action::Command(Command::Start), None);
-    common::studio::step_until(&mut h, "a generation", |s| s.live.generations_done() >= 1);
+    common::studio::step_until(&mut h, "a generation", |s| s.live().generations_done() >= 1);
     h.state_mut()
         .apply(Action::OpenLesson(l.name.clone()), None);
     h.step();
@@ -522,11 +553,14 @@ fn starting_a_lesson_during_a_run_asks_before_leaving_it() {
         "{q}"
     );
     assert!(has_text(&h, "Leave the run?"), "the question is on screen");
-    assert!(h.state().lessons.open.is_none(), "not opened yet");
+    assert!(h.state().lessons().open.is_none(), "not opened yet");
     h.get_by_label("Keep the run").click();
     h.run();
     assert!(h.state().pending_discard().is_none());
-    assert!(h.state().lessons.open.is_none(), "kept the run, no lesson");
+    assert!(
+        h.state().lessons().open.is_none(),
+        "kept the run, no lesson"
+    );
     assert_eq!(h.state().env().name, "central-mountain");
     h.state_mut()
         .apply(Action::OpenLesson(l.name.clone()), None);
@@ -534,7 +568,7 @@ fn starting_a_lesson_during_a_run_asks_before_leaving_it() {
     h.step();
     h.get_by_label("Start the lesson").click();
     h.run();
-    assert!(h.state().lessons.open.is_some(), "the lesson opened");
+    assert!(h.state().lessons().open.is_some(), "the lesson opened");
     assert_eq!(h.state().env().name, l.env);
 
     // The page: a run with a generation, paused, still asks; so do picked files.
@@ -545,7 +579,7 @@ fn starting_a_lesson_during_a_run_asks_before_leaving_it() {
     h.step();
     h.state_mut().apply(Action::Command(Command::Step), None);
     common::studio::step_until(&mut h, "one generation", |s| {
-        s.live.generations_done() >= 1 && s.live.state != RunState::Running
+        s.live().generations_done() >= 1 && s.live().state != RunState::Running
     });
     for a in [
         Action::OpenLesson(l.name.clone()),
@@ -594,13 +628,13 @@ fn closing_a_lesson_and_editing_the_world_leave_no_stale_text() {
         .apply(Action::OpenLesson(l.name.clone()), None);
     h.step();
     assert_eq!(
-        h.state().message.as_deref(),
+        h.state().message(),
         Some(format!("lesson: {}", l.title).as_str())
     );
     h.state_mut().apply(Action::CloseLesson, None);
     h.step();
-    assert_eq!(h.state().message, None, "the lesson's line is gone");
-    assert!(h.state().shown.is_some(), "its design stays on show");
+    assert_eq!(h.state().message(), None, "the lesson's line is gone");
+    assert!(h.state().shown().is_some(), "its design stays on show");
     let outcome =
         |h: &Harness<'static, Studio>| has_text(h, "goal at step") || has_text(h, "missed (");
     h.step();
@@ -608,7 +642,14 @@ fn closing_a_lesson_and_editing_the_world_leave_no_stale_text() {
     h.state_mut().apply(Action::EditWorld(true), None);
     h.step();
     assert!(outcome(&h), "opening the editor changes nothing yet");
-    h.state_mut().editor.draft.goal[1] -= 30.0;
+    let goal = h.state().editor().draft.goal;
+    h.state_mut().apply(
+        Action::Editor(hexevo::app::action::EditorAction::Move(
+            hexevo::app::editor::Item::Goal,
+            glam::DVec2::new(goal[0], goal[1] - 30.0),
+        )),
+        None,
+    );
     h.state_mut().apply(Action::WorldEdited, None);
     h.step();
     h.step();
@@ -624,11 +665,11 @@ fn the_chosen_theme_is_remembered() {
     let tmp = tempfile::tempdir().expect("tempdir");
     let mut h = harness(&tmp.path().join("run"));
     h.step();
-    assert!(h.state().dark);
-    assert_eq!(h.state().remembered.dark, None, "nothing chosen yet");
+    assert!(h.state().dark());
+    assert_eq!(h.state().remembered().dark, None, "nothing chosen yet");
     h.state_mut().apply(Action::ToggleTheme, None);
-    assert_eq!(h.state().remembered.dark, Some(false));
-    let text = serde_json::to_string(&h.state().remembered).unwrap();
+    assert_eq!(h.state().remembered().dark, Some(false));
+    let text = serde_json::to_string(&h.state().remembered()).unwrap();
     let back: Remembered = serde_json::from_str(&text).unwrap();
     assert_eq!(back.dark, Some(false));
     // A value saved before the theme was remembered still loads.

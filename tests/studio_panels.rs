@@ -39,34 +39,34 @@ fn studio_panels_step_start_pause() {
     let out = tmp.path().join("run");
     let mut h = harness(&out);
     h.step();
-    assert_eq!(h.state().live.state, RunState::Idle);
-    assert!(h.state().shown.is_none());
+    assert_eq!(h.state().live().state, RunState::Idle);
+    assert!(h.state().shown().is_none());
 
     h.get_by_label("Step").click();
     h.step();
     step_until(&mut h, "one generation", |s| {
-        s.live.summaries.len() == 1 && s.live.state == RunState::Paused
+        s.live().summaries.len() == 1 && s.live().state == RunState::Paused
     });
     // The view shows generation 0's best, with its recorded trials.
-    let shown = h.state().shown.clone().expect("a design is shown");
+    let shown = h.state().shown().cloned().expect("a design is shown");
     assert_eq!(shown.generation, Some(0));
     assert_eq!(shown.trials.len(), 3);
-    assert_eq!(h.state().live.run_dir.as_deref(), Some(out.as_path()));
+    assert_eq!(h.state().live().run_dir.as_deref(), Some(out.as_path()));
 
     h.get_by_label("Resume").click();
     h.step();
-    step_until(&mut h, "running", |s| s.live.state == RunState::Running);
+    step_until(&mut h, "running", |s| s.live().state == RunState::Running);
     step_until(&mut h, "a second generation", |s| {
-        s.live.summaries.len() >= 2
+        s.live().summaries.len() >= 2
     });
     h.get_by_label("Pause").click();
     h.step();
-    step_until(&mut h, "paused", |s| s.live.state == RunState::Paused);
-    let n = h.state().live.summaries.len();
+    step_until(&mut h, "paused", |s| s.live().state == RunState::Paused);
+    let n = h.state().live().summaries.len();
     std::thread::sleep(Duration::from_millis(500));
     h.step();
     assert_eq!(
-        h.state().live.summaries.len(),
+        h.state().live().summaries.len(),
         n,
         "no generation after a pause"
     );
@@ -81,25 +81,25 @@ fn studio_panels_start_then_select_sensor_row() {
     h.step();
     h.get_by_label("Start").click();
     h.step();
-    step_until(&mut h, "a design", |s| s.shown.is_some());
+    step_until(&mut h, "a design", |s| s.shown().is_some());
     h.get_by_label("Stop").click();
     h.step();
-    step_until(&mut h, "stopped", |s| s.live.state == RunState::Stopped);
+    step_until(&mut h, "stopped", |s| s.live().state == RunState::Stopped);
 
-    assert_eq!(h.state().selected_slot, None);
+    assert_eq!(h.state().selected_slot(), None);
     h.get_by_label("7").click();
     h.step();
-    assert_eq!(h.state().selected_slot, Some(7));
+    assert_eq!(h.state().selected_slot(), Some(7));
     // Selecting it again clears the selection.
     h.get_by_label("7").click();
     h.step();
-    assert_eq!(h.state().selected_slot, None);
+    assert_eq!(h.state().selected_slot(), None);
 
     // The theme toggle.
-    assert!(h.state().dark);
+    assert!(h.state().dark());
     h.get_by_label("Light theme").click();
     h.step();
-    assert!(!h.state().dark);
+    assert!(!h.state().dark());
 }
 
 #[test]
@@ -120,7 +120,7 @@ fn studio_panels_open_a_cli_run_read_only() {
     }
     h.step();
     let s = h.state();
-    let shown = s.shown.as_ref().expect("the final best shown");
+    let shown = s.shown().expect("the final best shown");
     assert!(
         shown.label.starts_with("generation 1 best (best.txt)"),
         "{}",
@@ -128,9 +128,10 @@ fn studio_panels_open_a_cli_run_read_only() {
     );
     assert_eq!(shown.trials.len(), 3);
     // A generation picked on the plot.
-    h.state_mut().show_generation(0);
+    h.state_mut()
+        .apply(hexevo::app::Action::ShowGeneration(0), None);
     h.step();
-    assert_eq!(h.state().shown.as_ref().and_then(|s| s.generation), Some(0));
+    assert_eq!(h.state().shown().and_then(|s| s.generation), Some(0));
     // Nothing was written: not into the browsed folder (every file, byte for byte), and
     // the live run's folder was not even created.
     assert_eq!(
@@ -200,8 +201,14 @@ fn studio_cones_are_clipped_at_the_walls() {
         ..Default::default()
     };
     let mut studio = studio_from_args(&args).expect("studio");
-    studio.shown = Some(far_reaching_shown());
-    studio.replay.playing = false;
+    studio.apply(
+        hexevo::app::Action::ShowDesign(Box::new(far_reaching_shown())),
+        None,
+    );
+    studio.apply(
+        hexevo::app::Action::Replay(hexevo::app::action::ReplayAction::SetPlaying(false)),
+        None,
+    );
     let ctx = hexevo::render::GpuContext::headless()
         .expect("a GPU adapter (lavapipe: mesa-vulkan-drivers)");
     for (dark, (w, h), px_scale) in [
@@ -210,7 +217,7 @@ fn studio_cones_are_clipped_at_the_walls() {
         (true, (771, 409), 1.5),
         (true, (500, 900), 2.0),
     ] {
-        studio.dark = dark;
+        studio.apply(hexevo::app::Action::SetDark(dark), None);
         let scene = studio.scene();
         assert!(
             !scene.robots.is_empty() && scene.robots[0].sensors.len() == 2,
@@ -230,8 +237,7 @@ fn studio_cones_are_clipped_at_the_walls() {
                 }],
             )
             .expect("render");
-        let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
-        let inside = scene.colony.expand(wall + 1.5);
+        let inside = scene.colony.expand(scene.wall_thickness() + 1.5);
         let want = surround.to_rgba8();
         let mut outside = 0;
         let mut wrong = Vec::new();
@@ -332,8 +338,12 @@ fn studio_view_fits_the_colony_at_any_size_scale_and_zoom() {
         let mut h = harness_sized(&tmp.path().join(format!("run{k}")), "open", size, ppp);
         let mut shown = far_reaching_shown_steps("open", 120);
         shown.label = "hand-made".into();
-        h.state_mut().shown = Some(shown);
-        h.state_mut().replay.playing = true;
+        h.state_mut()
+            .apply(hexevo::app::Action::ShowDesign(Box::new(shown)), None);
+        h.state_mut().apply(
+            hexevo::app::Action::Replay(hexevo::app::action::ReplayAction::SetPlaying(true)),
+            None,
+        );
         h.step();
         h.step();
         let g = h.state().view_geometry().expect("the view was drawn");
@@ -376,7 +386,7 @@ fn studio_view_fits_the_colony_at_any_size_scale_and_zoom() {
             );
         }
         // While the trial replays the camera and the view stay put.
-        let f0 = h.state().replay.frame;
+        let f0 = h.state().replay().frame;
         for _ in 0..8 {
             std::thread::sleep(Duration::from_millis(15));
             h.step();
@@ -384,7 +394,7 @@ fn studio_view_fits_the_colony_at_any_size_scale_and_zoom() {
             assert_eq!(now, g, "{what}: the view moved during replay");
         }
         assert!(
-            h.state().replay.frame != f0,
+            h.state().replay().frame != f0,
             "{what}: the replay did not advance"
         );
     }
@@ -443,11 +453,17 @@ fn studio_save_png_is_the_render_run_figure() {
     );
     h.state_mut().open_run(&run).expect("open run");
     // Pan and zoom the view: the export does not follow them.
-    h.state_mut().camera = hexevo::app::view::ViewCamera {
-        zoom: 3.0,
-        center: Some(glam::Vec2::new(60.0, 40.0)),
-    };
-    h.state_mut().replay.frame = 17.0;
+    h.state_mut().apply(
+        hexevo::app::Action::SetCamera(hexevo::app::view::ViewCamera {
+            zoom: 3.0,
+            center: Some(glam::Vec2::new(60.0, 40.0)),
+        }),
+        None,
+    );
+    h.state_mut().apply(
+        hexevo::app::Action::Replay(hexevo::app::action::ReplayAction::SetFrame(17.0)),
+        None,
+    );
     h.step();
     let ctx = hexevo::render::GpuContext::headless()
         .expect("a GPU adapter (lavapipe: mesa-vulkan-drivers)");
@@ -491,7 +507,7 @@ fn studio_start_runs_what_the_panel_shows() {
     h.step();
     h.get_by_label("double-ridge").click();
     h.step();
-    assert_eq!(h.state().plan.settings.env, "double-ridge");
+    assert_eq!(h.state().plan().settings.env, "double-ridge");
     assert!(
         has_text(&h, "Start runs these settings"),
         "the panel says the edit is pending"
@@ -499,14 +515,14 @@ fn studio_start_runs_what_the_panel_shows() {
     h.get_by_label("Start").click();
     h.step();
     step_until(&mut h, "the run to be prepared", |s| {
-        s.live.run_dir.is_some()
+        s.live().run_dir.is_some()
     });
     h.get_by_label("Stop").click();
     h.step();
     let spec = h.state().spec().expect("spec");
     assert_eq!(spec.env.name, "double-ridge", "the worker's RunSpec");
     // The given --out is used (nothing had been written there yet) and holds the new env.
-    assert_eq!(h.state().live.run_dir.as_deref(), Some(out.as_path()));
+    assert_eq!(h.state().live().run_dir.as_deref(), Some(out.as_path()));
     let inputs = hexevo::experiment::RunDir::open(&out)
         .and_then(|d| d.inputs())
         .expect("run folder");
@@ -521,27 +537,23 @@ fn studio_a_new_run_follows_its_latest_best() {
     h.step();
     h.get_by_label("Step").click();
     h.step();
-    step_until(&mut h, "one generation", |s| s.shown.is_some());
+    step_until(&mut h, "one generation", |s| s.shown().is_some());
     h.get_by_label("follow the latest best").click();
     h.step();
-    assert!(!h.state().live.follow_live);
+    assert!(!h.state().live().follow_live);
     h.get_by_label("Reset").click();
     h.step();
-    step_until(&mut h, "the reset", |s| s.live.state == RunState::Idle);
+    step_until(&mut h, "the reset", |s| s.live().state == RunState::Idle);
     h.get_by_label("Step").click();
     h.step();
     step_until(&mut h, "the new run's first generation", |s| {
-        s.live.summaries.len() == 1 && s.live.state == RunState::Paused
+        s.live().summaries.len() == 1 && s.live().state == RunState::Paused
     });
     assert!(
-        h.state().live.follow_live,
+        h.state().live().follow_live,
         "a new run follows its latest best"
     );
-    let shown = h
-        .state()
-        .shown
-        .as_ref()
-        .expect("the new run's best is shown");
+    let shown = h.state().shown().expect("the new run's best is shown");
     assert_eq!(shown.generation, Some(0));
 }
 
@@ -584,11 +596,12 @@ fn studio_browsing_shows_the_run_and_extends_it() {
         "no live controls while browsing"
     );
     // Browse a little: pick a generation, play, open the browser's generation.
-    h.state_mut().show_generation(0);
+    h.state_mut()
+        .apply(hexevo::app::Action::ShowGeneration(0), None);
     for _ in 0..5 {
         h.step();
     }
-    assert_eq!(h.state().shown.as_ref().and_then(|s| s.generation), Some(0));
+    assert_eq!(h.state().shown().and_then(|s| s.generation), Some(0));
     assert_eq!(
         snapshot(&run),
         before,
@@ -596,18 +609,19 @@ fn studio_browsing_shows_the_run_and_extends_it() {
     );
 
     // Extend to 4 generations.
-    h.state_mut().browser.extend_field = 4;
+    h.state_mut()
+        .apply(hexevo::app::Action::SetExtendTo(4), None);
     h.step();
     h.get_by_label("Extend to 4").click();
     h.step();
     step_until(&mut h, "the extended run to finish", |s| {
-        s.live.state == RunState::Finished
+        s.live().state == RunState::Finished
     });
     h.step();
     assert!(
         has_text(&h, "finished \u{b7} 4 of 4 generations done"),
         "{:?}",
-        h.state().live_bar_text()
+        h.state().run().live_bar_text()
     );
     let fresh = tmp.path().join("fresh");
     common::run::evolve(
@@ -654,7 +668,7 @@ fn studio_text_has_glyphs_and_the_plot_a_fixed_frame() {
     check_plot(h.state().plot_bounds().expect("plot drawn"), "empty plot");
     h.get_by_label("Step").click();
     h.step();
-    step_until(&mut h, "one generation", |s| s.live.summaries.len() == 1);
+    step_until(&mut h, "one generation", |s| s.live().summaries.len() == 1);
     h.step();
     check_plot(h.state().plot_bounds().expect("plot drawn"), "after a step");
     // Issue 21 item 10: the successes, a count, on their own axis: 0 to the population
@@ -665,7 +679,7 @@ fn studio_text_has_glyphs_and_the_plot_a_fixed_frame() {
         .expect("the successes chart drawn");
     let pop = h
         .state()
-        .live
+        .live()
         .problem
         .as_ref()
         .expect("prepared")
@@ -685,7 +699,7 @@ fn studio_text_has_glyphs_and_the_plot_a_fixed_frame() {
     // Issue 21 item 12: a block's tooltip says which centre is this trial's (jittered) and
     // which is the environment's.
     let scene = h.state().scene();
-    let b = scene.blocks[0].center;
+    let (b, _) = hexevo::render::colony::drawn_block(&scene.blocks[0]);
     let [nx, ny] = h.state().env().blocks[0];
     assert!(
         (f64::from(b.x) - nx).abs() > 0.05,
@@ -703,12 +717,19 @@ fn studio_text_has_glyphs_and_the_plot_a_fixed_frame() {
     // A design at a step where a rule fired, the robot hovered.
     let mut shown = far_reaching_shown_steps("central-mountain", 40);
     shown.label = "hand-made".into();
-    h.state_mut().shown = Some(shown);
-    h.state_mut().replay.playing = false;
-    h.state_mut().replay.frame = 5.0;
+    h.state_mut()
+        .apply(hexevo::app::Action::ShowDesign(Box::new(shown)), None);
+    h.state_mut().apply(
+        hexevo::app::Action::Replay(hexevo::app::action::ReplayAction::SetPlaying(false)),
+        None,
+    );
+    h.state_mut().apply(
+        hexevo::app::Action::Replay(hexevo::app::action::ReplayAction::SetFrame(5.0)),
+        None,
+    );
     h.step();
     let scene = h.state().scene();
-    let robot = scene.robots[0].pose.pos();
+    let robot = scene.robots[0].pos();
     let tips: Vec<String> = [
         robot,
         glam::Vec2::new(150.0, 135.0),
@@ -766,14 +787,14 @@ fn studio_generation_strings_and_legends() {
         h.get_by_label("Step").click();
         h.step();
         step_until(&mut h, "a generation", |s| {
-            s.live.summaries.len() == k as usize && s.live.state == RunState::Paused
+            s.live().summaries.len() == k as usize && s.live().state == RunState::Paused
         });
         h.step();
         let last = k - 1;
         assert!(
             has_text(&h, &format!("paused \u{b7} {k} of 512 generations done")),
             "top bar: {}",
-            h.state().live_bar_text()
+            h.state().run().live_bar_text()
         );
         assert!(has_text(&h, &format!("generation {last} best (#")));
         assert!(has_text(
@@ -807,8 +828,14 @@ fn studio_generation_strings_and_legends() {
     ] {
         assert!(has_text(&h, want), "no {want:?} on screen");
     }
-    let succ = h.state().successes_bar_text().expect("successes");
-    let s = h.state().live.summaries.last().expect("summary").successes;
+    let succ = h.state().run().successes_bar_text().expect("successes");
+    let s = h
+        .state()
+        .live()
+        .summaries
+        .last()
+        .expect("summary")
+        .successes;
     assert!(
         succ.contains(&format!("successes {s} of 256 individuals")),
         "{succ}"
@@ -823,13 +850,13 @@ fn studio_population_cloud_is_the_shown_generation() {
     h.step();
     h.get_by_label("Step").click();
     h.step();
-    step_until(&mut h, "one generation", |s| s.live.summaries.len() == 1);
+    step_until(&mut h, "one generation", |s| s.live().summaries.len() == 1);
     h.get_by_label("population").click();
     h.step();
     h.get_by_label("Step").click();
     h.step();
     step_until(&mut h, "generation 1 and its cloud", |s| {
-        s.live.summaries.len() == 2 && s.population_matches_shown()
+        s.live().summaries.len() == 2 && s.population_matches_shown()
     });
     let paths = |s: &Studio| s.scene().paths.len();
     assert_eq!(
@@ -837,7 +864,8 @@ fn studio_population_cloud_is_the_shown_generation() {
         3 + 256,
         "generation 1's best with its cloud"
     );
-    h.state_mut().show_generation(0);
+    h.state_mut()
+        .apply(hexevo::app::Action::ShowGeneration(0), None);
     h.step();
     assert!(!h.state().population_matches_shown());
     assert_eq!(
@@ -862,11 +890,15 @@ fn studio_wgpu_view_draws_goal_blocks_and_robot() {
     let mut studio = studio_from_args(&args).expect("studio");
     let mut shown = far_reaching_shown_steps("central-mountain", 3);
     shown.label = "hand-made".into();
-    studio.shown = Some(shown);
-    studio.replay.playing = false;
+    studio.apply(hexevo::app::Action::ShowDesign(Box::new(shown)), None);
+    studio.apply(
+        hexevo::app::Action::Replay(hexevo::app::action::ReplayAction::SetPlaying(false)),
+        None,
+    );
     let mut h = common::studio::gpu_harness(studio, [1280.0, 800.0]);
     for dark in [true, false] {
-        h.state_mut().dark = dark;
+        h.state_mut()
+            .apply(hexevo::app::Action::SetDark(dark), None);
         h.step();
         h.step();
         let img = h.render().expect("render");
@@ -874,7 +906,7 @@ fn studio_wgpu_view_draws_goal_blocks_and_robot() {
         // Where things are, from the simulation (not from the scene under test): the blocks
         // of the trial shown (jitter off: the environment's nominal centres), the robot at
         // the replay frame.
-        let shown = h.state().shown.clone().expect("shown");
+        let shown = h.state().shown().cloned().expect("shown");
         let trial = &shown.trials[0];
         let blocks: Vec<glam::Vec2> = trial
             .blocks
@@ -950,7 +982,7 @@ fn studio_opens_picked_run_files_and_environment_text() {
     h.step();
     let b = h.state().browsing().expect("browsing the picked csv");
     assert_eq!(b.curves.len(), 2);
-    let shown = h.state().shown.as_ref().expect("its last best shown");
+    let shown = h.state().shown().expect("its last best shown");
     assert_eq!(shown.generation, Some(1));
     assert_eq!(shown.chromosome, b.curves[1].chromosome);
 
@@ -959,7 +991,7 @@ fn studio_opens_picked_run_files_and_environment_text() {
         .expect("open best.json");
     h.step();
     let best = Chromosome::parse(read("best.txt").trim()).expect("best.txt");
-    assert_eq!(h.state().shown.as_ref().map(|s| s.chromosome), Some(best));
+    assert_eq!(h.state().shown().map(|s| s.chromosome), Some(best));
 
     for (name, text, says) in [
         (
@@ -992,7 +1024,7 @@ fn studio_opens_picked_run_files_and_environment_text() {
     h.step();
     assert_eq!(h.state().env().name, "my-ridge");
     assert_eq!(
-        h.state().plan.applied.env_text.as_deref(),
+        h.state().plan().applied.env_text.as_deref(),
         Some(toml.as_str())
     );
     let e = h
@@ -1055,7 +1087,7 @@ fn frames_are_throttled_only_while_evolving_flat_out_on_a_cpu_renderer() {
     h.step();
     assert!(!h.state().frames_throttled(), "nothing runs yet");
     h.state_mut().apply(Action::Command(Command::Start), None);
-    step_until(&mut h, "running", |s| s.live.state == RunState::Running);
+    step_until(&mut h, "running", |s| s.live().state == RunState::Running);
     assert_eq!(
         h.state().frames_throttled(),
         cpu,
@@ -1066,7 +1098,7 @@ fn frames_are_throttled_only_while_evolving_flat_out_on_a_cpu_renderer() {
     h.step();
     assert!(!h.state().frames_throttled(), "a paced run draws as usual");
     h.state_mut().apply(Action::Command(Command::Stop), None);
-    step_until(&mut h, "stopped", |s| s.live.state != RunState::Running);
+    step_until(&mut h, "stopped", |s| s.live().state != RunState::Running);
     h.step();
     assert!(
         !h.state().frames_throttled(),
@@ -1074,15 +1106,15 @@ fn frames_are_throttled_only_while_evolving_flat_out_on_a_cpu_renderer() {
     );
     // A workbench job (issue 21 item 17) throttles them too while it runs: its status line
     // says how long it took.
-    step_until(&mut h, "a design on show", |s| s.shown.is_some());
+    step_until(&mut h, "a design on show", |s| s.shown().is_some());
     h.state_mut().apply(
         Action::Compare(hexevo::app::workbench::CompareMode::Everywhere),
         None,
     );
-    assert!(h.state().bench.busy());
+    assert!(h.state().bench().busy());
     assert_eq!(h.state().frames_throttled(), cpu, "a job on a CPU renderer");
-    step_until(&mut h, "the comparison", |s| !s.bench.busy());
-    let m = h.state().message.clone().unwrap_or_default();
+    step_until(&mut h, "the comparison", |s| !s.bench().busy());
+    let m = h.state().message().map(str::to_string).unwrap_or_default();
     assert!(
         m.starts_with("compared: 7 rows in ") && m.ends_with(" s"),
         "{m}"

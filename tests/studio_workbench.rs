@@ -79,17 +79,21 @@ fn workbench_exports_the_replay_and_the_timelapse() {
     h.step();
     let studio_png = tmp.path().join("studio.png");
     {
-        let f = &mut h.state_mut().bench.animation;
+        let mut f = h.state().bench().animation.clone();
         f.path = studio_png.display().to_string();
         f.frames = 8;
         f.size = 160;
+        h.state_mut().apply(
+            hexevo::app::Action::Bench(hexevo::app::action::BenchAction::SetAnimation(f)),
+            None,
+        );
     }
     h.get_by_label("Export animation").click();
     h.step();
     step_until(&mut h, "the replay export", |s| {
-        s.bench.export_job.is_none()
+        s.bench().export_job.is_none()
     });
-    let msg = h.state().message.clone().unwrap_or_default();
+    let msg = h.state().message().map(str::to_string).unwrap_or_default();
     assert!(msg.starts_with("saved"), "{msg}");
     let cli_png = tmp.path().join("cli.png");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_hexevo"))
@@ -123,13 +127,18 @@ fn workbench_exports_the_replay_and_the_timelapse() {
 
     h.get_by_label("Time-lapse").click();
     h.step();
-    assert_eq!(h.state().bench.animation.kind, AnimationKind::Timelapse);
+    assert_eq!(h.state().bench().animation.kind, AnimationKind::Timelapse);
     let gif = tmp.path().join("tl.gif");
-    h.state_mut().bench.animation.path = gif.display().to_string();
+    let mut f = h.state().bench().animation.clone();
+    f.path = gif.display().to_string();
+    h.state_mut().apply(
+        hexevo::app::Action::Bench(hexevo::app::action::BenchAction::SetAnimation(f)),
+        None,
+    );
     h.get_by_label("Export animation").click();
     h.step();
     step_until(&mut h, "the time-lapse export", |s| {
-        s.bench.export_job.is_none()
+        s.bench().export_job.is_none()
     });
     let f = std::io::BufReader::new(std::fs::File::open(&gif).unwrap());
     let frames = image::codecs::gif::GifDecoder::new(f)
@@ -154,7 +163,7 @@ fn workbench_compares_everywhere_and_side_by_side() {
     h.step();
     h.step();
     h.step();
-    assert!(h.state().bench.compare_open);
+    assert!(h.state().bench().compare_open);
     // Issue 21 item 9: the window says what "shown" and "with" mean before anything runs.
     let t = texts(&h);
     assert!(
@@ -163,8 +172,8 @@ fn workbench_compares_everywhere_and_side_by_side() {
     );
     h.get_by_label("Every environment").click();
     h.step();
-    step_until(&mut h, "the comparison", |s| s.bench.compare.is_some());
-    let c = h.state().bench.compare.clone().unwrap();
+    step_until(&mut h, "the comparison", |s| s.bench().compare.is_some());
+    let c = h.state().bench().compare.clone().unwrap();
     let cfg = RunDir::open(&run).unwrap().inputs().unwrap().config;
     assert_eq!(c.rows.len(), cfg.paper_experiment.environments.len());
     let best = RunDir::open(&run).unwrap().best().unwrap();
@@ -182,14 +191,20 @@ fn workbench_compares_everywhere_and_side_by_side() {
 
     // Side by side with a design given as bits.
     let other = common::designs::seeker().to_string();
-    h.state_mut().bench.compare_with = other;
+    h.state_mut().apply(
+        hexevo::app::Action::Bench(hexevo::app::action::BenchAction::SetCompareWith(other)),
+        None,
+    );
     h.step();
     h.get_by_label("Side by side").click();
     h.step();
     step_until(&mut h, "the side-by-side comparison", |s| {
-        s.bench.compare.as_ref().is_some_and(|c| c.rows.len() == 2)
+        s.bench()
+            .compare
+            .as_ref()
+            .is_some_and(|c| c.rows.len() == 2)
     });
-    let c = h.state().bench.compare.clone().unwrap();
+    let c = h.state().bench().compare.clone().unwrap();
     assert_eq!(c.rows[0].1.env.name, "central-mountain");
     assert_eq!(c.rows[0].1.shown[0].blocks, c.rows[1].1.shown[0].blocks);
 }
@@ -204,7 +219,8 @@ fn workbench_generation_view_traces_the_runs_breeding() {
     let rows = RunDir::open(&run).unwrap().curves().unwrap();
     let mut h = harness(&tmp.path().join("live"));
     h.state_mut().open_run(&run).expect("open run");
-    h.state_mut().show_generation(3);
+    h.state_mut()
+        .apply(hexevo::app::Action::ShowGeneration(3), None);
     h.step();
     h.get_by_label("Generation view").click();
     h.step();
@@ -212,8 +228,8 @@ fn workbench_generation_view_traces_the_runs_breeding() {
     h.step();
     h.get_by_label("Trace generation 3").click();
     h.step();
-    step_until(&mut h, "the trace", |s| s.bench.trace.is_some());
-    let t = h.state().bench.trace.clone().unwrap();
+    step_until(&mut h, "the trace", |s| s.bench().trace.is_some());
+    let t = h.state().bench().trace.clone().unwrap();
     assert_eq!(t.trace.generation, 3);
     assert_eq!(
         t.prev.population[t.trace.elite], rows[2].chromosome,
@@ -295,12 +311,21 @@ fn workbench_windows_render_in_both_themes() {
     };
     let mut studio = studio_from_args(&args).expect("studio");
     studio.open_run(&run).expect("open run");
-    studio.show_generation(3);
-    studio.replay.playing = false;
+    studio.apply(hexevo::app::Action::ShowGeneration(3), None);
+    studio.apply(
+        hexevo::app::Action::Replay(hexevo::app::action::ReplayAction::SetPlaying(false)),
+        None,
+    );
     let mut h = common::studio::gpu_harness(studio, [1600.0, 1000.0]);
     h.step();
-    h.state_mut().bench.generation_open = true;
-    h.state_mut().bench.compare_open = true;
+    h.state_mut().apply(
+        hexevo::app::Action::Bench(hexevo::app::action::BenchAction::OpenGeneration(true)),
+        None,
+    );
+    h.state_mut().apply(
+        hexevo::app::Action::Bench(hexevo::app::action::BenchAction::OpenCompare(true)),
+        None,
+    );
     h.step();
     h.step();
     h.get_by_label("Trace generation 3").click();
@@ -308,10 +333,11 @@ fn workbench_windows_render_in_both_themes() {
     h.get_by_label("Every environment").click();
     h.step();
     step_until(&mut h, "trace and comparison", |s| {
-        s.bench.trace.is_some() && s.bench.compare.is_some()
+        s.bench().trace.is_some() && s.bench().compare.is_some()
     });
     for dark in [true, false] {
-        h.state_mut().dark = dark;
+        h.state_mut()
+            .apply(hexevo::app::Action::SetDark(dark), None);
         for _ in 0..4 {
             h.step();
         }
@@ -358,18 +384,29 @@ fn workbench_side_by_side_fits_a_1280_by_800_window() {
         common::designs::seeker().to_string(),
         run.display().to_string(),
     ] {
-        h.state_mut().bench.compare = None;
-        h.state_mut().bench.compare_with = with.clone();
+        h.state_mut().apply(
+            hexevo::app::Action::Bench(hexevo::app::action::BenchAction::ForgetComparison),
+            None,
+        );
+        h.state_mut().apply(
+            hexevo::app::Action::Bench(hexevo::app::action::BenchAction::SetCompareWith(
+                with.clone(),
+            )),
+            None,
+        );
         h.step();
         h.get_by_label("Side by side").click();
         h.step();
         step_until(&mut h, "the side-by-side comparison", |s| {
-            s.bench.compare.as_ref().is_some_and(|c| c.rows.len() == 2)
+            s.bench()
+                .compare
+                .as_ref()
+                .is_some_and(|c| c.rows.len() == 2)
         });
         for _ in 0..4 {
             h.step();
         }
-        let c = h.state().bench.compare.clone().unwrap();
+        let c = h.state().bench().compare.clone().unwrap();
         assert!(c.image.is_some(), "the figure is drawn");
         let window = h
             .ctx
@@ -382,7 +419,7 @@ fn workbench_side_by_side_fits_a_1280_by_800_window() {
         // The figure is fitted inside the window, below the table.
         let fig = h
             .state()
-            .bench
+            .bench()
             .compare_figure_rect
             .expect("the figure drawn");
         assert!(
@@ -415,7 +452,8 @@ fn workbench_side_by_side_fits_a_1280_by_800_window() {
         // Frames for a look, in both themes (Cargo's temporary folder).
         let kind = if with.len() == 212 { "bits" } else { "run" };
         for dark in [true, false] {
-            h.state_mut().dark = dark;
+            h.state_mut()
+                .apply(hexevo::app::Action::SetDark(dark), None);
             for _ in 0..3 {
                 h.step();
             }
@@ -424,7 +462,8 @@ fn workbench_side_by_side_fits_a_1280_by_800_window() {
                 .join(format!("side-by-side-{kind}-{theme}.png"));
             h.render().expect("render").save(&path).unwrap();
         }
-        h.state_mut().dark = true;
+        h.state_mut()
+            .apply(hexevo::app::Action::SetDark(true), None);
     }
 }
 
@@ -441,8 +480,10 @@ fn workbench_top_bar_buttons_do_not_move_when_a_run_starts() {
         ..Default::default()
     };
     let mut studio = studio_from_args(&args).expect("studio");
-    studio.plan.settings.population = 16;
-    studio.plan.settings.generations = 3;
+    let mut settings = studio.plan().settings.clone();
+    settings.population = 16;
+    settings.generations = 3;
+    studio.apply(hexevo::app::Action::EditSettings(Box::new(settings)), None);
     assert!(studio.apply_settings());
     studio.connect(|| {}).expect("worker");
     let mut h = Harness::builder()
@@ -466,14 +507,14 @@ fn workbench_top_bar_buttons_do_not_move_when_a_run_starts() {
     h.get_by_label("Start").click();
     h.step();
     step_until(&mut h, "a generation done", |s| {
-        !s.live.summaries.is_empty()
+        !s.live().summaries.is_empty()
     });
     h.step();
     h.step();
     assert!(texts(&h).contains("successes"), "{}", texts(&h));
     assert_eq!(rects(&h), idle, "{controls:?} while running");
     step_until(&mut h, "the run to finish", |s| {
-        s.live.state == hexevo::app::worker::RunState::Finished
+        s.live().state == hexevo::app::worker::RunState::Finished
     });
     h.step();
     h.step();

@@ -1,10 +1,22 @@
 //! What a panel asks for. Panels draw from state they are handed and push [`Action`]s;
 //! [`crate::app::Studio`] applies them after the frame's layout, so no panel reaches into
 //! another's state and every change of mode, run or world goes through one place
-//! (`Studio::apply`).
+//! (`Studio::apply`). Actions that change one sub-state only are that sub-state's own
+//! enum ([`ReplayAction`], [`EditorAction`], [`LabAction`], [`HistoryAction`],
+//! [`BenchAction`]), which the
+//! studio hands to it (`replay.apply(a)`, `editor.apply(a)`, ...); the rest change what the
+//! sub-states share (the run, the world, the source, the design on show).
 
 use std::path::PathBuf;
 
+pub use super::editor::EditorAction;
+pub use super::history::HistoryAction;
+pub use super::lab::LabAction;
+pub use super::replay::ReplayAction;
+use super::replay::Shown;
+use super::settings::Settings;
+use super::view::ViewCamera;
+pub use super::workbench::BenchAction;
 use super::worker::{Command, Pace};
 use crate::ga::Chromosome;
 
@@ -83,12 +95,31 @@ pub enum Action {
     SetPresenter(bool),
     /// Open or close the keyboard shortcuts window.
     ShowShortcuts(bool),
-    /// Play or hold the replay.
-    ReplayPlayPause,
-    /// Step the replay by this many steps (and hold it).
-    ReplayStep(i32),
-    /// Hold the replay at its first step (false) or its last (true).
-    ReplaySeek(bool),
+    /// Change the replay (play, hold, step, seek).
+    Replay(ReplayAction),
+    /// Change the world editor from outside its panel (the colony view's pointer); the
+    /// world on show follows its draft.
+    Editor(EditorAction),
+    /// Change the design lab from outside its panel.
+    Lab(LabAction),
+    /// Change the History window from outside it.
+    History(HistoryAction),
+    /// Change the workbench from outside its panels.
+    Bench(BenchAction),
+    /// Set the Experiment panel's settings, as if typed there (Apply or Start runs them).
+    EditSettings(Box<Settings>),
+    /// Set the run browser's "continue to N generations" field.
+    SetExtendTo(u32),
+    /// Use the dark (true) or the light theme, without remembering it as the user's choice
+    /// (a launch argument; [`Action::ToggleTheme`] is the user's).
+    SetDark(bool),
+    /// Set the colony view's pan and zoom.
+    SetCamera(ViewCamera),
+    /// Show this design (one made by a tool or a test) until another replaces it; the
+    /// replay keeps its trial and step.
+    ShowDesign(Box<Shown>),
+    /// Set the status bar's message (None clears it).
+    SetMessage(Option<String>),
     /// Export the Export animation panel's animation (on a background thread).
     ExportAnimation,
     /// Compare the shown design (on a background thread).
@@ -111,4 +142,14 @@ pub enum Action {
     /// Export the History window's pictures (the lineage, the morphology, the descent as a
     /// GIF) into its folder, on a background thread.
     ExportHistory,
+    /// Offer the live run's file `generations.csv` or `best.json` (before the run ends:
+    /// the best so far) as a download (the page's Files window).
+    DownloadRunFile(String),
+    /// Draw the shown design's figure (1024 px, as Save PNG) and offer it as `view.png`
+    /// (the page's Files window; the page draws it without waiting for its GPU).
+    DownloadViewPng,
+    /// Ask the file picker for a file (the page's Files window); the picked file's text
+    /// comes back as [`Action::OpenEnvironmentText`], [`Action::OpenRunText`] or the lab's
+    /// loaded design.
+    PickFile(super::files::Pick),
 }

@@ -90,7 +90,7 @@ impl AutomationState {
                 // The worker's events wake the UI; this only makes sure the count is looked
                 // at now and then (a repaint every frame would take the GA's cores where
                 // the frames are drawn on the CPU, and slow the run it waits for).
-                ctx.request_repaint_after(crate::app::studio::THROTTLED_FRAME);
+                ctx.request_repaint_after(crate::app::frame_stats::THROTTLED_FRAME);
             }
             ExitPhase::Settling(k) => {
                 self.exit = if k == 0 {

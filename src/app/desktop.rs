@@ -4,11 +4,13 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::{
-    settings, view, worker, Automation, Settings, Studio, StudioApp, DEFAULT_ENV, NO_DISPLAY,
-};
+use super::automation::Automation;
+use super::launch::{self, Launch, StudioApp};
+use super::studio::Studio;
 use crate::error::{Error, Result};
-use crate::experiment::ExperimentConfig;
+
+/// The message for a machine without a display.
+pub const NO_DISPLAY: &str = "no display found (DISPLAY/WAYLAND_DISPLAY unset): the studio needs one; run it under `xvfb-run -a`, or use the headless commands `hexevo evolve`, `hexevo paper --quick`, `hexevo render`";
 
 /// `hexevo studio` (also `hexevo` with no subcommand).
 #[derive(Debug, Clone, Default, Args)]
@@ -103,22 +105,14 @@ pub fn has_display() -> bool {
 
 /// Builds the studio's state from the command line (no window, no worker yet).
 pub fn studio_from_args(args: &StudioArgs) -> Result<Studio> {
-    let base = ExperimentConfig::load(None)?;
-    let env = args.env.clone().unwrap_or_else(|| DEFAULT_ENV.to_string());
-    let mut settings = Settings::of(&base, &env);
-    if let Some(s) = args.seed {
-        settings.seed = s;
-    }
-    let out = match &args.out {
-        Some(o) => o.clone(),
-        None => {
-            let (_, e) = settings.resolve(&base)?;
-            settings::default_out(&e.name, settings.seed)
-        }
-    };
-    let mut studio = Studio::new(base, settings, out)?;
-    studio.set_out_is_default(args.out.is_none());
-    studio.dark = args.theme.as_deref() != Some("light");
+    let mut studio = launch::studio(&Launch {
+        env: args.env.clone(),
+        seed: args.seed,
+        generations: None,
+        out: args.out.clone(),
+        fresh_folders: args.out.is_none(),
+        light: args.theme.as_deref() == Some("light"),
+    })?;
     studio.set_automation(Automation {
         exit_after: args.exit_after_generations,
         screenshot: args.screenshot.clone(),
@@ -150,7 +144,7 @@ pub fn run(args: StudioArgs) -> Result<()> {
             return Err(Error::input(format!("--zoom {z}: expected 0.5..=3")));
         }
     }
-    let mut studio = studio_from_args(&args)?;
+    let studio = studio_from_args(&args)?;
     let zoom = args.zoom;
     let stats = args.stats;
     let autostart = args.autostart && args.run.is_none();
@@ -174,23 +168,14 @@ pub fn run(args: StudioArgs) -> Result<()> {
         "hexevo studio",
         options,
         Box::new(move |cc| {
-            let gpu = cc.wgpu_render_state.clone();
-            if let Some(rs) = &gpu {
-                view::ColonyGpu::install(rs);
-            }
             if let Some(z) = zoom {
                 cc.egui_ctx.set_zoom_factor(z);
             }
-            if let Some(r) = cc.storage.and_then(super::remembered::load) {
-                studio.restore(r);
-            }
-            let ctx = cc.egui_ctx.clone();
-            studio.connect(move || ctx.request_repaint())?;
-            if autostart {
-                studio.command(worker::Command::Start);
-            }
+            // The theme is the command line's (dark unless --theme light), never the
+            // remembered one.
+            let app = launch::start_app(studio, cc, false, autostart)?;
             Ok(Box::new(StatsOnDrop {
-                app: StudioApp { studio, gpu },
+                app,
                 stats,
                 out: result2,
             }))

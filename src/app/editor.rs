@@ -201,6 +201,29 @@ pub enum AfterSave {
     Run,
 }
 
+/// A change of the world editor asked for by a panel other than the editor's own (the
+/// colony view's pointer) or by a test: [`Editor::apply`] does it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EditorAction {
+    /// A press at this world point grabs (and selects) what is there, within `tol` units.
+    Press(DVec2, f64),
+    /// A click at this world point selects what is there (or nothing), within `tol` units.
+    SelectAt(DVec2, f64),
+    /// The pointer of a drag is at this world point.
+    DragTo(DVec2),
+    /// The drag ends (one undo step for the whole drag).
+    Release,
+    /// Place an item at a world point, without an undo step (a placement by a tool or a
+    /// test, not an edit of the user's: a drag is one).
+    Move(Item, DVec2),
+    /// Select this item (or nothing), as a click on it does.
+    Select(Option<Item>),
+    /// Rename the world (the save field follows a default name, as typing the name does).
+    Rename(String),
+    /// Set the save field.
+    SetPath(String),
+}
+
 /// The world editor: the draft, its configuration, the selection, the drag and the history.
 #[derive(Clone, Debug)]
 pub struct Editor {
@@ -425,6 +448,46 @@ impl Editor {
             p,
             tol,
         )
+    }
+
+    /// Does `a`; returns whether the draft changed (the world on show is then the new
+    /// draft's).
+    pub fn apply(&mut self, a: EditorAction) -> bool {
+        match a {
+            EditorAction::Press(p, tol) => {
+                self.press(p, tol);
+                false
+            }
+            EditorAction::SelectAt(p, tol) => {
+                self.select_at(p, tol);
+                false
+            }
+            EditorAction::DragTo(p) => self.drag_to(p),
+            EditorAction::Release => {
+                self.release();
+                false
+            }
+            EditorAction::Move(item, p) => self.draft.set_pos(item, p),
+            EditorAction::Select(item) => {
+                self.selected = item;
+                false
+            }
+            EditorAction::Rename(name) => {
+                let old = std::mem::replace(&mut self.draft.name, name);
+                self.renamed(&old);
+                false
+            }
+            EditorAction::SetPath(p) => {
+                self.path = p;
+                false
+            }
+        }
+    }
+
+    /// Whether a press at `p` would grab an item ([`Editor::press`]), read-only: the colony
+    /// view knows in the frame of the press that it does not pan.
+    pub fn grabs(&self, p: DVec2, tol: f64) -> bool {
+        self.pick(p, tol).and_then(|i| self.draft.pos(i)).is_some()
     }
 
     /// A press at `p` grabs (and selects) what is there. Returns whether something was

@@ -35,11 +35,52 @@ pub struct Download {
     pub mime: &'static str,
 }
 
+impl Mode {
+    /// The platform's: disk files where there is a file system (the desktop), downloads
+    /// and the file picker where there is none (a page).
+    pub fn of_platform() -> Mode {
+        if super::platform::HAS_FILE_SYSTEM {
+            Mode::Disk
+        } else {
+            Mode::Downloads
+        }
+    }
+}
+
 /// What a file picked in the page is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Pick {
     /// A design for the design lab (`best.json`, a chromosome file or a design TOML).
     Design,
+    /// An environment file (`.toml`): a new run in it. (A run's file picked here is
+    /// browsed, as with [`Pick::Run`]: the file's name says which it is.)
+    Environment,
+    /// A run's `generations.csv` or `best.json`: browsed read-only. (An environment file
+    /// picked here starts a new run, as with [`Pick::Environment`].)
+    Run,
+}
+
+impl Pick {
+    /// The file picker's `accept` list for it.
+    pub fn accept(self) -> &'static str {
+        match self {
+            Pick::Design => ".json,.txt,.toml",
+            Pick::Environment => ".toml",
+            Pick::Run => ".csv,.json",
+        }
+    }
+}
+
+/// A PNG the page draws on its GPU and then offers as a download (a page cannot wait for
+/// the GPU's readback, so the drawing is the platform's, not the studio's).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PngRequest {
+    /// The file name it is offered under.
+    pub name: String,
+    /// The figure to draw.
+    pub figure: crate::render::Figure,
+    /// Its size in pixels (square).
+    pub size: u32,
 }
 
 /// The studio's file access in its [`Mode`], with the page's outbox.
@@ -48,6 +89,7 @@ pub struct Files {
     mode: Mode,
     downloads: Vec<Download>,
     picks: Vec<Pick>,
+    pngs: Vec<PngRequest>,
 }
 
 impl Files {
@@ -113,6 +155,27 @@ impl Files {
                 Ok(None)
             }
         }
+    }
+
+    /// Asks the platform's file picker for a file for `what` (the page's Files panel);
+    /// the picked file's text comes back to the studio as an action.
+    pub fn pick(&mut self, what: Pick) {
+        self.picks.push(what);
+    }
+
+    /// Asks the platform to draw `figure` at `size` px and offer it as `name` (the page's
+    /// Download view.png).
+    pub fn request_png(&mut self, name: &str, figure: crate::render::Figure, size: u32) {
+        self.pngs.push(PngRequest {
+            name: name.to_string(),
+            figure,
+            size,
+        });
+    }
+
+    /// The PNGs asked for since the last call, oldest first (the page draws them).
+    pub fn take_png_requests(&mut self) -> Vec<PngRequest> {
+        std::mem::take(&mut self.pngs)
     }
 
     /// The downloads queued since the last call, oldest first (the page offers them).

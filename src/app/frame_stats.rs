@@ -1,7 +1,11 @@
 //! Frame timing for `--stats`: frame work and the intervals between frames.
 
-// std's clock does not exist in a browser; web_time's is std's on native.
-use web_time::Instant;
+// std's clock does not exist in a browser: the platform's is std's on native.
+use super::platform::clock::Instant;
+
+/// How often a throttled studio draws (`Studio::frames_throttled`: while the GA runs as
+/// fast as it can, the window redraws only this often).
+pub const THROTTLED_FRAME: std::time::Duration = std::time::Duration::from_millis(500);
 
 /// Frame times and intervals of the studio's frames.
 #[derive(Debug, Default)]

@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use crate::app::platform::clock::Instant;
 use crate::app::workbench::Job;
 use crate::error::{Error, Result};
 use crate::experiment::history::{self, History, Source};
@@ -47,14 +48,32 @@ pub struct HistoryState {
     /// The key step of the lineage on show (index into `Lineage::key_steps`).
     pub step: usize,
     /// Since when the line of descent plays (its start step), while it plays.
-    pub playing: Option<(web_time::Instant, usize)>,
+    pub playing: Option<(Instant, usize)>,
     /// The folder the pictures are exported to (the desktop's; empty: `history`).
     pub export_dir: String,
     /// The running export.
     pub export_job: Option<Job<Result<Vec<PathBuf>>>>,
 }
 
+/// A change of the History window asked for from outside it (a test, a tool):
+/// [`HistoryState::apply`] does it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HistoryAction {
+    /// Open (true) or close the window.
+    Open(bool),
+    /// Set the folder its pictures are exported into.
+    SetExportDir(String),
+}
+
 impl HistoryState {
+    /// Does `a`.
+    pub fn apply(&mut self, a: HistoryAction) {
+        match a {
+            HistoryAction::Open(on) => self.open = on,
+            HistoryAction::SetExportDir(d) => self.export_dir = d,
+        }
+    }
+
     /// Starts reading the history of `source` and the lineage of generation
     /// `generation`'s best (the last generation's when `None`), apart from the UI.
     pub fn load(

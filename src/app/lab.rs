@@ -13,12 +13,11 @@
 //! the configuration's `evaluation.seed`), and the success rate and mean fitness are
 //! [`FreshEvaluation::of_outcomes`], the formula `evaluate` prints.
 
-#[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc::{channel, Receiver, Sender};
 use std::sync::Arc;
-#[cfg(not(target_arch = "wasm32"))]
-use std::thread::JoinHandle;
+use std::time::Duration;
 
+use super::platform::{Background, Work};
 use super::replay::Shown;
 use crate::experiment::ExperimentConfig;
 use crate::ga::chromosome::{fields, FieldKind};
@@ -187,109 +186,73 @@ pub fn compute(job: &LabJob, mut superseded: impl FnMut() -> bool) -> Option<Lab
     })
 }
 
-/// The lab's worker in a page, which has no threads: each job is computed when it is
-/// sent (30 trials take a few milliseconds), so the newest job still wins.
-#[cfg(target_arch = "wasm32")]
-pub struct LabWorker {
-    newest: std::cell::RefCell<Option<LabResult>>,
+/// The lab's trials as [`Work`]: the newest job wins (a job waiting when a trial ends
+/// supersedes the one being computed).
+struct LabWork {
+    pending: Option<LabJob>,
+    results: Sender<LabResult>,
+    wake: Box<dyn Fn() + Send>,
 }
 
-#[cfg(target_arch = "wasm32")]
-impl LabWorker {
-    /// The page's worker; `wake` is not needed (the result is there when `send` returns).
-    pub fn spawn(_wake: impl Fn() + Send + 'static) -> std::io::Result<Self> {
-        Ok(Self {
-            newest: std::cell::RefCell::new(None),
-        })
+impl Work for LabWork {
+    type Command = LabJob;
+
+    fn handle(&mut self, job: LabJob) -> bool {
+        // Only the newest of the jobs queued so far is worth computing.
+        self.pending = Some(job);
+        true
     }
 
-    /// Computes the job at once.
-    pub fn send(&self, job: LabJob) {
-        if let Some(r) = compute(&job, || false) {
-            *self.newest.borrow_mut() = Some(r);
+    fn work(&mut self, _budget: Option<Duration>, interrupted: &mut dyn FnMut() -> bool) {
+        let Some(job) = self.pending.take() else {
+            return;
+        };
+        if let Some(r) = compute(&job, interrupted) {
+            if self.results.send(r).is_ok() {
+                (self.wake)();
+            }
         }
     }
 
-    /// The newest result computed since the last call.
-    pub fn newest(&self) -> Option<LabResult> {
-        self.newest.borrow_mut().take()
+    fn wants_time(&self) -> Option<Duration> {
+        self.pending.as_ref().map(|_| Duration::ZERO)
     }
 }
 
-/// The lab's worker thread: the newest job wins.
-#[cfg(not(target_arch = "wasm32"))]
+/// The lab's worker: its trials on a thread of their own on the desktop; in a page, which
+/// has no threads, each job is computed when it is sent (30 trials take a few
+/// milliseconds). Either way the newest job wins. Dropping it ends the thread after its
+/// current trial.
 pub struct LabWorker {
-    jobs: Option<Sender<LabJob>>,
+    work: Background<LabWork>,
     results: Receiver<LabResult>,
-    thread: Option<JoinHandle<()>>,
 }
 
-#[cfg(not(target_arch = "wasm32"))]
 impl LabWorker {
-    /// Spawns the thread; `wake` is called after each result (the UI passes
+    /// Starts the worker; `wake` is called after each result (the UI passes
     /// `ctx.request_repaint`).
     pub fn spawn(wake: impl Fn() + Send + 'static) -> std::io::Result<Self> {
-        let (jtx, jrx) = channel::<LabJob>();
         let (rtx, rrx) = channel();
-        let thread = std::thread::Builder::new()
-            .name("hexevo-lab".into())
-            .spawn(move || {
-                let mut next = None;
-                loop {
-                    let mut job = match next.take() {
-                        Some(j) => j,
-                        None => match jrx.recv() {
-                            Ok(j) => j,
-                            Err(_) => return,
-                        },
-                    };
-                    // Only the newest of the jobs queued so far is worth computing.
-                    while let Ok(j) = jrx.try_recv() {
-                        job = j;
-                    }
-                    let result = compute(&job, || match jrx.try_recv() {
-                        Ok(j) => {
-                            next = Some(j);
-                            true
-                        }
-                        Err(_) => false,
-                    });
-                    if let Some(r) = result {
-                        if rtx.send(r).is_err() {
-                            return;
-                        }
-                        wake();
-                    }
-                }
-            })?;
+        let work = LabWork {
+            pending: None,
+            results: rtx,
+            wake: Box::new(wake),
+        };
         Ok(Self {
-            jobs: Some(jtx),
+            work: Background::start("hexevo-lab", work)?,
             results: rrx,
-            thread: Some(thread),
         })
     }
 
-    /// Sends a job (superseding any pending one).
+    /// Sends a job (superseding any pending one); a page computes it now.
     pub fn send(&self, job: LabJob) {
-        if let Some(j) = &self.jobs {
-            let _ = j.send(job);
-        }
+        self.work.send(job);
+        self.work.pump(None);
     }
 
     /// The newest result received since the last call, without waiting.
     pub fn newest(&self) -> Option<LabResult> {
         self.results.try_iter().last()
-    }
-}
-
-#[cfg(not(target_arch = "wasm32"))]
-impl Drop for LabWorker {
-    fn drop(&mut self) {
-        // Closing the channel ends the thread after its current trial.
-        self.jobs = None;
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
     }
 }
 
@@ -348,7 +311,31 @@ impl Default for Lab {
     }
 }
 
+/// A change of the design lab asked for by another panel, the page or a test:
+/// [`Lab::apply`] does it.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LabAction {
+    /// Edit this design (its fresh trials follow).
+    SetDesign(Chromosome),
+    /// One edit of the design.
+    Edit(LabEdit),
+    /// Pick a sensor slot on the robot (its handles drawn on top), or none.
+    Pick(Option<usize>),
+    /// Set the Save / Load path field.
+    SetPath(String),
+}
+
 impl Lab {
+    /// Does `a`.
+    pub fn apply(&mut self, a: LabAction) {
+        match a {
+            LabAction::SetDesign(c) => self.chromosome = c,
+            LabAction::Edit(e) => self.edit(e),
+            LabAction::Pick(s) => self.picked = s,
+            LabAction::SetPath(p) => self.path_field = p,
+        }
+    }
+
     /// The lab opens on `shown`, the design on show, unless that is the design it took
     /// when it last opened (then its own edits since are kept).
     pub fn take(&mut self, shown: Chromosome) {

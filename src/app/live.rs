@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
+use super::platform::clock::Instant;
 use super::worker::{BestDesign, Pace, PopulationPaths, RunState, WorkerHandle};
 use crate::experiment::run::CurveRow;
 use crate::experiment::ExperimentConfig;
@@ -38,7 +39,7 @@ pub struct LiveRun {
     /// Threads of the GA pool (0 = one per core).
     pub threads: usize,
     /// When the last few generations arrived, for the status bar's generations per second.
-    arrivals: std::collections::VecDeque<web_time::Instant>,
+    arrivals: std::collections::VecDeque<Instant>,
 }
 
 /// Generations the speed shown in the status bar is averaged over.
@@ -71,7 +72,7 @@ impl LiveRun {
         if self.arrivals.len() == RATE_WINDOW {
             self.arrivals.pop_front();
         }
-        self.arrivals.push_back(web_time::Instant::now());
+        self.arrivals.push_back(Instant::now());
         self.summaries.push(s);
     }
 
@@ -117,5 +118,94 @@ impl LiveRun {
                     .map(|s| (s.generation, s.best, s.mean, s.min, s.successes)),
             )
             .collect()
+    }
+}
+
+/// The run on show, read-only: what the top bar, the status bar and the fitness plot draw.
+/// While browsing it is the browsed run; otherwise the live run, with the plan of the run it
+/// will be (its generation count and population before the worker has prepared it).
+#[derive(Clone, Copy)]
+pub struct RunView<'a> {
+    /// The live run.
+    pub live: &'a LiveRun,
+    /// The browsed run while the studio shows it (None in the live mode).
+    pub browsed: Option<&'a super::browse::Browsed>,
+    /// What the next Start runs.
+    pub plan: &'a super::settings::RunPlan,
+}
+
+impl RunView<'_> {
+    /// The generation count of the live run (the run's own once it is prepared).
+    pub fn total_generations(&self) -> u32 {
+        if let Some(p) = &self.live.problem {
+            return p.ga.generations;
+        }
+        match (&self.plan.continuing, self.plan.continue_to) {
+            (_, Some(n)) => n,
+            (Some(i), None) => i.config.ga.generations,
+            (None, None) => self.plan.applied.generations,
+        }
+    }
+
+    /// The fitness plot's rows: the browsed run's while browsing, else the live run's.
+    pub fn curves(&self) -> Vec<(u32, f64, f64, f64, u32)> {
+        match self.browsed {
+            Some(b) => b.curves(),
+            None => self.live.curves(),
+        }
+    }
+
+    /// The population of the run on show (the planned one's before the live run is
+    /// prepared).
+    pub fn population(&self) -> usize {
+        match self.browsed {
+            Some(b) => b.problem.ga.population,
+            None => self.live_population(),
+        }
+    }
+
+    /// The live run's population (the planned one's before it is prepared).
+    fn live_population(&self) -> usize {
+        self.live
+            .problem
+            .as_ref()
+            .map_or(self.plan.applied.population, |p| p.ga.population)
+    }
+
+    /// The plot's fixed frame: the generation count and the maximum fitness.
+    pub fn plot_axes(&self) -> (u32, f64) {
+        use crate::ga::fitness::max_fitness;
+        let (problem, total) = match self.browsed {
+            Some(b) => (Some(&*b.problem), b.inputs.config.ga.generations),
+            None => (self.live.problem.as_deref(), self.total_generations()),
+        };
+        let fmax = match problem {
+            Some(p) => max_fitness(&p.fitness, p.profile.steps),
+            None => {
+                let c = &self.live.config;
+                let steps = c.noise_profile(&c.profile).map_or(300, |p| p.steps);
+                max_fitness(&c.fitness, steps)
+            }
+        };
+        (total, fmax)
+    }
+
+    /// `STATE · k of N generations done`: the live run's progress in the top bar.
+    pub fn live_bar_text(&self) -> String {
+        format!(
+            "{} \u{b7} {}",
+            self.live.state.label(),
+            super::panels::progress_text(self.live.generations_done(), self.total_generations())
+        )
+    }
+
+    /// `· best F · successes N of M individuals` for the live run's last generation, if any.
+    pub fn successes_bar_text(&self) -> Option<String> {
+        let s = self.live.summaries.last()?;
+        Some(format!(
+            "\u{b7} best {:.1} \u{b7} {}",
+            s.best,
+            super::panels::successes_text(s.successes, self.live_population() as u32)
+        ))
     }
 }

@@ -15,6 +15,9 @@
 //!   `generation`.
 //! * [`history`]: the History window's state (a run's history and a lineage, read by a
 //!   background job), with the panel `history`.
+//! * [`platform`]: what differs between the desktop and the page (work on a thread or in
+//!   a page's slices, the page's Web Worker, downloads and the file picker, clocks);
+//!   [`launch`]: the one way the desktop window and the page start a studio.
 //! * [`view`]: the colony view, drawn by the wgpu renderer through an egui-wgpu paint
 //!   callback.
 //!
@@ -29,10 +32,12 @@ pub mod files;
 pub mod frame_stats;
 pub mod history;
 pub mod lab;
+pub mod launch;
 pub mod lessons;
 pub mod live;
 pub mod page_worker;
 pub mod panels;
+pub mod platform;
 pub mod remembered;
 pub mod replay;
 pub mod settings;
@@ -49,33 +54,7 @@ mod desktop;
 
 pub use action::Action;
 #[cfg(not(target_arch = "wasm32"))]
-pub use desktop::{has_display, run, studio_from_args, RuntimeDir, StudioArgs};
+pub use desktop::{has_display, run, studio_from_args, RuntimeDir, StudioArgs, NO_DISPLAY};
 pub use studio::{Automation, Settings, Studio};
 
-/// The message for a machine without a display.
-pub const NO_DISPLAY: &str = "no display found (DISPLAY/WAYLAND_DISPLAY unset): the studio needs one; run it under `xvfb-run -a`, or use the headless commands `hexevo evolve`, `hexevo paper --quick`, `hexevo render`";
-
-/// Default environment of the studio.
-pub const DEFAULT_ENV: &str = "central-mountain";
-
-/// The studio as an eframe app (the desktop window's and the page's).
-pub struct StudioApp {
-    /// The studio.
-    pub studio: Studio,
-    /// The GPU eframe draws with (the colony view's renderer lives in its callback
-    /// resources).
-    pub gpu: Option<egui_wgpu::RenderState>,
-}
-
-impl eframe::App for StudioApp {
-    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
-        if let Some(t) = frame.info().cpu_usage {
-            self.studio.record_frame_time(t);
-        }
-        self.studio.ui(ui, self.gpu.as_ref());
-    }
-
-    fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        remembered::save(storage, &self.studio.remembered);
-    }
-}
+pub use launch::{StudioApp, DEFAULT_ENV};

@@ -55,6 +55,22 @@ impl Shown {
     }
 }
 
+/// A change of the replay (its controls, the keyboard shortcuts, a test):
+/// [`Replay::apply`] does it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ReplayAction {
+    /// Play or hold (nothing while no design is shown).
+    PlayPause,
+    /// Play (true) or hold (false) where it is.
+    SetPlaying(bool),
+    /// Step by this many steps (and hold).
+    Step(i32),
+    /// Hold at the first step (false) or the last (true: the whole path drawn).
+    Seek(bool),
+    /// Go to this step (fractional while playing), playing or not as it was.
+    SetFrame(f32),
+}
+
 /// Replay of the shown design's trials.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Replay {
@@ -83,6 +99,22 @@ impl Default for Replay {
 }
 
 impl Replay {
+    /// Does `a` on the replay of `shown`.
+    pub fn apply(&mut self, a: ReplayAction, shown: Option<&Shown>) {
+        match a {
+            ReplayAction::PlayPause => {
+                if shown.is_some() {
+                    self.playing = !self.playing;
+                }
+            }
+            ReplayAction::SetPlaying(on) => self.playing = on,
+            ReplayAction::Step(n) => self.step_by(shown, n),
+            ReplayAction::Seek(false) => self.hold_at_start(),
+            ReplayAction::Seek(true) => self.hold_at_end(shown),
+            ReplayAction::SetFrame(f) => self.frame = f,
+        }
+    }
+
     /// The frame of `shown` at the replay's trial and step.
     pub fn frame_of<'a>(&self, shown: Option<&'a Shown>) -> Option<&'a Frame> {
         let t = shown?.trials.get(self.trial)?;

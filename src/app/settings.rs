@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use super::platform::clock;
 use crate::error::{Error, Result};
 use crate::experiment::config::{load_environment, parse_environment};
 use crate::experiment::run::RunInputs;
@@ -76,9 +77,9 @@ impl Settings {
 /// A fresh default run folder: `runs/studio-<env>-seed-<seed>-<unix time>` (with a suffix
 /// if that exists already).
 pub fn default_out(env: &str, seed: u64) -> PathBuf {
-    // web_time: std's clock panics in a browser.
-    let t = web_time::SystemTime::now()
-        .duration_since(web_time::UNIX_EPOCH)
+    // The platform's clock: std's panics in a browser.
+    let t = clock::SystemTime::now()
+        .duration_since(clock::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs());
     let base = format!("runs/studio-{env}-seed-{seed}-{t}");
     let mut p = PathBuf::from(&base);

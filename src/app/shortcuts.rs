@@ -3,7 +3,7 @@
 
 use egui::{Context, Key, Modifiers};
 
-use super::action::Action;
+use super::action::{Action, ReplayAction};
 
 /// What a shortcut does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -121,11 +121,11 @@ pub fn read(ctx: &Context, presenter: bool, help_open: bool) -> Vec<Action> {
             let odd = n % 2 == 1;
             let steps = i32::try_from(n).unwrap_or(i32::MAX);
             out.push(match what {
-                Shortcut::PlayPause if odd => Action::ReplayPlayPause,
-                Shortcut::StepBack => Action::ReplayStep(-steps),
-                Shortcut::StepForward => Action::ReplayStep(steps),
-                Shortcut::First => Action::ReplaySeek(false),
-                Shortcut::Last => Action::ReplaySeek(true),
+                Shortcut::PlayPause if odd => Action::Replay(ReplayAction::PlayPause),
+                Shortcut::StepBack => Action::Replay(ReplayAction::Step(-steps)),
+                Shortcut::StepForward => Action::Replay(ReplayAction::Step(steps)),
+                Shortcut::First => Action::Replay(ReplayAction::Seek(false)),
+                Shortcut::Last => Action::Replay(ReplayAction::Seek(true)),
                 Shortcut::Presenter if odd => Action::SetPresenter(!presenter),
                 Shortcut::Help if odd => Action::ShowShortcuts(!help_open),
                 Shortcut::Escape if help_open => Action::ShowShortcuts(false),

@@ -12,7 +12,8 @@ use std::sync::Arc;
 use egui_wgpu::wgpu;
 use glam::Vec2;
 
-use crate::render::scene::{Camera, Color, Scene, Viewport};
+use crate::render::colony::{drawn_block, ColonyScene};
+use crate::render::scene::{Camera, Color, Viewport};
 use crate::render::{Renderer, TARGET_FORMAT};
 
 /// MSAA samples of the colony view's own texture.
@@ -211,7 +212,7 @@ impl ColonyGpu {
 /// One frame of the colony view: the scene and its size in physical pixels.
 pub struct ColonyCallback {
     /// What to draw.
-    pub scene: Arc<Scene>,
+    pub scene: Arc<ColonyScene>,
     /// View size in physical pixels.
     pub size_px: [u32; 2],
     /// Pixels per point (line widths and text scale with it).
@@ -351,7 +352,12 @@ pub fn color32_of(c: Color) -> egui::Color32 {
 
 /// Draws a scene with egui's painter (used where no wgpu render state exists, e.g. in
 /// headless UI tests): floor, blocks, paths and the robot body.
-pub fn paint_fallback(painter: &egui::Painter, rect: egui::Rect, scene: &Scene, clear: Color) {
+pub fn paint_fallback(
+    painter: &egui::Painter,
+    rect: egui::Rect,
+    scene: &ColonyScene,
+    clear: Color,
+) {
     painter.rect_filled(rect, 0.0, color32_of(clear));
     let cam = scene.camera;
     let sr = |min: Vec2, max: Vec2| {
@@ -374,9 +380,10 @@ pub fn paint_fallback(painter: &egui::Painter, rect: egui::Rect, scene: &Scene, 
         );
     }
     for b in &scene.blocks {
-        let h = Vec2::splat(b.side * 0.5);
+        let (center, side) = drawn_block(b);
+        let h = Vec2::splat(side * 0.5);
         painter.rect_filled(
-            sr(b.center - h, b.center + h),
+            sr(center - h, center + h),
             0.0,
             color32_of(scene.style.block_fill),
         );
@@ -389,8 +396,8 @@ pub fn paint_fallback(painter: &egui::Painter, rect: egui::Rect, scene: &Scene, 
         ));
     }
     for r in &scene.robots {
-        let c = to_screen(&cam, rect, r.pose.pos());
-        let rad = (to_screen(&cam, rect, r.pose.pos() + Vec2::new(r.size * 0.5, 0.0)) - c).x;
+        let c = to_screen(&cam, rect, r.pos());
+        let rad = (to_screen(&cam, rect, r.pos() + Vec2::new(r.size * 0.5, 0.0)) - c).x;
         painter.circle_filled(c, rad, color32_of(scene.style.robot_fill));
     }
 }

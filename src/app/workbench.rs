@@ -6,7 +6,6 @@
 //! library code).
 
 use std::path::PathBuf;
-use std::sync::mpsc::{channel, Receiver, TryRecvError};
 use std::sync::{Arc, Mutex};
 
 use image::RgbaImage;
@@ -27,170 +26,8 @@ use crate::render::figures::DesignView;
 use crate::render::{GpuContext, Offscreen};
 use crate::sim::{Environment, Trajectory};
 
-/// One step of a job's work: more to do (with what it is doing, for the status bar), or
-/// its result.
-pub enum Step<T> {
-    /// Not done; the progress line.
-    More(String),
-    /// Done.
-    Done(T),
-}
-
-/// Whether jobs run in the frames' [`Job::poll`] (a page) rather than on threads of their
-/// own (the desktop): then a frame must follow a frame while one runs.
-pub const JOBS_RUN_IN_FRAMES: bool = cfg!(target_arch = "wasm32");
-
-/// How long a page spends on a job's steps in one frame (the GA's slices take as long).
-#[cfg(target_arch = "wasm32")]
-const PAGE_STEP_BUDGET: std::time::Duration = std::time::Duration::from_millis(10);
-
-/// A result computed apart from the UI: on a background thread on the desktop; in a page,
-/// which has no threads for it, step by step in each frame's [`Job::poll`] within a few
-/// milliseconds, so the page keeps drawing (and the status bar shows the progress line).
-pub struct Job<T> {
-    rx: Receiver<T>,
-    /// What it computes, for the status bar.
-    pub what: String,
-    /// When it started (the status bar says how long it took).
-    started: web_time::Instant,
-    /// The latest progress line.
-    progress: Arc<Mutex<String>>,
-    /// The page's steps still to run, and where their result goes.
-    #[cfg(target_arch = "wasm32")]
-    steps: std::cell::RefCell<Option<(StepFn<T>, std::sync::mpsc::Sender<T>)>>,
-}
-
-#[cfg(target_arch = "wasm32")]
-type StepFn<T> = Box<dyn FnMut() -> Step<T> + Send>;
-
-impl<T: Send + 'static> Job<T> {
-    /// Runs `f` apart from the UI (in one step); `wake` is called once its result is sent
-    /// (a repaint).
-    pub fn spawn(
-        what: impl Into<String>,
-        f: impl FnOnce() -> T + Send + 'static,
-        wake: impl Fn() + Send + 'static,
-    ) -> Job<T> {
-        let mut f = Some(f);
-        Self::stepped(
-            what,
-            move || Step::Done((f.take().expect("a job's one step runs once"))()),
-            wake,
-        )
-    }
-
-    /// [`Job::spawn`] for work that says how far it is: `f` is handed a function that sets
-    /// the job's progress line (shown while it runs on the desktop; a page runs it in one
-    /// step, so its line is not seen there).
-    pub fn spawn_reporting(
-        what: impl Into<String>,
-        f: impl FnOnce(&dyn Fn(String)) -> T + Send + 'static,
-        wake: impl Fn() + Send + 'static,
-    ) -> Job<T> {
-        let progress = Arc::new(Mutex::new(String::new()));
-        let p = progress.clone();
-        let mut f = Some(f);
-        let mut job = Self::stepped(
-            what,
-            move || {
-                let f = f.take().expect("a job's one step runs once");
-                Step::Done(f(&|line| *lock(&p) = line))
-            },
-            wake,
-        );
-        job.progress = progress;
-        job
-    }
-
-    /// Runs `step` until it is done: on a thread of its own on the desktop, a few
-    /// milliseconds of steps a frame in a page. `wake` is called once the result is sent.
-    pub fn stepped(
-        what: impl Into<String>,
-        step: impl FnMut() -> Step<T> + Send + 'static,
-        wake: impl Fn() + Send + 'static,
-    ) -> Job<T> {
-        #[cfg(not(target_arch = "wasm32"))]
-        let mut step = step;
-        let (tx, rx) = channel();
-        let progress = Arc::new(Mutex::new(String::new()));
-        #[cfg(target_arch = "wasm32")]
-        let steps = {
-            let _ = wake; // the page polls every frame while a job runs
-            std::cell::RefCell::new(Some((Box::new(step) as StepFn<T>, tx)))
-        };
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            let p = progress.clone();
-            std::thread::spawn(move || loop {
-                match step() {
-                    Step::More(line) => *lock(&p) = line,
-                    Step::Done(v) => {
-                        let _ = tx.send(v);
-                        wake();
-                        break;
-                    }
-                }
-            });
-        }
-        Job {
-            rx,
-            what: what.into(),
-            started: web_time::Instant::now(),
-            progress,
-            #[cfg(target_arch = "wasm32")]
-            steps,
-        }
-    }
-
-    /// How long it has run, as the status bar says it (`0.7 s`).
-    pub fn took(&self) -> String {
-        format!("{:.1} s", self.started.elapsed().as_secs_f64())
-    }
-
-    /// What it is doing now (empty before its first step is done).
-    pub fn progress(&self) -> String {
-        lock(&self.progress).clone()
-    }
-
-    /// The result, once it is there (never waits). A job whose thread died gives
-    /// `Some(None)`: it will never finish. In a page this runs the job's steps first, for
-    /// at most a few milliseconds.
-    pub fn poll(&self) -> Option<Option<T>> {
-        #[cfg(target_arch = "wasm32")]
-        self.run_page_steps();
-        match self.rx.try_recv() {
-            Ok(v) => Some(Some(v)),
-            Err(TryRecvError::Empty) => None,
-            Err(TryRecvError::Disconnected) => Some(None),
-        }
-    }
-
-    #[cfg(target_arch = "wasm32")]
-    fn run_page_steps(&self) {
-        let mut steps = self.steps.borrow_mut();
-        let t0 = web_time::Instant::now();
-        while let Some((step, _)) = steps.as_mut() {
-            match step() {
-                Step::More(line) => {
-                    *lock(&self.progress) = line;
-                    if t0.elapsed() >= PAGE_STEP_BUDGET {
-                        return;
-                    }
-                }
-                Step::Done(v) => {
-                    if let Some((_, tx)) = steps.take() {
-                        let _ = tx.send(v);
-                    }
-                }
-            }
-        }
-    }
-}
-
-/// The lock, whether or not a holder panicked (a progress line is always whole).
-fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
-    m.lock().unwrap_or_else(|e| e.into_inner())
-}
+// A job runs apart from the UI the platform's way (a thread, or a page's frames).
+pub use crate::app::platform::{Job, Step, JOBS_RUN_IN_FRAMES};
 
 /// Everything an animation export needs, copied out of the studio's state.
 #[derive(Clone, Debug)]
@@ -471,7 +308,34 @@ pub struct Workbench {
     pub child: usize,
 }
 
+/// A change of the workbench asked for from outside its panels (a test, a tool):
+/// [`Workbench::apply`] does it.
+#[derive(Clone, Debug)]
+pub enum BenchAction {
+    /// Set the Export animation fields.
+    SetAnimation(AnimationFields),
+    /// Set the Compare window's second design field (a run folder or 212 bits).
+    SetCompareWith(String),
+    /// Forget the last comparison (and its figure).
+    ForgetComparison,
+    /// Open (true) or close the Compare window.
+    OpenCompare(bool),
+    /// Open (true) or close the generation view.
+    OpenGeneration(bool),
+}
+
 impl Workbench {
+    /// Does `a`.
+    pub fn apply(&mut self, a: BenchAction) {
+        match a {
+            BenchAction::SetAnimation(f) => self.animation = f,
+            BenchAction::SetCompareWith(w) => self.compare_with = w,
+            BenchAction::ForgetComparison => self.compare = None,
+            BenchAction::OpenCompare(on) => self.compare_open = on,
+            BenchAction::OpenGeneration(on) => self.generation_open = on,
+        }
+    }
+
     /// Collects finished jobs; returns the status line of any that ended.
     pub fn poll(&mut self) -> Vec<String> {
         let mut msgs = Vec::new();

@@ -9,42 +9,45 @@
 
 use std::path::Path;
 use std::sync::mpsc::{channel, Receiver, Sender};
-#[cfg(not(target_arch = "wasm32"))]
-use std::sync::mpsc::{RecvTimeoutError, TryRecvError};
 use std::sync::{Arc, Mutex};
-#[cfg(not(target_arch = "wasm32"))]
-use std::thread::JoinHandle;
 use std::time::Duration;
 
-// std's clock does not exist in a browser; web_time's is std's on native.
-use web_time::Instant;
-
 use rayon::prelude::*;
+
+use super::page_worker::RemoteRun;
+use super::platform::clock::Instant;
+use super::platform::{wait_for, Background, Work, HAS_FILE_SYSTEM, HAS_THREADS, RUNS_IN};
 
 use crate::experiment::run::{RunDir, Runner, SliceProgress};
 use crate::ga::snapshots::lock;
 use crate::ga::{Snapshots, Summary};
 use crate::sim::record_trial;
 
-mod messages;
+pub mod messages;
+pub mod scope;
 
 pub use messages::{BestDesign, Command, Event, Pace, PopulationPaths, RunSpec, RunState};
 
-/// The handle the UI keeps: a command sender, an event receiver and the thread. In a
-/// browser (wasm32, no threads) the worker runs in a Web Worker of its own
-/// ([`super::page_worker::Remote`]); where the browser has no module workers it lives in
-/// the handle and evolves in slices of [`SLICE_BUDGET`] on the page's event loop between
-/// frames ([`super::page_worker::SliceLoop`]). Either way a generation is evaluated in
-/// slices ([`Runner::step_slice`]) and the run is `hexevo evolve`'s, bit for bit.
+/// The handle the UI keeps: commands go out, events come in. On the desktop the worker
+/// runs on a thread of its own ([`Background`]) with its own rayon pool. In a browser it
+/// runs in a Web Worker of its own ([`super::page_worker::RemoteRun`]); where the browser
+/// has no module workers it lives in the page's thread and evolves in slices of
+/// [`SLICE_BUDGET`] on the event loop between frames. Either way a generation is
+/// evaluated in slices ([`Runner::step_slice`]) and the run is `hexevo evolve`'s, bit for
+/// bit.
 pub struct WorkerHandle {
-    commands: Sender<Command>,
-    events: Receiver<Event>,
-    #[cfg(not(target_arch = "wasm32"))]
-    thread: Option<JoinHandle<()>>,
-    #[cfg(target_arch = "wasm32")]
-    inline: Option<std::rc::Rc<super::page_worker::SliceLoop>>,
-    #[cfg(target_arch = "wasm32")]
-    remote: Option<super::page_worker::Remote>,
+    runs: Runs,
+}
+
+/// Where the worker runs.
+enum Runs {
+    /// Here: on a thread, or in the page's thread.
+    Here {
+        worker: Background<Worker>,
+        events: Receiver<Event>,
+    },
+    /// In a page's Web Worker.
+    Remote(RemoteRun),
 }
 
 /// How long one slice of the page's GA may run before it yields to the browser (input,
@@ -60,158 +63,133 @@ pub const FRAME_BUDGET: Duration = Duration::from_millis(10);
 pub const SLICE: usize = 4;
 
 impl WorkerHandle {
-    /// Spawns the worker with a rayon pool of `threads` threads (0 = one per core).
-    /// `wake` is called after every batch of events (the UI passes `ctx.request_repaint`).
-    /// In a browser there is no thread: the worker runs inside [`WorkerHandle::drain`].
+    /// Spawns the worker with a rayon pool of `threads` threads (0 = one per core; a page
+    /// has one thread and no pool). `wake` is called after every batch of events (the UI
+    /// passes `ctx.request_repaint`).
     pub fn spawn(
         spec: RunSpec,
         threads: usize,
         wake: impl Fn() + Send + 'static,
     ) -> std::io::Result<Self> {
-        let (ctx, crx) = channel();
-        let (etx, erx) = channel();
-        #[cfg(target_arch = "wasm32")]
-        {
-            let _ = threads;
-            // A Web Worker of its own where the browser has module workers; else the
-            // page's thread, between frames.
-            match super::page_worker::Remote::start() {
-                Ok(w) => Ok(Self {
-                    commands: ctx,
-                    events: erx,
-                    inline: None,
-                    remote: Some(super::page_worker::Remote::new(w, spec, wake)),
-                }),
-                Err(_) => {
-                    let worker = Worker::new(spec, etx, Box::new(wake));
-                    Ok(Self {
-                        commands: ctx,
-                        events: erx,
-                        inline: Some(super::page_worker::SliceLoop::new(
-                            worker,
-                            crx,
-                            SLICE_BUDGET,
-                            |_| {},
-                        )),
-                        remote: None,
-                    })
-                }
+        // A Web Worker of its own where the page has module workers (the desktop has
+        // none); else here: a thread, or the page's thread between frames.
+        let wake = match RemoteRun::start(&spec, Box::new(wake)) {
+            Ok(r) => {
+                return Ok(Self {
+                    runs: Runs::Remote(r),
+                })
             }
-        }
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            let worker = Worker::new(spec, etx, Box::new(wake));
-            let thread = std::thread::Builder::new()
-                .name("hexevo-evolution".into())
-                .spawn(move || {
-                    let mut w = worker;
-                    let pool = rayon::ThreadPoolBuilder::new()
-                        .num_threads(threads)
-                        .thread_name(|i| format!("hexevo-ga-{i}"))
-                        .build();
-                    match pool {
-                        Ok(pool) => {
-                            w.pool = Some(pool);
-                            w.main_loop(&crx);
-                        }
-                        Err(e) => w.send(Event::Error(format!("cannot start the GA threads: {e}"))),
-                    }
-                })?;
-            Ok(Self {
-                commands: ctx,
+            Err(wake) => wake,
+        };
+        let (etx, erx) = channel();
+        let mut worker = Worker::new(spec, etx, wake);
+        worker.pool_threads = HAS_THREADS.then_some(threads);
+        let worker = Background::start("hexevo-evolution", worker)?.in_slices(SLICE_BUDGET);
+        Ok(Self {
+            runs: Runs::Here {
+                worker,
                 events: erx,
-                thread: Some(thread),
-            })
-        }
+            },
+        })
     }
 
     /// Where the GA runs: "thread" (the desktop's worker thread), "web-worker" (a page's
     /// Web Worker) or "page-thread" (a page without module workers, between frames).
     pub fn runs_in(&self) -> &'static str {
-        #[cfg(target_arch = "wasm32")]
-        return if self.remote.is_some() {
-            "web-worker"
-        } else {
-            "page-thread"
-        };
-        #[cfg(not(target_arch = "wasm32"))]
-        "thread"
+        match &self.runs {
+            Runs::Here { .. } => RUNS_IN,
+            Runs::Remote(_) => "web-worker",
+        }
     }
 
-    /// Sends a command (ignored if the worker has ended). In a browser it also starts the
-    /// page's GA loop if it is not going.
+    /// Sends a command (ignored if the worker has ended). In a page it also starts the
+    /// page's GA slices if they are not going.
     pub fn send(&self, c: Command) {
-        #[cfg(target_arch = "wasm32")]
-        if let Some(r) = &self.remote {
-            r.send(c);
-            return;
-        }
-        let _ = self.commands.send(c);
-        #[cfg(target_arch = "wasm32")]
-        if let Some(i) = &self.inline {
-            i.kick();
+        match &self.runs {
+            Runs::Here { worker, .. } => {
+                worker.send(c);
+                worker.kick();
+            }
+            Runs::Remote(r) => r.send(c),
         }
     }
 
     /// Every event received since the last call, without waiting.
     pub fn drain(&self) -> Vec<Event> {
-        #[cfg(target_arch = "wasm32")]
-        if let Some(r) = &self.remote {
-            return r.drain();
+        match &self.runs {
+            Runs::Here { events, .. } => events.try_iter().collect(),
+            Runs::Remote(r) => r.drain(),
         }
-        let mut out = Vec::new();
-        while let Ok(e) = self.events.try_recv() {
-            out.push(e);
-        }
-        out
     }
 
     /// Waits up to `timeout` for the next event (for tests and headless drivers; the UI
-    /// uses [`WorkerHandle::drain`]).
+    /// uses [`WorkerHandle::drain`]). A page cannot wait: it evolves for
+    /// [`FRAME_BUDGET`] and gives what came.
     pub fn recv_timeout(&self, timeout: Duration) -> Option<Event> {
-        #[cfg(target_arch = "wasm32")]
-        {
-            let _ = timeout;
-            if let Some(r) = &self.remote {
-                return r.next_event();
+        match &self.runs {
+            Runs::Here { worker, events } => {
+                worker.pump(Some(FRAME_BUDGET));
+                wait_for(events, timeout)
             }
-            if let Some(i) = &self.inline {
-                i.pump(FRAME_BUDGET);
-            }
-            self.events.try_recv().ok()
+            Runs::Remote(r) => r.next_event(),
         }
-        #[cfg(not(target_arch = "wasm32"))]
-        self.events.recv_timeout(timeout).ok()
     }
 
     /// The run's files while it is held in memory (in a browser); `None` on the desktop,
-    /// where they are in the run folder.
+    /// where they are in the run folder (and the worker's thread holds the run).
     pub fn with_files<R>(
         &self,
         f: impl FnOnce(&crate::experiment::run::RunFiles) -> R,
     ) -> Option<R> {
-        #[cfg(target_arch = "wasm32")]
-        {
-            if let Some(r) = &self.remote {
-                return r.with_files(f);
-            }
-            self.inline.as_ref()?.with_worker(|w| w.files().map(f))?
-        }
-        #[cfg(not(target_arch = "wasm32"))]
-        {
-            let _ = f;
-            None
+        match &self.runs {
+            Runs::Here { worker, .. } => worker.with_work(|w| w.files().map(f))?,
+            Runs::Remote(r) => r.with_files(f),
         }
     }
 }
 
-#[cfg(not(target_arch = "wasm32"))]
 impl Drop for WorkerHandle {
     fn drop(&mut self) {
-        let _ = self.commands.send(Command::Shutdown);
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
+        // The worker checkpoints its run before it ends (the thread is then joined).
+        if let Runs::Here { worker, .. } = &self.runs {
+            worker.send(Command::Shutdown);
         }
+    }
+}
+
+impl Work for Worker {
+    type Command = Command;
+
+    fn start(&mut self) -> bool {
+        let Some(threads) = self.pool_threads else {
+            return true;
+        };
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("hexevo-ga-{i}"))
+            .build();
+        match pool {
+            Ok(pool) => {
+                self.pool = Some(pool);
+                true
+            }
+            Err(e) => {
+                self.send(Event::Error(format!("cannot start the GA threads: {e}")));
+                false
+            }
+        }
+    }
+
+    fn handle(&mut self, c: Command) -> bool {
+        !matches!(self.apply_command(c), Handled::Shutdown)
+    }
+
+    fn work(&mut self, budget: Option<Duration>, _: &mut dyn FnMut() -> bool) {
+        self.advance(budget);
+    }
+
+    fn wants_time(&self) -> Option<Duration> {
+        Worker::wants_time(self)
     }
 }
 
@@ -238,6 +216,8 @@ pub(crate) struct Worker {
     events: Sender<Event>,
     wake: Box<dyn Fn() + Send>,
     pool: Option<rayon::ThreadPool>,
+    /// The pool to build where the worker starts (`None`: none, as in a page).
+    pool_threads: Option<usize>,
     /// The run's generations kept for the generation view (shared with the studio).
     snapshots: Arc<Mutex<Snapshots>>,
 }
@@ -246,7 +226,7 @@ pub(crate) struct Worker {
 /// otherwise creates one there.
 fn open_or_create(spec: &RunSpec) -> crate::error::Result<Runner> {
     // A page has no file system: its run is held in memory (the same files, downloadable).
-    if spec.in_memory || cfg!(target_arch = "wasm32") {
+    if spec.in_memory || !HAS_FILE_SYSTEM {
         return Runner::in_memory(&spec.config, &spec.env);
     }
     // The runner keeps the folder's lock while the run is the studio's live run, so the
@@ -281,26 +261,18 @@ impl Worker {
             events,
             wake,
             pool: None,
+            pool_threads: None,
             snapshots: Arc::default(),
         }
     }
 
-    /// Applies a command from the UI (a page's worker scope; the thread's loop uses
-    /// `handle`).
-    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
-    pub(crate) fn handle_command(&mut self, c: Command) {
-        let _ = self.handle(c);
-    }
-
     /// The run's files while it is held in memory.
-    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
     pub(crate) fn files(&self) -> Option<&crate::experiment::run::RunFiles> {
         self.runner.as_ref().and_then(|r| r.files())
     }
 
     /// When the worker next has work: at once (a pending step, or a running run that is
     /// due), after a wait (a slower pace), or `None` until the next command.
-    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
     pub(crate) fn wants_time(&self) -> Option<Duration> {
         if self.step_pending {
             return Some(Duration::ZERO);
@@ -311,12 +283,6 @@ impl Worker {
         Some(self.next_due.map_or(Duration::ZERO, |t| {
             t.saturating_duration_since(Instant::now())
         }))
-    }
-
-    /// Evolves for up to `budget` (in slices of a generation), sending what it gives.
-    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
-    pub(crate) fn evolve_for(&mut self, budget: Duration) {
-        self.advance(Some(budget));
     }
 
     fn send(&self, e: Event) {
@@ -331,45 +297,8 @@ impl Worker {
         }
     }
 
-    #[cfg(not(target_arch = "wasm32"))]
-    fn main_loop(&mut self, commands: &Receiver<Command>) {
-        loop {
-            // Block while idle; while running, wait only as long as the pace asks.
-            let cmd = if self.state == RunState::Running {
-                let wait = self.next_due.map_or(Duration::ZERO, |t| {
-                    t.saturating_duration_since(Instant::now())
-                });
-                if wait.is_zero() {
-                    match commands.try_recv() {
-                        Ok(c) => Some(c),
-                        Err(TryRecvError::Empty) => None,
-                        Err(TryRecvError::Disconnected) => return,
-                    }
-                } else {
-                    match commands.recv_timeout(wait) {
-                        Ok(c) => Some(c),
-                        Err(RecvTimeoutError::Timeout) => None,
-                        Err(RecvTimeoutError::Disconnected) => return,
-                    }
-                }
-            } else {
-                match commands.recv_timeout(Duration::from_millis(500)) {
-                    Ok(c) => Some(c),
-                    Err(RecvTimeoutError::Timeout) => continue,
-                    Err(RecvTimeoutError::Disconnected) => return,
-                }
-            };
-            if let Some(cmd) = cmd {
-                if let Handled::Shutdown = self.handle(cmd) {
-                    return;
-                }
-            }
-            self.advance(None);
-        }
-    }
-
     /// Applies one command from the UI.
-    fn handle(&mut self, cmd: Command) -> Handled {
+    fn apply_command(&mut self, cmd: Command) -> Handled {
         match cmd {
             Command::Shutdown => {
                 self.checkpoint();

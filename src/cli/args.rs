@@ -75,6 +75,12 @@ pub fn load_config(path: Option<&Path>) -> Result<ExperimentConfig> {
     ExperimentConfig::load(path)
 }
 
+// `compare` and `render` spell the same four flags with their own help, constraints and
+// order (compare: --run required unless --chromosome, --env requires --with; render:
+// nothing required, --generation requires --run, --paper conflicts with both); flattening
+// this block there would need every one of its attributes overridden with `mut_arg` to
+// keep their --help and clap errors, so they keep their fields and share the resolvers
+// below ([`resolve_design`], [`resolve_design_or_bits`]).
 /// `(--chromosome BITS | --run DIR) [--env NAME|FILE] [--config FILE]`.
 #[derive(Debug, Clone, Args)]
 pub struct DesignArgs {
@@ -181,6 +187,29 @@ pub fn resolve_design(
         env,
         caption,
     })
+}
+
+/// [`resolve_design`] for a command that can draw a design without an environment of its
+/// own (`compare` in every environment): `--chromosome BITS` with neither `--run` nor
+/// `--env` is the design in `--config`'s configuration (default: the shipped one) and no
+/// environment; anything else resolves as [`resolve_design`] does.
+pub fn resolve_design_or_bits(
+    chromosome: Option<&str>,
+    run: Option<&Path>,
+    env: Option<&str>,
+    config: Option<&Path>,
+) -> Result<(Chromosome, ExperimentConfig, Option<Environment>)> {
+    match (chromosome, run, env) {
+        (Some(bits), None, None) => Ok((
+            parse_chromosome("--chromosome", bits)?,
+            load_config(config)?,
+            None,
+        )),
+        _ => {
+            let d = resolve_design(chromosome, run, None, env, config)?;
+            Ok((d.chromosome, d.config, Some(d.env)))
+        }
+    }
 }
 
 /// Resolves a design given as a path (`evolve --from FILE|DIR`): a run folder's final

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use super::args::{load_config, parse_chromosome, print_json, resolve_design};
+use super::args::{print_json, resolve_design_or_bits};
 use super::render::check_png;
 use crate::error::{Error, Result};
 use crate::experiment::compare::{
@@ -125,28 +125,16 @@ pub fn run(a: CompareArgs) -> Result<()> {
         )));
     }
     // The first design, with the config (and environment) it is compared in.
-    let (chromosome, mut cfg, env, name) = match (&a.chromosome, &a.run, &a.env) {
-        (Some(bits), None, None) => (
-            parse_chromosome("--chromosome", bits)?,
-            load_config(a.config.as_deref())?,
-            None,
-            "chromosome".to_string(),
-        ),
-        _ => {
-            let d = resolve_design(
-                a.chromosome.as_deref(),
-                a.run.as_deref(),
-                None,
-                a.env.as_deref(),
-                a.config.as_deref(),
-            )?;
-            let name = a
-                .run
-                .as_ref()
-                .map_or("chromosome".to_string(), |r| r.display().to_string());
-            (d.chromosome, d.config, Some(d.env), name)
-        }
-    };
+    let (chromosome, mut cfg, env) = resolve_design_or_bits(
+        a.chromosome.as_deref(),
+        a.run.as_deref(),
+        a.env.as_deref(),
+        a.config.as_deref(),
+    )?;
+    let name = a
+        .run
+        .as_ref()
+        .map_or("chromosome".to_string(), |r| r.display().to_string());
     if let Some(n) = a.trials {
         if n == 0 || n > 100_000 {
             return Err(Error::input(format!("--trials {n}: expected 1..=100000")));

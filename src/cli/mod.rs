@@ -19,6 +19,7 @@ mod args;
 mod compare;
 mod encode;
 mod evolve;
+mod figures;
 mod lessons;
 mod lineage;
 pub mod out;
@@ -38,6 +39,7 @@ use clap::{Parser, Subcommand};
 
 use crate::error::Result;
 pub use args::*;
+pub use figures::PngFigures;
 
 /// hexevo: co-evolve a hexapod's sensor morphology and reactive controller (Parker & Nathan,
 /// CEC 2010), headless or in a GPU studio.

@@ -1,14 +1,15 @@
 //! `hexevo paper`: the paper's runs as a sweep (every core, or a Slurm array), then its
-//! report.
+//! report. The pipeline is `experiment::pipeline::run_paper`; this file parses its flags and
+//! prints the claims it judged.
 
 use std::path::PathBuf;
-use std::time::Instant;
 
 use clap::Args;
 
-use super::sweep::ExecArgs;
-use crate::error::{Error, Result};
-use crate::experiment::paper::{claims, collect_paper, prepare_paper, Plan};
+use super::figures::PngFigures;
+use super::sweep::{ExecArgs, Terminal};
+use crate::error::Result;
+use crate::experiment::pipeline::{run_paper, PaperJob, PaperOutcome};
 use crate::experiment::ExperimentConfig;
 
 /// `hexevo paper`.
@@ -34,45 +35,34 @@ pub struct PaperArgs {
 
 /// Runs `hexevo paper`.
 pub fn run(a: PaperArgs) -> Result<()> {
-    a.exec.check()?;
+    let exec = a.exec.executor();
+    exec.check()?;
     let cfg = ExperimentConfig::load(a.config.as_deref())?;
-    let plan = Plan::from_config(&cfg, a.quick);
-    let t0 = Instant::now();
-    let out = match &a.collect {
-        Some(dir) => dir.clone(),
-        None => {
-            a.exec.check_out(&a.out)?;
-            let dir = prepare_paper(&cfg, &plan, &a.out)?;
-            if !a.exec.execute(&dir)? {
-                let mut again = String::new();
-                if a.quick {
-                    again.push_str(" --quick");
-                }
-                if let Some(c) = &a.config {
-                    again.push_str(&format!(" --config {}", c.display()));
-                }
-                outln!(
-                    "when every run is done (`hexevo sweep status {}`): `hexevo paper --collect {}{again}`",
-                    a.out.display(),
-                    a.out.display()
-                );
-                return Ok(());
+    let job = PaperJob {
+        config: &cfg,
+        quick: a.quick,
+        out: a.collect.as_deref().unwrap_or(&a.out),
+        collect_only: a.collect.is_some(),
+    };
+    let report = match run_paper(&job, &exec, &mut Terminal, &mut PngFigures::default())? {
+        PaperOutcome::Reported(r) => r,
+        PaperOutcome::Submitted => {
+            let mut again = String::new();
+            if a.quick {
+                again.push_str(" --quick");
             }
-            a.out.clone()
+            if let Some(c) = &a.config {
+                again.push_str(&format!(" --config {}", c.display()));
+            }
+            outln!(
+                "when every run is done (`hexevo sweep status {}`): `hexevo paper --collect {}{again}`",
+                a.out.display(),
+                a.out.display()
+            );
+            return Ok(());
         }
     };
-    // The report's fresh evaluations are parallel over trials: every core by default.
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = a.exec.jobs {
-        pool = pool.num_threads(n);
-    }
-    let pool = pool
-        .build()
-        .map_err(|e| Error::input(format!("cannot start threads: {e}")))?;
-    let results = pool.install(|| collect_paper(&cfg, &plan, &out, t0))?;
-    let figures = super::render::paper_figures(&out, &cfg)?;
-    crate::experiment::paper::append_figures(&out, &figures)?;
-    for c in claims(&cfg, &results) {
+    for c in &report.claims {
         outln!(
             "[{}] paper: {}\n      measured: {}",
             if c.agrees { "agrees" } else { "differs" },
@@ -80,6 +70,6 @@ pub fn run(a: PaperArgs) -> Result<()> {
             c.measured
         );
     }
-    outln!("report: {}", out.join("report.md").display());
+    outln!("report: {}", report.report.display());
     Ok(())
 }

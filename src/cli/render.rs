@@ -5,16 +5,15 @@ use std::path::{Path, PathBuf};
 use clap::Args;
 
 use super::args::*;
+use super::figures::{best_designs_figure, two_worlds_figure};
 use super::render_args::RenderArgs;
 use crate::error::{Error, Result};
 use crate::experiment::config::load_environment;
-use crate::experiment::{ExperimentConfig, RunDir};
+use crate::experiment::pipeline::{paper_curves, paper_designs};
+use crate::experiment::RunDir;
 use crate::render::build::PathColoring;
-use crate::render::figures::CurvePanel;
-use crate::render::figures::{
-    arena_figure, curve_points, design_figure, design_panel, figure6, figure7, plot_curves,
-    record_trials, DesignView,
-};
+use crate::render::charts::curves::{curve_points, plot_curves};
+use crate::render::figures::{arena_figure, design_figure, record_trials, DesignView};
 use crate::render::{save_png_atomic, GpuContext, Offscreen};
 
 /// What `render --figure 6` needs, when it is missing.
@@ -112,8 +111,8 @@ pub fn render(a: RenderArgs) -> Result<()> {
     let figure = match (a.figure.as_deref(), &a.paper) {
         (Some("6"), Some(dir)) => {
             let cfg = load_config(a.config.as_deref())?;
-            paper_figure6(
-                dir,
+            best_designs_figure(
+                &paper_designs(dir)?,
                 &cfg,
                 a.seed.unwrap_or(cfg.evaluation.seed),
                 a.trials.unwrap_or(3),
@@ -141,7 +140,7 @@ pub fn render(a: RenderArgs) -> Result<()> {
             };
             let seed = a.seed.unwrap_or(d.config.evaluation.seed);
             if f == Some("7") {
-                fig7(&v, seed, a.trials.unwrap_or(1))?
+                two_worlds_figure(&v, seed, a.trials.unwrap_or(1))?
             } else {
                 let profile = d.config.noise_profile(&d.config.profile)?;
                 design_figure(
@@ -155,7 +154,7 @@ pub fn render(a: RenderArgs) -> Result<()> {
     };
     let height = match (a.height, a.figure.as_deref()) {
         (Some(h), _) => h,
-        (None, Some("7")) => fitted_height(&figure, a.width),
+        (None, Some("7")) => figure.fitted_height_for(a.width),
         (None, _) => DEFAULT_HEIGHT,
     };
     check_png(&a.out, a.width, height)?;
@@ -175,127 +174,6 @@ pub fn render(a: RenderArgs) -> Result<()> {
 /// `render`'s default image height.
 pub const DEFAULT_HEIGHT: u32 = 1024;
 
-/// The height at which `figure`'s panels fill `width` (text measured on the CPU with the
-/// renderer's font and shaping).
-pub fn fitted_height(figure: &crate::render::Figure, width: u32) -> u32 {
-    let mut m = crate::render::text::TextMeasure::default();
-    figure.fitted_height(width, &mut |t, size| m.measure(t, size).x)
-}
-
-fn fig7(v: &DesignView<'_>, seed: u64, trials: u32) -> Result<crate::render::Figure> {
-    let train = record_trials(
-        v,
-        v.config.noise_profile(&v.config.profile)?,
-        seed,
-        trials,
-        true,
-    );
-    let gap = record_trials(
-        v,
-        v.config
-            .noise_profile(&v.config.paper_experiment.transfer_profile)?,
-        seed,
-        trials,
-        true,
-    );
-    Ok(figure7(v, &train, &gap, 10))
-}
-
-/// Fig. 6 from a `hexevo paper` folder: each environment's best design (the `best_seed`
-/// column of `table.csv`).
-pub fn paper_figure6(
-    dir: &Path,
-    cfg: &ExperimentConfig,
-    seed: u64,
-    trials: u32,
-    coloring: PathColoring,
-) -> Result<crate::render::Figure> {
-    let mut panels = Vec::new();
-    for (_, run) in paper_best_runs(dir)? {
-        let rd = RunDir::open(&run)?;
-        let inputs = rd.inputs()?;
-        let best = rd.best()?;
-        let v = DesignView {
-            config: &inputs.config,
-            env: &inputs.env,
-            chromosome: best,
-            caption: String::new(),
-            coloring,
-        };
-        let t = record_trials(&v, cfg.noise_profile(&cfg.profile)?, seed, trials, true);
-        panels.push(design_panel(&v, &t, None));
-    }
-    if panels.is_empty() {
-        return Err(Error::input(format!(
-            "{}: table.csv lists no environment",
-            dir.display()
-        )));
-    }
-    Ok(figure6(panels, coloring))
-}
-
-/// A file of a `hexevo paper` folder, with its path for messages.
-fn read_paper_file(dir: &Path, name: &str) -> Result<(PathBuf, String)> {
-    let p = dir.join(name);
-    let text = std::fs::read_to_string(&p).map_err(|e| {
-        Error::input(format!(
-            "{}: {e} (not a `hexevo paper` folder?)",
-            p.display()
-        ))
-    })?;
-    Ok((p, text))
-}
-
-/// `(environment, best run folder)` from a paper folder's `table.csv`.
-pub fn paper_best_runs(dir: &Path) -> Result<Vec<(String, PathBuf)>> {
-    let (p, text) = read_paper_file(dir, "table.csv")?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
-    let col = header
-        .iter()
-        .position(|h| *h == "best_seed")
-        .ok_or_else(|| Error::input(format!("{}: no best_seed column", p.display())))?;
-    lines
-        .enumerate()
-        .map(|(i, l)| {
-            let f: Vec<&str> = l.split(',').collect();
-            let seed = f
-                .get(col)
-                .ok_or_else(|| Error::input(format!("{}:{}: malformed row", p.display(), i + 2)))?;
-            Ok((
-                f[0].to_string(),
-                dir.join("runs").join(f[0]).join(format!("seed-{seed}")),
-            ))
-        })
-        .collect()
-}
-
-/// Curves of a paper folder, one titled panel per environment of `curves.csv`.
-pub fn paper_curves(dir: &Path) -> Result<Vec<CurvePanel>> {
-    let (p, text) = read_paper_file(dir, "curves.csv")?;
-    let mut out: Vec<CurvePanel> = Vec::new();
-    for (i, l) in text.lines().enumerate().skip(1) {
-        let f: Vec<&str> = l.split(',').collect();
-        let bad = || Error::input(format!("{}:{}: malformed row", p.display(), i + 1));
-        if f.len() != 4 {
-            return Err(bad());
-        }
-        let row = (
-            f[1].parse().map_err(|_| bad())?,
-            f[2].parse().map_err(|_| bad())?,
-            f[3].parse().map_err(|_| bad())?,
-        );
-        match out.last_mut() {
-            Some((env, rows)) if env == f[0] => rows.push(row),
-            _ => out.push((f[0].to_string(), vec![row])),
-        }
-    }
-    for (env, _) in &mut out {
-        *env = format!("{env} (mean of runs)");
-    }
-    Ok(out)
-}
-
 pub fn plot(a: PlotArgs) -> Result<()> {
     check_png(&a.out, a.width, a.height)?;
     if a.morphology {
@@ -304,7 +182,7 @@ pub fn plot(a: PlotArgs) -> Result<()> {
         let h = crate::experiment::history::read_dir(&rd, &mut recompute_progress(dir))?;
         let title =
             crate::render::history::morphology_title(h.pedigree.problem(), h.morphology.len());
-        crate::render::history::plot_morphology(
+        crate::render::charts::morphology::plot_morphology(
             &title,
             &h.morphology,
             a.dark,
@@ -363,43 +241,7 @@ pub fn draw_lineage(
     let f = crate::render::history::lineage_figure(&world, l, dark);
     let ctx = GpuContext::headless()?;
     let mut off = Offscreen::new(&ctx);
-    let img = off.render_figure(&f, width, fitted_height(&f, width))?;
+    let img = off.render_figure(&f, width, f.fitted_height_for(width))?;
     save_png_atomic(&img, out)?;
     Ok(())
-}
-
-/// Writes the paper folder's figures (`curves.png`; with a GPU adapter `fig6.png` and
-/// `fig7.png`) and returns their names; with no adapter, one warning and no GPU figures.
-pub fn paper_figures(dir: &Path, cfg: &ExperimentConfig) -> Result<Vec<String>> {
-    let mut written = Vec::new();
-    plot_curves(&paper_curves(dir)?, 1500, 1000, &dir.join("curves.png"))?;
-    written.push("curves.png".to_string());
-    let ctx = match GpuContext::headless() {
-        Ok(c) => c,
-        Err(e) => {
-            errln!("warning: figures skipped: {e}");
-            return Ok(written);
-        }
-    };
-    let mut off = Offscreen::new(&ctx);
-    let f6 = paper_figure6(dir, cfg, cfg.evaluation.seed, 3, PathColoring::Time)?;
-    let img = off.render_figure(&f6, 1500, 1100)?;
-    save_png_atomic(&img, dir.join("fig6.png"))?;
-    written.push("fig6.png".into());
-    if let Some((_, run)) = paper_best_runs(dir)?.into_iter().next() {
-        let rd = RunDir::open(&run)?;
-        let inputs = rd.inputs()?;
-        let v = DesignView {
-            config: &inputs.config,
-            env: &inputs.env,
-            chromosome: rd.best()?,
-            caption: String::new(),
-            coloring: PathColoring::Time,
-        };
-        let f7 = fig7(&v, cfg.evaluation.seed, 1)?;
-        let img = off.render_figure(&f7, 1400, fitted_height(&f7, 1400))?;
-        save_png_atomic(&img, dir.join("fig7.png"))?;
-        written.push("fig7.png".into());
-    }
-    Ok(written)
 }

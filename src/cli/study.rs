@@ -1,18 +1,19 @@
 //! `hexevo study`: the replication study, stage by stage (each a set of resumable sweeps,
-//! local or on Slurm), then its report, CSVs and figures.
+//! local or on Slurm), then its report, CSVs and figures. The pipeline is
+//! `experiment::pipeline::run_study_plan`; this file parses its flags and prints what it found.
 
 use std::path::{Path, PathBuf};
 
 use clap::Args;
 
-use super::sweep::ExecArgs;
-use crate::error::{Error, Result};
+use super::figures::PngFigures;
+use super::sweep::{ExecArgs, Terminal};
+use crate::error::Result;
 use crate::experiment::claims::CLAIMS;
-use crate::experiment::fsutil::write_atomic;
-use crate::experiment::study::plan::{self, Design};
-use crate::experiment::study::search::{interval_label, run_search, SearchStudy};
-use crate::experiment::study::{open_folder, run_study, Execute, StudyPlan};
-use crate::render::study_plots::draw_study;
+use crate::experiment::pipeline::{run_study_plan, StudyJob, StudyOutcome};
+use crate::experiment::study::plan;
+use crate::experiment::study::search::{interval_label, SearchResults};
+use crate::experiment::study::{StudyResults, WorldResult};
 
 /// `hexevo study`.
 #[derive(Debug, Args)]
@@ -41,135 +42,74 @@ pub struct StudyArgs {
 
 /// Runs `hexevo study`.
 pub fn run(a: StudyArgs) -> Result<()> {
-    a.exec.check()?;
+    let exec = a.exec.executor();
+    exec.check()?;
     let file = plan::load(&a.plan)?;
-    a.exec.check_out(&a.out)?;
-    let exec = a.exec.clone();
-    // A cluster runs a stage's arrays side by side; local cores take one sweep at a time.
-    let all_at_once = exec.executor != super::sweep::Executor::Local;
-    match &file.design {
-        Design::V1(v) => {
-            let plan = StudyPlan::from_plan(&file, v, a.quick)?;
-            open_folder(&a.out, &file, a.quick)?;
-            let results = run_study(
-                &plan,
-                &a.out,
-                &mut Execute {
-                    run: &mut |dir| exec.execute_and_wait(dir),
-                    all_at_once,
-                },
-                &mut |line| errln!("{line}"),
-            )?;
-            let figures = draw_study(&results, &a.out)?;
-            crate::experiment::study::write_report(&results, &a.out, &figures)?;
-            if let Some(doc) = &a.docs {
-                copy_to_docs(&a.out, doc)?;
-            }
-            for (k, claim) in CLAIMS.iter().enumerate() {
-                let p = |w: &crate::experiment::study::WorldResult| {
-                    w.probs.probability[k]
-                        .map_or("n/a".to_string(), |p| format!("{:>4.0}%", 100.0 * p))
-                };
-                outln!(
-                    "claim {}: {claim:<48} defaults {} (fresh {}), calibrated {} (fresh {})",
-                    k + 1,
-                    p(&results.default),
-                    p(&results.default_fresh),
-                    p(&results.calibrated),
-                    p(&results.calibrated_fresh)
-                );
-            }
-            outln!(
-                "calibrated world: {}; report: {}",
-                results.calibrated.setting.id(),
-                a.out.join("report.md").display()
-            );
-        }
-        Design::Search(sp) => {
-            let study = SearchStudy::new(&file, sp, a.quick)?;
-            open_folder(&a.out, &file, a.quick)?;
-            let r = run_search(
-                &study,
-                &a.out,
-                &mut Execute {
-                    run: &mut |dir| exec.execute_and_wait(dir),
-                    all_at_once,
-                },
-                &mut |line| errln!("{line}"),
-            )?;
-            let figures = crate::render::study_plots::draw_search_study(&r, &a.out)?;
-            crate::experiment::study::search_report::write_search_report(&r, &a.out, &figures)?;
-            if let Some(doc) = &a.docs {
-                copy_to_docs(&a.out, doc)?;
-                let stem = doc.with_extension("");
-                for f in crate::experiment::study::search_report::DATA_FILES {
-                    let bytes =
-                        std::fs::read(a.out.join(f)).map_err(|e| Error::io(&a.out.join(f), e))?;
-                    write_atomic(&stem.join(f), &bytes)?;
-                }
-            }
-            for j in &r.confirmation {
-                let w = &j.world;
-                let cells: Vec<String> = (0..6)
-                    .map(|k| {
-                        format!(
-                            "{} {}",
-                            w.probs.probability[k]
-                                .map_or("n/a".to_string(), |p| format!("{:.0}%", 100.0 * p)),
-                            interval_label(&w.intervals, k)
-                        )
-                    })
-                    .collect();
-                outln!(
-                    "confirmation {}: {}; claims reproduced {}",
-                    w.setting.id(),
-                    cells.join(", "),
-                    w.probs.reproduced()
-                );
-            }
-            outln!(
-                "winner: {}; {}: {}",
-                r.winner.id(),
-                if r.adopted {
-                    "adopted"
-                } else {
-                    "the default stays"
-                },
-                r.adoption
-            );
-        }
+    let job = StudyJob {
+        plan: &file,
+        quick: a.quick,
+        out: &a.out,
+        docs: a.docs.as_deref(),
+    };
+    match run_study_plan(&job, &exec, &mut Terminal, &mut PngFigures::default())? {
+        StudyOutcome::V1(results) => print_v1(&results, &a.out),
+        StudyOutcome::Search(r) => print_search(&r),
     }
     Ok(())
 }
 
-/// Copies the report to `doc` with its figure links pointing at `<doc stem>/`, and the
-/// figures there.
-fn copy_to_docs(out: &Path, doc: &Path) -> Result<()> {
-    let stem = doc
-        .file_stem()
-        .ok_or_else(|| Error::input(format!("--docs {}: expected a file name", doc.display())))?
-        .to_string_lossy()
-        .into_owned();
-    let fig_dir = doc.with_file_name(&stem);
-    std::fs::create_dir_all(&fig_dir).map_err(|e| Error::io(&fig_dir, e))?;
-    let src = out.join("figures");
-    let entries = if src.exists() {
-        std::fs::read_dir(&src)
-            .map_err(|e| Error::io(&src, e))?
-            .collect()
-    } else {
-        Vec::new()
-    };
-    for entry in entries {
-        let p = entry.map_err(|e| Error::io(&src, e))?.path();
-        if p.extension().is_some_and(|x| x == "png") {
-            let bytes = std::fs::read(&p).map_err(|e| Error::io(&p, e))?;
-            write_atomic(&fig_dir.join(p.file_name().expect("a file")), &bytes)?;
-        }
+/// The claims' probabilities in the four worlds of the first study, and the calibrated
+/// world.
+fn print_v1(results: &StudyResults, out: &Path) {
+    for (k, claim) in CLAIMS.iter().enumerate() {
+        let p = |w: &WorldResult| {
+            w.probs.probability[k].map_or("n/a".to_string(), |p| format!("{:>4.0}%", 100.0 * p))
+        };
+        outln!(
+            "claim {}: {claim:<48} defaults {} (fresh {}), calibrated {} (fresh {})",
+            k + 1,
+            p(&results.default),
+            p(&results.default_fresh),
+            p(&results.calibrated),
+            p(&results.calibrated_fresh)
+        );
     }
-    let md = std::fs::read_to_string(out.join("report.md")).map_err(|e| Error::io(out, e))?;
-    write_atomic(
-        doc,
-        md.replace("](figures/", &format!("]({stem}/")).as_bytes(),
-    )
+    outln!(
+        "calibrated world: {}; report: {}",
+        results.calibrated.setting.id(),
+        out.join("report.md").display()
+    );
+}
+
+/// Each confirmation world's claims of a search study, and its winner.
+fn print_search(r: &SearchResults) {
+    for j in &r.confirmation {
+        let w = &j.world;
+        let cells: Vec<String> = (0..6)
+            .map(|k| {
+                format!(
+                    "{} {}",
+                    w.probs.probability[k]
+                        .map_or("n/a".to_string(), |p| format!("{:.0}%", 100.0 * p)),
+                    interval_label(&w.intervals, k)
+                )
+            })
+            .collect();
+        outln!(
+            "confirmation {}: {}; claims reproduced {}",
+            w.setting.id(),
+            cells.join(", "),
+            w.probs.reproduced()
+        );
+    }
+    outln!(
+        "winner: {}; {}: {}",
+        r.winner.id(),
+        if r.adopted {
+            "adopted"
+        } else {
+            "the default stays"
+        },
+        r.adoption
+    );
 }

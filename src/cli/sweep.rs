@@ -1,7 +1,7 @@
 //! `hexevo sweep run|task|status|collect`: thin wiring over `experiment::sweep`.
 
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Mutex;
 
@@ -9,8 +9,8 @@ use clap::{Args, Subcommand, ValueEnum};
 
 use super::args::print_json;
 use crate::error::{Error, Result};
-use crate::experiment::slurm::{check_folder, submit, wait_for_job, SlurmOptions};
-use crate::experiment::sweep::{run_local, SweepDir, SweepEvent, SweepPlan, TaskEntry, TaskState};
+use crate::experiment::pipeline::executor::{finish_local, ExecHooks, Executor, ExecutorKind};
+use crate::experiment::sweep::{run_local, SweepDir, SweepEvent, SweepPlan, TaskState};
 
 /// `hexevo sweep`.
 #[derive(Debug, Args)]
@@ -37,7 +37,7 @@ pub enum SweepCommand {
 
 /// Where the runs of a sweep execute.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum Executor {
+pub enum ExecutorArg {
     /// Whole runs in parallel on this machine, one per thread.
     Local,
     /// A Slurm job array (`sbatch`), one task per run, on a shared filesystem.
@@ -49,7 +49,7 @@ pub enum Executor {
 pub struct ExecArgs {
     /// Where the runs execute.
     #[arg(long, value_enum, default_value = "local")]
-    pub executor: Executor,
+    pub executor: ExecutorArg,
     /// Runs at once (local: default all cores; slurm: the array's %M limit, default none).
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
@@ -67,132 +67,35 @@ pub struct ExecArgs {
 }
 
 impl ExecArgs {
-    /// Checks the values before anything is written.
-    pub fn check(&self) -> Result<()> {
-        for (flag, v) in [("--jobs", self.jobs), ("--threads", self.threads)] {
-            if let Some(n) = v {
-                if n == 0 || n > 1024 {
-                    return Err(Error::input(format!("{flag} {n}: expected 1..=1024")));
-                }
-            }
-        }
-        if self.executor == Executor::Local && (self.dry_run || !self.sbatch_arg.is_empty()) {
-            return Err(Error::input(
-                "--dry-run and --sbatch-arg go with --executor slurm",
-            ));
-        }
-        Ok(())
-    }
-
-    /// Checks, before the sweep folder `out` is written, that the executor can use it (a
-    /// Slurm array script must be able to name it).
-    pub fn check_out(&self, out: &Path) -> Result<()> {
-        if self.executor == Executor::Slurm {
-            check_folder(&std::path::absolute(out).map_err(|e| Error::io(out, e))?)?;
-        }
-        Ok(())
-    }
-
-    /// Executes every task of the sweep folder: locally to the end, or by submitting the
-    /// array. Returns whether every run is done here and now.
-    pub fn execute(&self, sweep: &SweepDir) -> Result<bool> {
-        match self.executor {
-            Executor::Local => {
-                let jobs = self
-                    .jobs
-                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-                run_local_with_progress(sweep, jobs, self.threads.unwrap_or(1))?;
-                Ok(true)
-            }
-            Executor::Slurm => {
-                if !self.dry_run && all_done(sweep) {
-                    errln!(
-                        "nothing to submit to Slurm: all {} runs of {} are done",
-                        sweep.len(),
-                        sweep.path.display()
-                    );
-                    return Ok(true);
-                }
-                self.submit_array(sweep)?;
-                Ok(false)
-            }
-        }
-    }
-
-    /// Submits the sweep's job array (or writes its script, `--dry-run`) and says so.
-    fn submit_array(&self, sweep: &SweepDir) -> Result<Option<String>> {
-        let opts = SlurmOptions {
-            sbatch_args: self.sbatch_arg.clone(),
-            max_parallel: self.jobs,
-            cpus_per_task: self.threads.unwrap_or(1),
+    /// The executor these flags ask for.
+    pub fn executor(&self) -> Executor {
+        Executor {
+            kind: match self.executor {
+                ExecutorArg::Local => ExecutorKind::Local,
+                ExecutorArg::Slurm => ExecutorKind::Slurm,
+            },
+            jobs: self.jobs,
+            threads: self.threads,
             dry_run: self.dry_run,
-            exe: None,
-        };
-        let abs = std::path::absolute(&sweep.path).map_err(|e| Error::io(&sweep.path, e))?;
-        let s = submit(&abs, sweep.len(), &opts)?;
-        match &s.job_id {
-            Some(id) => outln!(
-                "submitted job array {id} ({} tasks, script {}); follow it with `hexevo sweep status {}`",
-                sweep.len(),
-                s.script.display(),
-                sweep.path.display()
-            ),
-            None => outln!(
-                "wrote {} ({} tasks); not submitted (--dry-run)",
-                s.script.display(),
-                sweep.len()
-            ),
+            sbatch_args: self.sbatch_arg.clone(),
         }
-        Ok(s.job_id)
-    }
-
-    /// Executes every task of the sweep folders and returns when all are done: locally, or
-    /// by submitting the array and waiting for it (polling `squeue`); a task that did not
-    /// finish is an error naming `sweep status`.
-    pub fn execute_and_wait(&self, sweeps: &[SweepDir]) -> Result<()> {
-        if self.executor == Executor::Local {
-            for sweep in sweeps {
-                self.execute(sweep)?;
-            }
-            return Ok(());
-        }
-        if self.dry_run {
-            return Err(Error::input(
-                "--dry-run: this command needs each sweep's runs before it can go on; leave --dry-run out",
-            ));
-        }
-        // Every array first, so that the cluster runs them side by side; then wait for each.
-        // A finished sweep submits nothing.
-        let sweeps: Vec<&SweepDir> = sweeps.iter().filter(|s| !all_done(s)).collect();
-        let mut ids = Vec::new();
-        for sweep in &sweeps {
-            ids.push(
-                self.submit_array(sweep)?
-                    .expect("a submitted array has a job id"),
-            );
-        }
-        for (sweep, id) in sweeps.iter().zip(&ids) {
-            wait_for_job(id, std::time::Duration::from_secs(30 * 24 * 3600))?;
-            let left = sweep
-                .status()
-                .iter()
-                .filter(|s| s.state != TaskState::Done)
-                .count();
-            if left > 0 {
-                return Err(Error::Io(format!(
-                    "job {id} ended with {left} of {} runs not done; see `hexevo sweep status {}`, then run the same command again",
-                    sweep.len(),
-                    sweep.path.display()
-                )));
-            }
-        }
-        Ok(())
     }
 }
 
-/// Whether every run of the sweep is done (as `sweep status` reads it).
-fn all_done(sweep: &SweepDir) -> bool {
-    sweep.status().iter().all(|s| s.state == TaskState::Done)
+/// The CLI's [`ExecHooks`]: local runs with a progress bar (plain lines when stderr is no
+/// terminal) and Ctrl-C; what was submitted on stdout, notes on stderr.
+pub struct Terminal;
+
+impl ExecHooks for Terminal {
+    fn run_here(&mut self, sweep: &SweepDir, jobs: usize, threads: usize) -> Result<()> {
+        run_local_with_progress(sweep, jobs, threads)
+    }
+    fn say(&mut self, line: &str) {
+        outln!("{line}");
+    }
+    fn note(&mut self, line: &str) {
+        errln!("{line}");
+    }
 }
 
 /// `hexevo sweep run`.
@@ -254,13 +157,14 @@ pub fn run(a: SweepArgs) -> Result<()> {
 }
 
 fn run_plan(a: SweepRunArgs) -> Result<()> {
-    a.exec.check()?;
+    let exec = a.exec.executor();
+    exec.check()?;
     let plan = SweepPlan::load(&a.plan)?;
     let sweep = plan.resolve()?;
-    a.exec.check_out(&a.out)?;
+    exec.check_out(&a.out)?;
     sweep.prepare(&a.out)?;
     let dir = SweepDir::open(&a.out)?;
-    if a.exec.execute(&dir)? {
+    if exec.execute(&dir, &mut Terminal)? {
         outln!(
             "sweep {:?}: all {} runs done in {}; summarise with `hexevo sweep collect {}`",
             dir.list.name,
@@ -351,62 +255,7 @@ pub fn run_local_with_progress(sweep: &SweepDir, jobs: usize, threads: usize) ->
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
-    if summary.interrupted {
-        return Err(Error::Interrupted(format!(
-            "interrupted; every run is checkpointed: re-run the same command to continue ({} of {n} done)",
-            sweep
-                .status()
-                .iter()
-                .filter(|s| s.state == TaskState::Done)
-                .count()
-        )));
-    }
-    if summary.failed > 0 {
-        return Err(Error::Io(format!(
-            "{} of {n} runs failed; see `hexevo sweep status {}`",
-            summary.failed,
-            sweep.path.display()
-        )));
-    }
-    // A run another process held may be done by now; the others are still running there.
-    let status = sweep.status();
-    let elsewhere: Vec<&TaskEntry> = summary
-        .held
-        .iter()
-        .filter(|t| status[t.index].state != TaskState::Done)
-        .collect();
-    if !elsewhere.is_empty() {
-        let done = status.iter().filter(|s| s.state == TaskState::Done).count();
-        return Err(Error::Busy(format!(
-            "sweep {:?}: {done} of {n} runs done, {} running elsewhere (being written by another hexevo process): {}; run the same command again once it ends",
-            sweep.list.name,
-            elsewhere.len(),
-            list_dirs(&elsewhere)
-        )));
-    }
-    if !summary.held.is_empty() {
-        errln!(
-            "{} run(s) were held by another hexevo process and are done: {}",
-            summary.held.len(),
-            list_dirs(&summary.held.iter().collect::<Vec<_>>())
-        );
-    }
-    Ok(())
-}
-
-/// The run folders of `tasks`, the first few of them.
-fn list_dirs(tasks: &[&TaskEntry]) -> String {
-    const SHOWN: usize = 5;
-    let mut s = tasks
-        .iter()
-        .take(SHOWN)
-        .map(|t| t.dir.as_str())
-        .collect::<Vec<_>>()
-        .join(", ");
-    if tasks.len() > SHOWN {
-        s += &format!(" and {} more", tasks.len() - SHOWN);
-    }
-    s
+    finish_local(sweep, &summary, &mut |l| errln!("{l}"))
 }
 
 fn task(a: SweepTaskArgs) -> Result<()> {

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::experiment::sweep::{figure_name, SweepDir};
-use crate::render::figures::{
+use crate::render::charts::curves::{
     plot_curves_figure, plot_named_curves, CurveBand, CurvePanel, CurvesOptions, NamedCurve,
 };
 
@@ -164,7 +164,7 @@ pub(super) fn cell_morphology_figures(
         let figs = dir.join("figures");
         std::fs::create_dir_all(&figs).map_err(|e| Error::io(&figs, e))?;
         let path = figs.join(format!("{}-morphology-{env}.png", figure_name(cell)));
-        crate::render::history::plot_morphology(&title, &rows, false, 1200, 800, &path)?;
+        crate::render::charts::morphology::plot_morphology(&title, &rows, false, 1200, 800, &path)?;
         drawn += 1;
     }
     Ok(drawn)

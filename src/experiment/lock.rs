@@ -35,7 +35,6 @@ pub const LOCK_FILE: &str = ".hexevo.lock";
 #[derive(Debug)]
 pub struct RunLock {
     dir: PathBuf,
-    #[cfg(not(target_arch = "wasm32"))]
     file: std::fs::File,
 }
 
@@ -82,19 +81,23 @@ fn host_name() -> String {
         .unwrap_or_default()
 }
 
-#[cfg(not(target_arch = "wasm32"))]
 mod imp {
     use std::fs::{File, OpenOptions};
     use std::io::{ErrorKind, Read, Seek, Write};
     use std::path::Path;
     use std::time::Duration;
 
-    use fs4::{FileExt, TryLockError};
-
     use super::{busy_message, host_name, RunLock, LOCK_FILE};
     use crate::error::{Error, Result};
+    use crate::platform::{lock_file, LockRefused, HAS_FILE_SYSTEM};
 
     pub fn acquire(dir: &Path, wait: bool) -> Result<RunLock> {
+        if !HAS_FILE_SYSTEM {
+            return Err(Error::Io(format!(
+                "{}: a browser page has no file system; its run is kept in memory",
+                dir.display()
+            )));
+        }
         let path = dir.join(LOCK_FILE);
         let file = OpenOptions::new()
             .read(true)
@@ -103,18 +106,12 @@ mod imp {
             .truncate(false)
             .open(&path)
             .map_err(|e| Error::io(&path, e))?;
-        // Fully qualified: std's File has methods of the same names since Rust 1.89.
-        let locked = if wait {
-            FileExt::lock(&file).map_err(TryLockError::Error)
-        } else {
-            FileExt::try_lock(&file)
-        };
-        match locked {
+        match lock_file(&file, wait) {
             Ok(()) => {}
-            Err(TryLockError::WouldBlock) => {
+            Err(LockRefused::WouldBlock) => {
                 return Err(Error::Busy(busy_message(dir, &holder(&path), &host_name())))
             }
-            Err(TryLockError::Error(e)) => return Err(unsupported(&path, e)),
+            Err(LockRefused::Error(e)) => return Err(unsupported(&path, e)),
         }
         let mut lock = RunLock {
             dir: dir.to_path_buf(),
@@ -173,23 +170,7 @@ mod imp {
     }
 }
 
-#[cfg(target_arch = "wasm32")]
-mod imp {
-    use std::path::Path;
-
-    use super::RunLock;
-    use crate::error::{Error, Result};
-
-    pub fn acquire(dir: &Path, _wait: bool) -> Result<RunLock> {
-        let _ = (super::busy_message, super::host_name);
-        Err(Error::Io(format!(
-            "{}: a browser page has no file system; its run is kept in memory",
-            dir.display()
-        )))
-    }
-}
-
-#[cfg(all(test, not(target_arch = "wasm32")))]
+#[cfg(test)]
 mod tests {
     use super::*;
 

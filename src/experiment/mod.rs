@@ -11,6 +11,7 @@ pub mod lessons;
 pub mod lineage;
 pub mod lock;
 pub mod paper;
+pub mod pipeline;
 pub mod report;
 pub mod run;
 pub mod slurm;

@@ -4,7 +4,7 @@
 //! sweep (`super::sweep`) of one cell, so they fill every core, run on Slurm and resume.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 use super::claims::{
@@ -13,7 +13,7 @@ use super::claims::{
 };
 use super::config::{load_environment, ExperimentConfig};
 use super::fsutil::write_atomic;
-use super::run::{CurveRow, RunDir};
+use super::run::RunDir;
 use super::sweep::{Cell, Layout, Sweep, SweepDir};
 use crate::error::{Error, Result};
 use crate::ga::{Chromosome, FreshEvaluation};
@@ -21,163 +21,8 @@ use crate::sim::rng::{Purpose, Stream};
 use crate::sim::{Environment, NoiseProfile, SensorKind};
 use rayon::prelude::*;
 
-/// What the experiment runs.
-#[derive(Clone, Debug)]
-pub struct Plan {
-    /// Environments, in report order.
-    pub environments: Vec<String>,
-    /// Seeds of the runs.
-    pub seeds: Vec<u64>,
-    /// Generations per run.
-    pub generations: u32,
-    /// Population per run.
-    pub population: usize,
-    /// Fresh trials per evaluation.
-    pub trials: u32,
-}
-
-impl Plan {
-    /// The full plan or the `--quick` one.
-    pub fn from_config(cfg: &ExperimentConfig, quick: bool) -> Self {
-        let p = &cfg.paper_experiment;
-        if quick {
-            Self {
-                environments: p.quick.environments.clone(),
-                seeds: p.quick.seeds.clone(),
-                generations: p.quick.generations,
-                population: p.quick.population,
-                trials: p.quick.trials,
-            }
-        } else {
-            Self {
-                environments: p.environments.clone(),
-                seeds: p.seeds.clone(),
-                generations: cfg.ga.generations,
-                population: cfg.ga.population,
-                trials: cfg.evaluation.trials,
-            }
-        }
-    }
-
-    /// The plan as the sweep folder's `plan.toml` (a record of what was run).
-    pub fn to_toml(&self) -> String {
-        let q = |v: &[String]| {
-            v.iter()
-                .map(|s| format!("{s:?}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        };
-        format!(
-            "# The plan of `hexevo paper`, run as a sweep of one cell (cells/paper/config.toml);\n\
-             # its runs are under runs/<env>/seed-<k>. Fresh trials per evaluation in the report: {}.\n\
-             name = \"paper\"\nenvironments = [{}]\nseeds = [{}]\ngenerations = {}\npopulation = {}\n",
-            self.trials,
-            q(&self.environments),
-            self.seeds.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", "),
-            self.generations,
-            self.population
-        )
-    }
-}
-
-/// One evolutionary run of the experiment.
-#[derive(Clone, Debug)]
-pub struct RunOutcome {
-    /// Seed.
-    pub seed: u64,
-    /// Its run folder.
-    pub dir: PathBuf,
-    /// Final best design.
-    pub best: Chromosome,
-    /// Its training fitness in the last generation.
-    pub final_fitness: f64,
-    /// First generation with an individual that reached the goal.
-    pub first_success: Option<u32>,
-    /// The best design over fresh trials.
-    pub fresh: FreshEvaluation,
-    /// The per-generation curve.
-    pub curve: Vec<CurveRow>,
-}
-
-/// Per-environment results.
-#[derive(Clone, Debug)]
-pub struct EnvOutcome {
-    /// Environment.
-    pub env: Environment,
-    /// Its runs.
-    pub runs: Vec<RunOutcome>,
-    /// Index into `runs` of the environment's best design (highest fresh success rate).
-    pub best_run: usize,
-    /// That design in the transfer profile.
-    pub transfer: FreshEvaluation,
-    /// That design in every environment of the plan (same order).
-    pub specialisation: Vec<FreshEvaluation>,
-}
-
-impl EnvOutcome {
-    /// The environment's best design.
-    pub fn best(&self) -> &RunOutcome {
-        &self.runs[self.best_run]
-    }
-    /// Runs whose best succeeds in at least `rate` of fresh trials.
-    pub fn converged(&self, rate: f64) -> usize {
-        self.runs
-            .iter()
-            .filter(|r| r.fresh.success_rate >= rate)
-            .count()
-    }
-    /// Mean and standard deviation of the final best fitness over runs.
-    pub fn final_fitness_stats(&self) -> (f64, f64) {
-        let v: Vec<f64> = self.runs.iter().map(|r| r.final_fitness).collect();
-        mean_sd(&v)
-    }
-    /// Per-generation (mean, best) averaged over the runs.
-    pub fn averaged_curve(&self) -> Vec<(f64, f64)> {
-        let n = self.runs.iter().map(|r| r.curve.len()).min().unwrap_or(0);
-        (0..n)
-            .map(|g| {
-                let k = self.runs.len() as f64;
-                let m = self.runs.iter().map(|r| r.curve[g].mean).sum::<f64>() / k;
-                let b = self.runs.iter().map(|r| r.curve[g].best).sum::<f64>() / k;
-                (m, b)
-            })
-            .collect()
-    }
-    /// Whether the averaged mean curve rises quickly (half its total gain within the first
-    /// tenth of the run) and keeps improving (the last tenth above the middle tenth).
-    pub fn curve_rises_and_improves(&self) -> bool {
-        let c = self.averaged_curve();
-        let n = c.len();
-        if n < 10 {
-            return false;
-        }
-        let avg = |a: usize, b: usize| c[a..b].iter().map(|x| x.0).sum::<f64>() / (b - a) as f64;
-        let (start, end) = (c[0].0, avg(n - n / 10, n));
-        let early = c[n / 10].0;
-        let middle = avg(n * 4 / 10, n * 5 / 10);
-        end > start && early - start >= 0.5 * (end - start) && end > middle
-    }
-}
-
-fn mean_sd(v: &[f64]) -> (f64, f64) {
-    let n = v.len().max(1) as f64;
-    let m = v.iter().sum::<f64>() / n;
-    let var = v.iter().map(|x| (x - m) * (x - m)).sum::<f64>() / n;
-    (m, var.sqrt())
-}
-
-/// The whole experiment's results.
-#[derive(Clone, Debug)]
-pub struct PaperResults {
-    /// The plan run.
-    pub plan: Plan,
-    /// Per environment, in plan order.
-    pub envs: Vec<EnvOutcome>,
-    /// The claim tests on these runs (the study's "seeds 1..5" experiment).
-    pub verdict: Verdict,
-    /// Wall time, seconds.
-    pub wall_s: f64,
-}
+mod results;
+pub use results::{EnvOutcome, PaperResults, Plan, RunOutcome};
 
 /// The paper's plan as a one-cell sweep: every (environment, seed) run with the configured
 /// settings and the plan's generations and population, under `runs/<env>/seed-<k>` as
@@ -255,6 +100,30 @@ pub fn collect_paper(
         let world = cfg.in_environment(env).world();
         fresh_in(&cell, &world, env, &design.decode(), profile)
     };
+    let profiles = (&paper_profile, &transfer_profile);
+    let outcomes = env_outcomes(plan, &sweep, &dir, out, profiles, &fresh)?;
+    let verdict = judge_runs(cfg, &cell, &sweep, &dir)?;
+    let results = PaperResults {
+        plan: plan.clone(),
+        envs: outcomes,
+        verdict,
+        wall_s: t0.elapsed().as_secs_f64(),
+    };
+    write_reports(cfg, &results, out)?;
+    Ok(results)
+}
+
+/// Per environment of the plan: its finished runs, each best over `fresh` trials in the
+/// paper profile, and the environment's best design in the transfer profile and (in the
+/// paper profile) in every environment.
+fn env_outcomes(
+    plan: &Plan,
+    sweep: &Sweep,
+    dir: &SweepDir,
+    out: &Path,
+    (paper_profile, transfer_profile): (&NoiseProfile, &NoiseProfile),
+    fresh: &impl Fn(&Chromosome, &Environment, &NoiseProfile) -> FreshEvaluation,
+) -> Result<Vec<EnvOutcome>> {
     let mut outcomes = Vec::new();
     for env in &sweep.envs {
         let mut runs = Vec::new();
@@ -283,7 +152,7 @@ pub fn collect_paper(
                 best,
                 final_fitness: last.best,
                 first_success,
-                fresh: fresh(&best, env, &paper_profile),
+                fresh: fresh(&best, env, paper_profile),
                 curve,
             });
         }
@@ -297,19 +166,28 @@ pub fn collect_paper(
         }
         let best = runs[best_run].best;
         outcomes.push(EnvOutcome {
-            transfer: fresh(&best, env, &transfer_profile),
+            transfer: fresh(&best, env, transfer_profile),
             specialisation: sweep
                 .envs
                 .iter()
-                .map(|other| fresh(&best, other, &paper_profile))
+                .map(|other| fresh(&best, other, paper_profile))
                 .collect(),
             env: env.clone(),
             runs,
             best_run,
         });
     }
-    // The claim tests read every run's measures (its design in the transfer profile and in
-    // the other environments too), from the same run folders.
+    Ok(outcomes)
+}
+
+/// The claim tests on every run's measures (its design in the transfer profile and in the
+/// other environments too), read from the same run folders.
+fn judge_runs(
+    cfg: &ExperimentConfig,
+    cell: &ExperimentConfig,
+    sweep: &Sweep,
+    dir: &SweepDir,
+) -> Result<Verdict> {
     let measures: Vec<RunMeasure> = dir
         .list
         .tasks
@@ -323,7 +201,7 @@ pub fn collect_paper(
                 .iter()
                 .find(|e| e.name == t.env)
                 .expect("a plan environment");
-            measure(&cell, env, &sweep.envs, &run)
+            measure(cell, env, &sweep.envs, &run)
         })
         .collect::<Result<_>>()?;
     let experiment = Experiment {
@@ -337,19 +215,11 @@ pub fn collect_paper(
             })
             .collect(),
     };
-    let verdict = judge(
+    Ok(judge(
         &experiment,
         cfg,
         Stream::new(cfg.evaluation.seed, Purpose::Bootstrap).child(u64::MAX),
-    );
-    let results = PaperResults {
-        plan: plan.clone(),
-        envs: outcomes,
-        verdict,
-        wall_s: t0.elapsed().as_secs_f64(),
-    };
-    write_reports(cfg, &results, out)?;
-    Ok(results)
+    ))
 }
 
 fn kinds_used(c: &Chromosome) -> [u32; 3] {
@@ -479,7 +349,41 @@ fn opt(v: Option<f64>) -> String {
 /// Writes `curves.csv`, `table.csv`, `transfer.csv`, `specialisation.csv`, `claims.csv` and
 /// `report.md`.
 pub fn write_reports(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Result<()> {
+    write_curves(r, out)?;
+    let md_rows = write_table(cfg, r, out)?;
+    write_transfer(cfg, r, out)?;
+    let spec_md = write_specialisation(r, out)?;
+    let claims_md = write_claims(cfg, r, out)?;
     let conv = cfg.evaluation.converged_success_rate;
+    let p = &r.plan;
+    let md = format!(
+        "# hexevo: the paper's experiments\n\n\
+         Plan: {} environments x {} seeds x {} generations, population {}, {} fresh trials per evaluation \
+         (evaluation seed {}). Wall time {:.1} s.\n\n\
+         ## The paper's claims beside the measurements\n\n\
+         Each claim is judged by its test on these runs (seeds as listed above): `docs/replication.md` in the hexevo repository says how each is tested, and how likely each is over many seeds; every rule and number of the model is in `docs/model.md`.\n\n{claims_md}\n\
+         ## Section IV: per environment\n\n\
+         Converged = the run's final best succeeds in >= {:.0}% of fresh trials. Sensors t/i/u = tactile/IR/UV sensors on, summed over the runs' best designs. \
+         Best = the environment's best design (highest fresh success rate) in its own world; transfer = the same design in the `{}` profile.\n\n\
+         | environment | final best (mean ± sd) | converged | sensors on | sensors t/i/u | rules used | first success (gen) | best | transfer |\n\
+         |---|---|---|---|---|---|---|---|---|\n{md_rows}\n\
+         ## Specialisation: success rate of each environment's best design in every environment\n\n{spec_md}\n\
+         Data: `curves.csv`, `table.csv`, `transfer.csv`, `specialisation.csv`, `claims.csv`; run folders under `runs/`.\n",
+        p.environments.len(),
+        p.seeds.len(),
+        p.generations,
+        p.population,
+        p.trials,
+        cfg.evaluation.seed,
+        r.wall_s,
+        100.0 * conv,
+        cfg.paper_experiment.transfer_profile,
+    );
+    write_atomic(&out.join("report.md"), md.as_bytes())
+}
+
+/// Writes `curves.csv`: each environment's averaged (mean, best) curve.
+fn write_curves(r: &PaperResults, out: &Path) -> Result<()> {
     let mut curves = String::from("environment,generation,mean,best\n");
     for e in &r.envs {
         for (g, (m, b)) in e.averaged_curve().iter().enumerate() {
@@ -487,7 +391,13 @@ pub fn write_reports(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Re
         }
     }
     write_atomic(&out.join("curves.csv"), curves.as_bytes())?;
+    Ok(())
+}
 
+/// Writes `table.csv` (Section IV per environment) and returns the same rows for the
+/// report's table.
+fn write_table(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Result<String> {
+    let conv = cfg.evaluation.converged_success_rate;
     let mut table = String::from(
         "environment,runs,final_best_mean,final_best_sd,converged,sensors_on_mean,tactile_on,ir_on,uv_on,rules_used_mean,first_success_mean,best_seed,best_success_rate,best_chromosome\n",
     );
@@ -546,7 +456,11 @@ pub fn write_reports(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Re
         );
     }
     write_atomic(&out.join("table.csv"), table.as_bytes())?;
+    Ok(md_rows)
+}
 
+/// Writes `transfer.csv`: each environment's best design in the transfer profile.
+fn write_transfer(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Result<()> {
     let mut transfer = String::from(
         "environment,profile,trials,successes,success_rate,mean_steps_to_goal,mean_fitness\n",
     );
@@ -565,7 +479,11 @@ pub fn write_reports(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Re
         );
     }
     write_atomic(&out.join("transfer.csv"), transfer.as_bytes())?;
+    Ok(())
+}
 
+/// Writes `specialisation.csv` and returns the same matrix for the report.
+fn write_specialisation(r: &PaperResults, out: &Path) -> Result<String> {
     let names: Vec<&str> = r.envs.iter().map(|e| e.env.name.as_str()).collect();
     let mut spec = format!("design_from,{}\n", names.join(","));
     let mut spec_md = format!(
@@ -588,7 +506,11 @@ pub fn write_reports(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Re
         let _ = writeln!(spec_md, "| {} | {} |", e.env.name, pct.join(" | "));
     }
     write_atomic(&out.join("specialisation.csv"), spec.as_bytes())?;
+    Ok(spec_md)
+}
 
+/// Writes `claims.csv` and returns the same table for the report.
+fn write_claims(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Result<String> {
     let cl = claims(cfg, r);
     let mut claims_csv = String::from("claim,paper,measured,agrees\n");
     let mut claims_md =
@@ -612,32 +534,7 @@ pub fn write_reports(cfg: &ExperimentConfig, r: &PaperResults, out: &Path) -> Re
         );
     }
     write_atomic(&out.join("claims.csv"), claims_csv.as_bytes())?;
-
-    let p = &r.plan;
-    let md = format!(
-        "# hexevo: the paper's experiments\n\n\
-         Plan: {} environments x {} seeds x {} generations, population {}, {} fresh trials per evaluation \
-         (evaluation seed {}). Wall time {:.1} s.\n\n\
-         ## The paper's claims beside the measurements\n\n\
-         Each claim is judged by its test on these runs (seeds as listed above): `docs/replication.md` in the hexevo repository says how each is tested, and how likely each is over many seeds; every rule and number of the model is in `docs/model.md`.\n\n{claims_md}\n\
-         ## Section IV: per environment\n\n\
-         Converged = the run's final best succeeds in >= {:.0}% of fresh trials. Sensors t/i/u = tactile/IR/UV sensors on, summed over the runs' best designs. \
-         Best = the environment's best design (highest fresh success rate) in its own world; transfer = the same design in the `{}` profile.\n\n\
-         | environment | final best (mean ± sd) | converged | sensors on | sensors t/i/u | rules used | first success (gen) | best | transfer |\n\
-         |---|---|---|---|---|---|---|---|---|\n{md_rows}\n\
-         ## Specialisation: success rate of each environment's best design in every environment\n\n{spec_md}\n\
-         Data: `curves.csv`, `table.csv`, `transfer.csv`, `specialisation.csv`, `claims.csv`; run folders under `runs/`.\n",
-        p.environments.len(),
-        p.seeds.len(),
-        p.generations,
-        p.population,
-        p.trials,
-        cfg.evaluation.seed,
-        r.wall_s,
-        100.0 * conv,
-        cfg.paper_experiment.transfer_profile,
-    );
-    write_atomic(&out.join("report.md"), md.as_bytes())
+    Ok(claims_md)
 }
 
 /// Appends a Figures section that embeds `names` (PNG files in `out`) to `out/report.md`.

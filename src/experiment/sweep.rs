@@ -41,5 +41,5 @@ pub use crate::experiment::stats::{mean_with_interval, BOOTSTRAP_RESAMPLES};
 pub use collect::{figure_name, fresh_with_ir, Collected, CollectedRun, GroupCurve, Skipped};
 pub use folder::{SweepDir, TaskInputs, TaskOutcome, TaskState, TaskStatus};
 pub use local::{run_local, LocalSummary, SweepEvent};
-pub use plan::{parse_seeds, value_id, GridKey, Layout, SweepPlan};
-pub use tasks::{read_task_list, Cell, CellEntry, Sweep, TaskEntry, TaskList};
+pub use plan::{parse_seeds, GridKey, SweepPlan};
+pub use tasks::{read_task_list, value_id, Cell, CellEntry, Layout, Sweep, TaskEntry, TaskList};

@@ -2,7 +2,6 @@
 
 use rayon::prelude::*;
 
-pub use super::breeding::{BreedTrace, ChildTrace, GenerationTrace};
 use super::chromosome::Chromosome;
 use super::fitness::trial_fitness;
 use super::params::{ElitePolicy, FitnessParams, GaParams};

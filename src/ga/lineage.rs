@@ -22,8 +22,9 @@
 //!   that very bit (the first parent if the bit lies before the enable field's cut, the
 //!   second otherwise) to the child in which mutation flipped it on, or to generation 0.
 
+use super::breeding::ChildTrace;
 use super::chromosome::{fields, Chromosome, FieldKind};
-use super::evolution::{ChildTrace, Problem};
+use super::evolution::Problem;
 use crate::sim::sensor::{SensorKind, SLOT_COUNT};
 
 /// What a run recorded about one generation (a row of `lineage.csv`).

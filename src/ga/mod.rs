@@ -12,10 +12,10 @@ pub mod operators;
 pub mod params;
 pub mod snapshots;
 
+pub use breeding::{BreedTrace, ChildTrace, GenerationTrace};
 pub use chromosome::{Chromosome, ParseError, BITS};
 pub use evolution::{
-    evaluate_fresh, BreedTrace, ChildTrace, Evaluation, FreshEvaluation, Generation,
-    GenerationTrace, PartialGeneration, Problem, Summary,
+    evaluate_fresh, Evaluation, FreshEvaluation, Generation, PartialGeneration, Problem, Summary,
 };
 pub use lineage::{Individual, LineageRecord, Pedigree};
 pub use morphology::Morphology;

@@ -30,7 +30,7 @@ pub struct FitnessParams {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum TrialCombine {
-    /// The mean of the trials (hexevo's reading of the paper, [chosen]).
+    /// The mean of the trials (hexevo's reading of the paper, `[chosen]`).
     #[default]
     Mean,
     /// The worst trial: a design is as good as its unluckiest start.
@@ -58,7 +58,7 @@ impl TrialCombine {
 #[serde(rename_all = "kebab-case")]
 pub enum ElitePolicy {
     /// It is evaluated again on the new generation's fresh trials like everyone else
-    /// ([chosen]): a lucky score is not carried forward.
+    /// (`[chosen]`): a lucky score is not carried forward.
     #[default]
     Reevaluate,
     /// It keeps the fitness (and successes) it earned; it is not simulated again.

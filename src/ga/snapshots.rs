@@ -15,7 +15,8 @@
 use std::collections::BTreeMap;
 use std::sync::Mutex;
 
-use super::evolution::{Generation, GenerationTrace, Problem};
+use super::breeding::GenerationTrace;
+use super::evolution::{Generation, Problem};
 
 /// The spacing of kept generations unless told otherwise.
 pub const DEFAULT_EVERY: u32 = 16;

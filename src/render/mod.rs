@@ -1,29 +1,38 @@
-//! Headless-capable wgpu 2D renderer for colony scenes and multi-panel figures.
+//! Headless-capable wgpu 2D renderer for colony scenes and multi-panel figures, and the
+//! plotters charts beside it.
 //!
-//! * [`engine`]: domain-free: plain scene data ([`scene::Scene`], robots, sensors, paths,
-//!   labels, [`Camera`], [`Viewport`]), instances, tessellation, the [`Renderer`]
-//!   (`prepare` uploads a frame, `render` draws into an existing render pass, usable from
-//!   an egui-wgpu paint callback), text, [`Offscreen`] rendering with readback and
-//!   [`save_png_atomic`], and [`GpuContext::headless`] (a real GPU, else lavapipe).
-//! * [`hexevo`]: the colony scene builder, figure layout, the paper's figures, the
-//!   study's plots, comparison figures and animations (frames and their GIF/APNG
-//!   encoders).
-//! * [`theme`]: every colour the renderer and the studio draw with.
+//! * [`engine`]: domain-free: shapes, polylines and labels in scene units
+//!   ([`scene::Scene`], anything [`Draw`]able), [`Camera`], [`Viewport`], instances,
+//!   tessellation, the [`Renderer`] (`prepare` uploads a frame, `render` draws into an
+//!   existing render pass, usable from an egui-wgpu paint callback), text, [`Offscreen`]
+//!   rendering with readback and [`save_png_atomic`], and [`GpuContext::headless`] (a real
+//!   GPU, else lavapipe). It knows no robots, colonies or themes.
+//! * [`hexevo`]: the colony scene ([`colony::ColonyScene`]: robot, sensors, lights, start
+//!   area, from sim's own types) and its builder, figure layout, the paper's figures,
+//!   comparison figures and animations (frames and their GIF/APNG encoders).
+//! * [`charts`]: the charts drawn with plotters on the CPU (learning curves, the study's
+//!   charts, the morphology chart), apart from the wgpu renderer.
+//! * [`theme`]: every colour the renderer and the studio draw with, and the colony's
+//!   palette ([`theme::Style`], [`theme::Floor`]).
 
+pub mod charts;
 pub mod engine;
 pub mod hexevo;
 pub mod theme;
 
 // The modules under their short paths (`render::scene`, `render::build`, ...).
 pub use engine::{
-    emit, frame, gpu, instance, offscreen, readback, renderer, scene, simplify, text,
+    camera, color, emit, frame, geom, gpu, instance, offscreen, readback, renderer, scene,
+    simplify, text,
 };
 pub use hexevo::{
-    anim_encode, animation, build, compare, demo, figure, figures, history, study_plots,
+    anim_encode, animation, build, colony, compare, demo, figure, figures, history, text_fit,
 };
 
 // The few names used across the crate. Names that would collide with `sim`, `std` or
-// `egui` (Scene, Style, Panel, Rect, Path, Pose, Block, SensorKind) stay in their modules.
+// `egui` (Scene, Style, Panel, Rect, Path) stay in their modules.
+pub use colony::ColonyScene;
+pub use emit::{Draw, Painter};
 pub use figure::{Figure, LegendEntry, Swatch};
 pub use gpu::{AdapterSummary, GpuContext, TARGET_FORMAT};
 pub use offscreen::{save_png_atomic, Offscreen, PendingImage, DEFAULT_SAMPLE_COUNT};

@@ -3,11 +3,86 @@
 //! Marks that mean different things get colours far apart: the gait palette keeps clear of
 //! the sensor colours ([`Style::default`]'s tactile green, IR orange and UV purple), so a
 //! path coloured by gait is never read as a sensor. The studio converts these to egui
-//! colours; nothing else in the crate picks a colour: the engine's defaults
-//! ([`Style::default`], [`Floor::default`], a label's ink), the figures' and plots' inks
-//! and the studio's panels all read them here.
+//! colours; nothing else in the crate picks a colour: the colony scene's palette
+//! ([`Style`], [`Floor`]), the figures' and plots' inks and the studio's panels all read
+//! them here. The engine itself has no colours of its own: it draws what it is given.
 
-use super::scene::{Color, Floor, Style, Width};
+use super::engine::color::Color;
+use super::engine::geom::Width;
+use crate::sim::sensor::SensorKind;
+
+/// Floor, light grid and walls of the colony.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Floor {
+    /// Floor colour.
+    pub color: Color,
+    /// Grid spacing in colony units; 0 disables the grid.
+    pub grid_spacing: f32,
+    /// Grid line colour.
+    pub grid_color: Color,
+    /// Grid line width.
+    pub grid_width: Width,
+    /// Wall thickness in colony units, drawn outside the colony rectangle.
+    pub wall_thickness: f32,
+    /// Wall colour.
+    pub wall_color: Color,
+}
+
+impl Default for Floor {
+    fn default() -> Self {
+        light_floor()
+    }
+}
+
+/// Colours used for the fixed parts of a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Style {
+    /// Block fill.
+    pub block_fill: Color,
+    /// Block outline.
+    pub block_stroke: Color,
+    /// Start area fill.
+    pub start_fill: Color,
+    /// Start area outline.
+    pub start_stroke: Color,
+    /// The IR light's glow.
+    pub ir_glow: Color,
+    /// The UV light's glow.
+    pub uv_glow: Color,
+    /// The IR light's dot.
+    pub ir_light: Color,
+    /// The UV light's (the goal's) dot.
+    pub uv_light: Color,
+    /// The goal circle's outline.
+    pub goal_stroke: Color,
+    /// Robot body fill.
+    pub robot_fill: Color,
+    /// Robot body outline.
+    pub robot_stroke: Color,
+    /// Tactile feelers.
+    pub tactile: Color,
+    /// IR sensors.
+    pub ir_sensor: Color,
+    /// UV sensors.
+    pub uv_sensor: Color,
+}
+
+impl Default for Style {
+    fn default() -> Self {
+        light_style()
+    }
+}
+
+impl Style {
+    /// The colour of a sensor of `kind`.
+    pub fn sensor_color(&self, kind: SensorKind) -> Color {
+        match kind {
+            SensorKind::Tactile => self.tactile,
+            SensorKind::Ir => self.ir_sensor,
+            SensorKind::Uv => self.uv_sensor,
+        }
+    }
+}
 
 /// Text and outlines on a light page (labels, titles, legend strokes).
 pub const INK: Color = Color::hex(0x202124);
@@ -18,7 +93,7 @@ pub const AXIS: Color = Color::hex(0x555555);
 /// A tactile feeler's colour is mixed halfway towards this while it touches something.
 pub const FEELER_CONTACT: Color = Color::hex(0x00e040);
 
-/// The light theme's scene style (the engine's [`Style::default`]).
+/// The light theme's scene style ([`Style::default`]).
 pub fn light_style() -> Style {
     Style {
         block_fill: Color::hex(0x9a9a9a),
@@ -38,7 +113,7 @@ pub fn light_style() -> Style {
     }
 }
 
-/// The light theme's floor (the engine's [`Floor::default`]).
+/// The light theme's floor ([`Floor::default`]).
 pub fn light_floor() -> Floor {
     Floor {
         color: Color::hex(0xf7f5f0),

@@ -63,18 +63,11 @@ use super::params::{ColonyParams, RobotParams};
 use super::rng::{Purpose, Stream};
 use super::trial::TrialKey;
 
-/// Tangent edges per quarter circle of a grown block's round corner (see the module
-/// comment: the resolution is `r (1 / cos(45 / ARC_SEGMENTS degrees) - 1)`).
-pub const ARC_SEGMENTS: usize = 16;
-
 /// Jittered draws `hexevo envs difficulty` takes by default.
 pub const DEFAULT_DRAWS: u32 = 30;
 
 /// The most jittered draws one call takes.
 pub const MAX_DRAWS: u32 = 10_000;
-
-/// Spacing of the points along the path where the clearance is sampled, in units.
-pub const CLEARANCE_STEP: f64 = 1.0;
 
 /// The spread of the shortest path's length over jittered draws of the blocks.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -361,4 +354,4 @@ mod primitives;
 #[cfg(test)]
 mod tests;
 
-pub use geometry::{Geometry, Route};
+pub use geometry::{Geometry, Route, ARC_SEGMENTS, CLEARANCE_STEP};

@@ -27,6 +27,26 @@ pub fn seeker() -> Chromosome {
     design(&[(8, 0, 31, 0)], 14)
 }
 
+/// [`seeker`] as the 212-character bit string `--chromosome` takes, written out by hand
+/// (not by the library's encoder, which the tests that print a chromosome check against it).
+pub const SEEKER_BITS: &str = concat!(
+    // sensors on: slot 8 only
+    "000000001000",
+    // angles (9 bits per slot): all 0
+    "000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000000",
+    // ranges (5 bits per IR/UV slot): slot 8's is 31
+    "0000000000000000000011111000000000000000",
+    // rule gaits (4 bits per slot): all 0, straight
+    "000000000000000000000000000000000000000000000000",
+    // default gait: 14, right-7
+    "1110",
+);
+
+/// [`SEEKER_BITS`] as an owned string.
+pub fn seeker_bits() -> String {
+    SEEKER_BITS.to_string()
+}
+
 /// Every kind on: a tactile feeler (left-3 when touching), an IR cone (right-2) and two UV
 /// cones (straight), default right-5.
 pub fn mixed() -> Chromosome {

@@ -3,8 +3,8 @@
 //! (not merely that it is not one colour).
 
 use hexevo::render::build::floor_for;
-use hexevo::render::scene::Style;
 use hexevo::render::theme::time_color;
+use hexevo::render::theme::Style;
 use hexevo::render::Color;
 use image::RgbaImage;
 

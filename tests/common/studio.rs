@@ -88,20 +88,30 @@ pub fn page_studio_after_one_generation(out: &str, size: [f32; 2]) -> Harness<'s
     h.step();
     h.state_mut().apply(Action::Command(Command::Step), None);
     step_until(&mut h, "one generation", |s| {
-        s.live.generations_done() == 1 && s.live.state != RunState::Running && s.shown.is_some()
+        s.live().generations_done() == 1
+            && s.live().state != RunState::Running
+            && s.shown().is_some()
     });
-    let shown = h.state().shown.clone();
-    h.state_mut().replay.playing = false;
-    h.state_mut().replay.hold_at_end(shown.as_ref());
+    hold_at_end(&mut h);
     h.remove_cursor();
     h
+}
+
+/// Holds the replay at the last step of its trial, the whole path drawn, so that a
+/// screenshot does not depend on when it was taken (`Seek(true)` also stops playing).
+pub fn hold_at_end(h: &mut Harness<'static, Studio>) {
+    h.state_mut().apply(
+        hexevo::app::Action::Replay(hexevo::app::action::ReplayAction::Seek(true)),
+        None,
+    );
 }
 
 /// Renders the studio in the dark and the light theme and checks each against the golden
 /// `{name}_dark` / `{name}_light` (`UPDATE_GOLDEN=1` rewrites them).
 pub fn check_both_themes(h: &mut Harness<'static, Studio>, name: &str) {
     for dark in [true, false] {
-        h.state_mut().dark = dark;
+        h.state_mut()
+            .apply(hexevo::app::Action::SetDark(dark), None);
         for _ in 0..3 {
             h.step();
         }

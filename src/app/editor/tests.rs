@@ -152,3 +152,41 @@ fn add_and_delete_blocks_up_to_64() {
     assert!(m.contains("64"), "{m}");
     assert_eq!(e.draft.blocks.len(), MAX_BLOCKS);
 }
+
+#[test]
+fn the_colony_views_actions_drag_as_the_editor_does() {
+    // Block 0 of central-mountain is at (150, 105): a press grabs it, a drag moves it,
+    // the release makes one undo step; `grabs` says so before the press is applied.
+    let mut e = editor();
+    let at = DVec2::new(150.0, 105.0);
+    assert!(e.grabs(at, 1.0));
+    assert!(!e.apply(EditorAction::Press(at, 1.0)));
+    assert!(e.dragging());
+    assert!(e.apply(EditorAction::DragTo(DVec2::new(160.0, 105.0))));
+    assert!(!e.apply(EditorAction::Release));
+    assert_eq!(e.draft.blocks[0], [160.0, 105.0]);
+    assert!(e.undo());
+    assert_eq!(
+        e.draft.blocks[0],
+        [150.0, 105.0],
+        "one undo step for the drag"
+    );
+    // A placement moves the item and makes no undo step.
+    assert!(e.apply(EditorAction::Move(Item::Goal, DVec2::new(200.0, 40.0))));
+    assert_eq!(e.draft.goal, [200.0, 40.0]);
+    assert!(e.can_redo() && !e.can_undo());
+}
+
+#[test]
+fn a_rename_action_renames_the_default_save_field() {
+    let mut e = editor();
+    assert_eq!(e.path, "central-mountain-edited.toml");
+    e.apply(EditorAction::Rename("steep".into()));
+    assert_eq!(
+        (e.draft.name.as_str(), e.path.as_str()),
+        ("steep", "steep.toml")
+    );
+    e.apply(EditorAction::SetPath("mine.toml".into()));
+    e.apply(EditorAction::Rename("flat".into()));
+    assert_eq!(e.path, "mine.toml", "a typed field is kept");
+}

@@ -9,7 +9,8 @@ use egui::Ui;
 use crate::app::action::Action;
 use crate::app::editor::Editor;
 use crate::app::view::{self, ColonyCallback, ViewCamera};
-use crate::render::scene::{Camera, Scene};
+use crate::render::colony::{drawn_block, ColonyScene};
+use crate::render::scene::Camera;
 use crate::render::theme;
 use crate::sim::trial::Frame;
 use crate::sim::{Environment, World, SLOT_COUNT};
@@ -42,7 +43,8 @@ pub struct Hover<'a> {
 /// Draws the view. `camera` is its own state; `fitted` is the scene at the fitted camera
 /// (the view applies `camera` to it). `area` is the central panel's rectangle: the view
 /// takes its full width and the height below the replay rows. `edit` is the world editor
-/// while it is open: a drag that grabs an item moves it instead of panning
+/// while it is open (read: its changes are pushed as actions): a drag that grabs an item
+/// moves it instead of panning
 /// ([`super::editor::view_input`]). Returns where the view was drawn and the robot's
 /// position in colony units (if a robot is drawn).
 #[allow(clippy::too_many_arguments)]
@@ -51,10 +53,10 @@ pub fn ui(
     gpu: Option<&egui_wgpu::RenderState>,
     area: egui::Rect,
     camera: &mut ViewCamera,
-    fitted: Scene,
+    fitted: ColonyScene,
     hover: &Hover,
     dark: bool,
-    edit: Option<&mut Editor>,
+    edit: Option<&Editor>,
     out: &mut Vec<Action>,
 ) -> (ViewGeometry, Option<[f32; 2]>) {
     let fitted_camera = fitted.camera;
@@ -74,34 +76,7 @@ pub fn ui(
         Some(ed) => super::editor::view_input(ui, &resp, rect, &cam, ed, out),
         None => false,
     };
-    if resp.dragged() && !grabbed {
-        let d = resp.drag_delta();
-        let mut c = cam;
-        c.pan_pixels(
-            glam::Vec2::new(d.x, d.y),
-            &view::points_viewport(rect.size()),
-        );
-        camera.center = Some(c.center);
-    }
-    if resp.hovered() {
-        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-        if scroll != 0.0 {
-            if let Some(p) = resp.hover_pos() {
-                let mut c = cam;
-                let px = p - rect.min;
-                c.zoom_about(
-                    (scroll / 200.0).exp(),
-                    glam::Vec2::new(px.x, px.y),
-                    &view::points_viewport(rect.size()),
-                );
-                camera.zoom = c.zoom.clamp(0.5, 20.0);
-                camera.center = Some(c.center);
-            }
-        }
-    }
-    if resp.double_clicked() {
-        *camera = ViewCamera::default();
-    }
+    camera_input(ui, &resp, rect, &cam, camera, grabbed);
     let scene = Arc::new(
         if camera.center != Some(cam.center) || camera.zoom != cam.zoom {
             let mut moved = scene;
@@ -148,7 +123,62 @@ pub fn ui(
         egui::FontId::proportional(egui::TextStyle::Body.resolve(ui.style()).size * 0.85),
         text,
     );
-    let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
+    let geometry = geometry_of(&scene, rect, clip, ppp);
+    let robot = scene.robots.first().map(|r| r.pos().to_array());
+    if let Some(p) = resp.hover_pos() {
+        let q = view::to_scene(&scene.camera, rect, p);
+        if let Some(tip) = hover_text(&scene, q, hover) {
+            resp.on_hover_text_at_pointer(tip);
+        }
+    }
+    (geometry, robot)
+}
+
+/// The view's own pointer: a drag pans (unless the editor grabbed an item), the wheel
+/// zooms about the pointer, a double click fits the whole colony again.
+fn camera_input(
+    ui: &Ui,
+    resp: &egui::Response,
+    rect: egui::Rect,
+    cam: &Camera,
+    camera: &mut ViewCamera,
+    grabbed: bool,
+) {
+    let cam = *cam;
+    if resp.dragged() && !grabbed {
+        let d = resp.drag_delta();
+        let mut c = cam;
+        c.pan_pixels(
+            glam::Vec2::new(d.x, d.y),
+            &view::points_viewport(rect.size()),
+        );
+        camera.center = Some(c.center);
+    }
+    if resp.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0 {
+            if let Some(p) = resp.hover_pos() {
+                let mut c = cam;
+                let px = p - rect.min;
+                c.zoom_about(
+                    (scroll / 200.0).exp(),
+                    glam::Vec2::new(px.x, px.y),
+                    &view::points_viewport(rect.size()),
+                );
+                camera.zoom = c.zoom.clamp(0.5, 20.0);
+                camera.center = Some(c.center);
+            }
+        }
+    }
+    if resp.double_clicked() {
+        *camera = ViewCamera::default();
+    }
+}
+
+/// Where the view, the arena and the colony were drawn (for tests, tools and the
+/// screenshot's JSON).
+fn geometry_of(scene: &ColonyScene, rect: egui::Rect, clip: egui::Rect, ppp: f32) -> ViewGeometry {
+    let wall = scene.wall_thickness();
     let a0 = view::to_screen(
         &scene.camera,
         rect,
@@ -161,31 +191,25 @@ pub fn ui(
     );
     let c0 = view::to_screen(&scene.camera, rect, scene.colony.min);
     let c1 = view::to_screen(&scene.camera, rect, scene.colony.max);
-    let geometry = ViewGeometry {
+    ViewGeometry {
         view: rect,
         clip,
         arena: egui::Rect::from_min_max(a0, a1),
         camera: scene.camera,
         colony_px: [c0.x * ppp, c0.y * ppp, c1.x * ppp, c1.y * ppp],
-    };
-    let robot = scene.robots.first().map(|r| [r.pose.x, r.pose.y]);
-    if let Some(p) = resp.hover_pos() {
-        let q = view::to_scene(&scene.camera, rect, p);
-        if let Some(tip) = hover_text(&scene, q, hover) {
-            resp.on_hover_text_at_pointer(tip);
-        }
     }
-    (geometry, robot)
 }
 
 /// The colony view's tooltip at scene point `q` (robot, block, goal or IR light).
-pub fn hover_text(scene: &Scene, q: glam::Vec2, hv: &Hover) -> Option<String> {
+pub fn hover_text(scene: &ColonyScene, q: glam::Vec2, hv: &Hover) -> Option<String> {
     if let Some(r) = scene.robots.first() {
-        if (q - r.pose.pos()).length() <= r.size * 0.75 {
+        if (q - r.pos()).length() <= r.size * 0.75 {
             let f = hv.frame;
             let mut s = format!(
                 "robot at ({:.1}, {:.1}) cm, heading {:.1}\u{b0} (0 = +x, clockwise)",
-                r.pose.x, r.pose.y, r.pose.heading_deg
+                r.pos().x,
+                r.pos().y,
+                r.heading_deg()
             );
             if let Some(f) = f {
                 s.push_str(&format!("\nstep {}", f.t));
@@ -208,10 +232,11 @@ pub fn hover_text(scene: &Scene, q: glam::Vec2, hv: &Hover) -> Option<String> {
         }
     }
     for (i, b) in scene.blocks.iter().enumerate() {
-        let h = b.side * 0.5;
-        let d = (q - b.center).abs();
+        let (center, side) = drawn_block(b);
+        let h = side * 0.5;
+        let d = (q - center).abs();
         if d.x <= h && d.y <= h {
-            let (cx, cy, side) = (b.center.x, b.center.y, b.side);
+            let (cx, cy) = (center.x, center.y);
             let jitter = hv.world.colony.block_jitter;
             // Say which position is which: the one drawn (this trial's, jittered) and the
             // environment's own (nominal), or that they are the same.

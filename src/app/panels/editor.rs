@@ -6,7 +6,7 @@ use egui::{Key, KeyboardShortcut, Modifiers, Ui};
 use glam::DVec2;
 
 use super::super::action::Action;
-use super::super::editor::{AfterSave, Editor, Item, Question};
+use super::super::editor::{AfterSave, Editor, EditorAction, Item, Question};
 use crate::app::view;
 use crate::render::scene::Camera;
 use crate::render::theme;
@@ -64,45 +64,7 @@ pub fn ui(ui: &mut Ui, ed: &mut Editor, dark: bool, out: &mut Vec<Action>) {
         changed |= undo && ed.undo();
         changed |= delete && ed.delete_selected();
     }
-    ui.horizontal_wrapped(|ui| {
-        let n = ed.draft.blocks.len();
-        if ui
-            .button("Add block")
-            .on_hover_text("Add a block at the free place nearest the centre (at most 64)")
-            .clicked()
-        {
-            match ed.add_block() {
-                Ok(_) => {
-                    ed.message = None;
-                    changed = true;
-                }
-                Err(m) => ed.message = Some(m),
-            }
-        }
-        let block_selected = matches!(ed.selected, Some(Item::Block(_)));
-        if ui
-            .add_enabled(block_selected, egui::Button::new("Delete block"))
-            .on_hover_text("Delete the selected block (Delete)")
-            .clicked()
-        {
-            changed |= ed.delete_selected();
-        }
-        if ui
-            .add_enabled(ed.can_undo(), egui::Button::new("Undo"))
-            .on_hover_text("Undo the last edit (Ctrl+Z)")
-            .clicked()
-        {
-            changed |= ed.undo();
-        }
-        if ui
-            .add_enabled(ed.can_redo(), egui::Button::new("Redo"))
-            .on_hover_text("Redo the undone edit (Ctrl+Shift+Z)")
-            .clicked()
-        {
-            changed |= ed.redo();
-        }
-        ui.label(format!("{n} of 64 blocks"));
-    });
+    changed |= edit_row_ui(ui, ed);
     ui.label(match ed.selected {
         Some(item) => format!("selected: {}", item_text(item, ed)),
         None => "click or drag a block, a light or the start area".into(),
@@ -140,41 +102,7 @@ pub fn ui(ui: &mut Ui, ed: &mut Editor, dark: bool, out: &mut Vec<Action>) {
     let valid = ed.check().is_ok();
     match ed.question.clone() {
         Some(q) => question_ui(ui, ed, &q, valid, out),
-        None => {
-            ui.horizontal_wrapped(|ui| {
-                if ui
-                    .add_enabled(valid, egui::Button::new("Save"))
-                    .on_hover_text("Write the edited world as an environment file")
-                    .on_disabled_hover_text("Fix what the message names first")
-                    .clicked()
-                {
-                    save(ed, AfterSave::Stay, out);
-                }
-                if ui
-                    .add_enabled(valid, egui::Button::new("Start a run in it"))
-                    .on_hover_text(
-                        "Save it, then evolve a new run in it with the Experiment panel's settings",
-                    )
-                    .on_disabled_hover_text("Fix what the message names first")
-                    .clicked()
-                {
-                    save(ed, AfterSave::Run, out);
-                }
-                if ui
-                    .button("Done")
-                    .on_hover_text(
-                        "Close the editor and show the run's world again (asks first if there are unsaved edits)",
-                    )
-                    .clicked()
-                {
-                    if ed.unsaved() {
-                        ed.question = Some(Question::UnsavedOnClose);
-                    } else {
-                        out.push(Action::EditWorld(false));
-                    }
-                }
-            });
-        }
+        None => save_buttons_ui(ui, ed, valid, out),
     }
     if let Some(m) = &ed.message {
         ui.label(m.as_str());
@@ -271,6 +199,89 @@ fn question_ui(ui: &mut Ui, ed: &mut Editor, q: &Question, valid: bool, out: &mu
     }
 }
 
+/// The row of edits: add a block, delete the selected one, undo, redo. Returns whether
+/// the draft changed.
+fn edit_row_ui(ui: &mut Ui, ed: &mut Editor) -> bool {
+    let mut changed = false;
+    ui.horizontal_wrapped(|ui| {
+        let n = ed.draft.blocks.len();
+        if ui
+            .button("Add block")
+            .on_hover_text("Add a block at the free place nearest the centre (at most 64)")
+            .clicked()
+        {
+            match ed.add_block() {
+                Ok(_) => {
+                    ed.message = None;
+                    changed = true;
+                }
+                Err(m) => ed.message = Some(m),
+            }
+        }
+        let block_selected = matches!(ed.selected, Some(Item::Block(_)));
+        if ui
+            .add_enabled(block_selected, egui::Button::new("Delete block"))
+            .on_hover_text("Delete the selected block (Delete)")
+            .clicked()
+        {
+            changed |= ed.delete_selected();
+        }
+        if ui
+            .add_enabled(ed.can_undo(), egui::Button::new("Undo"))
+            .on_hover_text("Undo the last edit (Ctrl+Z)")
+            .clicked()
+        {
+            changed |= ed.undo();
+        }
+        if ui
+            .add_enabled(ed.can_redo(), egui::Button::new("Redo"))
+            .on_hover_text("Redo the undone edit (Ctrl+Shift+Z)")
+            .clicked()
+        {
+            changed |= ed.redo();
+        }
+        ui.label(format!("{n} of 64 blocks"));
+    });
+    changed
+}
+
+/// Save, "Start a run in it" and Done (Done asks first when there are unsaved edits).
+fn save_buttons_ui(ui: &mut Ui, ed: &mut Editor, valid: bool, out: &mut Vec<Action>) {
+    ui.horizontal_wrapped(|ui| {
+        if ui
+            .add_enabled(valid, egui::Button::new("Save"))
+            .on_hover_text("Write the edited world as an environment file")
+            .on_disabled_hover_text("Fix what the message names first")
+            .clicked()
+        {
+            save(ed, AfterSave::Stay, out);
+        }
+        if ui
+            .add_enabled(valid, egui::Button::new("Start a run in it"))
+            .on_hover_text(
+                "Save it, then evolve a new run in it with the Experiment panel's settings",
+            )
+            .on_disabled_hover_text("Fix what the message names first")
+            .clicked()
+        {
+            save(ed, AfterSave::Run, out);
+        }
+        if ui
+            .button("Done")
+            .on_hover_text(
+                "Close the editor and show the run's world again (asks first if there are unsaved edits)",
+            )
+            .clicked()
+        {
+            if ed.unsaved() {
+                ed.question = Some(Question::UnsavedOnClose);
+            } else {
+                out.push(Action::EditWorld(false));
+            }
+        }
+    });
+}
+
 /// The draft's difficulty, as `hexevo envs difficulty` words it (nominal blocks).
 fn difficulty_ui(ui: &mut Ui, ed: &mut Editor) {
     let lines = ed.difficulty().nominal_lines();
@@ -286,14 +297,15 @@ fn difficulty_ui(ui: &mut Ui, ed: &mut Editor) {
 
 /// The editor's part of the colony view's pointer handling, in world units with the
 /// view's camera `cam` over `rect`: a press on an item selects and grabs it, a drag moves
-/// it, the release ends it (one undo step); a click selects. Returns whether the pointer
-/// is dragging an item (the view then does not pan).
+/// it, the release ends it (one undo step); a click selects. The editor is read here and
+/// changed by the [`EditorAction`]s pushed (applied after the frame's layout). Returns
+/// whether the pointer is dragging an item (the view then does not pan).
 pub fn view_input(
     ui: &Ui,
     resp: &egui::Response,
     rect: egui::Rect,
     cam: &Camera,
-    ed: &mut Editor,
+    ed: &Editor,
     out: &mut Vec<Action>,
 ) -> bool {
     let to_world = |p: egui::Pos2| {
@@ -305,24 +317,23 @@ pub fn view_input(
         let b = to_world(rect.center() + egui::vec2(PICK_SLACK_POINTS, 0.0));
         (b - a).length()
     };
+    let mut grabbing = ed.dragging();
     if resp.drag_started() {
         if let Some(o) = ui.input(|i| i.pointer.press_origin()) {
-            ed.press(to_world(o), tol);
+            out.push(Action::Editor(EditorAction::Press(to_world(o), tol)));
+            grabbing = ed.grabs(to_world(o), tol);
         }
     } else if resp.clicked() {
         if let Some(p) = resp.interact_pointer_pos() {
-            ed.select_at(to_world(p), tol);
+            out.push(Action::Editor(EditorAction::SelectAt(to_world(p), tol)));
         }
     }
-    let grabbing = ed.dragging();
     if grabbing {
         if let Some(p) = resp.interact_pointer_pos() {
-            if ed.drag_to(to_world(p)) {
-                out.push(Action::WorldEdited);
-            }
+            out.push(Action::Editor(EditorAction::DragTo(to_world(p))));
         }
         if resp.drag_stopped() || !resp.dragged() {
-            ed.release();
+            out.push(Action::Editor(EditorAction::Release));
         }
     }
     grabbing

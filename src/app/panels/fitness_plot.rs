@@ -6,62 +6,33 @@ use egui::Ui;
 
 use super::swatch_ui;
 use crate::app::action::Action;
+use crate::app::live::RunView;
 use crate::app::view;
-use crate::app::Studio;
 use crate::render::theme;
 
-/// Draws the plots; returns their axis ranges `[x min, x max, y min, y max]`: the fitness
-/// plot's, then the successes chart's.
-pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) -> ([f64; 4], [f64; 4]) {
+/// Draws the plots of the run on show, `shown_gen` (the generation of the design on show)
+/// marked; returns their axis ranges `[x min, x max, y min, y max]`: the fitness plot's,
+/// then the successes chart's.
+pub fn ui(
+    ui: &mut Ui,
+    s: &RunView,
+    shown_gen: Option<u32>,
+    out: &mut Vec<Action>,
+) -> ([f64; 4], [f64; 4]) {
     use egui_plot::{Line, Plot, PlotPoints, VLine};
     let rows = s.curves();
-    let shown_gen = s.shown.as_ref().and_then(|s| s.generation);
     let (best_c, mean_c, min_c, succ_c) = (
         view::color32_of(theme::PLOT_BEST),
         view::color32_of(theme::PLOT_MEAN),
         view::color32_of(theme::PLOT_MIN),
         view::color32_of(theme::PLOT_SUCCESS),
     );
-    // One row, so the plot keeps its height; on a narrow screen it scrolls sideways rather
-    // than cutting the legend off.
-    egui::ScrollArea::horizontal()
-        .id_salt("fitness-legend-scroll")
-        .show(ui, |ui| ui.horizontal(|ui| {
-        let mut follow = s.live.follow_live;
-        if s.browsing().is_none()
-            && ui
-                .checkbox(&mut follow, "follow the latest best")
-                .on_hover_text("show each new generation's best as it is evaluated")
-                .changed()
-        {
-            out.push(Action::FollowLive(follow));
-        }
-        ui.strong("Fitness");
-        for (name, c) in [
-            ("best", best_c),
-            ("mean", mean_c),
-            ("min", min_c),
-            ("successes", succ_c),
-        ] {
-            swatch_ui(ui, c);
-            ui.label(name).on_hover_text(match name {
-                "best" | "mean" | "min" => "fitness of the generation's individuals",
-                _ => "individuals that reached the goal in at least one trial: the right chart, a count from 0 to the population",
-            });
-        }
-    }));
+    legend_ui(ui, s, [best_c, mean_c, min_c, succ_c], out);
     let (total, fmax) = s.plot_axes();
     let pts = |f: fn(&(u32, f64, f64, f64, u32)) -> f64| -> PlotPoints<'static> {
         rows.iter().map(|r| [r.0 as f64, f(r)]).collect()
     };
-    let pop = match s.browsing() {
-        Some(b) => b.problem.ga.population,
-        None => s
-            .live
-            .problem
-            .as_ref()
-            .map_or(s.plan.applied.population, |p| p.ga.population),
-    };
+    let pop = s.population();
     // Two charts side by side over the same generations (their x axes linked): fitness,
     // and the successes count on its own axis (drawn on the fitness axis it read as a
     // fitness: 200 successes at "11000"). Side by side, each keeps the panel's height.
@@ -160,4 +131,36 @@ pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) -> ([f64; 4], [f64; 4]
         [b.min()[0], b.max()[0], b.min()[1], b.max()[1]],
         [c.min()[0], c.max()[0], c.min()[1], c.max()[1]],
     )
+}
+
+/// The row above the plots: the follow checkbox (live runs) and the lines' legend.
+fn legend_ui(ui: &mut Ui, s: &RunView, colors: [egui::Color32; 4], out: &mut Vec<Action>) {
+    // One row, so the plot keeps its height; on a narrow screen it scrolls sideways rather
+    // than cutting the legend off.
+    egui::ScrollArea::horizontal()
+        .id_salt("fitness-legend-scroll")
+        .show(ui, |ui| ui.horizontal(|ui| {
+        let mut follow = s.live.follow_live;
+        if s.browsed.is_none()
+            && ui
+                .checkbox(&mut follow, "follow the latest best")
+                .on_hover_text("show each new generation's best as it is evaluated")
+                .changed()
+        {
+            out.push(Action::FollowLive(follow));
+        }
+        ui.strong("Fitness");
+        for (name, c) in [
+            ("best", colors[0]),
+            ("mean", colors[1]),
+            ("min", colors[2]),
+            ("successes", colors[3]),
+        ] {
+            swatch_ui(ui, c);
+            ui.label(name).on_hover_text(match name {
+                "best" | "mean" | "min" => "fitness of the generation's individuals",
+                _ => "individuals that reached the goal in at least one trial: the right chart, a count from 0 to the population",
+            });
+        }
+    }));
 }

@@ -7,18 +7,31 @@ use super::swatch_ui;
 use crate::app::action::Action;
 use crate::app::replay::Shown;
 use crate::app::view;
-use crate::app::Studio;
 use crate::ga::chromosome::{fields, FieldKind};
 use crate::ga::{Chromosome, BITS};
 use crate::render::theme;
 use crate::sim::sensor::{mount_name, SensorKind, DEFAULT_RULE};
 use crate::sim::trial::Frame;
-use crate::sim::SLOT_COUNT;
+use crate::sim::{World, SLOT_COUNT};
+
+/// What the genome inspector draws from.
+pub struct GenomeInputs<'a> {
+    /// The design on show, if any.
+    pub shown: Option<&'a Shown>,
+    /// The replay's frame of it (the rule that fired is highlighted).
+    pub frame: Option<&'a Frame>,
+    /// The world on show (its gaits and sensor lengths).
+    pub world: &'a World,
+    /// Dark theme.
+    pub dark: bool,
+    /// The sensor slot selected (highlighted in the view).
+    pub selected_slot: Option<usize>,
+}
 
 /// Draws the inspector (read-only; selecting a row asks for [`Action::SelectSlot`]).
-pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
+pub fn ui(ui: &mut Ui, s: &GenomeInputs, out: &mut Vec<Action>) {
     ui.strong("Genome inspector");
-    let Some(shown) = s.shown.clone() else {
+    let Some(shown) = s.shown.cloned() else {
         ui.label("No design yet: start the evolution or open a run.");
         return;
     };
@@ -29,7 +42,7 @@ pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
             .fitness
             .map_or(String::new(), |f| format!(", fitness {f:.1}"))
     ));
-    let frame = s.current_frame().cloned();
+    let frame = s.frame.cloned();
     let hl = view::color32_of(theme::highlight(s.dark));
     // Wider than the panel at a high zoom: scroll sideways. (Content wider than a right
     // panel would otherwise shrink the panel itself.)
@@ -56,14 +69,14 @@ pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
 
 fn genome_grid_ui(
     ui: &mut Ui,
-    s: &Studio,
+    s: &GenomeInputs,
     shown: &Shown,
     frame: Option<&Frame>,
     hl: Color32,
     out: &mut Vec<Action>,
 ) {
     let fired = frame.and_then(|f| f.rule);
-    let world = s.world();
+    let world = s.world;
     let gaits = &world.gaits;
     // Sideways scrolling where the panel is narrower than the grid (a small screen).
     egui::ScrollArea::horizontal()

@@ -130,6 +130,36 @@ fn body(
             out.push(Action::PlayDescent(!playing));
         }
     });
+    line_ui(ui, lin, h.step, h.playing.is_some(), out);
+    ui.separator();
+    ui.strong("Where its sensors came from");
+    if lin.sensor_origins.is_empty() {
+        ui.label("it has no sensor on");
+    }
+    for o in &lin.sensor_origins {
+        ui.label(match o.how {
+            "mutation" => format!(
+                "{}: switched on by mutation in generation {} #{}",
+                o.sensor, o.origin.generation, o.origin.index
+            ),
+            _ => format!(
+                "{}: on at random in generation 0 #{}",
+                o.sensor, o.origin.index
+            ),
+        });
+    }
+}
+
+/// The line of descent's key steps, each a button that shows it in the design lab (and a
+/// button for a bred step's other parent); `step` is the one on show, scrolled to while
+/// `playing`.
+fn line_ui(
+    ui: &mut Ui,
+    lin: &crate::experiment::lineage::Lineage,
+    step: usize,
+    playing: bool,
+    out: &mut Vec<Action>,
+) {
     egui::ScrollArea::vertical()
         .id_salt("history-line")
         .max_height(220.0)
@@ -174,8 +204,8 @@ fn body(
                             out.push(Action::ShowIndividual(who));
                         }
                     }
-                    let r = ui.selectable_label(k == h.step, text);
-                    if k == h.step && h.playing.is_some() {
+                    let r = ui.selectable_label(k == step, text);
+                    if k == step && playing {
                         r.scroll_to_me(None);
                     }
                     if r.on_hover_text(s.change_labels.join(", ")).clicked() {
@@ -184,23 +214,6 @@ fn body(
                 });
             }
         });
-    ui.separator();
-    ui.strong("Where its sensors came from");
-    if lin.sensor_origins.is_empty() {
-        ui.label("it has no sensor on");
-    }
-    for o in &lin.sensor_origins {
-        ui.label(match o.how {
-            "mutation" => format!(
-                "{}: switched on by mutation in generation {} #{}",
-                o.sensor, o.origin.generation, o.origin.index
-            ),
-            _ => format!(
-                "{}: on at random in generation 0 #{}",
-                o.sensor, o.origin.index
-            ),
-        });
-    }
 }
 
 /// The desktop's export: the lineage figure, the morphology chart and the line of descent

@@ -100,6 +100,26 @@ pub fn handles(cv: &RobotCanvas, world: &World, design: &Design, slot: usize) ->
     }
 }
 
+/// The button that opens or closes the design lab (a button that says what it does: a
+/// toggle read as a heading); it asks for [`Action::OpenLab`].
+pub fn open_button(ui: &mut Ui, open: bool, out: &mut Vec<Action>) {
+    let label = if open {
+        "Close the design lab"
+    } else {
+        "Open the design lab"
+    };
+    if ui
+        .button(label)
+        .on_hover_text(
+            "edit a design by hand and see its paths in fresh trials; it \
+                 opens on the design on show",
+        )
+        .clicked()
+    {
+        out.push(Action::OpenLab(!open));
+    }
+}
+
 /// Draws the lab.
 pub fn ui(ui: &mut Ui, lab: &mut Lab, inputs: &LabInputs, out: &mut Vec<Action>) {
     let world = inputs.world;
@@ -235,33 +255,80 @@ fn robot_ui(ui: &mut Ui, lab: &mut Lab, inputs: &LabInputs) {
     let (rect, resp) = ui.allocate_exact_size(egui::vec2(side, side), Sense::click_and_drag());
     let max_range = world.sensors.range_step * MAX_RANGE_CODE as f64;
     let cv = RobotCanvas::new(rect, world.robot.base_size, max_range);
-    let design = lab.chromosome.decode();
 
     // Input first, so the frame draws the edited design.
-    let near = |p: Pos2, lab: &Lab, design: &Design| -> Option<(usize, Handle)> {
-        let mut best: Option<(f32, usize, Handle)> = None;
-        for slot in 0..SLOT_COUNT {
-            if !design.sensors[slot].enabled {
-                continue;
-            }
-            let h = handles(&cv, world, design, slot);
-            let bonus = if lab.picked == Some(slot) { 3.0 } else { 0.0 };
-            for (q, kind) in [(Some(h.knob), Handle::Angle), (h.tip, Handle::Range)] {
-                let Some(q) = q else { continue };
-                let d = q.distance(p) - bonus;
-                if d < 12.0 && best.is_none_or(|b| d < b.0) {
-                    best = Some((d, slot, kind));
-                }
+    lab.canvas_rect = Some(rect);
+    let hover_handle = robot_input(ui, &resp, &cv, lab, world);
+    if hover_handle.is_some() || lab.drag.is_some() {
+        ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
+    }
+
+    let design = lab.chromosome.decode();
+    let canvas = RobotPicture {
+        cv: &cv,
+        world,
+        design: &design,
+        picked: lab.picked,
+        dark: inputs.dark,
+        text: ui.visuals().weak_text_color(),
+    };
+    canvas.draw(&ui.painter_at(rect), rect);
+    if let Some((slot, kind)) = lab.drag.or(hover_handle) {
+        let g = design.sensors[slot];
+        resp.on_hover_text(match kind {
+            Handle::Angle => format!("{}: angle {}°", sensor_label(slot), g.angle_deg),
+            Handle::Range => format!(
+                "{}: range {:.0} cm (gene {})",
+                sensor_label(slot),
+                design.range(slot, &world.sensors),
+                g.range_code
+            ),
+        });
+    }
+}
+
+/// The handle of an enabled sensor of `design` within reach of `p` on the canvas (the
+/// picked slot's are easier to grab), if any.
+fn near_handle(
+    cv: &RobotCanvas,
+    world: &World,
+    picked: Option<usize>,
+    design: &Design,
+    p: Pos2,
+) -> Option<(usize, Handle)> {
+    let mut best: Option<(f32, usize, Handle)> = None;
+    for slot in 0..SLOT_COUNT {
+        if !design.sensors[slot].enabled {
+            continue;
+        }
+        let h = handles(cv, world, design, slot);
+        let bonus = if picked == Some(slot) { 3.0 } else { 0.0 };
+        for (q, kind) in [(Some(h.knob), Handle::Angle), (h.tip, Handle::Range)] {
+            let Some(q) = q else { continue };
+            let d = q.distance(p) - bonus;
+            if d < 12.0 && best.is_none_or(|b| d < b.0) {
+                best = Some((d, slot, kind));
             }
         }
-        best.map(|b| (b.1, b.2))
-    };
-    lab.canvas_rect = Some(rect);
+    }
+    best.map(|b| (b.1, b.2))
+}
+
+/// The robot canvas's pointer: a press grabs a handle (and picks its sensor), a drag turns
+/// the sensor or sets its range, a click picks. Returns the handle under the pointer.
+fn robot_input(
+    ui: &Ui,
+    resp: &egui::Response,
+    cv: &RobotCanvas,
+    lab: &mut Lab,
+    world: &World,
+) -> Option<(usize, Handle)> {
+    let design = lab.chromosome.decode();
     if resp.drag_started() {
         // Where the press began: the drag is detected only after the pointer has moved.
         let origin = ui.input(|i| i.pointer.press_origin());
         if let Some(p) = origin.or(resp.interact_pointer_pos()) {
-            lab.drag = near(p, lab, &design);
+            lab.drag = near_handle(cv, world, lab.picked, &design, p);
             if let Some((slot, _)) = lab.drag {
                 lab.picked = Some(slot);
             }
@@ -270,7 +337,7 @@ fn robot_ui(ui: &mut Ui, lab: &mut Lab, inputs: &LabInputs) {
     if resp.clicked() {
         lab.picked = resp
             .interact_pointer_pos()
-            .and_then(|p| near(p, lab, &design))
+            .and_then(|p| near_handle(cv, world, lab.picked, &design, p))
             .map(|h| h.0);
     }
     if let (Some((slot, kind)), Some(p)) = (lab.drag, resp.interact_pointer_pos()) {
@@ -299,105 +366,116 @@ fn robot_ui(ui: &mut Ui, lab: &mut Lab, inputs: &LabInputs) {
     if resp.drag_stopped() {
         lab.drag = None;
     }
-    let hover_handle = resp.hover_pos().and_then(|p| near(p, lab, &design));
-    if hover_handle.is_some() || lab.drag.is_some() {
-        ui.ctx().set_cursor_icon(egui::CursorIcon::Grab);
+    resp.hover_pos()
+        .and_then(|p| near_handle(cv, world, lab.picked, &design, p))
+}
+
+/// The robot seen from above, its sensors and their handles, as the lab draws it.
+struct RobotPicture<'a> {
+    cv: &'a RobotCanvas,
+    world: &'a World,
+    design: &'a Design,
+    picked: Option<usize>,
+    dark: bool,
+    /// The range rings' labels' colour.
+    text: Color32,
+}
+
+impl RobotPicture<'_> {
+    fn draw(&self, painter: &egui::Painter, rect: egui::Rect) {
+        let (cv, world, dark) = (self.cv, self.world, self.dark);
+        let st = theme::style_for(dark);
+        let floor = theme::floor_for(dark, 10.0);
+        painter.rect_filled(rect, 4.0, color32_of(floor.color));
+        let ring = color32_of(floor.grid_color);
+        let body_half = world.robot.base_size as f32 * 0.5 * cv.body_scale;
+        let step = world.sensors.range_step as f32;
+        for k in 1..=6 {
+            let r = body_half + (5 * k) as f32 * step * cv.range_scale;
+            painter.circle_stroke(cv.center, r, Stroke::new(1.0, ring));
+            if k % 2 == 0 {
+                painter.text(
+                    cv.center + Vec2::new(3.0, -r - 1.0),
+                    egui::Align2::LEFT_BOTTOM,
+                    format!("{:.0} cm", 5.0 * k as f32 * step),
+                    egui::FontId::proportional(10.0),
+                    self.text,
+                );
+            }
+        }
+        // Light cones first (under the body), then the body, then feelers and knobs.
+        self.draw_cones(painter);
+        let body = egui::Rect::from_center_size(cv.center, Vec2::splat(2.0 * body_half));
+        painter.rect_filled(body, 2.0, color32_of(st.robot_fill));
+        painter.rect_stroke(
+            body,
+            2.0,
+            Stroke::new(1.5, color32_of(st.robot_stroke)),
+            egui::StrokeKind::Middle,
+        );
+        // Forward is up: a notch at the front edge.
+        painter.line_segment(
+            [
+                cv.center + Vec2::new(0.0, -body_half * 0.4),
+                cv.center + Vec2::new(0.0, -body_half),
+            ],
+            Stroke::new(2.0, color32_of(st.robot_stroke)),
+        );
+        self.draw_handles(painter);
     }
 
-    let design = lab.chromosome.decode();
-    let painter = ui.painter_at(rect);
-    let dark = inputs.dark;
-    let st = theme::style_for(dark);
-    let floor = theme::floor_for(dark, 10.0);
-    painter.rect_filled(rect, 4.0, color32_of(floor.color));
-    let ring = color32_of(floor.grid_color);
-    let body_half = world.robot.base_size as f32 * 0.5 * cv.body_scale;
-    let step = world.sensors.range_step as f32;
-    let text = ui.visuals().weak_text_color();
-    for k in 1..=6 {
-        let r = body_half + (5 * k) as f32 * step * cv.range_scale;
-        painter.circle_stroke(cv.center, r, Stroke::new(1.0, ring));
-        if k % 2 == 0 {
-            painter.text(
-                cv.center + Vec2::new(3.0, -r - 1.0),
-                egui::Align2::LEFT_BOTTOM,
-                format!("{:.0} cm", 5.0 * k as f32 * step),
-                egui::FontId::proportional(10.0),
-                text,
-            );
+    /// The light sensors' cones.
+    fn draw_cones(&self, painter: &egui::Painter) {
+        let (cv, world, design) = (self.cv, self.world, self.design);
+        for slot in 4..SLOT_COUNT {
+            let g = design.sensors[slot];
+            if !g.enabled {
+                continue;
+            }
+            let h = handles(cv, world, design, slot);
+            let c = sensor_color(slot, self.dark);
+            let len = design.range(slot, &world.sensors) as f32 * cv.range_scale;
+            let half = (world.sensors.light_spread_deg * 0.5) as f32;
+            let a = g.angle_deg as f32;
+            let mut pts = vec![h.mount];
+            for i in 0..=16 {
+                let t = a - half + 2.0 * half * i as f32 / 16.0;
+                pts.push(h.mount + RobotCanvas::dir(t as f64) * len);
+            }
+            painter.add(egui::Shape::convex_polygon(
+                pts,
+                c.gamma_multiply(0.22),
+                Stroke::new(1.0, c.gamma_multiply(0.8)),
+            ));
         }
     }
-    // Light cones first (under the body), then the body, then feelers and knobs.
-    let hl = color32_of(theme::highlight(dark));
-    for slot in 4..SLOT_COUNT {
-        let g = design.sensors[slot];
-        if !g.enabled {
-            continue;
+
+    /// Each sensor's mount, and an enabled one's feeler or axis with its knob and tip.
+    fn draw_handles(&self, painter: &egui::Painter) {
+        let (cv, world, design, dark) = (self.cv, self.world, self.design, self.dark);
+        let st = theme::style_for(dark);
+        let hl = color32_of(theme::highlight(dark));
+        for slot in 0..SLOT_COUNT {
+            let g = design.sensors[slot];
+            let h = handles(cv, world, design, slot);
+            let c = sensor_color(slot, dark);
+            if !g.enabled {
+                painter.circle_stroke(h.mount, 2.5, Stroke::new(1.0, c.gamma_multiply(0.6)));
+                continue;
+            }
+            let picked = self.picked == Some(slot);
+            let w = if picked { 3.0 } else { 2.0 };
+            painter.line_segment([h.mount, h.knob], Stroke::new(w, c));
+            let ring_c = if picked {
+                hl
+            } else {
+                color32_of(st.robot_stroke)
+            };
+            painter.circle(h.knob, 5.0, c, Stroke::new(1.5, ring_c));
+            if let Some(t) = h.tip {
+                painter.circle(t, 4.5, c.gamma_multiply(0.9), Stroke::new(1.5, ring_c));
+            }
         }
-        let h = handles(&cv, world, &design, slot);
-        let c = sensor_color(slot, dark);
-        let len = design.range(slot, &world.sensors) as f32 * cv.range_scale;
-        let half = (world.sensors.light_spread_deg * 0.5) as f32;
-        let a = g.angle_deg as f32;
-        let mut pts = vec![h.mount];
-        for i in 0..=16 {
-            let t = a - half + 2.0 * half * i as f32 / 16.0;
-            pts.push(h.mount + RobotCanvas::dir(t as f64) * len);
-        }
-        painter.add(egui::Shape::convex_polygon(
-            pts,
-            c.gamma_multiply(0.22),
-            Stroke::new(1.0, c.gamma_multiply(0.8)),
-        ));
-    }
-    let body = egui::Rect::from_center_size(cv.center, Vec2::splat(2.0 * body_half));
-    painter.rect_filled(body, 2.0, color32_of(st.robot_fill));
-    painter.rect_stroke(
-        body,
-        2.0,
-        Stroke::new(1.5, color32_of(st.robot_stroke)),
-        egui::StrokeKind::Middle,
-    );
-    // Forward is up: a notch at the front edge.
-    painter.line_segment(
-        [
-            cv.center + Vec2::new(0.0, -body_half * 0.4),
-            cv.center + Vec2::new(0.0, -body_half),
-        ],
-        Stroke::new(2.0, color32_of(st.robot_stroke)),
-    );
-    for slot in 0..SLOT_COUNT {
-        let g = design.sensors[slot];
-        let h = handles(&cv, world, &design, slot);
-        let c = sensor_color(slot, dark);
-        if !g.enabled {
-            painter.circle_stroke(h.mount, 2.5, Stroke::new(1.0, c.gamma_multiply(0.6)));
-            continue;
-        }
-        let picked = lab.picked == Some(slot);
-        let w = if picked { 3.0 } else { 2.0 };
-        painter.line_segment([h.mount, h.knob], Stroke::new(w, c));
-        let ring_c = if picked {
-            hl
-        } else {
-            color32_of(st.robot_stroke)
-        };
-        painter.circle(h.knob, 5.0, c, Stroke::new(1.5, ring_c));
-        if let Some(t) = h.tip {
-            painter.circle(t, 4.5, c.gamma_multiply(0.9), Stroke::new(1.5, ring_c));
-        }
-    }
-    if let Some((slot, kind)) = lab.drag.or(hover_handle) {
-        let g = design.sensors[slot];
-        resp.on_hover_text(match kind {
-            Handle::Angle => format!("{}: angle {}°", sensor_label(slot), g.angle_deg),
-            Handle::Range => format!(
-                "{}: range {:.0} cm (gene {})",
-                sensor_label(slot),
-                design.range(slot, &world.sensors),
-                g.range_code
-            ),
-        });
     }
 }
 

@@ -13,6 +13,7 @@ pub mod editor;
 pub mod experiment;
 pub mod export;
 pub mod export_animation;
+pub mod files;
 pub mod fitness_plot;
 pub mod generation;
 pub mod genome;
@@ -25,6 +26,7 @@ pub mod run_browser;
 pub mod shortcuts;
 pub mod status_bar;
 pub mod top_bar;
+pub mod workbench;
 
 use egui::{Color32, Ui};
 

@@ -42,7 +42,6 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
         });
         return;
     };
-    let n_trials = shown.trials.len();
     let len = shown.trials.get(replay.trial).map_or(1, |t| t.frames.len());
     let title = match shown.fitness {
         Some(f) => format!(
@@ -52,6 +51,20 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
         None => format!("{} \u{b7} {}", i.env_name, shown.label),
     };
     ui.add(egui::Label::new(RichText::new(title).strong()).truncate());
+    controls_ui(ui, replay, shown, i, out);
+    scrub_ui(ui, replay, shown, i, len);
+}
+
+/// The replay's controls: the trial, play / hold, a step back and forward, the speed and
+/// the population cloud's checkbox.
+fn controls_ui(
+    ui: &mut Ui,
+    replay: &mut Replay,
+    shown: &Shown,
+    i: &ReplayInputs,
+    out: &mut Vec<Action>,
+) {
+    let n_trials = shown.trials.len();
     ui.horizontal_wrapped(|ui| {
         let l = ui.strong("Replay");
         egui::ComboBox::from_id_salt("trial-combo")
@@ -118,36 +131,42 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
             out.push(Action::ShowPopulation(show));
         }
     });
+}
+
+/// The step's rule and gait and the trial's outcome (a space when there is nothing to say).
+fn step_info(replay: &Replay, shown: &Shown, i: &ReplayInputs) -> String {
+    let mut info = String::new();
+    if let Some(fr) = replay.frame_of(Some(shown)) {
+        let rule = match fr.rule {
+            Some(DEFAULT_RULE) => "default rule".to_string(),
+            Some(r) => format!("rule {r}"),
+            None => "start".to_string(),
+        };
+        let gait = fr.gait.map_or("-", |g| i.gaits.name(g));
+        info.push_str(&format!("{rule} \u{b7} {gait}"));
+    }
+    if i.world_edited {
+        info.push_str(" \u{b7} recorded before the edit");
+    } else if let Some(t) = shown.trials.get(replay.trial) {
+        info.push_str(&match t.outcome.reached_at {
+            Some(s) => format!(" \u{b7} goal at step {s}"),
+            None => format!(
+                " \u{b7} missed ({:.0} cm from the goal)",
+                t.outcome.final_distance
+            ),
+        });
+    }
+    if info.is_empty() {
+        info.push(' ');
+    }
+    info
+}
+
+/// The scrub row: the slider, the step box and the step's text ([`step_info`]).
+fn scrub_ui(ui: &mut Ui, replay: &mut Replay, shown: &Shown, i: &ReplayInputs, len: usize) {
     // The step's rule and gait and the trial's outcome: measured first, so the slider
     // leaves it the room it needs (presenter mode's large text was cut at the panel edge).
-    let info_of = |replay: &Replay| {
-        let mut info = String::new();
-        if let Some(fr) = replay.frame_of(Some(shown)) {
-            let rule = match fr.rule {
-                Some(DEFAULT_RULE) => "default rule".to_string(),
-                Some(r) => format!("rule {r}"),
-                None => "start".to_string(),
-            };
-            let gait = fr.gait.map_or("-", |g| i.gaits.name(g));
-            info.push_str(&format!("{rule} \u{b7} {gait}"));
-        }
-        if i.world_edited {
-            info.push_str(" \u{b7} recorded before the edit");
-        } else if let Some(t) = shown.trials.get(replay.trial) {
-            info.push_str(&match t.outcome.reached_at {
-                Some(s) => format!(" \u{b7} goal at step {s}"),
-                None => format!(
-                    " \u{b7} missed ({:.0} cm from the goal)",
-                    t.outcome.final_distance
-                ),
-            });
-        }
-        if info.is_empty() {
-            info.push(' ');
-        }
-        info
-    };
-    let mut info = info_of(replay);
+    let mut info = step_info(replay, shown, i);
     ui.horizontal(|ui| {
         let mut f = replay.frame.floor() as usize;
         // The slider takes what the step box, the word "step" and the text leave (the
@@ -187,7 +206,7 @@ pub fn ui(ui: &mut Ui, replay: &mut Replay, i: &ReplayInputs, out: &mut Vec<Acti
         if slid || typed {
             replay.frame = f as f32;
             replay.playing = false;
-            info = info_of(replay);
+            info = step_info(replay, shown, i);
         }
         ui.add(egui::Label::new(info).truncate());
     });

@@ -3,14 +3,13 @@
 use egui::{RichText, Ui};
 
 use super::progress_text;
-use crate::app::Studio;
+use crate::app::live::RunView;
 
-/// Draws the status bar (read-only).
-pub fn ui(ui: &mut Ui, s: &Studio) {
-    // A page has no folders: its run is held in memory, and downloaded from it.
-    let page = s.file_mode() == crate::app::files::Mode::Downloads;
+/// Draws the status bar (read-only): the run on show, `page` when the run lives in the
+/// page's memory (a page has no folders: its run is downloaded from it), the last message.
+pub fn ui(ui: &mut Ui, s: &RunView, page: bool, message: Option<&str>) {
     ui.horizontal(|ui| {
-        match (s.browsing(), &s.live.run_dir) {
+        match (s.browsed, &s.live.run_dir) {
             (Some(b), _) if b.from_file => {
                 ui.label(format!(
                     "browsing {} (read-only; its world is not in the file: shown in {}): {} generations",
@@ -53,7 +52,7 @@ pub fn ui(ui: &mut Ui, s: &Studio) {
             ui.separator();
             ui.label(format!("{rate:.1} generations/s"));
         }
-        if let Some(m) = &s.message {
+        if let Some(m) = message {
             ui.separator();
             ui.label(RichText::new(m).weak());
         }

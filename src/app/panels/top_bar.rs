@@ -4,11 +4,29 @@ use egui::Ui;
 
 use crate::app::action::Action;
 use crate::app::browse::Browsed;
+use crate::app::lessons::LessonState;
+use crate::app::live::RunView;
 use crate::app::worker::{Command, Pace, RunState};
-use crate::app::Studio;
+
+/// What the top bar draws from (read-only: every change is an [`Action`]).
+pub struct TopBar<'a> {
+    /// The run on show.
+    pub run: RunView<'a>,
+    /// The open lesson, presenter mode and the shortcuts window.
+    pub lessons: &'a LessonState,
+    /// The Lessons menu: (name, title, summary) of each shipped lesson, or why they could
+    /// not be read.
+    pub catalogue: &'a std::result::Result<Vec<(String, String, String)>, String>,
+    /// Dark theme.
+    pub dark: bool,
+    /// The run browser's "continue to N generations" field.
+    pub extend_field: u32,
+    /// `browsing DIR: ...`: the browsed run's status text.
+    pub browse_text: String,
+}
 
 /// Draws the top bar.
-pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
+pub fn ui(ui: &mut Ui, s: &TopBar, out: &mut Vec<Action>) {
     ui.horizontal_wrapped(|ui| {
         // The window's title names the studio; a narrow window keeps the room for the
         // controls. Nothing before a button depends on the run's state, so no button moves
@@ -20,9 +38,9 @@ pub fn ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
             ui.heading("hexevo studio");
             ui.separator();
         }
-        let status = match s.browsing() {
+        let status = match s.run.browsed {
             Some(b) => browse_bar_ui(ui, s, b, out),
-            None => live_bar_ui(ui, s, out),
+            None => live_bar_ui(ui, &s.run, out),
         };
         ui.separator();
         lessons_menu_ui(ui, s, out);
@@ -68,9 +86,9 @@ fn button_width(ui: &Ui, labels: &[&str]) -> f32 {
 }
 
 /// The Lessons menu: each shipped lesson, presenter mode, closing the open lesson.
-fn lessons_menu_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
+fn lessons_menu_ui(ui: &mut Ui, s: &TopBar, out: &mut Vec<Action>) {
     ui.menu_button("Lessons", |ui| {
-        match &s.catalogue {
+        match s.catalogue {
             Ok(all) => {
                 for (name, title, summary) in all {
                     let open = s.lessons.open.as_ref().is_some_and(|l| &l.name == name);
@@ -118,13 +136,13 @@ fn lessons_menu_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) {
 /// text (and its hover), drawn at the end of the bar.
 fn browse_bar_ui(
     ui: &mut Ui,
-    s: &Studio,
+    s: &TopBar,
     b: &Browsed,
     out: &mut Vec<Action>,
 ) -> (String, Option<String>) {
     let done = b.curves.len() as u32;
     let total = b.inputs.config.ga.generations;
-    let n = s.browser.extend_field.max(done);
+    let n = s.extend_field.max(done);
     let label = if n > total || done >= total {
         format!("Extend to {n}")
     } else {
@@ -152,12 +170,12 @@ fn browse_bar_ui(
     {
         out.push(Action::BackToLive);
     }
-    (s.browse_bar_text(), None)
+    (s.browse_text.clone(), None)
 }
 
 /// The live run's controls; returns the status text (and its hover), drawn at the end of
 /// the bar.
-fn live_bar_ui(ui: &mut Ui, s: &Studio, out: &mut Vec<Action>) -> (String, Option<String>) {
+fn live_bar_ui(ui: &mut Ui, s: &RunView, out: &mut Vec<Action>) -> (String, Option<String>) {
     let st = s.live.state;
     if ui
         .add_enabled(st == RunState::Idle, egui::Button::new("Start"))

@@ -94,16 +94,8 @@ impl Studio {
         };
         // A page cannot block on a GPU readback: it shows the table without the figure, and
         // compares an environment a step, a few milliseconds of them a frame.
-        #[cfg(target_arch = "wasm32")]
-        let mut steps = {
-            let _ = gpu;
-            compare_steps(job, || None)
-        };
-        #[cfg(not(target_arch = "wasm32"))]
-        let mut steps = {
-            let gpu = Self::job_gpu(gpu);
-            compare_steps(job, move || gpu().ok())
-        };
+        let gpu = (!JOBS_RUN_IN_FRAMES).then(|| Self::job_gpu(gpu));
+        let mut steps = compare_steps(job, move || gpu.and_then(|g| g().ok()));
         let page = self.files.mode() == FileMode::Downloads;
         let steps = move || match steps() {
             Step::Done(Ok(mut r)) if page => {

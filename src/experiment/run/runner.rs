@@ -26,7 +26,9 @@ pub trait Progress {
     }
 }
 
-/// Reports nothing.
+/// Reports nothing, and is never stopped; as the pipelines'
+/// [`ExecHooks`](crate::experiment::pipeline::ExecHooks), runs without progress and says
+/// nothing.
 pub struct Quiet;
 impl Progress for Quiet {}
 

@@ -19,13 +19,17 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use super::choice::Setting;
-use super::sweep_path;
-use super::v1::{TrueCurve, WorldResult};
+use super::results::{TrueCurve, WorldResult};
 use crate::error::{Error, Result};
 use crate::experiment::claims::{bootstrap, Pool, RunMeasure, RANDOM_TWO};
 use crate::experiment::config::ExperimentConfig;
 use crate::experiment::fsutil::write_atomic;
 use crate::experiment::sweep::{mean_with_interval, Sweep, SweepDir};
+
+/// Where a setting's seeds `a..=b` live: `DIR/sweeps/<setting id>/s<a>-<b>/`.
+pub fn sweep_path(out: &Path, s: &Setting, a: u64, b: u64) -> PathBuf {
+    out.join("sweeps").join(s.id()).join(format!("s{a}-{b}"))
+}
 
 /// What a study design tells the reader of its runs.
 pub trait Worlds {

@@ -35,7 +35,7 @@ pub struct Choice {
     pub key: &'static str,
     /// What it is, for reports.
     pub label: &'static str,
-    /// `[chosen]` or `[paper]` (a [paper] value is screened but never calibrated).
+    /// `[chosen]` or `[paper]` (a `[paper]` value is screened but never calibrated).
     pub tag: &'static str,
     /// Today's default.
     pub default: Value,

@@ -27,6 +27,7 @@ pub mod cache;
 pub mod choice;
 pub mod intervals;
 pub mod plan;
+pub mod results;
 pub mod search;
 pub mod search_report;
 pub mod v1;
@@ -34,18 +35,15 @@ pub mod v1;
 pub use choice::{choices, gait_parameters, gait_table, Choice, Setting, Value};
 pub use v1::*;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::experiment::fsutil::{check_out_dir, write_atomic};
+use crate::experiment::pipeline::executor::{ExecHooks, Executor};
 use crate::experiment::sweep::{SweepDir, TaskState};
+pub use cache::sweep_path;
 use cache::Worlds;
 use plan::PlanFile;
-
-/// Where a setting's seeds `a..=b` live: `DIR/sweeps/<setting id>/s<a>-<b>/`.
-pub fn sweep_path(out: &Path, s: &Setting, a: u64, b: u64) -> PathBuf {
-    out.join("sweeps").join(s.id()).join(format!("s{a}-{b}"))
-}
 
 /// Opens (or starts) the study folder `out` for `plan`: a new folder (absent or empty) gets
 /// the plan's exact text (`plan.toml`) and its identity (`study.toml`: SHA-256, origin,
@@ -139,14 +137,28 @@ pub fn quick_overrides() -> Vec<(String, toml::Value)> {
     ]
 }
 
-/// How a study's sweeps are executed.
+/// How a study's sweeps are executed, and who hears of its progress.
 pub struct Execute<'a> {
     /// Executes the unfinished tasks of the sweep folders and returns when they are done.
-    pub run: &'a mut dyn FnMut(&[SweepDir]) -> Result<()>,
-    /// Hand every sweep of a stage over at once (a cluster runs their arrays side by side);
-    /// otherwise one at a time, each measured into its ledger ([`cache::Ledger`]) as soon as
-    /// it is done, so a local study that is stopped keeps every sweep it finished.
-    pub all_at_once: bool,
+    /// When it hands every sweep of a stage over at once ([`Executor::all_at_once`]: a
+    /// cluster runs their arrays side by side), they are measured after; otherwise one at
+    /// a time, each measured into its ledger ([`cache::Ledger`]) as soon as it is done, so
+    /// a local study that is stopped keeps every sweep it finished.
+    pub executor: &'a Executor,
+    /// Hears the executor's messages, and each stage's progress line as a note.
+    pub hooks: &'a mut dyn ExecHooks,
+}
+
+impl Execute<'_> {
+    /// Executes the sweep folders' unfinished tasks and returns when they are done.
+    fn run(&mut self, dirs: &[SweepDir]) -> Result<()> {
+        self.executor.execute_and_wait(dirs, self.hooks)
+    }
+
+    /// Tells the hooks what a stage runs (a note).
+    pub fn progress(&mut self, line: &str) {
+        self.hooks.note(line);
+    }
 }
 
 /// Executes each `(setting, a, b)` sweep of a stage that has no ledger yet (preparing its
@@ -173,15 +185,15 @@ pub fn run_stage(
         let done = dir.status().iter().all(|t| t.state == TaskState::Done);
         left.push(((s.clone(), *a, *b), (!done).then_some(dir)));
     }
-    if exec.all_at_once {
+    if exec.executor.all_at_once() {
         todo.extend(left.iter_mut().filter_map(|(_, d)| d.take()));
         if !todo.is_empty() {
-            (exec.run)(&todo)?;
+            exec.run(&todo)?;
         }
     }
     for ((s, a, b), dir) in left {
         if let Some(dir) = dir {
-            (exec.run)(std::slice::from_ref(&dir))?;
+            exec.run(std::slice::from_ref(&dir))?;
         }
         cache.sweep(plan, out, &s, a, b)?;
     }

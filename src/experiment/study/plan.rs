@@ -138,13 +138,13 @@ pub struct SearchPlan {
     /// random-two's layout in every searched world.
     pub random_two: LayoutRule,
     /// Every choice of the plan with all its values (the default included), in [`choices`]
-    /// order. [paper] choices are screened alone, never searched.
+    /// order. `[paper]` choices are screened alone, never searched.
     pub choices: Vec<Choice>,
     /// The screen: each value of each choice alone, on these seeds.
     pub screen: Stage,
     /// Keys the draw of the random joint settings.
     pub search_seed: u64,
-    /// Settings of the first rung (the origin, each [chosen] value alone, then random joint
+    /// Settings of the first rung (the origin, each `[chosen]` value alone, then random joint
     /// settings).
     pub settings: usize,
     /// Successive halving's rungs.
@@ -370,7 +370,7 @@ pub fn parse(text: &str, origin: &str) -> Result<PlanFile> {
                 choices: picked,
             })
         }
-        "search" => Design::Search(search_plan(&mut f, picked, &base_config)?),
+        "search" => Design::Search(search_plan(&mut f, picked)?),
         other => {
             return Err(f.err(
                 "design",
@@ -413,21 +413,58 @@ fn choice_value(c: &Choice, v: &toml::Value) -> std::result::Result<Value, Strin
     }
 }
 
-fn search_plan(
-    f: &mut Fields<'_>,
-    picked: Vec<Choice>,
-    base: &ExperimentConfig,
-) -> Result<SearchPlan> {
+/// The `search` design's plan: its keys, tables and stages, each checked in the file's
+/// order, so the first bad key is the one a message names.
+fn search_plan(f: &mut Fields<'_>, picked: Vec<Choice>) -> Result<SearchPlan> {
     let experiments = f.uint("experiments", 1, 1_000_000)? as usize;
     let resamples = f.uint("resamples", 1, 100_000)? as usize;
     let interval_experiments = f.uint("interval_experiments", 1, 1_000_000)? as usize;
+    let random_two = random_two_rule(f)?;
+    check_choices(f, &picked)?;
+    let screen = f.stage("screen")?;
+    let (search_seed, settings, rungs, search) = search_table(f)?;
+    if (screen.from, screen.to) != (rungs[0].from, rungs[0].to)
+        || screen.evaluation_seed != search.evaluation_seed
+    {
+        return Err(f.err(
+            "screen",
+            "must have the first rung's seeds and the search's evaluation_seed (its [chosen] settings are the first rung's)",
+        ));
+    }
+    let selection = f.stage("selection")?;
+    let confirmation = f.stage("confirmation")?;
+    check_stages(f, &search, &selection, &confirmation)?;
+    check_rules(f)?;
+    Ok(SearchPlan {
+        experiments,
+        resamples,
+        interval_experiments,
+        random_two,
+        choices: picked,
+        screen,
+        search_seed,
+        settings,
+        rungs,
+        search,
+        selection,
+        confirmation,
+    })
+}
+
+/// `[random_two]`: the rule that picks random-two's layout.
+fn random_two_rule(f: &mut Fields<'_>) -> Result<LayoutRule> {
     let mut r2 = f.table("random_two")?;
-    let random_two = LayoutRule {
+    let rule = LayoutRule {
         min_detour: r2.number("min_detour", 1.0, 10.0)?,
         from: r2.uint("from", 0, u64::MAX >> 2)?,
     };
     r2.done()?;
-    for c in &picked {
+    Ok(rule)
+}
+
+/// A search's choices: no random-two layout, every default in, at least one [chosen].
+fn check_choices(f: &Fields<'_>, picked: &[Choice]) -> Result<()> {
+    for c in picked {
         if c.key == "random_two_layout" {
             return Err(f.err(
                 "choices",
@@ -456,7 +493,11 @@ fn search_plan(
     if !picked.iter().any(Choice::calibratable) {
         return Err(f.err("choices", "has no [chosen] choice: nothing to search"));
     }
-    let screen = f.stage("screen")?;
+    Ok(())
+}
+
+/// `[search]`: its method, seed, settings, rungs, and the search's own stage.
+fn search_table(f: &mut Fields<'_>) -> Result<(u64, usize, Vec<Rung>, Stage)> {
     let mut s = f.table("search")?;
     let method = s.string("method")?;
     if method != "successive-halving" {
@@ -471,6 +512,22 @@ fn search_plan(
     let toml::Value::Array(items) = rungs_v else {
         return Err(s.err("rungs", "expected a list of { seeds = \"A..B\", keep = K }"));
     };
+    let rungs = rungs(&mut s, items, settings)?;
+    if rungs.is_empty() {
+        return Err(s.err("rungs", "= []: expected at least one rung"));
+    }
+    let search = Stage {
+        from: rungs[0].from,
+        to: rungs[rungs.len() - 1].to,
+        evaluation_seed: s.uint("evaluation_seed", 0, u64::MAX >> 1)?,
+        bootstrap_seed: s.uint("bootstrap_seed", 0, u64::MAX >> 1)?,
+    };
+    s.done()?;
+    Ok((search_seed, settings, rungs, search))
+}
+
+/// `search.rungs`: each rung adds the next seeds and keeps at most what it ranks.
+fn rungs(s: &mut Fields<'_>, items: Vec<toml::Value>, settings: usize) -> Result<Vec<Rung>> {
     let mut rungs = Vec::new();
     let mut last_keep = settings;
     for (i, it) in items.into_iter().enumerate() {
@@ -502,31 +559,21 @@ fn search_plan(
         last_keep = keep;
         rungs.push(Rung { from, to, keep });
     }
-    if rungs.is_empty() {
-        return Err(s.err("rungs", "= []: expected at least one rung"));
-    }
-    let search = Stage {
-        from: rungs[0].from,
-        to: rungs[rungs.len() - 1].to,
-        evaluation_seed: s.uint("evaluation_seed", 0, u64::MAX >> 1)?,
-        bootstrap_seed: s.uint("bootstrap_seed", 0, u64::MAX >> 1)?,
-    };
-    s.done()?;
-    if (screen.from, screen.to) != (rungs[0].from, rungs[0].to)
-        || screen.evaluation_seed != search.evaluation_seed
-    {
-        return Err(f.err(
-            "screen",
-            "must have the first rung's seeds and the search's evaluation_seed (its [chosen] settings are the first rung's)",
-        ));
-    }
-    let selection = f.stage("selection")?;
-    let confirmation = f.stage("confirmation")?;
+    Ok(rungs)
+}
+
+/// The stages' seeds are disjoint, and each stage has its own evaluation and bootstrap seeds.
+fn check_stages(
+    f: &Fields<'_>,
+    search: &Stage,
+    selection: &Stage,
+    confirmation: &Stage,
+) -> Result<()> {
     // Disjoint seeds: no later stage sees a seed an earlier stage chose on.
     let ranges = [
-        ("search", &search),
-        ("selection", &selection),
-        ("confirmation", &confirmation),
+        ("search", search),
+        ("selection", selection),
+        ("confirmation", confirmation),
     ];
     for (i, (a, x)) in ranges.iter().enumerate() {
         for (b, y) in &ranges[i + 1..] {
@@ -556,6 +603,11 @@ fn search_plan(
             "bootstrap_seed: expected fresh bootstrap draws (a seed no other stage uses)",
         ));
     }
+    Ok(())
+}
+
+/// `[adoption]`'s rule and the objective: the only ones hexevo knows.
+fn check_rules(f: &mut Fields<'_>) -> Result<()> {
     let mut ad = f.table("adoption")?;
     let rule = ad.string("rule")?;
     if rule != "more-claims-above-default" {
@@ -570,21 +622,7 @@ fn search_plan(
         ob = format!("= {ob:?}: expected \"claims-then-sum\"");
         return Err(f.err("objective", ob));
     }
-    let _ = base;
-    Ok(SearchPlan {
-        experiments,
-        resamples,
-        interval_experiments,
-        random_two,
-        choices: picked,
-        screen,
-        search_seed,
-        settings,
-        rungs,
-        search,
-        selection,
-        confirmation,
-    })
+    Ok(())
 }
 
 #[cfg(test)]

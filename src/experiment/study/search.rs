@@ -3,8 +3,8 @@
 //! draws, so that no number a verdict rests on was also used to choose what is tested.
 //!
 //! 1. **Rung 0 and the screen** (search seeds of rung 0): the *origin* (every default,
-//!    random-two by the plan's layout rule), each [chosen] value alone, and joint settings
-//!    drawn from the grid up to the plan's `settings`; each [paper] value alone (screen only:
+//!    random-two by the plan's layout rule), each `[chosen]` value alone, and joint settings
+//!    drawn from the grid up to the plan's `settings`; each `[paper]` value alone (screen only:
 //!    never ranked, never adopted); the shipped default (random-two's shipped layout), whose
 //!    runs the origin shares for the six other environments.
 //! 2. **Successive halving**: rung k runs the settings kept by rung k-1 on its seeds; every
@@ -249,7 +249,7 @@ impl SearchStudy {
             .collect()
     }
 
-    /// Rung 0's settings: the origin, each [chosen] value alone, then joint settings drawn
+    /// Rung 0's settings: the origin, each `[chosen]` value alone, then joint settings drawn
     /// uniformly from the grid (draw `i` picks each choice's value by `Stream(seed,
     /// Search).child(i)`, repeats skipped) up to the plan's `settings`.
     pub fn first_rung(&self) -> Vec<Setting> {
@@ -406,7 +406,6 @@ pub fn run_search(
     study: &SearchStudy,
     out: &Path,
     exec: &mut Execute<'_>,
-    progress: &mut dyn FnMut(&str),
 ) -> Result<SearchResults> {
     let p = &study.plan;
     let mut cache = Cache::default();
@@ -422,11 +421,11 @@ pub fn run_search(
         .map(|(_, s)| s)
         .collect();
     check_layout(study, out)?;
-    progress(&format!(
+    exec.progress(&format!(
         "random-two: `envs generate --seed {}` (detour {:.2}x, the first from seed {} at >= {}x)",
         study.layout, study.layout_detour, p.random_two.from, p.random_two.min_detour
     ));
-    progress(&format!(
+    exec.progress(&format!(
         "stage 1 of {stages}: rung 0 ({} settings) and the screen ({} [paper] values alone) on seeds {}..{}",
         first.len(),
         paper_alone.len(),
@@ -459,10 +458,10 @@ pub fn run_search(
         });
     }
 
-    let (alive, rungs) = halving(study, out, exec, progress, &mut cache, first, stages)?;
+    let (alive, rungs) = halving(study, out, exec, &mut cache, first, stages)?;
 
     let sel = &p.selection;
-    progress(&format!(
+    exec.progress(&format!(
         "stage {} of {stages}: selection: {} settings on seeds {}",
         stages - 1,
         alive.len(),
@@ -485,7 +484,7 @@ pub fn run_search(
     if !confirm.contains(&winner) {
         confirm.push(winner.clone());
     }
-    progress(&format!(
+    exec.progress(&format!(
         "stage {stages} of {stages}: confirmation: the default, the origin and the winner ({}) on seeds {}",
         winner.id(),
         conf.label()
@@ -529,7 +528,6 @@ fn halving(
     study: &SearchStudy,
     out: &Path,
     exec: &mut Execute<'_>,
-    progress: &mut dyn FnMut(&str),
     cache: &mut Cache,
     first: Vec<Setting>,
     stages: usize,
@@ -539,7 +537,7 @@ fn halving(
     let mut rungs: Vec<Vec<Judged>> = Vec::new();
     for (k, rung) in p.rungs.iter().enumerate() {
         if k > 0 {
-            progress(&format!(
+            exec.progress(&format!(
                 "stage {} of {stages}: rung {k}: {} settings on seeds {}..{}",
                 k + 1,
                 alive.len(),

@@ -12,8 +12,8 @@
 //! 2. **The grid**: every combination of the screened values of the two calibratable
 //!    choices that moved the claims most.
 //! 3. **Calibration**: the settings (screen, grid) that reproduce the most claims on seeds
-//!    1..N/2 are extended to 1..N; the best there is the *calibrated world* (a [paper] value
-//!    is never changed: choices tagged [paper] are screened, never calibrated).
+//!    1..N/2 are extended to 1..N; the best there is the *calibrated world* (a `[paper]` value
+//!    is never changed: choices tagged `[paper]` are screened, never calibrated).
 //! 4. **Confirmation** on fresh seeds 101..100+N, for the defaults and the calibrated world.
 //!
 //! Which settings stages 2 and 3 run depends on the data of the stages before, never on a
@@ -24,6 +24,7 @@ use std::path::Path;
 use super::cache::{Cache, Worlds};
 use super::choice::{Choice, Setting};
 use super::plan::{PlanFile, V1Plan};
+pub use super::results::{BandedCurve, TrueCurve, WorldResult};
 use super::{run_stage, Execute};
 use crate::error::Result;
 use crate::experiment::claims::Probabilities;
@@ -137,44 +138,6 @@ impl StudyPlan {
     }
 }
 
-/// Per generation: (generation, [mean, lo, hi] of the mean curve, the same of the best).
-pub type BandedCurve = Vec<(u32, [f64; 3], [f64; 3])>;
-
-/// A world setting judged on some seeds.
-#[derive(Clone, Debug)]
-pub struct WorldResult {
-    /// The setting.
-    pub setting: Setting,
-    /// Seeds, for labels (`1..20`).
-    pub seeds: String,
-    /// The claims' probabilities and the quantities behind them.
-    pub probs: Probabilities,
-    /// Per environment: (generation, mean, best) averaged over the seeds, with 95%
-    /// bootstrap intervals of both.
-    pub curves: Vec<(String, BandedCurve)>,
-    /// Specialisation: per robot environment, the mean success of its runs' final bests in
-    /// each robot environment (same order).
-    pub specialisation: Vec<(String, Vec<f64>)>,
-    /// Per claim, the 95% interval of its probability (the search design; `None` in v1).
-    pub intervals: Option<super::intervals::Intervals>,
-    /// Supplementary claim 1, per environment: the true learning curve (every 16th
-    /// generation's best re-scored on fresh trials, [`crate::experiment::claims::RunMeasure::rescored`]),
-    /// `(generation, [mean, lo, hi])` over the seeds with a 95% bootstrap band, and its
-    /// second-half slope `[mean, lo, hi]` over the seeds' slopes.
-    pub true_curves: Vec<TrueCurve>,
-}
-
-/// One environment's true learning curve over a world's seeds (see [`WorldResult::true_curves`]).
-#[derive(Clone, Debug, PartialEq)]
-pub struct TrueCurve {
-    /// The environment.
-    pub env: String,
-    /// `(generation, [mean, lo95, hi95])` of the re-scored bests.
-    pub points: Vec<(u32, [f64; 3])>,
-    /// The runs' least-squares slopes over the second half: `[mean, lo95, hi95]`.
-    pub slope: [f64; 3],
-}
-
 /// Everything the report shows.
 #[derive(Clone, Debug)]
 pub struct StudyResults {
@@ -230,17 +193,12 @@ fn rank_key(p: &Probabilities) -> (usize, f64) {
 /// Runs (or resumes) the whole study in `out`, calling `exec` once per stage with the
 /// sweeps of that stage that are not finished (a Slurm executor submits them all, then
 /// waits), then reads every run and returns what the report shows.
-pub fn run_study(
-    plan: &StudyPlan,
-    out: &Path,
-    exec: &mut Execute<'_>,
-    progress: &mut dyn FnMut(&str),
-) -> Result<StudyResults> {
+pub fn run_study(plan: &StudyPlan, out: &Path, exec: &mut Execute<'_>) -> Result<StudyResults> {
     let mut cache = Cache::default();
     let (n, s) = (plan.seeds, plan.screen);
     let defaults = Setting::defaults();
 
-    progress(&format!(
+    exec.progress(&format!(
         "stage 1 of 4: the defaults on seeds 1..{n} and the screen on seeds 1..{s}"
     ));
     let screen = plan.screen_settings();
@@ -255,7 +213,7 @@ pub fn run_study(
 
     // Stage 2: the grid over the calibratable choices that moved the claims most.
     let (top, grid_settings) = grid_settings(plan, &screened, &default_screen);
-    progress(&format!(
+    exec.progress(&format!(
         "stage 2 of 4: the grid over {} on seeds 1..{s} ({} settings)",
         top.join(" x "),
         grid_settings.len()
@@ -270,7 +228,7 @@ pub fn run_study(
     // Stage 3: the best settings (calibratable only) extended to N seeds; the best of
     // them and the defaults on 1..N is the calibrated world.
     let picked = pick_candidates(plan, &screened, &grid);
-    progress(&format!(
+    exec.progress(&format!(
         "stage 3 of 4: candidates {} extended to seeds 1..{n}",
         picked
             .iter()
@@ -297,7 +255,7 @@ pub fn run_study(
     }
 
     let (f0, f1) = (plan.fresh_from, plan.fresh_from + n - 1);
-    progress(&format!(
+    exec.progress(&format!(
         "stage 4 of 4: the defaults and the calibrated world ({}) on fresh seeds {f0}..{f1}",
         calibrated.setting.id()
     ));

@@ -2,25 +2,14 @@
 
 use std::path::{Path, PathBuf};
 
-use serde::{Deserialize, Serialize};
-
-use super::{Cell, Sweep, MAX_TASKS};
+use super::tasks::{value_id, Cell, Layout, Sweep};
+use super::MAX_TASKS;
 use crate::error::{Error, Result};
 use crate::experiment::config::{self, kind, load_environment, ExperimentConfig};
 use crate::sim::Environment;
 
 /// The top-level keys a plan may have, for messages.
 const PLAN_KEYS: &str = "name, config, environments, seeds, generations, population, [grid]";
-
-/// Where a sweep's run folders go.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Layout {
-    /// `cells/<cell>/<env>/seed-<k>` (plans).
-    Cells,
-    /// `runs/<env>/seed-<k>` (the paper's one-cell plan, as `paper` always wrote it).
-    Runs,
-}
 
 /// One key of `[grid]` and the values it takes.
 #[derive(Clone, Debug, PartialEq)]
@@ -360,29 +349,6 @@ fn short_names(grid: &[GridKey]) -> Vec<String> {
                 g.key.clone()
             } else {
                 s
-            }
-        })
-        .collect()
-}
-
-/// A value as it reads in a cell id and a CSV column: numbers as Rust prints them (15.0 ->
-/// `15`), strings bare, arrays joined with `_`; characters that are awkward in a folder name
-/// become `_`.
-pub fn value_id(v: &toml::Value) -> String {
-    let raw = match v {
-        toml::Value::String(s) => s.clone(),
-        toml::Value::Integer(i) => i.to_string(),
-        toml::Value::Float(f) => f.to_string(),
-        toml::Value::Boolean(b) => b.to_string(),
-        toml::Value::Array(a) => a.iter().map(value_id).collect::<Vec<_>>().join("_"),
-        other => other.to_string(),
-    };
-    raw.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || "._-+".contains(c) {
-                c
-            } else {
-                '_'
             }
         })
         .collect()

@@ -6,12 +6,45 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::{value_id, Layout, SWEEP_FILE, SWEEP_FORMAT};
+use super::{SWEEP_FILE, SWEEP_FORMAT};
 use crate::error::{Error, Result};
 use crate::experiment::config::{environment_toml, ExperimentConfig};
 use crate::experiment::fsutil::{check_out_dir, write_atomic};
 use crate::experiment::lock::RunLock;
 use crate::sim::Environment;
+
+/// Where a sweep's run folders go.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Layout {
+    /// `cells/<cell>/<env>/seed-<k>` (plans).
+    Cells,
+    /// `runs/<env>/seed-<k>` (the paper's one-cell plan, as `paper` always wrote it).
+    Runs,
+}
+
+/// A value as it reads in a cell id and a CSV column: numbers as Rust prints them (15.0 ->
+/// `15`), strings bare, arrays joined with `_`; characters that are awkward in a folder name
+/// become `_`.
+pub fn value_id(v: &toml::Value) -> String {
+    let raw = match v {
+        toml::Value::String(s) => s.clone(),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Float(f) => f.to_string(),
+        toml::Value::Boolean(b) => b.to_string(),
+        toml::Value::Array(a) => a.iter().map(value_id).collect::<Vec<_>>().join("_"),
+        other => other.to_string(),
+    };
+    raw.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || "._-+".contains(c) {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
 
 /// One combination of the grid's values.
 #[derive(Clone, Debug)]

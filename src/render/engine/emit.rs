@@ -1,270 +1,273 @@
-//! Tessellation: a [`Scene`] mapped into a viewport and emitted as instances into a
-//! [`FrameBuilder`] (floor, shapes, lights, paths, robots, labels, in layer order), through
+//! Tessellation: what a [`Draw`] pushes to a [`Painter`] becomes instances in a
+//! [`FrameBuilder`], mapped through the camera into the viewport, through
 //! [`FrameBuilder::add_scene`]. Imports run one way: `emit.rs` uses `frame.rs`, not back.
 
 use glam::Vec2;
 
+use super::camera::{Camera, Viewport};
+use super::color::Color;
 use super::frame::{FrameBuilder, PlacedLabel};
+use super::geom::{Rect, Width};
 use super::instance::{linear_u16, SegmentInstance};
-use super::scene::*;
+use super::scene::{Label, Path, Scene, Shape, Space};
 use super::simplify::simplify_polyline;
 
-/// Scene -> pixel mapping for one viewport.
-pub struct SceneMapper<'a> {
-    /// The scene.
-    pub scene: &'a Scene,
-    /// The viewport it is mapped into.
-    pub vp: &'a Viewport,
-    /// Pixels per scene unit.
-    pub scale: f32,
+/// Something the renderer can draw: a camera over its scene units, and the primitives it
+/// pushes to a [`Painter`] in drawing order (the later on top; labels above all shapes).
+pub trait Draw {
+    /// The camera that maps its scene units into a viewport.
+    fn camera(&self) -> Camera;
+    /// Pushes what it draws to `p`.
+    fn draw(&self, p: &mut Painter<'_>);
+}
+
+/// A boxed drawable draws what it holds.
+impl<T: Draw + ?Sized> Draw for Box<T> {
+    fn camera(&self) -> Camera {
+        (**self).camera()
+    }
+    fn draw(&self, p: &mut Painter<'_>) {
+        (**self).draw(p)
+    }
+}
+
+/// A shared drawable draws what it holds.
+impl<T: Draw + ?Sized> Draw for std::sync::Arc<T> {
+    fn camera(&self) -> Camera {
+        (**self).camera()
+    }
+    fn draw(&self, p: &mut Painter<'_>) {
+        (**self).draw(p)
+    }
+}
+
+impl Draw for Scene {
+    fn camera(&self) -> Camera {
+        self.camera
+    }
+    fn draw(&self, p: &mut Painter<'_>) {
+        if let Some(bg) = self.background {
+            p.fill_viewport(bg);
+        }
+        for s in &self.shapes {
+            p.shape(s);
+        }
+        for l in &self.labels {
+            p.label(l);
+        }
+    }
+}
+
+/// Scene units -> target pixels for one viewport.
+#[derive(Clone, Copy, Debug)]
+struct Mapping {
+    vp: Viewport,
+    scale: f32,
     origin: Vec2,
 }
 
-impl<'a> SceneMapper<'a> {
-    /// The mapping of `scene` into `vp` through the scene's camera.
-    pub fn new(scene: &'a Scene, vp: &'a Viewport) -> Self {
-        let scale = scene.camera.scale(vp);
-        let origin = vp.rect.center() - scene.camera.center * scale;
-        SceneMapper {
-            scene,
-            vp,
-            scale,
-            origin,
-        }
-    }
-    /// A colony point in target pixels.
+impl Mapping {
     #[inline]
-    pub fn px(&self, p: Vec2) -> Vec2 {
+    fn px(&self, p: Vec2) -> Vec2 {
         self.origin + p * self.scale
     }
-    /// A colony rectangle in target pixels.
-    pub fn px_rect(&self, r: Rect) -> Rect {
+    fn px_rect(&self, r: Rect) -> Rect {
         Rect {
             min: self.px(r.min),
             max: self.px(r.max),
         }
     }
-    /// A width in pixels.
-    pub fn w(&self, w: Width) -> f32 {
+    fn w(&self, w: Width) -> f32 {
         match w {
             Width::Px(v) => v * self.vp.px_scale,
             Width::Units(u) => u * self.scale,
+            Width::AtLeast { units, px } => (units * self.scale).max(px * self.vp.px_scale),
         }
     }
-    fn pxs(&self, v: f32) -> f32 {
-        v * self.vp.px_scale
+}
+
+/// Draws primitives given in scene units into a frame: what a [`Draw`] is handed.
+pub struct Painter<'a> {
+    f: &'a mut FrameBuilder,
+    m: Mapping,
+}
+
+impl<'a> Painter<'a> {
+    /// A painter into `f` through `camera` mapped into `vp`.
+    pub fn new(f: &'a mut FrameBuilder, camera: &Camera, vp: &Viewport) -> Self {
+        let scale = camera.scale(vp);
+        let origin = vp.rect.center() - camera.center * scale;
+        Painter {
+            f,
+            m: Mapping {
+                vp: *vp,
+                scale,
+                origin,
+            },
+        }
+    }
+    /// A length in pixels.
+    pub fn w(&self, w: Width) -> f32 {
+        self.m.w(w)
     }
 
-    /// Emits the whole scene into `f`, in layer order: background, floor, start area, blocks, shapes, lights, paths, robots, labels.
-    pub fn emit(&self, f: &mut FrameBuilder) {
-        let s = self.scene;
-        let st = &s.style;
-        if let Some(bg) = s.background {
-            f.solid(self.vp.rect, bg);
-        }
-        if let Some(floor) = &s.floor {
-            f.solid(self.px_rect(s.colony), floor.color);
-            if floor.grid_spacing > 0.0 {
-                let gw = self.w(floor.grid_width);
-                let snap = |v: f32| {
-                    // Odd pixel widths sit on pixel centres, even ones on pixel edges.
-                    if (gw.round() as i32) % 2 == 1 {
-                        v.floor() + 0.5
-                    } else {
-                        v.round()
-                    }
-                };
-                let (p0, p1) = (self.px(s.colony.min), self.px(s.colony.max));
-                let nx = (s.colony.width() / floor.grid_spacing).ceil() as i32;
-                for k in 1..nx {
-                    let x = snap(
-                        self.px(s.colony.min + Vec2::X * (k as f32 * floor.grid_spacing))
-                            .x,
-                    );
-                    f.line(
-                        Vec2::new(x, p0.y),
-                        Vec2::new(x, p1.y),
-                        gw,
-                        floor.grid_color,
-                        false,
-                    );
-                }
-                let ny = (s.colony.height() / floor.grid_spacing).ceil() as i32;
-                for k in 1..ny {
-                    let y = snap(
-                        self.px(s.colony.min + Vec2::Y * (k as f32 * floor.grid_spacing))
-                            .y,
-                    );
-                    f.line(
-                        Vec2::new(p0.x, y),
-                        Vec2::new(p1.x, y),
-                        gw,
-                        floor.grid_color,
-                        false,
-                    );
-                }
-            }
-        }
-        if let Some(sa) = s.start_area {
-            f.rect(
-                self.px(sa.center()),
-                sa.size() * 0.5 * self.scale,
+    /// Fills the whole viewport with `color`.
+    pub fn fill_viewport(&mut self, color: Color) {
+        self.f.solid(self.m.vp.rect, color);
+    }
+
+    /// Draws one shape.
+    pub fn shape(&mut self, s: &Shape) {
+        let m = self.m;
+        let f = &mut *self.f;
+        match *s {
+            Shape::Fill { rect, color } => f.solid(m.px_rect(rect), color),
+            Shape::Rect {
+                rect,
+                fill,
+                stroke,
+                stroke_width,
+            } => f.rect(
+                m.px(rect.center()),
+                rect.size() * 0.5 * m.scale,
                 Vec2::X,
                 0.0,
-                st.start_fill,
-                st.start_stroke,
-                self.pxs(1.0),
-            );
-        }
-        for l in &s.lights {
-            let col = match l.kind {
-                LightKind::Ir => st.ir_glow,
-                LightKind::Uv => st.uv_glow,
-            };
-            let clip = s.floor.as_ref().map(|_| {
-                Rect::new(
-                    self.px(s.colony.min).x,
-                    self.px(s.colony.min).y,
-                    self.px(s.colony.max).x,
-                    self.px(s.colony.max).y,
-                )
-            });
-            f.glow(self.px(l.pos), l.glow_radius * self.scale, col, clip);
-        }
-        for l in &s.lights {
-            if let Some(r) = l.goal_radius {
-                f.circle(
-                    self.px(l.pos),
-                    r * self.scale,
-                    st.goal_stroke.with_alpha(0.08),
-                    st.goal_stroke,
-                    self.pxs(1.5),
-                );
-            }
-        }
-        for b in &s.blocks {
-            let h = b.side * 0.5 * self.scale;
-            f.rect(
-                self.px(b.center),
-                Vec2::splat(h),
-                Vec2::X,
-                self.pxs(1.0),
-                st.block_fill,
-                st.block_stroke,
-                self.pxs(1.0),
-            );
-        }
-        for l in &s.lights {
-            let col = match l.kind {
-                LightKind::Ir => st.ir_light,
-                LightKind::Uv => st.uv_light,
-            };
-            f.circle(
-                self.px(l.pos),
-                (3.0 * self.scale).max(self.pxs(3.0)),
-                col,
-                crate::render::theme::INK,
-                self.pxs(1.0),
-            );
-        }
-        if let Some(floor) = &s.floor {
-            // Walls as a frame around the colony (four bars, so no big empty quad), above
-            // glows and blocks.
-            if floor.wall_thickness > 0.0 {
-                let t = floor.wall_thickness;
-                let (c, o) = (s.colony, s.colony.expand(t));
-                for r in [
-                    Rect::new(o.min.x, o.min.y, o.max.x, c.min.y),
-                    Rect::new(o.min.x, c.max.y, o.max.x, o.max.y),
-                    Rect::new(o.min.x, c.min.y, c.min.x, c.max.y),
-                    Rect::new(c.max.x, c.min.y, o.max.x, c.max.y),
-                ] {
-                    f.solid(self.px_rect(r), floor.wall_color);
-                }
-            }
-        }
-        for p in &s.paths {
-            self.emit_path(f, p);
-        }
-        for r in &s.robots {
-            self.emit_robot(f, r);
-        }
-        for sh in &s.shapes {
-            match *sh {
-                Shape::Rect {
-                    rect,
-                    fill,
-                    stroke,
-                    stroke_width,
-                } => f.rect(
-                    self.px(rect.center()),
-                    rect.size() * 0.5 * self.scale,
-                    Vec2::X,
-                    0.0,
-                    fill,
-                    stroke,
-                    self.w(stroke_width),
-                ),
-                Shape::Circle {
-                    center,
-                    radius,
-                    fill,
-                    stroke,
-                    stroke_width,
-                } => f.circle(
-                    self.px(center),
-                    radius * self.scale,
-                    fill,
-                    stroke,
-                    self.w(stroke_width),
-                ),
-                Shape::Line { a, b, color, width } => {
-                    f.line(self.px(a), self.px(b), self.w(width), color, true)
-                }
-            }
-        }
-        let clip = {
-            let r = if self.vp.clip {
-                self.vp.rect
-            } else {
-                Rect::new(
-                    0.0,
-                    0.0,
-                    self.vp.target_size[0] as f32,
-                    self.vp.target_size[1] as f32,
-                )
-            };
-            [
-                r.min.x.floor() as i32,
-                r.min.y.floor() as i32,
-                r.max.x.ceil() as i32,
-                r.max.y.ceil() as i32,
-            ]
-        };
-        for l in &s.labels {
-            let pos = match l.space {
-                Space::Colony => self.px(l.pos),
-                Space::Pixels => self.vp.rect.min + l.pos * self.vp.px_scale,
-            };
-            f.labels.push(PlacedLabel {
-                text: l.text.clone(),
-                pos,
-                anchor: l.anchor,
-                size: l.size_px * self.vp.px_scale,
-                color: l.color,
+                fill,
+                stroke,
+                m.w(stroke_width),
+            ),
+            Shape::OrientedRect {
+                center,
+                half,
+                rot,
+                corner,
+                fill,
+                stroke,
+                stroke_width,
+            } => f.rect(
+                m.px(center),
+                half * m.scale,
+                rot,
+                m.w(corner),
+                fill,
+                stroke,
+                m.w(stroke_width),
+            ),
+            Shape::Circle {
+                center,
+                radius,
+                fill,
+                stroke,
+                stroke_width,
+            } => f.circle(m.px(center), m.w(radius), fill, stroke, m.w(stroke_width)),
+            Shape::Line { a, b, color, width } => f.line(m.px(a), m.px(b), m.w(width), color, true),
+            Shape::Wedge {
+                apex,
+                axis,
+                radius,
+                half_angle,
+                fill,
+                stroke,
+                stroke_width,
+            } => f.cone(
+                m.px(apex),
+                axis,
+                radius * m.scale,
+                half_angle,
+                fill,
+                stroke,
+                m.w(stroke_width),
+            ),
+            Shape::Glow {
+                center,
+                radius,
+                color,
                 clip,
-            });
+            } => f.glow(
+                m.px(center),
+                radius * m.scale,
+                color,
+                clip.map(|r| m.px_rect(r)),
+            ),
+            Shape::Grid {
+                rect,
+                spacing,
+                color,
+                width,
+            } => self.grid(rect, spacing, color, width),
+            Shape::Path(ref p) => self.path(p),
         }
+    }
+
+    /// Grid lines inside `rect` every `spacing` units (see [`Shape::Grid`]).
+    fn grid(&mut self, rect: Rect, spacing: f32, color: Color, width: Width) {
+        if spacing <= 0.0 {
+            return;
+        }
+        let m = self.m;
+        let gw = m.w(width);
+        let snap = |v: f32| {
+            // Odd pixel widths sit on pixel centres, even ones on pixel edges.
+            if (gw.round() as i32) % 2 == 1 {
+                v.floor() + 0.5
+            } else {
+                v.round()
+            }
+        };
+        let (p0, p1) = (m.px(rect.min), m.px(rect.max));
+        let nx = (rect.width() / spacing).ceil() as i32;
+        for k in 1..nx {
+            let x = snap(m.px(rect.min + Vec2::X * (k as f32 * spacing)).x);
+            self.f
+                .line(Vec2::new(x, p0.y), Vec2::new(x, p1.y), gw, color, false);
+        }
+        let ny = (rect.height() / spacing).ceil() as i32;
+        for k in 1..ny {
+            let y = snap(m.px(rect.min + Vec2::Y * (k as f32 * spacing)).y);
+            self.f
+                .line(Vec2::new(p0.x, y), Vec2::new(p1.x, y), gw, color, false);
+        }
+    }
+
+    /// Places a label for the text layer (drawn above every shape), clipped to the viewport
+    /// when it clips, else to the target.
+    pub fn label(&mut self, l: &Label) {
+        let vp = &self.m.vp;
+        let r = if vp.clip {
+            vp.rect
+        } else {
+            Rect::new(0.0, 0.0, vp.target_size[0] as f32, vp.target_size[1] as f32)
+        };
+        let clip = [
+            r.min.x.floor() as i32,
+            r.min.y.floor() as i32,
+            r.max.x.ceil() as i32,
+            r.max.y.ceil() as i32,
+        ];
+        let pos = match l.space {
+            Space::Units => self.m.px(l.pos),
+            Space::Pixels => vp.rect.min + l.pos * vp.px_scale,
+        };
+        self.f.labels.push(PlacedLabel {
+            text: l.text.clone(),
+            pos,
+            anchor: l.anchor,
+            size: l.size_px * vp.px_scale,
+            color: l.color,
+            clip,
+        });
     }
 
     /// One segment instance per consecutive pair of points (after simplification within
     /// `f.path_tolerance_px`).
-    pub fn emit_path(&self, f: &mut FrameBuilder, p: &Path) {
+    pub fn path(&mut self, p: &Path) {
         if p.points.len() < 2 {
             return;
         }
+        let m = self.m;
+        let f = &mut *self.f;
         let (w, fade) = {
-            let w = self.w(p.width);
+            let w = m.w(p.width);
             if w < 1.0 {
                 (1.0, w.max(0.0))
             } else {
@@ -279,7 +282,7 @@ impl<'a> SceneMapper<'a> {
         let mut px = std::mem::take(&mut f.scratch_px);
         let mut keep = std::mem::take(&mut f.scratch_keep);
         px.clear();
-        px.extend(p.points.iter().map(|&q| self.px(q)));
+        px.extend(p.points.iter().map(|&q| m.px(q)));
         simplify_polyline(&px, f.path_tolerance_px, &mut keep);
         let uniform = p.colors.len() <= 1;
         let c0 = col(0);
@@ -302,80 +305,13 @@ impl<'a> SceneMapper<'a> {
         f.scratch_px = px;
         f.scratch_keep = keep;
     }
-
-    /// Emits one robot: its sensors under its body.
-    pub fn emit_robot(&self, f: &mut FrameBuilder, r: &Robot) {
-        let st = &self.scene.style;
-        let a = r.alpha.clamp(0.0, 1.0);
-        let pose = r.pose;
-        let heading = pose.heading_deg.to_radians();
-        for sensor in &r.sensors {
-            let base = st.sensor_color(sensor.kind);
-            match sensor.shape {
-                SensorShape::Cone {
-                    mount,
-                    angle_deg,
-                    range,
-                    spread_deg,
-                } => {
-                    let apex = self.px(pose.to_world(mount));
-                    let ang = heading + angle_deg.to_radians();
-                    let axis = Vec2::new(ang.cos(), ang.sin());
-                    let (fill_a, stroke_a, sw) = if sensor.detecting {
-                        (0.30, 1.0, 1.6)
-                    } else {
-                        (0.09, 0.55, 1.0)
-                    };
-                    f.cone(
-                        apex,
-                        axis,
-                        range * self.scale,
-                        (spread_deg * 0.5).to_radians(),
-                        base.fade(fill_a * a),
-                        base.fade(stroke_a * a),
-                        self.pxs(sw),
-                    );
-                }
-                SensorShape::Feeler { start, end } => {
-                    let (p0, p1) = (self.px(pose.to_world(start)), self.px(pose.to_world(end)));
-                    let (col, w) = if sensor.detecting {
-                        (base.lerp(crate::render::theme::FEELER_CONTACT, 0.5), 3.0)
-                    } else {
-                        (base.fade(0.8), 2.0)
-                    };
-                    f.line(p0, p1, self.pxs(w), col.fade(a), true);
-                    if sensor.detecting {
-                        f.circle(p1, self.pxs(3.0), col.fade(a), Color::TRANSPARENT, 0.0);
-                    }
-                }
-            }
-        }
-        let c = self.px(pose.pos());
-        let half = Vec2::splat(r.size * 0.5 * self.scale);
-        let rot = Vec2::new(heading.cos(), heading.sin());
-        let fill = match r.style {
-            RobotStyle::Solid => r.color.unwrap_or(st.robot_fill).fade(a),
-            RobotStyle::Outline => Color::TRANSPARENT,
-        };
-        let stroke = st.robot_stroke.fade(a);
-        f.rect(c, half, rot, 2.0 * self.scale, fill, stroke, self.pxs(1.5));
-        // Heading mark: a line from the centre to the front edge and a dot there.
-        let front = self.px(pose.to_world(Vec2::new(r.size * 0.5, 0.0)));
-        f.line(c, front, self.pxs(2.0), stroke, true);
-        f.circle(
-            front,
-            (r.size * 0.08 * self.scale).max(self.pxs(2.0)),
-            stroke,
-            Color::TRANSPARENT,
-            0.0,
-        );
-    }
 }
 
 impl FrameBuilder {
-    /// Append a scene mapped into `vp`.
-    pub fn add_scene(&mut self, scene: &Scene, vp: &Viewport) {
-        self.scissored(vp, |f| SceneMapper::new(scene, vp).emit(f));
+    /// Append what `scene` draws, mapped into `vp` through its camera.
+    pub fn add_scene(&mut self, scene: &dyn Draw, vp: &Viewport) {
+        let camera = scene.camera();
+        self.scissored(vp, |f| scene.draw(&mut Painter::new(f, &camera, vp)));
     }
 }
 
@@ -389,23 +325,28 @@ mod tests {
         Viewport::full(w, h)
     }
 
-    fn bare_scene() -> Scene {
-        let mut s = Scene::colony();
-        s.background = None;
-        s.floor = None;
-        s.start_area = None;
-        s.camera = Camera::fit(s.colony);
-        s
+    fn blank() -> Scene {
+        Scene::blank(Rect::new(0.0, 0.0, 300.0, 300.0))
+    }
+
+    fn ramp(t: f32) -> Color {
+        Color::rgb(t, 0.0, 1.0 - t)
     }
 
     #[test]
     fn path_with_n_points_makes_n_minus_1_segments() {
-        let mut s = bare_scene();
+        let mut s = blank();
         let pts: Vec<Vec2> = (0..10).map(|i| Vec2::new(i as f32 * 10.0, 5.0)).collect();
-        s.paths
-            .push(Path::colored_by_time(pts.clone(), Width::Px(2.0)));
-        s.paths
-            .push(Path::new(vec![Vec2::ZERO], Color::BLACK, Width::Px(1.0)));
+        s.shapes.push(Shape::Path(Path::colored_along(
+            pts.clone(),
+            Width::Px(2.0),
+            ramp,
+        )));
+        s.shapes.push(Shape::Path(Path::new(
+            vec![Vec2::ZERO],
+            Color::BLACK,
+            Width::Px(1.0),
+        )));
         let mut f = FrameBuilder::default();
         f.path_tolerance_px = 0.0;
         f.add_scene(&s, &vp(300, 300));
@@ -428,77 +369,83 @@ mod tests {
     }
 
     #[test]
-    fn cone_instance_has_range_and_spread() {
-        let mut s = bare_scene();
-        let robot = Robot::new(Pose::new(150.0, 150.0, 90.0)).with_sensors(vec![Sensor::cone(
-            SensorKind::Ir,
-            Vec2::new(15.0, 0.0),
-            30.0,
-            100.0,
-            40.0,
-            true,
-        )]);
-        s.robots.push(robot);
-        let v = vp(600, 600); // 2 px per unit
+    fn wedge_instance_has_range_and_spread() {
+        let mut s = blank();
+        let a = 120f32.to_radians();
+        s.shapes.push(Shape::Wedge {
+            apex: Vec2::new(150.0, 165.0),
+            axis: Vec2::new(a.cos(), a.sin()),
+            radius: 100.0,
+            half_angle: 20f32.to_radians(),
+            fill: Color::BLACK,
+            stroke: Color::BLACK,
+            stroke_width: Width::Px(1.0),
+        });
         let mut f = FrameBuilder::default();
-        f.add_scene(&s, &v);
-        let cones: Vec<_> = f
-            .shapes
-            .iter()
-            .filter(|i| i.kind == ShapeKind::Cone.id())
-            .collect();
-        assert_eq!(cones.len(), 1);
-        let c = cones[0];
-        // Apex: 15 units ahead of (150,150) at heading 90 -> (150,165) -> px (300,330).
+        f.add_scene(&s, &vp(600, 600)); // 2 px per unit
+        assert_eq!(f.shapes.len(), 1);
+        let c = f.shapes[0];
+        assert_eq!(c.kind, ShapeKind::Cone.id());
         assert!((Vec2::from(c.a) - Vec2::new(300.0, 330.0)).length() < 1e-3);
-        // Axis at heading + 30 = 120 degrees.
-        let axis = Vec2::new(c.params[0], c.params[1]);
-        let want = Vec2::new(120f32.to_radians().cos(), 120f32.to_radians().sin());
-        assert!((axis - want).length() < 1e-5);
         assert!((c.params[2] - 200.0).abs() < 1e-3, "range in px");
-        assert!(
-            (c.params[3] - 20f32.to_radians()).abs() < 1e-6,
-            "half spread"
+        assert!((c.params[3] - 20f32.to_radians()).abs() < 1e-6);
+    }
+
+    #[test]
+    fn widths_in_pixels_units_or_at_least() {
+        let mut f = FrameBuilder::default();
+        let cam = Camera::fit(Rect::new(0.0, 0.0, 300.0, 300.0));
+        let p = Painter::new(&mut f, &cam, &vp(600, 600).with_px_scale(1.0));
+        assert_eq!(p.w(Width::Px(3.0)), 3.0);
+        assert_eq!(p.w(Width::Units(3.0)), 6.0);
+        assert_eq!(
+            p.w(Width::AtLeast {
+                units: 1.0,
+                px: 3.0
+            }),
+            3.0
         );
-        // The robot body is a rotated rect after the sensor.
-        let body = f
-            .shapes
-            .iter()
-            .find(|i| i.kind == ShapeKind::Rect.id())
-            .unwrap();
-        assert_eq!(body.b, [30.0, 30.0]);
+        assert_eq!(
+            p.w(Width::AtLeast {
+                units: 2.0,
+                px: 3.0
+            }),
+            4.0
+        );
     }
 
     #[test]
-    fn feeler_segment_endpoints() {
-        let s = Sensor::feeler(Vec2::new(15.0, -10.0), -45.0, FEELER_LENGTH, false);
-        match s.shape {
-            SensorShape::Feeler { start, end } => {
-                assert_eq!(start, Vec2::new(15.0, -10.0));
-                assert!(((end - start).length() - 25.0).abs() < 1e-4);
-                assert!(end.y < start.y, "negative angle turns left (-y)");
-            }
-            _ => panic!(),
-        }
-    }
-
-    #[test]
-    fn full_scene_orders_layers() {
-        let mut s = Scene::colony();
-        s.blocks.push(Block::new(100.0, 100.0));
-        s.paths.push(Path::new(
+    fn grid_draws_interior_lines_in_order_of_the_shapes() {
+        let mut s = blank();
+        let r = Rect::new(0.0, 0.0, 300.0, 300.0);
+        s.shapes.push(Shape::Fill {
+            rect: r,
+            color: Color::WHITE,
+        });
+        s.shapes.push(Shape::Grid {
+            rect: r,
+            spacing: 10.0,
+            color: Color::BLACK,
+            width: Width::Px(1.0),
+        });
+        s.shapes.push(Shape::Path(Path::new(
             vec![Vec2::ZERO, Vec2::ONE, Vec2::new(2.0, 0.0)],
             Color::BLACK,
             Width::Px(1.0),
-        ));
-        s.robots.push(Robot::new(Pose::default()));
+        )));
+        s.shapes.push(Shape::Circle {
+            center: Vec2::ONE,
+            radius: Width::Px(2.0),
+            fill: Color::BLACK,
+            stroke: Color::TRANSPARENT,
+            stroke_width: Width::Px(0.0),
+        });
         let mut f = FrameBuilder::default();
         f.add_scene(&s, &vp(512, 512));
         let pipes: Vec<Pipe> = f.cmds.iter().map(|c| c.pipe).collect();
         let seg = pipes.iter().position(|p| *p == Pipe::Segments).unwrap();
         assert!(pipes[..seg].iter().all(|p| matches!(p, Pipe::Shape(_))));
-        assert!(pipes[seg + 1..].iter().all(|p| matches!(p, Pipe::Shape(_))));
-        assert!(!pipes[seg + 1..].is_empty(), "robot drawn after paths");
+        assert_eq!(pipes[seg + 1..], [Pipe::Shape(ShapeKind::Circle)]);
         // 29 + 29 interior grid lines.
         let grid = f
             .shapes

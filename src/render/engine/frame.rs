@@ -3,8 +3,11 @@
 
 use glam::Vec2;
 
+use super::camera::Viewport;
+use super::color::Color;
+use super::geom::Rect;
 use super::instance::{SegmentInstance, ShapeInstance, ShapeKind};
-use super::scene::{Anchor, Color, Rect, Viewport};
+use super::scene::Anchor;
 
 /// The pipeline a draw command uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -59,7 +62,7 @@ pub struct FrameBuilder {
     /// Path simplification tolerance in pixels (0 = draw every segment).
     pub path_tolerance_px: f32,
     scissor: Option<[u32; 4]>,
-    /// Reused buffers of path tessellation (`SceneMapper::emit_path`, in `emit.rs`).
+    /// Reused buffers of path tessellation (`Painter::path`, in `emit.rs`).
     pub(super) scratch_px: Vec<Vec2>,
     pub(super) scratch_keep: Vec<usize>,
 }

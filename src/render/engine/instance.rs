@@ -3,7 +3,7 @@
 
 use glam::Vec2;
 
-use super::scene::{srgb_to_linear, Color};
+use super::color::{srgb_to_linear, Color};
 
 /// Shape kinds understood by `shaders/shapes.wgsl`: the value is what the shader's
 /// `switch inst.kind` reads, and each kind is drawn by its own pipeline, whose fragment
@@ -17,9 +17,9 @@ pub enum ShapeKind {
     Circle = 1,
     /// Capsule from a to b (a line with round or butt caps).
     Segment = 2,
-    /// A light sensor's cone: apex a, direction, range and spread in params.
+    /// A circular sector (a wedge): apex a, direction, range and spread in params.
     Cone = 3,
-    /// A soft radial glow (a light).
+    /// A soft radial glow.
     Glow = 4,
     /// Axis-aligned opaque-or-not fill snapped to whole pixels, no SDF (cheap, for big
     /// areas: background, floor, walls). a = min corner, b = max corner.

@@ -1,12 +1,19 @@
-//! The domain-free 2D engine: plain scene data and its camera ([`scene`]), GPU instance
-//! types ([`instance`]), polyline simplification ([`simplify`]), a frame's draw data
-//! ([`frame`]), tessellation of a scene into it ([`emit`]), the wgpu [`renderer`], text
-//! ([`text`]), offscreen rendering with readback ([`offscreen`], [`readback`]) and the
-//! headless GPU context ([`gpu`]). Nothing here knows about robots' genomes, runs or the
-//! paper; colours come from [`crate::render::theme`].
+//! The domain-free 2D engine: colours ([`color`]), geometry ([`geom`]), the camera and
+//! viewport ([`camera`]), plain scene data of shapes, polylines and labels ([`scene`]),
+//! GPU instance types ([`instance`]), polyline simplification ([`simplify`]), a frame's
+//! draw data ([`frame`]), tessellation of what a [`emit::Draw`] paints into it ([`emit`]),
+//! the wgpu [`renderer`], text ([`text`]), offscreen rendering with readback
+//! ([`offscreen`], [`readback`]) and the headless GPU context ([`gpu`]).
+//!
+//! Nothing here knows what it draws: no robots, colonies, lights or themes. Every colour,
+//! size and drawing order is passed in; the colony scene is built in
+//! [`crate::render::hexevo`] on top of these primitives.
 
+pub mod camera;
+pub mod color;
 pub mod emit;
 pub mod frame;
+pub mod geom;
 pub mod gpu;
 pub mod instance;
 pub mod offscreen;

@@ -6,10 +6,12 @@ use std::path::Path;
 
 use image::RgbaImage;
 
+use super::camera::Viewport;
+use super::color::Color;
+use super::emit::Draw;
 use super::gpu::{GpuContext, TARGET_FORMAT};
 use super::readback::{padded_bytes_per_row, unpad_rows};
 use super::renderer::{Layer, Renderer};
-use super::scene::{Color, Scene, Viewport};
 use crate::experiment::fsutil::write_atomic_with;
 use crate::render::RenderError;
 
@@ -122,7 +124,7 @@ impl Offscreen {
     /// Render one scene filling a `width` x `height` image.
     pub fn render_scene(
         &mut self,
-        scene: &Scene,
+        scene: &dyn Draw,
         width: u32,
         height: u32,
     ) -> Result<RgbaImage, RenderError> {

@@ -4,17 +4,19 @@
 
 use std::mem::size_of;
 
+use super::camera::Viewport;
+use super::color::Color;
+use super::emit::Draw;
 use super::frame::{DrawCmd, FrameBuilder, Pipe};
 use super::instance::{SegmentVertex, ShapeInstance, ShapeKind};
-use super::scene::{Scene, Viewport};
 use super::text::TextLayer;
 use crate::render::RenderError;
 
 /// One scene placed into a viewport of the target.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy)]
 pub struct Layer<'a> {
-    /// The scene.
-    pub scene: &'a Scene,
+    /// What is drawn (a plain [`Scene`](super::scene::Scene), or anything [`Draw`]able).
+    pub scene: &'a dyn Draw,
     /// Where it is drawn.
     pub viewport: Viewport,
 }
@@ -122,137 +124,9 @@ impl Renderer {
         format: wgpu::TextureFormat,
         sample_count: u32,
     ) -> Renderer {
-        let globals = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("hexevo globals"),
-            size: size_of::<Globals>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("hexevo globals layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(size_of::<Globals>() as u64),
-                },
-                count: None,
-            }],
-        });
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("hexevo globals bind group"),
-            layout: &bgl,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: globals.as_entire_binding(),
-            }],
-        });
-        let shapes_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("hexevo shapes pipeline layout"),
-            bind_group_layouts: &[Some(&bgl)],
-            immediate_size: 0,
-        });
-        let shapes_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("hexevo shapes.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/shapes.wgsl").into()),
-        });
-        let paths_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("hexevo paths.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/paths.wgsl").into()),
-        });
-
-        let make = |label: &str,
-                    module: &wgpu::ShaderModule,
-                    layout: &wgpu::PipelineLayout,
-                    fs_entry: &str,
-                    stride: usize,
-                    attrs: &[wgpu::VertexAttribute],
-                    instanced: bool|
-         -> wgpu::RenderPipeline {
-            let buffers = [Some(wgpu::VertexBufferLayout {
-                array_stride: stride as u64,
-                step_mode: if instanced {
-                    wgpu::VertexStepMode::Instance
-                } else {
-                    wgpu::VertexStepMode::Vertex
-                },
-                attributes: attrs,
-            })];
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(layout),
-                vertex: wgpu::VertexState {
-                    module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: buffers.as_slice(),
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: if instanced {
-                        wgpu::PrimitiveTopology::TriangleStrip
-                    } else {
-                        wgpu::PrimitiveTopology::TriangleList
-                    },
-                    cull_mode: None,
-                    ..Default::default()
-                },
-                depth_stencil: None,
-                multisample: wgpu::MultisampleState {
-                    count: sample_count,
-                    ..Default::default()
-                },
-                fragment: Some(wgpu::FragmentState {
-                    module,
-                    entry_point: Some(fs_entry),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format,
-                        blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        // ShapeKind::ALL is in the order of the kinds' ids: pipeline i draws kind i.
-        let shape_pipelines = ShapeKind::ALL
-            .iter()
-            .map(|k| {
-                make(
-                    k.label(),
-                    &shapes_module,
-                    &shapes_layout,
-                    k.entry_point(),
-                    size_of::<ShapeInstance>(),
-                    &SHAPE_ATTRS,
-                    true,
-                )
-            })
-            .collect();
-        let segments_pipeline = make(
-            "hexevo path segments",
-            &paths_module,
-            &shapes_layout,
-            "fs_main",
-            size_of::<SegmentVertex>(),
-            &SEGMENT_ATTRS,
-            false,
-        );
-        let segment_buf = GrowBuffer::new(
-            device,
-            "hexevo segment vertices",
-            wgpu::BufferUsages::VERTEX,
-            256 * 1024,
-        );
-        let segment_index = GrowBuffer::new(
-            device,
-            "hexevo segment indices",
-            wgpu::BufferUsages::INDEX,
-            64 * 1024,
-        );
+        let (globals, bgl, bind_group) = globals_binding(device);
+        let (shape_pipelines, segments_pipeline) =
+            create_pipelines(device, &bgl, format, sample_count);
         Renderer {
             format,
             sample_count,
@@ -266,8 +140,18 @@ impl Renderer {
                 wgpu::BufferUsages::VERTEX,
                 64 * 1024,
             ),
-            segment_buf,
-            segment_index,
+            segment_buf: GrowBuffer::new(
+                device,
+                "hexevo segment vertices",
+                wgpu::BufferUsages::VERTEX,
+                256 * 1024,
+            ),
+            segment_index: GrowBuffer::new(
+                device,
+                "hexevo segment indices",
+                wgpu::BufferUsages::INDEX,
+                64 * 1024,
+            ),
             segment_vertices: Vec::new(),
             index_segments: 0,
             frame: FrameBuilder::default(),
@@ -306,7 +190,7 @@ impl Renderer {
         &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        scene: &Scene,
+        scene: &dyn Draw,
         viewport: Viewport,
     ) -> Result<(), RenderError> {
         self.prepare_layers(
@@ -445,7 +329,7 @@ impl Renderer {
         encoder: &mut wgpu::CommandEncoder,
         view: &wgpu::TextureView,
         resolve_target: Option<&wgpu::TextureView>,
-        clear: Option<super::scene::Color>,
+        clear: Option<Color>,
     ) -> Result<(), RenderError> {
         let load = match clear {
             Some(c) => {
@@ -485,5 +369,158 @@ impl Renderer {
     /// Release glyph atlas space not used by the last frame (call after submit).
     pub fn trim(&mut self) {
         self.text.trim();
+    }
+}
+
+/// The uniform buffer of [`Globals`], its bind group layout and its bind group.
+fn globals_binding(
+    device: &wgpu::Device,
+) -> (wgpu::Buffer, wgpu::BindGroupLayout, wgpu::BindGroup) {
+    let globals = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("hexevo globals"),
+        size: size_of::<Globals>() as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("hexevo globals layout"),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: wgpu::BufferSize::new(size_of::<Globals>() as u64),
+            },
+            count: None,
+        }],
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("hexevo globals bind group"),
+        layout: &bgl,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: globals.as_entire_binding(),
+        }],
+    });
+    (globals, bgl, bind_group)
+}
+
+/// One pipeline per shape kind (indexed by [`ShapeKind::id`]) and the path segments'
+/// pipeline, for targets of `format` with `sample_count` samples.
+fn create_pipelines(
+    device: &wgpu::Device,
+    bgl: &wgpu::BindGroupLayout,
+    format: wgpu::TextureFormat,
+    sample_count: u32,
+) -> (Vec<wgpu::RenderPipeline>, wgpu::RenderPipeline) {
+    let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+        label: Some("hexevo shapes pipeline layout"),
+        bind_group_layouts: &[Some(bgl)],
+        immediate_size: 0,
+    });
+    let shapes_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("hexevo shapes.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/shapes.wgsl").into()),
+    });
+    let paths_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("hexevo paths.wgsl"),
+        source: wgpu::ShaderSource::Wgsl(include_str!("../../../shaders/paths.wgsl").into()),
+    });
+    let target = PipelineTarget {
+        device,
+        layout: &layout,
+        format,
+        sample_count,
+    };
+    // ShapeKind::ALL is in the order of the kinds' ids: pipeline i draws kind i.
+    let shapes = ShapeKind::ALL
+        .iter()
+        .map(|k| {
+            target.pipeline(
+                k.label(),
+                &shapes_module,
+                k.entry_point(),
+                (size_of::<ShapeInstance>(), &SHAPE_ATTRS),
+                true,
+            )
+        })
+        .collect();
+    let segments = target.pipeline(
+        "hexevo path segments",
+        &paths_module,
+        "fs_main",
+        (size_of::<SegmentVertex>(), &SEGMENT_ATTRS),
+        false,
+    );
+    (shapes, segments)
+}
+
+/// What every pipeline shares: the device, the layout and the colour target.
+struct PipelineTarget<'a> {
+    device: &'a wgpu::Device,
+    layout: &'a wgpu::PipelineLayout,
+    format: wgpu::TextureFormat,
+    sample_count: u32,
+}
+
+impl PipelineTarget<'_> {
+    /// A pipeline drawing with `module`'s `vs_main` and `fs_entry`, premultiplied alpha
+    /// blending; `instanced` pipelines draw a 4-vertex strip per instance of `vertex`
+    /// (stride, attributes), the others triangle lists.
+    fn pipeline(
+        &self,
+        label: &str,
+        module: &wgpu::ShaderModule,
+        fs_entry: &str,
+        vertex: (usize, &[wgpu::VertexAttribute]),
+        instanced: bool,
+    ) -> wgpu::RenderPipeline {
+        let buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: vertex.0 as u64,
+            step_mode: if instanced {
+                wgpu::VertexStepMode::Instance
+            } else {
+                wgpu::VertexStepMode::Vertex
+            },
+            attributes: vertex.1,
+        })];
+        self.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(self.layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: buffers.as_slice(),
+                },
+                primitive: wgpu::PrimitiveState {
+                    topology: if instanced {
+                        wgpu::PrimitiveTopology::TriangleStrip
+                    } else {
+                        wgpu::PrimitiveTopology::TriangleList
+                    },
+                    cull_mode: None,
+                    ..Default::default()
+                },
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState {
+                    count: self.sample_count,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some(fs_entry),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: self.format,
+                        blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
     }
 }

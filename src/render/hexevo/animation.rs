@@ -8,9 +8,10 @@ use glam::Vec2;
 use image::RgbaImage;
 
 use super::build::{build_scene, PathColoring, SceneInput};
-use super::figure::fit_text;
 use super::figures::{record_trials, DesignView};
+use super::text_fit::fit_text;
 use crate::experiment::run::CurveRow;
+use crate::render::colony::ColonyScene;
 use crate::render::renderer::Layer;
 use crate::render::scene::{auto_px_scale, Anchor, Label, Rect, Scene, Space, Viewport};
 use crate::render::{theme, Offscreen, RenderError};
@@ -50,7 +51,7 @@ pub struct AnimationStyle {
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrameSpec {
     /// The colony as [`build_scene`] makes it.
-    pub scene: Scene,
+    pub scene: ColonyScene,
     /// One line of text above the colony (shortened with "..." if it does not fit).
     pub caption: String,
 }
@@ -91,20 +92,16 @@ pub fn replay_frames(
     even_indices(t.frames.len(), cap)
         .into_iter()
         .map(|k| FrameSpec {
-            scene: build_scene(&SceneInput {
-                world: &world,
-                nominal_blocks: &v.env.blocks,
-                trials,
-                trial,
-                frame: k,
-                design: Some(&design),
-                highlight_slot: None,
-                population: None,
-                dark: style.dark,
-                coloring: style.coloring,
-                // The travelled part and the part to come look different.
-                split_at_frame: true,
-            }),
+            scene: build_scene(
+                &SceneInput::new(&world, &v.env.blocks)
+                    .trials(trials)
+                    .at(trial, k)
+                    .design(Some(&design))
+                    .dark(style.dark)
+                    .coloring(style.coloring)
+                    // The travelled part and the part to come look different.
+                    .split_at_frame(true),
+            ),
             caption: format!(
                 "{}: trial {trial}, step {}/{last} ({ending})",
                 v.env.name, t.frames[k].t
@@ -153,19 +150,13 @@ pub fn timelapse_frames(
                 .count();
             let on = design.sensors_on();
             FrameSpec {
-                scene: build_scene(&SceneInput {
-                    world: &world,
-                    nominal_blocks: &v.env.blocks,
-                    trials: &trials,
-                    trial: 0,
-                    frame: 0,
-                    design: Some(&design),
-                    highlight_slot: None,
-                    population: None,
-                    dark: style.dark,
-                    coloring: style.coloring,
-                    split_at_frame: false,
-                }),
+                scene: build_scene(
+                    &SceneInput::new(&world, &v.env.blocks)
+                        .trials(&trials)
+                        .design(Some(&design))
+                        .dark(style.dark)
+                        .coloring(style.coloring),
+                ),
                 caption: format!(
                     "{}: generation {}/{last}, fitness {:.1}, {on} sensor{}, {ok}/{} reached",
                     v.env.name,
@@ -213,11 +204,11 @@ pub fn render_frame(
                 Label::new(
                     line,
                     Vec2::new(size * 0.5, pad),
-                    Space::Colony,
+                    Space::Units,
                     f.size_px / s,
+                    theme::text(style.dark),
                 )
-                .anchored(Anchor::TopCenter)
-                .colored(theme::text(style.dark)),
+                .anchored(Anchor::TopCenter),
             );
         }
     }

@@ -1,15 +1,19 @@
-//! Builds a render [`Scene`] from simulation data: the colony, the blocks as placed in a
+//! Builds a [`ColonyScene`] from simulation data: the colony, the blocks as placed in a
 //! trial, the lights, the best design's paths and the robot with its sensor cones and
 //! feelers at one replay frame.
 //!
 //! One builder for the studio's colony view, `hexevo render` and the paper's figures.
 
-use glam::Vec2;
+use glam::{DVec2, Vec2};
 
-use crate::render::scene::{self as rs, Color, Light, Path, Robot, Scene, Sensor, Shape, Width};
+use crate::render::engine::scene::{Color, Path, Rect, Shape, Width};
+use crate::render::hexevo::colony::{
+    time_path, ColonyScene, DrawnPose, Light, Robot, Sensor, SensorShape,
+};
+use crate::render::theme;
 use crate::sim::sensor::{mount, SensorKind};
 use crate::sim::trial::Frame;
-use crate::sim::{Design, Trajectory, World, SLOT_COUNT};
+use crate::sim::{Block, Design, Trajectory, World, SLOT_COUNT};
 
 /// How the shown trial's path is coloured.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -63,13 +67,70 @@ pub struct SceneInput<'a> {
     pub split_at_frame: bool,
 }
 
-fn v2(p: glam::DVec2) -> Vec2 {
-    Vec2::new(p.x as f32, p.y as f32)
+impl<'a> SceneInput<'a> {
+    /// The colony of `world` with the blocks at `nominal_blocks` and nothing else: no
+    /// trials (trial 0, frame 0), no design, no highlight, no population, light colours,
+    /// the path coloured by time and not split. The methods below set the rest.
+    pub fn new(world: &'a World, nominal_blocks: &'a [[f64; 2]]) -> Self {
+        SceneInput {
+            world,
+            nominal_blocks,
+            trials: &[],
+            trial: 0,
+            frame: 0,
+            design: None,
+            highlight_slot: None,
+            population: None,
+            dark: false,
+            coloring: PathColoring::Time,
+            split_at_frame: false,
+        }
+    }
+    /// With the design's recorded `trials`.
+    pub fn trials(mut self, trials: &'a [Trajectory]) -> Self {
+        self.trials = trials;
+        self
+    }
+    /// Showing trial `trial` at replay frame `frame`.
+    pub fn at(mut self, trial: usize, frame: usize) -> Self {
+        self.trial = trial;
+        self.frame = frame;
+        self
+    }
+    /// With `design`'s sensors drawn on the robot (`None`: no robot).
+    pub fn design(mut self, design: Option<&'a Design>) -> Self {
+        self.design = design;
+        self
+    }
+    /// With sensor slot `slot` emphasised.
+    pub fn highlight_slot(mut self, slot: Option<usize>) -> Self {
+        self.highlight_slot = slot;
+        self
+    }
+    /// With the population's faint paths.
+    pub fn population(mut self, paths: Option<&'a [Vec<[f32; 2]>]>) -> Self {
+        self.population = paths;
+        self
+    }
+    /// In dark colours (`true`) or light ones.
+    pub fn dark(mut self, dark: bool) -> Self {
+        self.dark = dark;
+        self
+    }
+    /// With the shown trial's path coloured by `coloring`.
+    pub fn coloring(mut self, coloring: PathColoring) -> Self {
+        self.coloring = coloring;
+        self
+    }
+    /// With the shown trial's path split at the frame (see [`SceneInput::split_at_frame`]).
+    pub fn split_at_frame(mut self, split: bool) -> Self {
+        self.split_at_frame = split;
+        self
+    }
 }
 
-/// The render pose of a simulation pose.
-pub fn pose_of(p: &crate::sim::Pose) -> rs::Pose {
-    rs::Pose::new(p.pos.x as f32, p.pos.y as f32, p.heading as f32)
+fn v2(p: glam::DVec2) -> Vec2 {
+    Vec2::new(p.x as f32, p.y as f32)
 }
 
 /// The sensors of `design` as drawn on the robot at `frame` of `trial`: enabled slots
@@ -98,12 +159,7 @@ pub fn sensors_of(
                 if range <= 0.0 {
                     continue;
                 }
-                let k = if kind == SensorKind::Ir {
-                    rs::SensorKind::Ir
-                } else {
-                    rs::SensorKind::Uv
-                };
-                Sensor::cone(k, m, angle, range as f32, spread as f32, detecting)
+                Sensor::cone(kind, m, angle, range as f32, spread as f32, detecting)
             }
         };
         out.push((slot, s));
@@ -125,47 +181,35 @@ pub fn nominal_geometry(world: &World, design: &Design) -> [(f64, f64); SLOT_COU
 }
 
 /// Builds the scene.
-pub fn build_scene(input: &SceneInput<'_>) -> Scene {
+pub fn build_scene(input: &SceneInput<'_>) -> ColonyScene {
     let w = input.world;
-    let mut s = Scene::colony();
-    let size = w.colony.size as f32;
-    s.colony = rs::Rect::new(0.0, 0.0, size, size);
-    let floor = floor_for(input.dark, w.colony.grid as f32);
-    s.camera = rs::Camera::fit(s.colony.expand(floor.wall_thickness + 2.0));
+    let mut s = ColonyScene::of_world(w);
     s.background = None;
-    s.floor = Some(floor);
-    let [sx, sy] = w.robot.start;
-    let sp = w.robot.start_spread as f32;
-    s.start_area = Some(rs::Rect::new(
-        sx as f32 - sp,
-        sy as f32 - sp,
-        sx as f32 + sp,
-        sy as f32 + sp,
-    ));
-    s.style = crate::render::theme::style_for(input.dark);
+    s.floor = Some(floor_for(input.dark, w.colony.grid as f32));
+    s.camera = s.fitted_camera();
+    s.style = theme::style_for(input.dark);
     let trial = input
         .trials
         .get(input.trial.min(input.trials.len().saturating_sub(1)));
     match trial {
-        Some(t) => s.blocks.extend(t.blocks.iter().map(|b| rs::Block {
-            center: v2(b.center),
-            side: (b.max.x - b.min.x) as f32,
-        })),
-        None => s
-            .blocks
-            .extend(input.nominal_blocks.iter().map(|&[x, y]| rs::Block {
-                center: Vec2::new(x as f32, y as f32),
-                side: w.colony.block_size as f32,
-            })),
+        Some(t) => s.blocks.extend(t.blocks.iter().copied()),
+        None => s.blocks.extend(
+            input
+                .nominal_blocks
+                .iter()
+                .map(|&c| Block::new(DVec2::from(c), w.colony.block_size)),
+        ),
     }
     s.lights
         .push(Light::ir(w.ir_light.x as f32, w.ir_light.y as f32));
-    let mut goal = Light::uv_goal(w.goal.x as f32, w.goal.y as f32);
-    goal.goal_radius = Some(w.colony.goal_radius as f32);
-    s.lights.push(goal);
+    s.lights.push(Light::uv_goal(
+        w.goal.x as f32,
+        w.goal.y as f32,
+        w.colony.goal_radius as f32,
+    ));
 
     if let Some(pop) = input.population {
-        let c = crate::render::theme::population(input.dark);
+        let c = theme::population(input.dark);
         for p in pop {
             if p.len() >= 2 {
                 let pts = p.iter().map(|&[x, y]| Vec2::new(x, y)).collect();
@@ -178,14 +222,14 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
         if Some(i) == Some(input.trial) {
             continue;
         }
-        let c = rs::category_color(i + 2).with_alpha(0.45);
+        let c = theme::category_color(i + 2).with_alpha(0.45);
         s.paths
             .push(Path::new(t.path().map(v2).collect(), c, Width::Px(1.5)));
     }
     if let (Some(t), Some(design)) = (trial, input.design) {
         let points: Vec<Vec2> = t.path().map(v2).collect();
         let path = match input.coloring {
-            PathColoring::Time => Path::colored_by_time(points, Width::Px(2.5)),
+            PathColoring::Time => time_path(points, Width::Px(2.5)),
             PathColoring::Gait => {
                 // Point k ends step k, walked with frame k's gait (the start takes step 1's).
                 let gait = |k: usize| t.frames.get(k.max(1)).and_then(|f| f.gait).unwrap_or(0);
@@ -219,19 +263,17 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
         }
         if let Some(f) = t.frames.get(k) {
             let sensors = sensors_of(w, design, &t.sensor_geometry, Some(f));
-            let mut robot = Robot::new(pose_of(&f.pose));
-            robot.size = w.robot.base_size as f32;
+            let mut robot = Robot::new(f.pose, w.robot.base_size as f32);
             robot.sensors = sensors.iter().map(|(_, s)| *s).collect();
             if let Some(slot) = input.highlight_slot {
                 if let Some((_, hs)) = sensors.iter().find(|(i, _)| *i == slot) {
-                    s.shapes
-                        .extend(highlight_shapes(&robot.pose, hs, input.dark));
+                    s.shapes.extend(highlight_shapes(&robot, hs, input.dark));
                 }
-                let m = robot.pose.to_world(v2(mount(slot, w.robot.base_size)));
-                let (fill, stroke) = crate::render::theme::mount_mark(input.dark);
+                let m = robot.to_world(v2(mount(slot, w.robot.base_size)));
+                let (fill, stroke) = theme::mount_mark(input.dark);
                 s.shapes.push(Shape::Circle {
                     center: m,
-                    radius: 3.0,
+                    radius: Width::Units(3.0),
                     fill,
                     stroke,
                     stroke_width: Width::Px(1.0),
@@ -240,7 +282,7 @@ pub fn build_scene(input: &SceneInput<'_>) -> Scene {
             s.robots.push(robot);
         }
     }
-    clip_to_walls(&mut s, crate::render::theme::surround(input.dark));
+    clip_to_walls(&mut s, theme::surround(input.dark));
     s
 }
 
@@ -280,12 +322,12 @@ const HANDLE_RADIUS: f32 = 4.0;
 /// each light and on the start area's centre, the selected item in the highlight colour and
 /// the item that fails validation in the invalid colour. Drawn after [`clip_to_walls`], so
 /// a handle on a wall stays whole.
-pub fn add_edit_marks(scene: &mut Scene, m: &EditMarks<'_>) {
+pub fn add_edit_marks(scene: &mut ColonyScene, m: &EditMarks<'_>) {
     let colony = &m.world.colony;
     let h = colony.block_size * 0.5;
-    let jitter = crate::render::theme::edit_jitter(m.dark);
-    let hl = crate::render::theme::highlight(m.dark);
-    let bad = crate::render::theme::invalid(m.dark);
+    let jitter = theme::edit_jitter(m.dark);
+    let hl = theme::highlight(m.dark);
+    let bad = theme::invalid(m.dark);
     let mark = |item: EditItem| {
         if m.invalid == Some(item) {
             Some(bad)
@@ -296,13 +338,13 @@ pub fn add_edit_marks(scene: &mut Scene, m: &EditMarks<'_>) {
         }
     };
     let outline = |min: Vec2, max: Vec2, color: Color, width: f32| Shape::Rect {
-        rect: rs::Rect::new(min.x, min.y, max.x, max.y),
+        rect: Rect::new(min.x, min.y, max.x, max.y),
         fill: Color::TRANSPARENT,
         stroke: color,
         stroke_width: Width::Px(width),
     };
     for (i, &c) in m.blocks.iter().enumerate() {
-        let (lo, hi) = crate::sim::env::jitter_bounds(glam::DVec2::from(c), colony);
+        let (lo, hi) = crate::sim::env::jitter_bounds(DVec2::from(c), colony);
         let (lo, hi) = (
             v2(lo) - Vec2::splat(h as f32),
             v2(hi) + Vec2::splat(h as f32),
@@ -324,7 +366,7 @@ pub fn add_edit_marks(scene: &mut Scene, m: &EditMarks<'_>) {
             2.5,
         ));
     }
-    let (fill, stroke) = crate::render::theme::edit_handle(m.dark);
+    let (fill, stroke) = theme::edit_handle(m.dark);
     for (item, p) in [
         (EditItem::Start, start),
         (EditItem::IrLight, v2(m.world.ir_light)),
@@ -333,7 +375,7 @@ pub fn add_edit_marks(scene: &mut Scene, m: &EditMarks<'_>) {
         let marked = mark(item);
         scene.shapes.push(Shape::Circle {
             center: p,
-            radius: HANDLE_RADIUS,
+            radius: Width::Units(HANDLE_RADIUS),
             fill: marked.unwrap_or(fill),
             stroke,
             stroke_width: Width::Px(1.5),
@@ -346,22 +388,15 @@ pub fn add_edit_marks(scene: &mut Scene, m: &EditMarks<'_>) {
 /// colony. The covers are shapes, so they lie above the robots and below any text labels
 /// (a figure's tick labels stay visible). Every colony scene, in the studio and in the
 /// figures, is clipped here.
-pub fn clip_to_walls(scene: &mut Scene, surround: Color) {
-    let wall = scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
-    let inner = scene.colony.expand(wall);
+pub fn clip_to_walls(scene: &mut ColonyScene, surround: Color) {
+    let inner = scene.colony.expand(scene.wall_thickness());
     // Far enough out to cover any cone from inside the colony (the longest light range is
     // 434 cm); beyond that the view shows its surround colour anyway. Not much further: a
     // much larger SDF rectangle loses precision on lavapipe and misses the wall's edge.
     let outer = scene
         .colony
         .expand(scene.colony.width().max(scene.colony.height()) * 1.6);
-    let r = rs::Rect::new;
-    for rect in [
-        r(outer.min.x, outer.min.y, outer.max.x, inner.min.y),
-        r(outer.min.x, inner.max.y, outer.max.x, outer.max.y),
-        r(outer.min.x, inner.min.y, inner.min.x, inner.max.y),
-        r(inner.max.x, inner.min.y, outer.max.x, inner.max.y),
-    ] {
+    for rect in inner.frame_to(outer) {
         scene.shapes.push(Shape::Rect {
             rect,
             fill: surround,
@@ -372,17 +407,18 @@ pub fn clip_to_walls(scene: &mut Scene, surround: Color) {
 }
 
 /// Outline shapes drawn over a selected sensor (in colony coordinates).
-fn highlight_shapes(pose: &rs::Pose, s: &Sensor, dark: bool) -> Vec<Shape> {
-    let color = crate::render::theme::highlight(dark);
+fn highlight_shapes(robot: &Robot, s: &Sensor, dark: bool) -> Vec<Shape> {
+    let pose = DrawnPose::of(&robot.pose);
+    let color = theme::highlight(dark);
     let width = Width::Px(2.5);
     match s.shape {
-        rs::SensorShape::Feeler { start, end } => vec![Shape::Line {
+        SensorShape::Feeler { start, end } => vec![Shape::Line {
             a: pose.to_world(start),
             b: pose.to_world(end),
             color,
             width,
         }],
-        rs::SensorShape::Cone {
+        SensorShape::Cone {
             mount,
             angle_deg,
             range,

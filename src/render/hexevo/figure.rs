@@ -4,10 +4,14 @@
 use glam::Vec2;
 use image::RgbaImage;
 
+use crate::render::colony::ColonyScene;
 use crate::render::offscreen::{Offscreen, PendingImage};
 use crate::render::renderer::{Layer, Renderer};
 use crate::render::scene::*;
+use crate::render::theme::{self, time_color, Style};
 use crate::render::RenderError;
+
+use super::text_fit::{fit_text, FittedText, MIN_TEXT_PX};
 
 /// One panel of a figure: a titled scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -15,7 +19,7 @@ pub struct Panel {
     /// Its title.
     pub title: String,
     /// Its scene.
-    pub scene: Scene,
+    pub scene: ColonyScene,
     /// Narrowest the panel may be drawn, in pixels at scale 1, with its scene's labels
     /// (0: always). Tick labels need a margin the panel only has when it is large enough;
     /// below this width they are left out rather than run into each other.
@@ -24,7 +28,7 @@ pub struct Panel {
 
 impl Panel {
     /// A panel of `scene` titled `title`.
-    pub fn new(title: impl Into<String>, scene: Scene) -> Panel {
+    pub fn new(title: impl Into<String>, scene: ColonyScene) -> Panel {
         Panel {
             title: title.into(),
             scene,
@@ -96,7 +100,7 @@ impl Figure {
             columns,
             legend: Vec::new(),
             background: Color::WHITE,
-            ink: crate::render::theme::INK,
+            ink: theme::INK,
             px_scale: None,
         }
     }
@@ -201,8 +205,60 @@ impl Figure {
         let grid_h = (avail_h - gap * (rows - 1) as f32).max(1.0);
         let cell = Vec2::new(grid_w / cols as f32, grid_h / rows as f32);
 
-        // Panel titles: each fitted to its cell, then all drawn at the smallest size any
-        // needs, so the grid reads evenly; left out where the scene would lose half its cell.
+        let (panel_titles, th) = self.panel_titles(cell, s, measure);
+        // Scene sizes; rows as tall as their tallest panel; the stack centred.
+        let sizes = self.panel_sizes(cell, th);
+        let row_h: Vec<f32> = (0..rows)
+            .map(|r| {
+                sizes
+                    .iter()
+                    .skip(r * cols)
+                    .take(cols)
+                    .map(|v| v.y + th)
+                    .fold(0.0, f32::max)
+            })
+            .collect();
+        let used = title_h + row_h.iter().sum::<f32>() + gap * (rows - 1) as f32 + legend_h;
+        let top = m + ((h - 2.0 * m - used) * 0.5).max(0.0);
+
+        if let Some(t) = &title {
+            push_lines(&mut overlay, t, Vec2::new(w * 0.5, top), s, text);
+        }
+        let mut viewports = Vec::with_capacity(self.panels.len());
+        let mut y_row = top + title_h;
+        for (r, rh) in row_h.iter().enumerate() {
+            for i in (r * cols)..((r + 1) * cols).min(self.panels.len()) {
+                let cx = m + (i % cols) as f32 * (cell.x + gap) + cell.x * 0.5;
+                let v = sizes[i];
+                if let Some(t) = &panel_titles[i] {
+                    push_lines(&mut overlay, t, Vec2::new(cx, y_row + 2.0 * s), s, text);
+                }
+                let rect = Rect::new(
+                    (cx - v.x * 0.5).round(),
+                    (y_row + th).round(),
+                    (cx + v.x * 0.5).round(),
+                    (y_row + th + v.y).round(),
+                );
+                viewports.push(Viewport::sub(rect, [width, height], s));
+            }
+            y_row += rh + gap;
+        }
+        if let Some(l) = &legend {
+            let y0 = y_row - gap + 4.0 * s;
+            self.push_legend(&mut overlay, l, y0, w, m, s, text);
+        }
+        (overlay, viewports, used)
+    }
+
+    /// Panel titles: each fitted to its `cell`, then all drawn at the smallest size any
+    /// needs, so the grid reads evenly; left out where the scene would lose half its cell.
+    /// Returns the titles and the height of their band.
+    fn panel_titles(
+        &self,
+        cell: Vec2,
+        s: f32,
+        measure: &mut dyn FnMut(&str, f32) -> f32,
+    ) -> (Vec<Option<FittedText>>, f32) {
         let nominal = 13.0 * s;
         let title_w = cell.x - 4.0 * s;
         let mut fit_all = |size: f32, lines: usize| -> Vec<Option<FittedText>> {
@@ -244,10 +300,13 @@ impl Figure {
             panel_titles.iter_mut().for_each(|t| *t = None);
             th = 0.0;
         }
+        (panel_titles, th)
+    }
 
-        // Scene sizes; rows as tall as their tallest panel; the stack centred.
-        let sizes: Vec<Vec2> = self
-            .panels
+    /// Each panel's scene size in a `cell` under a title band `th` high: as large as its
+    /// camera's aspect allows.
+    fn panel_sizes(&self, cell: Vec2, th: f32) -> Vec<Vec2> {
+        self.panels
             .iter()
             .map(|p| {
                 let (aw, ah) = (cell.x, (cell.y - th).max(1.0));
@@ -259,47 +318,7 @@ impl Figure {
                     Vec2::new(aw, aw / aspect)
                 }
             })
-            .collect();
-        let row_h: Vec<f32> = (0..rows)
-            .map(|r| {
-                sizes
-                    .iter()
-                    .skip(r * cols)
-                    .take(cols)
-                    .map(|v| v.y + th)
-                    .fold(0.0, f32::max)
-            })
-            .collect();
-        let used = title_h + row_h.iter().sum::<f32>() + gap * (rows - 1) as f32 + legend_h;
-        let top = m + ((h - 2.0 * m - used) * 0.5).max(0.0);
-
-        if let Some(t) = &title {
-            push_lines(&mut overlay, t, Vec2::new(w * 0.5, top), s, text);
-        }
-        let mut viewports = Vec::with_capacity(self.panels.len());
-        let mut y_row = top + title_h;
-        for (r, rh) in row_h.iter().enumerate() {
-            for i in (r * cols)..((r + 1) * cols).min(self.panels.len()) {
-                let cx = m + (i % cols) as f32 * (cell.x + gap) + cell.x * 0.5;
-                let v = sizes[i];
-                if let Some(t) = &panel_titles[i] {
-                    push_lines(&mut overlay, t, Vec2::new(cx, y_row + 2.0 * s), s, text);
-                }
-                let rect = Rect::new(
-                    (cx - v.x * 0.5).round(),
-                    (y_row + th).round(),
-                    (cx + v.x * 0.5).round(),
-                    (y_row + th + v.y).round(),
-                );
-                viewports.push(Viewport::sub(rect, [width, height], s));
-            }
-            y_row += rh + gap;
-        }
-        if let Some(l) = &legend {
-            let y0 = y_row - gap + 4.0 * s;
-            self.push_legend(&mut overlay, l, y0, w, m, s, text);
-        }
-        (overlay, viewports, used)
+            .collect()
     }
 
     /// Packs the legend into rows of `avail` px at `size_px` (smaller if one entry is wider
@@ -387,9 +406,9 @@ impl Figure {
                     }),
                     Swatch::Dot(col) => overlay.shapes.push(Shape::Circle {
                         center: c,
-                        radius: 5.0 * s,
+                        radius: Width::Units(5.0 * s),
                         fill: col,
-                        stroke: crate::render::theme::INK,
+                        stroke: theme::INK,
                         stroke_width: Width::Px(1.0),
                     }),
                     Swatch::Line(col) => overlay.shapes.push(Shape::Line {
@@ -404,26 +423,33 @@ impl Figure {
                             .map(|i| c + Vec2::X * sw * (i as f32 / n as f32 - 0.5))
                             .collect();
                         let colors = (0..=n).map(|i| a.lerp(b, i as f32 / n as f32)).collect();
-                        overlay.paths.push(Path {
+                        overlay.shapes.push(Shape::Path(Path {
                             points: pts,
                             colors,
                             width: line_w,
-                        });
+                        }));
                     }
                 }
                 overlay.labels.push(
                     Label::new(
                         e.label.clone(),
                         Vec2::new(x + sw + gap, cy),
-                        Space::Colony,
+                        Space::Units,
                         l.size_px / s,
+                        text,
                     )
-                    .anchored(Anchor::CenterLeft)
-                    .colored(text),
+                    .anchored(Anchor::CenterLeft),
                 );
                 x += sw + gap + tw + sep;
             }
         }
+    }
+
+    /// [`Figure::fitted_height`] with the text measured on the CPU with the renderer's own
+    /// font and shaping ([`crate::render::text::TextMeasure`]): what the figures are saved at.
+    pub fn fitted_height_for(&self, width: u32) -> u32 {
+        let mut m = crate::render::text::TextMeasure::default();
+        self.fitted_height(width, &mut |t, size| m.measure(t, size).x)
     }
 
     /// The height at which this figure's panels just fill `width`, with the usual margins:
@@ -448,120 +474,6 @@ impl Figure {
     }
 }
 
-/// Smallest font size, in pixels, that a title or legend label is drawn at; below it,
-/// text is shortened with "..." or left out.
-pub const MIN_TEXT_PX: f32 = 7.0;
-
-/// Fewest characters of a title kept before "..." when it is shortened.
-const MIN_SHORTENED: usize = 4;
-
-/// Text fitted into a width: the lines to draw and their font size in pixels.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FittedText {
-    /// Lines, top to bottom.
-    pub lines: Vec<String>,
-    /// Font size in pixels.
-    pub size_px: f32,
-}
-
-impl FittedText {
-    /// Height of the lines in pixels.
-    pub fn height(&self) -> f32 {
-        self.lines.len() as f32 * self.size_px * crate::render::text::LINE_HEIGHT
-    }
-}
-
-/// Lays `text` out within `width` px: on one line at `size_px` if it fits; else broken
-/// at spaces onto up to `max_lines` balanced lines (a break after ':' or before '(' is
-/// preferred); else the same at smaller sizes, down to [`MIN_TEXT_PX`]; else shortened
-/// with "..." on one line at that size. `None` when not even that fits.
-pub fn fit_text(
-    text: &str,
-    size_px: f32,
-    width: f32,
-    max_lines: usize,
-    measure: &mut dyn FnMut(&str, f32) -> f32,
-) -> Option<FittedText> {
-    let mut size = size_px;
-    loop {
-        if let Some(lines) = wrap(text, size, width, max_lines, measure) {
-            return Some(FittedText {
-                lines,
-                size_px: size,
-            });
-        }
-        if size <= MIN_TEXT_PX {
-            break;
-        }
-        size = (size * 0.92).max(MIN_TEXT_PX);
-    }
-    // Shorten, character by character, keeping at least a few characters (a lone "..."
-    // says nothing).
-    let chars: Vec<char> = text.chars().collect();
-    for n in (MIN_SHORTENED.min(chars.len())..chars.len()).rev() {
-        let head: String = chars[..n].iter().collect();
-        let cut = format!("{}...", head.trim_end().trim_end_matches([',', ':', ';']));
-        if measure(&cut, size) <= width {
-            return Some(FittedText {
-                lines: vec![cut],
-                size_px: size,
-            });
-        }
-    }
-    None
-}
-
-/// `text` on at most `max_lines` lines no wider than `width` at `size` px, or `None`.
-fn wrap(
-    text: &str,
-    size: f32,
-    width: f32,
-    max_lines: usize,
-    measure: &mut dyn FnMut(&str, f32) -> f32,
-) -> Option<Vec<String>> {
-    if measure(text, size) <= width {
-        return Some(vec![text.to_string()]);
-    }
-    if max_lines < 2 {
-        return None;
-    }
-    // Balanced two-way split first (the common case: "name: details"), then recurse.
-    let spaces: Vec<usize> = text.match_indices(' ').map(|(i, _)| i).collect();
-    let mut best: Option<(f32, Vec<String>)> = None;
-    for &i in &spaces {
-        let (a, b) = (text[..i].trim_end(), text[i + 1..].trim_start());
-        if a.is_empty() || b.is_empty() {
-            continue;
-        }
-        let wa = measure(a, size);
-        if wa > width {
-            continue;
-        }
-        let Some(rest) = wrap(b, size, width, max_lines - 1, measure) else {
-            continue;
-        };
-        let widest = rest.iter().map(|l| measure(l, size)).fold(wa, f32::max);
-        // Breaks between phrases cost less than their width suggests: after "name:", before
-        // "(...)", after a comma.
-        let weight = if a.ends_with(':') {
-            0.6
-        } else if b.starts_with('(') {
-            0.7
-        } else if a.ends_with(',') {
-            0.85
-        } else {
-            1.0
-        };
-        let score = widest * weight;
-        if best.as_ref().is_none_or(|(s, _)| score < *s) {
-            let mut lines = vec![a.to_string()];
-            lines.extend(rest);
-            best = Some((score, lines));
-        }
-    }
-    best.map(|(_, l)| l)
-}
-
 /// Pushes fitted lines centred under `top_center` (pixels) as overlay labels.
 fn push_lines(overlay: &mut Scene, t: &FittedText, top_center: Vec2, s: f32, color: Color) {
     let lh = t.size_px * crate::render::text::LINE_HEIGHT;
@@ -570,11 +482,11 @@ fn push_lines(overlay: &mut Scene, t: &FittedText, top_center: Vec2, s: f32, col
             Label::new(
                 line.clone(),
                 top_center + Vec2::Y * lh * k as f32,
-                Space::Colony,
+                Space::Units,
                 t.size_px / s,
+                color,
             )
-            .anchored(Anchor::TopCenter)
-            .colored(color),
+            .anchored(Anchor::TopCenter),
         );
     }
 }
@@ -606,7 +518,7 @@ impl Renderer {
         let s = figure.px_scale_for(width, height);
         // A panel too small for its labels (tick labels need a margin of about 20 px) is
         // drawn without them rather than with labels running into each other.
-        let scenes: Vec<std::borrow::Cow<'_, Scene>> = figure
+        let scenes: Vec<std::borrow::Cow<'_, ColonyScene>> = figure
             .panels
             .iter()
             .zip(&viewports)
@@ -627,7 +539,7 @@ impl Renderer {
         });
         for (scene, vp) in scenes.iter().zip(viewports) {
             layers.push(Layer {
-                scene,
+                scene: scene.as_ref(),
                 viewport: vp,
             });
         }
@@ -661,239 +573,4 @@ impl Offscreen {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::render::build::PathColoring;
-    use crate::render::text::TextMeasure;
-
-    /// The panel titles `hexevo paper` gives Fig. 6 (the longest environment names).
-    fn figure6_like() -> Figure {
-        let envs = [
-            ("central-mountain", 8),
-            ("single-left-ridge", 7),
-            ("single-right-ridge", 6),
-            ("double-ridge", 6),
-            ("random-one", 8),
-            ("random-two", 5),
-            ("random-three", 12),
-        ];
-        let panels = envs
-            .iter()
-            .map(|(e, n)| Panel::new(format!("{e}: {n} sensors, 3/3 reached"), Scene::colony()))
-            .collect();
-        crate::render::figures::figure6(panels, PathColoring::Time)
-    }
-
-    /// Fig. 7 with the longest title a design gives (every sensor on).
-    fn figure7_like() -> Figure {
-        let sensors: Vec<String> = (0..12).map(crate::sim::sensor::sensor_label).collect();
-        let title = format!(
-            "single-right-ridge ({}): outlines every 10 steps (cf. the paper's Fig. 7)",
-            sensors.join(", ")
-        );
-        let left = Panel::new("training world `paper`: 1/1 reached", Scene::colony());
-        let right = Panel::new("`reality-gap` world: 0/1 reached", Scene::colony());
-        Figure::side_by_side(title, left, right)
-            .with_legend(Figure::default_legend(&Style::default()))
-    }
-
-    /// Each overlay label's box in pixels, measured with the renderer's font and shaping.
-    fn label_boxes(
-        fig: &Figure,
-        overlay: &Scene,
-        w: u32,
-        h: u32,
-        m: &mut TextMeasure,
-    ) -> Vec<(String, Rect)> {
-        let s = fig.px_scale_for(w, h);
-        overlay
-            .labels
-            .iter()
-            .map(|l| {
-                let size = m.measure(&l.text, l.size_px * s);
-                let min = l.pos - l.anchor.fraction() * size;
-                (
-                    l.text.clone(),
-                    Rect::new(min.x, min.y, min.x + size.x, min.y + size.y),
-                )
-            })
-            .collect()
-    }
-
-    fn overlaps(a: &Rect, b: &Rect) -> bool {
-        // One pixel of slack for rounding.
-        a.min.x + 1.0 < b.max.x
-            && b.min.x + 1.0 < a.max.x
-            && a.min.y + 1.0 < b.max.y
-            && b.min.y + 1.0 < a.max.y
-    }
-
-    /// Lays `fig` out at `w` x `h` and checks that every label lies in the image, clear of
-    /// every other label and of every panel.
-    fn check_fits(fig: &Figure, w: u32, h: u32, m: &mut TextMeasure) -> (Scene, Vec<Viewport>) {
-        let (overlay, vps) = fig.build(w, h, &mut |t, size| m.measure(t, size).x);
-        let boxes = label_boxes(fig, &overlay, w, h, m);
-        let (wf, hf) = (w as f32, h as f32);
-        for (t, b) in &boxes {
-            assert!(
-                b.min.x >= -0.5 && b.min.y >= -0.5 && b.max.x <= wf + 0.5 && b.max.y <= hf + 0.5,
-                "{w}x{h}: {t:?} at {b:?} leaves the image"
-            );
-            for v in &vps {
-                assert!(
-                    !overlaps(b, &v.rect),
-                    "{w}x{h}: {t:?} at {b:?} runs into a panel at {:?}",
-                    v.rect
-                );
-            }
-        }
-        for (i, (ta, a)) in boxes.iter().enumerate() {
-            for (tb, b) in &boxes[i + 1..] {
-                assert!(
-                    !overlaps(a, b),
-                    "{w}x{h}: {ta:?} at {a:?} runs into {tb:?} at {b:?}"
-                );
-            }
-        }
-        for v in &vps {
-            assert!(
-                v.rect.min.x >= 0.0
-                    && v.rect.max.x <= wf
-                    && v.rect.min.y >= 0.0
-                    && v.rect.max.y <= hf
-            );
-        }
-        (overlay, vps)
-    }
-
-    /// The CLI accepts 16..=8192 pixels a side (`render --width/--height`).
-    const SIZES: [(u32, u32); 9] = [
-        (16, 16),
-        (16, 8192),
-        (8192, 16),
-        (64, 64),
-        (200, 200),
-        (400, 400),
-        (1024, 1024),
-        (1500, 1100),
-        (8192, 8192),
-    ];
-
-    #[test]
-    fn figure_titles_fit_their_panels_at_every_accepted_size() {
-        let mut m = TextMeasure::default();
-        for fig in [figure6_like(), figure7_like()] {
-            for (w, h) in SIZES {
-                check_fits(&fig, w, h, &mut m);
-            }
-            let h7 = fig.fitted_height(1024, &mut |t, s| m.measure(t, s).x);
-            check_fits(&fig, 1024, h7, &mut m);
-        }
-    }
-
-    #[test]
-    fn default_size_figures_keep_every_title_whole() {
-        let mut m = TextMeasure::default();
-        let fig = figure6_like();
-        let (overlay, vps) = check_fits(&fig, 1024, 1024, &mut m);
-        let all: Vec<&str> = overlay.labels.iter().map(|l| l.text.as_str()).collect();
-        let joined = all.join(" ");
-        for p in &fig.panels {
-            assert!(
-                joined.contains(&p.title),
-                "{:?} is not drawn whole: {all:?}",
-                p.title
-            );
-        }
-        assert!(joined.contains(fig.title.as_deref().unwrap()));
-        assert!(!joined.contains("..."), "{all:?}");
-        // Titles stay legible: at least 80% of their nominal size.
-        let s = fig.px_scale_for(1024, 1024);
-        for l in &overlay.labels {
-            assert!(
-                l.size_px * s >= 0.8 * 12.0 * s,
-                "{:?} at {} px",
-                l.text,
-                l.size_px * s
-            );
-        }
-        // Panels of a 3-column grid at 1024 px are large.
-        assert!(vps.iter().all(|v| v.rect.width() > 220.0), "{vps:?}");
-    }
-
-    #[test]
-    fn figure7_has_no_empty_bands() {
-        let mut m = TextMeasure::default();
-        let fig = figure7_like();
-        let measure = &mut |t: &str, s: f32| m.measure(t, s).x;
-        let h = fig.fitted_height(1024, measure);
-        assert!((500..=760).contains(&h), "fitted height {h}");
-        let mut m = TextMeasure::default();
-        for (w, h) in [(1024, h), (1024, 1024), (1400, 1400)] {
-            let (overlay, vps) = check_fits(&fig, w, h, &mut m);
-            let boxes = label_boxes(&fig, &overlay, w, h, &mut m);
-            let panel_top = vps.iter().map(|v| v.rect.min.y).fold(f32::MAX, f32::min);
-            let panel_bottom = vps.iter().map(|v| v.rect.max.y).fold(0.0, f32::max);
-            let above: Vec<&Rect> = boxes
-                .iter()
-                .map(|b| &b.1)
-                .filter(|b| b.max.y <= panel_top + 1.0)
-                .collect();
-            let below: Vec<&Rect> = boxes
-                .iter()
-                .map(|b| &b.1)
-                .filter(|b| b.min.y >= panel_bottom - 1.0)
-                .collect();
-            let first = above.iter().map(|b| b.min.y).fold(f32::MAX, f32::min);
-            let last_title = above.iter().map(|b| b.max.y).fold(0.0, f32::max);
-            let legend_top = below.iter().map(|b| b.min.y).fold(f32::MAX, f32::min);
-            let last = below.iter().map(|b| b.max.y).fold(0.0, f32::max);
-            let s = fig.px_scale_for(w, h);
-            // Title right above the panels, legend right below them.
-            assert!(
-                panel_top - last_title <= 12.0 * s,
-                "{w}x{h}: {} px between titles and panels",
-                panel_top - last_title
-            );
-            assert!(
-                legend_top - panel_bottom <= 16.0 * s,
-                "{w}x{h}: {} px between panels and legend",
-                legend_top - panel_bottom
-            );
-            // What is left over is split evenly above and below.
-            let (top_margin, bottom_margin) = (first, h as f32 - last);
-            assert!(
-                (top_margin - bottom_margin).abs() <= 12.0 * s,
-                "{w}x{h}: margins {top_margin} and {bottom_margin}"
-            );
-            if h < 1024 {
-                assert!(
-                    top_margin + bottom_margin <= 0.1 * h as f32,
-                    "{w}x{h}: margins {top_margin} + {bottom_margin}"
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn grid_layout_keeps_panels_inside_and_square() {
-        let panels = (0..6)
-            .map(|i| Panel::new(format!("env {i}"), Scene::colony()))
-            .collect();
-        let fig = Figure::new(Some("Figure 6".into()), panels, 3)
-            .with_legend(Figure::default_legend(&Style::default()));
-        let (overlay, vps) = fig.build(900, 600, &mut |t, s| t.len() as f32 * s * 0.5);
-        assert_eq!(vps.len(), 6);
-        assert_eq!(fig.grid_shape(), (3, 2));
-        for v in &vps {
-            assert!(v.rect.min.x >= 0.0 && v.rect.max.x <= 900.0);
-            assert!(v.rect.min.y >= 28.0 && v.rect.max.y <= 600.0);
-            assert!((v.rect.width() - v.rect.height()).abs() <= 1.0);
-            assert!(v.clip);
-        }
-        // Rows don't overlap.
-        assert!(vps[0].rect.max.y <= vps[3].rect.min.y);
-        // Title + 6 panel titles + 7 legend labels.
-        assert_eq!(overlay.labels.len(), 1 + 6 + 7);
-    }
-}
+mod tests;

@@ -1,20 +1,14 @@
 //! The paper-style figures: Fig. 6 (a design's sensors and paths; one panel per environment
 //! from a `hexevo paper` folder), Fig. 7 (training world beside the `reality-gap` world,
-//! with time-lapse outlines) and learning curves (plotters, on the CPU).
+//! with time-lapse outlines), drawn by the wgpu renderer. The learning curves are charts
+//! ([`crate::render::charts::curves`]).
 
-use std::path::Path;
-
-use plotters::prelude::*;
-
-use crate::experiment::run::CurveRow;
 use crate::experiment::ExperimentConfig;
 use crate::ga::Chromosome;
-use crate::render::build::{build_scene, gait_legend, pose_of, PathColoring, SceneInput};
+use crate::render::build::{build_scene, gait_legend, PathColoring, SceneInput};
+use crate::render::colony::{ColonyScene, Robot};
 use crate::render::figure::{Figure, LegendEntry, Panel, Swatch};
-use crate::render::hexevo::plot_backend::PlotBackend;
-use crate::render::scene::{Robot, RobotStyle};
 use crate::render::theme;
-use crate::render::RenderError;
 use crate::sim::trial::record_fresh;
 use crate::sim::{Environment, NoiseProfile, Trajectory, TrialOptions};
 
@@ -75,25 +69,16 @@ pub fn design_panel(
 ) -> Panel {
     let world = v.config.world();
     let design = v.chromosome.decode();
-    let mut scene = build_scene(&SceneInput {
-        world: &world,
-        nominal_blocks: &v.env.blocks,
-        trials,
-        trial: 0,
-        frame: 0,
-        design: Some(&design),
-        highlight_slot: None,
-        population: None,
-        dark: false,
-        coloring: v.coloring,
-        split_at_frame: false,
-    });
+    let mut scene = build_scene(
+        &SceneInput::new(&world, &v.env.blocks)
+            .trials(trials)
+            .design(Some(&design))
+            .coloring(v.coloring),
+    );
     add_axes(&mut scene, world.colony.size as f32);
     if let (Some(every), Some(t)) = (ghosts_every, trials.first()) {
         for f in t.frames.iter().step_by(every.max(1)).skip(1) {
-            let mut r = Robot::ghost(pose_of(&f.pose), 0.45);
-            r.style = RobotStyle::Outline;
-            r.size = world.robot.base_size as f32;
+            let r = Robot::ghost(f.pose, world.robot.base_size as f32, 0.45);
             scene.robots.insert(0, r);
         }
     }
@@ -120,7 +105,7 @@ pub fn design_panel(
 
 /// Tick labels every 100 units along the top (x) and left (y) edges of the colony, in cm,
 /// with room made for them around the colony.
-fn add_axes(scene: &mut crate::render::scene::Scene, size: f32) {
+fn add_axes(scene: &mut ColonyScene, size: f32) {
     use crate::render::scene::{Anchor, Camera, Label, Space};
     let margin = size * 0.075;
     scene.camera = Camera::fit(scene.colony.expand(margin));
@@ -132,16 +117,21 @@ fn add_axes(scene: &mut crate::render::scene::Scene, size: f32) {
             Label::new(
                 text.clone(),
                 glam::Vec2::new(v, -margin * 0.35),
-                Space::Colony,
+                Space::Units,
                 10.0,
+                color,
             )
-            .anchored(Anchor::BottomCenter)
-            .colored(color),
+            .anchored(Anchor::BottomCenter),
         );
         scene.labels.push(
-            Label::new(text, glam::Vec2::new(-margin * 0.3, v), Space::Colony, 10.0)
-                .anchored(Anchor::CenterRight)
-                .colored(color),
+            Label::new(
+                text,
+                glam::Vec2::new(-margin * 0.3, v),
+                Space::Units,
+                10.0,
+                color,
+            )
+            .anchored(Anchor::CenterRight),
         );
         v += 100.0;
     }
@@ -149,17 +139,17 @@ fn add_axes(scene: &mut crate::render::scene::Scene, size: f32) {
         Label::new(
             "cm",
             glam::Vec2::new(-margin * 0.3, -margin * 0.35),
-            Space::Colony,
+            Space::Units,
             10.0,
+            color,
         )
-        .anchored(Anchor::BottomRight)
-        .colored(color),
+        .anchored(Anchor::BottomRight),
     );
     // Cones that reach past the walls are clipped by `build_scene` (`clip_to_walls`), the
     // one clipping path the studio shares.
 }
 
-fn legend(style: &crate::render::scene::Style, coloring: PathColoring) -> Vec<LegendEntry> {
+fn legend(style: &theme::Style, coloring: PathColoring) -> Vec<LegendEntry> {
     let mut l = Figure::default_legend(style);
     if coloring == PathColoring::Gait {
         l.pop();
@@ -184,19 +174,7 @@ pub fn design_figure(v: &DesignView<'_>, trials: &[Trajectory]) -> Figure {
 /// their nominal centres, the IR light, the UV goal and the start area, with cm ticks.
 pub fn arena_figure(config: &ExperimentConfig, env: &Environment) -> Figure {
     let world = config.world();
-    let mut scene = build_scene(&SceneInput {
-        world: &world,
-        nominal_blocks: &env.blocks,
-        trials: &[],
-        trial: 0,
-        frame: 0,
-        design: None,
-        highlight_slot: None,
-        population: None,
-        dark: false,
-        coloring: PathColoring::Time,
-        split_at_frame: false,
-    });
+    let mut scene = build_scene(&SceneInput::new(&world, &env.blocks));
     add_axes(&mut scene, world.colony.size as f32);
     let style = scene.style.clone();
     let n = env.blocks.len();
@@ -221,9 +199,8 @@ pub fn arena_figure(config: &ExperimentConfig, env: &Environment) -> Figure {
 pub fn figure6(mut panels: Vec<Panel>, coloring: PathColoring) -> Figure {
     // Grid panels are too small for tick labels: drop them and the margin they need.
     for p in &mut panels {
-        let wall = p.scene.floor.as_ref().map_or(0.0, |f| f.wall_thickness);
         p.scene.labels.clear();
-        p.scene.camera = crate::render::scene::Camera::fit(p.scene.colony.expand(wall + 2.0));
+        p.scene.camera = p.scene.fitted_camera();
     }
     let style = panels
         .first()
@@ -274,344 +251,4 @@ pub fn figure7(
     let mut f = Figure::side_by_side(title, left, right);
     f.legend = legend(&style, v.coloring);
     f
-}
-
-/// One panel of learning curves: a title and `(generation, mean, best)` rows.
-pub type CurvePanel = (String, Vec<(u32, f64, f64)>);
-
-/// Per generation of a panel, the (low, high) interval around its mean and its best curve
-/// (a sweep's 95% bootstrap interval over seeds).
-pub type CurveBand = Vec<(u32, [f64; 2], [f64; 2])>;
-
-/// Learning curves of one run or of several environments (mean and best per generation),
-/// drawn with plotters on the CPU (no GPU needed).
-pub fn plot_curves(
-    panels: &[CurvePanel],
-    width: u32,
-    height: u32,
-    path: &Path,
-) -> Result<(), RenderError> {
-    plot_curves_with_bands(panels, &[], width, height, path)
-}
-
-/// [`plot_curves`] with a shaded band behind each curve of the panels that `bands` covers
-/// (same order as `panels`).
-pub fn plot_curves_with_bands(
-    panels: &[CurvePanel],
-    bands: &[CurveBand],
-    width: u32,
-    height: u32,
-    path: &Path,
-) -> Result<(), RenderError> {
-    plot_two_curves(panels, bands, ["mean", "best"], width, height, path)
-}
-
-/// [`plot_curves_with_bands`] with the legend's names of the two curves of every panel:
-/// `labels[0]` for a row's first value (drawn in the mean's colour), `labels[1]` for its
-/// second (the best's colour).
-pub fn plot_two_curves(
-    panels: &[CurvePanel],
-    bands: &[CurveBand],
-    labels: [&str; 2],
-    width: u32,
-    height: u32,
-    path: &Path,
-) -> Result<(), RenderError> {
-    let options = CurvesOptions {
-        labels,
-        ..CurvesOptions::default()
-    };
-    plot_curves_figure(panels, bands, &options, width, height, path)
-}
-
-/// How a curves figure is drawn beyond its panels ([`plot_curves_figure`]).
-#[derive(Clone, Debug)]
-pub struct CurvesOptions<'a> {
-    /// The legend's names of a row's two values (default `["mean", "best"]`).
-    pub labels: [&'a str; 2],
-    /// A title over all the panels (default none).
-    pub title: Option<&'a str>,
-    /// Whether every panel has the same y range (default false: each fits its own), so that
-    /// panels compare at a glance.
-    pub shared_y: bool,
-}
-
-impl Default for CurvesOptions<'_> {
-    fn default() -> Self {
-        Self {
-            labels: ["mean", "best"],
-            title: None,
-            shared_y: false,
-        }
-    }
-}
-
-/// The y range `(low, high)` that fits a panel's curves and bands.
-fn curve_y_range(rows: &[(u32, f64, f64)], band: Option<&CurveBand>) -> (f64, f64) {
-    let band_hi = band.map_or(0.0, |b| {
-        b.iter().map(|r| r.1[1].max(r.2[1])).fold(0.0, f64::max)
-    });
-    let band_lo = band.map_or(0.0, |b| {
-        b.iter().map(|r| r.1[0].min(r.2[0])).fold(0.0, f64::min)
-    });
-    let ymax = rows.iter().map(|r| r.2).fold(band_hi, f64::max).max(1.0) * 1.05;
-    let ymin = rows
-        .iter()
-        .map(|r| r.1)
-        .fold(f64::INFINITY, f64::min)
-        .min(band_lo)
-        .min(0.0);
-    (ymin, ymax)
-}
-
-/// Panels of two curves each, with bands, a title and shared axes as `options` says.
-pub fn plot_curves_figure(
-    panels: &[CurvePanel],
-    bands: &[CurveBand],
-    options: &CurvesOptions,
-    width: u32,
-    height: u32,
-    path: &Path,
-) -> Result<(), RenderError> {
-    let labels = options.labels;
-    super::study_plots::draw_png(width, height, path, |root, _| {
-        let root = match options.title {
-            Some(t) => titled(root, t, height)?,
-            None => root.clone(),
-        };
-        let shared = options.shared_y.then(|| {
-            panels
-                .iter()
-                .enumerate()
-                .map(|(i, (_, rows))| curve_y_range(rows, bands.get(i)))
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |a, b| {
-                    (a.0.min(b.0), a.1.max(b.1))
-                })
-        });
-        let (rows, cols, fs) = panel_grid(panels.len(), height);
-        let areas = root.split_evenly((rows, cols));
-        for (i, ((title, rows), area)) in panels.iter().zip(areas).enumerate() {
-            let band = bands.get(i);
-            let gmax = rows.iter().map(|r| r.0).max().unwrap_or(1).max(1);
-            let (ymin, ymax) = shared.unwrap_or_else(|| curve_y_range(rows, band));
-            let mut chart = ChartBuilder::on(&area)
-                .caption(title, ("sans-serif", fs * 1.2))
-                .margin(fs * 0.6)
-                .x_label_area_size(fs * 2.4)
-                .y_label_area_size(fs * 4.0)
-                .build_cartesian_2d(0u32..gmax, ymin..ymax)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc("generation")
-                .y_desc("fitness")
-                .y_label_formatter(&|v| format!("{v:.0}"))
-                .label_style(("sans-serif", fs * 0.8))
-                .axis_desc_style(("sans-serif", fs * 0.9))
-                .light_line_style(rgb(theme::CURVES_GRID_RGB))
-                .draw()
-                .map_err(|e| e.to_string())?;
-            let best = rgb(theme::CURVES_BEST_RGB);
-            let mean = rgb(theme::CURVES_MEAN_RGB);
-            if let Some(b) = band {
-                for (k, colour) in [(0usize, mean), (1, best)] {
-                    let iv = |r: &(u32, [f64; 2], [f64; 2])| if k == 0 { r.1 } else { r.2 };
-                    let mut outline: Vec<(u32, f64)> = b.iter().map(|r| (r.0, iv(r)[1])).collect();
-                    outline.extend(b.iter().rev().map(|r| (r.0, iv(r)[0])));
-                    chart
-                        .draw_series(std::iter::once(Polygon::new(
-                            outline,
-                            colour.mix(0.18).filled(),
-                        )))
-                        .map_err(|e| e.to_string())?;
-                }
-            }
-            chart
-                .draw_series(LineSeries::new(
-                    rows.iter().map(|r| (r.0, r.2)),
-                    best.stroke_width(2),
-                ))
-                .map_err(|e| e.to_string())?
-                .label(labels[1])
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], best.stroke_width(2))
-                });
-            chart
-                .draw_series(LineSeries::new(
-                    rows.iter().map(|r| (r.0, r.1)),
-                    mean.stroke_width(2),
-                ))
-                .map_err(|e| e.to_string())?
-                .label(labels[0])
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], mean.stroke_width(2))
-                });
-            draw_legend(&mut chart, fs)?;
-        }
-        Ok(())
-    })
-}
-
-/// One curve of a comparison figure: its name (a sweep cell's id) and `(generation, value,
-/// [low, high])` rows (a mean over seeds and its interval).
-pub type NamedCurve = (String, Vec<(u32, f64, [f64; 2])>);
-
-/// Panels (one per environment: a title and its curves) of several named curves each, one
-/// colour per name across panels ([`theme::SWEEP_CELLS_RGB`], cycled), each with its band;
-/// every panel on the same y range, under `title`. A sweep's `figures/cells.png`: what a
-/// researcher compares first.
-pub fn plot_named_curves(
-    title: &str,
-    y_desc: &str,
-    panels: &[(String, Vec<NamedCurve>)],
-    width: u32,
-    height: u32,
-    path: &Path,
-) -> Result<(), RenderError> {
-    let names: Vec<&str> = {
-        let mut v: Vec<&str> = Vec::new();
-        for (_, curves) in panels {
-            for (n, _) in curves {
-                if !v.contains(&n.as_str()) {
-                    v.push(n);
-                }
-            }
-        }
-        v
-    };
-    let colour = |name: &str| {
-        let k = names.iter().position(|n| *n == name).unwrap_or(0);
-        rgb(theme::SWEEP_CELLS_RGB[k % theme::SWEEP_CELLS_RGB.len()])
-    };
-    let all = || {
-        panels
-            .iter()
-            .flat_map(|(_, c)| c)
-            .flat_map(|(_, rows)| rows)
-    };
-    let ymax = all().map(|r| r.1.max(r.2[1])).fold(1.0, f64::max) * 1.05;
-    let ymin = all().map(|r| r.1.min(r.2[0])).fold(0.0, f64::min);
-    let gmax = all().map(|r| r.0).max().unwrap_or(1).max(1);
-    super::study_plots::draw_png(width, height, path, |root, _| {
-        let root = titled(root, title, height)?;
-        let (rows, cols, fs) = panel_grid(panels.len(), height);
-        let areas = root.split_evenly((rows, cols));
-        for ((panel_title, curves), area) in panels.iter().zip(areas) {
-            let mut chart = ChartBuilder::on(&area)
-                .caption(panel_title, ("sans-serif", fs * 1.2))
-                .margin(fs * 0.6)
-                .x_label_area_size(fs * 2.4)
-                .y_label_area_size(fs * 4.0)
-                .build_cartesian_2d(0u32..gmax, ymin..ymax)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc("generation")
-                .y_desc(y_desc)
-                .y_label_formatter(&|v| format!("{v:.0}"))
-                .label_style(("sans-serif", fs * 0.8))
-                .axis_desc_style(("sans-serif", fs * 0.9))
-                .light_line_style(rgb(theme::CURVES_GRID_RGB))
-                .draw()
-                .map_err(|e| e.to_string())?;
-            for (name, rows) in curves {
-                let c = colour(name);
-                let mut outline: Vec<(u32, f64)> = rows.iter().map(|r| (r.0, r.2[1])).collect();
-                outline.extend(rows.iter().rev().map(|r| (r.0, r.2[0])));
-                chart
-                    .draw_series(std::iter::once(Polygon::new(outline, c.mix(0.15).filled())))
-                    .map_err(|e| e.to_string())?;
-            }
-            for (name, rows) in curves {
-                let c = colour(name);
-                chart
-                    .draw_series(LineSeries::new(
-                        rows.iter().map(|r| (r.0, r.1)),
-                        c.stroke_width(2),
-                    ))
-                    .map_err(|e| e.to_string())?
-                    .label(name.as_str())
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                    });
-            }
-            draw_legend(&mut chart, fs)?;
-        }
-        Ok(())
-    })
-}
-
-/// A figure's panels as a grid: `(rows, columns, font size)` for `n` panels in a figure
-/// `height` pixels tall (up to 4 panels in 2 columns, more in 3).
-fn panel_grid(n: usize, height: u32) -> (usize, usize, f64) {
-    let n = n.max(1);
-    let cols = if n > 4 {
-        3
-    } else if n > 1 {
-        2
-    } else {
-        1
-    };
-    let rows = n.div_ceil(cols);
-    let fs = (height as f64 / rows as f64 / 18.0).clamp(11.0, 28.0);
-    (rows, cols, fs)
-}
-
-/// A curve chart's legend: lower right, on a light box, at the panel's font size `fs`.
-fn draw_legend<'a, DB: DrawingBackend + 'a>(
-    chart: &mut ChartContext<
-        'a,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordu32, plotters::coord::types::RangedCoordf64>,
-    >,
-    fs: f64,
-) -> Result<(), String> {
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .label_font(("sans-serif", fs * 0.8))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
-        .draw()
-        .map_err(|e| e.to_string())
-}
-
-/// `root` under a title sized for a figure `height` pixels tall (with room above it).
-fn titled<'a>(
-    root: &DrawingArea<PlotBackend<'a>, plotters::coord::Shift>,
-    title: &str,
-    height: u32,
-) -> Result<DrawingArea<PlotBackend<'a>, plotters::coord::Shift>, String> {
-    let size = (height as f64 / 32.0).clamp(14.0, 30.0);
-    root.margin(size * 0.5, 0.0, 0.0, 0.0)
-        .titled(title, ("sans-serif", size))
-        .map_err(|e| e.to_string())
-}
-
-/// Registers hexevo's font as plotters' "sans-serif" (once per process), so that charts
-/// look the same on every machine. In a browser (wasm32) plotters measures and draws text
-/// with the page's canvas fonts and has no font registry, so there is nothing to register.
-pub(crate) fn register_plot_font() {
-    #[cfg(not(target_arch = "wasm32"))]
-    static FONT: std::sync::Once = std::sync::Once::new();
-    #[cfg(not(target_arch = "wasm32"))]
-    FONT.call_once(|| {
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            crate::render::text::FONT_BYTES,
-        );
-    });
-}
-
-/// `(generation, mean, best)` of a run's curve.
-pub fn curve_points(rows: &[CurveRow]) -> Vec<(u32, f64, f64)> {
-    rows.iter()
-        .map(|r| (r.generation, r.mean, r.best))
-        .collect()
-}
-
-/// A theme colour as plotters' colour.
-pub(crate) fn rgb([r, g, b]: [u8; 3]) -> RGBColor {
-    RGBColor(r, g, b)
 }

@@ -6,20 +6,16 @@
 
 use std::path::Path;
 
-use plotters::prelude::*;
-
 use crate::experiment::history::MorphologyRow;
 use crate::experiment::lineage::Lineage;
-use crate::ga::lineage::slot_name;
-use crate::ga::morphology::ANGLE_BINS;
 use crate::render::build::{nominal_geometry, sensors_of};
+use crate::render::charts::morphology::plot_morphology;
+use crate::render::colony::{ColonyScene, Robot};
 use crate::render::figure::{Figure, LegendEntry, Panel, Swatch};
-use crate::render::figures::rgb;
-use crate::render::scene::{Camera, Pose, Rect, Robot, Scene};
+use crate::render::scene::Rect;
 use crate::render::theme;
-use crate::render::RenderError;
 use crate::sim::sensor::SLOT_COUNT;
-use crate::sim::World;
+use crate::sim::{Pose, World};
 
 /// Most designs a lineage figure shows.
 pub const LINEAGE_PANELS: usize = 15;
@@ -91,7 +87,7 @@ pub fn changes_text(changes: &[crate::ga::lineage::Change], max: usize) -> Strin
 
 /// The scene of one design on its own: the robot pointing up at the centre with its sensors
 /// at their nominal ranges, the view cut at 1.6 body lengths (a long cone runs off it).
-pub fn glyph_scene(world: &World, chromosome: &crate::ga::Chromosome, dark: bool) -> Scene {
+pub fn glyph_scene(world: &World, chromosome: &crate::ga::Chromosome, dark: bool) -> ColonyScene {
     let design = chromosome.decode();
     let geometry = nominal_geometry(world, &design);
     let sensors = sensors_of(world, &design, &geometry, None)
@@ -101,13 +97,16 @@ pub fn glyph_scene(world: &World, chromosome: &crate::ga::Chromosome, dark: bool
     let base = world.robot.base_size as f32;
     let r = base * 1.6;
     let view = Rect::new(-r, -r, r, r);
-    let mut s = Scene::blank(view);
-    s.camera = Camera::fit(view);
+    let mut s = ColonyScene::blank(view);
     s.style = theme::style_for(dark);
     s.background = Some(theme::surround(dark));
-    let mut robot = Robot::new(Pose::new(0.0, 0.0, -90.0)).with_sensors(sensors);
-    robot.size = base;
-    s.robots.push(robot);
+    // Facing up, the heading kept at -90 rather than wrapped to 270 by `Pose::new`: the
+    // glyph's corners come from this exact angle, so the picture stays the same to the pixel.
+    let up = Pose {
+        pos: glam::DVec2::ZERO,
+        heading: -90.0,
+    };
+    s.robots.push(Robot::new(up, base).with_sensors(sensors));
     s
 }
 
@@ -164,162 +163,6 @@ pub fn lineage_figure(world: &World, l: &Lineage, dark: bool) -> Figure {
     f.background = theme::surround(dark);
     f.ink = theme::text(dark);
     f
-}
-
-/// The slots a morphology chart draws the angles of: those carried by at least a tenth of
-/// the population in some generation, in slot order.
-pub fn carried_slots(rows: &[MorphologyRow]) -> Vec<usize> {
-    (0..SLOT_COUNT)
-        .filter(|&s| rows.iter().any(|r| r.morphology.share_on(s) >= 0.1))
-        .collect()
-}
-
-/// The population's morphology over generations, to a PNG at `path`: per slot the share of
-/// the population with the sensor on (one heat strip each), the angle distribution of each
-/// carried slot ([`carried_slots`]) among its carriers, and the diversity curve.
-pub fn plot_morphology(
-    title: &str,
-    rows: &[MorphologyRow],
-    dark: bool,
-    width: u32,
-    height: u32,
-    path: &Path,
-) -> Result<(), RenderError> {
-    let ink = rgb(theme::text(dark).to_rgba8()[..3].try_into().expect("rgb"));
-    let page = rgb(theme::surround(dark).to_rgba8()[..3]
-        .try_into()
-        .expect("rgb"));
-    super::study_plots::draw_png_on(width, height, path, page, |root, fs| {
-        let e = |x: DrawingAreaErrorKind<_>| x.to_string();
-        let font = |size: f64| ("sans-serif", size).into_font().color(&ink);
-        let (head, body) = root.split_vertically(fs * 2.2);
-        head.draw(&Text::new(
-            title.to_string(),
-            (fs as i32, (fs * 0.5) as i32),
-            font(fs * 1.1),
-        ))
-        .map_err(e)?;
-        let h = body.dim_in_pixel().1 as f64;
-        let (strips, rest) = body.split_vertically(h * 0.36);
-        let (angles, diversity) = rest.split_vertically(h * 0.44);
-        let last = rows.last().map_or(1, |r| r.generation + 1).max(1);
-        let heat = |t: f64| rgb(theme::history_heat_rgb(t, dark));
-
-        // Heat strips: one row per slot, slot 0 on top.
-        let mut chart = ChartBuilder::on(&strips)
-            .caption("share of the population with each sensor on", font(fs))
-            .margin(fs * 0.5)
-            .x_label_area_size(fs * 2.0)
-            .y_label_area_size(fs * 5.5)
-            .build_cartesian_2d(0u32..last, 0.0f64..SLOT_COUNT as f64)
-            .map_err(e)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .y_labels(SLOT_COUNT * 2 + 1)
-            .y_label_formatter(&|y| {
-                let i = (y - 0.5).round();
-                if (y - 0.5 - i).abs() < 1e-6 && (0.0..SLOT_COUNT as f64).contains(&i) {
-                    slot_name(SLOT_COUNT - 1 - i as usize)
-                } else {
-                    String::new()
-                }
-            })
-            .label_style(font(fs * 0.7))
-            .axis_style(ink)
-            .draw()
-            .map_err(e)?;
-        chart
-            .draw_series(rows.iter().flat_map(|r| {
-                (0..SLOT_COUNT).map(move |s| {
-                    let y = (SLOT_COUNT - 1 - s) as f64;
-                    Rectangle::new(
-                        [(r.generation, y), (r.generation + 1, y + 1.0)],
-                        heat(r.morphology.share_on(s)).filled(),
-                    )
-                })
-            }))
-            .map_err(e)?;
-
-        // Angle heatmaps of the carried slots.
-        let slots = carried_slots(rows);
-        if slots.is_empty() {
-            angles
-                .draw(&Text::new(
-                    "no sensor was carried by a tenth of the population".to_string(),
-                    (fs as i32, fs as i32),
-                    font(fs * 0.9),
-                ))
-                .map_err(e)?;
-        } else {
-            let cols = slots.len().min(6);
-            let grid_rows = slots.len().div_ceil(cols);
-            let cells = angles.split_evenly((grid_rows, cols));
-            for (&slot, area) in slots.iter().zip(cells) {
-                let mut c = ChartBuilder::on(&area)
-                    .caption(format!("{} angle", slot_name(slot)), font(fs * 0.8))
-                    .margin(fs * 0.3)
-                    .x_label_area_size(fs * 1.6)
-                    .y_label_area_size(fs * 2.6)
-                    .build_cartesian_2d(0u32..last, 0.0f64..360.0)
-                    .map_err(e)?;
-                c.configure_mesh()
-                    .disable_mesh()
-                    .x_labels(3)
-                    .y_labels(5)
-                    .y_label_formatter(&|v| format!("{v:.0}"))
-                    .label_style(font(fs * 0.6))
-                    .axis_style(ink)
-                    .draw()
-                    .map_err(e)?;
-                let bin = 360.0 / ANGLE_BINS as f64;
-                c.draw_series(rows.iter().flat_map(|r| {
-                    let carriers = f64::from(r.morphology.on[slot].max(1));
-                    (0..ANGLE_BINS).map(move |b| {
-                        let t = f64::from(r.morphology.angles[slot][b]) / carriers;
-                        Rectangle::new(
-                            [
-                                (r.generation, b as f64 * bin),
-                                (r.generation + 1, (b + 1) as f64 * bin),
-                            ],
-                            heat(t).filled(),
-                        )
-                    })
-                }))
-                .map_err(e)?;
-            }
-        }
-
-        // Diversity.
-        let top = rows
-            .iter()
-            .map(|r| r.morphology.diversity)
-            .fold(1.0, f64::max)
-            * 1.05;
-        let mut d = ChartBuilder::on(&diversity)
-            .caption("diversity: mean pairwise Hamming distance (bits)", font(fs))
-            .margin(fs * 0.5)
-            .x_label_area_size(fs * 2.2)
-            .y_label_area_size(fs * 5.5)
-            .build_cartesian_2d(0u32..last, 0.0..top)
-            .map_err(e)?;
-        d.configure_mesh()
-            .x_desc("generation")
-            .label_style(font(fs * 0.7))
-            .axis_desc_style(font(fs * 0.8))
-            .axis_style(ink)
-            .light_line_style(rgb(theme::history_grid_rgb(dark)))
-            .bold_line_style(rgb(theme::history_grid_rgb(dark)))
-            .y_label_formatter(&|v| format!("{v:.0}"))
-            .draw()
-            .map_err(e)?;
-        d.draw_series(LineSeries::new(
-            rows.iter().map(|r| (r.generation, r.morphology.diversity)),
-            rgb(theme::CURVES_MEAN_RGB).stroke_width(2),
-        ))
-        .map_err(e)?;
-        Ok(())
-    })
 }
 
 /// The frames of "play the line of descent": one per key step of `l` (evenly subsampled to
@@ -410,10 +253,7 @@ pub fn export_history(
     let f = lineage_figure(world, l, dark);
     let mut off = crate::render::Offscreen::new(ctx);
     let width = 1400;
-    let height = {
-        let mut m = crate::render::text::TextMeasure::default();
-        f.fitted_height(width, &mut |t, size| m.measure(t, size).x)
-    };
+    let height = f.fitted_height_for(width);
     let img = off.render_figure(&f, width, height)?;
     crate::render::save_png_atomic(&img, &tree)?;
     let chart = dir.join("morphology.png");

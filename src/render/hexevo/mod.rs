@@ -1,16 +1,18 @@
 //! The hexevo-specific drawing on top of [`crate::render::engine`]: the colony scene
-//! builder ([`build`]), figure layout ([`figure`]), the paper's figures ([`figures`]), the
-//! replication study's plots ([`study_plots`]) on one pixel backend ([`plot_backend`]), comparisons ([`compare`]), a run's history ([`history`]: the line of descent, the morphology over generations), animations
-//! ([`animation`], encoded by [`anim_encode`]) and the demo scene of the goldens and
-//! benches ([`demo`]).
+//! ([`colony`]: robot, sensors, lights, start area, drawn as the engine's primitives) and
+//! its builder from simulation data ([`build`]), figure layout ([`figure`], its text
+//! fitting in [`text_fit`]), the paper's figures ([`figures`]), comparisons ([`compare`]),
+//! a run's history ([`history`]: the line of descent), animations ([`animation`], encoded
+//! by [`anim_encode`]) and the demo scene of the goldens and benches ([`demo`]). The
+//! plotters charts are apart, in [`crate::render::charts`].
 
 pub mod anim_encode;
 pub mod animation;
 pub mod build;
+pub mod colony;
 pub mod compare;
 pub mod demo;
 pub mod figure;
 pub mod figures;
 pub mod history;
-pub mod plot_backend;
-pub mod study_plots;
+pub mod text_fit;

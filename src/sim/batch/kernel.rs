@@ -15,6 +15,12 @@ use crate::sim::trial::TrialRun;
 
 impl<const W: usize> Lanes<W> {
     /// One step of every lane ([`TrialRun::step`]); returns which live lanes finished.
+    ///
+    /// One function on purpose, the one exception to the crate's ~120-line rule: its phases
+    /// (near blocks, feelers, light cones, rule, gait draw, move, slides, goal) share a dozen
+    /// lane arrays, and split into helpers (issue 18) the kernel stayed bit-identical but
+    /// compiled to different vector code, which moved the per-phase profile the README's
+    /// Speed section measures. The phases are marked by the comments below.
     #[inline(always)]
     pub(super) fn step(&mut self, c: &Ctx) -> [bool; W] {
         for l in 0..W {

@@ -9,8 +9,7 @@
 
 use glam::DVec2;
 
-use super::dispatch::Feed;
-use super::Job;
+use super::feed::{Feed, Job};
 use crate::sim::env::Environment;
 use crate::sim::geom::{sin_cos_reduced, wrap_deg, Block};
 use crate::sim::rng::{Purpose, Stream};

@@ -8,10 +8,16 @@ use std::collections::BinaryHeap;
 use glam::DVec2;
 
 use super::primitives::{clip_to_disc, nearest_on_segment, ray_into_grown, segment_box_dist_sq};
-use super::{ARC_SEGMENTS, CLEARANCE_STEP};
 use crate::sim::env::Environment;
 use crate::sim::geom::{sin_cos_deg, Block};
 use crate::sim::params::{ColonyParams, RobotParams};
+
+/// Tangent edges per quarter circle of a grown block's round corner (see the
+/// [difficulty module](super)'s comment: the resolution is `r (1 / cos(45 / ARC_SEGMENTS degrees) - 1)`).
+pub const ARC_SEGMENTS: usize = 16;
+
+/// Spacing of the points along the path where the clearance is sampled, in units.
+pub const CLEARANCE_STEP: f64 = 1.0;
 
 /// The fixed geometry a search runs in: the colony's walls, the footprint, the start and
 /// the goal.

@@ -53,7 +53,7 @@ fn value_label(plan: &StudyPlan, s: &Setting) -> String {
 }
 
 /// The calibrated world as a configuration file (`assets/profiles/calibrated.toml`): its
-/// values tagged [calibrated] with the study's reason for each.
+/// values tagged `[calibrated]` with the study's reason for each.
 pub fn calibrated_toml(r: &StudyResults) -> String {
     let c = &r.calibrated;
     let mut s = String::from(

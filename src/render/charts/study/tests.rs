@@ -1,4 +1,4 @@
-//! Unit tests of `study_plots`.
+//! Unit tests of the study charts.
 
 use super::*;
 

@@ -1,62 +1,21 @@
-//! The replication study's charts (plotters, on the CPU, like the learning curves): claim
+//! The replication study's charts: claim
 //! probabilities of several worlds, the sensitivity of one claim to each choice, and
 //! specialisation heatmaps. Each takes plain numbers; `hexevo study` gathers them.
 
 use std::path::Path;
 
-use image::RgbaImage;
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::curves::{plot_curves_with_bands, CurveBand, CurvePanel};
+use super::{draw_png, rgb};
 use crate::experiment::claims::CLAIMS;
 use crate::experiment::study::{StudyFigures, StudyResults, WorldResult};
-use crate::render::figures::rgb;
-use crate::render::figures::{plot_curves_with_bands, CurveBand, CurvePanel};
-use crate::render::hexevo::plot_backend::PlotBackend;
 use crate::render::theme;
 use crate::render::RenderError;
 
 /// Colours of the worlds in the claim chart, in order (the theme's colour-blind-safe set).
 fn world_colours() -> [RGBColor; 4] {
     theme::STUDY_WORLDS_RGB.map(rgb)
-}
-
-/// Draws a plot with `body` (on a white root, with the font size the figure's size gives)
-/// and writes it to `path` as a PNG, atomically: the one frame of every plotters chart.
-pub(crate) fn draw_png(
-    width: u32,
-    height: u32,
-    path: &Path,
-    body: impl FnOnce(&DrawingArea<PlotBackend<'_>, Shift>, f64) -> Result<(), String>,
-) -> Result<(), RenderError> {
-    draw_png_on(width, height, path, WHITE, body)
-}
-
-/// [`draw_png`] on a root filled with `page` (a dark theme's chart).
-pub(crate) fn draw_png_on(
-    width: u32,
-    height: u32,
-    path: &Path,
-    page: RGBColor,
-    body: impl FnOnce(&DrawingArea<PlotBackend<'_>, Shift>, f64) -> Result<(), String>,
-) -> Result<(), RenderError> {
-    crate::render::figures::register_plot_font();
-    let err = |e: String| RenderError::Png {
-        path: path.display().to_string(),
-        message: e,
-    };
-    let mut buf = vec![255u8; width as usize * height as usize * 3];
-    {
-        let root = PlotBackend::with_buffer(&mut buf, (width, height)).into_drawing_area();
-        root.fill(&page).map_err(|e| err(e.to_string()))?;
-        let fs = (height.min(width) as f64 / 40.0).clamp(11.0, 24.0);
-        body(&root, fs).map_err(err)?;
-        root.present().map_err(|e| err(e.to_string()))?;
-    }
-    let rgb =
-        image::RgbImage::from_raw(width, height, buf).ok_or_else(|| err("buffer size".into()))?;
-    let rgba: RgbaImage = image::DynamicImage::ImageRgb8(rgb).to_rgba8();
-    crate::render::save_png_atomic(&rgba, path)
 }
 
 /// The label of the row whose centre is at `y` (rows of height 1 from the top, so
@@ -464,6 +423,19 @@ pub fn draw_study(r: &StudyResults, out: &Path) -> Result<StudyFigures, RenderEr
         )?;
         f.sensitivity.push(format!("figures/{name}"));
     }
+    draw_world_curves(r, &dir, &mut f)?;
+    draw_specialisation(r, &dir)?;
+    f.specialisation = Some("figures/specialisation.png".into());
+    Ok(f)
+}
+
+/// The default world's (and the calibrated one's, if any) learning curves with their bands,
+/// noted in `f`.
+fn draw_world_curves(
+    r: &StudyResults,
+    dir: &Path,
+    f: &mut StudyFigures,
+) -> Result<(), RenderError> {
     for (w, name) in [
         (&r.default, "curves-default.png"),
         (&r.calibrated, "curves-calibrated.png"),
@@ -498,6 +470,11 @@ pub fn draw_study(r: &StudyResults, out: &Path) -> Result<StudyFigures, RenderEr
         };
         *slot = Some(format!("figures/{name}"));
     }
+    Ok(())
+}
+
+/// The specialisation heatmaps of the default world (and the calibrated one, if any).
+fn draw_specialisation(r: &StudyResults, dir: &Path) -> Result<(), RenderError> {
     let heat = |w: &WorldResult, title: String| -> Heatmap {
         let names: Vec<String> = w.specialisation.iter().map(|s| s.0.clone()).collect();
         (
@@ -523,8 +500,7 @@ pub fn draw_study(r: &StudyResults, out: &Path) -> Result<StudyFigures, RenderEr
         620,
         &dir.join("specialisation.png"),
     )?;
-    f.specialisation = Some("figures/specialisation.png".into());
-    Ok(f)
+    Ok(())
 }
 
 #[cfg(test)]
@@ -607,7 +583,7 @@ pub fn draw_search_study(
                     .collect(),
             );
         }
-        crate::render::figures::plot_two_curves(
+        super::curves::plot_two_curves(
             &panels,
             &bands,
             [

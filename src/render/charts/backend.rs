@@ -240,7 +240,7 @@ mod tests {
     }
 
     fn draw(text: &str, size: f64) -> Vec<u8> {
-        crate::render::figures::register_plot_font();
+        crate::render::charts::register_plot_font();
         let (w, h) = (200u32, 40u32);
         let mut buf = vec![255u8; (w * h * 3) as usize];
         {
