@@ -2,8 +2,9 @@
 //! layers that must not depend on it (the experiment layer's run-folder lock, the charts'
 //! font): a file system with locks, and plotters' font registry. The studio's own half
 //! (threads, downloads, Web Workers, clocks) is [`crate::app::platform`]. Only these two
-//! modules and the entry points (`src/main.rs`, `src/lib.rs`, `src/web.rs`) say
-//! `cfg(target_arch = "wasm32")`.
+//! modules, the entry points that pick which modules exist (`src/main.rs`, `src/lib.rs`,
+//! `src/app/mod.rs`) and the batch evaluator's SIMD dispatch say
+//! `cfg(target_arch = "wasm32")`; `tests/architecture.rs` checks it.
 
 use std::fs::File;
 

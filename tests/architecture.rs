@@ -687,3 +687,63 @@ fn the_import_graph_sees_re_exports_upward_and_reads_cfg_predicates() {
     assert!(edges("sim/lab.rs").is_empty());
     assert_eq!(upward_edges(&graph).len(), 3, "{:?}", upward_edges(&graph));
 }
+
+/// Where the desktop and the page may differ in code: the platform seams (`platform.rs` for
+/// the layers below the app, `app/platform/` for the app's threads, downloads and clocks),
+/// the entry points that pick which modules exist (`lib.rs`, `app/mod.rs`; `main.rs` is not
+/// scanned), and the batch evaluator's SIMD dispatch, which asks for wasm32's `simd128`
+/// beside x86_64 and aarch64 (a choice of instructions, not of desktop or page).
+fn may_say_wasm32(file: &str) -> bool {
+    matches!(
+        file,
+        "platform.rs" | "lib.rs" | "app/mod.rs" | "sim/batch/dispatch.rs"
+    ) || file.starts_with("app/platform/")
+}
+
+/// The lines outside those files that name the wasm32 target in code (comments do not
+/// count): `file:line: text`.
+fn stray_wasm32_sites(sources: &[(String, String)]) -> Vec<String> {
+    let mut found = Vec::new();
+    for (file, text) in sources {
+        if may_say_wasm32(file) {
+            continue;
+        }
+        for (i, line) in text.lines().enumerate() {
+            let code = line.trim_start();
+            if !code.starts_with("//") && code.contains("target_arch = \"wasm32\"") {
+                found.push(format!("src/{file}:{}: {}", i + 1, code));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn only_the_platform_seams_tell_the_desktop_from_the_page() {
+    let stray = stray_wasm32_sites(&source_files());
+    assert!(
+        stray.is_empty(),
+        "cfg(target_arch = \"wasm32\") outside the platform seams (put the difference in \
+         src/platform.rs or src/app/platform/ and call it from here):\n{}",
+        stray.join("\n")
+    );
+}
+
+/// The checker itself: a site in a panel is found, one in a seam or a comment is not.
+#[test]
+fn the_wasm32_scan_finds_a_stray_site() {
+    let file = |name: &str, text: &str| (name.to_string(), text.to_string());
+    let sources = [
+        file("app/panels/x.rs", "// cfg(target_arch = \"wasm32\") in a comment\n#[cfg(target_arch = \"wasm32\")]\nfn f() {}\n"),
+        file("app/platform/page.rs", "#[cfg(target_arch = \"wasm32\")]\n"),
+        file("platform.rs", "#[cfg(not(target_arch = \"wasm32\"))]\n"),
+    ];
+    assert_eq!(
+        stray_wasm32_sites(&sources),
+        ["src/app/panels/x.rs:2: #[cfg(target_arch = \"wasm32\")]"]
+    );
+    // The real tree has sites, so the scan reads the files it should.
+    assert!(source_files()
+        .iter()
+        .any(|(f, t)| f == "platform.rs" && t.contains("target_arch = \"wasm32\"")));
+}
