@@ -6,7 +6,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::backend::PlotBackend;
-use super::rgb;
+use super::{draw_legend, rgb};
 use crate::experiment::run::CurveRow;
 use crate::render::theme;
 use crate::render::RenderError;
@@ -130,23 +130,7 @@ pub fn plot_curves_figure(
             let band = bands.get(i);
             let gmax = rows.iter().map(|r| r.0).max().unwrap_or(1).max(1);
             let (ymin, ymax) = shared.unwrap_or_else(|| curve_y_range(rows, band));
-            let mut chart = ChartBuilder::on(&area)
-                .caption(title, ("sans-serif", fs * 1.2))
-                .margin(fs * 0.6)
-                .x_label_area_size(fs * 2.4)
-                .y_label_area_size(fs * 4.0)
-                .build_cartesian_2d(0u32..gmax, ymin..ymax)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc("generation")
-                .y_desc("fitness")
-                .y_label_formatter(&|v| format!("{v:.0}"))
-                .label_style(("sans-serif", fs * 0.8))
-                .axis_desc_style(("sans-serif", fs * 0.9))
-                .light_line_style(rgb(theme::CURVES_GRID_RGB))
-                .draw()
-                .map_err(|e| e.to_string())?;
+            let mut chart = generation_panel(&area, title, fs, gmax, (ymin, ymax), "fitness")?;
             let best = rgb(theme::CURVES_BEST_RGB);
             let mean = rgb(theme::CURVES_MEAN_RGB);
             if let Some(b) = band {
@@ -182,7 +166,7 @@ pub fn plot_curves_figure(
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], mean.stroke_width(2))
                 });
-            draw_legend(&mut chart, fs)?;
+            draw_legend(&mut chart, fs, 0.85)?;
         }
         Ok(())
     })
@@ -233,23 +217,7 @@ pub fn plot_named_curves(
         let (rows, cols, fs) = panel_grid(panels.len(), height);
         let areas = root.split_evenly((rows, cols));
         for ((panel_title, curves), area) in panels.iter().zip(areas) {
-            let mut chart = ChartBuilder::on(&area)
-                .caption(panel_title, ("sans-serif", fs * 1.2))
-                .margin(fs * 0.6)
-                .x_label_area_size(fs * 2.4)
-                .y_label_area_size(fs * 4.0)
-                .build_cartesian_2d(0u32..gmax, ymin..ymax)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc("generation")
-                .y_desc(y_desc)
-                .y_label_formatter(&|v| format!("{v:.0}"))
-                .label_style(("sans-serif", fs * 0.8))
-                .axis_desc_style(("sans-serif", fs * 0.9))
-                .light_line_style(rgb(theme::CURVES_GRID_RGB))
-                .draw()
-                .map_err(|e| e.to_string())?;
+            let mut chart = generation_panel(&area, panel_title, fs, gmax, (ymin, ymax), y_desc)?;
             for (name, rows) in curves {
                 let c = colour(name);
                 let mut outline: Vec<(u32, f64)> = rows.iter().map(|r| (r.0, r.2[1])).collect();
@@ -271,7 +239,7 @@ pub fn plot_named_curves(
                         PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
                     });
             }
-            draw_legend(&mut chart, fs)?;
+            draw_legend(&mut chart, fs, 0.85)?;
         }
         Ok(())
     })
@@ -293,24 +261,43 @@ fn panel_grid(n: usize, height: u32) -> (usize, usize, f64) {
     (rows, cols, fs)
 }
 
-/// A curve chart's legend: lower right, on a light box, at the panel's font size `fs`.
-fn draw_legend<'a, DB: DrawingBackend + 'a>(
-    chart: &mut ChartContext<
-        'a,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordu32, plotters::coord::types::RangedCoordf64>,
-    >,
+/// The chart of one curve panel: `title` over it, generations `0..gmax` along x, `y` (low,
+/// high) up the side described as `y_desc`, and its grid drawn, at the panel's font size
+/// `fs`. The one frame of every learning-curve panel.
+fn generation_panel<'a, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
     fs: f64,
-) -> Result<(), String> {
+    gmax: u32,
+    (ymin, ymax): (f64, f64),
+    y_desc: &str,
+) -> Result<GenerationChart<'a, DB>, String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", fs * 1.2))
+        .margin(fs * 0.6)
+        .x_label_area_size(fs * 2.4)
+        .y_label_area_size(fs * 4.0)
+        .build_cartesian_2d(0u32..gmax, ymin..ymax)
+        .map_err(|e| e.to_string())?;
     chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .label_font(("sans-serif", fs * 0.8))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.3))
+        .configure_mesh()
+        .x_desc("generation")
+        .y_desc(y_desc)
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .label_style(("sans-serif", fs * 0.8))
+        .axis_desc_style(("sans-serif", fs * 0.9))
+        .light_line_style(rgb(theme::CURVES_GRID_RGB))
         .draw()
-        .map_err(|e| e.to_string())
+        .map_err(|e| e.to_string())?;
+    Ok(chart)
 }
+
+/// A learning-curve panel's chart: generations along x, fitness up the side.
+type GenerationChart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordu32, plotters::coord::types::RangedCoordf64>,
+>;
 
 /// `root` under a title sized for a figure `height` pixels tall (with room above it).
 fn titled<'a>(

@@ -67,3 +67,20 @@ pub(crate) fn register_plot_font() {
 pub(crate) fn rgb([r, g, b]: [u8; 3]) -> RGBColor {
     RGBColor(r, g, b)
 }
+
+/// A chart's legend of its labelled series: lower right, on a white box `box_alpha` opaque
+/// (a curve panel's lets more of its lines show through), at the chart's font size `fs`.
+pub(crate) fn draw_legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    fs: f64,
+    box_alpha: f64,
+) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .label_font(("sans-serif", fs * 0.8))
+        .background_style(WHITE.mix(box_alpha))
+        .border_style(BLACK.mix(0.3))
+        .draw()
+        .map_err(|e| e.to_string())
+}

@@ -7,7 +7,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::curves::{plot_curves_with_bands, CurveBand, CurvePanel};
-use super::{draw_png, rgb};
+use super::{draw_legend, draw_png, rgb};
 use crate::experiment::claims::CLAIMS;
 use crate::experiment::study::{StudyFigures, StudyResults, WorldResult};
 use crate::render::theme;
@@ -151,14 +151,7 @@ pub fn claims_chart_with_intervals(
                 BLACK.mix(0.6).stroke_width(2),
             )))
             .map_err(e)?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .label_font(("sans-serif", fs * 0.8))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK.mix(0.3))
-            .draw()
-            .map_err(e)?;
+        draw_legend(&mut chart, fs, 0.9)?;
         Ok(())
     })
 }
@@ -256,14 +249,7 @@ pub fn sensitivity_chart(
                     .map_err(e)?;
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .label_font(("sans-serif", fs * 0.8))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK.mix(0.3))
-            .draw()
-            .map_err(e)?;
+        draw_legend(&mut chart, fs, 0.9)?;
         Ok(())
     })
 }
